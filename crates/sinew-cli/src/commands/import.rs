@@ -1,0 +1,33 @@
+//! `sinew import <model.osim> -o <out.json>`.
+
+use anyhow::Context;
+use std::path::PathBuf;
+
+/// Arguments of `sinew import`.
+#[derive(clap::Args)]
+pub struct Args {
+    /// The OpenSim 4.x model file.
+    model: PathBuf,
+    /// Where to write sinew's model (JSON).
+    #[arg(short, long)]
+    out: PathBuf,
+}
+
+/// Imports, writes the model, prints the warnings (stderr), the summary, and last the counts as
+/// one JSON line (stdout).
+pub fn run(args: Args) -> anyhow::Result<()> {
+    let import = sinew_osim::import_file(&args.model)?;
+    for warning in &import.warnings {
+        eprintln!("warning: {warning}");
+    }
+    if let Some(dir) = args.out.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    }
+    std::fs::write(&args.out, import.model.to_json()).with_context(|| format!("writing {}", args.out.display()))?;
+    let summary = import.model.summary();
+    println!("imported {} -> {}", args.model.display(), args.out.display());
+    println!("{summary}");
+    println!("warnings               {}", import.warnings.len());
+    println!("{}", summary.to_json_line());
+    Ok(())
+}

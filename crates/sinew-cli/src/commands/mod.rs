@@ -1,0 +1,27 @@
+//! One module per subcommand.
+
+pub mod import;
+pub mod summary;
+
+use anyhow::Context;
+use sinew_model::Model;
+use std::path::Path;
+
+/// Loads a model given as an embedded name (`mobl_arms`, `arm26`), a sinew `.json` file or an
+/// OpenSim `.osim` file (imported on the fly; warnings go to stderr).
+pub fn load_model(spec: &str) -> anyhow::Result<Model> {
+    if sinew_model::embedded::NAMES.contains(&spec) {
+        return Ok(sinew_model::embedded::model(spec)?);
+    }
+    let path = Path::new(spec);
+    if path.extension().is_some_and(|e| e.eq_ignore_ascii_case("osim")) {
+        let import = sinew_osim::import_file(path)?;
+        for warning in &import.warnings {
+            eprintln!("warning: {warning}");
+        }
+        return Ok(import.model);
+    }
+    Model::load(path).with_context(|| {
+        format!("loading model {spec} (give an embedded name: {}, a .json or an .osim file)", sinew_model::embedded::NAMES.join(", "))
+    })
+}

@@ -1,0 +1,19 @@
+//! `sinew summary <model>`.
+
+/// Arguments of `sinew summary`.
+#[derive(clap::Args)]
+pub struct Args {
+    /// An embedded model name (mobl_arms, arm26), a sinew .json file or an .osim file.
+    #[arg(default_value = "mobl_arms")]
+    model: String,
+}
+
+/// Prints the model's summary; the last line is the counts as JSON.
+pub fn run(args: Args) -> anyhow::Result<()> {
+    let model = super::load_model(&args.model)?;
+    let summary = model.summary();
+    println!("model {} ({})", model.name, model.provenance.source_file);
+    println!("{summary}");
+    println!("{}", summary.to_json_line());
+    Ok(())
+}

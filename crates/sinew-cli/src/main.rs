@@ -1,0 +1,37 @@
+//! `sinew`: import OpenSim models, inspect them, and (in later stages) simulate them.
+
+mod commands;
+
+use clap::{Parser, Subcommand};
+use std::process::ExitCode;
+
+/// sinew — a real-time upper-limb musculoskeletal simulator.
+#[derive(Parser)]
+#[command(name = "sinew", version, about)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// Import an OpenSim .osim model into sinew's JSON model format.
+    Import(commands::import::Args),
+    /// Print the summary of a model (a sinew .json file, an .osim file or an embedded name).
+    Summary(commands::summary::Args),
+}
+
+fn main() -> ExitCode {
+    let cli = Cli::parse();
+    let result = match cli.command {
+        Command::Import(args) => commands::import::run(args),
+        Command::Summary(args) => commands::summary::run(args),
+    };
+    match result {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(error) => {
+            eprintln!("error: {error:#}");
+            ExitCode::FAILURE
+        }
+    }
+}

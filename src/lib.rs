@@ -1,0 +1,9 @@
+//! sinew: a real-time upper-limb musculoskeletal simulator.
+//!
+//! This crate gathers sinew's parts under one name:
+//! - [`model`]: the model description (bodies, joints, coordinates, muscles, wrap surfaces) and
+//!   forward kinematics;
+//! - [`osim`]: the OpenSim `.osim` importer.
+
+pub use sinew_model as model;
+pub use sinew_osim as osim;
