@@ -4,7 +4,7 @@
 
 mod common;
 
-use nalgebra::{Matrix3, Rotation3, Vector3};
+use nalgebra::{Matrix3, Vector3};
 use sinew::model::{embedded, Skeleton};
 
 /// Tolerances of the issue: 1e-6 m and 1e-6 rad. sinew's FK and OpenSim's differ by rounding
@@ -43,8 +43,9 @@ fn body_poses_match_opensim_at_every_reference_pose() {
             let rows: Vec<Vec<f64>> = reference["R"].as_array().unwrap().iter().map(common::floats).collect();
             let r = Matrix3::from_fn(|i, j| rows[i][j]);
             let position_error = (body_poses[b].translation.vector - p).norm();
-            let relative = body_poses[b].rotation.to_rotation_matrix().matrix().transpose() * r;
-            let rotation_error = Rotation3::from_matrix(&relative).angle();
+            // For a small rotation angle θ between them, ‖R_sinew − R_ref‖_F = √2·θ (to first
+            // order); this stays accurate where acos of the trace would lose precision.
+            let rotation_error = (body_poses[b].rotation.to_rotation_matrix().matrix() - r).norm() / 2f64.sqrt();
             assert!(
                 position_error < POSITION_TOLERANCE_M && rotation_error < ROTATION_TOLERANCE_RAD,
                 "sweep {} point {}: body {body} off by {position_error:.3e} m, {rotation_error:.3e} rad",

@@ -17,7 +17,7 @@ pub(crate) fn read_bodies(r: &mut Reader, model_node: Node, model: &mut Model) -
             return Err(r.error(node, "a body may not be called \"ground\""));
         }
         let body = Body {
-            mass: r.number(node, "mass")?,
+            mass: r.positive(node, "mass", true)?,
             mass_center: r.array::<3>(node, "mass_center")?,
             inertia: read_inertia(r, node)?,
             meshes: child(node, "attached_geometry")
@@ -28,9 +28,6 @@ pub(crate) fn read_bodies(r: &mut Reader, model_node: Node, model: &mut Model) -
                 .collect(),
             name: name.clone(),
         };
-        if body.mass < 0.0 {
-            return Err(r.error(child(node, "mass").unwrap_or(node), format!("mass {} is negative", body.mass)));
-        }
         if body.is_phantom() {
             r.warn(
                 node,

@@ -20,8 +20,8 @@ pub(crate) fn read_forces(r: &mut Reader, model_node: Node, model: &mut Model) -
                 let ligament = Ligament {
                     name: r.name(node)?,
                     path: read_path(r, r.child(node, "GeometryPath")?, model)?,
-                    resting_length: r.number(node, "resting_length")?,
-                    pcsa_force: r.number(node, "pcsa_force")?,
+                    resting_length: r.positive(node, "resting_length", false)?,
+                    pcsa_force: r.positive(node, "pcsa_force", true)?,
                     force_length_curve: r.function_property(node, "force_length_curve")?,
                 };
                 model.ligaments.push(ligament);
@@ -98,9 +98,9 @@ fn read_muscle(r: &mut Reader, node: Node, model: &Model) -> Result<Muscle> {
     let (activation, deactivation, minimum) = if millard { (0.01, 0.04, 0.01) } else { (0.015, 0.05, 0.01) };
     Ok(Muscle {
         name: r.name(node)?,
-        max_isometric_force: r.number(node, "max_isometric_force")?,
-        optimal_fiber_length: r.number(node, "optimal_fiber_length")?,
-        tendon_slack_length: r.number(node, "tendon_slack_length")?,
+        max_isometric_force: r.positive(node, "max_isometric_force", false)?,
+        optimal_fiber_length: r.positive(node, "optimal_fiber_length", false)?,
+        tendon_slack_length: r.positive(node, "tendon_slack_length", true)?,
         pennation_angle_at_optimal: number("pennation_angle_at_optimal", 0.0)?,
         max_contraction_velocity: number("max_contraction_velocity", 10.0)?,
         activation_time_constant: number("activation_time_constant", activation)?,

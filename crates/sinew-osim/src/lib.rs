@@ -36,7 +36,7 @@ pub struct Import {
 
 /// Why an `.osim` file could not be imported.
 #[derive(Debug, Clone, Error, PartialEq)]
-#[error("{file}{}: {element}: {message}", line.map(|l| format!(":{l}")).unwrap_or_default())]
+#[error("{file}{}: {}{message}", line.map(|l| format!(":{l}")).unwrap_or_default(), if element.is_empty() { String::new() } else { format!("{element}: ") })]
 pub struct ImportError {
     /// The file.
     pub file: String,
@@ -78,12 +78,7 @@ pub fn import_str(text: &str, file: &str) -> Result<Import, ImportError> {
         return Err(whole("the file is empty".into()));
     }
     let options = roxmltree::ParsingOptions { allow_dtd: false, nodes_limit: 10_000_000 };
-    let doc = roxmltree::Document::parse_with_options(text, options).map_err(|e| ImportError {
-        file: file.to_string(),
-        element: String::new(),
-        line: Some(e.pos().row),
-        message: format!("malformed XML: {e}"),
-    })?;
+    let doc = roxmltree::Document::parse_with_options(text, options).map_err(|e| malformed(text, file, e))?;
     let mut reader = Reader { file, doc: &doc, warnings: Vec::new() };
     let root = doc.root_element();
     if root.tag_name().name() != "OpenSimDocument" {
@@ -158,4 +153,59 @@ fn read_model(r: &mut Reader, node: roxmltree::Node) -> xml::Result<Model> {
     forces::read_forces(r, node, &mut model)?;
     bodies::read_markers(r, node, &mut model)?;
     Ok(model)
+}
+
+/// The error for XML that does not parse. A file cut short is reported at its last line, inside
+/// the elements still open there.
+fn malformed(text: &str, file: &str, error: roxmltree::Error) -> ImportError {
+    use roxmltree::Error as E;
+    let truncated = matches!(error, E::UnexpectedEndOfStream | E::UnclosedRootNode);
+    if truncated {
+        ImportError {
+            file: file.to_string(),
+            element: open_elements_at_end(text).join("/"),
+            line: Some(text.lines().count().max(1) as u32),
+            message: "malformed XML: the file ends before its elements are closed (truncated?)".into(),
+        }
+    } else {
+        ImportError {
+            file: file.to_string(),
+            element: String::new(),
+            line: Some(error.pos().row),
+            message: format!("malformed XML: {error}"),
+        }
+    }
+}
+
+/// Names of the elements left open at the end of `text`, outermost first (a light scan of the
+/// tags; comments, declarations and self-closing tags are passed over).
+fn open_elements_at_end(text: &str) -> Vec<String> {
+    let mut open: Vec<String> = Vec::new();
+    let mut rest = text;
+    while let Some(start) = rest.find('<') {
+        rest = &rest[start + 1..];
+        if let Some(body) = rest.strip_prefix("!--") {
+            rest = body.find("-->").map_or("", |end| &body[end + 3..]);
+            continue;
+        }
+        let Some(end) = rest.find('>') else { break };
+        let tag = &rest[..end];
+        rest = &rest[end + 1..];
+        if tag.starts_with('?') || tag.starts_with('!') || tag.ends_with('/') {
+            continue;
+        }
+        if let Some(closing) = tag.strip_prefix('/') {
+            if open.last().is_some_and(|o| o.split('[').next() == Some(closing.trim())) {
+                open.pop();
+            }
+            continue;
+        }
+        let name = tag.split_whitespace().next().unwrap_or("");
+        let label = match tag.split("name=\"").nth(1).and_then(|v| v.split('"').next()) {
+            Some(n) => format!("{name}[{n}]"),
+            None => name.to_string(),
+        };
+        open.push(label);
+    }
+    open
 }

@@ -66,6 +66,18 @@ impl<'a, 'input> Reader<'a, 'input> {
         Ok(self.array::<1>(node, tag)?[0])
     }
 
+    /// The number in the required child element `tag`, which must be positive (or, with
+    /// `allow_zero`, not negative).
+    pub fn positive(&self, node: Node, tag: &str, allow_zero: bool) -> Result<f64> {
+        let value = self.number(node, tag)?;
+        if value > 0.0 || (allow_zero && value == 0.0) {
+            Ok(value)
+        } else {
+            let rule = if allow_zero { "must not be negative" } else { "must be positive" };
+            Err(self.error(self.child(node, tag)?, format!("{tag} {rule}, is {value}")))
+        }
+    }
+
     /// The number in the child element `tag`, or `default` when it is absent.
     pub fn number_or(&self, node: Node, tag: &str, default: f64) -> Result<f64> {
         if child(node, tag).is_some() {
