@@ -82,3 +82,34 @@ fn coupling_jacobian_matches_central_differences() {
         }
     }
 }
+
+#[test]
+fn body_jacobians_match_central_differences() {
+    // Each body's twist per free coordinate against central differences of the poses
+    // (h = 1e-6 rad: truncation ~h²·|x'''| ≈ 1e-12 m, rounding ~1e-16/h = 1e-10).
+    let model = embedded::default_model();
+    let skeleton = Skeleton::new(&model).unwrap();
+    let free: Vec<f64> = vec![1.2, 0.7, 0.3, 1.0, 0.2, 0.15, -0.4];
+    let mut state = skeleton.new_state();
+    skeleton.update(&free, &mut state);
+    let h = 1e-6;
+    let mut worst = 0.0f64;
+    for j in 0..free.len() {
+        let (mut plus, mut minus) = (free.clone(), free.clone());
+        plus[j] += h;
+        minus[j] -= h;
+        let (pp, pm) = (skeleton.body_poses(&skeleton.complete(&plus)), skeleton.body_poses(&skeleton.complete(&minus)));
+        for b in 0..skeleton.body_names().len() {
+            let twist = state.twist(b, j);
+            let v_fd = (pp[b].translation.vector - pm[b].translation.vector) / (2.0 * h);
+            let dr = (pp[b].rotation.to_rotation_matrix().matrix() - pm[b].rotation.to_rotation_matrix().matrix()) / (2.0 * h);
+            // dR/dq = [ω]× R, so [ω]× = dR/dq · Rᵀ.
+            let w = dr * state.poses[b].rotation.to_rotation_matrix().matrix().transpose();
+            let w_fd = Vector3::new(w[(2, 1)], w[(0, 2)], w[(1, 0)]);
+            let error = (twist.linear - v_fd).norm().max((twist.angular - w_fd).norm());
+            worst = worst.max(error);
+            assert!(error < 1e-7, "body {} coordinate {j}: {error:e}", skeleton.body_names()[b]);
+        }
+    }
+    println!("worst Jacobian error against central differences: {worst:.2e}");
+}

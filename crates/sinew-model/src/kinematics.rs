@@ -16,6 +16,52 @@ pub struct Skeleton {
     joints: Vec<CompiledJoint>,
 }
 
+/// How a body's pose changes with one free coordinate: the body's angular rate `angular` and
+/// the velocity `linear` of its frame origin, both in ground, per unit rate of the coordinate.
+/// A point `x` fixed on the body moves at `angular × (x − origin) + linear`.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Twist {
+    /// Angular rate (rad per unit of the coordinate), in ground.
+    pub angular: Vector3<f64>,
+    /// Velocity of the body frame's origin (m per unit of the coordinate), in ground.
+    pub linear: Vector3<f64>,
+}
+
+impl Twist {
+    /// The rate of a point `x` (ground) fixed on the body whose origin is at `origin`.
+    pub fn point_rate(&self, x: &Vector3<f64>, origin: &Vector3<f64>) -> Vector3<f64> {
+        self.angular.cross(&(x - origin)) + self.linear
+    }
+}
+
+/// Everything forward kinematics gives at one configuration: all coordinate values, the body
+/// poses, and the body Jacobians with respect to the free coordinates.
+#[derive(Clone, Debug)]
+pub struct KinematicState {
+    /// All coordinates (model order), coupled ones following the free ones.
+    pub q: Vec<f64>,
+    /// Each body's pose in ground (model order).
+    pub poses: Vec<Isometry3<f64>>,
+    /// `jacobians[body * free + j]`: the body's [`Twist`] per unit of free coordinate `j`.
+    pub jacobians: Vec<Twist>,
+    /// For each coordinate, the free coordinate it follows and `dq/dq_free` (`None` for a
+    /// coordinate that follows no free one).
+    pub dependence: Vec<Option<(usize, f64)>>,
+    free_count: usize,
+}
+
+impl KinematicState {
+    /// The Jacobian of `body` with respect to free coordinate `j`.
+    pub fn twist(&self, body: usize, j: usize) -> &Twist {
+        &self.jacobians[body * self.free_count + j]
+    }
+
+    /// The number of free coordinates.
+    pub fn free_count(&self) -> usize {
+        self.free_count
+    }
+}
+
 #[derive(Clone, Debug)]
 struct CompiledCoupling {
     dependent: usize,
@@ -171,6 +217,102 @@ impl Skeleton {
             g.row_mut(c.dependent).copy_from(&row);
         }
         g
+    }
+
+    /// A state buffer for [`Skeleton::update`], at the default configuration.
+    pub fn new_state(&self) -> KinematicState {
+        let free_count = self.free.len();
+        let mut state = KinematicState {
+            q: self.default_values.clone(),
+            poses: vec![Isometry3::identity(); self.body_names.len()],
+            jacobians: vec![Twist::default(); self.body_names.len() * free_count],
+            dependence: vec![None; self.coordinate_names.len()],
+            free_count,
+        };
+        let defaults: Vec<f64> = self.free.iter().map(|&i| self.default_values[i]).collect();
+        self.update(&defaults, &mut state);
+        state
+    }
+
+    /// Forward kinematics with derivatives: sets `state` for the free coordinate values `free`
+    /// (in the order of [`Skeleton::free_coordinates`]).
+    ///
+    /// With `F = X_parent · parent_frame` and `X_FM = (R_M, p_M)`, a rotation by `θ_k` about
+    /// axis `a_k` turns the child at `R_F · (R_1 ⋯ R_{k−1}) a_k` per unit of `θ_k`, about the
+    /// point `o_F + R_F p_M`; a translation moves it along `R_F t_k`. The parent's own twist is
+    /// carried to the child origin, and chain and couplings give `dθ_k/dq_free`.
+    pub fn update(&self, free: &[f64], state: &mut KinematicState) {
+        assert_eq!(free.len(), self.free.len(), "one value per free coordinate");
+        state.q.copy_from_slice(&self.default_values);
+        for (j, (&i, &v)) in self.free.iter().zip(free).enumerate() {
+            state.q[i] = v;
+            state.dependence[i] = Some((j, 1.0));
+        }
+        self.apply_couplings(&mut state.q);
+        for c in &self.couplings {
+            state.dependence[c.dependent] = state.dependence[c.independent]
+                .map(|(j, slope)| (j, slope * c.coupling.derivative(state.q[c.independent])));
+        }
+        let n = self.free.len();
+        let q = &state.q;
+        for joint in &self.joints {
+            let (parent_pose, parent_base) = match joint.parent {
+                Some(p) => (state.poses[p], Some(p * n)),
+                None => (Isometry3::identity(), None),
+            };
+            let frame_f = parent_pose * joint.parent_frame;
+            let mut rotation = UnitQuaternion::identity();
+            let mut translation = Vector3::zeros();
+            // Per axis: (rate direction in F, is rotation, free column, dθ/dq_free).
+            let mut rates: [(Vector3<f64>, bool, usize, f64); 6] = [(Vector3::zeros(), false, 0, 0.0); 6];
+            let mut count = 0;
+            for axis in &joint.axes {
+                let amount = axis.amount(q);
+                let dependence = axis.coordinate.and_then(|c| {
+                    state.dependence[c].map(|(j, slope)| (j, slope * axis.function.derivative(q[c])))
+                });
+                let is_rotation = axis.motion == AxisMotion::Rotation;
+                if let Some((j, slope)) = dependence {
+                    let direction = if is_rotation { rotation * axis.axis.into_inner() } else { axis.axis.into_inner() };
+                    if count < rates.len() {
+                        rates[count] = (direction, is_rotation, j, slope);
+                        count += 1;
+                    }
+                }
+                match axis.motion {
+                    AxisMotion::Rotation => rotation *= UnitQuaternion::from_axis_angle(&axis.axis, amount),
+                    AxisMotion::Translation => translation += axis.axis.into_inner() * amount,
+                }
+            }
+            let motion = Isometry3::from_parts(Translation3::from(translation), rotation);
+            let child_pose = frame_f * motion * joint.child_frame_inverse;
+            state.poses[joint.child] = child_pose;
+            let child_origin = child_pose.translation.vector;
+            let pivot = frame_f * nalgebra::Point3::from(translation);
+            let base = joint.child * n;
+            for j in 0..n {
+                state.jacobians[base + j] = match parent_base {
+                    Some(pb) => {
+                        let parent = state.jacobians[pb + j];
+                        Twist {
+                            angular: parent.angular,
+                            linear: parent.linear + parent.angular.cross(&(child_origin - parent_pose.translation.vector)),
+                        }
+                    }
+                    None => Twist::default(),
+                };
+            }
+            for &(direction, is_rotation, j, slope) in &rates[..count] {
+                let direction = frame_f.rotation * direction * slope;
+                let twist = &mut state.jacobians[base + j];
+                if is_rotation {
+                    twist.angular += direction;
+                    twist.linear += direction.cross(&(child_origin - pivot.coords));
+                } else {
+                    twist.linear += direction;
+                }
+            }
+        }
     }
 
     /// Each body's pose in ground, `x_ground = X · x_body`, in model order, for values `q` of
