@@ -3,7 +3,9 @@
 //! This crate gathers sinew's parts under one name:
 //! - [`model`]: the model description (bodies, joints, coordinates, muscles, wrap surfaces) and
 //!   forward kinematics;
-//! - [`osim`]: the OpenSim `.osim` importer.
+//! - [`osim`]: the OpenSim `.osim` importer;
+//! - [`path`]: muscle paths, wrapping, lengths and moment arms.
 
 pub use sinew_model as model;
 pub use sinew_osim as osim;
+pub use sinew_path as path;

@@ -1,0 +1,19 @@
+//! Musculotendon paths of a sinew model: which path points are active, where they are, how
+//! the path wraps over spheres, cylinders, ellipsoids and tori (OpenSim's semantics), the
+//! path's length, lengthening speed, and exact moment arms `r = −dL/dq` for every free
+//! coordinate.
+//!
+//! Moment arms are computed analytically from the body Jacobians ([`sinew_model::KinematicState`]):
+//! each straight segment of unit direction `e` from point `a` to point `b` contributes
+//! `−e·(∂b/∂q − ∂a/∂q)`; moving path points add the rate of their location functions, and the
+//! tangent points of a wrap move with the wrap surface's body (the length of an optimal wrap
+//! is stationary with respect to sliding the tangent points, so their sliding adds nothing).
+
+#![warn(missing_docs)]
+
+mod compile;
+mod evaluate;
+pub mod wrap;
+
+pub use compile::{PathError, PathSet};
+pub use evaluate::{PathNode, PathResult};

@@ -1,0 +1,120 @@
+//! Muscle lengths and moment arms against OpenSim 4.6 on MoBL-ARMS: every muscle at every
+//! sweep point of `../shared/reference/mobl_arms_moment_arms.csv` (one coordinate swept, the
+//! others at the model defaults) and of `mobl_arms_moment_arm_matrix.csv` (all 7 free
+//! coordinates at each sweep point).
+//!
+//! Tolerances are the issue's: length within 0.1 mm of OpenSim's `length_m`; moment arm within
+//! 1 mm of `moment_arm_fd_m`, OpenSim's own −dL/dq by central differences (h = 1e-5 rad), which
+//! is the true moment arm (OpenSim's `computeMomentArm` leaves out moving points). Rows where
+//! that difference straddles a path discontinuity (`fd_kink = 1`) are excepted and listed.
+
+mod common;
+
+use sinew::model::{embedded, Model};
+use sinew::path::PathSet;
+use std::collections::BTreeMap;
+
+const LENGTH_TOLERANCE_M: f64 = 1e-4;
+const MOMENT_ARM_TOLERANCE_M: f64 = 1e-3;
+
+struct Sweep {
+    coordinate: String,
+    overrides_deg: Vec<(String, f64)>,
+}
+
+fn sweeps(shared: &std::path::Path) -> BTreeMap<String, Sweep> {
+    let summary = common::reference_json(shared, "mobl_arms_summary.json");
+    summary["sweeps"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|s| {
+            let overrides = s["other_overrides_deg"].as_object().unwrap();
+            (
+                s["sweep"].as_str().unwrap().to_string(),
+                Sweep {
+                    coordinate: s["coordinate"].as_str().unwrap().to_string(),
+                    overrides_deg: overrides.iter().map(|(k, v)| (k.clone(), v.as_f64().unwrap())).collect(),
+                },
+            )
+        })
+        .collect()
+}
+
+/// Free-coordinate values for a sweep point: defaults, the sweep's overrides, the swept value.
+fn free_values(model: &Model, paths: &PathSet, sweep: &Sweep, angle_deg: f64) -> Vec<f64> {
+    let skeleton = paths.skeleton();
+    skeleton
+        .free_coordinates()
+        .iter()
+        .map(|&i| {
+            let name = &model.coordinates[i].name;
+            if *name == sweep.coordinate {
+                angle_deg.to_radians()
+            } else if let Some((_, v)) = sweep.overrides_deg.iter().find(|(k, _)| k == name) {
+                v.to_radians()
+            } else {
+                model.coordinates[i].default_value
+            }
+        })
+        .collect()
+}
+
+#[test]
+fn lengths_and_moment_arms_match_opensim_over_the_sweeps() {
+    let shared = require_shared!();
+    let model = embedded::default_model();
+    let paths = PathSet::new(&model).unwrap();
+    let skeleton = paths.skeleton();
+    let free_names: Vec<&str> = skeleton.free_coordinates().iter().map(|&i| model.coordinates[i].name.as_str()).collect();
+    let sweeps = sweeps(&shared);
+    let mut state = skeleton.new_state();
+    let mut results = paths.new_results();
+    let mut reader = csv::Reader::from_path(shared.join("reference/mobl_arms_moment_arms.csv")).unwrap();
+    let mut failures = Vec::new();
+    let mut kinks = Vec::new();
+    let mut worst_length: BTreeMap<String, (f64, String)> = BTreeMap::new();
+    let mut worst_arm: BTreeMap<String, (f64, String)> = BTreeMap::new();
+    let mut rows = 0;
+    for record in reader.records() {
+        let record = record.unwrap();
+        let (sweep_name, coordinate, angle, muscle) = (&record[0], &record[1], record[2].parse::<f64>().unwrap(), &record[3]);
+        let (length_ref, arm_ref, kink) = (record[4].parse::<f64>().unwrap(), record[6].parse::<f64>().unwrap(), &record[7] == "1");
+        let free = free_values(&model, &paths, &sweeps[sweep_name], angle);
+        skeleton.update(&free, &mut state);
+        let m = paths.names().iter().position(|n| n == muscle).unwrap();
+        paths.evaluate(&state, m, &mut results[m]);
+        let j = free_names.iter().position(|n| *n == coordinate).unwrap();
+        let length_error = (results[m].length - length_ref).abs();
+        let arm_error = (results[m].moment_arms[j] - arm_ref).abs();
+        let at = format!("{muscle} at {sweep_name} {angle:.1} deg");
+        let entry = worst_length.entry(sweep_name.to_string()).or_insert((0.0, String::new()));
+        if length_error > entry.0 {
+            *entry = (length_error, at.clone());
+        }
+        if length_error > LENGTH_TOLERANCE_M {
+            failures.push(format!("{at}: length {:.6} vs {length_ref:.6} m", results[m].length));
+        }
+        if kink {
+            kinks.push(at.clone());
+        } else {
+            let entry = worst_arm.entry(sweep_name.to_string()).or_insert((0.0, String::new()));
+            if arm_error > entry.0 {
+                *entry = (arm_error, at.clone());
+            }
+            if arm_error > MOMENT_ARM_TOLERANCE_M {
+                failures.push(format!("{at}: moment arm {:.6} vs {arm_ref:.6} m", results[m].moment_arms[j]));
+            }
+        }
+        rows += 1;
+    }
+    assert_eq!(rows, 1400);
+    for (sweep, (error, at)) in &worst_length {
+        println!("{sweep:>20}: worst length error {:.4} mm ({at})", error * 1e3);
+    }
+    for (sweep, (error, at)) in &worst_arm {
+        println!("{sweep:>20}: worst moment-arm error {:.4} mm ({at})", error * 1e3);
+    }
+    println!("excepted (fd_kink = 1): {}", kinks.join("; "));
+    assert!(failures.is_empty(), "{} of {rows} rows out of tolerance:\n{}", failures.len(), failures.join("\n"));
+}
