@@ -1,6 +1,7 @@
 //! `sinew`: import OpenSim models, inspect them, and (in later stages) simulate them.
 
 mod commands;
+mod plot;
 
 use clap::{Parser, Subcommand};
 use std::process::ExitCode;
@@ -19,6 +20,8 @@ enum Command {
     Import(commands::import::Args),
     /// Print the summary of a model (a sinew .json file, an .osim file or an embedded name).
     Summary(commands::summary::Args),
+    /// Muscle lengths and moment arms (-dL/dq) at poses or over a sweep, with SVG plots.
+    MomentArms(commands::moment_arms::Args),
 }
 
 fn main() -> ExitCode {
@@ -26,6 +29,7 @@ fn main() -> ExitCode {
     let result = match cli.command {
         Command::Import(args) => commands::import::run(args),
         Command::Summary(args) => commands::summary::run(args),
+        Command::MomentArms(args) => commands::moment_arms::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -4,6 +4,7 @@ use serde::{Deserialize, Serialize};
 
 /// A rigid body. Its frame is placed by the joint that connects it to its parent.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Body {
     /// Unique name.
     pub name: String,
@@ -29,6 +30,7 @@ impl Body {
 
 /// A named point fixed on a body (motion-capture marker).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Marker {
     /// Unique name.
     pub name: String,

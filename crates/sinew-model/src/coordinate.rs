@@ -5,6 +5,7 @@ use serde::{Deserialize, Serialize};
 
 /// A generalized coordinate of the model.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Coordinate {
     /// Unique name.
     pub name: String,
@@ -39,6 +40,7 @@ pub enum CoordinateKind {
 
 /// `dependent = scale · function(independent)`: OpenSim's `CoordinateCouplerConstraint`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Coupling {
     /// Unique name.
     pub name: String,

@@ -11,6 +11,7 @@ use serde::{Deserialize, Serialize};
 /// degrees (N m/deg, N m s/deg); the importer converts them to radians. The values below are
 /// therefore what OpenSim itself applies, whatever the source file's numbers look like.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct CoordinateLimitForce {
     /// Unique name.
     pub name: String,
@@ -32,6 +33,7 @@ pub struct CoordinateLimitForce {
 
 /// A passive elastic band along a path: OpenSim's `Ligament`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Ligament {
     /// Unique name.
     pub name: String,

@@ -10,6 +10,7 @@ pub const GROUND: &str = "ground";
 /// body-fixed (intrinsic) X-Y-Z rotations (rad), `R = Rx(r[0])·Ry(r[1])·Rz(r[2])`, the
 /// convention of OpenSim's `orientation` and `xyz_body_rotation` properties.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Placement {
     /// Origin of the frame in the body frame (m).
     pub translation: [f64; 3],

@@ -149,6 +149,7 @@ impl Function {
 
 /// Knots `(x[i], y[i])` of an interpolating function, `x` strictly increasing.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Knots {
     /// Abscissae, strictly increasing.
     pub x: Vec<f64>,

@@ -10,6 +10,7 @@ use serde::{Deserialize, Serialize};
 /// `X_G_child = X_G_parent · parent_frame · X_FM(q) · child_frame⁻¹`, where `X_FM(q)` is the
 /// product of the [`TransformAxis`] motions in `axes`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Joint {
     /// Unique name.
     pub name: String,
@@ -32,6 +33,7 @@ pub struct Joint {
 /// One elementary motion of a joint: a rotation about, or a translation along, a unit axis,
 /// by `function(q)` of one coordinate (or a constant).
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct TransformAxis {
     /// Rotation or translation.
     pub motion: AxisMotion,

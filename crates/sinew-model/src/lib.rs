@@ -79,6 +79,7 @@ pub struct Model {
 
 /// Origin and attribution of a model.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Provenance {
     /// File the model was imported from (file name only).
     pub source_file: String,

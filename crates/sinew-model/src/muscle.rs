@@ -5,6 +5,7 @@ use serde::{Deserialize, Serialize};
 
 /// A Hill-type musculotendon unit.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Muscle {
     /// Unique name.
     pub name: String,

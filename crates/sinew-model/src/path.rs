@@ -5,6 +5,7 @@ use serde::{Deserialize, Serialize};
 
 /// The path of a musculotendon unit or ligament.
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct GeometryPath {
     /// Path points from origin to insertion.
     pub points: Vec<PathPoint>,
@@ -15,6 +16,7 @@ pub struct GeometryPath {
 
 /// A point of a path, on a body.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct PathPoint {
     /// Name (unique within the path as far as the source model guarantees).
     pub name: String,
@@ -53,6 +55,7 @@ pub enum PathPointKind {
 
 /// `value = function(coordinate)`; with no coordinate the function must be constant.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct CoordinateFunction {
     /// The coordinate the value follows.
     pub coordinate: Option<String>,
@@ -62,6 +65,7 @@ pub struct CoordinateFunction {
 
 /// Assignment of a wrap surface to a path.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct PathWrap {
     /// Name of the wrap surface.
     pub surface: String,

@@ -5,6 +5,7 @@ use serde::{Deserialize, Serialize};
 
 /// A smooth obstacle fixed on a body.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct WrapSurface {
     /// Unique name.
     pub name: String,

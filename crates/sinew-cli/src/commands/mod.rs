@@ -1,6 +1,7 @@
 //! One module per subcommand.
 
 pub mod import;
+pub mod moment_arms;
 pub mod summary;
 
 use anyhow::Context;

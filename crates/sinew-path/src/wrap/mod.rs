@@ -1,5 +1,7 @@
 //! Wrap surfaces and the wrapping of one straight path segment over one surface.
 
+pub mod ellipsoid;
+
 use nalgebra::Isometry3;
 use sinew_model::{Quadrant, WrapShape, WrapSurface};
 

@@ -1,0 +1,144 @@
+//! `sinew moment-arms`: muscle lengths and moment arms at given poses, with optional plots.
+
+use anyhow::{bail, Context};
+use sinew_model::Model;
+use sinew_path::PathSet;
+use std::path::{Path, PathBuf};
+
+/// Arguments of `sinew moment-arms`.
+#[derive(clap::Args)]
+pub struct Args {
+    /// An embedded model name (mobl_arms, arm26), a sinew .json file or an .osim file.
+    #[arg(long, default_value = "mobl_arms")]
+    model: String,
+    /// CSV of poses: header `pose,<coordinate>,...`, values in radians; unlisted coordinates
+    /// take their defaults.
+    #[arg(long, required_unless_present = "sweep")]
+    poses: Option<PathBuf>,
+    /// A sweep instead of (or after) `--poses`: `coordinate:start_deg:stop_deg:points`.
+    #[arg(long)]
+    sweep: Option<String>,
+    /// Output CSV: `pose,muscle,coordinate,length_m,moment_arm_m`.
+    #[arg(long)]
+    out: PathBuf,
+    /// Folder for SVG plots of moment arm against the swept angle, one per muscle group
+    /// (needs `--sweep`).
+    #[arg(long, requires = "sweep")]
+    plot: Option<PathBuf>,
+}
+
+/// One pose: a name and values of the free coordinates.
+struct Pose {
+    name: String,
+    free: Vec<f64>,
+    swept_deg: Option<f64>,
+}
+
+/// Runs the command.
+pub fn run(args: Args) -> anyhow::Result<()> {
+    let model = super::load_model(&args.model)?;
+    let paths = PathSet::new(&model)?;
+    let free_names: Vec<String> =
+        paths.skeleton().free_coordinates().iter().map(|&i| model.coordinates[i].name.clone()).collect();
+    let defaults: Vec<f64> = paths.skeleton().free_coordinates().iter().map(|&i| model.coordinates[i].default_value).collect();
+    let mut poses = match &args.poses {
+        Some(file) => read_poses(file, &model, &free_names, &defaults)?,
+        None => Vec::new(),
+    };
+    let sweep = args.sweep.as_deref().map(|s| parse_sweep(s, &free_names)).transpose()?;
+    if let Some((coordinate, start, stop, count)) = &sweep {
+        for k in 0..*count {
+            let angle = if *count == 1 { *start } else { start + (stop - start) * k as f64 / (*count - 1) as f64 };
+            let mut free = defaults.clone();
+            free[*coordinate] = angle.to_radians();
+            poses.push(Pose { name: format!("{}={angle:.3}", free_names[*coordinate]), free, swept_deg: Some(angle) });
+        }
+    }
+    let mut state = paths.skeleton().new_state();
+    let mut results = paths.new_results();
+    if let Some(dir) = args.out.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    }
+    let mut writer = csv::Writer::from_path(&args.out).with_context(|| format!("creating {}", args.out.display()))?;
+    writer.write_record(["pose", "muscle", "coordinate", "length_m", "moment_arm_m"])?;
+    // curves[muscle][k] = (angle, moment arm about the swept coordinate)
+    let mut curves: Vec<Vec<(f64, f64)>> = vec![Vec::new(); paths.names().len()];
+    for pose in &poses {
+        paths.skeleton().update(&pose.free, &mut state);
+        paths.evaluate_all(&state, &mut results);
+        for (m, result) in results.iter().enumerate() {
+            if !result.length.is_finite() {
+                bail!("pose {}: muscle {} has a non-finite length", pose.name, paths.names()[m]);
+            }
+            for (j, name) in free_names.iter().enumerate() {
+                writer.write_record([
+                    pose.name.as_str(),
+                    paths.names()[m].as_str(),
+                    name.as_str(),
+                    &format!("{:.9e}", result.length),
+                    &format!("{:.9e}", result.moment_arms[j]),
+                ])?;
+            }
+            if let (Some(angle), Some((coordinate, ..))) = (pose.swept_deg, &sweep) {
+                curves[m].push((angle, result.moment_arms[*coordinate]));
+            }
+        }
+    }
+    writer.flush()?;
+    println!("{} poses x {} muscles x {} coordinates -> {}", poses.len(), paths.names().len(), free_names.len(), args.out.display());
+    if let (Some(dir), Some((coordinate, ..))) = (&args.plot, &sweep) {
+        let written = crate::plot::moment_arm_plots(dir, &free_names[*coordinate], paths.names(), &curves)?;
+        println!("plots: {}", written.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", "));
+    }
+    Ok(())
+}
+
+fn parse_sweep(text: &str, free_names: &[String]) -> anyhow::Result<(usize, f64, f64, usize)> {
+    let parts: Vec<&str> = text.split(':').collect();
+    let [name, start, stop, count] = parts.as_slice() else {
+        bail!("--sweep {text}: expected coordinate:start_deg:stop_deg:points");
+    };
+    let Some(coordinate) = free_names.iter().position(|n| n == name) else {
+        bail!("--sweep {text}: {name} is not a free coordinate (free: {})", free_names.join(", "));
+    };
+    let number = |s: &str| s.parse::<f64>().ok().filter(|v| v.is_finite());
+    let (Some(start), Some(stop)) = (number(start), number(stop)) else {
+        bail!("--sweep {text}: start and stop must be numbers (degrees)");
+    };
+    let count: usize = count.parse().ok().filter(|c| *c >= 1).with_context(|| format!("--sweep {text}: points must be a whole number >= 1"))?;
+    Ok((coordinate, start, stop, count))
+}
+
+fn read_poses(file: &Path, model: &Model, free_names: &[String], defaults: &[f64]) -> anyhow::Result<Vec<Pose>> {
+    let mut reader = csv::Reader::from_path(file).with_context(|| format!("reading {}", file.display()))?;
+    let header: Vec<String> = reader.headers()?.iter().map(|h| h.trim().to_string()).collect();
+    if header.first().map(String::as_str) != Some("pose") {
+        bail!("{}: the first column must be `pose`", file.display());
+    }
+    let mut columns = Vec::new();
+    for name in &header[1..] {
+        match free_names.iter().position(|n| n == name) {
+            Some(j) => columns.push(j),
+            None if model.coordinate_index(name).is_some() => {
+                bail!("{}: column {name} is a coupled coordinate; give the free coordinates ({})", file.display(), free_names.join(", "))
+            }
+            None => bail!("{}: column {name} is not a coordinate of the model", file.display()),
+        }
+    }
+    let mut poses = Vec::new();
+    for (row, record) in reader.records().enumerate() {
+        let record = record.with_context(|| format!("{}: row {}", file.display(), row + 2))?;
+        let mut free = defaults.to_vec();
+        for (k, &j) in columns.iter().enumerate() {
+            let text = record.get(k + 1).unwrap_or("").trim();
+            let value: f64 = text
+                .parse()
+                .ok()
+                .filter(|v: &f64| v.is_finite())
+                .with_context(|| format!("{}: row {}, column {}: \"{text}\" is not a finite number (radians)", file.display(), row + 2, header[k + 1]))?;
+            free[j] = value;
+        }
+        poses.push(Pose { name: record.get(0).unwrap_or("").to_string(), free, swept_deg: None });
+    }
+    Ok(poses)
+}

@@ -1,0 +1,471 @@
+//! Wrapping a straight segment over an ellipsoid, reproducing OpenSim 4.x's `WrapEllipsoid`.
+//!
+//! OpenSim's ellipsoid wrap is not a geodesic: it chooses a plane through both path points and
+//! a point `c1` on the surface (by one of three methods), finds the tangent points in that plane
+//! by a damped Gauss-Newton solve, and measures the path as a polyline over the ellipse where the
+//! plane cuts the ellipsoid. sinew reproduces those steps, constants included, so that lengths
+//! agree with OpenSim's to rounding; the comments say what each step does and why it matters.
+//!
+//! All work happens in normalised units (scaled so that the mean radius is 1).
+
+use nalgebra::{Matrix4, Vector3, Vector4};
+use sinew_model::{Quadrant, WrapMethod};
+use std::f64::consts::PI;
+
+/// A point counts as inside when `Σ(p_i/a_i)² − 1` is below this.
+const INSIDE_TOLERANCE: f64 = -1e-4;
+/// Hybrid method: at or below this axis alignment the fan solution is used alone...
+const BLEND_MIN: f64 = 0.7073;
+/// ...and at or above this the axial solution alone.
+const BLEND_MAX: f64 = 0.9;
+/// Hybrid method: the axial solution fades out when its plane crossing nears the chord's ends.
+const BOUNDARY_BLEND: f64 = 0.3;
+/// Fan samples along the chord (samples `k/300` for `k = 1..=298`).
+const FAN_SAMPLES: usize = 300;
+/// Target length of one surface segment (m, model units).
+const SEGMENT_LENGTH: f64 = 0.001;
+/// Most surface segments.
+const MAX_SEGMENTS: usize = 499;
+/// OpenSim's `ROUNDOFF_ERROR`, used for "is zero" tests.
+const ROUNDOFF: f64 = 2e-13;
+
+/// Result of wrapping one segment over an ellipsoid, in the ellipsoid's frame (model units).
+#[derive(Clone, Debug, PartialEq)]
+pub enum EllipsoidWrap {
+    /// The straight segment does not pass through the ellipsoid.
+    NoWrap,
+    /// A path point is inside the ellipsoid: OpenSim keeps the straight segment.
+    Inside,
+    /// The path wraps: tangent points (first near `p1`), and the length over the surface.
+    Wrapped {
+        /// Tangent point where the path from `p1` meets the surface.
+        r1: Vector3<f64>,
+        /// Tangent point where the path leaves the surface towards `p2`.
+        r2: Vector3<f64>,
+        /// Length of the path over the surface from `r1` to `r2`.
+        length: f64,
+    },
+}
+
+/// `v/|v|`, or zero for a vector shorter than machine epsilon (OpenSim's `NormalizeOrZero`).
+fn unit(v: Vector3<f64>) -> Vector3<f64> {
+    let norm = v.norm();
+    if norm >= f64::EPSILON {
+        v / norm
+    } else {
+        Vector3::zeros()
+    }
+}
+
+fn near_zero(x: f64) -> bool {
+    x.abs() <= ROUNDOFF
+}
+
+/// `Σ(p_i/a_i)² − 1`.
+fn level(a: &Vector3<f64>, p: &Vector3<f64>) -> f64 {
+    p.component_div(a).norm_squared() - 1.0
+}
+
+/// The quadrant as (axis, sign); sign 0 means unconstrained.
+fn quadrant_axis(quadrant: Quadrant) -> (usize, f64) {
+    match quadrant {
+        Quadrant::All => (0, 0.0),
+        Quadrant::PosX => (0, 1.0),
+        Quadrant::NegX => (0, -1.0),
+        Quadrant::PosY => (1, 1.0),
+        Quadrant::NegY => (1, -1.0),
+        Quadrant::PosZ => (2, 1.0),
+        Quadrant::NegZ => (2, -1.0),
+    }
+}
+
+/// Wraps the segment `p1`–`p2` (ellipsoid frame, m) over the ellipsoid of semi-axes `radii`.
+pub fn wrap(radii: [f64; 3], method: WrapMethod, quadrant: Quadrant, p1: Vector3<f64>, p2: Vector3<f64>) -> EllipsoidWrap {
+    let factor = 3.0 / (radii[0] + radii[1] + radii[2]);
+    let a = Vector3::from(radii) * factor;
+    let p1 = p1 * factor;
+    let p2 = p2 * factor;
+    let p1e = level(&a, &p1);
+    let p2e = level(&a, &p2);
+    if p1e < INSIDE_TOLERANCE || p2e < INSIDE_TOLERANCE {
+        return EllipsoidWrap::Inside;
+    }
+    let d12 = p1 - p2;
+    if (unit(p1).dot(&unit(p2)) - 1.0).abs() < 1e-4 {
+        return EllipsoidWrap::NoWrap; // both points on one ray from the centre
+    }
+    // The segment must pierce the ellipsoid twice: x(λ) = p2 + λ·d12, 0 < λ < 1.
+    let f1 = d12.component_div(&a);
+    let f2 = p2.component_div(&a);
+    let (qa, qb, qc) = (f1.dot(&f1), 2.0 * f1.dot(&f2), f2.dot(&f2) - 1.0);
+    let disc = qb * qb - 4.0 * qa * qc;
+    if disc < 0.0 {
+        return EllipsoidWrap::NoWrap;
+    }
+    let l1 = (-qb + disc.sqrt()) / (2.0 * qa);
+    let l2 = (-qb - disc.sqrt()) / (2.0 * qa);
+    if !(l1 > 0.0 && l1 < 1.0 && l2 > 0.0 && l2 < 1.0) {
+        return EllipsoidWrap::NoWrap;
+    }
+    let mut r1 = p2 + d12 * l1;
+    let mut r2 = p2 + d12 * l2;
+    let chord = r2 - r1;
+
+    // Axial candidates: where the chord crosses each coordinate plane, and the closest point
+    // on that plane's ellipse.
+    let u = unit(d12);
+    let mut alignment = [u.x.abs(), u.y.abs(), u.z.abs()];
+    let mut crossing = [0.0; 3];
+    let mut axial = [Vector3::zeros(); 3];
+    for i in 0..3 {
+        crossing[i] = -r1[i] / chord[i]; // may be ±inf or NaN when chord[i] = 0; then alignment is 0
+        let sv = r1 + chord * crossing[i];
+        axial[i] = closest_point(&a, &sv, Some(i), sv);
+    }
+    let mut best = 0;
+    for i in 1..3 {
+        if alignment[i] > alignment[best] {
+            best = i;
+        }
+    }
+
+    let mut fan_weight = f64::NEG_INFINITY;
+    let mut c1;
+    match method {
+        WrapMethod::Axial => c1 = axial[best],
+        WrapMethod::Hybrid => {
+            if alignment[best] > BLEND_MIN {
+                let t = crossing[best];
+                let s = if !(0.0..=1.0).contains(&t) {
+                    0.0
+                } else if t < BOUNDARY_BLEND {
+                    t / BOUNDARY_BLEND
+                } else if t > 1.0 - BOUNDARY_BLEND {
+                    (1.0 - t) / BOUNDARY_BLEND
+                } else {
+                    1.0
+                };
+                if s < 1.0 {
+                    alignment[best] = BLEND_MIN + s * (alignment[best] - BLEND_MIN);
+                }
+            }
+            // OpenSim leaves c1 from its previous call when neither branch sets it; with the
+            // blend limits above one of them always does.
+            c1 = axial[best];
+            if alignment[best] < BLEND_MAX {
+                let midpoint = r1 + chord * 0.5;
+                let mut direction_sum = Vector3::zeros();
+                let mut previous = axial[0];
+                for k in 1..FAN_SAMPLES - 1 {
+                    let sample = r1 + chord * (k as f64 / FAN_SAMPLES as f64);
+                    let on_surface = closest_point(&a, &sample, None, previous);
+                    previous = on_surface;
+                    direction_sum += unit(on_surface - sample);
+                }
+                let fan_point = midpoint + unit(direction_sum);
+                if alignment[best] <= BLEND_MIN {
+                    c1 = closest_point(&a, &fan_point, None, c1);
+                    fan_weight = 1.0;
+                } else {
+                    let tau = (alignment[best] - BLEND_MIN) / (BLEND_MAX - BLEND_MIN);
+                    let fan_on_surface = closest_point(&a, &fan_point, None, axial[1]);
+                    let blend = axial[best] * tau + fan_on_surface * (1.0 - tau);
+                    c1 = closest_point(&a, &blend, None, c1);
+                    fan_weight = 1.0 - tau;
+                }
+            }
+        }
+        WrapMethod::Midpoint => {
+            let midpoint = r1 + chord * 0.5;
+            c1 = closest_point(&a, &midpoint, None, axial[best]);
+        }
+    }
+    // Starting guesses for the tangent points.
+    let use_c1 = match method {
+        WrapMethod::Axial => crossing[best] > 0.0 && crossing[best] < 1.0,
+        _ => true,
+    };
+    if use_c1 {
+        r1 = c1;
+        r2 = c1;
+    }
+    // Quadrant: mirror c1 onto the allowed side. (OpenSim also means to recompute the fan
+    // weight here, but its test compares −∞ with −∞ through a difference, which is NaN, so it
+    // never does; matching OpenSim means not doing it either.)
+    let (axis, sign) = quadrant_axis(quadrant);
+    if sign != 0.0 && (if c1[axis] >= 0.0 { 1.0 } else { -1.0 }) != sign {
+        let original = c1[axis];
+        c1[axis] = -c1[axis];
+        r1 = c1;
+        r2 = c1;
+        if fan_weight > 0.0 {
+            let mid = (original + c1[axis]) / 2.0;
+            c1[axis] += fan_weight * (mid - c1[axis]);
+            let blended = c1;
+            c1 = closest_point(&a, &blended, None, blended);
+        }
+    }
+    // The wrap plane holds p1, p2 and c1.
+    let normal = unit(d12.cross(&(p1 - c1)));
+    let offset = -normal.dot(&c1);
+    r1 = tangent_point(&a, &normal, offset, p1e, r1, &p1);
+    r2 = tangent_point(&a, &normal, offset, p2e, r2, &p2);
+
+    let mut length = surface_length(&a, factor, &normal, offset, &r1, &r2, false);
+    if sign != 0.0 && !length.1.is_empty() {
+        // The short way round doubles back towards a straight part: go the far way.
+        let (q1, q2) = (length.1[0], length.1[length.1.len() - 1]);
+        if unit(p1 - r1).dot(&unit(q1 - r1)) > 0.0 || unit(p2 - r2).dot(&unit(q2 - r2)) > 0.0 {
+            length = surface_length(&a, factor, &normal, offset, &r1, &r2, true);
+        }
+    }
+    EllipsoidWrap::Wrapped { r1: r1 / factor, r2: r2 / factor, length: length.0 / factor }
+}
+
+/// The tangent point from `p` to the ellipsoid within the plane `n·x + δ = 0`, from the guess
+/// `r`: OpenSim's damped Gauss-Newton iteration on four residuals (in the plane, on the surface,
+/// and the tangent plane at `r` holding both `r` and `p`), in the unknowns `r` and the tangent
+/// plane's offset `d`. Its trial steps accumulate and its last increment is undone at the end;
+/// the result depends on that, so it is kept.
+fn tangent_point(a: &Vector3<f64>, n: &Vector3<f64>, delta: f64, level_p: f64, mut r: Vector3<f64>, p: &Vector3<f64>) -> Vector3<f64> {
+    if level_p.abs() < 1e-4 {
+        return *p;
+    }
+    let a2 = a.component_mul(a);
+    let residuals = |r: &Vector3<f64>, d: f64| {
+        let g = (r * 2.0).component_div(&a2);
+        Vector4::new(n.dot(r) + delta, level(a, r), g.dot(r) + d, g.dot(p) + d)
+    };
+    let mut alpha = 0.01;
+    let mut d = -((r * 2.0).component_div(&a2)).dot(&r);
+    let mut e = residuals(&r, d);
+    let mut s = e.norm_squared();
+    let mut s_old = s;
+    let mut iterations = 0;
+    while s > 1e-8 && iterations < 50 {
+        iterations += 1;
+        let mut m = Matrix4::zeros();
+        for k in 0..3 {
+            m[(k, 0)] = n[k];
+            m[(k, 1)] = 2.0 * r[k] / a2[k];
+            m[(k, 2)] = 2.0 * (2.0 * r[k]) / a2[k];
+            m[(k, 3)] = 2.0 * p[k] / a2[k];
+        }
+        m[(3, 2)] = 1.0;
+        m[(3, 3)] = 1.0;
+        let pc = unit(p - r).dot(&unit(*p));
+        let damp = if pc > 0.1 { 1.0 - pc.powi(100) } else { 1.0 };
+        let gradient = -(m * e);
+        let mut h = m * m.transpose();
+        let diagonal = h.diagonal();
+        let mut step = Vector4::zeros();
+        let mut j = 0;
+        while s >= s_old && j < 1000 {
+            for i in 0..4 {
+                h[(i, i)] = diagonal[i] * (1.0 + alpha);
+            }
+            step = match h.try_inverse() {
+                Some(inverse) => inverse * gradient * (damp / 16.0),
+                None => Vector4::zeros(),
+            };
+            r += step.xyz();
+            d += step[3];
+            e = residuals(&r, d);
+            s_old = s;
+            s = e.norm_squared();
+            alpha *= 4.0;
+            j += 1;
+        }
+        alpha /= 8.0;
+        let mut f = 0.5;
+        j = 0;
+        while s <= s_old && j < 1000 {
+            f *= 2.0;
+            r += step.xyz() * f;
+            d += step[3] * f;
+            e = residuals(&r, d);
+            s_old = s;
+            s = e.norm_squared();
+            j += 1;
+        }
+        r -= step.xyz() * f;
+        d -= step[3] * f;
+        e = residuals(&r, d);
+        s = e.norm_squared();
+        s_old = s;
+    }
+    r
+}
+
+/// Length (normalised) of the polyline over the ellipse cut by the plane from `r1` to `r2`,
+/// the short way or (`far`) the long way, and its interior points. Segments are about 1 mm in
+/// model units, at most 499: their number decides the polyline's length to ~1e-6 m, so it is
+/// computed exactly as OpenSim does.
+fn surface_length(a: &Vector3<f64>, factor: f64, n: &Vector3<f64>, delta: f64, r1: &Vector3<f64>, r2: &Vector3<f64>, far: bool) -> (f64, Vec<Vector3<f64>>) {
+    let chord = (r1 - r2).norm() / factor;
+    if chord < SEGMENT_LENGTH {
+        return ((r1 - r2).norm(), Vec::new());
+    }
+    let segments = ((chord / SEGMENT_LENGTH) as usize).min(MAX_SEGMENTS);
+    let mut k_axis = 0;
+    for i in 1..3 {
+        if n[i].abs() > n[k_axis].abs() {
+            k_axis = i;
+        }
+    }
+    // Fan centre: where coordinate axis k meets the plane.
+    let mut centre = Vector3::zeros();
+    centre[k_axis] = -delta / n[k_axis];
+    let w1 = unit(r1 - centre);
+    let w2 = unit(r2 - centre);
+    let angle = w1.dot(&w2).acos();
+    let step = if far { -(2.0 * PI - angle) / segments as f64 } else { angle / segments as f64 };
+    let z = unit(w1.cross(&w2));
+    let y = z.cross(&w1);
+    let mut points = Vec::with_capacity(segments.saturating_sub(1));
+    let mut previous = *r1;
+    let mut length = 0.0;
+    let f2 = centre.component_div(a);
+    for k in 1..segments {
+        let phi = k as f64 * step;
+        let direction = w1 * phi.cos() + y * phi.sin();
+        let f1 = direction.component_div(a);
+        let (qa, qb, qc) = (f1.dot(&f1), 2.0 * f1.dot(&f2), f2.dot(&f2) - 1.0);
+        let s = (-qb + (qb * qb - 4.0 * qa * qc).sqrt()) / (2.0 * qa);
+        let point = centre + direction * s;
+        length += (point - previous).norm();
+        previous = point;
+        points.push(point);
+    }
+    length += (r2 - previous).norm();
+    (length, points)
+}
+
+/// The closest point to `p` on the ellipsoid of semi-axes `a` (Eberly's method, as OpenSim's
+/// `findClosestPoint`). With `forced_axis`, coordinate `i` of `p` is kept and the problem is
+/// solved on that plane's ellipse; otherwise a coordinate of `p` that is zero selects that
+/// planar case (the one whose other two radii sum smallest), else the general 3-D case, whose
+/// Newton iteration returns `fallback` if it does not converge in 64 steps, as OpenSim leaves
+/// its output untouched then.
+pub fn closest_point(a: &Vector3<f64>, p: &Vector3<f64>, forced_axis: Option<usize>, fallback: Vector3<f64>) -> Vector3<f64> {
+    let axis = forced_axis.or_else(|| {
+        let mut chosen: Option<(usize, f64)> = None;
+        for i in 0..3 {
+            if near_zero(p[i]) {
+                let sum = a[(i + 1) % 3] + a[(i + 2) % 3];
+                if chosen.is_none_or(|(_, best)| sum < best) {
+                    chosen = Some((i, sum));
+                }
+            }
+        }
+        chosen.map(|(i, _)| i)
+    });
+    match axis {
+        Some(0) => {
+            let (y, z) = closest_on_ellipse(a[1], a[2], p.y, p.z);
+            Vector3::new(p.x, y, z)
+        }
+        Some(1) => {
+            let (z, x) = closest_on_ellipse(a[2], a[0], p.z, p.x);
+            Vector3::new(x, p.y, z)
+        }
+        Some(_) => {
+            let (x, y) = closest_on_ellipse(a[0], a[1], p.x, p.y);
+            Vector3::new(x, y, p.z)
+        }
+        None => {
+            let (u, v, w) = (p.x, p.y, p.z);
+            let (a0, a1, a2) = (a.x * a.x, a.y * a.y, a.z * a.z);
+            let inside = (u / a.x).powi(2) + (v / a.y).powi(2) + (w / a.z).powi(2) < 1.0;
+            let mut t = if inside { 0.0 } else { a.x.max(a.y).max(a.z) * p.norm() };
+            for _ in 0..64 {
+                let (pp, qq, rr) = (t + a0, t + a1, t + a2);
+                let f = (pp * qq * rr).powi(2) - a0 * u * u * (qq * rr).powi(2) - a1 * v * v * (pp * rr).powi(2)
+                    - a2 * w * w * (pp * qq).powi(2);
+                if f.abs() < 1e-9 {
+                    return Vector3::new(a0 * u / pp, a1 * v / qq, a2 * w / rr);
+                }
+                let df = 2.0
+                    * (pp * qq * rr * (qq * rr + pp * rr + pp * qq)
+                        - a0 * u * u * qq * rr * (qq + rr)
+                        - a1 * v * v * pp * rr * (pp + rr)
+                        - a2 * w * w * pp * qq * (pp + qq));
+                t -= f / df;
+            }
+            fallback
+        }
+    }
+}
+
+/// Closest point to `(u, v)` on the ellipse `(x/α)² + (y/β)² = 1`.
+fn closest_on_ellipse(alpha: f64, beta: f64, u: f64, v: f64) -> (f64, f64) {
+    let (zero_u, zero_v) = (near_zero(u), near_zero(v));
+    if zero_u && zero_v {
+        return if alpha < beta { (if u < 0.0 { -alpha } else { alpha }, v) } else { (u, if v < 0.0 { -beta } else { beta }) };
+    }
+    if zero_u {
+        if alpha >= beta || v.abs() >= beta - alpha * alpha / beta {
+            return (u, if v >= 0.0 { beta } else { -beta });
+        }
+        let y = beta * beta * v / (beta * beta - alpha * alpha);
+        return (alpha * (1.0 - (y / beta).powi(2)).abs().sqrt(), y);
+    }
+    if zero_v {
+        if beta >= alpha || u.abs() >= alpha - beta * beta / alpha {
+            return (if u >= 0.0 { alpha } else { -alpha }, v);
+        }
+        let x = alpha * alpha * u / (alpha * alpha - beta * beta);
+        return (x, beta * (1.0 - (x / alpha).powi(2)).abs().sqrt());
+    }
+    let (a2, b2) = (alpha * alpha, beta * beta);
+    let inside = (u / alpha).powi(2) + (v / beta).powi(2) < 1.0;
+    let mut t = if inside { 0.0 } else { alpha.max(beta) * (u * u + v * v).sqrt() };
+    let (mut pp, mut qq) = (t + a2, t + b2);
+    for _ in 0..64 {
+        pp = t + a2;
+        qq = t + b2;
+        let f = (pp * qq).powi(2) - a2 * u * u * qq * qq - b2 * v * v * pp * pp;
+        if f.abs() < 1e-9 {
+            break;
+        }
+        let df = 2.0 * (pp * qq * (pp + qq) - a2 * u * u * qq - b2 * v * v * pp);
+        t -= f / df;
+    }
+    (a2 * u / pp, b2 * v / qq)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn check(radii: [f64; 3], method: WrapMethod, quadrant: Quadrant, p1: [f64; 3], p2: [f64; 3], total: f64, surface: f64) {
+        let (p1, p2) = (Vector3::from(p1), Vector3::from(p2));
+        let EllipsoidWrap::Wrapped { r1, r2, length } = wrap(radii, method, quadrant, p1, p2) else {
+            panic!("expected a wrap");
+        };
+        let computed = (p1 - r1).norm() + length + (r2 - p2).norm();
+        // OpenSim 4.6's lengths for these cases (PathSpring over a WrapEllipsoid in ground);
+        // the algorithm is reproduced step by step, so only rounding separates them.
+        assert!((length - surface).abs() < 1e-12, "surface {length} vs {surface}");
+        assert!((computed - total).abs() < 1e-12, "total {computed} vs {total}");
+    }
+
+    #[test]
+    fn matches_opensim_test_vectors() {
+        use Quadrant::*;
+        use WrapMethod::*;
+        let r = [0.03, 0.05, 0.04];
+        let (p1, p2) = ([-0.1, 0.01, 0.0], [0.1, 0.0, 0.005]);
+        check(r, Hybrid, All, p1, p2, 0.2138896870749583, 0.016907006416420418);
+        check(r, Midpoint, All, p1, p2, 0.21706401611584591, 0.01642489155922474);
+        check(r, Axial, All, p1, p2, 0.2138896870749583, 0.016907006416420418);
+        check(r, Hybrid, NegY, p1, p2, 0.21627181718660615, 0.017859280091424373);
+        check(r, Axial, PosZ, p1, p2, 0.2138896870749583, 0.016907006416420418);
+        let r = [0.04, 0.02, 0.06];
+        let (p1, p2) = ([-0.05, 0.06, 0.09], [0.03, -0.05, -0.08]);
+        check(r, Hybrid, All, p1, p2, 0.23200473680062655, 0.01785110872090734);
+        check(r, Hybrid, NegX, p1, p2, 0.23200473680062655, 0.01785110872090734);
+        check(r, Midpoint, All, p1, p2, 0.22605402286577136, 0.019987065008797777);
+        check([0.05; 3], Midpoint, PosY, [-0.08, -0.01, 0.0], [0.08, -0.01, 0.0], 0.20582136253919725, 0.07932983038249457);
+    }
+}
