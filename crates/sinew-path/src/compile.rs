@@ -21,6 +21,7 @@ pub struct PathSet {
     pub(crate) names: Vec<String>,
     pub(crate) paths: Vec<CompiledPath>,
     pub(crate) surfaces: Vec<Surface>,
+    pub(crate) coordinate_ranges: Vec<[f64; 2]>,
 }
 
 #[derive(Clone, Debug)]
@@ -104,6 +105,7 @@ impl PathSet {
             names: model.muscles.iter().map(|m| m.name.clone()).collect(),
             paths,
             surfaces,
+            coordinate_ranges: model.coordinates.iter().map(|c| c.range).collect(),
         })
     }
 

@@ -1,9 +1,13 @@
 //! Evaluating paths at a kinematic state: active points, wrapping, length and moment arms.
 
 use crate::compile::{CompiledPath, PointKind};
+use crate::wrap::apply::{Element, WrapInput, WrapWork};
 use crate::PathSet;
 use nalgebra::{Isometry3, Point3, Vector3};
 use sinew_model::KinematicState;
+
+/// OpenSim's tolerance on a conditional path point's coordinate range.
+const CONDITIONAL_TOLERANCE: f64 = 1e-5;
 
 /// One node of an evaluated path: a path point, or a tangent point where the path meets or
 /// leaves a wrap surface.
@@ -31,6 +35,9 @@ pub struct PathResult {
     pub nodes: Vec<PathNode>,
     /// `jacobians[node * free + j]`: the node's rate per unit of free coordinate `j`.
     pub jacobians: Vec<Vector3<f64>>,
+    points: Vec<Option<Vector3<f64>>>,
+    point_jacobians: Vec<Vector3<f64>>,
+    work: WrapWork,
 }
 
 impl PathResult {
@@ -57,25 +64,59 @@ impl PathSet {
     pub fn evaluate(&self, state: &KinematicState, muscle: usize, result: &mut PathResult) {
         let path = &self.paths[muscle];
         let n = state.free_count();
+        self.point_positions(path, state, result);
+        let wraps: Vec<WrapInput> = path
+            .wraps
+            .iter()
+            .map(|w| {
+                let surface = &self.surfaces[w.surface];
+                WrapInput {
+                    surface,
+                    body_pose: surface.body.map_or_else(Isometry3::identity, |b| state.poses[b]),
+                    first: w.first,
+                    last: w.last,
+                    method: w.method,
+                }
+            })
+            .collect();
+        result.length = result.work.apply(&result.points, &wraps);
+        // Nodes at the positions the length was measured at, with their Jacobians.
         result.nodes.clear();
         result.jacobians.clear();
-        self.active_points(path, state, result);
-        self.apply_wraps(path, state, result);
+        for k in 0..result.work.path.len() {
+            let element = result.work.path[k];
+            let position = result.work.ground(element, &result.points, &wraps);
+            match element {
+                Element::Point(i) => {
+                    result.nodes.push(PathNode { position, body: path.points[i].body, wraps_to_next: None, arc_length: 0.0 });
+                    result.jacobians.extend_from_slice(&result.point_jacobians[i * n..(i + 1) * n]);
+                }
+                Element::Tangent { wrap, second } => {
+                    let surface_index = path.wraps[wrap].surface;
+                    let body = self.surfaces[surface_index].body;
+                    let (wraps_to_next, arc_length) =
+                        if second { (None, 0.0) } else { (Some(surface_index), result.work.tangents[wrap].arc) };
+                    result.nodes.push(PathNode { position, body, wraps_to_next, arc_length });
+                    for j in 0..n {
+                        result.jacobians.push(match body {
+                            Some(b) => state.twist(b, j).point_rate(&position, &state.poses[b].translation.vector),
+                            None => Vector3::zeros(),
+                        });
+                    }
+                }
+            }
+        }
         result.moment_arms.clear();
         result.moment_arms.resize(n, 0.0);
-        let mut length = 0.0;
-        for i in 0..result.nodes.len() - 1 {
+        for i in 0..result.nodes.len().saturating_sub(1) {
             let (a, b) = (&result.nodes[i], &result.nodes[i + 1]);
             if a.wraps_to_next.is_some() {
-                // The arc moves rigidly with its surface: no change of length.
-                length += a.arc_length;
-                continue;
+                continue; // the arc moves rigidly with its surface
             }
             let segment = b.position - a.position;
             let distance = segment.norm();
-            length += distance;
             if distance < 1e-12 {
-                continue; // Coincident points: no direction, and no first-order change.
+                continue; // coincident points: no direction, no first-order change
             }
             let direction = segment / distance;
             for j in 0..n {
@@ -83,56 +124,61 @@ impl PathSet {
                 result.moment_arms[j] -= direction.dot(&rate);
             }
         }
-        result.length = length;
     }
 
-    /// Fills the active path points and their Jacobians.
-    fn active_points(&self, path: &CompiledPath, state: &KinematicState, result: &mut PathResult) {
+    /// Ground positions (`None` for inactive conditional points) and Jacobians of all points.
+    fn point_positions(&self, path: &CompiledPath, state: &KinematicState, result: &mut PathResult) {
         let n = state.free_count();
-        for point in &path.points {
+        result.points.clear();
+        result.point_jacobians.clear();
+        result.point_jacobians.resize(path.points.len() * n, Vector3::zeros());
+        for (index, point) in path.points.iter().enumerate() {
             let pose = point.body.map_or_else(Isometry3::identity, |b| state.poses[b]);
-            let (local, local_rates) = match &point.kind {
-                PointKind::Fixed(location) => (*location, None),
+            let mut local_rate: [(Option<usize>, Vector3<f64>); 3] = [(None, Vector3::zeros()); 3];
+            let local = match &point.kind {
+                PointKind::Fixed(location) => *location,
                 PointKind::Conditional { location, coordinate, range } => {
                     let q = state.q[*coordinate];
-                    if q < range[0] || q > range[1] {
+                    if q < range[0] - CONDITIONAL_TOLERANCE || q > range[1] + CONDITIONAL_TOLERANCE {
+                        result.points.push(None);
                         continue;
                     }
-                    (*location, None)
+                    *location
                 }
                 PointKind::Moving(components) => {
                     let mut local = Vector3::zeros();
                     for (axis, (coordinate, function)) in components.iter().enumerate() {
-                        local[axis] = function.value(coordinate.map_or(0.0, |c| state.q[c]));
-                    }
-                    (local, Some(components))
-                }
-            };
-            let position = pose * Point3::from(local);
-            result.nodes.push(PathNode { position: position.coords, body: point.body, wraps_to_next: None, arc_length: 0.0 });
-            for j in 0..n {
-                let mut rate = match point.body {
-                    Some(b) => state.twist(b, j).point_rate(&position.coords, &pose.translation.vector),
-                    None => Vector3::zeros(),
-                };
-                if let Some(components) = local_rates {
-                    let mut local_rate = Vector3::zeros();
-                    for (axis, (coordinate, function)) in components.iter().enumerate() {
-                        if let Some((free, slope)) = coordinate.and_then(|c| state.dependence[c]) {
-                            if free == j {
-                                local_rate[axis] = function.derivative(state.q[coordinate.unwrap()]) * slope;
-                            }
+                        let Some(c) = *coordinate else {
+                            local[axis] = function.value(0.0);
+                            continue;
+                        };
+                        // OpenSim evaluates a moving point at its coordinate clamped to the range.
+                        let range = self.coordinate_ranges[c];
+                        let q = state.q[c].clamp(range[0], range[1]);
+                        local[axis] = function.value(q);
+                        if let (Some((free, slope)), true) = (state.dependence[c], q == state.q[c]) {
+                            let mut rate = Vector3::zeros();
+                            rate[axis] = function.derivative(q) * slope;
+                            local_rate[axis] = (Some(free), rate);
                         }
                     }
-                    rate += pose.rotation * local_rate;
+                    local
                 }
-                result.jacobians.push(rate);
+            };
+            let position = (pose * Point3::from(local)).coords;
+            result.points.push(Some(position));
+            for j in 0..n {
+                let mut rate = match point.body {
+                    Some(b) => state.twist(b, j).point_rate(&position, &pose.translation.vector),
+                    None => Vector3::zeros(),
+                };
+                for (free, local) in &local_rate {
+                    if *free == Some(j) {
+                        rate += pose.rotation * local;
+                    }
+                }
+                result.point_jacobians[index * n + j] = rate;
             }
         }
-    }
-
-    /// Applies the path's wraps in order (see [`crate::wrap`]).
-    fn apply_wraps(&self, path: &CompiledPath, state: &KinematicState, result: &mut PathResult) {
-        let _ = (path, state, result, &self.surfaces);
     }
 }

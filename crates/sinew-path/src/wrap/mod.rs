@@ -1,9 +1,16 @@
-//! Wrap surfaces and the wrapping of one straight path segment over one surface.
+//! Wrap surfaces, the wrapping of one straight path segment over one surface (a module per
+//! shape, each reproducing OpenSim 4.x's algorithm), and their application to a whole path
+//! ([`apply`]).
 
+pub mod apply;
+pub mod cylinder;
 pub mod ellipsoid;
+mod geometry;
+pub mod sphere;
+pub mod torus;
 
-use nalgebra::Isometry3;
-use sinew_model::{Quadrant, WrapShape, WrapSurface};
+use nalgebra::{Isometry3, Point3, Vector3};
+use sinew_model::{Quadrant, WrapMethod, WrapShape, WrapSurface};
 
 /// A wrap surface compiled for evaluation.
 #[derive(Clone, Debug)]
@@ -20,6 +27,54 @@ pub struct Surface {
     pub active: bool,
 }
 
+/// Tangent points (surface frame) and the length over the surface between them.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Tangents {
+    /// Where the path from the segment's first point meets the surface.
+    pub r1: Vector3<f64>,
+    /// Where it leaves the surface towards the second point.
+    pub r2: Vector3<f64>,
+    /// Length over the surface.
+    pub arc: f64,
+}
+
+/// What wrapping one segment over one surface gives, with OpenSim's return codes.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Outcome {
+    /// No wrap.
+    NoWrap,
+    /// An endpoint is inside the surface; the segment stays straight.
+    Inside,
+    /// An optional wrap (`None`: OpenSim reports one it cannot use).
+    Wrapped(Option<Tangents>),
+    /// A compulsory wrap.
+    Mandatory(Tangents),
+}
+
+impl Outcome {
+    fn code(&self) -> apply::Code {
+        match self {
+            Outcome::NoWrap => apply::Code::NoWrap,
+            Outcome::Inside => apply::Code::Inside,
+            Outcome::Wrapped(_) => apply::Code::Wrapped,
+            Outcome::Mandatory(_) => apply::Code::Mandatory,
+        }
+    }
+}
+
+/// The quadrant as (axis, sign); sign 0 for none.
+pub fn quadrant_constraint(quadrant: Quadrant) -> (usize, f64) {
+    match quadrant {
+        Quadrant::All => (0, 0.0),
+        Quadrant::PosX => (0, 1.0),
+        Quadrant::NegX => (0, -1.0),
+        Quadrant::PosY => (1, 1.0),
+        Quadrant::NegY => (1, -1.0),
+        Quadrant::PosZ => (2, 1.0),
+        Quadrant::NegZ => (2, -1.0),
+    }
+}
+
 impl Surface {
     /// Compiles a surface fixed on `body`.
     pub fn new(surface: &WrapSurface, body: Option<usize>) -> Surface {
@@ -29,6 +84,44 @@ impl Surface {
             shape: surface.shape.clone(),
             quadrant: surface.quadrant,
             active: surface.active,
+        }
+    }
+
+    /// Wraps the segment `a`–`b` (ground) over this surface, whose frame is at `pose` in
+    /// ground. `single_wrap`: the path has exactly one wrap assignment (OpenSim's cylinder and
+    /// torus adjust tangent heights otherwise). Tangent points come back in the surface frame.
+    pub fn wrap_segment(&self, pose: &Isometry3<f64>, a: &Vector3<f64>, b: &Vector3<f64>, method: WrapMethod, single_wrap: bool) -> Outcome {
+        let p1 = pose.inverse_transform_point(&Point3::from(*a)).coords;
+        let p2 = pose.inverse_transform_point(&Point3::from(*b)).coords;
+        let constraint = quadrant_constraint(self.quadrant);
+        match &self.shape {
+            WrapShape::Sphere { radius } => match sphere::wrap(*radius, constraint, &p1, &p2) {
+                sphere::SphereOutcome::Inside => Outcome::Inside,
+                sphere::SphereOutcome::NoWrap => Outcome::NoWrap,
+                sphere::SphereOutcome::Unusable => Outcome::Wrapped(None),
+                sphere::SphereOutcome::Wrapped(w) => {
+                    let t = Tangents { r1: w.r1, r2: w.r2, arc: w.arc };
+                    if w.mandatory { Outcome::Mandatory(t) } else { Outcome::Wrapped(Some(t)) }
+                }
+            },
+            WrapShape::Cylinder { radius, length } => match cylinder::wrap(*radius, length / 2.0, constraint, &p1, &p2, single_wrap) {
+                Err(cylinder::NoWrap::Inside) => Outcome::Inside,
+                Err(cylinder::NoWrap::Clear) => Outcome::NoWrap,
+                Ok(w) => {
+                    let t = Tangents { r1: w.r1, r2: w.r2, arc: w.arc };
+                    if w.mandatory { Outcome::Mandatory(t) } else { Outcome::Wrapped(Some(t)) }
+                }
+            },
+            WrapShape::Ellipsoid { radii } => match ellipsoid::wrap(*radii, method, self.quadrant, p1, p2) {
+                ellipsoid::EllipsoidWrap::NoWrap => Outcome::NoWrap,
+                ellipsoid::EllipsoidWrap::Inside => Outcome::Inside,
+                ellipsoid::EllipsoidWrap::Wrapped { r1, r2, length } => Outcome::Mandatory(Tangents { r1, r2, arc: length }),
+            },
+            WrapShape::Torus { inner_radius, outer_radius } => match torus::wrap(*inner_radius, *outer_radius, self.quadrant, &p1, &p2, single_wrap) {
+                torus::TorusOutcome::NoWrap => Outcome::NoWrap,
+                torus::TorusOutcome::Rejected => Outcome::Wrapped(None),
+                torus::TorusOutcome::Wrapped(w) => Outcome::Wrapped(Some(Tangents { r1: w.r1, r2: w.r2, arc: w.arc })),
+            },
         }
     }
 }

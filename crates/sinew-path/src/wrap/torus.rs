@@ -1,0 +1,278 @@
+//! Wrapping a straight segment over a torus, reproducing OpenSim 4.x's `WrapTorus`.
+//!
+//! OpenSim does no torus geometry: it picks a point `C` on the torus's centre circle near the
+//! path's line, puts a straight cylinder of the tube's radius through `C` along the circle's
+//! tangent, and wraps over that cylinder on the side facing the torus's hole. Two of its
+//! quirks change lengths and are kept: the line search's residual is that of a circle of twice
+//! the centre radius, and the search is MINPACK's `lmdif` as OpenSim modified it (fixed
+//! 1e-5 difference step), which can stop where the residual is not zero.
+
+use super::cylinder::{self, CylinderWrap};
+use super::geometry::{sign, unit};
+use nalgebra::{Matrix3, Vector3};
+use sinew_model::Quadrant;
+
+/// Half-length of the cylinder OpenSim places through the centre-circle point.
+const LOCAL_HALF_LENGTH: f64 = 5000.0;
+
+/// Wraps `p1`–`p2` (torus frame) over the torus of tube radius `inner_radius` and centre-circle
+/// radius `outer_radius` (OpenSim's names). `single_wrap`: the path has one wrap assignment.
+pub fn wrap(inner_radius: f64, outer_radius: f64, quadrant: Quadrant, p1: &Vector3<f64>, p2: &Vector3<f64>, single_wrap: bool) -> TorusOutcome {
+    let Some(c) = centre_circle_point(outer_radius, quadrant, p1, p2) else {
+        return TorusOutcome::NoWrap;
+    };
+    let x = unit(-c);
+    let y = Vector3::new(0.0, 0.0, -1.0);
+    let z = x.cross(&y);
+    let m = Matrix3::from_rows(&[x.transpose(), y.transpose(), z.transpose()]);
+    let q1 = m * (p1 - c);
+    let q2 = m * (p2 - c);
+    let Ok(local) = cylinder::wrap(inner_radius, LOCAL_HALF_LENGTH, (0, 1.0), &q1, &q2, single_wrap) else {
+        return TorusOutcome::Rejected;
+    };
+    let back = |r: Vector3<f64>| m.transpose() * r + c;
+    TorusOutcome::Wrapped(CylinderWrap { r1: back(local.r1), r2: back(local.r2), ..local })
+}
+
+/// Outcome of wrapping a segment over a torus.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum TorusOutcome {
+    /// No point of the line qualifies under the quadrant.
+    NoWrap,
+    /// The local cylinder does not wrap (OpenSim still reports a wrap, which it never uses).
+    Rejected,
+    /// Tangent points (torus frame) and arc.
+    Wrapped(CylinderWrap),
+}
+
+/// The point of the centre circle (radius `radius`, z = 0) that OpenSim wraps about: from each
+/// end of the line, a search for the line point stationary in its distance to a circle (of
+/// twice the radius, as OpenSim's residual has it), then the nearer of the two (or the one on
+/// the quadrant's side), projected radially onto the circle.
+fn centre_circle_point(radius: f64, quadrant: Quadrant, p1: &Vector3<f64>, p2: &Vector3<f64>) -> Option<Vector3<f64>> {
+    let search = |a: &Vector3<f64>, b: &Vector3<f64>| {
+        let n = (b - a) / (b - a).norm();
+        let k2 = 2.0 * a.dot(&n);
+        let k3 = a.x * n.x + a.y * n.y;
+        let k4 = n.x * n.x + n.y * n.y;
+        let k5 = a.x * a.x + a.y * a.y;
+        let residual = |u: f64| (k2 + 2.0 * u) - (2.0 * radius) * (2.0 * k4 * u + 2.0 * k3) / (u * u * k4 + 2.0 * k3 * u + k5).sqrt();
+        let u = lmdif_1d(residual);
+        let point = a + n * u;
+        let planar = (point.x * point.x + point.y * point.y).sqrt();
+        let distance = (point.norm_squared() + radius * radius - 2.0 * radius * planar).sqrt();
+        (point, distance)
+    };
+    let (a1, d1) = search(p1, p2);
+    let (a2, d2) = search(p2, p1);
+    let (axis, side) = match quadrant {
+        Quadrant::All => (0, 0.0),
+        Quadrant::PosX => (0, 1.0),
+        Quadrant::NegX => (0, -1.0),
+        Quadrant::PosY => (1, 1.0),
+        Quadrant::NegY => (1, -1.0),
+        Quadrant::PosZ => (2, 1.0),
+        Quadrant::NegZ => (2, -1.0),
+    };
+    let chosen = if side == 0.0 {
+        if d1 < d2 { a1 } else { a2 }
+    } else {
+        match (sign(a1[axis]) == side, sign(a2[axis]) == side) {
+            (true, true) => if d1 < d2 { a1 } else { a2 },
+            (true, false) => a1,
+            (false, true) => a2,
+            (false, false) => return None,
+        }
+    };
+    let planar = (chosen.x * chosen.x + chosen.y * chosen.y).sqrt();
+    Some(Vector3::new(chosen.x * radius / planar, chosen.y * radius / planar, 0.0))
+}
+
+/// MINPACK's `lmdif` for one residual in one unknown, started at 0, as OpenSim calls it
+/// (ftol = xtol = 1e-4, gtol = 0, at most 500 evaluations, scaling on, step bound factor 0.2)
+/// with OpenSim's changes: a forward-difference Jacobian with an absolute step of 1e-5 not
+/// counted as evaluations, and a first step bound of 0.2. For one unknown the QR factorisation
+/// and the Levenberg-Marquardt parameter search reduce to the scalar steps below.
+fn lmdif_1d(g: impl Fn(f64) -> f64) -> f64 {
+    const H: f64 = 1e-5;
+    const FACTOR: f64 = 0.2;
+    const TOLERANCE: f64 = 1e-4;
+    const MAX_EVALUATIONS: usize = 500;
+    const EPSILON: f64 = 1.2e-16;
+    const TINY: f64 = 1e-38;
+    let mut x = 0.0;
+    let mut f = g(x);
+    let mut evaluations = 1;
+    let mut f_norm = f.abs();
+    let mut lambda: f64 = 0.0;
+    let mut first = true;
+    let mut x_norm = 0.0;
+    let mut scale = 1.0;
+    let mut delta = FACTOR;
+    loop {
+        let jacobian = (g(x + H) - f) / H;
+        if first {
+            scale = if jacobian == 0.0 { 1.0 } else { jacobian.abs() };
+            x_norm = (scale * x).abs();
+            delta = FACTOR * x_norm;
+            if delta.abs() <= 1e-4 {
+                delta = FACTOR;
+            }
+        }
+        if f == 0.0 || jacobian == 0.0 {
+            return x;
+        }
+        scale = scale.max(jacobian.abs());
+        let r = -jacobian;
+        let b = -f;
+        loop {
+            // The step for the current trust region (lmpar).
+            let mut s = b / r;
+            let mut phi = (scale * s).abs() - delta;
+            if phi <= 0.1 * delta {
+                lambda = 0.0;
+            } else {
+                let w = scale / r.abs();
+                let mut low = ((phi / delta) / w) / w;
+                let gradient = (r * b).abs() / scale;
+                let mut high = gradient / delta;
+                if high == 0.0 {
+                    high = TINY / delta.min(0.1);
+                }
+                lambda = lambda.max(low).min(high);
+                if lambda == 0.0 {
+                    lambda = gradient / (scale * s).abs();
+                }
+                let mut iterations = 0;
+                loop {
+                    iterations += 1;
+                    if lambda == 0.0 {
+                        lambda = TINY.max(0.001 * high);
+                    }
+                    let sigma = lambda.sqrt() * scale;
+                    let (cs, sn) = if r.abs() < sigma.abs() {
+                        let ct = r / sigma;
+                        let sn = 0.5 / (0.25 + 0.25 * ct * ct).sqrt();
+                        (sn * ct, sn)
+                    } else {
+                        let tn = sigma / r;
+                        let cs = 0.5 / (0.25 + 0.25 * tn * tn).sqrt();
+                        (cs, cs * tn)
+                    };
+                    let r2 = cs * r + sn * sigma;
+                    let b2 = cs * b;
+                    s = if r2 == 0.0 { 0.0 } else { b2 / r2 };
+                    let phi_old = phi;
+                    phi = (scale * s).abs() - delta;
+                    if phi.abs() <= 0.1 * delta || (low == 0.0 && phi <= phi_old && phi_old < 0.0) || iterations == 10 {
+                        break;
+                    }
+                    let v = (scale * ((scale * s) / (scale * s).abs())) / r2;
+                    let correction = ((phi / delta) / v.abs()) / v.abs();
+                    if phi > 0.0 {
+                        low = low.max(lambda);
+                    }
+                    if phi < 0.0 {
+                        high = high.min(lambda);
+                    }
+                    lambda = low.max(lambda + correction);
+                }
+            }
+            // Try the step.
+            let p = -s;
+            let x_trial = x + p;
+            let p_norm = (scale * p).abs();
+            if first {
+                delta = delta.min(p_norm);
+            }
+            let f_trial = g(x_trial);
+            evaluations += 1;
+            let f_trial_norm = f_trial.abs();
+            let actual = if 0.1 * f_trial_norm < f_norm { 1.0 - (f_trial_norm / f_norm).powi(2) } else { -1.0 };
+            let t1 = (r * p).abs() / f_norm;
+            let t2 = (lambda.sqrt() * p_norm) / f_norm;
+            let predicted = t1 * t1 + t2 * t2 / 0.5;
+            let directional = -(t1 * t1 + t2 * t2);
+            let ratio = if predicted != 0.0 { actual / predicted } else { 0.0 };
+            if ratio <= 0.25 {
+                let mut mu = if actual >= 0.0 { 0.5 } else { 0.5 * directional / (directional + 0.5 * actual) };
+                if 0.1 * f_trial_norm >= f_norm || mu < 0.1 {
+                    mu = 0.1;
+                }
+                delta = mu * delta.min(p_norm / 0.1);
+                lambda /= mu;
+            } else if lambda == 0.0 || ratio >= 0.75 {
+                delta = p_norm / 0.5;
+                lambda *= 0.5;
+            }
+            if ratio >= 1e-4 {
+                x = x_trial;
+                f = f_trial;
+                f_norm = f_trial_norm;
+                x_norm = (scale * x).abs();
+                first = false;
+            }
+            if (actual.abs() <= TOLERANCE && predicted <= TOLERANCE && 0.5 * ratio <= 1.0) || delta <= TOLERANCE * x_norm {
+                return x;
+            }
+            if evaluations >= MAX_EVALUATIONS {
+                return x;
+            }
+            if actual.abs() <= EPSILON && predicted <= EPSILON && 0.5 * ratio <= 1.0 {
+                return x;
+            }
+            if delta <= EPSILON * x_norm {
+                return x;
+            }
+            if ratio >= 1e-4 {
+                break; // new Jacobian at the new x
+            }
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn quadrant(q: &str) -> Quadrant {
+        match q {
+            "+x" | "x" => Quadrant::PosX,
+            "-x" => Quadrant::NegX,
+            "+y" | "y" => Quadrant::PosY,
+            "-y" => Quadrant::NegY,
+            "+z" | "z" => Quadrant::PosZ,
+            "-z" => Quadrant::NegZ,
+            _ => Quadrant::All,
+        }
+    }
+
+    /// Total path length p1 → (wrap) → p2.
+    fn length(c: &(&str, [f64; 3], [f64; 3], f64, f64, bool)) -> f64 {
+        let (q, p1, p2, inner, outer, single) = *c;
+        let (p1, p2) = (Vector3::from(p1), Vector3::from(p2));
+        match wrap(inner, outer, quadrant(q), &p1, &p2, single) {
+            TorusOutcome::Wrapped(w) => (p1 - w.r1).norm() + w.arc + (w.r2 - p2).norm(),
+            _ => (p1 - p2).norm(),
+        }
+    }
+
+    #[test]
+    fn scratch_all_vectors() {
+        let Ok(text) = std::fs::read_to_string("/tmp/specs/torus_vectors.json") else { return };
+        let cases: serde_json::Value = serde_json::from_str(&text).unwrap();
+        let v3 = |v: &serde_json::Value| [v[0].as_f64().unwrap(), v[1].as_f64().unwrap(), v[2].as_f64().unwrap()];
+        let mut worst = 0.0f64;
+        let mut bad = 0;
+        let cases = cases.as_array().unwrap();
+        for (i, c) in cases.iter().enumerate() {
+            let case = (c["quadrant"].as_str().unwrap(), v3(&c["p1"]), v3(&c["p2"]), c["inner_radius"].as_f64().unwrap(), c["outer_radius"].as_f64().unwrap(), c["single_wrap"].as_bool().unwrap());
+            let l = length(&case);
+            let expected = c["length"].as_f64().unwrap();
+            let e = (l - expected).abs();
+            if !(e <= 1e-9) { bad += 1; if bad < 10 { eprintln!("case {i}: {l} vs {expected} ({:?})", case); } }
+            worst = worst.max(e);
+        }
+        eprintln!("torus: {} cases, worst {worst:e}, bad {bad}", cases.len());
+    }
+}
