@@ -56,6 +56,11 @@ impl KinematicState {
         &self.jacobians[body * self.free_count + j]
     }
 
+    /// The Jacobians of `body`, one [`Twist`] per free coordinate.
+    pub fn twists(&self, body: usize) -> &[Twist] {
+        &self.jacobians[body * self.free_count..(body + 1) * self.free_count]
+    }
+
     /// The number of free coordinates.
     pub fn free_count(&self) -> usize {
         self.free_count

@@ -1,7 +1,7 @@
 //! Evaluating paths at a kinematic state: active points, wrapping, length and moment arms.
 
 use crate::compile::{CompiledPath, PointKind};
-use crate::wrap::apply::{Element, WrapInput, WrapWork};
+use crate::wrap::apply::{Element, PointInput, WrapInput, WrapWork};
 use crate::PathSet;
 use nalgebra::{Isometry3, Point3, Vector3};
 use sinew_model::KinematicState;
@@ -73,56 +73,33 @@ impl PathSet {
                 WrapInput {
                     surface,
                     body_pose: surface.body.map_or_else(Isometry3::identity, |b| state.poses[b]),
+                    twists: surface.body.map_or(&[][..], |b| state.twists(b)),
                     first: w.first,
                     last: w.last,
                     method: w.method,
                 }
             })
             .collect();
-        result.length = result.work.apply(&result.points, &wraps);
+        let points = PointInput { positions: &result.points, jacobians: &result.point_jacobians, free: n };
+        result.moment_arms.clear();
+        result.moment_arms.resize(n, 0.0);
+        result.length = result.work.apply(&points, &wraps, &mut result.moment_arms);
         // Nodes at the positions the length was measured at, with their Jacobians.
         result.nodes.clear();
         result.jacobians.clear();
         for k in 0..result.work.path.len() {
             let element = result.work.path[k];
-            let position = result.work.ground(element, &result.points, &wraps);
-            match element {
-                Element::Point(i) => {
-                    result.nodes.push(PathNode { position, body: path.points[i].body, wraps_to_next: None, arc_length: 0.0 });
-                    result.jacobians.extend_from_slice(&result.point_jacobians[i * n..(i + 1) * n]);
-                }
+            let position = result.work.ground(element, &points, &wraps);
+            result.jacobians.extend_from_slice(result.work.ground_jacobian(element, &points));
+            let node = match element {
+                Element::Point(i) => PathNode { position, body: path.points[i].body, wraps_to_next: None, arc_length: 0.0 },
                 Element::Tangent { wrap, second } => {
-                    let surface_index = path.wraps[wrap].surface;
-                    let body = self.surfaces[surface_index].body;
-                    let (wraps_to_next, arc_length) =
-                        if second { (None, 0.0) } else { (Some(surface_index), result.work.tangents[wrap].arc) };
-                    result.nodes.push(PathNode { position, body, wraps_to_next, arc_length });
-                    for j in 0..n {
-                        result.jacobians.push(match body {
-                            Some(b) => state.twist(b, j).point_rate(&position, &state.poses[b].translation.vector),
-                            None => Vector3::zeros(),
-                        });
-                    }
+                    let surface = path.wraps[wrap].surface;
+                    let (wraps_to_next, arc_length) = if second { (None, 0.0) } else { (Some(surface), result.work.tangents[wrap].arc) };
+                    PathNode { position, body: self.surfaces[surface].body, wraps_to_next, arc_length }
                 }
-            }
-        }
-        result.moment_arms.clear();
-        result.moment_arms.resize(n, 0.0);
-        for i in 0..result.nodes.len().saturating_sub(1) {
-            let (a, b) = (&result.nodes[i], &result.nodes[i + 1]);
-            if a.wraps_to_next.is_some() {
-                continue; // the arc moves rigidly with its surface
-            }
-            let segment = b.position - a.position;
-            let distance = segment.norm();
-            if distance < 1e-12 {
-                continue; // coincident points: no direction, no first-order change
-            }
-            let direction = segment / distance;
-            for j in 0..n {
-                let rate = result.jacobians[(i + 1) * n + j] - result.jacobians[i * n + j];
-                result.moment_arms[j] -= direction.dot(&rate);
-            }
+            };
+            result.nodes.push(node);
         }
     }
 

@@ -1,5 +1,6 @@
 //! Applying a path's wrap assignments to its active points: OpenSim 4.x's
-//! `GeometryPath::applyWrapObjects` and `calcLengthAfterPathComputation`, step for step.
+//! `GeometryPath::applyWrapObjects` and `calcLengthAfterPathComputation`, step for step, with
+//! the derivatives of everything with respect to the free coordinates carried along.
 //!
 //! For each assignment in order, every segment between the first and last active point of its
 //! range is tried; the first mandatory wrap wins, else the wrap adding the least length. With
@@ -8,10 +9,16 @@
 //! and the second had a point inside its surface. OpenSim caches each tangent point's ground
 //! position the first time it is asked for and does not refresh it when a later pass moves the
 //! point; lengths depend on that, so it is kept (`frozen`).
+//!
+//! Derivatives: the chosen wrap of each assignment is evaluated once more in dual numbers
+//! ([`super::real::Dual`]), seeded with the rates of its two segment endpoints in the surface's
+//! frame, which gives the exact rates of its tangent points and arc length, however the shape's
+//! algorithm gets there (iterations included).
 
-use super::{Outcome, Surface};
+use super::real::{Dual, V3};
+use super::Surface;
 use nalgebra::{Isometry3, Point3, Vector3};
-use sinew_model::WrapMethod;
+use sinew_model::{Twist, WrapMethod};
 
 /// One wrap assignment of a path, at the current state.
 pub struct WrapInput<'a> {
@@ -19,6 +26,8 @@ pub struct WrapInput<'a> {
     pub surface: &'a Surface,
     /// Pose in ground of the body the surface is fixed on.
     pub body_pose: Isometry3<f64>,
+    /// That body's twists per free coordinate (empty for ground).
+    pub twists: &'a [Twist],
     /// First and last path point (0-based, over all the path's points) the wrap may span.
     pub first: usize,
     /// See `first`.
@@ -27,12 +36,33 @@ pub struct WrapInput<'a> {
     pub method: WrapMethod,
 }
 
+impl WrapInput<'_> {
+    /// Rate per free coordinate `j` of the surface body's material point at `x` (ground).
+    fn body_rate(&self, x: &Vector3<f64>, j: usize) -> Vector3<f64> {
+        match self.twists.get(j) {
+            Some(twist) => twist.point_rate(x, &self.body_pose.translation.vector),
+            None => Vector3::zeros(),
+        }
+    }
+}
+
+/// The path's active points: ground positions (`None`: inactive) and, per point, `free`
+/// Jacobian columns.
+pub struct PointInput<'a> {
+    /// Ground positions.
+    pub positions: &'a [Option<Vector3<f64>>],
+    /// `jacobians[point * free + j]`.
+    pub jacobians: &'a [Vector3<f64>],
+    /// Number of free coordinates.
+    pub free: usize,
+}
+
 /// An element of the evaluated path.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Element {
     /// Path point `i` (index among all the path's points).
     Point(usize),
-    /// Tangent point `second as usize` (0: where the path meets the surface) of assignment `wrap`.
+    /// A tangent point of assignment `wrap`.
     Tangent {
         /// The assignment.
         wrap: usize,
@@ -41,15 +71,19 @@ pub enum Element {
     },
 }
 
-/// Per-assignment tangent points: locations in the surface's body frame, the arc length, and
-/// the ground positions frozen at their first use.
+/// Per-assignment tangent points: locations in the surface's body frame, their ground
+/// Jacobians, the arc length and its rates, and the ground positions (with Jacobians) frozen
+/// at their first use.
 #[derive(Clone, Debug, Default)]
 pub struct TangentPoints {
     /// Tangent locations in the body frame.
     pub location: [Vector3<f64>; 2],
     /// Arc length over the surface (m).
     pub arc: f64,
-    frozen: [Option<Vector3<f64>>; 2],
+    /// `d arc / dq_free`.
+    pub arc_rate: Vec<f64>,
+    jacobian: [Vec<Vector3<f64>>; 2],
+    frozen: [Option<(Vector3<f64>, Vec<Vector3<f64>>)>; 2],
 }
 
 /// Scratch and results of one path's wrapping.
@@ -63,57 +97,98 @@ pub struct WrapWork {
 
 impl WrapWork {
     /// Ground position of an element as OpenSim's length uses it (frozen for tangent points).
-    pub fn ground(&mut self, element: Element, points: &[Option<Vector3<f64>>], wraps: &[WrapInput]) -> Vector3<f64> {
+    pub fn ground(&mut self, element: Element, points: &PointInput, wraps: &[WrapInput]) -> Vector3<f64> {
         match element {
-            Element::Point(i) => points[i].expect("active point"),
+            Element::Point(i) => points.positions[i].expect("active point"),
             Element::Tangent { wrap, second } => {
                 let t = &mut self.tangents[wrap];
-                *t.frozen[second as usize].get_or_insert_with(|| (wraps[wrap].body_pose * Point3::from(t.location[second as usize])).coords)
+                let k = second as usize;
+                let (location, jacobian) = (t.location[k], &t.jacobian[k]);
+                t.frozen[k]
+                    .get_or_insert_with(|| ((wraps[wrap].body_pose * Point3::from(location)).coords, jacobian.clone()))
+                    .0
             }
         }
     }
 
-    /// Current (not frozen) ground position of an element.
-    fn current(&self, element: Element, points: &[Option<Vector3<f64>>], wraps: &[WrapInput]) -> Vector3<f64> {
+    /// The Jacobian (per free coordinate) of an element at its [`WrapWork::ground`] position.
+    pub fn ground_jacobian<'s>(&'s self, element: Element, points: &'s PointInput) -> &'s [Vector3<f64>] {
         match element {
-            Element::Point(i) => points[i].expect("active point"),
-            Element::Tangent { wrap, second } => (wraps[wrap].body_pose * Point3::from(self.tangents[wrap].location[second as usize])).coords,
+            Element::Point(i) => &points.jacobians[i * points.free..(i + 1) * points.free],
+            Element::Tangent { wrap, second } => match &self.tangents[wrap].frozen[second as usize] {
+                Some((_, jacobian)) => jacobian,
+                None => &self.tangents[wrap].jacobian[second as usize],
+            },
         }
     }
 
-    /// The path's length: straight segments between elements, arcs between an assignment's two
-    /// tangent points.
-    pub fn length(&mut self, points: &[Option<Vector3<f64>>], wraps: &[WrapInput]) -> f64 {
+    /// Current (not frozen) ground position and Jacobian of an element.
+    fn current<'s>(&'s self, element: Element, points: &'s PointInput, wraps: &[WrapInput]) -> (Vector3<f64>, &'s [Vector3<f64>]) {
+        match element {
+            Element::Point(i) => (points.positions[i].expect("active point"), &points.jacobians[i * points.free..(i + 1) * points.free]),
+            Element::Tangent { wrap, second } => {
+                let t = &self.tangents[wrap];
+                ((wraps[wrap].body_pose * Point3::from(t.location[second as usize])).coords, &t.jacobian[second as usize])
+            }
+        }
+    }
+
+    /// The path's length (straight segments between elements, arcs between an assignment's
+    /// two tangent points) and, with `moment_arms`, `−dL/dq_free` into it.
+    pub fn length(&mut self, points: &PointInput, wraps: &[WrapInput], mut moment_arms: Option<&mut [f64]>) -> f64 {
         let positions: Vec<Vector3<f64>> = (0..self.path.len()).map(|k| self.ground(self.path[k], points, wraps)).collect();
+        if let Some(arms) = moment_arms.as_deref_mut() {
+            arms.fill(0.0);
+        }
         let mut length = 0.0;
         for k in 1..self.path.len() {
-            length += match (self.path[k - 1], self.path[k]) {
-                (Element::Tangent { wrap: a, .. }, Element::Tangent { wrap: b, second }) if same_surface(wraps, a, b) => {
-                    if second { self.tangents[b].arc } else { 0.0 }
+            if let (Element::Tangent { wrap: a, .. }, Element::Tangent { wrap: b, second }) = (self.path[k - 1], self.path[k]) {
+                if same_surface(wraps, a, b) {
+                    if second {
+                        length += self.tangents[b].arc;
+                        if let Some(arms) = moment_arms.as_deref_mut() {
+                            for (arm, rate) in arms.iter_mut().zip(&self.tangents[b].arc_rate) {
+                                *arm -= rate;
+                            }
+                        }
+                    }
+                    continue;
                 }
-                _ => (positions[k] - positions[k - 1]).norm(),
-            };
+            }
+            let segment = positions[k] - positions[k - 1];
+            let distance = segment.norm();
+            length += distance;
+            if let Some(arms) = moment_arms.as_deref_mut() {
+                if distance > 1e-12 {
+                    let direction = segment / distance;
+                    let (ja, jb) = (self.ground_jacobian(self.path[k - 1], points), self.ground_jacobian(self.path[k], points));
+                    for (j, arm) in arms.iter_mut().enumerate() {
+                        *arm -= direction.dot(&(jb[j] - ja[j]));
+                    }
+                }
+            }
         }
         length
     }
 
-    /// Builds the path from the active points (`points[i]` is `None` for an inactive one) and
-    /// wraps it; returns its length.
-    pub fn apply(&mut self, points: &[Option<Vector3<f64>>], wraps: &[WrapInput]) -> f64 {
+    /// Builds the path from the active points and wraps it; returns its length, and its moment
+    /// arms into `moment_arms` (one per free coordinate).
+    pub fn apply(&mut self, points: &PointInput, wraps: &[WrapInput], moment_arms: &mut [f64]) -> f64 {
         self.path.clear();
-        self.path.extend((0..points.len()).filter(|&i| points[i].is_some()).map(Element::Point));
+        self.path.extend((0..points.positions.len()).filter(|&i| points.positions[i].is_some()).map(Element::Point));
         self.tangents.clear();
         self.tangents.resize(wraps.len(), TangentPoints::default());
         let count = wraps.len();
-        if count == 0 {
-            return self.length(points, wraps);
-        }
         let single_wrap = count == 1;
         let mut order: Vec<usize> = (0..count).collect();
         let mut codes = vec![Code::NoWrap; count];
-        let passes = if count < 2 { 1 } else { 8 };
+        let passes = match count {
+            0 => 0,
+            1 => 1,
+            _ => 8,
+        };
         let mut last_length = f64::INFINITY;
-        for pass in 0..passes {
+        'passes: for pass in 0..passes {
             for i in 0..count {
                 let k = order[i];
                 codes[i] = Code::NoWrap;
@@ -123,10 +198,10 @@ impl WrapWork {
                 }
                 match self.process(k, points, wraps, single_wrap) {
                     Some(code) => codes[i] = code,
-                    None => return self.length(points, wraps), // no active point in range
+                    None => break 'passes, // no active point in range: OpenSim stops wrapping here
                 }
             }
-            let length = self.length(points, wraps);
+            let length = self.length(points, wraps, None);
             if (length - last_length).abs() < 0.0005 {
                 break;
             }
@@ -136,7 +211,7 @@ impl WrapWork {
                 self.remove(0);
             }
         }
-        self.length(points, wraps)
+        self.length(points, wraps, Some(moment_arms))
     }
 
     fn remove(&mut self, wrap: usize) {
@@ -147,16 +222,18 @@ impl WrapWork {
     }
 
     /// Wraps assignment `k` over the current path; `None` when its range has no active point.
-    fn process(&mut self, k: usize, points: &[Option<Vector3<f64>>], wraps: &[WrapInput], single_wrap: bool) -> Option<Code> {
+    fn process(&mut self, k: usize, points: &PointInput, wraps: &[WrapInput], single_wrap: bool) -> Option<Code> {
         let input = &wraps[k];
-        let last = input.last.min(points.len() - 1);
-        let start_point = (input.first..=last).find(|&j| points[j].is_some())?;
-        let end_point = (input.first..=last).rev().find(|&j| points[j].is_some())?;
+        let positions = points.positions;
+        let last = input.last.min(positions.len() - 1);
+        let start_point = (input.first..=last).find(|&j| positions[j].is_some())?;
+        let end_point = (input.first..=last).rev().find(|&j| positions[j].is_some())?;
         let start = self.path.iter().position(|e| *e == Element::Point(start_point))?;
         let end = self.path.iter().position(|e| *e == Element::Point(end_point))?;
         let surface_pose = input.body_pose * input.surface.placement;
+        let to_local = |x: &Vector3<f64>| V3::<f64>::from_value(&surface_pose.inverse_transform_point(&Point3::from(*x)).coords);
         let mut code = Code::NoWrap;
-        let mut best: Option<(usize, Vector3<f64>, Vector3<f64>, f64)> = None;
+        let mut best: Option<usize> = None;
         let mut least_change = f64::INFINITY;
         for p in start..end {
             let (a, b) = (self.path[p], self.path[p + 1]);
@@ -165,35 +242,72 @@ impl WrapWork {
                     continue; // another assignment's arc
                 }
             }
-            let (pa, pb) = (self.current(a, points, wraps), self.current(b, points, wraps));
-            let outcome = input.surface.wrap_segment(&surface_pose, &pa, &pb, input.method, single_wrap);
+            let (pa, pb) = (self.current(a, points, wraps).0, self.current(b, points, wraps).0);
+            let outcome = input.surface.wrap_local(to_local(&pa), to_local(&pb), input.method, single_wrap);
             code = outcome.code();
-            let to_body = |r: Vector3<f64>| input.surface.placement * Point3::from(r);
             match outcome {
-                Outcome::Mandatory(t) => {
-                    best = Some((p, to_body(t.r1).coords, to_body(t.r2).coords, t.arc));
+                super::Outcome::Mandatory(_) => {
+                    best = Some(p);
                     break;
                 }
-                Outcome::Wrapped(Some(t)) => {
-                    let (r1, r2) = (surface_pose * Point3::from(t.r1), surface_pose * Point3::from(t.r2));
+                super::Outcome::Wrapped(Some(t)) => {
+                    let r1 = surface_pose * Point3::from(t.r1.value());
+                    let r2 = surface_pose * Point3::from(t.r2.value());
                     let (ga, gb) = (self.ground(a, points, wraps), self.ground(b, points, wraps));
                     let change = (ga - r1.coords).norm() + t.arc + (gb - r2.coords).norm() - (ga - gb).norm();
                     if change < least_change {
                         least_change = change;
-                        best = Some((p, to_body(t.r1).coords, to_body(t.r2).coords, t.arc));
+                        best = Some(p);
                     }
                 }
                 _ => {}
             }
         }
-        if let Some((p, r1, r2, arc)) = best {
-            let tangents = &mut self.tangents[k];
-            tangents.location = [r1, r2];
-            tangents.arc = arc;
+        if let Some(p) = best {
+            self.record(k, p, points, wraps, single_wrap, &surface_pose);
             self.path.insert(p + 1, Element::Tangent { wrap: k, second: false });
             self.path.insert(p + 2, Element::Tangent { wrap: k, second: true });
         }
         Some(code)
+    }
+
+    /// Evaluates assignment `k`'s wrap of segment `p` in dual numbers and stores its tangent
+    /// points, arc, and their rates.
+    fn record(&mut self, k: usize, p: usize, points: &PointInput, wraps: &[WrapInput], single_wrap: bool, surface_pose: &Isometry3<f64>) {
+        let input = &wraps[k];
+        let n = points.free;
+        let rotation = surface_pose.rotation;
+        // Endpoints in the surface frame and their rates there: R_GWᵀ (ṗ − body rate at p).
+        let mut seeds = [[V3::<Dual<6>>::zeros(); 1]; 2];
+        let mut input_rates = vec![[0.0; 6]; n];
+        for (side, element) in [self.path[p], self.path[p + 1]].into_iter().enumerate() {
+            let (position, jacobian) = self.current(element, points, wraps);
+            let local = surface_pose.inverse_transform_point(&Point3::from(position)).coords;
+            seeds[side][0] = V3::new(Dual::input(local.x, 3 * side), Dual::input(local.y, 3 * side + 1), Dual::input(local.z, 3 * side + 2));
+            for j in 0..n {
+                let rate = rotation.inverse() * (jacobian[j] - input.body_rate(&position, j));
+                input_rates[j][3 * side..3 * side + 3].copy_from_slice(rate.as_slice());
+            }
+        }
+        let outcome = input.surface.wrap_local(seeds[0][0], seeds[1][0], input.method, single_wrap);
+        let Some(t) = outcome.tangents() else {
+            return; // cannot happen: the same steps in f64 gave a wrap
+        };
+        let chain = |d: &[f64; 6], j: usize| d.iter().zip(&input_rates[j]).map(|(a, b)| a * b).sum::<f64>();
+        let tangents = &mut self.tangents[k];
+        tangents.arc = t.arc.v;
+        tangents.arc_rate = (0..n).map(|j| chain(&t.arc.d, j)).collect();
+        for (side, r) in [t.r1, t.r2].into_iter().enumerate() {
+            let local = r.value();
+            tangents.location[side] = (input.surface.placement * Point3::from(local)).coords;
+            let ground = (surface_pose * Point3::from(local)).coords;
+            tangents.jacobian[side] = (0..n)
+                .map(|j| {
+                    let local_rate = Vector3::new(chain(&r.x.d, j), chain(&r.y.d, j), chain(&r.z.d, j));
+                    input.body_rate(&ground, j) + rotation * local_rate
+                })
+                .collect();
+        }
     }
 }
 
@@ -277,6 +391,7 @@ mod tests {
                     WrapInput {
                         surface,
                         body_pose: Isometry3::from_parts(Translation3::from(v3(&w["frame_p_ground"])), rotation),
+                        twists: &[],
                         first: if r0 < 1 { 0 } else { r0 as usize - 1 },
                         last: if r1 < 1 { points.len() - 1 } else { r1 as usize - 1 },
                         method: WrapMethod::Hybrid,
@@ -284,7 +399,8 @@ mod tests {
                 })
                 .collect();
             let mut work = WrapWork::default();
-            let length = work.apply(&points, &inputs);
+            let input = PointInput { positions: &points, jacobians: &[], free: 0 };
+            let length = work.apply(&input, &inputs, &mut []);
             let expected = case["expected_length"].as_f64().unwrap();
             let error = (length - expected).abs();
             if !(error <= tolerance) {

@@ -8,7 +8,8 @@
 //!
 //! All work happens in normalised units (scaled so that the mean radius is 1).
 
-use nalgebra::{Matrix4, Vector3, Vector4};
+use super::geometry::unit;
+use super::real::{Real, V3};
 use sinew_model::{Quadrant, WrapMethod};
 use std::f64::consts::PI;
 
@@ -31,7 +32,7 @@ const ROUNDOFF: f64 = 2e-13;
 
 /// Result of wrapping one segment over an ellipsoid, in the ellipsoid's frame (model units).
 #[derive(Clone, Debug, PartialEq)]
-pub enum EllipsoidWrap {
+pub enum EllipsoidWrap<T> {
     /// The straight segment does not pass through the ellipsoid.
     NoWrap,
     /// A path point is inside the ellipsoid: OpenSim keeps the straight segment.
@@ -39,72 +40,50 @@ pub enum EllipsoidWrap {
     /// The path wraps: tangent points (first near `p1`), and the length over the surface.
     Wrapped {
         /// Tangent point where the path from `p1` meets the surface.
-        r1: Vector3<f64>,
+        r1: V3<T>,
         /// Tangent point where the path leaves the surface towards `p2`.
-        r2: Vector3<f64>,
+        r2: V3<T>,
         /// Length of the path over the surface from `r1` to `r2`.
-        length: f64,
+        length: T,
     },
 }
 
-/// `v/|v|`, or zero for a vector shorter than machine epsilon (OpenSim's `NormalizeOrZero`).
-fn unit(v: Vector3<f64>) -> Vector3<f64> {
-    let norm = v.norm();
-    if norm >= f64::EPSILON {
-        v / norm
-    } else {
-        Vector3::zeros()
-    }
-}
-
-fn near_zero(x: f64) -> bool {
-    x.abs() <= ROUNDOFF
+fn near_zero<T: Real>(x: T) -> bool {
+    x.v().abs() <= ROUNDOFF
 }
 
 /// `Σ(p_i/a_i)² − 1`.
-fn level(a: &Vector3<f64>, p: &Vector3<f64>) -> f64 {
+fn level<T: Real>(a: &V3<T>, p: &V3<T>) -> T {
     p.component_div(a).norm_squared() - 1.0
 }
 
-/// The quadrant as (axis, sign); sign 0 means unconstrained.
-fn quadrant_axis(quadrant: Quadrant) -> (usize, f64) {
-    match quadrant {
-        Quadrant::All => (0, 0.0),
-        Quadrant::PosX => (0, 1.0),
-        Quadrant::NegX => (0, -1.0),
-        Quadrant::PosY => (1, 1.0),
-        Quadrant::NegY => (1, -1.0),
-        Quadrant::PosZ => (2, 1.0),
-        Quadrant::NegZ => (2, -1.0),
-    }
-}
-
 /// Wraps the segment `p1`–`p2` (ellipsoid frame, m) over the ellipsoid of semi-axes `radii`.
-pub fn wrap(radii: [f64; 3], method: WrapMethod, quadrant: Quadrant, p1: Vector3<f64>, p2: Vector3<f64>) -> EllipsoidWrap {
+pub fn wrap<T: Real>(radii: [f64; 3], method: WrapMethod, quadrant: Quadrant, p1: V3<T>, p2: V3<T>) -> EllipsoidWrap<T> {
     let factor = 3.0 / (radii[0] + radii[1] + radii[2]);
-    let a = Vector3::from(radii) * factor;
-    let p1 = p1 * factor;
-    let p2 = p2 * factor;
+    let a = V3::c(radii[0], radii[1], radii[2]).s(factor);
+    let p1 = p1.s(factor);
+    let p2 = p2.s(factor);
     let p1e = level(&a, &p1);
     let p2e = level(&a, &p2);
-    if p1e < INSIDE_TOLERANCE || p2e < INSIDE_TOLERANCE {
+    if p1e.v() < INSIDE_TOLERANCE || p2e.v() < INSIDE_TOLERANCE {
         return EllipsoidWrap::Inside;
     }
     let d12 = p1 - p2;
-    if (unit(p1).dot(&unit(p2)) - 1.0).abs() < 1e-4 {
+    if (unit(p1).dot(&unit(p2)).v() - 1.0).abs() < 1e-4 {
         return EllipsoidWrap::NoWrap; // both points on one ray from the centre
     }
     // The segment must pierce the ellipsoid twice: x(λ) = p2 + λ·d12, 0 < λ < 1.
     let f1 = d12.component_div(&a);
     let f2 = p2.component_div(&a);
-    let (qa, qb, qc) = (f1.dot(&f1), 2.0 * f1.dot(&f2), f2.dot(&f2) - 1.0);
-    let disc = qb * qb - 4.0 * qa * qc;
-    if disc < 0.0 {
+    let (qa, qb, qc) = (f1.dot(&f1), f1.dot(&f2) * 2.0, f2.dot(&f2) - 1.0);
+    let disc = qb * qb - qa * qc * 4.0;
+    if disc.v() < 0.0 {
         return EllipsoidWrap::NoWrap;
     }
-    let l1 = (-qb + disc.sqrt()) / (2.0 * qa);
-    let l2 = (-qb - disc.sqrt()) / (2.0 * qa);
-    if !(l1 > 0.0 && l1 < 1.0 && l2 > 0.0 && l2 < 1.0) {
+    let l1 = (-qb + disc.sqrt()) / (qa * 2.0);
+    let l2 = (-qb - disc.sqrt()) / (qa * 2.0);
+    let (l1v, l2v) = (l1.v(), l2.v());
+    if !(l1v > 0.0 && l1v < 1.0 && l2v > 0.0 && l2v < 1.0) {
         return EllipsoidWrap::NoWrap;
     }
     let mut r1 = p2 + d12 * l1;
@@ -112,77 +91,76 @@ pub fn wrap(radii: [f64; 3], method: WrapMethod, quadrant: Quadrant, p1: Vector3
     let chord = r2 - r1;
 
     // Axial candidates: where the chord crosses each coordinate plane, and the closest point
-    // on that plane's ellipse.
+    // on that plane's ellipse. (A zero chord component gives ±inf or NaN; its alignment is then
+    // 0 and it is never chosen.)
     let u = unit(d12);
     let mut alignment = [u.x.abs(), u.y.abs(), u.z.abs()];
-    let mut crossing = [0.0; 3];
-    let mut axial = [Vector3::zeros(); 3];
+    let mut crossing = [T::c(0.0); 3];
+    let mut axial = [V3::zeros(); 3];
     for i in 0..3 {
-        crossing[i] = -r1[i] / chord[i]; // may be ±inf or NaN when chord[i] = 0; then alignment is 0
+        crossing[i] = -r1[i] / chord[i];
         let sv = r1 + chord * crossing[i];
         axial[i] = closest_point(&a, &sv, Some(i), sv);
     }
     let mut best = 0;
     for i in 1..3 {
-        if alignment[i] > alignment[best] {
+        if alignment[i].v() > alignment[best].v() {
             best = i;
         }
     }
 
-    let mut fan_weight = f64::NEG_INFINITY;
+    let mut fan_weight = T::c(f64::NEG_INFINITY);
     let mut c1;
     match method {
         WrapMethod::Axial => c1 = axial[best],
         WrapMethod::Hybrid => {
-            if alignment[best] > BLEND_MIN {
+            if alignment[best].v() > BLEND_MIN {
                 let t = crossing[best];
-                let s = if !(0.0..=1.0).contains(&t) {
-                    0.0
-                } else if t < BOUNDARY_BLEND {
+                let s = if !(0.0..=1.0).contains(&t.v()) {
+                    T::c(0.0)
+                } else if t.v() < BOUNDARY_BLEND {
                     t / BOUNDARY_BLEND
-                } else if t > 1.0 - BOUNDARY_BLEND {
-                    (1.0 - t) / BOUNDARY_BLEND
+                } else if t.v() > 1.0 - BOUNDARY_BLEND {
+                    (-t + 1.0) / BOUNDARY_BLEND
                 } else {
-                    1.0
+                    T::c(1.0)
                 };
-                if s < 1.0 {
-                    alignment[best] = BLEND_MIN + s * (alignment[best] - BLEND_MIN);
+                if s.v() < 1.0 {
+                    alignment[best] = s * (alignment[best] - BLEND_MIN) + BLEND_MIN;
                 }
             }
-            // OpenSim leaves c1 from its previous call when neither branch sets it; with the
-            // blend limits above one of them always does.
             c1 = axial[best];
-            if alignment[best] < BLEND_MAX {
-                let midpoint = r1 + chord * 0.5;
-                let mut direction_sum = Vector3::zeros();
+            if alignment[best].v() < BLEND_MAX {
+                let midpoint = r1 + chord.s(0.5);
+                let mut direction_sum = V3::zeros();
                 let mut previous = axial[0];
                 for k in 1..FAN_SAMPLES - 1 {
-                    let sample = r1 + chord * (k as f64 / FAN_SAMPLES as f64);
+                    let sample = r1 + chord.s(k as f64 / FAN_SAMPLES as f64);
                     let on_surface = closest_point(&a, &sample, None, previous);
                     previous = on_surface;
                     direction_sum += unit(on_surface - sample);
                 }
                 let fan_point = midpoint + unit(direction_sum);
-                if alignment[best] <= BLEND_MIN {
+                if alignment[best].v() <= BLEND_MIN {
                     c1 = closest_point(&a, &fan_point, None, c1);
-                    fan_weight = 1.0;
+                    fan_weight = T::c(1.0);
                 } else {
                     let tau = (alignment[best] - BLEND_MIN) / (BLEND_MAX - BLEND_MIN);
                     let fan_on_surface = closest_point(&a, &fan_point, None, axial[1]);
-                    let blend = axial[best] * tau + fan_on_surface * (1.0 - tau);
+                    let blend = axial[best] * tau + fan_on_surface * (-tau + 1.0);
                     c1 = closest_point(&a, &blend, None, c1);
-                    fan_weight = 1.0 - tau;
+                    fan_weight = -tau + 1.0;
                 }
             }
         }
         WrapMethod::Midpoint => {
-            let midpoint = r1 + chord * 0.5;
+            let midpoint = r1 + chord.s(0.5);
             c1 = closest_point(&a, &midpoint, None, axial[best]);
         }
     }
     // Starting guesses for the tangent points.
     let use_c1 = match method {
-        WrapMethod::Axial => crossing[best] > 0.0 && crossing[best] < 1.0,
+        WrapMethod::Axial => crossing[best].v() > 0.0 && crossing[best].v() < 1.0,
         _ => true,
     };
     if use_c1 {
@@ -192,15 +170,16 @@ pub fn wrap(radii: [f64; 3], method: WrapMethod, quadrant: Quadrant, p1: Vector3
     // Quadrant: mirror c1 onto the allowed side. (OpenSim also means to recompute the fan
     // weight here, but its test compares −∞ with −∞ through a difference, which is NaN, so it
     // never does; matching OpenSim means not doing it either.)
-    let (axis, sign) = quadrant_axis(quadrant);
-    if sign != 0.0 && (if c1[axis] >= 0.0 { 1.0 } else { -1.0 }) != sign {
+    let (axis, sign) = super::quadrant_constraint(quadrant);
+    if sign != 0.0 && (if c1[axis].v() >= 0.0 { 1.0 } else { -1.0 }) != sign {
         let original = c1[axis];
         c1[axis] = -c1[axis];
         r1 = c1;
         r2 = c1;
-        if fan_weight > 0.0 {
-            let mid = (original + c1[axis]) / 2.0;
-            c1[axis] += fan_weight * (mid - c1[axis]);
+        if fan_weight.v() > 0.0 {
+            let mid = (original + c1[axis]) * 0.5;
+            let current = c1[axis];
+            c1[axis] = current + (mid - current) * fan_weight;
             let blended = c1;
             c1 = closest_point(&a, &blended, None, blended);
         }
@@ -211,15 +190,15 @@ pub fn wrap(radii: [f64; 3], method: WrapMethod, quadrant: Quadrant, p1: Vector3
     r1 = tangent_point(&a, &normal, offset, p1e, r1, &p1);
     r2 = tangent_point(&a, &normal, offset, p2e, r2, &p2);
 
-    let mut length = surface_length(&a, factor, &normal, offset, &r1, &r2, false);
-    if sign != 0.0 && !length.1.is_empty() {
+    let (mut length, points) = surface_length(&a, factor, &normal, offset, &r1, &r2, false);
+    if sign != 0.0 && !points.is_empty() {
         // The short way round doubles back towards a straight part: go the far way.
-        let (q1, q2) = (length.1[0], length.1[length.1.len() - 1]);
-        if unit(p1 - r1).dot(&unit(q1 - r1)) > 0.0 || unit(p2 - r2).dot(&unit(q2 - r2)) > 0.0 {
-            length = surface_length(&a, factor, &normal, offset, &r1, &r2, true);
+        let (q1, q2) = (points[0], points[points.len() - 1]);
+        if unit(p1 - r1).dot(&unit(q1 - r1)).v() > 0.0 || unit(p2 - r2).dot(&unit(q2 - r2)).v() > 0.0 {
+            length = surface_length(&a, factor, &normal, offset, &r1, &r2, true).0;
         }
     }
-    EllipsoidWrap::Wrapped { r1: r1 / factor, r2: r2 / factor, length: length.0 / factor }
+    EllipsoidWrap::Wrapped { r1: r1.s(1.0 / factor), r2: r2.s(1.0 / factor), length: length / factor }
 }
 
 /// The tangent point from `p` to the ellipsoid within the plane `n·x + δ = 0`, from the guess
@@ -227,117 +206,157 @@ pub fn wrap(radii: [f64; 3], method: WrapMethod, quadrant: Quadrant, p1: Vector3
 /// and the tangent plane at `r` holding both `r` and `p`), in the unknowns `r` and the tangent
 /// plane's offset `d`. Its trial steps accumulate and its last increment is undone at the end;
 /// the result depends on that, so it is kept.
-fn tangent_point(a: &Vector3<f64>, n: &Vector3<f64>, delta: f64, level_p: f64, mut r: Vector3<f64>, p: &Vector3<f64>) -> Vector3<f64> {
-    if level_p.abs() < 1e-4 {
+fn tangent_point<T: Real>(a: &V3<T>, n: &V3<T>, delta: T, level_p: T, mut r: V3<T>, p: &V3<T>) -> V3<T> {
+    if level_p.v().abs() < 1e-4 {
         return *p;
     }
     let a2 = a.component_mul(a);
-    let residuals = |r: &Vector3<f64>, d: f64| {
-        let g = (r * 2.0).component_div(&a2);
-        Vector4::new(n.dot(r) + delta, level(a, r), g.dot(r) + d, g.dot(p) + d)
+    let residuals = |r: &V3<T>, d: T| {
+        let g = r.s(2.0).component_div(&a2);
+        [n.dot(r) + delta, level(a, r), g.dot(r) + d, g.dot(p) + d]
     };
+    let squared = |e: &[T; 4]| e[0] * e[0] + e[1] * e[1] + e[2] * e[2] + e[3] * e[3];
     let mut alpha = 0.01;
-    let mut d = -((r * 2.0).component_div(&a2)).dot(&r);
+    let mut d = -(r.s(2.0).component_div(&a2)).dot(&r);
     let mut e = residuals(&r, d);
-    let mut s = e.norm_squared();
+    let mut s = squared(&e);
     let mut s_old = s;
     let mut iterations = 0;
-    while s > 1e-8 && iterations < 50 {
+    while s.v() > 1e-8 && iterations < 50 {
         iterations += 1;
-        let mut m = Matrix4::zeros();
+        // m[k][j]: derivative of residual j with respect to unknown k (r_x, r_y, r_z, d).
+        let mut m = [[T::c(0.0); 4]; 4];
         for k in 0..3 {
-            m[(k, 0)] = n[k];
-            m[(k, 1)] = 2.0 * r[k] / a2[k];
-            m[(k, 2)] = 2.0 * (2.0 * r[k]) / a2[k];
-            m[(k, 3)] = 2.0 * p[k] / a2[k];
+            m[k][0] = n[k];
+            m[k][1] = r[k] * 2.0 / a2[k];
+            m[k][2] = r[k] * 2.0 * 2.0 / a2[k];
+            m[k][3] = p[k] * 2.0 / a2[k];
         }
-        m[(3, 2)] = 1.0;
-        m[(3, 3)] = 1.0;
-        let pc = unit(p - r).dot(&unit(*p));
-        let damp = if pc > 0.1 { 1.0 - pc.powi(100) } else { 1.0 };
-        let gradient = -(m * e);
-        let mut h = m * m.transpose();
-        let diagonal = h.diagonal();
-        let mut step = Vector4::zeros();
-        let mut j = 0;
-        while s >= s_old && j < 1000 {
-            for i in 0..4 {
-                h[(i, i)] = diagonal[i] * (1.0 + alpha);
+        m[3][2] = T::c(1.0);
+        m[3][3] = T::c(1.0);
+        let pc = unit(*p - r).dot(&unit(*p));
+        let damp = if pc.v() > 0.1 { -pc.powi(100) + 1.0 } else { T::c(1.0) };
+        let mut gradient = [T::c(0.0); 4];
+        let mut h = [[T::c(0.0); 4]; 4];
+        for i in 0..4 {
+            for j in 0..4 {
+                gradient[i] -= m[i][j] * e[j];
+                for k in 0..4 {
+                    h[i][j] += m[i][k] * m[j][k];
+                }
             }
-            step = match h.try_inverse() {
-                Some(inverse) => inverse * gradient * (damp / 16.0),
-                None => Vector4::zeros(),
+        }
+        let diagonal = [h[0][0], h[1][1], h[2][2], h[3][3]];
+        let mut step = [T::c(0.0); 4];
+        let mut j = 0;
+        while s.v() >= s_old.v() && j < 1000 {
+            for i in 0..4 {
+                h[i][i] = diagonal[i] * (1.0 + alpha);
+            }
+            step = match solve4(h, gradient) {
+                Some(x) => x.map(|v| v * damp / 16.0),
+                None => [T::c(0.0); 4],
             };
-            r += step.xyz();
+            r += V3::new(step[0], step[1], step[2]);
             d += step[3];
             e = residuals(&r, d);
             s_old = s;
-            s = e.norm_squared();
+            s = squared(&e);
             alpha *= 4.0;
             j += 1;
         }
         alpha /= 8.0;
         let mut f = 0.5;
         j = 0;
-        while s <= s_old && j < 1000 {
+        while s.v() <= s_old.v() && j < 1000 {
             f *= 2.0;
-            r += step.xyz() * f;
+            r += V3::new(step[0], step[1], step[2]).s(f);
             d += step[3] * f;
             e = residuals(&r, d);
             s_old = s;
-            s = e.norm_squared();
+            s = squared(&e);
             j += 1;
         }
-        r -= step.xyz() * f;
+        r -= V3::new(step[0], step[1], step[2]).s(f);
         d -= step[3] * f;
         e = residuals(&r, d);
-        s = e.norm_squared();
+        s = squared(&e);
         s_old = s;
     }
     r
+}
+
+/// Solves the 4×4 system `h·x = b` by Gaussian elimination with partial pivoting.
+fn solve4<T: Real>(mut h: [[T; 4]; 4], mut b: [T; 4]) -> Option<[T; 4]> {
+    for col in 0..4 {
+        let pivot = (col..4).max_by(|&i, &j| h[i][col].v().abs().total_cmp(&h[j][col].v().abs()))?;
+        if h[pivot][col].v() == 0.0 || !h[pivot][col].v().is_finite() {
+            return None;
+        }
+        h.swap(col, pivot);
+        b.swap(col, pivot);
+        for row in col + 1..4 {
+            let factor = h[row][col] / h[col][col];
+            for k in col..4 {
+                let value = h[col][k];
+                h[row][k] -= factor * value;
+            }
+            let value = b[col];
+            b[row] -= factor * value;
+        }
+    }
+    let mut x = [T::c(0.0); 4];
+    for row in (0..4).rev() {
+        let mut sum = b[row];
+        for k in row + 1..4 {
+            sum -= h[row][k] * x[k];
+        }
+        x[row] = sum / h[row][row];
+    }
+    Some(x)
 }
 
 /// Length (normalised) of the polyline over the ellipse cut by the plane from `r1` to `r2`,
 /// the short way or (`far`) the long way, and its interior points. Segments are about 1 mm in
 /// model units, at most 499: their number decides the polyline's length to ~1e-6 m, so it is
 /// computed exactly as OpenSim does.
-fn surface_length(a: &Vector3<f64>, factor: f64, n: &Vector3<f64>, delta: f64, r1: &Vector3<f64>, r2: &Vector3<f64>, far: bool) -> (f64, Vec<Vector3<f64>>) {
-    let chord = (r1 - r2).norm() / factor;
+fn surface_length<T: Real>(a: &V3<T>, factor: f64, n: &V3<T>, delta: T, r1: &V3<T>, r2: &V3<T>, far: bool) -> (T, Vec<V3<T>>) {
+    let chord = (*r1 - *r2).norm().v() / factor;
     if chord < SEGMENT_LENGTH {
-        return ((r1 - r2).norm(), Vec::new());
+        return ((*r1 - *r2).norm(), Vec::new());
     }
     let segments = ((chord / SEGMENT_LENGTH) as usize).min(MAX_SEGMENTS);
     let mut k_axis = 0;
     for i in 1..3 {
-        if n[i].abs() > n[k_axis].abs() {
+        if n[i].v().abs() > n[k_axis].v().abs() {
             k_axis = i;
         }
     }
     // Fan centre: where coordinate axis k meets the plane.
-    let mut centre = Vector3::zeros();
+    let mut centre = V3::zeros();
     centre[k_axis] = -delta / n[k_axis];
-    let w1 = unit(r1 - centre);
-    let w2 = unit(r2 - centre);
+    let w1 = unit(*r1 - centre);
+    let w2 = unit(*r2 - centre);
     let angle = w1.dot(&w2).acos();
-    let step = if far { -(2.0 * PI - angle) / segments as f64 } else { angle / segments as f64 };
+    let step = if far { -(T::c(2.0 * PI) - angle) / segments as f64 } else { angle / segments as f64 };
     let z = unit(w1.cross(&w2));
     let y = z.cross(&w1);
     let mut points = Vec::with_capacity(segments.saturating_sub(1));
     let mut previous = *r1;
-    let mut length = 0.0;
+    let mut length = T::c(0.0);
     let f2 = centre.component_div(a);
     for k in 1..segments {
-        let phi = k as f64 * step;
+        let phi = step * k as f64;
         let direction = w1 * phi.cos() + y * phi.sin();
         let f1 = direction.component_div(a);
-        let (qa, qb, qc) = (f1.dot(&f1), 2.0 * f1.dot(&f2), f2.dot(&f2) - 1.0);
-        let s = (-qb + (qb * qb - 4.0 * qa * qc).sqrt()) / (2.0 * qa);
+        let (qa, qb, qc) = (f1.dot(&f1), f1.dot(&f2) * 2.0, f2.dot(&f2) - 1.0);
+        let s = (-qb + (qb * qb - qa * qc * 4.0).sqrt()) / (qa * 2.0);
         let point = centre + direction * s;
         length += (point - previous).norm();
         previous = point;
         points.push(point);
     }
-    length += (r2 - previous).norm();
+    length += (*r2 - previous).norm();
     (length, points)
 }
 
@@ -347,12 +366,12 @@ fn surface_length(a: &Vector3<f64>, factor: f64, n: &Vector3<f64>, delta: f64, r
 /// planar case (the one whose other two radii sum smallest), else the general 3-D case, whose
 /// Newton iteration returns `fallback` if it does not converge in 64 steps, as OpenSim leaves
 /// its output untouched then.
-pub fn closest_point(a: &Vector3<f64>, p: &Vector3<f64>, forced_axis: Option<usize>, fallback: Vector3<f64>) -> Vector3<f64> {
+pub fn closest_point<T: Real>(a: &V3<T>, p: &V3<T>, forced_axis: Option<usize>, fallback: V3<T>) -> V3<T> {
     let axis = forced_axis.or_else(|| {
         let mut chosen: Option<(usize, f64)> = None;
         for i in 0..3 {
             if near_zero(p[i]) {
-                let sum = a[(i + 1) % 3] + a[(i + 2) % 3];
+                let sum = a[(i + 1) % 3].v() + a[(i + 2) % 3].v();
                 if chosen.is_none_or(|(_, best)| sum < best) {
                     chosen = Some((i, sum));
                 }
@@ -363,33 +382,34 @@ pub fn closest_point(a: &Vector3<f64>, p: &Vector3<f64>, forced_axis: Option<usi
     match axis {
         Some(0) => {
             let (y, z) = closest_on_ellipse(a[1], a[2], p.y, p.z);
-            Vector3::new(p.x, y, z)
+            V3::new(p.x, y, z)
         }
         Some(1) => {
             let (z, x) = closest_on_ellipse(a[2], a[0], p.z, p.x);
-            Vector3::new(x, p.y, z)
+            V3::new(x, p.y, z)
         }
         Some(_) => {
             let (x, y) = closest_on_ellipse(a[0], a[1], p.x, p.y);
-            Vector3::new(x, y, p.z)
+            V3::new(x, y, p.z)
         }
         None => {
             let (u, v, w) = (p.x, p.y, p.z);
             let (a0, a1, a2) = (a.x * a.x, a.y * a.y, a.z * a.z);
-            let inside = (u / a.x).powi(2) + (v / a.y).powi(2) + (w / a.z).powi(2) < 1.0;
-            let mut t = if inside { 0.0 } else { a.x.max(a.y).max(a.z) * p.norm() };
+            let inside = ((u / a.x).powi(2) + (v / a.y).powi(2) + (w / a.z).powi(2)).v() < 1.0;
+            let largest = if a.x.v() >= a.y.v() && a.x.v() >= a.z.v() { a.x } else if a.y.v() >= a.z.v() { a.y } else { a.z };
+            let mut t = if inside { T::c(0.0) } else { largest * p.norm() };
             for _ in 0..64 {
                 let (pp, qq, rr) = (t + a0, t + a1, t + a2);
                 let f = (pp * qq * rr).powi(2) - a0 * u * u * (qq * rr).powi(2) - a1 * v * v * (pp * rr).powi(2)
                     - a2 * w * w * (pp * qq).powi(2);
-                if f.abs() < 1e-9 {
-                    return Vector3::new(a0 * u / pp, a1 * v / qq, a2 * w / rr);
+                if f.v().abs() < 1e-9 {
+                    return V3::new(a0 * u / pp, a1 * v / qq, a2 * w / rr);
                 }
-                let df = 2.0
-                    * (pp * qq * rr * (qq * rr + pp * rr + pp * qq)
-                        - a0 * u * u * qq * rr * (qq + rr)
-                        - a1 * v * v * pp * rr * (pp + rr)
-                        - a2 * w * w * pp * qq * (pp + qq));
+                let df = (pp * qq * rr * (qq * rr + pp * rr + pp * qq)
+                    - a0 * u * u * qq * rr * (qq + rr)
+                    - a1 * v * v * pp * rr * (pp + rr)
+                    - a2 * w * w * pp * qq * (pp + qq))
+                    * 2.0;
                 t -= f / df;
             }
             fallback
@@ -398,37 +418,38 @@ pub fn closest_point(a: &Vector3<f64>, p: &Vector3<f64>, forced_axis: Option<usi
 }
 
 /// Closest point to `(u, v)` on the ellipse `(x/α)² + (y/β)² = 1`.
-fn closest_on_ellipse(alpha: f64, beta: f64, u: f64, v: f64) -> (f64, f64) {
+fn closest_on_ellipse<T: Real>(alpha: T, beta: T, u: T, v: T) -> (T, T) {
     let (zero_u, zero_v) = (near_zero(u), near_zero(v));
+    let (al, be) = (alpha.v(), beta.v());
     if zero_u && zero_v {
-        return if alpha < beta { (if u < 0.0 { -alpha } else { alpha }, v) } else { (u, if v < 0.0 { -beta } else { beta }) };
+        return if al < be { (if u.v() < 0.0 { -alpha } else { alpha }, v) } else { (u, if v.v() < 0.0 { -beta } else { beta }) };
     }
     if zero_u {
-        if alpha >= beta || v.abs() >= beta - alpha * alpha / beta {
-            return (u, if v >= 0.0 { beta } else { -beta });
+        if al >= be || v.v().abs() >= be - al * al / be {
+            return (u, if v.v() >= 0.0 { beta } else { -beta });
         }
         let y = beta * beta * v / (beta * beta - alpha * alpha);
-        return (alpha * (1.0 - (y / beta).powi(2)).abs().sqrt(), y);
+        return (alpha * (-(y / beta).powi(2) + 1.0).abs().sqrt(), y);
     }
     if zero_v {
-        if beta >= alpha || u.abs() >= alpha - beta * beta / alpha {
-            return (if u >= 0.0 { alpha } else { -alpha }, v);
+        if be >= al || u.v().abs() >= al - be * be / al {
+            return (if u.v() >= 0.0 { alpha } else { -alpha }, v);
         }
         let x = alpha * alpha * u / (alpha * alpha - beta * beta);
-        return (x, beta * (1.0 - (x / alpha).powi(2)).abs().sqrt());
+        return (x, beta * (-(x / alpha).powi(2) + 1.0).abs().sqrt());
     }
     let (a2, b2) = (alpha * alpha, beta * beta);
-    let inside = (u / alpha).powi(2) + (v / beta).powi(2) < 1.0;
-    let mut t = if inside { 0.0 } else { alpha.max(beta) * (u * u + v * v).sqrt() };
+    let inside = ((u / alpha).powi(2) + (v / beta).powi(2)).v() < 1.0;
+    let mut t = if inside { T::c(0.0) } else { (if al >= be { alpha } else { beta }) * (u * u + v * v).sqrt() };
     let (mut pp, mut qq) = (t + a2, t + b2);
     for _ in 0..64 {
         pp = t + a2;
         qq = t + b2;
         let f = (pp * qq).powi(2) - a2 * u * u * qq * qq - b2 * v * v * pp * pp;
-        if f.abs() < 1e-9 {
+        if f.v().abs() < 1e-9 {
             break;
         }
-        let df = 2.0 * (pp * qq * (pp + qq) - a2 * u * u * qq - b2 * v * v * pp);
+        let df = (pp * qq * (pp + qq) - a2 * u * u * qq - b2 * v * v * pp) * 2.0;
         t -= f / df;
     }
     (a2 * u / pp, b2 * v / qq)
@@ -439,7 +460,7 @@ mod tests {
     use super::*;
 
     fn check(radii: [f64; 3], method: WrapMethod, quadrant: Quadrant, p1: [f64; 3], p2: [f64; 3], total: f64, surface: f64) {
-        let (p1, p2) = (Vector3::from(p1), Vector3::from(p2));
+        let (p1, p2) = (V3::<f64>::c(p1[0], p1[1], p1[2]), V3::c(p2[0], p2[1], p2[2]));
         let EllipsoidWrap::Wrapped { r1, r2, length } = wrap(radii, method, quadrant, p1, p2) else {
             panic!("expected a wrap");
         };

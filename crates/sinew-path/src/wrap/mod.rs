@@ -6,10 +6,12 @@ pub mod apply;
 pub mod cylinder;
 pub mod ellipsoid;
 mod geometry;
+pub mod real;
 pub mod sphere;
 pub mod torus;
 
-use nalgebra::{Isometry3, Point3, Vector3};
+use nalgebra::Isometry3;
+use real::{Real, V3};
 use sinew_model::{Quadrant, WrapMethod, WrapShape, WrapSurface};
 
 /// A wrap surface compiled for evaluation.
@@ -29,35 +31,43 @@ pub struct Surface {
 
 /// Tangent points (surface frame) and the length over the surface between them.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Tangents {
+pub struct Tangents<T> {
     /// Where the path from the segment's first point meets the surface.
-    pub r1: Vector3<f64>,
+    pub r1: V3<T>,
     /// Where it leaves the surface towards the second point.
-    pub r2: Vector3<f64>,
+    pub r2: V3<T>,
     /// Length over the surface.
-    pub arc: f64,
+    pub arc: T,
 }
 
 /// What wrapping one segment over one surface gives, with OpenSim's return codes.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub enum Outcome {
+pub enum Outcome<T> {
     /// No wrap.
     NoWrap,
     /// An endpoint is inside the surface; the segment stays straight.
     Inside,
     /// An optional wrap (`None`: OpenSim reports one it cannot use).
-    Wrapped(Option<Tangents>),
+    Wrapped(Option<Tangents<T>>),
     /// A compulsory wrap.
-    Mandatory(Tangents),
+    Mandatory(Tangents<T>),
 }
 
-impl Outcome {
+impl<T> Outcome<T> {
     fn code(&self) -> apply::Code {
         match self {
             Outcome::NoWrap => apply::Code::NoWrap,
             Outcome::Inside => apply::Code::Inside,
             Outcome::Wrapped(_) => apply::Code::Wrapped,
             Outcome::Mandatory(_) => apply::Code::Mandatory,
+        }
+    }
+
+    /// The tangent points of a usable wrap.
+    pub fn tangents(&self) -> Option<&Tangents<T>> {
+        match self {
+            Outcome::Wrapped(Some(t)) | Outcome::Mandatory(t) => Some(t),
+            _ => None,
         }
     }
 }
@@ -87,12 +97,10 @@ impl Surface {
         }
     }
 
-    /// Wraps the segment `a`–`b` (ground) over this surface, whose frame is at `pose` in
-    /// ground. `single_wrap`: the path has exactly one wrap assignment (OpenSim's cylinder and
-    /// torus adjust tangent heights otherwise). Tangent points come back in the surface frame.
-    pub fn wrap_segment(&self, pose: &Isometry3<f64>, a: &Vector3<f64>, b: &Vector3<f64>, method: WrapMethod, single_wrap: bool) -> Outcome {
-        let p1 = pose.inverse_transform_point(&Point3::from(*a)).coords;
-        let p2 = pose.inverse_transform_point(&Point3::from(*b)).coords;
+    /// Wraps the segment `p1`–`p2`, given in the surface's own frame, over this surface.
+    /// `single_wrap`: the path has exactly one wrap assignment (OpenSim's cylinder and torus
+    /// adjust tangent heights otherwise). Tangent points come back in the surface frame.
+    pub fn wrap_local<T: Real>(&self, p1: V3<T>, p2: V3<T>, method: WrapMethod, single_wrap: bool) -> Outcome<T> {
         let constraint = quadrant_constraint(self.quadrant);
         match &self.shape {
             WrapShape::Sphere { radius } => match sphere::wrap(*radius, constraint, &p1, &p2) {

@@ -9,71 +9,66 @@
 
 use super::cylinder::{self, CylinderWrap};
 use super::geometry::{sign, unit};
-use nalgebra::{Matrix3, Vector3};
+use super::real::{Real, V3};
 use sinew_model::Quadrant;
 
 /// Half-length of the cylinder OpenSim places through the centre-circle point.
 const LOCAL_HALF_LENGTH: f64 = 5000.0;
 
-/// Wraps `p1`–`p2` (torus frame) over the torus of tube radius `inner_radius` and centre-circle
-/// radius `outer_radius` (OpenSim's names). `single_wrap`: the path has one wrap assignment.
-pub fn wrap(inner_radius: f64, outer_radius: f64, quadrant: Quadrant, p1: &Vector3<f64>, p2: &Vector3<f64>, single_wrap: bool) -> TorusOutcome {
-    let Some(c) = centre_circle_point(outer_radius, quadrant, p1, p2) else {
-        return TorusOutcome::NoWrap;
-    };
-    let x = unit(-c);
-    let y = Vector3::new(0.0, 0.0, -1.0);
-    let z = x.cross(&y);
-    let m = Matrix3::from_rows(&[x.transpose(), y.transpose(), z.transpose()]);
-    let q1 = m * (p1 - c);
-    let q2 = m * (p2 - c);
-    let Ok(local) = cylinder::wrap(inner_radius, LOCAL_HALF_LENGTH, (0, 1.0), &q1, &q2, single_wrap) else {
-        return TorusOutcome::Rejected;
-    };
-    let back = |r: Vector3<f64>| m.transpose() * r + c;
-    TorusOutcome::Wrapped(CylinderWrap { r1: back(local.r1), r2: back(local.r2), ..local })
-}
-
 /// Outcome of wrapping a segment over a torus.
 #[derive(Clone, Copy, Debug, PartialEq)]
-pub enum TorusOutcome {
+pub enum TorusOutcome<T> {
     /// No point of the line qualifies under the quadrant.
     NoWrap,
     /// The local cylinder does not wrap (OpenSim still reports a wrap, which it never uses).
     Rejected,
     /// Tangent points (torus frame) and arc.
-    Wrapped(CylinderWrap),
+    Wrapped(CylinderWrap<T>),
+}
+
+/// Wraps `p1`–`p2` (torus frame) over the torus of tube radius `inner_radius` and centre-circle
+/// radius `outer_radius` (OpenSim's names). `single_wrap`: the path has one wrap assignment.
+pub fn wrap<T: Real>(inner_radius: f64, outer_radius: f64, quadrant: Quadrant, p1: &V3<T>, p2: &V3<T>, single_wrap: bool) -> TorusOutcome<T> {
+    let Some(c) = centre_circle_point(outer_radius, quadrant, p1, p2) else {
+        return TorusOutcome::NoWrap;
+    };
+    // Local cylinder frame: rows x (towards the torus axis), y = −z of the torus, z = x × y.
+    let x = unit(-c);
+    let y = V3::c(0.0, 0.0, -1.0);
+    let z = x.cross(&y);
+    let to_local = |p: &V3<T>| {
+        let d = *p - c;
+        V3::new(x.dot(&d), y.dot(&d), z.dot(&d))
+    };
+    let (q1, q2) = (to_local(p1), to_local(p2));
+    let Ok(local) = cylinder::wrap(inner_radius, LOCAL_HALF_LENGTH, (0, 1.0), &q1, &q2, single_wrap) else {
+        return TorusOutcome::Rejected;
+    };
+    let back = |r: V3<T>| x * r.x + y * r.y + z * r.z + c;
+    TorusOutcome::Wrapped(CylinderWrap { r1: back(local.r1), r2: back(local.r2), ..local })
 }
 
 /// The point of the centre circle (radius `radius`, z = 0) that OpenSim wraps about: from each
 /// end of the line, a search for the line point stationary in its distance to a circle (of
 /// twice the radius, as OpenSim's residual has it), then the nearer of the two (or the one on
 /// the quadrant's side), projected radially onto the circle.
-fn centre_circle_point(radius: f64, quadrant: Quadrant, p1: &Vector3<f64>, p2: &Vector3<f64>) -> Option<Vector3<f64>> {
-    let search = |a: &Vector3<f64>, b: &Vector3<f64>| {
-        let n = (b - a) / (b - a).norm();
-        let k2 = 2.0 * a.dot(&n);
+fn centre_circle_point<T: Real>(radius: f64, quadrant: Quadrant, p1: &V3<T>, p2: &V3<T>) -> Option<V3<T>> {
+    let search = |a: &V3<T>, b: &V3<T>| {
+        let n = (*b - *a) / (*b - *a).norm();
+        let k2 = a.dot(&n) * 2.0;
         let k3 = a.x * n.x + a.y * n.y;
         let k4 = n.x * n.x + n.y * n.y;
         let k5 = a.x * a.x + a.y * a.y;
-        let residual = |u: f64| (k2 + 2.0 * u) - (2.0 * radius) * (2.0 * k4 * u + 2.0 * k3) / (u * u * k4 + 2.0 * k3 * u + k5).sqrt();
+        let residual = |u: T| (k2 + u * 2.0) - (k4 * u * 2.0 + k3 * 2.0) * (2.0 * radius) / (u * u * k4 + k3 * u * 2.0 + k5).sqrt();
         let u = lmdif_1d(residual);
-        let point = a + n * u;
+        let point = *a + n * u;
         let planar = (point.x * point.x + point.y * point.y).sqrt();
-        let distance = (point.norm_squared() + radius * radius - 2.0 * radius * planar).sqrt();
-        (point, distance)
+        let distance = (point.norm_squared() + radius * radius - planar * (2.0 * radius)).sqrt();
+        (point, distance.v())
     };
     let (a1, d1) = search(p1, p2);
     let (a2, d2) = search(p2, p1);
-    let (axis, side) = match quadrant {
-        Quadrant::All => (0, 0.0),
-        Quadrant::PosX => (0, 1.0),
-        Quadrant::NegX => (0, -1.0),
-        Quadrant::PosY => (1, 1.0),
-        Quadrant::NegY => (1, -1.0),
-        Quadrant::PosZ => (2, 1.0),
-        Quadrant::NegZ => (2, -1.0),
-    };
+    let (axis, side) = super::quadrant_constraint(quadrant);
     let chosen = if side == 0.0 {
         if d1 < d2 { a1 } else { a2 }
     } else {
@@ -85,146 +80,161 @@ fn centre_circle_point(radius: f64, quadrant: Quadrant, p1: &Vector3<f64>, p2: &
         }
     };
     let planar = (chosen.x * chosen.x + chosen.y * chosen.y).sqrt();
-    Some(Vector3::new(chosen.x * radius / planar, chosen.y * radius / planar, 0.0))
+    Some(V3::new(chosen.x * radius / planar, chosen.y * radius / planar, T::c(0.0)))
 }
 
 /// MINPACK's `lmdif` for one residual in one unknown, started at 0, as OpenSim calls it
 /// (ftol = xtol = 1e-4, gtol = 0, at most 500 evaluations, scaling on, step bound factor 0.2)
 /// with OpenSim's changes: a forward-difference Jacobian with an absolute step of 1e-5 not
 /// counted as evaluations, and a first step bound of 0.2. For one unknown the QR factorisation
-/// and the Levenberg-Marquardt parameter search reduce to the scalar steps below.
-fn lmdif_1d(g: impl Fn(f64) -> f64) -> f64 {
+/// and the Levenberg-Marquardt parameter search reduce to the scalar steps below. Branches
+/// follow the values; with dual numbers the derivatives follow the iterates.
+fn lmdif_1d<T: Real>(g: impl Fn(T) -> T) -> T {
     const H: f64 = 1e-5;
     const FACTOR: f64 = 0.2;
     const TOLERANCE: f64 = 1e-4;
     const MAX_EVALUATIONS: usize = 500;
     const EPSILON: f64 = 1.2e-16;
     const TINY: f64 = 1e-38;
-    let mut x = 0.0;
+    let mut x = T::c(0.0);
     let mut f = g(x);
     let mut evaluations = 1;
     let mut f_norm = f.abs();
-    let mut lambda: f64 = 0.0;
+    let mut lambda = T::c(0.0);
     let mut first = true;
-    let mut x_norm = 0.0;
-    let mut scale = 1.0;
-    let mut delta = FACTOR;
+    let mut x_norm = T::c(0.0);
+    let mut scale = T::c(1.0);
+    let mut delta = T::c(FACTOR);
     loop {
         let jacobian = (g(x + H) - f) / H;
         if first {
-            scale = if jacobian == 0.0 { 1.0 } else { jacobian.abs() };
+            scale = if jacobian.v() == 0.0 { T::c(1.0) } else { jacobian.abs() };
             x_norm = (scale * x).abs();
-            delta = FACTOR * x_norm;
-            if delta.abs() <= 1e-4 {
-                delta = FACTOR;
+            delta = x_norm * FACTOR;
+            if delta.v().abs() <= 1e-4 {
+                delta = T::c(FACTOR);
             }
         }
-        if f == 0.0 || jacobian == 0.0 {
+        if f.v() == 0.0 || jacobian.v() == 0.0 {
             return x;
         }
-        scale = scale.max(jacobian.abs());
+        if jacobian.abs().v() > scale.v() {
+            scale = jacobian.abs();
+        }
         let r = -jacobian;
         let b = -f;
         loop {
             // The step for the current trust region (lmpar).
             let mut s = b / r;
             let mut phi = (scale * s).abs() - delta;
-            if phi <= 0.1 * delta {
-                lambda = 0.0;
+            if phi.v() <= 0.1 * delta.v() {
+                lambda = T::c(0.0);
             } else {
                 let w = scale / r.abs();
                 let mut low = ((phi / delta) / w) / w;
                 let gradient = (r * b).abs() / scale;
                 let mut high = gradient / delta;
-                if high == 0.0 {
-                    high = TINY / delta.min(0.1);
+                if high.v() == 0.0 {
+                    high = T::c(TINY / delta.v().min(0.1));
                 }
-                lambda = lambda.max(low).min(high);
-                if lambda == 0.0 {
+                if low.v() > lambda.v() {
+                    lambda = low;
+                }
+                if high.v() < lambda.v() {
+                    lambda = high;
+                }
+                if lambda.v() == 0.0 {
                     lambda = gradient / (scale * s).abs();
                 }
                 let mut iterations = 0;
                 loop {
                     iterations += 1;
-                    if lambda == 0.0 {
-                        lambda = TINY.max(0.001 * high);
+                    if lambda.v() == 0.0 {
+                        lambda = if TINY > 0.001 * high.v() { T::c(TINY) } else { high * 0.001 };
                     }
                     let sigma = lambda.sqrt() * scale;
-                    let (cs, sn) = if r.abs() < sigma.abs() {
+                    let (cs, sn) = if r.v().abs() < sigma.v().abs() {
                         let ct = r / sigma;
-                        let sn = 0.5 / (0.25 + 0.25 * ct * ct).sqrt();
+                        let sn = T::c(0.5) / (ct * ct * 0.25 + 0.25).sqrt();
                         (sn * ct, sn)
                     } else {
                         let tn = sigma / r;
-                        let cs = 0.5 / (0.25 + 0.25 * tn * tn).sqrt();
+                        let cs = T::c(0.5) / (tn * tn * 0.25 + 0.25).sqrt();
                         (cs, cs * tn)
                     };
                     let r2 = cs * r + sn * sigma;
                     let b2 = cs * b;
-                    s = if r2 == 0.0 { 0.0 } else { b2 / r2 };
+                    s = if r2.v() == 0.0 { T::c(0.0) } else { b2 / r2 };
                     let phi_old = phi;
                     phi = (scale * s).abs() - delta;
-                    if phi.abs() <= 0.1 * delta || (low == 0.0 && phi <= phi_old && phi_old < 0.0) || iterations == 10 {
+                    if phi.v().abs() <= 0.1 * delta.v()
+                        || (low.v() == 0.0 && phi.v() <= phi_old.v() && phi_old.v() < 0.0)
+                        || iterations == 10
+                    {
                         break;
                     }
-                    let v = (scale * ((scale * s) / (scale * s).abs())) / r2;
+                    let ds = scale * s;
+                    let v = (scale * (ds / ds.abs())) / r2;
                     let correction = ((phi / delta) / v.abs()) / v.abs();
-                    if phi > 0.0 {
-                        low = low.max(lambda);
+                    if phi.v() > 0.0 && lambda.v() > low.v() {
+                        low = lambda;
                     }
-                    if phi < 0.0 {
-                        high = high.min(lambda);
+                    if phi.v() < 0.0 && lambda.v() < high.v() {
+                        high = lambda;
                     }
-                    lambda = low.max(lambda + correction);
+                    let next = lambda + correction;
+                    lambda = if low.v() > next.v() { low } else { next };
                 }
             }
             // Try the step.
             let p = -s;
             let x_trial = x + p;
             let p_norm = (scale * p).abs();
-            if first {
-                delta = delta.min(p_norm);
+            if first && p_norm.v() < delta.v() {
+                delta = p_norm;
             }
             let f_trial = g(x_trial);
             evaluations += 1;
             let f_trial_norm = f_trial.abs();
-            let actual = if 0.1 * f_trial_norm < f_norm { 1.0 - (f_trial_norm / f_norm).powi(2) } else { -1.0 };
+            let actual = if 0.1 * f_trial_norm.v() < f_norm.v() { T::c(1.0) - (f_trial_norm / f_norm).powi(2) } else { T::c(-1.0) };
             let t1 = (r * p).abs() / f_norm;
             let t2 = (lambda.sqrt() * p_norm) / f_norm;
             let predicted = t1 * t1 + t2 * t2 / 0.5;
             let directional = -(t1 * t1 + t2 * t2);
-            let ratio = if predicted != 0.0 { actual / predicted } else { 0.0 };
-            if ratio <= 0.25 {
-                let mut mu = if actual >= 0.0 { 0.5 } else { 0.5 * directional / (directional + 0.5 * actual) };
-                if 0.1 * f_trial_norm >= f_norm || mu < 0.1 {
-                    mu = 0.1;
+            let ratio = if predicted.v() != 0.0 { actual / predicted } else { T::c(0.0) };
+            if ratio.v() <= 0.25 {
+                let mut mu = if actual.v() >= 0.0 { T::c(0.5) } else { directional * 0.5 / (directional + actual * 0.5) };
+                if 0.1 * f_trial_norm.v() >= f_norm.v() || mu.v() < 0.1 {
+                    mu = T::c(0.1);
                 }
-                delta = mu * delta.min(p_norm / 0.1);
+                let bound = p_norm / 0.1;
+                delta = mu * if delta.v() < bound.v() { delta } else { bound };
                 lambda /= mu;
-            } else if lambda == 0.0 || ratio >= 0.75 {
+            } else if lambda.v() == 0.0 || ratio.v() >= 0.75 {
                 delta = p_norm / 0.5;
                 lambda *= 0.5;
             }
-            if ratio >= 1e-4 {
+            if ratio.v() >= 1e-4 {
                 x = x_trial;
                 f = f_trial;
                 f_norm = f_trial_norm;
                 x_norm = (scale * x).abs();
                 first = false;
             }
-            if (actual.abs() <= TOLERANCE && predicted <= TOLERANCE && 0.5 * ratio <= 1.0) || delta <= TOLERANCE * x_norm {
+            let (a, pr, ra) = (actual.v(), predicted.v(), ratio.v());
+            if (a.abs() <= TOLERANCE && pr <= TOLERANCE && 0.5 * ra <= 1.0) || delta.v() <= TOLERANCE * x_norm.v() {
                 return x;
             }
             if evaluations >= MAX_EVALUATIONS {
                 return x;
             }
-            if actual.abs() <= EPSILON && predicted <= EPSILON && 0.5 * ratio <= 1.0 {
+            if a.abs() <= EPSILON && pr <= EPSILON && 0.5 * ra <= 1.0 {
                 return x;
             }
-            if delta <= EPSILON * x_norm {
+            if delta.v() <= EPSILON * x_norm.v() {
                 return x;
             }
-            if ratio >= 1e-4 {
+            if ra >= 1e-4 {
                 break; // new Jacobian at the new x
             }
         }
@@ -234,6 +244,7 @@ fn lmdif_1d(g: impl Fn(f64) -> f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use nalgebra::Vector3;
 
     fn quadrant(q: &str) -> Quadrant {
         match q {
@@ -251,8 +262,8 @@ mod tests {
     fn length(c: &(&str, [f64; 3], [f64; 3], f64, f64, bool)) -> f64 {
         let (q, p1, p2, inner, outer, single) = *c;
         let (p1, p2) = (Vector3::from(p1), Vector3::from(p2));
-        match wrap(inner, outer, quadrant(q), &p1, &p2, single) {
-            TorusOutcome::Wrapped(w) => (p1 - w.r1).norm() + w.arc + (w.r2 - p2).norm(),
+        match wrap::<f64>(inner, outer, quadrant(q), &V3::from_value(&p1), &V3::from_value(&p2), single) {
+            TorusOutcome::Wrapped(w) => (p1 - w.r1.value()).norm() + w.arc + (w.r2.value() - p2).norm(),
             _ => (p1 - p2).norm(),
         }
     }
