@@ -118,3 +118,65 @@ fn lengths_and_moment_arms_match_opensim_over_the_sweeps() {
     println!("excepted (fd_kink = 1): {}", kinks.join("; "));
     assert!(failures.is_empty(), "{} of {rows} rows out of tolerance:\n{}", failures.len(), failures.join("\n"));
 }
+
+#[test]
+fn moment_arm_matrix_matches_opensim_for_every_free_coordinate() {
+    // The matrix file has every muscle against all 7 free coordinates at every sweep point.
+    // It has no kink column: a row whose −dL/dq OpenSim took across a path discontinuity is
+    // recognised the same way the sweep file marks its kinks, by the length jumping within
+    // ±h (h = 1e-5 rad): sinew's own one-sided differences then disagree by more than 1 mm.
+    let shared = require_shared!();
+    let model = embedded::default_model();
+    let paths = PathSet::new(&model).unwrap();
+    let skeleton = paths.skeleton();
+    let free_names: Vec<&str> = skeleton.free_coordinates().iter().map(|&i| model.coordinates[i].name.as_str()).collect();
+    let sweeps = sweeps(&shared);
+    let mut state = skeleton.new_state();
+    let mut results = paths.new_results();
+    let mut reader = csv::Reader::from_path(shared.join("reference/mobl_arms_moment_arm_matrix.csv")).unwrap();
+    let (mut failures, mut kinks, mut rows) = (Vec::new(), Vec::new(), 0);
+    let mut worst: BTreeMap<String, (f64, String)> = BTreeMap::new();
+    for record in reader.records() {
+        let record = record.unwrap();
+        let (sweep_name, angle, muscle, coordinate) = (&record[0], record[1].parse::<f64>().unwrap(), &record[2], &record[3]);
+        let arm_ref: f64 = record[5].parse().unwrap();
+        let free = free_values(&model, &paths, &sweeps[sweep_name], angle);
+        let m = paths.names().iter().position(|n| n == muscle).unwrap();
+        let j = free_names.iter().position(|n| *n == coordinate).unwrap();
+        skeleton.update(&free, &mut state);
+        paths.evaluate(&state, m, &mut results[m]);
+        let arm = results[m].moment_arms[j];
+        let error = (arm - arm_ref).abs();
+        let at = format!("{muscle} d/d{coordinate} at {sweep_name} {angle:.1} deg");
+        rows += 1;
+        if error <= MOMENT_ARM_TOLERANCE_M {
+            let entry = worst.entry(coordinate.to_string()).or_insert((0.0, String::new()));
+            if error > entry.0 {
+                *entry = (error, at);
+            }
+            continue;
+        }
+        // One-sided differences of sinew's length, the way the kink flag is defined.
+        let h = 1e-5;
+        let mut length_at = |offset: f64| {
+            let mut q = free.clone();
+            q[j] += offset;
+            skeleton.update(&q, &mut state);
+            paths.evaluate(&state, m, &mut results[m]);
+            results[m].length
+        };
+        let (minus, centre, plus) = (length_at(-h), length_at(0.0), length_at(h));
+        let (left, right) = (-(centre - minus) / h, -(plus - centre) / h);
+        if (left - right).abs() > MOMENT_ARM_TOLERANCE_M {
+            kinks.push(format!("{at} (one-sided {left:.4} / {right:.4} m)"));
+        } else {
+            failures.push(format!("{at}: {arm:.6} vs {arm_ref:.6} m"));
+        }
+    }
+    assert_eq!(rows, 9800);
+    for (coordinate, (error, at)) in &worst {
+        println!("{coordinate:>14}: worst moment-arm error {:.4} mm ({at})", error * 1e3);
+    }
+    println!("{} rows straddle a path discontinuity: {}", kinks.len(), kinks.join("; "));
+    assert!(failures.is_empty(), "{} of {rows} rows out of tolerance:\n{}", failures.len(), failures.join("\n"));
+}

@@ -393,23 +393,34 @@ pub fn closest_point<T: Real>(a: &V3<T>, p: &V3<T>, forced_axis: Option<usize>, 
             V3::new(x, y, p.z)
         }
         None => {
-            let (u, v, w) = (p.x, p.y, p.z);
-            let (a0, a1, a2) = (a.x * a.x, a.y * a.y, a.z * a.z);
-            let inside = ((u / a.x).powi(2) + (v / a.y).powi(2) + (w / a.z).powi(2)).v() < 1.0;
-            let largest = if a.x.v() >= a.y.v() && a.x.v() >= a.z.v() { a.x } else if a.y.v() >= a.z.v() { a.y } else { a.z };
-            let mut t = if inside { T::c(0.0) } else { largest * p.norm() };
+            // Newton's iteration runs on the values; the derivatives of the root then follow
+            // from the implicit function theorem, dt = −(∂F/∂p · dp) / F'(t), which is exact
+            // at the root and costs one evaluation of F instead of an iteration in duals.
+            let (av, pv) = (a.value(), p.value());
+            let (u, v, w) = (pv.x, pv.y, pv.z);
+            let (a0, a1, a2) = (av.x * av.x, av.y * av.y, av.z * av.z);
+            let inside = (u / av.x).powi(2) + (v / av.y).powi(2) + (w / av.z).powi(2) < 1.0;
+            let mut t = if inside { 0.0 } else { av.x.max(av.y).max(av.z) * pv.norm() };
             for _ in 0..64 {
                 let (pp, qq, rr) = (t + a0, t + a1, t + a2);
                 let f = (pp * qq * rr).powi(2) - a0 * u * u * (qq * rr).powi(2) - a1 * v * v * (pp * rr).powi(2)
                     - a2 * w * w * (pp * qq).powi(2);
-                if f.v().abs() < 1e-9 {
+                let df = 2.0
+                    * (pp * qq * rr * (qq * rr + pp * rr + pp * qq)
+                        - a0 * u * u * qq * rr * (qq + rr)
+                        - a1 * v * v * pp * rr * (pp + rr)
+                        - a2 * w * w * pp * qq * (pp + qq));
+                if f.abs() < 1e-9 {
+                    let (u, v, w) = (p.x, p.y, p.z);
+                    let (a0, a1, a2) = (a.x * a.x, a.y * a.y, a.z * a.z);
+                    let tc = T::c(t);
+                    let (pp, qq, rr) = (tc + a0, tc + a1, tc + a2);
+                    let fd = (pp * qq * rr).powi(2) - a0 * u * u * (qq * rr).powi(2) - a1 * v * v * (pp * rr).powi(2)
+                        - a2 * w * w * (pp * qq).powi(2);
+                    let t = tc - (fd - T::c(fd.v())) / df;
+                    let (pp, qq, rr) = (t + a0, t + a1, t + a2);
                     return V3::new(a0 * u / pp, a1 * v / qq, a2 * w / rr);
                 }
-                let df = (pp * qq * rr * (qq * rr + pp * rr + pp * qq)
-                    - a0 * u * u * qq * rr * (qq + rr)
-                    - a1 * v * v * pp * rr * (pp + rr)
-                    - a2 * w * w * pp * qq * (pp + qq))
-                    * 2.0;
                 t -= f / df;
             }
             fallback
@@ -438,20 +449,28 @@ fn closest_on_ellipse<T: Real>(alpha: T, beta: T, u: T, v: T) -> (T, T) {
         let x = alpha * alpha * u / (alpha * alpha - beta * beta);
         return (x, beta * (-(x / alpha).powi(2) + 1.0).abs().sqrt());
     }
-    let (a2, b2) = (alpha * alpha, beta * beta);
-    let inside = ((u / alpha).powi(2) + (v / beta).powi(2)).v() < 1.0;
-    let mut t = if inside { T::c(0.0) } else { (if al >= be { alpha } else { beta }) * (u * u + v * v).sqrt() };
-    let (mut pp, mut qq) = (t + a2, t + b2);
+    // Newton on the values, then the implicit-function derivative of the root (see
+    // `closest_point`).
+    let (uv, vv) = (u.v(), v.v());
+    let (a2, b2) = (al * al, be * be);
+    let inside = (uv / al).powi(2) + (vv / be).powi(2) < 1.0;
+    let mut t = if inside { 0.0 } else { al.max(be) * (uv * uv + vv * vv).sqrt() };
+    let mut df = 1.0;
     for _ in 0..64 {
-        pp = t + a2;
-        qq = t + b2;
-        let f = (pp * qq).powi(2) - a2 * u * u * qq * qq - b2 * v * v * pp * pp;
-        if f.v().abs() < 1e-9 {
+        let (pp, qq) = (t + a2, t + b2);
+        let f = (pp * qq).powi(2) - a2 * uv * uv * qq * qq - b2 * vv * vv * pp * pp;
+        df = 2.0 * (pp * qq * (pp + qq) - a2 * uv * uv * qq - b2 * vv * vv * pp);
+        if f.abs() < 1e-9 {
             break;
         }
-        let df = (pp * qq * (pp + qq) - a2 * u * u * qq - b2 * v * v * pp) * 2.0;
         t -= f / df;
     }
+    let (a2, b2) = (alpha * alpha, beta * beta);
+    let tc = T::c(t);
+    let (pp, qq) = (tc + a2, tc + b2);
+    let f = (pp * qq).powi(2) - a2 * u * u * qq * qq - b2 * v * v * pp * pp;
+    let t = tc - (f - T::c(f.v())) / df;
+    let (pp, qq) = (t + a2, t + b2);
     (a2 * u / pp, b2 * v / qq)
 }
 
