@@ -100,7 +100,31 @@ impl Surface {
     /// Wraps the segment `p1`–`p2`, given in the surface's own frame, over this surface.
     /// `single_wrap`: the path has exactly one wrap assignment (OpenSim's cylinder and torus
     /// adjust tangent heights otherwise). Tangent points come back in the surface frame.
+    ///
+    /// Where OpenSim's algorithm yields non-finite tangent points or arc (a zero-length segment
+    /// on a torus; an ellipsoid plane cutting only a thin cap, which gives OpenSim a NaN length),
+    /// the wrap is reported unusable, so the segment stays straight: sinew never returns NaN.
     pub fn wrap_local<T: Real>(&self, p1: V3<T>, p2: V3<T>, method: WrapMethod, single_wrap: bool) -> Outcome<T> {
+        let outcome = self.wrap_shape(p1, p2, method, single_wrap);
+        let clean = |t: &Tangents<T>| {
+            let v = |p: V3<T>| V3::new(p.x.sanitized(), p.y.sanitized(), p.z.sanitized());
+            Tangents { r1: v(t.r1), r2: v(t.r2), arc: t.arc.sanitized() }
+        };
+        match outcome {
+            Outcome::Wrapped(Some(t)) | Outcome::Mandatory(t)
+                if ![t.r1.x, t.r1.y, t.r1.z, t.r2.x, t.r2.y, t.r2.z, t.arc].iter().all(|x| x.v().is_finite()) =>
+            {
+                Outcome::Wrapped(None)
+            }
+            // Finite values whose derivatives are not (a wrap going all the way round, where
+            // the arc's plane is undefined): the derivative is taken as 0 there.
+            Outcome::Wrapped(Some(t)) => Outcome::Wrapped(Some(clean(&t))),
+            Outcome::Mandatory(t) => Outcome::Mandatory(clean(&t)),
+            other => other,
+        }
+    }
+
+    fn wrap_shape<T: Real>(&self, p1: V3<T>, p2: V3<T>, method: WrapMethod, single_wrap: bool) -> Outcome<T> {
         let constraint = quadrant_constraint(self.quadrant);
         match &self.shape {
             WrapShape::Sphere { radius } => match sphere::wrap(*radius, constraint, &p1, &p2) {

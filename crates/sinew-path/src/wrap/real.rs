@@ -49,6 +49,10 @@ pub trait Real:
             self
         }
     }
+    /// The same number with any non-finite derivative replaced by 0 (identity for `f64`).
+    fn sanitized(self) -> Self {
+        self
+    }
     /// Integer power.
     fn powi(self, n: i32) -> Self {
         let mut result = Self::c(1.0);
@@ -121,15 +125,20 @@ impl<const N: usize> Real for Dual<N> {
     fn v(self) -> f64 {
         self.v
     }
+    // Where a derivative is infinite (sqrt at 0, acos and asin at ±1) the geometry is at a
+    // branch point (a path point on a surface, a tangent at the end of its range); the
+    // derivative is taken as 0 there, a one-sided choice that keeps lengths' rates finite.
     fn sqrt(self) -> Self {
         let s = self.v.sqrt();
-        self.chain(s, 0.5 / s)
+        self.chain(s, if s > 0.0 { 0.5 / s } else { 0.0 })
     }
     fn acos(self) -> Self {
-        self.chain(self.v.acos(), -1.0 / (1.0 - self.v * self.v).sqrt())
+        let c = 1.0 - self.v * self.v;
+        self.chain(self.v.acos(), if c > 0.0 { -1.0 / c.sqrt() } else { 0.0 })
     }
     fn asin(self) -> Self {
-        self.chain(self.v.asin(), 1.0 / (1.0 - self.v * self.v).sqrt())
+        let c = 1.0 - self.v * self.v;
+        self.chain(self.v.asin(), if c > 0.0 { 1.0 / c.sqrt() } else { 0.0 })
     }
     fn atan2(self, x: Self) -> Self {
         let r2 = self.v * self.v + x.v * x.v;
@@ -147,6 +156,9 @@ impl<const N: usize> Real for Dual<N> {
     }
     fn powi(self, n: i32) -> Self {
         self.chain(self.v.powi(n), n as f64 * self.v.powi(n - 1))
+    }
+    fn sanitized(self) -> Self {
+        Dual { v: self.v, d: self.d.map(|d| if d.is_finite() { d } else { 0.0 }) }
     }
 }
 
