@@ -1,0 +1,45 @@
+//! All 50 MoBL-ARMS muscle paths: kinematics (poses and Jacobians), wrapping, lengths,
+//! lengthening speeds and moment arms, at three poses in turn.
+//!
+//! `cargo bench -p sinew-path --bench paths`
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use sinew_model::embedded;
+use sinew_path::PathSet;
+use std::hint::black_box;
+
+const POSES: [[f64; 7]; 3] = [
+    [1.5708, 0.5236, 0.0, 0.0, 0.0, 0.0, 0.0],
+    [1.2, 0.9, 0.4, 1.2, 0.5, 0.1, -0.3],
+    [0.3, 1.4, -0.6, 2.0, -1.0, -0.1, 0.6],
+];
+
+fn all_paths(c: &mut Criterion) {
+    let model = embedded::default_model();
+    let paths = PathSet::new(&model).expect("the default model compiles");
+    let skeleton = paths.skeleton();
+    let mut state = skeleton.new_state();
+    let mut results = paths.new_results();
+    let speeds = [0.5, -0.3, 0.2, 1.0, -0.4, 0.1, 0.2];
+    let mut k = 0;
+    let mut group = c.benchmark_group("mobl_arms");
+    group.sample_size(20);
+    group.bench_function("kinematics", |b| {
+        b.iter(|| {
+            k += 1;
+            skeleton.update(black_box(&POSES[k % 3]), &mut state);
+        })
+    });
+    group.bench_function("50 paths: lengths, speeds, moment arms (OpenSim-exact)", |b| {
+        b.iter(|| {
+            k += 1;
+            skeleton.update(black_box(&POSES[k % 3]), &mut state);
+            paths.evaluate_all(&state, &mut results);
+            black_box(results.iter().map(|r| r.lengthening_speed(&speeds)).sum::<f64>())
+        })
+    });
+    group.finish();
+}
+
+criterion_group!(benches, all_paths);
+criterion_main!(benches);
