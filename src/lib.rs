@@ -4,8 +4,12 @@
 //! - [`model`]: the model description (bodies, joints, coordinates, muscles, wrap surfaces) and
 //!   forward kinematics;
 //! - [`osim`]: the OpenSim `.osim` importer;
-//! - [`path`]: muscle paths, wrapping, lengths and moment arms.
+//! - [`path`]: muscle paths, wrapping, lengths and moment arms;
+//! - [`muscle`]: the article's Hill-type muscle (MuJoCo's curves) and activation dynamics;
+//! - [`dynamics`]: rigid-body dynamics in the free coordinates (mass matrix, gravity).
 
+pub use sinew_dynamics as dynamics;
 pub use sinew_model as model;
+pub use sinew_muscle as muscle;
 pub use sinew_osim as osim;
 pub use sinew_path as path;

@@ -22,6 +22,8 @@ enum Command {
     Summary(commands::summary::Args),
     /// Muscle lengths and moment arms (-dL/dq) at poses or over a sweep, with SVG plots.
     MomentArms(commands::moment_arms::Args),
+    /// Mass matrix and gravity holding torques in the free coordinates at poses.
+    Dynamics(commands::dynamics::Args),
 }
 
 fn main() -> ExitCode {
@@ -30,6 +32,7 @@ fn main() -> ExitCode {
         Command::Import(args) => commands::import::run(args),
         Command::Summary(args) => commands::summary::run(args),
         Command::MomentArms(args) => commands::moment_arms::run(args),
+        Command::Dynamics(args) => commands::dynamics::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

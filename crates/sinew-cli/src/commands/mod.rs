@@ -1,7 +1,9 @@
 //! One module per subcommand.
 
+pub mod dynamics;
 pub mod import;
 pub mod moment_arms;
+pub mod poses;
 pub mod summary;
 
 use anyhow::Context;

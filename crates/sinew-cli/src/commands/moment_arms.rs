@@ -1,9 +1,9 @@
 //! `sinew moment-arms`: muscle lengths and moment arms at given poses, with optional plots.
 
+use super::poses::{parse_sweep, read_poses, Pose};
 use anyhow::{bail, Context};
-use sinew_model::Model;
 use sinew_path::PathSet;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 /// Arguments of `sinew moment-arms`.
 #[derive(clap::Args)]
@@ -25,13 +25,6 @@ pub struct Args {
     /// (needs `--sweep`).
     #[arg(long, requires = "sweep")]
     plot: Option<PathBuf>,
-}
-
-/// One pose: a name and values of the free coordinates.
-struct Pose {
-    name: String,
-    free: Vec<f64>,
-    swept_deg: Option<f64>,
 }
 
 /// Runs the command.
@@ -93,52 +86,3 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     Ok(())
 }
 
-fn parse_sweep(text: &str, free_names: &[String]) -> anyhow::Result<(usize, f64, f64, usize)> {
-    let parts: Vec<&str> = text.split(':').collect();
-    let [name, start, stop, count] = parts.as_slice() else {
-        bail!("--sweep {text}: expected coordinate:start_deg:stop_deg:points");
-    };
-    let Some(coordinate) = free_names.iter().position(|n| n == name) else {
-        bail!("--sweep {text}: {name} is not a free coordinate (free: {})", free_names.join(", "));
-    };
-    let number = |s: &str| s.parse::<f64>().ok().filter(|v| v.is_finite());
-    let (Some(start), Some(stop)) = (number(start), number(stop)) else {
-        bail!("--sweep {text}: start and stop must be numbers (degrees)");
-    };
-    let count: usize = count.parse().ok().filter(|c| *c >= 1).with_context(|| format!("--sweep {text}: points must be a whole number >= 1"))?;
-    Ok((coordinate, start, stop, count))
-}
-
-fn read_poses(file: &Path, model: &Model, free_names: &[String], defaults: &[f64]) -> anyhow::Result<Vec<Pose>> {
-    let mut reader = csv::Reader::from_path(file).with_context(|| format!("reading {}", file.display()))?;
-    let header: Vec<String> = reader.headers()?.iter().map(|h| h.trim().to_string()).collect();
-    if header.first().map(String::as_str) != Some("pose") {
-        bail!("{}: the first column must be `pose`", file.display());
-    }
-    let mut columns = Vec::new();
-    for name in &header[1..] {
-        match free_names.iter().position(|n| n == name) {
-            Some(j) => columns.push(j),
-            None if model.coordinate_index(name).is_some() => {
-                bail!("{}: column {name} is a coupled coordinate; give the free coordinates ({})", file.display(), free_names.join(", "))
-            }
-            None => bail!("{}: column {name} is not a coordinate of the model", file.display()),
-        }
-    }
-    let mut poses = Vec::new();
-    for (row, record) in reader.records().enumerate() {
-        let record = record.with_context(|| format!("{}: row {}", file.display(), row + 2))?;
-        let mut free = defaults.to_vec();
-        for (k, &j) in columns.iter().enumerate() {
-            let text = record.get(k + 1).unwrap_or("").trim();
-            let value: f64 = text
-                .parse()
-                .ok()
-                .filter(|v: &f64| v.is_finite())
-                .with_context(|| format!("{}: row {}, column {}: \"{text}\" is not a finite number (radians)", file.display(), row + 2, header[k + 1]))?;
-            free[j] = value;
-        }
-        poses.push(Pose { name: record.get(0).unwrap_or("").to_string(), free, swept_deg: None });
-    }
-    Ok(poses)
-}

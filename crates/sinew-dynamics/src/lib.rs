@@ -1,0 +1,105 @@
+//! Rigid-body dynamics of a sinew skeleton in the space of its free coordinates, couplings
+//! included (every coupled coordinate follows its free one, so the kinetic and potential
+//! energies are functions of the free coordinates alone).
+//!
+//! With body `b`'s centre-of-mass velocity `J_v,b q̇` and angular velocity `J_ω,b q̇` (from
+//! [`sinew_model::KinematicState`]), the kinetic energy is `½ q̇ᵀ M q̇` with
+//! `M = Σ_b m_b J_v,bᵀ J_v,b + J_ω,bᵀ I_b J_ω,b` (`I_b` the central inertia in ground axes), and
+//! the gravity holding torque is `∂V/∂q = −Σ_b m_b J_v,bᵀ g`: what an actuator must apply at
+//! each free coordinate to hold the pose still. Every body is included as the model gives it:
+//! MoBL-ARMS's phantom bodies weigh 0.0001 kg but carry 1 kg m² of inertia, which dominates the
+//! shoulder entries of `M`.
+
+#![warn(missing_docs)]
+
+use nalgebra::{DMatrix, DVector, Matrix3, Point3, Vector3};
+use sinew_model::{KinematicState, Model};
+use serde::Serialize;
+
+/// The inertial properties of a model's bodies, compiled.
+#[derive(Clone, Debug)]
+pub struct RigidBodies {
+    masses: Vec<f64>,
+    centres: Vec<Vector3<f64>>,
+    inertias: Vec<Matrix3<f64>>,
+    gravity: Vector3<f64>,
+}
+
+impl RigidBodies {
+    /// The bodies of `model`, in model order (the order of [`KinematicState::poses`]).
+    pub fn new(model: &Model) -> RigidBodies {
+        RigidBodies {
+            masses: model.bodies.iter().map(|b| b.mass).collect(),
+            centres: model.bodies.iter().map(|b| Vector3::from(b.mass_center)).collect(),
+            inertias: model
+                .bodies
+                .iter()
+                .map(|b| {
+                    let [xx, yy, zz, xy, xz, yz] = b.inertia;
+                    Matrix3::new(xx, xy, xz, xy, yy, yz, xz, yz, zz)
+                })
+                .collect(),
+            gravity: Vector3::from(model.gravity),
+        }
+    }
+
+    /// The mass matrix in the free coordinates at `state` (kg m² for rotations).
+    pub fn mass_matrix(&self, state: &KinematicState) -> DMatrix<f64> {
+        let n = state.free_count();
+        let mut m = DMatrix::zeros(n, n);
+        for (b, pose) in state.poses.iter().enumerate() {
+            let centre = (pose * Point3::from(self.centres[b])).coords;
+            let rotation = pose.rotation.to_rotation_matrix();
+            let inertia = rotation.matrix() * self.inertias[b] * rotation.matrix().transpose();
+            let twists = state.twists(b);
+            let linear: Vec<Vector3<f64>> = twists.iter().map(|t| t.point_rate(&centre, &pose.translation.vector)).collect();
+            for i in 0..n {
+                let spun = inertia * twists[i].angular;
+                for j in i..n {
+                    let entry = self.masses[b] * linear[i].dot(&linear[j]) + spun.dot(&twists[j].angular);
+                    m[(i, j)] += entry;
+                    if i != j {
+                        m[(j, i)] += entry;
+                    }
+                }
+            }
+        }
+        m
+    }
+
+    /// The gravity holding torques `+∂V/∂q` in the free coordinates at `state` (N m).
+    pub fn gravity_torque(&self, state: &KinematicState) -> DVector<f64> {
+        let n = state.free_count();
+        let mut tau = DVector::zeros(n);
+        for (b, pose) in state.poses.iter().enumerate() {
+            let centre = (pose * Point3::from(self.centres[b])).coords;
+            for (j, twist) in state.twists(b).iter().enumerate() {
+                tau[j] -= self.masses[b] * self.gravity.dot(&twist.point_rate(&centre, &pose.translation.vector));
+            }
+        }
+        tau
+    }
+}
+
+/// The dynamics at one pose, as `sinew dynamics` writes it.
+#[derive(Clone, Debug, Serialize)]
+pub struct PoseDynamics {
+    /// The pose's name.
+    pub pose: String,
+    /// Mass matrix in the free coordinates (row by row).
+    pub mass_matrix: Vec<Vec<f64>>,
+    /// Gravity holding torques `+∂V/∂q` (N m).
+    pub gravity_torque: Vec<f64>,
+}
+
+impl RigidBodies {
+    /// Mass matrix and gravity torques at `state`, named `pose`.
+    pub fn at_pose(&self, pose: &str, state: &KinematicState) -> PoseDynamics {
+        let m = self.mass_matrix(state);
+        PoseDynamics {
+            pose: pose.to_string(),
+            mass_matrix: (0..m.nrows()).map(|i| m.row(i).iter().copied().collect()).collect(),
+            gravity_torque: self.gravity_torque(state).iter().copied().collect(),
+        }
+    }
+}

@@ -1,0 +1,25 @@
+//! The muscle model of the article (its Eqs. 1-10), which is MuJoCo's: a rigid tendon, an
+//! active force-length curve made of four quadratic pieces, a force-velocity curve, a passive
+//! force that is quadratic then linear, and first-order activation dynamics with
+//! activation-dependent time constants (Millard et al. 2013).
+//!
+//! Units: lengths in m, velocities in m/s, forces in N, times in s. Following MuJoCo, the
+//! actuator's force is `gain·activation + bias`, both negative when pulling; [`tension`] gives
+//! the positive pulling force.
+
+#![warn(missing_docs)]
+
+mod activation;
+mod curves;
+
+pub use activation::{activation_rate, ActivationDynamics};
+pub use curves::{active_force_length, bias, force_velocity, gain, passive_force_length, MuscleParameters};
+
+/// MuJoCo's `mjMINVAL`: the floor of every divisor.
+pub const MIN_VALUE: f64 = 1e-15;
+
+/// The pulling force (N, ≥ 0 for an active muscle) of a muscle at `activation`:
+/// `−(gain·activation + bias)`.
+pub fn tension(parameters: &MuscleParameters, length: f64, velocity: f64, activation: f64) -> f64 {
+    -(gain(parameters, length, velocity) * activation + bias(parameters, length))
+}
