@@ -16,7 +16,7 @@
 //! algorithm gets there (iterations included).
 
 use super::real::{Dual, V3};
-use super::Surface;
+use super::{Outcome, Surface};
 use nalgebra::{Isometry3, Point3, Vector3};
 use sinew_model::{Twist, WrapMethod};
 
@@ -93,6 +93,15 @@ pub struct WrapWork {
     pub path: Vec<Element>,
     /// One entry per assignment.
     pub tangents: Vec<TangentPoints>,
+    /// Wraps already computed in this evaluation, by assignment and endpoints (bit patterns):
+    /// OpenSim's later passes mostly repeat earlier ones, and the wrap functions are pure.
+    seen: Vec<(usize, [u64; 6], Outcome<f64>)>,
+    seen_dual: Vec<(usize, [u64; 6], Outcome<Dual<6>>)>,
+}
+
+/// The bit patterns of two points: a cache key that only identical inputs share.
+fn key(a: &Vector3<f64>, b: &Vector3<f64>) -> [u64; 6] {
+    [a.x.to_bits(), a.y.to_bits(), a.z.to_bits(), b.x.to_bits(), b.y.to_bits(), b.z.to_bits()]
 }
 
 impl WrapWork {
@@ -178,6 +187,8 @@ impl WrapWork {
         self.path.extend((0..points.positions.len()).filter(|&i| points.positions[i].is_some()).map(Element::Point));
         self.tangents.clear();
         self.tangents.resize(wraps.len(), TangentPoints::default());
+        self.seen.clear();
+        self.seen_dual.clear();
         let count = wraps.len();
         let single_wrap = count == 1;
         let mut order: Vec<usize> = (0..count).collect();
@@ -243,14 +254,22 @@ impl WrapWork {
                 }
             }
             let (pa, pb) = (self.current(a, points, wraps).0, self.current(b, points, wraps).0);
-            let outcome = input.surface.wrap_local(to_local(&pa), to_local(&pb), input.method, single_wrap);
+            let id = key(&pa, &pb);
+            let outcome = match self.seen.iter().find(|(w, kk, _)| *w == k && *kk == id) {
+                Some((_, _, outcome)) => *outcome,
+                None => {
+                    let outcome = input.surface.wrap_local(to_local(&pa), to_local(&pb), input.method, single_wrap);
+                    self.seen.push((k, id, outcome));
+                    outcome
+                }
+            };
             code = outcome.code();
             match outcome {
-                super::Outcome::Mandatory(_) => {
+                Outcome::Mandatory(_) => {
                     best = Some(p);
                     break;
                 }
-                super::Outcome::Wrapped(Some(t)) => {
+                Outcome::Wrapped(Some(t)) => {
                     let r1 = surface_pose * Point3::from(t.r1.value());
                     let r2 = surface_pose * Point3::from(t.r2.value());
                     let (ga, gb) = (self.ground(a, points, wraps), self.ground(b, points, wraps));
@@ -278,18 +297,28 @@ impl WrapWork {
         let n = points.free;
         let rotation = surface_pose.rotation;
         // Endpoints in the surface frame and their rates there: R_GWᵀ (ṗ − body rate at p).
-        let mut seeds = [[V3::<Dual<6>>::zeros(); 1]; 2];
+        let mut seeds = [V3::<Dual<6>>::zeros(); 2];
+        let mut ends = [Vector3::zeros(); 2];
         let mut input_rates = vec![[0.0; 6]; n];
         for (side, element) in [self.path[p], self.path[p + 1]].into_iter().enumerate() {
             let (position, jacobian) = self.current(element, points, wraps);
+            ends[side] = position;
             let local = surface_pose.inverse_transform_point(&Point3::from(position)).coords;
-            seeds[side][0] = V3::new(Dual::input(local.x, 3 * side), Dual::input(local.y, 3 * side + 1), Dual::input(local.z, 3 * side + 2));
+            seeds[side] = V3::new(Dual::input(local.x, 3 * side), Dual::input(local.y, 3 * side + 1), Dual::input(local.z, 3 * side + 2));
             for j in 0..n {
                 let rate = rotation.inverse() * (jacobian[j] - input.body_rate(&position, j));
                 input_rates[j][3 * side..3 * side + 3].copy_from_slice(rate.as_slice());
             }
         }
-        let outcome = input.surface.wrap_local(seeds[0][0], seeds[1][0], input.method, single_wrap);
+        let id = key(&ends[0], &ends[1]);
+        let outcome = match self.seen_dual.iter().find(|(w, kk, _)| *w == k && *kk == id) {
+            Some((_, _, outcome)) => *outcome,
+            None => {
+                let outcome = input.surface.wrap_local(seeds[0], seeds[1], input.method, single_wrap);
+                self.seen_dual.push((k, id, outcome));
+                outcome
+            }
+        };
         let Some(t) = outcome.tangents() else {
             return; // cannot happen: the same steps in f64 gave a wrap
         };
