@@ -18,10 +18,12 @@ fn main() {
     ];
     if let Some(name) = std::env::args().nth(1) {
         // Profile one muscle: `cargo run --release --example path_timing -- EDCR`.
-        let m = paths.names().iter().position(|n| *n == name).expect("a muscle name");
-        for k in 0..300 {
+        for k in 0..60 {
             skeleton.update(&poses[k % poses.len()], &mut state);
-            paths.evaluate(&state, m, &mut results[m]);
+            match paths.names().iter().position(|n| *n == name) {
+                Some(m) => paths.evaluate(&state, m, &mut results[m]),
+                None => paths.evaluate_all(&state, &mut results), // e.g. `all`
+            }
         }
         return;
     }

@@ -74,6 +74,7 @@ fn lengths_and_moment_arms_match_opensim_over_the_sweeps() {
     let mut failures = Vec::new();
     let mut kinks = Vec::new();
     let mut worst_length: BTreeMap<String, (f64, String)> = BTreeMap::new();
+    let mut errors: BTreeMap<String, (Vec<f64>, Vec<f64>)> = BTreeMap::new();
     let mut worst_arm: BTreeMap<String, (f64, String)> = BTreeMap::new();
     let mut rows = 0;
     for record in reader.records() {
@@ -88,6 +89,11 @@ fn lengths_and_moment_arms_match_opensim_over_the_sweeps() {
         let length_error = (results[m].length - length_ref).abs();
         let arm_error = (results[m].moment_arms[j] - arm_ref).abs();
         let at = format!("{muscle} at {sweep_name} {angle:.1} deg");
+        let entry = errors.entry(sweep_name.to_string()).or_insert((Vec::new(), Vec::new()));
+        entry.0.push(length_error);
+        if !kink {
+            entry.1.push(arm_error);
+        }
         let entry = worst_length.entry(sweep_name.to_string()).or_insert((0.0, String::new()));
         if length_error > entry.0 {
             *entry = (length_error, at.clone());
@@ -109,6 +115,13 @@ fn lengths_and_moment_arms_match_opensim_over_the_sweeps() {
         rows += 1;
     }
     assert_eq!(rows, 1400);
+    println!("| coordinate (sweep) | rows | length RMS (mm) | length max (mm) | moment arm RMS (mm) | moment arm max (mm) |");
+    println!("|---|---|---|---|---|---|");
+    for (sweep, e) in &errors {
+        let rms = |v: &Vec<f64>| (v.iter().map(|x| x * x).sum::<f64>() / v.len() as f64).sqrt() * 1e3;
+        let max = |v: &Vec<f64>| v.iter().fold(0.0f64, |a, x| a.max(*x)) * 1e3;
+        println!("| {sweep} | {} | {:.2e} | {:.2e} | {:.2e} | {:.2e} |", e.0.len(), rms(&e.0), max(&e.0), rms(&e.1), max(&e.1));
+    }
     for (sweep, (error, at)) in &worst_length {
         println!("{sweep:>20}: worst length error {:.4} mm ({at})", error * 1e3);
     }
