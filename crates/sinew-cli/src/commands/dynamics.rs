@@ -1,6 +1,6 @@
 //! `sinew dynamics`: mass matrix and gravity holding torques at given poses.
 
-use super::poses::{parse_sweep, read_poses, Pose};
+use super::poses::{collect, PoseArgs};
 use anyhow::Context;
 use serde_json::json;
 use sinew_dynamics::RigidBodies;
@@ -10,16 +10,8 @@ use std::path::PathBuf;
 /// Arguments of `sinew dynamics`.
 #[derive(clap::Args)]
 pub struct Args {
-    /// An embedded model name (mobl_arms, arm26), a sinew .json file or an .osim file.
-    #[arg(long, default_value = "mobl_arms")]
-    model: String,
-    /// CSV of poses: header `pose,<coordinate>,...`, values in radians; unlisted coordinates
-    /// take their defaults.
-    #[arg(long, required_unless_present = "sweep")]
-    poses: Option<PathBuf>,
-    /// A sweep instead of (or after) `--poses`: `coordinate:start_deg:stop_deg:points`.
-    #[arg(long)]
-    sweep: Option<String>,
+    #[command(flatten)]
+    poses: PoseArgs,
     /// Output JSON: `{"free_coordinates": [...], "poses": [{"pose", "mass_matrix", "gravity_torque"}]}`.
     #[arg(long)]
     out: PathBuf,
@@ -27,7 +19,7 @@ pub struct Args {
 
 /// Runs the command.
 pub fn run(args: Args) -> anyhow::Result<()> {
-    let model = super::load_model(&args.model)?;
+    let model = super::load_model(&args.poses.model)?;
     let phantoms: Vec<&str> = model.bodies.iter().filter(|b| b.is_phantom()).map(|b| b.name.as_str()).collect();
     if !phantoms.is_empty() {
         eprintln!(
@@ -37,20 +29,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     }
     let skeleton = Skeleton::new(&model)?;
     let free_names: Vec<String> = skeleton.free_coordinates().iter().map(|&i| model.coordinates[i].name.clone()).collect();
-    let defaults: Vec<f64> = skeleton.free_coordinates().iter().map(|&i| model.coordinates[i].default_value).collect();
-    let mut poses: Vec<Pose> = match &args.poses {
-        Some(file) => read_poses(file, &model, &free_names, &defaults)?,
-        None => Vec::new(),
-    };
-    if let Some(text) = &args.sweep {
-        let (coordinate, start, stop, count) = parse_sweep(text, &free_names)?;
-        for k in 0..count {
-            let angle = if count == 1 { start } else { start + (stop - start) * k as f64 / (count - 1) as f64 };
-            let mut free = defaults.clone();
-            free[coordinate] = angle.to_radians();
-            poses.push(Pose { name: format!("{}={angle:.3}", free_names[coordinate]), free, swept_deg: Some(angle) });
-        }
-    }
+    let (poses, _) = collect(&args.poses, &model, &skeleton)?;
     let bodies = RigidBodies::new(&model);
     let mut state = skeleton.new_state();
     let results: Vec<_> = poses

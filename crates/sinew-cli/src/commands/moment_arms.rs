@@ -1,6 +1,6 @@
 //! `sinew moment-arms`: muscle lengths and moment arms at given poses, with optional plots.
 
-use super::poses::{parse_sweep, read_poses, Pose};
+use super::poses::{collect, PoseArgs};
 use anyhow::{bail, Context};
 use sinew_path::PathSet;
 use std::path::PathBuf;
@@ -8,16 +8,8 @@ use std::path::PathBuf;
 /// Arguments of `sinew moment-arms`.
 #[derive(clap::Args)]
 pub struct Args {
-    /// An embedded model name (mobl_arms, arm26), a sinew .json file or an .osim file.
-    #[arg(long, default_value = "mobl_arms")]
-    model: String,
-    /// CSV of poses: header `pose,<coordinate>,...`, values in radians; unlisted coordinates
-    /// take their defaults.
-    #[arg(long, required_unless_present = "sweep")]
-    poses: Option<PathBuf>,
-    /// A sweep instead of (or after) `--poses`: `coordinate:start_deg:stop_deg:points`.
-    #[arg(long)]
-    sweep: Option<String>,
+    #[command(flatten)]
+    poses: PoseArgs,
     /// Output CSV: `pose,muscle,coordinate,length_m,moment_arm_m`.
     #[arg(long)]
     out: PathBuf,
@@ -29,24 +21,11 @@ pub struct Args {
 
 /// Runs the command.
 pub fn run(args: Args) -> anyhow::Result<()> {
-    let model = super::load_model(&args.model)?;
+    let model = super::load_model(&args.poses.model)?;
     let paths = PathSet::new(&model)?;
     let free_names: Vec<String> =
         paths.skeleton().free_coordinates().iter().map(|&i| model.coordinates[i].name.clone()).collect();
-    let defaults: Vec<f64> = paths.skeleton().free_coordinates().iter().map(|&i| model.coordinates[i].default_value).collect();
-    let mut poses = match &args.poses {
-        Some(file) => read_poses(file, &model, &free_names, &defaults)?,
-        None => Vec::new(),
-    };
-    let sweep = args.sweep.as_deref().map(|s| parse_sweep(s, &free_names)).transpose()?;
-    if let Some((coordinate, start, stop, count)) = &sweep {
-        for k in 0..*count {
-            let angle = if *count == 1 { *start } else { start + (stop - start) * k as f64 / (*count - 1) as f64 };
-            let mut free = defaults.clone();
-            free[*coordinate] = angle.to_radians();
-            poses.push(Pose { name: format!("{}={angle:.3}", free_names[*coordinate]), free, swept_deg: Some(angle) });
-        }
-    }
+    let (poses, swept) = collect(&args.poses, &model, paths.skeleton())?;
     let mut state = paths.skeleton().new_state();
     let mut results = paths.new_results();
     if let Some(dir) = args.out.parent().filter(|d| !d.as_os_str().is_empty()) {
@@ -72,15 +51,15 @@ pub fn run(args: Args) -> anyhow::Result<()> {
                     &format!("{:.9e}", result.moment_arms[j]),
                 ])?;
             }
-            if let (Some(angle), Some((coordinate, ..))) = (pose.swept_deg, &sweep) {
-                curves[m].push((angle, result.moment_arms[*coordinate]));
+            if let (Some(angle), Some(coordinate)) = (pose.swept_deg, swept) {
+                curves[m].push((angle, result.moment_arms[coordinate]));
             }
         }
     }
     writer.flush()?;
     println!("{} poses x {} muscles x {} coordinates -> {}", poses.len(), paths.names().len(), free_names.len(), args.out.display());
-    if let (Some(dir), Some((coordinate, ..))) = (&args.plot, &sweep) {
-        let written = crate::plot::moment_arm_plots(dir, &free_names[*coordinate], paths.names(), &curves)?;
+    if let (Some(dir), Some(coordinate)) = (&args.plot, swept) {
+        let written = crate::plot::moment_arm_plots(dir, &free_names[coordinate], paths.names(), &curves)?;
         println!("plots: {}", written.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", "));
     }
     Ok(())

@@ -1,8 +1,46 @@
 //! Poses given on the command line: a CSV file (`pose,<coordinate>,...`, radians) or a sweep.
 
 use anyhow::{bail, Context};
-use sinew_model::Model;
-use std::path::Path;
+use sinew_model::{Model, Skeleton};
+use std::path::{Path, PathBuf};
+
+/// The model and poses options shared by `sinew moment-arms` and `sinew dynamics`.
+#[derive(clap::Args)]
+pub struct PoseArgs {
+    /// An embedded model name (mobl_arms, arm26), a sinew .json file or an .osim file.
+    #[arg(long, default_value = "mobl_arms")]
+    pub model: String,
+    /// CSV of poses: header `pose,<coordinate>,...`, values in radians; unlisted coordinates
+    /// take their defaults.
+    #[arg(long, required_unless_present = "sweep")]
+    pub poses: Option<PathBuf>,
+    /// A sweep instead of (or after) `--poses`: `coordinate:start_deg:stop_deg:points`.
+    #[arg(long)]
+    pub sweep: Option<String>,
+}
+
+/// The poses the options ask for, in order (the file's, then the sweep's), and the swept free
+/// coordinate's index if there is a sweep.
+pub fn collect(args: &PoseArgs, model: &Model, skeleton: &Skeleton) -> anyhow::Result<(Vec<Pose>, Option<usize>)> {
+    let free_names: Vec<String> = skeleton.free_coordinates().iter().map(|&i| model.coordinates[i].name.clone()).collect();
+    let defaults: Vec<f64> = skeleton.free_coordinates().iter().map(|&i| model.coordinates[i].default_value).collect();
+    let mut poses = match &args.poses {
+        Some(file) => read_poses(file, model, &free_names, &defaults)?,
+        None => Vec::new(),
+    };
+    let mut swept = None;
+    if let Some(text) = &args.sweep {
+        let (coordinate, start, stop, count) = parse_sweep(text, &free_names)?;
+        for k in 0..count {
+            let angle = if count == 1 { start } else { start + (stop - start) * k as f64 / (count - 1) as f64 };
+            let mut free = defaults.clone();
+            free[coordinate] = angle.to_radians();
+            poses.push(Pose { name: format!("{}={angle:.3}", free_names[coordinate]), free, swept_deg: Some(angle) });
+        }
+        swept = Some(coordinate);
+    }
+    Ok((poses, swept))
+}
 
 /// One pose: a name and values of the free coordinates.
 pub struct Pose {
@@ -15,7 +53,7 @@ pub struct Pose {
 }
 
 /// Parses `coordinate:start_deg:stop_deg:points`; returns the free coordinate index, start, stop, count.
-pub fn parse_sweep(text: &str, free_names: &[String]) -> anyhow::Result<(usize, f64, f64, usize)> {
+fn parse_sweep(text: &str, free_names: &[String]) -> anyhow::Result<(usize, f64, f64, usize)> {
     let parts: Vec<&str> = text.split(':').collect();
     let [name, start, stop, count] = parts.as_slice() else {
         bail!("--sweep {text}: expected coordinate:start_deg:stop_deg:points");
@@ -33,7 +71,7 @@ pub fn parse_sweep(text: &str, free_names: &[String]) -> anyhow::Result<(usize, 
 
 /// Reads a poses CSV: header `pose,<free coordinate>,...`, values in radians; unlisted
 /// coordinates take `defaults`.
-pub fn read_poses(file: &Path, model: &Model, free_names: &[String], defaults: &[f64]) -> anyhow::Result<Vec<Pose>> {
+fn read_poses(file: &Path, model: &Model, free_names: &[String], defaults: &[f64]) -> anyhow::Result<Vec<Pose>> {
     let mut reader = csv::Reader::from_path(file).with_context(|| format!("reading {}", file.display()))?;
     let header: Vec<String> = reader.headers()?.iter().map(|h| h.trim().to_string()).collect();
     if header.first().map(String::as_str) != Some("pose") {

@@ -2,6 +2,9 @@
 //! carries exact first derivatives through every step (iterations included), which is how
 //! sinew gets the derivatives of OpenSim's wrap constructions without finite differences.
 
+// Derivative arrays are updated index by index alongside their operands.
+#![allow(clippy::needless_range_loop)]
+
 use std::fmt::Debug;
 use std::ops::{Add, AddAssign, Div, DivAssign, Index, IndexMut, Mul, MulAssign, Neg, Sub, SubAssign};
 
