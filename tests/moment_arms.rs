@@ -193,3 +193,46 @@ fn moment_arm_matrix_matches_opensim_for_every_free_coordinate() {
     println!("{} rows straddle a path discontinuity: {}", kinks.len(), kinks.join("; "));
     assert!(failures.is_empty(), "{} of {rows} rows out of tolerance:\n{}", failures.len(), failures.join("\n"));
 }
+
+#[test]
+fn point_forces_do_the_work_of_the_moment_arms_where_the_path_allows() {
+    // Virtual work: the point forces of a tension T, applied to their bodies, give generalized
+    // forces Σ Jᵀf, which must equal r·T when the path's length depends on q only through
+    // points fixed on bodies: straight paths, and sphere wraps (great circles, stationary in
+    // their tangent points). Checked at a few poses for every muscle with only fixed or
+    // conditional points and no wrap or only sphere wraps; 1e-9 N m per newton of tension.
+    let model = embedded::default_model();
+    let paths = PathSet::new(&model).unwrap();
+    let skeleton = paths.skeleton();
+    let mut state = skeleton.new_state();
+    let mut results = paths.new_results();
+    let simple: Vec<usize> = (0..model.muscles.len())
+        .filter(|&m| {
+            let path = &model.muscles[m].path;
+            !path.points.iter().any(|p| matches!(p.kind, sinew::model::PathPointKind::Moving { .. }))
+                && path.wraps.iter().all(|w| {
+                    matches!(model.wrap_surfaces.iter().find(|s| s.name == w.surface).unwrap().shape, sinew::model::WrapShape::Sphere { .. })
+                })
+        })
+        .collect();
+    assert!(!simple.is_empty());
+    for free in [[1.2, 0.9, 0.4, 1.2, 0.5, 0.1, -0.3], [0.3, 1.4, -0.6, 2.0, -1.0, -0.1, 0.6]] {
+        skeleton.update(&free, &mut state);
+        for &m in &simple {
+            paths.evaluate(&state, m, &mut results[m]);
+            let tension = 100.0;
+            let mut tau = vec![0.0; free.len()];
+            for f in results[m].point_forces(tension) {
+                if let Some(b) = f.body {
+                    for (j, t) in tau.iter_mut().enumerate() {
+                        *t += state.twist(b, j).point_rate(&f.point, &state.poses[b].translation.vector).dot(&f.force);
+                    }
+                }
+            }
+            for (j, (a, b)) in tau.iter().zip(results[m].generalized_forces(tension)).enumerate() {
+                assert!((a - b).abs() < 1e-9 * tension, "{} coordinate {j}: Σ Jᵀf {a} vs r·T {b}", paths.names()[m]);
+            }
+        }
+    }
+    println!("{} muscles checked", simple.len());
+}

@@ -40,10 +40,58 @@ pub struct PathResult {
     work: WrapWork,
 }
 
+/// A force that a muscle's tension applies to a body at a point.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PointForce {
+    /// The body (`None`: ground).
+    pub body: Option<usize>,
+    /// Where it acts, in ground (m).
+    pub point: Vector3<f64>,
+    /// The force, in ground (N).
+    pub force: Vector3<f64>,
+}
+
 impl PathResult {
     /// Lengthening speed `dL/dt = −Σ r_j q̇_j` for free-coordinate speeds `qdot` (m/s).
     pub fn lengthening_speed(&self, qdot: &[f64]) -> f64 {
         -self.moment_arms.iter().zip(qdot).map(|(r, v)| r * v).sum::<f64>()
+    }
+
+    /// The generalized forces of a tension `tension` (N) in the free coordinates:
+    /// `τ_j = r_j · tension` (virtual work of the tension on the length). This is exact for
+    /// every path, OpenSim's wrap constructions included, and is what reduced-coordinate
+    /// dynamics should apply.
+    pub fn generalized_forces(&self, tension: f64) -> Vec<f64> {
+        self.moment_arms.iter().map(|r| r * tension).collect()
+    }
+
+    /// The tension as forces at points on bodies, as OpenSim's `getPointForceDirections`
+    /// gives them: where consecutive nodes are on different bodies, the tension pulls each
+    /// towards the other along the straight segment between them; nodes on one body (a wrap's
+    /// two tangent points, points on the same bone) pass it on internally.
+    ///
+    /// Applied to the bodies these give the same generalized forces as
+    /// [`PathResult::generalized_forces`] for straight paths and for wraps whose length is
+    /// stationary in its tangent points (spheres; cylinders to their sliding tolerance); OpenSim's
+    /// ellipsoid and torus constructions and moving path points add terms point forces cannot
+    /// carry, which the generalized forces include.
+    pub fn point_forces(&self, tension: f64) -> Vec<PointForce> {
+        let mut forces = Vec::new();
+        for pair in self.nodes.windows(2) {
+            let (a, b) = (&pair[0], &pair[1]);
+            if a.body == b.body || a.wraps_to_next.is_some() {
+                continue;
+            }
+            let segment = b.position - a.position;
+            let distance = segment.norm();
+            if distance < 1e-12 {
+                continue;
+            }
+            let pull = segment / distance * tension;
+            forces.push(PointForce { body: a.body, point: a.position, force: pull });
+            forces.push(PointForce { body: b.body, point: b.position, force: -pull });
+        }
+        forces
     }
 }
 

@@ -16,4 +16,4 @@ mod evaluate;
 pub mod wrap;
 
 pub use compile::{PathError, PathSet};
-pub use evaluate::{PathNode, PathResult};
+pub use evaluate::{PathNode, PathResult, PointForce};
