@@ -13,7 +13,7 @@
 #![warn(missing_docs)]
 
 use nalgebra::{DMatrix, DVector, Matrix3, Point3, Vector3};
-use sinew_model::{KinematicState, Model};
+use sinew_model::{FrameJet, KinematicState, Model};
 use serde::Serialize;
 
 /// The inertial properties of a model's bodies, compiled.
@@ -78,6 +78,57 @@ impl RigidBodies {
             }
         }
         tau
+    }
+}
+
+impl RigidBodies {
+    /// The velocity-product (Coriolis and centrifugal) generalized forces `C(q, q̇)` (N m) at
+    /// `state` for free-coordinate speeds `speeds`, from the bodies' second-order motion
+    /// `jets` ([`sinew_model::Skeleton::frame_jets`] at the same state):
+    /// `C = Σ_b m_b J_v,bᵀ a_b + J_ω,bᵀ (I_b α_b + ω_b × I_b ω_b)`, with `a_b`, `α_b` the centre-of-mass
+    /// and angular accelerations at `q̈ = 0`.
+    pub fn bias_forces(&self, state: &KinematicState, jets: &[FrameJet]) -> DVector<f64> {
+        let n = state.free_count();
+        let mut c = DVector::zeros(n);
+        for (b, pose) in state.poses.iter().enumerate() {
+            let jet = &jets[b];
+            let local = self.centres[b];
+            let centre = (pose * Point3::from(local)).coords;
+            let acceleration = (jet.r[2] * local + jet.p[2]) * 2.0;
+            let rotation = jet.r[0];
+            let inertia = rotation * self.inertias[b] * rotation.transpose();
+            let omega = jet.angular_velocity();
+            let torque = inertia * jet.angular_bias_acceleration() + omega.cross(&(inertia * omega));
+            for (j, twist) in state.twists(b).iter().enumerate() {
+                let linear = twist.point_rate(&centre, &pose.translation.vector);
+                c[j] += self.masses[b] * linear.dot(&acceleration) + twist.angular.dot(&torque);
+            }
+        }
+        c
+    }
+
+    /// Kinetic energy `½ q̇ᵀ M q̇` (J).
+    pub fn kinetic_energy(&self, state: &KinematicState, speeds: &[f64]) -> f64 {
+        let qdot = DVector::from_column_slice(speeds);
+        0.5 * qdot.dot(&(self.mass_matrix(state) * &qdot))
+    }
+
+    /// Gravitational potential energy `V = −Σ m_b g·c_b` (J), zero at the ground origin.
+    pub fn potential_energy(&self, state: &KinematicState) -> f64 {
+        state
+            .poses
+            .iter()
+            .enumerate()
+            .map(|(b, pose)| -self.masses[b] * self.gravity.dot(&(pose * Point3::from(self.centres[b])).coords))
+            .sum()
+    }
+
+    /// Generalized accelerations `q̈ = M⁻¹ (τ − C − ∂V/∂q)` for applied generalized forces `tau`.
+    /// `None` when the mass matrix is not positive definite.
+    pub fn accelerations(&self, state: &KinematicState, jets: &[FrameJet], tau: &DVector<f64>) -> Option<DVector<f64>> {
+        let rhs = tau - self.bias_forces(state, jets) - self.gravity_torque(state);
+        let cholesky = self.mass_matrix(state).cholesky()?;
+        Some(cholesky.solve(&rhs))
     }
 }
 

@@ -80,6 +80,26 @@ impl Function {
         }
     }
 
+    /// `d²f/dx²` (0 for piecewise-linear functions and outside a spline's knots).
+    pub fn second_derivative(&self, x: f64) -> f64 {
+        match self {
+            Function::Constant { .. } | Function::Linear { .. } | Function::PiecewiseLinear(_) => 0.0,
+            Function::SimmSpline(spline) => spline.second_derivative(x),
+            Function::Polynomial { coefficients } => {
+                let n = coefficients.len();
+                coefficients
+                    .iter()
+                    .take(n.saturating_sub(2))
+                    .enumerate()
+                    .fold(0.0, |acc, (i, c)| {
+                        let power = (n - 1 - i) as f64;
+                        acc * x + c * power * (power - 1.0)
+                    })
+            }
+            Function::Multiplier { scale, function } => scale * function.second_derivative(x),
+        }
+    }
+
     /// True when the function does not depend on its argument.
     pub fn is_constant(&self) -> bool {
         match self {
@@ -249,6 +269,17 @@ impl Spline {
         ys[k] + dx * (self.b[k] + dx * (self.c[k] + dx * self.d[k]))
     }
 
+    /// `d²s/dx²` (0 outside the knots, where the spline is linear).
+    pub fn second_derivative(&self, x: f64) -> f64 {
+        let (xs, n) = (&self.knots.x, self.knots.x.len());
+        if x < xs[0] || x > xs[n - 1] {
+            return 0.0;
+        }
+        let k = self.knots.segment(x);
+        let dx = x - xs[k];
+        2.0 * self.c[k] + 6.0 * dx * self.d[k]
+    }
+
     /// `ds/dx`.
     pub fn derivative(&self, x: f64) -> f64 {
         let (xs, n) = (&self.knots.x, self.knots.x.len());
@@ -375,9 +406,20 @@ mod tests {
     }
 
     #[test]
-    fn polynomial_value_and_derivative() {
+    fn polynomial_value_and_derivatives() {
         let p = Function::Polynomial { coefficients: vec![2.0, -1.0, 3.0] }; // 2x² - x + 3
         assert_eq!(p.value(2.0), 9.0);
         assert_eq!(p.derivative(2.0), 7.0);
+        assert_eq!(p.second_derivative(2.0), 4.0);
+    }
+
+    #[test]
+    fn spline_second_derivative_matches_differences() {
+        let s = spline(&[-1.0, -0.2, 0.5, 1.1, 2.0], &[0.3, -0.1, 0.4, 1.0, 0.2]);
+        for x in [-0.9, -0.1, 0.7, 1.5] {
+            let h = 1e-5;
+            let fd = (s.derivative(x + h) - s.derivative(x - h)) / (2.0 * h);
+            assert!((s.second_derivative(x) - fd).abs() < 1e-7, "x = {x}");
+        }
     }
 }

@@ -355,3 +355,105 @@ fn joint_motion(axes: &[CompiledAxis], q: &[f64]) -> Isometry3<f64> {
 fn pending_sets(all: &[Coupling], compiled: &[CompiledCoupling], name: &str) -> bool {
     all.iter().any(|c| c.dependent == name && !compiled.iter().any(|d| d.coupling.name == c.name))
 }
+
+/// A body frame's motion along `q(t) = q + t·q̇` to second order: `R(t) = r[0] + r[1]·t +
+/// r[2]·t²`, `p(t) = p[0] + p[1]·t + p[2]·t²`. So `Ṙ = r[1]`, `p' = p[1]` (velocities), and
+/// `R̈ = 2·r[2]`, `p'' = 2·p[2]`: the accelerations with `q̈ = 0` (the velocity-product terms
+/// of the equations of motion, couplings' and joint functions' curvature included).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FrameJet {
+    /// Rotation coefficients.
+    pub r: [nalgebra::Matrix3<f64>; 3],
+    /// Origin coefficients.
+    pub p: [Vector3<f64>; 3],
+}
+
+impl FrameJet {
+    fn constant(x: &Isometry3<f64>) -> FrameJet {
+        let zero = nalgebra::Matrix3::zeros();
+        FrameJet { r: [*x.rotation.to_rotation_matrix().matrix(), zero, zero], p: [x.translation.vector, Vector3::zeros(), Vector3::zeros()] }
+    }
+
+    /// `self ∘ other` (apply `other`, then `self`), truncated at t².
+    fn then(&self, other: &FrameJet) -> FrameJet {
+        let (a, b) = (self, other);
+        FrameJet {
+            r: [a.r[0] * b.r[0], a.r[0] * b.r[1] + a.r[1] * b.r[0], a.r[0] * b.r[2] + a.r[1] * b.r[1] + a.r[2] * b.r[0]],
+            p: [
+                a.p[0] + a.r[0] * b.p[0],
+                a.p[1] + a.r[0] * b.p[1] + a.r[1] * b.p[0],
+                a.p[2] + a.r[0] * b.p[2] + a.r[1] * b.p[1] + a.r[2] * b.p[0],
+            ],
+        }
+    }
+
+    /// Angular velocity in ground: `(Ṙ Rᵀ)^∨`.
+    pub fn angular_velocity(&self) -> Vector3<f64> {
+        vee(&(self.r[1] * self.r[0].transpose()))
+    }
+
+    /// Angular acceleration in ground at `q̈ = 0`: `(R̈ Rᵀ + Ṙ Ṙᵀ)^∨`.
+    pub fn angular_bias_acceleration(&self) -> Vector3<f64> {
+        vee(&(self.r[2] * self.r[0].transpose() * 2.0 + self.r[1] * self.r[1].transpose()))
+    }
+}
+
+/// The axial vector of the skew part of `m`.
+fn vee(m: &nalgebra::Matrix3<f64>) -> Vector3<f64> {
+    Vector3::new(m[(2, 1)] - m[(1, 2)], m[(0, 2)] - m[(2, 0)], m[(1, 0)] - m[(0, 1)]) * 0.5
+}
+
+/// `f(x(t))` to second order for `x(t) = x0 + x1·t + x2·t²`.
+fn compose(function: &Function, x: [f64; 3]) -> [f64; 3] {
+    let d1 = function.derivative(x[0]);
+    [function.value(x[0]), d1 * x[1], d1 * x[2] + 0.5 * function.second_derivative(x[0]) * x[1] * x[1]]
+}
+
+impl Skeleton {
+    /// Every body frame's [`FrameJet`] at free coordinates `free` moving at `speeds`.
+    pub fn frame_jets(&self, free: &[f64], speeds: &[f64]) -> Vec<FrameJet> {
+        let mut q: Vec<[f64; 3]> = self.default_values.iter().map(|&v| [v, 0.0, 0.0]).collect();
+        for ((&i, &v), &s) in self.free.iter().zip(free).zip(speeds) {
+            q[i] = [v, s, 0.0];
+        }
+        for c in &self.couplings {
+            let [a, b, cc] = compose(&c.coupling.function, q[c.independent]);
+            q[c.dependent] = [c.coupling.scale * a, c.coupling.scale * b, c.coupling.scale * cc];
+        }
+        let identity = FrameJet::constant(&Isometry3::identity());
+        let mut jets = vec![identity; self.body_names.len()];
+        for joint in &self.joints {
+            let parent = joint.parent.map_or(identity, |p| jets[p]);
+            let mut rotation = identity;
+            let mut translation = [Vector3::zeros(); 3];
+            for axis in &joint.axes {
+                let amount = match axis.coordinate {
+                    Some(c) => compose(&axis.function, q[c]),
+                    None => [axis.function.value(0.0), 0.0, 0.0],
+                };
+                match axis.motion {
+                    AxisMotion::Rotation => {
+                        let k = axis.axis.into_inner().cross_matrix();
+                        let r0 = *UnitQuaternion::from_axis_angle(&axis.axis, amount[0]).to_rotation_matrix().matrix();
+                        let step = FrameJet {
+                            r: [r0, r0 * k * amount[1], r0 * (k * amount[2] + k * k * (0.5 * amount[1] * amount[1]))],
+                            p: [Vector3::zeros(); 3],
+                        };
+                        rotation = rotation.then(&step);
+                    }
+                    AxisMotion::Translation => {
+                        for (t, a) in translation.iter_mut().zip(amount) {
+                            *t += axis.axis.into_inner() * a;
+                        }
+                    }
+                }
+            }
+            let motion = FrameJet { r: rotation.r, p: translation };
+            jets[joint.child] = parent
+                .then(&FrameJet::constant(&joint.parent_frame))
+                .then(&motion)
+                .then(&FrameJet::constant(&joint.child_frame_inverse));
+        }
+        jets
+    }
+}

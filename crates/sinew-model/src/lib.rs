@@ -29,7 +29,7 @@ pub use forces::{CoordinateLimitForce, Ligament};
 pub use frame::{body_fixed_xyz, Placement, GROUND};
 pub use function::{Function, Knots, Spline};
 pub use joint::{AxisMotion, Joint, TransformAxis};
-pub use kinematics::{KinematicState, Skeleton, Twist};
+pub use kinematics::{FrameJet, KinematicState, Skeleton, Twist};
 pub use muscle::{
     ActiveForceLengthCurve, FiberForceLengthCurve, ForceVelocityCurve, Muscle, MuscleModel,
     TendonForceLengthCurve, Thelen2003Parameters,
