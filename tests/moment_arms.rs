@@ -60,16 +60,49 @@ fn free_values(model: &Model, paths: &PathSet, sweep: &Sweep, angle_deg: f64) ->
         .collect()
 }
 
+/// The default model's paths, the reference sweeps, and evaluation buffers.
+struct Fixture {
+    model: Model,
+    paths: PathSet,
+    free_names: Vec<String>,
+    sweeps: BTreeMap<String, Sweep>,
+    state: sinew::model::KinematicState,
+    results: Vec<sinew::path::PathResult>,
+}
+
+impl Fixture {
+    fn new(shared: &std::path::Path) -> Fixture {
+        let model = embedded::default_model();
+        let paths = PathSet::new(&model).unwrap();
+        let free_names = paths.skeleton().free_coordinates().iter().map(|&i| model.coordinates[i].name.clone()).collect();
+        let state = paths.skeleton().new_state();
+        let results = paths.new_results();
+        Fixture { sweeps: sweeps(shared), model, paths, free_names, state, results }
+    }
+
+    /// Free-coordinate values at a sweep point.
+    fn free(&self, sweep: &str, angle_deg: f64) -> Vec<f64> {
+        free_values(&self.model, &self.paths, &self.sweeps[sweep], angle_deg)
+    }
+
+    /// Index of a free coordinate.
+    fn coordinate(&self, name: &str) -> usize {
+        self.free_names.iter().position(|n| n == name).unwrap()
+    }
+
+    /// The path of `muscle` at free-coordinate values `free`.
+    fn evaluate(&mut self, free: &[f64], muscle: &str) -> &sinew::path::PathResult {
+        let m = self.paths.names().iter().position(|n| n == muscle).unwrap();
+        self.paths.skeleton().update(free, &mut self.state);
+        self.paths.evaluate(&self.state, m, &mut self.results[m]);
+        &self.results[m]
+    }
+}
+
 #[test]
 fn lengths_and_moment_arms_match_opensim_over_the_sweeps() {
     let shared = require_shared!();
-    let model = embedded::default_model();
-    let paths = PathSet::new(&model).unwrap();
-    let skeleton = paths.skeleton();
-    let free_names: Vec<&str> = skeleton.free_coordinates().iter().map(|&i| model.coordinates[i].name.as_str()).collect();
-    let sweeps = sweeps(&shared);
-    let mut state = skeleton.new_state();
-    let mut results = paths.new_results();
+    let mut fixture = Fixture::new(&shared);
     let mut reader = csv::Reader::from_path(shared.join("reference/mobl_arms_moment_arms.csv")).unwrap();
     let mut failures = Vec::new();
     let mut kinks = Vec::new();
@@ -81,13 +114,12 @@ fn lengths_and_moment_arms_match_opensim_over_the_sweeps() {
         let record = record.unwrap();
         let (sweep_name, coordinate, angle, muscle) = (&record[0], &record[1], record[2].parse::<f64>().unwrap(), &record[3]);
         let (length_ref, arm_ref, kink) = (record[4].parse::<f64>().unwrap(), record[6].parse::<f64>().unwrap(), &record[7] == "1");
-        let free = free_values(&model, &paths, &sweeps[sweep_name], angle);
-        skeleton.update(&free, &mut state);
-        let m = paths.names().iter().position(|n| n == muscle).unwrap();
-        paths.evaluate(&state, m, &mut results[m]);
-        let j = free_names.iter().position(|n| *n == coordinate).unwrap();
-        let length_error = (results[m].length - length_ref).abs();
-        let arm_error = (results[m].moment_arms[j] - arm_ref).abs();
+        let free = fixture.free(sweep_name, angle);
+        let j = fixture.coordinate(coordinate);
+        let result = fixture.evaluate(&free, muscle);
+        let (length, arm) = (result.length, result.moment_arms[j]);
+        let length_error = (length - length_ref).abs();
+        let arm_error = (arm - arm_ref).abs();
         let at = format!("{muscle} at {sweep_name} {angle:.1} deg");
         let entry = errors.entry(sweep_name.to_string()).or_insert((Vec::new(), Vec::new()));
         entry.0.push(length_error);
@@ -99,7 +131,7 @@ fn lengths_and_moment_arms_match_opensim_over_the_sweeps() {
             *entry = (length_error, at.clone());
         }
         if length_error > LENGTH_TOLERANCE_M {
-            failures.push(format!("{at}: length {:.6} vs {length_ref:.6} m", results[m].length));
+            failures.push(format!("{at}: length {length:.6} vs {length_ref:.6} m"));
         }
         if kink {
             kinks.push(at.clone());
@@ -109,7 +141,7 @@ fn lengths_and_moment_arms_match_opensim_over_the_sweeps() {
                 *entry = (arm_error, at.clone());
             }
             if arm_error > MOMENT_ARM_TOLERANCE_M {
-                failures.push(format!("{at}: moment arm {:.6} vs {arm_ref:.6} m", results[m].moment_arms[j]));
+                failures.push(format!("{at}: moment arm {arm:.6} vs {arm_ref:.6} m"));
             }
         }
         rows += 1;
@@ -139,13 +171,7 @@ fn moment_arm_matrix_matches_opensim_for_every_free_coordinate() {
     // recognised the same way the sweep file marks its kinks, by the length jumping within
     // ±h (h = 1e-5 rad): sinew's own one-sided differences then disagree by more than 1 mm.
     let shared = require_shared!();
-    let model = embedded::default_model();
-    let paths = PathSet::new(&model).unwrap();
-    let skeleton = paths.skeleton();
-    let free_names: Vec<&str> = skeleton.free_coordinates().iter().map(|&i| model.coordinates[i].name.as_str()).collect();
-    let sweeps = sweeps(&shared);
-    let mut state = skeleton.new_state();
-    let mut results = paths.new_results();
+    let mut fixture = Fixture::new(&shared);
     let mut reader = csv::Reader::from_path(shared.join("reference/mobl_arms_moment_arm_matrix.csv")).unwrap();
     let (mut failures, mut kinks, mut rows) = (Vec::new(), Vec::new(), 0);
     let mut worst: BTreeMap<String, (f64, String)> = BTreeMap::new();
@@ -153,12 +179,9 @@ fn moment_arm_matrix_matches_opensim_for_every_free_coordinate() {
         let record = record.unwrap();
         let (sweep_name, angle, muscle, coordinate) = (&record[0], record[1].parse::<f64>().unwrap(), &record[2], &record[3]);
         let arm_ref: f64 = record[5].parse().unwrap();
-        let free = free_values(&model, &paths, &sweeps[sweep_name], angle);
-        let m = paths.names().iter().position(|n| n == muscle).unwrap();
-        let j = free_names.iter().position(|n| *n == coordinate).unwrap();
-        skeleton.update(&free, &mut state);
-        paths.evaluate(&state, m, &mut results[m]);
-        let arm = results[m].moment_arms[j];
+        let free = fixture.free(sweep_name, angle);
+        let j = fixture.coordinate(coordinate);
+        let arm = fixture.evaluate(&free, muscle).moment_arms[j];
         let error = (arm - arm_ref).abs();
         let at = format!("{muscle} d/d{coordinate} at {sweep_name} {angle:.1} deg");
         rows += 1;
@@ -174,9 +197,7 @@ fn moment_arm_matrix_matches_opensim_for_every_free_coordinate() {
         let mut length_at = |offset: f64| {
             let mut q = free.clone();
             q[j] += offset;
-            skeleton.update(&q, &mut state);
-            paths.evaluate(&state, m, &mut results[m]);
-            results[m].length
+            fixture.evaluate(&q, muscle).length
         };
         let (minus, centre, plus) = (length_at(-h), length_at(0.0), length_at(h));
         let (left, right) = (-(centre - minus) / h, -(plus - centre) / h);
