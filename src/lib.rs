@@ -6,9 +6,11 @@
 //! - [`osim`]: the OpenSim `.osim` importer;
 //! - [`path`]: muscle paths, wrapping, lengths and moment arms;
 //! - [`muscle`]: the article's Hill-type muscle (MuJoCo's curves) and activation dynamics;
-//! - [`dynamics`]: rigid-body dynamics in the free coordinates (mass matrix, gravity).
+//! - [`dynamics`]: rigid-body dynamics in the free coordinates (mass matrix, gravity);
+//! - [`input`]: motion and body-tracking input (OpenSim `.mot`/`.sto` so far).
 
 pub use sinew_dynamics as dynamics;
+pub use sinew_input as input;
 pub use sinew_model as model;
 pub use sinew_muscle as muscle;
 pub use sinew_osim as osim;

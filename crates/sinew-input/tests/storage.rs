@@ -1,0 +1,92 @@
+//! Reading OpenSim storage files as OpenSim writes them, and refusing broken ones clearly.
+
+use sinew_input::{CoordinateMotion, Storage};
+use sinew_model::embedded;
+use std::path::Path;
+
+fn reach() -> Option<Storage> {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/reference/arm26_reach.mot");
+    if !path.is_file() {
+        assert!(std::env::var_os("CI").is_none(), "{} is missing in CI", path.display());
+        eprintln!("SKIPPED: {} not found", path.display());
+        return None;
+    }
+    Some(Storage::read(path).unwrap())
+}
+
+#[test]
+fn reads_a_motion_written_by_opensim() {
+    let Some(motion) = reach() else { return };
+    assert_eq!(motion.labels, ["r_shoulder_elev", "r_elbow_flex"]);
+    assert!(motion.in_degrees);
+    assert_eq!(motion.times.len(), 601);
+    assert_eq!((motion.times[0], motion.times[600]), (0.0, 6.0));
+    // The file is 22.5(1 − cos(2πt/3)) and 60 − 50 cos(πt) degrees, printed to 8 decimals.
+    for (row, &t) in motion.times.iter().enumerate() {
+        let shoulder = 22.5 * (1.0 - (2.0 * std::f64::consts::PI * t / 3.0).cos());
+        let elbow = 60.0 - 50.0 * (std::f64::consts::PI * t).cos();
+        assert!((motion.values[row][0] - shoulder).abs() < 6e-9 && (motion.values[row][1] - elbow).abs() < 6e-9, "row {row}");
+    }
+}
+
+#[test]
+fn maps_onto_another_model_with_renames_and_radians() {
+    let Some(motion) = reach() else { return };
+    let model = embedded::default_model();
+    let renames = [("r_shoulder_elev".to_string(), "shoulder_elv".to_string()), ("r_elbow_flex".to_string(), "elbow_flexion".to_string())];
+    let mapped = CoordinateMotion::from_storage(&motion, &model, &renames).unwrap();
+    let elbow = model.coordinate_index("elbow_flexion").unwrap();
+    let shoulder = model.coordinate_index("shoulder_elv").unwrap();
+    assert!((mapped.value_at(elbow, 1.0).unwrap() - 110f64.to_radians()).abs() < 1e-9);
+    assert!((mapped.value_at(shoulder, 1.5).unwrap() - 45f64.to_radians()).abs() < 1e-9);
+    // Between samples: linear; before and after: held.
+    let halfway = 0.5 * (mapped.value_at(elbow, 0.01).unwrap() + mapped.value_at(elbow, 0.02).unwrap());
+    assert!((mapped.value_at(elbow, 0.015).unwrap() - halfway).abs() < 1e-15);
+    assert_eq!(mapped.value_at(elbow, -1.0), mapped.value_at(elbow, 0.0));
+    assert!(mapped.missing(&model).contains(&"elv_angle"));
+    assert!(mapped.unused_columns.is_empty());
+}
+
+#[test]
+fn unmatched_and_renamed_columns_are_reported() {
+    let Some(motion) = reach() else { return };
+    let model = embedded::default_model();
+    let e = CoordinateMotion::from_storage(&motion, &model, &[]).unwrap_err().to_string();
+    assert!(e.contains("no column matches a coordinate") && e.contains("r_elbow_flex"), "{e}");
+    let e = CoordinateMotion::from_storage(&motion, &model, &[("elbow".into(), "elbow_flexion".into())]).unwrap_err().to_string();
+    assert!(e.contains("no column `elbow`"), "{e}");
+}
+
+#[test]
+fn malformed_files_name_the_line() {
+    let good = "motion\nversion=1\nnRows=2\nnColumns=2\ninDegrees=no\nendheader\ntime\tknee\n0\t0.1\n0.01\t0.2\n";
+    assert_eq!(Storage::parse(good, "m.mot").unwrap().values, vec![vec![0.1], vec![0.2]]);
+    for (text, line, message) in [
+        (good.replace("endheader\n", ""), 0, "no `endheader`"),
+        (good.replace("0.01\t0.2", "0.01\tNaN"), 9, "not a finite number"),
+        (good.replace("0.01\t0.2", "0.01\t0.2\t0.3"), 9, "3 values for 2 columns"),
+        (good.replace("0.01\t0.2", "0\t0.2"), 9, "does not increase"),
+        (good.replace("nRows=2", "nRows=5"), 1, "declares 5 rows"),
+        (good.replace("time\tknee", "t\tknee"), 7, "not `time`"),
+        (good.replace("inDegrees=no", "inDegrees=maybe"), 5, "expected yes or no"),
+        ("motion\nendheader\ntime\tknee\n".to_string(), 0, "no data rows"),
+    ] {
+        let e = Storage::parse(&text, "m.mot").unwrap_err();
+        let shown = e.to_string();
+        assert!(shown.starts_with("m.mot:") && shown.contains(message), "{shown}");
+        if line > 0 {
+            assert!(shown.starts_with(&format!("m.mot:{line}:")), "{shown}");
+        }
+    }
+}
+
+#[test]
+fn writes_what_it_reads() {
+    let Some(motion) = reach() else { return };
+    let again = Storage::parse(&motion.to_text(), "again.mot").unwrap();
+    assert_eq!(again.labels, motion.labels);
+    assert_eq!(again.times.len(), motion.times.len());
+    for (a, b) in again.values.iter().flatten().zip(motion.values.iter().flatten()) {
+        assert!((a - b).abs() < 1e-10);
+    }
+}
