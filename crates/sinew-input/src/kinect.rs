@@ -1,0 +1,179 @@
+//! Azure Kinect body tracking (k4abt, 32 joints) as the SDK's `offline_processor` sample writes
+//! it: one JSON object with `joint_names`, and `frames` of `{timestamp_usec, frame_id,
+//! num_bodies, bodies: [{body_id, joint_positions: [[x, y, z] × 32] (mm, depth-camera frame),
+//! joint_orientations}]}`.
+//!
+//! Positions come out in metres, still in the depth camera's frame (+x right, +y down, +z
+//! forward). Frames without the tracked body are kept as dropped (counted, not filled in); a
+//! joint whose position is missing or not finite is `None` in its frame, so the IK can leave it
+//! out rather than pull towards zero. Structural problems (not JSON, joint names that are not
+//! the 32 of k4abt, a body whose joint list has the wrong length) are errors naming the frame.
+
+use nalgebra::Vector3;
+use serde_json::Value;
+use std::path::Path;
+use thiserror::Error;
+
+/// The 32 k4abt joints in index order (`K4ABT_JOINT_` prefix dropped).
+pub const KINECT_JOINTS: [&str; 32] = [
+    "PELVIS", "SPINE_NAVEL", "SPINE_CHEST", "NECK", "CLAVICLE_LEFT", "SHOULDER_LEFT", "ELBOW_LEFT", "WRIST_LEFT",
+    "HAND_LEFT", "HANDTIP_LEFT", "THUMB_LEFT", "CLAVICLE_RIGHT", "SHOULDER_RIGHT", "ELBOW_RIGHT", "WRIST_RIGHT",
+    "HAND_RIGHT", "HANDTIP_RIGHT", "THUMB_RIGHT", "HIP_LEFT", "KNEE_LEFT", "ANKLE_LEFT", "FOOT_LEFT", "HIP_RIGHT",
+    "KNEE_RIGHT", "ANKLE_RIGHT", "FOOT_RIGHT", "HEAD", "NOSE", "EYE_LEFT", "EAR_LEFT", "EYE_RIGHT", "EAR_RIGHT",
+];
+
+/// Why a Kinect recording could not be read.
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum KinectError {
+    /// The file could not be read.
+    #[error("{file}: {message}")]
+    Io {
+        /// The file.
+        file: String,
+        /// The system's message.
+        message: String,
+    },
+    /// The JSON is malformed.
+    #[error("{file}:{line}:{column}: malformed JSON: {message}")]
+    Json {
+        /// The file.
+        file: String,
+        /// Line (1-based).
+        line: usize,
+        /// Column (1-based).
+        column: usize,
+        /// What is wrong.
+        message: String,
+    },
+    /// The JSON is not an offline_processor recording, or part of it is malformed.
+    #[error("{file}: {place}: {message}")]
+    Format {
+        /// The file.
+        file: String,
+        /// Where: `joint_names`, `frames[12].bodies[0].joint_positions`, ...
+        place: String,
+        /// What is wrong.
+        message: String,
+    },
+}
+
+/// One frame of the tracked body.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SkeletonFrame {
+    /// Device time (s).
+    pub time: f64,
+    /// The SDK's frame number.
+    pub frame_id: i64,
+    /// Joint positions in the depth-camera frame (m), in k4abt order; `None` where missing or
+    /// not finite.
+    pub joints: [Option<Vector3<f64>>; 32],
+}
+
+/// A recording of one body.
+#[derive(Clone, Debug, PartialEq)]
+pub struct KinectRecording {
+    /// The body followed.
+    pub body_id: i64,
+    /// Its frames, in time order.
+    pub frames: Vec<SkeletonFrame>,
+    /// Frames in which that body was not tracked.
+    pub dropped_frames: usize,
+    /// Joints that were missing or not finite, over all kept frames.
+    pub invalid_joints: usize,
+}
+
+/// The canonical name of a k4abt joint name (case-insensitive; `SPINE_NAVAL` accepted).
+fn canonical(name: &str) -> String {
+    let upper = name.trim().to_ascii_uppercase();
+    let upper = upper.strip_prefix("K4ABT_JOINT_").unwrap_or(&upper).to_string();
+    if upper == "SPINE_NAVAL" {
+        "SPINE_NAVEL".into()
+    } else {
+        upper
+    }
+}
+
+impl KinectRecording {
+    /// Reads a recording file, following `body_id` (or the first body seen).
+    pub fn read(path: impl AsRef<Path>, body_id: Option<i64>) -> Result<KinectRecording, KinectError> {
+        let path = path.as_ref();
+        let file = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|e| KinectError::Io { file: file.clone(), message: e.to_string() })?;
+        KinectRecording::parse(&text, &file, body_id)
+    }
+
+    /// Parses a recording's text; `file` names it in errors.
+    pub fn parse(text: &str, file: &str, body_id: Option<i64>) -> Result<KinectRecording, KinectError> {
+        let root: Value = serde_json::from_str(text).map_err(|e| KinectError::Json {
+            file: file.to_string(),
+            line: e.line(),
+            column: e.column(),
+            message: e.to_string(),
+        })?;
+        let format = |place: String, message: String| KinectError::Format { file: file.to_string(), place, message };
+        let names = root
+            .get("joint_names")
+            .and_then(Value::as_array)
+            .ok_or_else(|| format("joint_names".into(), "missing: not an offline_processor recording".into()))?;
+        let names: Vec<String> = names.iter().map(|n| n.as_str().map(canonical).unwrap_or_default()).collect();
+        if names.len() != 32 || names.iter().zip(KINECT_JOINTS).any(|(a, b)| a != b) {
+            return Err(format(
+                "joint_names".into(),
+                format!("expected the 32 k4abt joints in order (PELVIS, SPINE_NAVEL, ...), found {} names", names.len()),
+            ));
+        }
+        let frames = root.get("frames").and_then(Value::as_array).ok_or_else(|| format("frames".into(), "missing or not a list".into()))?;
+        let mut followed = body_id;
+        let mut recording = KinectRecording { body_id: body_id.unwrap_or(-1), frames: Vec::new(), dropped_frames: 0, invalid_joints: 0 };
+        for (k, frame) in frames.iter().enumerate() {
+            let place = |what: &str| format!("frames[{k}]{what}");
+            let time = frame
+                .get("timestamp_usec")
+                .and_then(Value::as_f64)
+                .filter(|t| t.is_finite())
+                .ok_or_else(|| format(place(".timestamp_usec"), "missing or not a number".into()))?
+                * 1e-6;
+            let frame_id = frame.get("frame_id").and_then(Value::as_i64).unwrap_or(k as i64);
+            let bodies = frame.get("bodies").and_then(Value::as_array).map(Vec::as_slice).unwrap_or(&[]);
+            let body = bodies.iter().enumerate().find(|(_, b)| {
+                let id = b.get("body_id").and_then(Value::as_i64);
+                followed.is_none() || id == followed
+            });
+            let Some((b, body)) = body else {
+                recording.dropped_frames += 1;
+                continue;
+            };
+            if followed.is_none() {
+                followed = body.get("body_id").and_then(Value::as_i64).or(Some(0));
+                recording.body_id = followed.unwrap_or(0);
+            }
+            if let Some(&last) = recording.frames.last().map(|f: &SkeletonFrame| &f.time) {
+                if time <= last {
+                    return Err(format(place(".timestamp_usec"), format!("time {time} s does not increase (previous {last} s)")));
+                }
+            }
+            let positions = body
+                .get("joint_positions")
+                .and_then(Value::as_array)
+                .ok_or_else(|| format(place(&format!(".bodies[{b}].joint_positions")), "missing or not a list".into()))?;
+            if positions.len() != 32 {
+                return Err(format(place(&format!(".bodies[{b}].joint_positions")), format!("{} joints, expected 32", positions.len())));
+            }
+            let mut joints = [None; 32];
+            for (j, p) in positions.iter().enumerate() {
+                let xyz: Option<Vec<f64>> = p.as_array().map(|a| a.iter().filter_map(Value::as_f64).collect());
+                match xyz {
+                    Some(v) if v.len() == 3 && v.iter().all(|x| x.is_finite()) => {
+                        joints[j] = Some(Vector3::new(v[0], v[1], v[2]) * 1e-3);
+                    }
+                    _ => recording.invalid_joints += 1,
+                }
+            }
+            recording.frames.push(SkeletonFrame { time, frame_id, joints });
+        }
+        if recording.frames.is_empty() {
+            return Err(format("frames".into(), format!("no frame tracks body {}", body_id.map_or("(any)".into(), |b| b.to_string()))));
+        }
+        Ok(recording)
+    }
+}
