@@ -7,9 +7,11 @@
 //! - [`path`]: muscle paths, wrapping, lengths and moment arms;
 //! - [`muscle`]: the article's Hill-type muscle (MuJoCo's curves) and activation dynamics;
 //! - [`dynamics`]: rigid-body dynamics in the free coordinates (mass matrix, gravity);
-//! - [`input`]: motion and body-tracking input (OpenSim `.mot`/`.sto` so far).
+//! - [`input`]: motion and body-tracking input (OpenSim `.mot`/`.sto`, Azure Kinect);
+//! - [`ik`]: inverse kinematics from tracked joints to the model's coordinates.
 
 pub use sinew_dynamics as dynamics;
+pub use sinew_ik as ik;
 pub use sinew_input as input;
 pub use sinew_model as model;
 pub use sinew_muscle as muscle;

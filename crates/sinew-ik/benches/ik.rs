@@ -1,0 +1,43 @@
+//! One 30 Hz frame of IK (thorax fit + coordinate fit), warm-started from the previous frame's
+//! solution as in tracking. `cargo bench -p sinew-ik --bench ik`
+
+use criterion::{criterion_group, criterion_main, Criterion};
+use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
+use sinew_ik::{IkSolver, KinectArmMarkers};
+use sinew_input::SkeletonFrame;
+use sinew_model::{embedded, Skeleton};
+use std::hint::black_box;
+
+fn frame(c: &mut Criterion) {
+    let model = embedded::default_model();
+    let markers = KinectArmMarkers::mobl_arms(&model).unwrap();
+    let skeleton = Skeleton::new(&model).unwrap();
+    let mut state = skeleton.new_state();
+    let camera = Isometry3::from_parts(Translation3::new(0.0, -0.2, 2.0), UnitQuaternion::from_euler_angles(0.1, 3.0, 0.05));
+    // Two poses 1/30 s apart on a reaching motion.
+    let poses = [[1.2, 0.8, 0.2, 1.0, 0.3, 0.05, -0.2], [1.21, 0.82, 0.21, 1.04, 0.31, 0.05, -0.19]];
+    let frames: Vec<SkeletonFrame> = poses
+        .iter()
+        .map(|q| {
+            skeleton.update(q, &mut state);
+            let mut joints = [None; 32];
+            for m in markers.trunk.iter().chain(&markers.arm) {
+                let g = m.body.map_or(Point3::from(m.location), |b| state.poses[b] * Point3::from(m.location));
+                joints[m.joint] = Some((camera * g).coords + Vector3::new(0.003, -0.002, 0.004));
+            }
+            SkeletonFrame { time: 0.0, frame_id: 0, joints }
+        })
+        .collect();
+    let mut solver = IkSolver::new(&model, markers).unwrap();
+    solver.solve(&frames[0]).unwrap();
+    let mut k = 0;
+    c.bench_function("ik frame (warm start)", |b| {
+        b.iter(|| {
+            k += 1;
+            black_box(solver.solve(&frames[k % 2]).unwrap())
+        })
+    });
+}
+
+criterion_group!(benches, frame);
+criterion_main!(benches);

@@ -1,0 +1,15 @@
+//! Inverse kinematics from tracked skeleton joints to a sinew model.
+//!
+//! Two steps per frame, after the article: the thorax pose in the camera frame from the joints
+//! fixed to the trunk (a least-squares rigid fit), then the model's free coordinates from the
+//! arm's joints, expressed in the thorax frame, by damped least squares (Levenberg-Marquardt)
+//! on the point Jacobians, kept inside the coordinates' ranges, warm-started from the previous
+//! frame. Joints that are missing in a frame are left out of its fit, never pulled to zero.
+
+#![warn(missing_docs)]
+
+mod markers;
+mod solve;
+
+pub use markers::{KinectArmMarkers, VirtualMarker};
+pub use solve::{IkError, IkSolution, IkSolver};
