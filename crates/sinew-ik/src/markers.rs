@@ -13,6 +13,9 @@ pub struct VirtualMarker {
     pub body: Option<usize>,
     /// Location in the body frame (m).
     pub location: Vector3<f64>,
+    /// Whether the point moves with the shoulder and elbow coordinates only (not the forearm's
+    /// rotation or the wrist): used for the first stage of a coarse search.
+    pub proximal: bool,
 }
 
 /// The Azure Kinect joints that drive MoBL-ARMS's right arm, and where they sit on it.
@@ -44,7 +47,8 @@ impl KinectArmMarkers {
         let body = |name: &str| if name == GROUND { Some(None) } else { model.body_index(name).map(Some) };
         let marker = |name: &str| model.markers.iter().find(|m| m.name == name).map(|m| Vector3::from(m.location));
         let point = |joint_name: &str, body_name: &str, location: Vector3<f64>| -> Option<VirtualMarker> {
-            Some(VirtualMarker { joint: joint(joint_name), body: body(body_name)?, location })
+            let proximal = !["radius", "proximal_row", "hand"].contains(&body_name) || location == Vector3::zeros();
+            Some(VirtualMarker { joint: joint(joint_name), body: body(body_name)?, location, proximal })
         };
         let elbow = (marker("R.Elbow.Lateral")? + marker("R.Elbow.Medial")?) / 2.0;
         let arm = vec![

@@ -92,10 +92,13 @@ impl IkSolver {
         }
         let (mut free, mut rms, mut iterations) = self.fit(&targets);
         if rms > self.restart_residual {
-            // Lost (a cold start far from the pose, or a jump in the input): try starts spread
-            // over the ranges of the shoulder and elbow coordinates and keep the best fit.
+            // Lost (a cold start far from the pose, or a jump in the input): start again from
+            // the best point of a coarse search over the ranges, then from spread-out starts,
+            // and keep the best fit.
             let start = self.previous.clone();
-            for seed in self.seeds(&start) {
+            let mut starts = vec![self.grid_start(&targets, &start)];
+            starts.extend(self.seeds(&start));
+            for seed in starts {
                 self.previous = seed;
                 let (q, r, i) = self.fit(&targets);
                 iterations += i;
@@ -130,6 +133,69 @@ impl IkSolver {
                 .collect();
         }
         seeds
+    }
+
+    /// The best pose of a coarse search: first the first four free coordinates (MoBL-ARMS's
+    /// shoulder and elbow) on an 8×8×8×6 grid against the joints on bodies up to the forearm,
+    /// then the remaining ones on a 12×3×5 grid against all joints.
+    fn grid_start(&mut self, targets: &[(VirtualMarker, Vector3<f64>)], base: &[f64]) -> Vec<f64> {
+        let n = base.len();
+        let proximal: Vec<&(VirtualMarker, Vector3<f64>)> =
+            targets.iter().filter(|(m, _)| m.proximal).collect();
+        let mut poses = vec![Isometry3::identity(); self.state.poses.len()];
+        let mut cost_of = |skeleton: &Skeleton, q: &[f64], set: &[&(VirtualMarker, Vector3<f64>)]| {
+            skeleton.body_poses_into(&skeleton.complete(q), &mut poses);
+            set.iter()
+                .map(|(m, target)| {
+                    let p = m.body.map_or(m.location, |b| (poses[b] * Point3::from(m.location)).coords);
+                    (p - target).norm_squared()
+                })
+                .sum::<f64>()
+        };
+        let grid = |range: [f64; 2], count: usize| -> Vec<f64> {
+            (0..count).map(|k| range[0] + (range[1] - range[0]) * (k as f64 + 0.5) / count as f64).collect()
+        };
+        let mut best = (f64::INFINITY, base.to_vec());
+        if n >= 4 && !proximal.is_empty() {
+            let (g0, g1, g2, g3) = (grid(self.ranges[0], 8), grid(self.ranges[1], 8), grid(self.ranges[2], 8), grid(self.ranges[3], 6));
+            let mut q = base.to_vec();
+            for &a in &g0 {
+                for &b in &g1 {
+                    for &c in &g2 {
+                        for &d in &g3 {
+                            q[0] = a;
+                            q[1] = b;
+                            q[2] = c;
+                            q[3] = d;
+                            let cost = cost_of(&self.skeleton, &q, &proximal);
+                            if cost < best.0 {
+                                best = (cost, q.clone());
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        if n >= 7 {
+            let all: Vec<&(VirtualMarker, Vector3<f64>)> = targets.iter().collect();
+            let mut q = best.1.clone();
+            let mut best_distal = (f64::INFINITY, q.clone());
+            for &a in &grid(self.ranges[4], 12) {
+                for &b in &grid(self.ranges[5], 3) {
+                    for &c in &grid(self.ranges[6], 5) {
+                        q[4] = a;
+                        q[5] = b;
+                        q[6] = c;
+                        let cost = cost_of(&self.skeleton, &q, &all);
+                        if cost < best_distal.0 {
+                            best_distal = (cost, q.clone());
+                        }
+                    }
+                }
+            }
+            best = best_distal;
+        }
+        best.1
     }
 
     /// Residuals (model point − target, 3 per target) and their Jacobian at `free`.
