@@ -1,3 +1,9 @@
+//! Sweeps each free coordinate of MoBL-ARMS over its whole range in 0.1° steps (the others at
+//! their defaults) and prints every muscle-length jump over 0.5 mm between neighbouring samples.
+//! OpenSim's own wrapping has such jumps; this lists them (about 80 s).
+//!
+//! `cargo run --release --example continuity_scan`
+
 use sinew::model::embedded;
 use sinew::path::PathSet;
 fn main() {
@@ -22,7 +28,7 @@ fn main() {
             if let Some(p) = &prev {
                 for m in 0..lengths.len() {
                     let jump = (lengths[m] - p[m]).abs();
-                    if !(jump <= 5e-4) {
+                    if jump.is_nan() || jump > 5e-4 {
                         count += 1;
                         println!("{} {} at {:.1} deg: {:.3} mm", c.name, paths.names()[m], q[j].to_degrees(), jump * 1e3);
                     }

@@ -12,7 +12,7 @@ fn main() {
     let mut state = skeleton.new_state();
     let mut results = paths.new_results();
     let poses = [
-        [1.5708, 0.5236, 0.0, 0.0, 0.0, 0.0, 0.0],
+        [std::f64::consts::FRAC_PI_2, std::f64::consts::FRAC_PI_6, 0.0, 0.0, 0.0, 0.0, 0.0],
         [1.2, 0.9, 0.4, 1.2, 0.5, 0.1, -0.3],
         [0.3, 1.4, -0.6, 2.0, -1.0, -0.1, 0.6],
     ];

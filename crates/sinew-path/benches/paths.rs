@@ -9,7 +9,7 @@ use sinew_path::PathSet;
 use std::hint::black_box;
 
 const POSES: [[f64; 7]; 3] = [
-    [1.5708, 0.5236, 0.0, 0.0, 0.0, 0.0, 0.0],
+    [std::f64::consts::FRAC_PI_2, std::f64::consts::FRAC_PI_6, 0.0, 0.0, 0.0, 0.0, 0.0],
     [1.2, 0.9, 0.4, 1.2, 0.5, 0.1, -0.3],
     [0.3, 1.4, -0.6, 2.0, -1.0, -0.1, 0.6],
 ];
