@@ -25,7 +25,7 @@ fn frame(c: &mut Criterion) {
                 let g = m.body.map_or(Point3::from(m.location), |b| state.poses[b] * Point3::from(m.location));
                 joints[m.joint] = Some((camera * g).coords + Vector3::new(0.003, -0.002, 0.004));
             }
-            SkeletonFrame { time: 0.0, frame_id: 0, joints }
+            SkeletonFrame { time: 0.0, frame_id: 0, joints, orientations: [None; 32] }
         })
         .collect();
     let mut solver = IkSolver::new(&model, markers).unwrap();

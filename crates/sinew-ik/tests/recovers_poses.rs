@@ -69,7 +69,7 @@ pub fn recover(poses: usize, sigma: f64, seed: u64) -> (Vec<(String, f64)>, f64,
             joints[marker.joint] = Some((camera * ground).coords + noise);
         }
         solver.reset(&defaults);
-        let solution = solver.solve(&SkeletonFrame { time: pose as f64 / 30.0, frame_id: pose as i64, joints }).unwrap();
+        let solution = solver.solve(&SkeletonFrame { time: pose as f64 / 30.0, frame_id: pose as i64, joints, orientations: [None; 32] }).unwrap();
         worst_residual = worst_residual.max(solution.rms_residual);
         let singular = truth[1].to_degrees() < 5.0 || truth[1].to_degrees() > 175.0 || truth[3].to_degrees() < 5.0;
         for (j, (a, b)) in solution.free.iter().zip(&truth).enumerate() {

@@ -9,7 +9,7 @@
 //! out rather than pull towards zero. Structural problems (not JSON, joint names that are not
 //! the 32 of k4abt, a body whose joint list has the wrong length) are errors naming the frame.
 
-use nalgebra::Vector3;
+use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 use serde_json::Value;
 use std::path::Path;
 use thiserror::Error;
@@ -67,6 +67,10 @@ pub struct SkeletonFrame {
     /// Joint positions in the depth-camera frame (m), in k4abt order; `None` where missing or
     /// not finite.
     pub joints: [Option<Vector3<f64>>; 32],
+    /// Joint orientations in the depth-camera frame (each joint's own axes, mirrored between
+    /// left and right as the SDK defines them); `None` where missing, not finite or not a
+    /// (near-)unit quaternion. Empty (all `None`) for sources that give none.
+    pub orientations: [Option<UnitQuaternion<f64>>; 32],
 }
 
 /// A recording of one body.
@@ -169,7 +173,19 @@ impl KinectRecording {
                     _ => recording.invalid_joints += 1,
                 }
             }
-            recording.frames.push(SkeletonFrame { time, frame_id, joints });
+            let mut orientations = [None; 32];
+            if let Some(list) = body.get("joint_orientations").and_then(Value::as_array) {
+                for (j, o) in list.iter().take(32).enumerate() {
+                    let wxyz: Option<Vec<f64>> = o.as_array().map(|a| a.iter().filter_map(Value::as_f64).collect());
+                    if let Some(v) = wxyz.filter(|v| v.len() == 4 && v.iter().all(|x| x.is_finite())) {
+                        let q = Quaternion::new(v[0], v[1], v[2], v[3]);
+                        if (q.norm() - 1.0).abs() < 1e-3 {
+                            orientations[j] = Some(UnitQuaternion::from_quaternion(q));
+                        }
+                    }
+                }
+            }
+            recording.frames.push(SkeletonFrame { time, frame_id, joints, orientations });
         }
         if recording.frames.is_empty() {
             return Err(format("frames".into(), format!("no frame tracks body {}", body_id.map_or("(any)".into(), |b| b.to_string()))));

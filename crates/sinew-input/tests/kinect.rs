@@ -25,6 +25,7 @@ fn reads_positions_in_metres_and_counts_dropped_frames() {
     assert_eq!((r.body_id, r.frames.len(), r.dropped_frames, r.invalid_joints), (1, 2, 1, 0));
     let wrist = r.frames[1].joints[14].unwrap(); // WRIST_RIGHT
     assert!((wrist - nalgebra::Vector3::new(0.034, -1.4, 2.0)).norm() < 1e-12);
+    assert_eq!(r.frames[1].orientations[14], Some(nalgebra::UnitQuaternion::identity()));
     assert!((r.frames[1].time - 0.066666).abs() < 1e-12);
 }
 
@@ -40,11 +41,16 @@ fn follows_the_requested_body() {
 #[test]
 fn bad_joints_are_left_out_not_zeroed() {
     let good = body(1, 0.0);
-    let with_nan = good.replacen("[14, -1400, 2000.0]", "[null, -1400, 2000.0]", 1).replacen("[15, -1500, 2000.0]", "[15, -1500]", 1);
+    let with_nan = good
+        .replacen("[14, -1400, 2000.0]", "[null, -1400, 2000.0]", 1)
+        .replacen("[15, -1500, 2000.0]", "[15, -1500]", 1)
+        .replacen("[1, 0, 0, 0]", "[2, 0, 0, 0]", 1);
     assert_ne!(good, with_nan);
     let r = KinectRecording::parse(&recording(&frame(0, &[with_nan])), "take.json", None).unwrap();
     assert_eq!(r.invalid_joints, 2);
     assert!(r.frames[0].joints[14].is_none() && r.frames[0].joints[15].is_none() && r.frames[0].joints[16].is_some());
+    // A quaternion that is not of unit length is no orientation.
+    assert!(r.frames[0].orientations[0].is_none() && r.frames[0].orientations[1].is_some());
 }
 
 #[test]
