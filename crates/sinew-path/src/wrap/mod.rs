@@ -5,6 +5,7 @@
 pub mod apply;
 pub mod cylinder;
 pub mod ellipsoid;
+pub mod geodesic;
 mod geometry;
 pub mod real;
 pub mod sphere;
