@@ -1,4 +1,4 @@
-//! Shortest paths over a cylinder, in closed form: groundwork for a smooth, fast path model
+//! Shortest paths over a sphere and a cylinder, in closed form: groundwork for a smooth, fast path model
 //! (OpenSim's constructions, in the sibling modules, are neither; see issue 3's notes).
 //!
 //! Unrolled, the cylinder's surface is a plane, and the shortest path from `p1` to `p2` wrapping
@@ -74,6 +74,25 @@ pub fn cylinder<T: Real>(radius: f64, p1: &V3<T>, p2: &V3<T>) -> Option<Geodesic
     })
 }
 
+/// The length of the shortest path from `p1` to `p2` around the sphere of `radius` at the
+/// origin, when the straight segment would pass through it: in the plane of the two points and
+/// the centre, `√(ρ1² − R²) + R·(θ − γ1 − γ2) + √(ρ2² − R²)` with `θ` the angle between the
+/// points seen from the centre and `γi = acos(R/ρi)`. `None` when the segment misses the sphere
+/// (or an end is inside it).
+pub fn sphere_length<T: Real>(radius: f64, p1: &V3<T>, p2: &V3<T>) -> Option<T> {
+    let (rho1, rho2) = (p1.norm(), p2.norm());
+    if rho1.v() <= radius || rho2.v() <= radius {
+        return None;
+    }
+    let theta = (p1.dot(p2) / (rho1 * rho2)).acos();
+    let (g1, g2) = ((T::c(radius) / rho1).acos(), (T::c(radius) / rho2).acos());
+    let turn = theta - g1 - g2;
+    if turn.v() <= 0.0 {
+        return None;
+    }
+    Some((rho1 * rho1 - radius * radius).sqrt() + turn * radius + (rho2 * rho2 - radius * radius).sqrt())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -113,6 +132,30 @@ mod tests {
             assert!((incoming - along).norm() < 1e-9, "not tangent at r1: {incoming:?} vs {along:?}");
         }
         assert!(compared > 1000, "{compared} wrapping cases");
+    }
+
+    #[test]
+    fn opensims_unconstrained_sphere_wrap_is_the_shortest_path() {
+        // OpenSim's sphere wrap (a great circle in the plane of the points and the centre) is
+        // the geodesic: its lengths must equal the closed form to rounding.
+        let radius = 0.03;
+        let mut seed = 11u64;
+        let mut random = move || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        let mut compared = 0;
+        for _ in 0..5000 {
+            let mut point = || V3::<f64>::c(random() * 0.1, random() * 0.1, random() * 0.1);
+            let (p1, p2) = (point(), point());
+            let Some(shortest) = sphere_length(radius, &p1, &p2) else { continue };
+            if let crate::wrap::sphere::SphereOutcome::Wrapped(w) = crate::wrap::sphere::wrap(radius, (0, 0.0), &p1, &p2) {
+                let opensim = length(&p1, &p2, &w.r1, &w.r2, w.arc);
+                assert!((opensim - shortest).abs() < 1e-12, "{opensim} vs {shortest}");
+                compared += 1;
+            }
+        }
+        assert!(compared > 500, "{compared} wrapping cases");
     }
 
     #[test]
