@@ -8,8 +8,10 @@
 //! - [`muscle`]: the article's Hill-type muscle (MuJoCo's curves) and activation dynamics;
 //! - [`dynamics`]: rigid-body dynamics in the free coordinates (mass matrix, gravity);
 //! - [`input`]: motion and body-tracking input (OpenSim `.mot`/`.sto`, Azure Kinect);
-//! - [`ik`]: inverse kinematics from tracked joints to the model's coordinates.
+//! - [`ik`]: inverse kinematics from tracked joints to the model's coordinates;
+//! - [`control`]: muscle controllers (the article's length PID).
 
+pub use sinew_control as control;
 pub use sinew_dynamics as dynamics;
 pub use sinew_ik as ik;
 pub use sinew_input as input;
