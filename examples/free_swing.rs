@@ -40,6 +40,44 @@ fn main() {
                     q[i] += dt * v[i];
                 }
             }),
+            "euler-sub" | "rk4-sub" => {
+                // Substeps so that no coordinate moves more than 0.02 rad in one.
+                let fastest = v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+                let subs = ((fastest * dt / 0.02).ceil() as usize).clamp(1, 64);
+                iterations += subs;
+                let h = dt / subs as f64;
+                let mut result = Some(());
+                for _ in 0..subs {
+                    if scheme == "euler-sub" {
+                        let Some(a) = acceleration(&q, &v, &mut state) else { result = None; break };
+                        for i in 0..n {
+                            v[i] += h * a[i];
+                            q[i] += h * v[i];
+                        }
+                    } else {
+                        let f = |q: &[f64], v: &[f64], state: &mut KinematicState| acceleration(q, v, state);
+                        let r = (|| {
+                            let k1 = f(&q, &v, &mut state)?;
+                            let q2: Vec<f64> = (0..n).map(|i| q[i] + 0.5 * h * v[i]).collect();
+                            let v2: Vec<f64> = (0..n).map(|i| v[i] + 0.5 * h * k1[i]).collect();
+                            let k2 = f(&q2, &v2, &mut state)?;
+                            let q3: Vec<f64> = (0..n).map(|i| q[i] + 0.5 * h * v2[i]).collect();
+                            let v3: Vec<f64> = (0..n).map(|i| v[i] + 0.5 * h * k2[i]).collect();
+                            let k3 = f(&q3, &v3, &mut state)?;
+                            let q4: Vec<f64> = (0..n).map(|i| q[i] + h * v3[i]).collect();
+                            let v4: Vec<f64> = (0..n).map(|i| v[i] + h * k3[i]).collect();
+                            let k4 = f(&q4, &v4, &mut state)?;
+                            for i in 0..n {
+                                q[i] += h / 6.0 * (v[i] + 2.0 * v2[i] + 2.0 * v3[i] + v4[i]);
+                                v[i] += h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i]);
+                            }
+                            Some(())
+                        })();
+                        if r.is_none() { result = None; break }
+                    }
+                }
+                result
+            }
             "midpoint" => {
                 // Implicit midpoint: x1 = x0 + dt f((x0 + x1)/2), by fixed-point iteration.
                 let (q0, v0) = (q.clone(), v.clone());
@@ -101,6 +139,6 @@ fn main() {
         "{scheme} at dt {dt} for {duration} s: energy {start:.6} J, range [{:+.3e}, {:+.3e}] J about it{}",
         lowest - start,
         highest - start,
-        if scheme == "midpoint" { format!(", {:.1} fixed-point iterations per step", iterations as f64 / steps as f64) } else { String::new() }
+        if scheme == "midpoint" { format!(", {:.1} fixed-point iterations per step", iterations as f64 / steps as f64) } else if scheme.ends_with("-sub") { format!(", {:.2} substeps per step", iterations as f64 / steps as f64) } else { String::new() }
     );
 }

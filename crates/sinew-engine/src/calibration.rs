@@ -1,0 +1,155 @@
+//! Per-muscle parameters of the article's (MuJoCo's) muscle model, derived from an OpenSim
+//! muscle.
+//!
+//! MuJoCo describes a muscle by its peak force, an operating range `[r0, r1]` of normalised
+//! length, and the actuator's length range `[l_min, l_max]` that maps onto it: normalised
+//! length `L = r0 + (l − l_min)/L0` with `L0 = (l_max − l_min)/(r1 − r0)`. sinew derives them so:
+//!
+//! - peak force: OpenSim's `max_isometric_force` (N);
+//! - the curve shapes (`lmin` 0.5, `lmax` 1.6, `vmax` 1.5, `fpmax` 1.3, `fvmax` 1.2): MuJoCo's
+//!   defaults, as the article uses them;
+//! - the lengths, by [`LengthCalibration`]: either MuJoCo's way (the default) — the shortest and
+//!   longest musculotendon length the muscle reaches over the joints' ranges, mapped onto MuJoCo's
+//!   default operating range `[0.75, 1.05]` (the article's "scaled ranges"; sinew samples the free
+//!   coordinates' box by a Halton sequence instead of MuJoCo's simulated length-range search) — or
+//!   OpenSim's rigid-tendon fibre length, `L = (l − l_slack)/(l_opt·cos α_opt)`;
+//! - activation and deactivation time constants: OpenSim's.
+
+use crate::SimulationError;
+use sinew_model::{Model, Skeleton};
+use sinew_muscle::{ActivationDynamics, MuscleParameters};
+use sinew_path::PathSet;
+
+/// How a muscle's normalised length is obtained from its musculotendon length.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum LengthCalibration {
+    /// MuJoCo's: the length range over the joints' ranges (from `samples` poses plus the
+    /// default one) mapped onto the operating range `[0.75, 1.05]`.
+    Motion {
+        /// Number of sampled poses.
+        samples: usize,
+    },
+    /// OpenSim's rigid-tendon normalised fibre length `(l − l_slack)/(l_opt cos α_opt)`.
+    FibreLength,
+}
+
+impl Default for LengthCalibration {
+    /// MuJoCo's, from 256 poses.
+    fn default() -> Self {
+        LengthCalibration::Motion { samples: 256 }
+    }
+}
+
+/// The muscle-model parameters of every muscle of a model, in model order.
+#[derive(Clone, Debug, PartialEq)]
+pub struct MuscleCalibration {
+    /// Force-length-velocity parameters.
+    pub parameters: Vec<MuscleParameters>,
+    /// Activation time constants.
+    pub activation: Vec<ActivationDynamics>,
+}
+
+/// MuJoCo's default operating range of normalised length.
+const OPERATING_RANGE: [f64; 2] = [0.75, 1.05];
+
+impl MuscleCalibration {
+    /// Derives the parameters of `model`'s muscles (paths compiled in `paths`).
+    pub fn derive(model: &Model, paths: &PathSet, lengths: LengthCalibration) -> Result<MuscleCalibration, SimulationError> {
+        let ranges = match lengths {
+            LengthCalibration::Motion { samples } => Some(length_ranges(model, paths, samples)),
+            LengthCalibration::FibreLength => None,
+        };
+        let mut parameters = Vec::with_capacity(model.muscles.len());
+        for (index, muscle) in model.muscles.iter().enumerate() {
+            let (range, length_range) = match &ranges {
+                Some(ranges) => {
+                    let [low, high] = ranges[index];
+                    if !(high - low > 1e-6) {
+                        return Err(SimulationError::Model(format!(
+                            "muscle `{}` keeps its length ({low:.4} m) over the whole range of motion; it cannot be calibrated by motion",
+                            muscle.name
+                        )));
+                    }
+                    (OPERATING_RANGE, [low, high])
+                }
+                None => {
+                    let l0 = muscle.optimal_fiber_length * muscle.pennation_angle_at_optimal.cos();
+                    let slack = muscle.tendon_slack_length;
+                    (OPERATING_RANGE, [slack + OPERATING_RANGE[0] * l0, slack + OPERATING_RANGE[1] * l0])
+                }
+            };
+            parameters.push(MuscleParameters {
+                range,
+                force: muscle.max_isometric_force,
+                scale: 200.0,
+                lmin: 0.5,
+                lmax: 1.6,
+                vmax: 1.5,
+                fpmax: 1.3,
+                fvmax: 1.2,
+                length_range,
+                acc0: 1.0,
+            });
+        }
+        let activation = model
+            .muscles
+            .iter()
+            .map(|m| ActivationDynamics {
+                tau_activation: m.activation_time_constant,
+                tau_deactivation: m.deactivation_time_constant,
+                smoothing_width: 0.0,
+            })
+            .collect();
+        Ok(MuscleCalibration { parameters, activation })
+    }
+}
+
+/// The shortest and longest length of each muscle over `samples` Halton poses of the free
+/// coordinates' ranges and the default pose.
+fn length_ranges(model: &Model, paths: &PathSet, samples: usize) -> Vec<[f64; 2]> {
+    let skeleton: &Skeleton = paths.skeleton();
+    let free = skeleton.free_coordinates().to_vec();
+    let ranges: Vec<[f64; 2]> = free.iter().map(|&c| model.coordinates[c].range).collect();
+    let mut state = skeleton.new_state();
+    let mut results = paths.new_results();
+    let mut lengths = vec![Vec::with_capacity(samples + 1); model.muscles.len()];
+    let defaults: Vec<f64> = free.iter().map(|&c| model.coordinates[c].default_value).collect();
+    for sample in 0..=samples {
+        let pose: Vec<f64> = if sample == 0 {
+            defaults.clone()
+        } else {
+            ranges.iter().enumerate().map(|(d, r)| r[0] + (r[1] - r[0]) * halton(sample, PRIMES[d % PRIMES.len()])).collect()
+        };
+        skeleton.update(&pose, &mut state);
+        paths.evaluate_all(&state, &mut results);
+        for (seen, result) in lengths.iter_mut().zip(&results) {
+            seen.push(result.length);
+        }
+    }
+    lengths
+        .into_iter()
+        .map(|mut seen| {
+            seen.sort_by(f64::total_cmp);
+            let at = |fraction: f64| seen[((seen.len() - 1) as f64 * fraction).round() as usize];
+            [at(PERCENTILES[0]), at(PERCENTILES[1])]
+        })
+        .collect()
+}
+
+/// The length range is taken between these quantiles of the sampled lengths, not the extremes:
+/// OpenSim's wrapping has non-physiological branches at a few percent of poses (LAT1 reaches
+/// 1.48 m, ECRL 0.91 m against a typical 0.3 m) that would stretch `L0` several times over.
+const PERCENTILES: [f64; 2] = [0.01, 0.99];
+
+const PRIMES: [usize; 10] = [2, 3, 5, 7, 11, 13, 17, 19, 23, 29];
+
+/// The `index`-th element of the van der Corput sequence in `base`.
+fn halton(mut index: usize, base: usize) -> f64 {
+    let (mut value, mut scale) = (0.0, 1.0);
+    while index > 0 {
+        scale /= base as f64;
+        value += scale * (index % base) as f64;
+        index /= base;
+    }
+    value
+}

@@ -1,0 +1,95 @@
+//! Integrating the skeleton's equations of motion over one tick.
+//!
+//! The coordinate-limit springs and dampers are split off and applied after each (sub)step by
+//! linearly implicit Euler, `(M − h·D − h²·K) Δv = h·τ_limits`, `v += Δv`, `q += h·Δv`, with
+//! `K`, `D` their diagonal stiffness and damping in the free coordinates. MoBL-ARMS's wrist
+//! limits (1.6·10⁶ N m/rad and 5.7 N m s/rad on ~10⁻⁴ kg m²: OpenSim reads the file's radians as
+//! degrees) are far too stiff for any explicit step of 1 ms; as `K → ∞` this kick puts the
+//! coordinate on its limit and stops it there, like a joint-limit constraint.
+
+/// How [`crate::Simulation::step`] advances the free coordinates and speeds over a tick.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Integrator {
+    /// Classical fourth-order Runge-Kutta on the smooth forces (muscles, gravity, inertia,
+    /// external loads), split into equal substeps so that no free coordinate
+    /// moves more than `max_angle` (rad, or m) in one (at most `max_substeps`). A free arm
+    /// keeps one substep per tick at ordinary speeds; the substeps take over when a light
+    /// segment whips round (MoBL-ARMS's wrist beyond its range moves 1e-5 kg m² at hundreds of
+    /// rad/s), where a fixed 1 ms step gains energy.
+    RungeKutta4 {
+        /// Largest change of a coordinate in one substep.
+        max_angle: f64,
+        /// Most substeps in one tick.
+        max_substeps: usize,
+    },
+    /// Semi-implicit (symplectic) Euler on the smooth forces, MuJoCo's default: `q̇ += dt·q̈; q += dt·q̇`. One
+    /// evaluation of the dynamics per tick: cheapest, and stable while the fastest segment's
+    /// period is many ticks long.
+    SemiImplicitEuler,
+}
+
+impl Default for Integrator {
+    /// Runge-Kutta with substeps of at most 0.02 rad, at most 64 per tick.
+    fn default() -> Self {
+        Integrator::RungeKutta4 { max_angle: 0.02, max_substeps: 64 }
+    }
+}
+
+/// The skeleton's dynamics split in two for [`advance`]: smooth forces integrated explicitly,
+/// and stiff coordinate-local springs and dampers applied implicitly after each substep.
+pub(crate) trait SplitDynamics {
+    /// `q̈` from the smooth forces at `q`, `v` into `out`; `false` when it cannot be computed.
+    fn smooth_acceleration(&mut self, q: &[f64], v: &[f64], out: &mut [f64]) -> bool;
+    /// Applies the stiff forces over `h` by linearly implicit Euler, changing `v` by `Δv` and
+    /// `q` by `h·Δv`; `false` when it cannot be computed.
+    fn implicit_kick(&mut self, q: &mut [f64], v: &mut [f64], h: f64) -> bool;
+}
+
+/// Advances `q`, `v` by `dt`. Returns the number of substeps taken, or `None` when the
+/// dynamics could not be evaluated.
+pub(crate) fn advance(integrator: Integrator, q: &mut [f64], v: &mut [f64], dt: f64, dynamics: &mut dyn SplitDynamics) -> Option<usize> {
+    let n = q.len();
+    match integrator {
+        Integrator::SemiImplicitEuler => {
+            let mut a = vec![0.0; n];
+            if !dynamics.smooth_acceleration(q, v, &mut a) {
+                return None;
+            }
+            for i in 0..n {
+                v[i] += dt * a[i];
+                q[i] += dt * v[i];
+            }
+            dynamics.implicit_kick(q, v, dt).then_some(1)
+        }
+        Integrator::RungeKutta4 { max_angle, max_substeps } => {
+            let fastest = v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+            let substeps = ((fastest * dt / max_angle.max(1e-9)).ceil() as usize).clamp(1, max_substeps.max(1));
+            let h = dt / substeps as f64;
+            let mut k = [vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]];
+            let (mut qs, mut vs) = (vec![0.0; n], vec![0.0; n]);
+            let mut stage_v = [vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]];
+            for _ in 0..substeps {
+                for stage in 0..4 {
+                    let weight = [0.0, 0.5, 0.5, 1.0][stage] * h;
+                    for i in 0..n {
+                        let (dq, dv) = if stage == 0 { (0.0, 0.0) } else { (stage_v[stage - 1][i], k[stage - 1][i]) };
+                        qs[i] = q[i] + weight * dq;
+                        vs[i] = v[i] + weight * dv;
+                    }
+                    stage_v[stage].copy_from_slice(&vs);
+                    if !dynamics.smooth_acceleration(&qs, &vs, &mut k[stage]) {
+                        return None;
+                    }
+                }
+                for i in 0..n {
+                    q[i] += h / 6.0 * (stage_v[0][i] + 2.0 * stage_v[1][i] + 2.0 * stage_v[2][i] + stage_v[3][i]);
+                    v[i] += h / 6.0 * (k[0][i] + 2.0 * k[1][i] + 2.0 * k[2][i] + k[3][i]);
+                }
+                if !dynamics.implicit_kick(q, v, h) {
+                    return None;
+                }
+            }
+            Some(substeps)
+        }
+    }
+}

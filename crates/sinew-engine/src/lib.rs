@@ -1,0 +1,39 @@
+//! Muscle-driven forward dynamics of a sinew skeleton, stepped at 1 kHz.
+//!
+//! [`Simulation`] owns the state of one person: the free coordinates and their speeds, every
+//! muscle's excitation and activation, and the external loads on the bones. One
+//! [`Simulation::step`] is one tick of the article's loop, in MuJoCo's order:
+//!
+//! 1. paths at the current pose: each muscle's length `l`, lengthening speed `l̇` and moment
+//!    arms `r = −∂l/∂q` ([`sinew_path`], OpenSim's wrapping);
+//! 2. tension `T = −(gain(l, l̇)·a + bias(l))` (the article's Eqs. 1-8, [`sinew_muscle`]) and
+//!    its generalized forces `τ_m = Σ r·T`;
+//! 3. activations `a ← a + dt·ȧ(u, a)` (Eq. 9);
+//! 4. the skeleton's equations of motion `M(q) q̈ + C(q, q̇) + ∂V/∂q = τ_m + τ_limits + Jᵀ f`
+//!    ([`sinew_dynamics`]) integrated over `dt` by classical Runge-Kutta, substepped when the
+//!    skeleton moves fast ([`Integrator`]); muscle forces are held over the tick, limit
+//!    springs, gravity and external loads are re-evaluated at every stage.
+//!
+//! The skeleton is integrated in its reduced (free) coordinates by sinew's own solver rather
+//! than as a rapier multibody: couplings, including the nonlinear wrist spline, are then exact
+//! by construction, and the step costs a fraction of rapier's (see the README's performance
+//! table). Environment bodies live in rapier ([`sinew-lab`]) and exchange forces with the
+//! skeleton through [`ExternalLoad`]s.
+
+#![warn(missing_docs)]
+
+mod calibration;
+mod error;
+mod integrator;
+mod inverse;
+mod limits;
+mod loads;
+mod simulation;
+
+pub use calibration::{LengthCalibration, MuscleCalibration};
+pub use error::SimulationError;
+pub use integrator::Integrator;
+pub use inverse::inverse_dynamics;
+pub use limits::{LimitForces, LimitLinearization};
+pub use loads::{ExternalLoad, LoadFrame};
+pub use simulation::{ActivationModel, Simulation, SimulationOptions};

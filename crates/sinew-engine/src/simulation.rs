@@ -1,0 +1,640 @@
+//! The headless simulation of one person: state, one tick of the pipeline, and read-out.
+
+use crate::integrator::{advance, SplitDynamics};
+use crate::limits::LimitLinearization;
+use crate::{ExternalLoad, Integrator, LengthCalibration, LimitForces, MuscleCalibration, SimulationError};
+use nalgebra::{DMatrix, DVector, Isometry3};
+use sinew_dynamics::RigidBodies;
+use sinew_model::{KinematicState, Model, Skeleton};
+use sinew_muscle::{activation_rate, tension};
+use sinew_path::{PathResult, PathSet};
+
+/// Activation dynamics `ȧ = (u − a)/τ`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum ActivationModel {
+    /// The article's Eq. 9: `τ = τ_act` while `u > a`, else `τ_deact` (constant).
+    #[default]
+    Article,
+    /// MuJoCo's: `τ_act·(0.5 + 1.5a)` and `τ_deact/(0.5 + 1.5a)`.
+    MuJoCo,
+}
+
+/// Settings of a [`Simulation`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SimulationOptions {
+    /// Tick length (s). The article's dynamics rate is 1 kHz.
+    pub dt: f64,
+    /// How the skeleton is integrated over a tick.
+    pub integrator: Integrator,
+    /// Activation dynamics.
+    pub activation: ActivationModel,
+    /// Whether muscles pull (off: a passive skeleton).
+    pub muscles: bool,
+    /// Whether gravity acts.
+    pub gravity: bool,
+    /// Whether the model's coordinate-limit forces act.
+    pub limits: bool,
+    /// Extra viscous damping on every free coordinate (N m s/rad).
+    pub damping: f64,
+    /// A free coordinate faster than this (rad/s or m/s) stops the simulation as diverged.
+    pub max_speed: f64,
+    /// A moment arm longer than this (m) is taken for a path discontinuity (OpenSim's wrapping
+    /// jumps between branches, and the derivative at the jump is meaningless): the muscle
+    /// keeps its last good moment arms for the tick, and [`Simulation::path_glitches`] counts it.
+    pub max_moment_arm: f64,
+}
+
+impl Default for SimulationOptions {
+    fn default() -> Self {
+        SimulationOptions {
+            dt: 1e-3,
+            integrator: Integrator::default(),
+            activation: ActivationModel::Article,
+            muscles: true,
+            gravity: true,
+            limits: true,
+            damping: 0.0,
+            max_speed: 1000.0,
+            max_moment_arm: 0.2,
+        }
+    }
+}
+
+/// One simulated person: a model's skeleton driven by its muscles, limit springs, gravity and
+/// external loads (see the crate documentation for the order of a tick).
+#[derive(Clone, Debug)]
+pub struct Simulation {
+    paths: PathSet,
+    bodies: RigidBodies,
+    limits: LimitForces,
+    calibration: MuscleCalibration,
+    options: SimulationOptions,
+    free_names: Vec<String>,
+    free_ranges: Vec<[f64; 2]>,
+    /// For each free coordinate, the body its joint moves (for diagnoses).
+    free_bodies: Vec<String>,
+    time: f64,
+    q: Vec<f64>,
+    qdot: Vec<f64>,
+    locked: Vec<bool>,
+    excitations: Vec<f64>,
+    activations: Vec<f64>,
+    loads: Vec<ExternalLoad>,
+    kinematics: KinematicState,
+    results: Vec<PathResult>,
+    lengths: Vec<f64>,
+    speeds: Vec<f64>,
+    tensions: Vec<f64>,
+    muscle_torques: Vec<f64>,
+    /// `∂τ_m/∂q` and `∂τ_m/∂q̇` of the muscles at the tick's start (negative semidefinite parts).
+    muscle_stiffness: DMatrix<f64>,
+    muscle_damping: DMatrix<f64>,
+    /// Per muscle, the moment arms actually applied (the last good ones at a discontinuity).
+    applied_arms: Vec<Vec<f64>>,
+    path_glitches: Vec<usize>,
+    substeps: usize,
+}
+
+impl Simulation {
+    /// A simulation of `model` at its default pose, at rest, muscles relaxed, with MuJoCo's
+    /// length calibration.
+    pub fn new(model: &Model, options: SimulationOptions) -> Result<Simulation, SimulationError> {
+        let paths = PathSet::new(model).map_err(|e| SimulationError::Model(e.to_string()))?;
+        let calibration = MuscleCalibration::derive(model, &paths, LengthCalibration::default())?;
+        Simulation::with_calibration(model, paths, calibration, options)
+    }
+
+    /// A simulation with muscle parameters already derived (deriving them samples the paths at
+    /// a few hundred poses; share one calibration between simulations of one model).
+    pub fn with_calibration(model: &Model, paths: PathSet, calibration: MuscleCalibration, options: SimulationOptions) -> Result<Simulation, SimulationError> {
+        if !(options.dt > 0.0 && options.dt.is_finite()) {
+            return Err(SimulationError::BadInput(format!("time step {} s is not a positive number", options.dt)));
+        }
+        if calibration.parameters.len() != model.muscles.len() {
+            return Err(SimulationError::BadInput(format!(
+                "calibration has {} muscles, the model {}",
+                calibration.parameters.len(),
+                model.muscles.len()
+            )));
+        }
+        let limits = LimitForces::new(model).map_err(SimulationError::Model)?;
+        let skeleton = paths.skeleton().clone();
+        let free = skeleton.free_coordinates().to_vec();
+        let free_names: Vec<String> = free.iter().map(|&c| model.coordinates[c].name.clone()).collect();
+        let free_ranges = free.iter().map(|&c| model.coordinates[c].range).collect();
+        let free_bodies = free
+            .iter()
+            .map(|&c| {
+                let joint = &model.coordinates[c].joint;
+                model.joints.iter().find(|j| &j.name == joint).map_or_else(|| joint.clone(), |j| j.child.clone())
+            })
+            .collect();
+        let q: Vec<f64> = free.iter().map(|&c| model.coordinates[c].default_value).collect();
+        let n = q.len();
+        let muscles = model.muscles.len();
+        let kinematics = skeleton.new_state();
+        let mut simulation = Simulation {
+            bodies: RigidBodies::new(model),
+            results: paths.new_results(),
+            paths,
+            limits,
+            calibration,
+            options,
+            free_names,
+            free_ranges,
+            free_bodies,
+            time: 0.0,
+            qdot: vec![0.0; n],
+            locked: vec![false; n],
+            q,
+            excitations: vec![0.0; muscles],
+            activations: vec![0.0; muscles],
+            loads: Vec::new(),
+            kinematics,
+            lengths: vec![0.0; muscles],
+            speeds: vec![0.0; muscles],
+            tensions: vec![0.0; muscles],
+            muscle_torques: vec![0.0; n],
+            muscle_stiffness: DMatrix::zeros(n, n),
+            muscle_damping: DMatrix::zeros(n, n),
+            applied_arms: vec![vec![0.0; n]; muscles],
+            path_glitches: vec![0; muscles],
+            substeps: 0,
+        };
+        simulation.evaluate_muscles();
+        Ok(simulation)
+    }
+
+    /// The settings.
+    pub fn options(&self) -> &SimulationOptions {
+        &self.options
+    }
+
+    /// Changes the settings (takes effect at the next tick).
+    pub fn set_options(&mut self, options: SimulationOptions) {
+        self.options = options;
+    }
+
+    /// The compiled paths (and, through them, the skeleton).
+    pub fn paths(&self) -> &PathSet {
+        &self.paths
+    }
+
+    /// The skeleton.
+    pub fn skeleton(&self) -> &Skeleton {
+        self.paths.skeleton()
+    }
+
+    /// The bodies' inertias.
+    pub fn bodies(&self) -> &RigidBodies {
+        &self.bodies
+    }
+
+    /// The muscles' parameters.
+    pub fn calibration(&self) -> &MuscleCalibration {
+        &self.calibration
+    }
+
+    /// Names of the free coordinates, in state order.
+    pub fn coordinate_names(&self) -> &[String] {
+        &self.free_names
+    }
+
+    /// Ranges of the free coordinates (rad or m).
+    pub fn coordinate_ranges(&self) -> &[[f64; 2]] {
+        &self.free_ranges
+    }
+
+    /// Names of the muscles, in model order.
+    pub fn muscle_names(&self) -> &[String] {
+        self.paths.names()
+    }
+
+    /// Index of the free coordinate `name`.
+    pub fn coordinate_index(&self, name: &str) -> Result<usize, SimulationError> {
+        self.free_names.iter().position(|n| n == name).ok_or_else(|| SimulationError::UnknownName { kind: "free coordinate", name: name.to_string() })
+    }
+
+    /// Index of the muscle `name`.
+    pub fn muscle_index(&self, name: &str) -> Result<usize, SimulationError> {
+        self.muscle_names().iter().position(|n| n == name).ok_or_else(|| SimulationError::UnknownName { kind: "muscle", name: name.to_string() })
+    }
+
+    /// Index of the body `name`.
+    pub fn body_index(&self, name: &str) -> Result<usize, SimulationError> {
+        self.skeleton().body_names().iter().position(|n| n == name).ok_or_else(|| SimulationError::UnknownName { kind: "body", name: name.to_string() })
+    }
+
+    /// Simulated time (s).
+    pub fn time(&self) -> f64 {
+        self.time
+    }
+
+    /// Free coordinates (rad or m).
+    pub fn coordinates(&self) -> &[f64] {
+        &self.q
+    }
+
+    /// Free-coordinate speeds (rad/s or m/s).
+    pub fn speeds(&self) -> &[f64] {
+        &self.qdot
+    }
+
+    /// Sets the pose and speeds (free coordinates) and re-evaluates the muscles there.
+    pub fn set_state(&mut self, q: &[f64], qdot: &[f64]) -> Result<(), SimulationError> {
+        self.check_vector("coordinates", q, self.q.len())?;
+        self.check_vector("speeds", qdot, self.q.len())?;
+        self.q.copy_from_slice(q);
+        self.qdot.copy_from_slice(qdot);
+        self.evaluate_muscles();
+        Ok(())
+    }
+
+    /// Holds free coordinate `index` at `value` (no motion) or releases it (`None`).
+    pub fn lock(&mut self, index: usize, value: Option<f64>) -> Result<(), SimulationError> {
+        if index >= self.q.len() {
+            return Err(SimulationError::BadInput(format!("free coordinate {index} does not exist ({} free)", self.q.len())));
+        }
+        match value {
+            Some(v) if v.is_finite() => {
+                self.locked[index] = true;
+                self.q[index] = v;
+                self.qdot[index] = 0.0;
+            }
+            Some(v) => return Err(SimulationError::BadInput(format!("cannot lock `{}` at {v}", self.free_names[index]))),
+            None => self.locked[index] = false,
+        }
+        self.evaluate_muscles();
+        Ok(())
+    }
+
+    /// Whether each free coordinate is locked.
+    pub fn locked(&self) -> &[bool] {
+        &self.locked
+    }
+
+    /// Muscle excitations `u` in [0, 1].
+    pub fn excitations(&self) -> &[f64] {
+        &self.excitations
+    }
+
+    /// Sets the excitations (one per muscle; each must be finite, and is clamped to [0, 1]).
+    pub fn set_excitations(&mut self, excitations: &[f64]) -> Result<(), SimulationError> {
+        self.check_vector("excitations", excitations, self.excitations.len())?;
+        for (u, &e) in self.excitations.iter_mut().zip(excitations) {
+            *u = e.clamp(0.0, 1.0);
+        }
+        Ok(())
+    }
+
+    /// Muscle activations `a` in [0, 1].
+    pub fn activations(&self) -> &[f64] {
+        &self.activations
+    }
+
+    /// Sets the activations (each finite, clamped to [0, 1]) and re-evaluates the tensions.
+    pub fn set_activations(&mut self, activations: &[f64]) -> Result<(), SimulationError> {
+        self.check_vector("activations", activations, self.activations.len())?;
+        for (a, &v) in self.activations.iter_mut().zip(activations) {
+            *a = v.clamp(0.0, 1.0);
+        }
+        self.evaluate_muscles();
+        Ok(())
+    }
+
+    /// The external loads acting from now on (replaces the previous ones).
+    pub fn set_loads(&mut self, loads: Vec<ExternalLoad>) -> Result<(), SimulationError> {
+        for load in &loads {
+            if load.body >= self.kinematics.poses.len() {
+                return Err(SimulationError::BadInput(format!("load on body {} of {}", load.body, self.kinematics.poses.len())));
+            }
+            let values = [load.point, load.force, load.torque];
+            if values.iter().any(|v| v.iter().any(|x| !x.is_finite())) {
+                return Err(SimulationError::BadInput(format!("load on `{}` is not finite", self.skeleton().body_names()[load.body])));
+            }
+        }
+        self.loads = loads;
+        Ok(())
+    }
+
+    /// The external loads acting.
+    pub fn loads(&self) -> &[ExternalLoad] {
+        &self.loads
+    }
+
+    /// Musculotendon lengths (m) at the start of the last tick (or at the state last set; not
+    /// updated while [`SimulationOptions::muscles`] is off).
+    pub fn muscle_lengths(&self) -> &[f64] {
+        &self.lengths
+    }
+
+    /// Lengthening speeds (m/s), as [`Simulation::muscle_lengths`].
+    pub fn muscle_speeds(&self) -> &[f64] {
+        &self.speeds
+    }
+
+    /// Tensions (N, pulling positive), as [`Simulation::muscle_lengths`].
+    pub fn muscle_forces(&self) -> &[f64] {
+        &self.tensions
+    }
+
+    /// The path of muscle `index` as last evaluated (nodes, moment arms).
+    pub fn muscle_path(&self, index: usize) -> &PathResult {
+        &self.results[index]
+    }
+
+    /// The muscles' summed generalized forces `Σ r·T` (N m, free coordinates) of the last tick.
+    pub fn muscle_torques(&self) -> &[f64] {
+        &self.muscle_torques
+    }
+
+    /// Body poses in ground at the current pose.
+    pub fn body_poses(&self) -> &[Isometry3<f64>] {
+        &self.kinematics.poses
+    }
+
+    /// The kinematic state (poses, Jacobians) at the current pose.
+    pub fn kinematic_state(&self) -> &KinematicState {
+        &self.kinematics
+    }
+
+    /// Per muscle, how many evaluations met a path discontinuity (see
+    /// [`SimulationOptions::max_moment_arm`]).
+    pub fn path_glitches(&self) -> &[usize] {
+        &self.path_glitches
+    }
+
+    /// The moment arms (m) applied to muscle `index` in the last tick.
+    pub fn moment_arms(&self, index: usize) -> &[f64] {
+        &self.applied_arms[index]
+    }
+
+    /// Substeps the integrator took in the last tick.
+    pub fn last_substeps(&self) -> usize {
+        self.substeps
+    }
+
+    /// Kinetic plus gravitational potential energy (J) at the current state.
+    pub fn mechanical_energy(&self) -> f64 {
+        self.bodies.kinetic_energy(&self.kinematics, &self.qdot) + self.bodies.potential_energy(&self.kinematics)
+    }
+
+    /// Inverse dynamics at the current pose and speeds for accelerations `qddot`, with the
+    /// current loads: `M q̈ + C + ∂V/∂q − Jᵀ f` (N m).
+    pub fn inverse_dynamics(&self, qddot: &[f64]) -> Vec<f64> {
+        crate::inverse_dynamics(self.skeleton(), &self.bodies, &self.q, &self.qdot, qddot, &self.loads)
+    }
+
+    fn check_vector(&self, what: &str, values: &[f64], expected: usize) -> Result<(), SimulationError> {
+        if values.len() != expected {
+            return Err(SimulationError::BadInput(format!("{what}: {} values given, {expected} expected", values.len())));
+        }
+        if let Some(i) = values.iter().position(|v| !v.is_finite()) {
+            return Err(SimulationError::BadInput(format!("{what}[{i}] is {}", values[i])));
+        }
+        Ok(())
+    }
+
+    /// Paths, lengths, speeds, tensions and their generalized forces at the current state.
+    fn evaluate_muscles(&mut self) {
+        let skeleton = self.paths.skeleton();
+        skeleton.update(&self.q, &mut self.kinematics);
+        self.muscle_torques.fill(0.0);
+        if !self.options.muscles {
+            // A passive skeleton: paths are not needed (lengths keep their last values).
+            self.tensions.fill(0.0);
+            self.linearize_muscles();
+            return;
+        }
+        for m in 0..self.results.len() {
+            self.paths.evaluate(&self.kinematics, m, &mut self.results[m]);
+            let result = &self.results[m];
+            let arms = &mut self.applied_arms[m];
+            if result.moment_arms.iter().all(|r| r.abs() <= self.options.max_moment_arm) {
+                arms.copy_from_slice(&result.moment_arms);
+            } else {
+                self.path_glitches[m] += 1;
+            }
+            self.lengths[m] = result.length;
+            self.speeds[m] = -arms.iter().zip(&self.qdot).map(|(r, v)| r * v).sum::<f64>();
+            self.tensions[m] = tension(&self.calibration.parameters[m], self.lengths[m], self.speeds[m], self.activations[m]);
+            for (torque, arm) in self.muscle_torques.iter_mut().zip(&self.applied_arms[m]) {
+                *torque += arm * self.tensions[m];
+            }
+        }
+        self.linearize_muscles();
+    }
+
+    /// The muscles' stiffness and damping in the free coordinates, for the implicit part of
+    /// the step: with `k_l = ∂T/∂l ≥ 0` and `k_v = ∂T/∂l̇ ≥ 0` (the rising force-length and
+    /// force-velocity slopes, by central differences of the scalar curves; falling slopes are
+    /// left explicit) and `l̇ = −rᵀq̇`, `∂τ/∂q ≈ −Σ k_l r rᵀ` and `∂τ/∂q̇ = −Σ k_v r rᵀ`.
+    fn linearize_muscles(&mut self) {
+        self.muscle_stiffness.fill(0.0);
+        self.muscle_damping.fill(0.0);
+        if !self.options.muscles {
+            return;
+        }
+        let n = self.q.len();
+        for m in 0..self.results.len() {
+            let (p, l, v, a) = (&self.calibration.parameters[m], self.lengths[m], self.speeds[m], self.activations[m]);
+            let (dl, dv) = (1e-7, 1e-6);
+            let k_l = ((tension(p, l + dl, v, a) - tension(p, l - dl, v, a)) / (2.0 * dl)).max(0.0);
+            let k_v = ((tension(p, l, v + dv, a) - tension(p, l, v - dv, a)) / (2.0 * dv)).max(0.0);
+            if !(k_l.is_finite() && k_v.is_finite()) || (k_l == 0.0 && k_v == 0.0) {
+                continue;
+            }
+            let r = &self.applied_arms[m];
+            for i in 0..n {
+                for j in 0..n {
+                    let rr = r[i] * r[j];
+                    self.muscle_stiffness[(i, j)] -= k_l * rr;
+                    self.muscle_damping[(i, j)] -= k_v * rr;
+                }
+            }
+        }
+    }
+
+    /// One tick: muscles at the current state, activations, then the skeleton over `dt`. On
+    /// divergence the state is left as it was before the tick and the error names the culprit.
+    pub fn step(&mut self) -> Result<(), SimulationError> {
+        let dt = self.options.dt;
+        self.evaluate_muscles();
+        if let Some(m) = self.tensions.iter().position(|t| !t.is_finite()) {
+            return Err(self.diverged(format!("muscle `{}` tension is {} (length {} m, speed {} m/s)", self.muscle_names()[m], self.tensions[m], self.lengths[m], self.speeds[m])));
+        }
+        let saved = (self.q.clone(), self.qdot.clone(), self.activations.clone());
+        for (m, a) in self.activations.iter_mut().enumerate() {
+            let dynamics = &self.calibration.activation[m];
+            let u = self.excitations[m];
+            let rate = match self.options.activation {
+                ActivationModel::MuJoCo => activation_rate(dynamics, u, *a),
+                ActivationModel::Article => {
+                    let tau = if u > *a { dynamics.tau_activation } else { dynamics.tau_deactivation };
+                    (u - *a) / tau.max(1e-6)
+                }
+            };
+            *a = (*a + dt * rate).clamp(0.0, 1.0);
+        }
+        let (mut q, mut qdot) = (self.q.clone(), self.qdot.clone());
+        let mut dynamics = TickDynamics {
+            simulation: &*self,
+            state: self.kinematics.clone(),
+            limits: LimitLinearization::default(),
+            start: (self.q.clone(), self.qdot.clone()),
+        };
+        let substeps = advance(self.options.integrator, &mut q, &mut qdot, dt, &mut dynamics);
+        let culprit = match substeps {
+            None => Some("the mass matrix is not positive definite (a singular pose)".to_string()),
+            Some(_) => self.first_bad_coordinate(&q, &qdot),
+        };
+        if let Some(culprit) = culprit {
+            (self.q, self.qdot, self.activations) = saved;
+            return Err(self.diverged(culprit));
+        }
+        self.substeps = substeps.unwrap_or(0);
+        self.q = q;
+        self.qdot = qdot;
+        for i in 0..self.q.len() {
+            if self.locked[i] {
+                self.qdot[i] = 0.0;
+            }
+        }
+        self.time += dt;
+        self.paths.skeleton().update(&self.q, &mut self.kinematics);
+        Ok(())
+    }
+
+    /// Runs `ticks` ticks, stopping at the first error.
+    pub fn run(&mut self, ticks: usize) -> Result<(), SimulationError> {
+        for _ in 0..ticks {
+            self.step()?;
+        }
+        Ok(())
+    }
+
+    fn diverged(&self, culprit: String) -> SimulationError {
+        SimulationError::Diverged { time: self.time, culprit }
+    }
+
+    fn first_bad_coordinate(&self, q: &[f64], qdot: &[f64]) -> Option<String> {
+        let describe = |i: usize| format!("coordinate `{}` (moving body `{}`)", self.free_names[i], self.free_bodies[i]);
+        if let Some(i) = q.iter().position(|x| !x.is_finite()) {
+            return Some(format!("{} became {}", describe(i), q[i]));
+        }
+        if let Some(i) = qdot.iter().position(|x| !x.is_finite() || x.abs() > self.options.max_speed) {
+            return Some(format!("{} reached {:.1} rad/s, beyond the bound of {} rad/s", describe(i), qdot[i], self.options.max_speed));
+        }
+        None
+    }
+
+    /// The indices of the free coordinates that are not locked.
+    fn moving(&self) -> Vec<usize> {
+        (0..self.q.len()).filter(|&i| !self.locked[i]).collect()
+    }
+}
+
+/// One tick's dynamics for the integrator: the tick's muscle torques held, everything else
+/// evaluated where the integrator asks.
+struct TickDynamics<'a> {
+    simulation: &'a Simulation,
+    state: KinematicState,
+    limits: LimitLinearization,
+    /// Coordinates and speeds at the tick's start, where the muscle torques were evaluated.
+    start: (Vec<f64>, Vec<f64>),
+}
+
+/// Most Newton iterations of the implicit part of a step.
+const KICK_ITERATIONS: usize = 6;
+
+/// Solves `matrix[moving, moving] x = rhs[moving]`, zero elsewhere; `false` if not positive definite.
+fn solve_moving(matrix: &DMatrix<f64>, rhs: &DVector<f64>, moving: &[usize], out: &mut [f64]) -> bool {
+    out.fill(0.0);
+    if moving.is_empty() {
+        return true;
+    }
+    let reduced = DMatrix::from_fn(moving.len(), moving.len(), |r, c| matrix[(moving[r], moving[c])]);
+    let Some(cholesky) = reduced.cholesky() else {
+        return false;
+    };
+    let solution = cholesky.solve(&DVector::from_iterator(moving.len(), moving.iter().map(|&i| rhs[i])));
+    for (k, &i) in moving.iter().enumerate() {
+        out[i] = solution[k];
+    }
+    true
+}
+
+impl SplitDynamics for TickDynamics<'_> {
+    /// `M q̈ = τ_m + Jᵀf − C − ∂V/∂q`, locked coordinates held still.
+    fn smooth_acceleration(&mut self, q: &[f64], v: &[f64], out: &mut [f64]) -> bool {
+        let sim = self.simulation;
+        let skeleton = sim.paths.skeleton();
+        skeleton.update(q, &mut self.state);
+        let jets = skeleton.frame_jets(q, v);
+        let mut tau = sim.muscle_torques.clone();
+        for load in &sim.loads {
+            load.add_generalized_forces(&self.state, &mut tau);
+        }
+        let mut rhs = DVector::from_vec(tau) - sim.bodies.bias_forces(&self.state, &jets);
+        if sim.options.gravity {
+            rhs -= sim.bodies.gravity_torque(&self.state);
+        }
+        solve_moving(&sim.bodies.mass_matrix(&self.state), &rhs, &sim.moving(), out)
+    }
+
+    /// The limit springs and dampers, the extra damping, and the change of the muscles' held
+    /// torques over the step, implicitly: `(M − h·D − h²·K) Δv = h·(τ_limits − c·v +
+    /// K_m (q − q₀) + D_m (v − v₀))`, `D`, `K` the sums of the limits' and muscles' parts.
+    fn implicit_kick(&mut self, q: &mut [f64], v: &mut [f64], h: f64) -> bool {
+        let sim = self.simulation;
+        let n = q.len();
+        if !sim.options.limits && sim.options.damping == 0.0 && !sim.options.muscles {
+            return true;
+        }
+        let moving = sim.moving();
+        sim.paths.skeleton().update(q, &mut self.state);
+        let mass = sim.bodies.mass_matrix(&self.state);
+        let (q0, v0) = &self.start;
+        // Newton's method on the implicit equation; the limit springs are strongly nonlinear
+        // where they ramp in, and one linearization alone overshoots from tick to tick.
+        let mut change = DVector::zeros(n);
+        let (mut qk, mut vk) = (q.to_vec(), v.to_vec());
+        for _ in 0..KICK_ITERATIONS {
+            for i in 0..n {
+                qk[i] = q[i] + h * change[i];
+                vk[i] = v[i] + change[i];
+            }
+            if sim.options.limits {
+                sim.skeleton().update(&qk, &mut self.state);
+                sim.limits.linearize(&self.state, &vk, &mut self.limits);
+            } else {
+                self.limits = LimitLinearization { forces: vec![0.0; n], stiffness: vec![0.0; n], damping: vec![0.0; n] };
+            }
+            let dq = DVector::from_iterator(n, (0..n).map(|i| qk[i] - q0[i]));
+            let dv = DVector::from_iterator(n, (0..n).map(|i| vk[i] - v0[i]));
+            let mut force = &sim.muscle_stiffness * dq + &sim.muscle_damping * dv;
+            let mut jacobian = &mass - &sim.muscle_damping * h - &sim.muscle_stiffness * (h * h);
+            for i in 0..n {
+                force[i] += self.limits.forces[i] - sim.options.damping * vk[i];
+                jacobian[(i, i)] -= h * (self.limits.damping[i] - sim.options.damping) + h * h * self.limits.stiffness[i];
+            }
+            let residual = force * h - &mass * &change;
+            let mut step = vec![0.0; n];
+            if !solve_moving(&jacobian, &residual, &moving, &mut step) {
+                return false;
+            }
+            let size = step.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+            for i in 0..n {
+                change[i] += step[i];
+            }
+            if size < 1e-10 {
+                break;
+            }
+        }
+        for i in 0..n {
+            v[i] += change[i];
+            q[i] += h * change[i];
+        }
+        true
+    }
+}
