@@ -4,9 +4,9 @@ use crate::bodies::socket_body;
 use crate::xml::{child, last_component, Reader, Result};
 use roxmltree::Node;
 use sinew_model::{
-    ActiveForceLengthCurve, CoordinateFunction, CoordinateKind, CoordinateLimitForce, FiberForceLengthCurve,
+    ActiveForceLengthCurve, AxisMotion, CoordinateFunction, CoordinateKind, CoordinateLimitForce, FiberForceLengthCurve,
     ForceVelocityCurve, GeometryPath, Ligament, Model, Muscle, MuscleModel, PathPoint, PathPointKind, PathWrap,
-    TendonForceLengthCurve, Thelen2003Parameters, WrapMethod,
+    Function, TendonForceLengthCurve, Thelen2003Parameters, WrapMethod,
 };
 
 pub(crate) fn read_forces(r: &mut Reader, model_node: Node, model: &mut Model) -> Result<()> {
@@ -187,14 +187,30 @@ fn read_path_point(r: &mut Reader, node: Node, model: &Model) -> Result<PathPoin
     Ok(PathPoint { name, body, kind })
 }
 
-/// OpenSim's `CoordinateLimitForce` works in degrees for rotational coordinates: limits and
-/// transition in deg, stiffness in N m/deg, damping in N m s/deg. Converted here to radians.
+/// Whether OpenSim gives `coordinate` the motion type `Rotational`: every transform axis it
+/// drives is a rotation by the identity function `f(q) = q`. A coordinate that drives an axis
+/// through any other function (MoBL-ARMS's wrist `deviation` and `flexion`, through splines) is
+/// `Coupled` in OpenSim (checked with OpenSim 4.6's `Coordinate::getMotionType`).
+fn opensim_rotational(model: &Model, index: usize) -> bool {
+    let name = &model.coordinates[index].name;
+    let mut axes = model.joints.iter().flat_map(|j| &j.axes).filter(|a| a.coordinate.as_ref() == Some(name)).peekable();
+    model.coordinates[index].kind == CoordinateKind::Rotational
+        && axes.peek().is_some()
+        && axes.all(|a| a.motion == AxisMotion::Rotation && a.function == Function::Linear { slope: 1.0, intercept: 0.0 })
+}
+
+/// OpenSim's `CoordinateLimitForce` works in degrees for coordinates of motion type
+/// `Rotational`: limits and transition in deg, stiffness in N m/deg, damping in N m s/deg,
+/// converted here to radians. For any other motion type (translational, or `Coupled`: a
+/// coordinate that drives its joint through a non-identity function) OpenSim uses the numbers
+/// as they are, and so does sinew (OpenSim 4.6's `calcLimitForce` agrees to 1e-9 for all of
+/// MoBL-ARMS's limit forces, wrist ones included: `sinew-engine`'s `limit_forces_opensim` test).
 fn read_limit_force(r: &mut Reader, node: Node, model: &Model) -> Result<CoordinateLimitForce> {
     let coordinate = r.text(node, "coordinate")?.to_string();
     let Some(index) = model.coordinate_index(&coordinate) else {
         return Err(r.error(node, format!("coordinate {coordinate} does not exist")));
     };
-    let rotational = model.coordinates[index].kind == CoordinateKind::Rotational;
+    let rotational = opensim_rotational(model, index);
     let (angle, per_angle) = if rotational { (1f64.to_radians(), 1f64.to_degrees()) } else { (1.0, 1.0) };
     let force = CoordinateLimitForce {
         name: r.name(node)?,
