@@ -92,6 +92,7 @@ pub struct Simulation {
     /// Per muscle, the moment arms actually applied (the last good ones at a discontinuity).
     applied_arms: Vec<Vec<f64>>,
     path_glitches: Vec<usize>,
+    enabled: Vec<bool>,
     substeps: usize,
 }
 
@@ -159,6 +160,7 @@ impl Simulation {
             muscle_damping: DMatrix::zeros(n, n),
             applied_arms: vec![vec![0.0; n]; muscles],
             path_glitches: vec![0; muscles],
+            enabled: vec![true; muscles],
             substeps: 0,
         };
         simulation.evaluate_muscles();
@@ -266,6 +268,22 @@ impl Simulation {
         }
         self.evaluate_muscles();
         Ok(())
+    }
+
+    /// Takes muscle `index` out of the model (`false`: its path is not evaluated and it applies
+    /// no force, passive force included) or puts it back (`true`).
+    pub fn set_muscle_enabled(&mut self, index: usize, enabled: bool) -> Result<(), SimulationError> {
+        if index >= self.enabled.len() {
+            return Err(SimulationError::BadInput(format!("muscle {index} does not exist ({} muscles)", self.enabled.len())));
+        }
+        self.enabled[index] = enabled;
+        self.evaluate_muscles();
+        Ok(())
+    }
+
+    /// Whether each muscle takes part.
+    pub fn muscles_enabled(&self) -> &[bool] {
+        &self.enabled
     }
 
     /// Whether each free coordinate is locked.
@@ -407,6 +425,10 @@ impl Simulation {
             return;
         }
         for m in 0..self.results.len() {
+            if !self.enabled[m] {
+                self.tensions[m] = 0.0;
+                continue;
+            }
             self.paths.evaluate(&self.kinematics, m, &mut self.results[m]);
             let result = &self.results[m];
             let arms = &mut self.applied_arms[m];
@@ -437,6 +459,9 @@ impl Simulation {
         }
         let n = self.q.len();
         for m in 0..self.results.len() {
+            if !self.enabled[m] {
+                continue;
+            }
             let (p, l, v, a) = (&self.calibration.parameters[m], self.lengths[m], self.speeds[m], self.activations[m]);
             let (dl, dv) = (1e-7, 1e-6);
             let k_l = ((tension(p, l + dl, v, a) - tension(p, l - dl, v, a)) / (2.0 * dl)).max(0.0);

@@ -1,0 +1,55 @@
+//! Energy behaviour of the engine's default integrator at the article's 1 kHz.
+
+mod common;
+
+use sinew_engine::SimulationOptions;
+
+/// The MoBL-ARMS arm released at rest, no muscles, no damping, no limits: 10 s of free swinging
+/// at dt = 1 ms must not gain energy beyond 1% of the start's total (issue 8). Without limits
+/// the wrist leaves its range and whips round (hundreds of rad/s on 1e-5 kg m²), which is where
+/// a fixed 1 ms explicit step gains energy; the default integrator substeps there.
+#[test]
+fn a_free_arm_swinging_for_ten_seconds_does_not_gain_energy() {
+    let options = SimulationOptions { muscles: false, limits: false, damping: 0.0, ..SimulationOptions::default() };
+    let mut sim = common::simulation(options);
+    sim.set_state(&[1.2, 0.7, 0.3, 1.0, 0.2, 0.15, -0.4], &[0.0; 7]).unwrap();
+    let start = sim.mechanical_energy();
+    let (mut highest, mut lowest, mut kinetic_peak, mut substeps) = (start, start, 0.0f64, 0usize);
+    for _ in 0..10_000 {
+        sim.step().expect("a passive arm does not diverge");
+        let e = sim.mechanical_energy();
+        highest = highest.max(e);
+        lowest = lowest.min(e);
+        kinetic_peak = kinetic_peak.max(e - sim.bodies().potential_energy(sim.kinematic_state()));
+        substeps += sim.last_substeps();
+    }
+    println!(
+        "10 s at 1 ms: start {start:.5} J, range [{:+.3e}, {:+.3e}] J, kinetic peak {kinetic_peak:.3} J, {:.2} substeps per tick",
+        lowest - start,
+        highest - start,
+        substeps as f64 / 10_000.0
+    );
+    assert!(kinetic_peak > 0.5, "the arm should swing");
+    // The criterion of issue 8: any gain stays below 1% of the starting total energy.
+    assert!(highest - start < 0.01 * start.abs(), "gained {} J of {start} J", highest - start);
+    // And what is lost is integration error, small against the motion's kinetic energy.
+    assert!(start - lowest < 0.01 * kinetic_peak, "lost {} J", start - lowest);
+}
+
+/// With every muscle at a constant excitation, damping and the limit springs, the motion stays
+/// bounded: no runaway speeds.
+#[test]
+fn constant_excitation_with_damping_stays_bounded() {
+    let options = SimulationOptions { damping: 0.2, ..SimulationOptions::default() };
+    let mut sim = common::simulation(options);
+    sim.set_excitations(&[0.3; 50]).unwrap();
+    let mut fastest = 0.0f64;
+    for _ in 0..2000 {
+        sim.step().expect("stays finite");
+        fastest = fastest.max(sim.speeds().iter().fold(0.0f64, |m, v| m.max(v.abs())));
+    }
+    let final_speed = sim.speeds().iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    println!("2 s at u = 0.3: fastest coordinate {fastest:.2} rad/s, at the end {final_speed:.3} rad/s; q {:.3?}", sim.coordinates());
+    // A human arm's joints move below ~30 rad/s; a runaway would grow without bound.
+    assert!(fastest < 30.0, "fastest {fastest} rad/s");
+}
