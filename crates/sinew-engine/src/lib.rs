@@ -2,22 +2,23 @@
 //!
 //! [`Simulation`] owns the state of one person: the free coordinates and their speeds, every
 //! muscle's excitation and activation, and the external loads on the bones. One
-//! [`Simulation::step`] is one tick of the article's loop, in MuJoCo's order:
+//! [`Simulation::step`] is one tick of the article's loop, the pipeline's last stages in order:
 //!
-//! 1. paths at the current pose: each muscle's length `l`, lengthening speed `l̇` and moment
-//!    arms `r = −∂l/∂q` ([`sinew_path`], OpenSim's wrapping);
-//! 2. tension `T = −(gain(l, l̇)·a + bias(l))` (the article's Eqs. 1-8, [`sinew_muscle`]) and
-//!    its generalized forces `τ_m = Σ r·T`;
-//! 3. activations `a ← a + dt·ȧ(u, a)` (Eq. 9);
-//! 4. the skeleton's equations of motion `M(q) q̈ + C(q, q̇) + ∂V/∂q = τ_m + τ_limits + Jᵀ f`
+//! 1. Activation: `a ← a + dt·ȧ(u, a)` (Eq. 9);
+//! 2. MuscleForce: paths at the current pose, each muscle's length `l`, lengthening speed `l̇`
+//!    and moment arms `r = −∂l/∂q` ([`sinew_path`], OpenSim's wrapping); tension
+//!    `T = −(gain(l, l̇)·a + bias(l))` (the article's Eqs. 1-8, [`sinew_muscle`]) and its
+//!    generalized forces `τ_m = Σ r·T`;
+//! 3. Step: the skeleton's equations of motion `M(q) q̈ + C(q, q̇) + ∂V/∂q = τ_m + τ_limits + Jᵀ f`
 //!    ([`sinew_dynamics`]) integrated over `dt` by classical Runge-Kutta, substepped when the
-//!    skeleton moves fast ([`Integrator`]); muscle forces are held over the tick, limit
-//!    springs, gravity and external loads are re-evaluated at every stage.
+//!    skeleton moves fast ([`Integrator`]): inertia, gravity and external loads are evaluated at
+//!    every stage; muscle torques are held over the tick, with their stiffness and damping, the
+//!    limit springs and any extra damping applied implicitly after each substep.
 //!
 //! The skeleton is integrated in its reduced (free) coordinates by sinew's own solver rather
 //! than as a rapier multibody: couplings, including the nonlinear wrist spline, are then exact
 //! by construction, and the step costs a fraction of rapier's (see the README's performance
-//! table). Environment bodies live in rapier ([`sinew-lab`]) and exchange forces with the
+//! table). Environment bodies live in rapier (the `sinew-lab` crate) and exchange forces with the
 //! skeleton through [`ExternalLoad`]s.
 
 #![warn(missing_docs)]

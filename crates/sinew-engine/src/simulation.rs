@@ -93,6 +93,7 @@ pub struct Simulation {
     applied_arms: Vec<Vec<f64>>,
     path_glitches: Vec<usize>,
     enabled: Vec<bool>,
+    saved_activations: Vec<f64>,
     substeps: usize,
 }
 
@@ -161,6 +162,7 @@ impl Simulation {
             applied_arms: vec![vec![0.0; n]; muscles],
             path_glitches: vec![0; muscles],
             enabled: vec![true; muscles],
+            saved_activations: vec![0.0; muscles],
             substeps: 0,
         };
         simulation.evaluate_muscles();
@@ -480,15 +482,21 @@ impl Simulation {
         }
     }
 
-    /// One tick: muscles at the current state, activations, then the skeleton over `dt`. On
-    /// divergence the state is left as it was before the tick and the error names the culprit.
+    /// One tick, the pipeline's last three stages in order: [`Simulation::advance_activations`]
+    /// (Activation), [`Simulation::compute_muscle_forces`] (MuscleForce), and
+    /// [`Simulation::integrate`] (Step). On divergence the state is left as it was before the
+    /// tick and the error names the culprit.
     pub fn step(&mut self) -> Result<(), SimulationError> {
+        self.advance_activations();
+        self.compute_muscle_forces()?;
+        self.integrate()
+    }
+
+    /// Activation stage: `a ← clamp(a + dt·ȧ(u, a), 0, 1)` for every muscle (remembering the
+    /// activations before, for a divergence to restore).
+    pub fn advance_activations(&mut self) {
         let dt = self.options.dt;
-        self.evaluate_muscles();
-        if let Some(m) = self.tensions.iter().position(|t| !t.is_finite()) {
-            return Err(self.diverged(format!("muscle `{}` tension is {} (length {} m, speed {} m/s)", self.muscle_names()[m], self.tensions[m], self.lengths[m], self.speeds[m])));
-        }
-        let saved = (self.q.clone(), self.qdot.clone(), self.activations.clone());
+        self.saved_activations.clone_from(&self.activations);
         for (m, a) in self.activations.iter_mut().enumerate() {
             let dynamics = &self.calibration.activation[m];
             let u = self.excitations[m];
@@ -501,6 +509,29 @@ impl Simulation {
             };
             *a = (*a + dt * rate).clamp(0.0, 1.0);
         }
+    }
+
+    /// MuscleForce stage: paths, lengths, speeds and tensions at the current state, and their
+    /// generalized forces. A non-finite tension stops the tick, naming the muscle.
+    pub fn compute_muscle_forces(&mut self) -> Result<(), SimulationError> {
+        self.evaluate_muscles();
+        if let Some(m) = self.tensions.iter().position(|t| !t.is_finite()) {
+            self.activations.clone_from(&self.saved_activations);
+            return Err(self.diverged(format!(
+                "muscle `{}` tension is {} (length {} m, speed {} m/s)",
+                self.muscle_names()[m],
+                self.tensions[m],
+                self.lengths[m],
+                self.speeds[m]
+            )));
+        }
+        Ok(())
+    }
+
+    /// Step stage: the skeleton over `dt` under the muscle torques of the MuscleForce stage,
+    /// the limit springs, gravity and the external loads.
+    pub fn integrate(&mut self) -> Result<(), SimulationError> {
+        let dt = self.options.dt;
         let (mut q, mut qdot) = (self.q.clone(), self.qdot.clone());
         let mut dynamics = TickDynamics {
             simulation: &*self,
@@ -514,7 +545,7 @@ impl Simulation {
             Some(_) => self.first_bad_coordinate(&q, &qdot),
         };
         if let Some(culprit) = culprit {
-            (self.q, self.qdot, self.activations) = saved;
+            self.activations.clone_from(&self.saved_activations);
             return Err(self.diverged(culprit));
         }
         self.substeps = substeps.unwrap_or(0);
@@ -527,6 +558,7 @@ impl Simulation {
         }
         self.time += dt;
         self.paths.skeleton().update(&self.q, &mut self.kinematics);
+        self.saved_activations.clone_from(&self.activations);
         Ok(())
     }
 
