@@ -1,11 +1,12 @@
 //! All 50 MoBL-ARMS muscle paths: kinematics (poses and Jacobians), wrapping, lengths,
-//! lengthening speeds and moment arms, at three poses in turn.
+//! lengthening speeds and moment arms (OpenSim-exact), and geometry only (lengths, OpenSim's
+//! lengthening speeds, generalized forces of a tension), at three poses in turn.
 //!
 //! `cargo bench -p sinew-path --bench paths`
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use sinew_model::embedded;
-use sinew_path::PathSet;
+use sinew_path::{PathGeometry, PathSet};
 use std::hint::black_box;
 
 const POSES: [[f64; 7]; 3] = [
@@ -36,6 +37,22 @@ fn all_paths(c: &mut Criterion) {
             skeleton.update(black_box(&POSES[k % 3]), &mut state);
             paths.evaluate_all(&state, &mut results);
             black_box(results.iter().map(|r| r.lengthening_speed(&speeds)).sum::<f64>())
+        })
+    });
+    let mut geometry = vec![PathGeometry::default(); paths.names().len()];
+    let mut tau = vec![0.0; speeds.len()];
+    group.bench_function("50 paths geometry: lengths, speeds, generalized forces (f64)", |b| {
+        b.iter(|| {
+            k += 1;
+            skeleton.update(black_box(&POSES[k % 3]), &mut state);
+            tau.fill(0.0);
+            let mut total = 0.0;
+            for (m, g) in geometry.iter_mut().enumerate() {
+                paths.evaluate_geometry(&state, m, g);
+                total += g.length + g.lengthening_speed(&state, &speeds);
+                g.add_generalized_forces(&state, 100.0, &mut tau);
+            }
+            black_box((total, &tau));
         })
     });
     group.finish();

@@ -1,6 +1,6 @@
 //! Evaluating paths at a kinematic state: active points, wrapping, length and moment arms.
 
-use crate::compile::{CompiledPath, PointKind};
+use crate::compile::{CompiledPath, CompiledPoint, PointKind};
 use crate::wrap::apply::{Element, PointInput, WrapInput, WrapWork};
 use crate::PathSet;
 use nalgebra::{Isometry3, Point3, Vector3};
@@ -113,21 +113,7 @@ impl PathSet {
         let path = &self.paths[muscle];
         let n = state.free_count();
         self.point_positions(path, state, result);
-        let wraps: Vec<WrapInput> = path
-            .wraps
-            .iter()
-            .map(|w| {
-                let surface = &self.surfaces[w.surface];
-                WrapInput {
-                    surface,
-                    body_pose: surface.body.map_or_else(Isometry3::identity, |b| state.poses[b]),
-                    twists: surface.body.map_or(&[][..], |b| state.twists(b)),
-                    first: w.first,
-                    last: w.last,
-                    method: w.method,
-                }
-            })
-            .collect();
+        let wraps = self.wrap_inputs(path, state);
         let points = PointInput { positions: &result.points, jacobians: &result.point_jacobians, free: n };
         result.moment_arms.clear();
         result.moment_arms.resize(n, 0.0);
@@ -151,6 +137,61 @@ impl PathSet {
         }
     }
 
+    /// The wrap assignments of `path` at `state`.
+    pub(crate) fn wrap_inputs<'a>(&'a self, path: &CompiledPath, state: &'a KinematicState) -> Vec<WrapInput<'a>> {
+        path.wraps
+            .iter()
+            .map(|w| {
+                let surface = &self.surfaces[w.surface];
+                WrapInput {
+                    surface,
+                    body_pose: surface.body.map_or_else(Isometry3::identity, |b| state.poses[b]),
+                    twists: surface.body.map_or(&[][..], |b| state.twists(b)),
+                    first: w.first,
+                    last: w.last,
+                    method: w.method,
+                }
+            })
+            .collect()
+    }
+
+    /// Where `point` is in ground at `state` (`None`: an inactive conditional point), and the
+    /// rates of a moving point's location, in ground, per the free coordinate each follows.
+    pub(crate) fn locate(&self, point: &CompiledPoint, state: &KinematicState) -> Option<(Vector3<f64>, LocationRates)> {
+        let pose = point.body.map_or_else(Isometry3::identity, |b| state.poses[b]);
+        let mut local_rate: LocationRates = [None; 3];
+        let local = match &point.kind {
+            PointKind::Fixed(location) => *location,
+            PointKind::Conditional { location, coordinate, range } => {
+                let q = state.q[*coordinate];
+                if q < range[0] - CONDITIONAL_TOLERANCE || q > range[1] + CONDITIONAL_TOLERANCE {
+                    return None;
+                }
+                *location
+            }
+            PointKind::Moving(components) => {
+                let mut local = Vector3::zeros();
+                for (axis, (coordinate, function)) in components.iter().enumerate() {
+                    let Some(c) = *coordinate else {
+                        local[axis] = function.value(0.0);
+                        continue;
+                    };
+                    // OpenSim evaluates a moving point at its coordinate clamped to the range.
+                    let range = self.coordinate_ranges[c];
+                    let q = state.q[c].clamp(range[0], range[1]);
+                    local[axis] = function.value(q);
+                    if let (Some((free, slope)), true) = (state.dependence[c], q == state.q[c]) {
+                        let mut rate = Vector3::zeros();
+                        rate[axis] = function.derivative(q) * slope;
+                        local_rate[axis] = Some((free, pose.rotation * rate));
+                    }
+                }
+                local
+            }
+        };
+        Some(((pose * Point3::from(local)).coords, local_rate))
+    }
+
     /// Ground positions (`None` for inactive conditional points) and Jacobians of all points.
     fn point_positions(&self, path: &CompiledPath, state: &KinematicState, result: &mut PathResult) {
         let n = state.free_count();
@@ -158,48 +199,19 @@ impl PathSet {
         result.point_jacobians.clear();
         result.point_jacobians.resize(path.points.len() * n, Vector3::zeros());
         for (index, point) in path.points.iter().enumerate() {
-            let pose = point.body.map_or_else(Isometry3::identity, |b| state.poses[b]);
-            let mut local_rate: [(Option<usize>, Vector3<f64>); 3] = [(None, Vector3::zeros()); 3];
-            let local = match &point.kind {
-                PointKind::Fixed(location) => *location,
-                PointKind::Conditional { location, coordinate, range } => {
-                    let q = state.q[*coordinate];
-                    if q < range[0] - CONDITIONAL_TOLERANCE || q > range[1] + CONDITIONAL_TOLERANCE {
-                        result.points.push(None);
-                        continue;
-                    }
-                    *location
-                }
-                PointKind::Moving(components) => {
-                    let mut local = Vector3::zeros();
-                    for (axis, (coordinate, function)) in components.iter().enumerate() {
-                        let Some(c) = *coordinate else {
-                            local[axis] = function.value(0.0);
-                            continue;
-                        };
-                        // OpenSim evaluates a moving point at its coordinate clamped to the range.
-                        let range = self.coordinate_ranges[c];
-                        let q = state.q[c].clamp(range[0], range[1]);
-                        local[axis] = function.value(q);
-                        if let (Some((free, slope)), true) = (state.dependence[c], q == state.q[c]) {
-                            let mut rate = Vector3::zeros();
-                            rate[axis] = function.derivative(q) * slope;
-                            local_rate[axis] = (Some(free), rate);
-                        }
-                    }
-                    local
-                }
+            let Some((position, local_rate)) = self.locate(point, state) else {
+                result.points.push(None);
+                continue;
             };
-            let position = (pose * Point3::from(local)).coords;
             result.points.push(Some(position));
             for j in 0..n {
                 let mut rate = match point.body {
-                    Some(b) => state.twist(b, j).point_rate(&position, &pose.translation.vector),
+                    Some(b) => state.twist(b, j).point_rate(&position, &state.poses[b].translation.vector),
                     None => Vector3::zeros(),
                 };
-                for (free, local) in &local_rate {
-                    if *free == Some(j) {
-                        rate += pose.rotation * local;
+                for (free, local) in local_rate.iter().flatten() {
+                    if *free == j {
+                        rate += local;
                     }
                 }
                 result.point_jacobians[index * n + j] = rate;
@@ -207,3 +219,7 @@ impl PathSet {
         }
     }
 }
+
+/// The rates of a moving point's location (ground frame), one per axis: the free coordinate
+/// the axis follows and the rate per unit of it.
+pub(crate) type LocationRates = [Option<(usize, Vector3<f64>)>; 3];

@@ -13,7 +13,9 @@
 
 mod compile;
 mod evaluate;
+mod geometry;
 pub mod wrap;
 
 pub use compile::{PathError, PathSet};
 pub use evaluate::{PathNode, PathResult, PointForce};
+pub use geometry::PathGeometry;

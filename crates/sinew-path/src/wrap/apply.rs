@@ -183,6 +183,20 @@ impl WrapWork {
     /// Builds the path from the active points and wraps it; returns its length, and its moment
     /// arms into `moment_arms` (one per free coordinate).
     pub fn apply(&mut self, points: &PointInput, wraps: &[WrapInput], moment_arms: &mut [f64]) -> f64 {
+        self.wrap_path(points, wraps, true);
+        self.length(points, wraps, Some(moment_arms))
+    }
+
+    /// Builds and wraps the path as [`WrapWork::apply`] does, in `f64` only: the same choices,
+    /// tangent points and length, without their rates (tangent Jacobians and arc rates are left
+    /// empty, and `points.jacobians` is not read).
+    pub fn apply_geometry(&mut self, points: &PointInput, wraps: &[WrapInput]) -> f64 {
+        self.wrap_path(points, wraps, false);
+        self.length(points, wraps, None)
+    }
+
+    /// OpenSim's passes over the assignments; `derivatives`: record each chosen wrap's rates.
+    fn wrap_path(&mut self, points: &PointInput, wraps: &[WrapInput], derivatives: bool) {
         self.path.clear();
         self.path.extend((0..points.positions.len()).filter(|&i| points.positions[i].is_some()).map(Element::Point));
         self.tangents.clear();
@@ -207,7 +221,7 @@ impl WrapWork {
                 if !wraps[k].surface.active {
                     continue;
                 }
-                match self.process(k, points, wraps, single_wrap) {
+                match self.process(k, points, wraps, single_wrap, derivatives) {
                     Some(code) => codes[i] = code,
                     None => break 'passes, // no active point in range: OpenSim stops wrapping here
                 }
@@ -222,7 +236,6 @@ impl WrapWork {
                 self.remove(0);
             }
         }
-        self.length(points, wraps, Some(moment_arms))
     }
 
     fn remove(&mut self, wrap: usize) {
@@ -233,7 +246,7 @@ impl WrapWork {
     }
 
     /// Wraps assignment `k` over the current path; `None` when its range has no active point.
-    fn process(&mut self, k: usize, points: &PointInput, wraps: &[WrapInput], single_wrap: bool) -> Option<Code> {
+    fn process(&mut self, k: usize, points: &PointInput, wraps: &[WrapInput], single_wrap: bool, derivatives: bool) -> Option<Code> {
         let input = &wraps[k];
         let positions = points.positions;
         let last = input.last.min(positions.len() - 1);
@@ -244,7 +257,7 @@ impl WrapWork {
         let surface_pose = input.body_pose * input.surface.placement;
         let to_local = |x: &Vector3<f64>| V3::<f64>::from_value(&surface_pose.inverse_transform_point(&Point3::from(*x)).coords);
         let mut code = Code::NoWrap;
-        let mut best: Option<usize> = None;
+        let mut best: Option<(usize, Outcome<f64>)> = None;
         let mut least_change = f64::INFINITY;
         for p in start..end {
             let (a, b) = (self.path[p], self.path[p + 1]);
@@ -266,7 +279,7 @@ impl WrapWork {
             code = outcome.code();
             match outcome {
                 Outcome::Mandatory(_) => {
-                    best = Some(p);
+                    best = Some((p, outcome));
                     break;
                 }
                 Outcome::Wrapped(Some(t)) => {
@@ -276,18 +289,33 @@ impl WrapWork {
                     let change = (ga - r1.coords).norm() + t.arc + (gb - r2.coords).norm() - (ga - gb).norm();
                     if change < least_change {
                         least_change = change;
-                        best = Some(p);
+                        best = Some((p, outcome));
                     }
                 }
                 _ => {}
             }
         }
-        if let Some(p) = best {
-            self.record(k, p, points, wraps, single_wrap, &surface_pose);
+        if let Some((p, outcome)) = best {
+            if derivatives {
+                self.record(k, p, points, wraps, single_wrap, &surface_pose);
+            } else if let Some(t) = outcome.tangents() {
+                self.record_value(k, t, input.surface);
+            }
             self.path.insert(p + 1, Element::Tangent { wrap: k, second: false });
             self.path.insert(p + 2, Element::Tangent { wrap: k, second: true });
         }
         Some(code)
+    }
+
+    /// Stores assignment `k`'s tangent points and arc from its `f64` wrap, without rates.
+    fn record_value(&mut self, k: usize, t: &super::Tangents<f64>, surface: &Surface) {
+        let tangents = &mut self.tangents[k];
+        tangents.arc = t.arc;
+        tangents.arc_rate.clear();
+        for (side, r) in [t.r1, t.r2].into_iter().enumerate() {
+            tangents.location[side] = (surface.placement * Point3::from(r.value())).coords;
+            tangents.jacobian[side].clear();
+        }
     }
 
     /// Evaluates assignment `k`'s wrap of segment `p` in dual numbers and stores its tangent
