@@ -97,6 +97,9 @@ pub struct WrapWork {
     /// OpenSim's later passes mostly repeat earlier ones, and the wrap functions are pure.
     seen: Vec<(usize, [u64; 6], Outcome<f64>)>,
     seen_dual: Vec<(usize, [u64; 6], Outcome<Dual<6>>)>,
+    /// Scratch: the order the assignments are processed in, and their last codes.
+    order: Vec<usize>,
+    codes: Vec<Code>,
 }
 
 /// The bit patterns of two points: a cache key that only identical inputs share.
@@ -145,12 +148,17 @@ impl WrapWork {
     /// The path's length (straight segments between elements, arcs between an assignment's
     /// two tangent points) and, with `moment_arms`, `−dL/dq_free` into it.
     pub fn length(&mut self, points: &PointInput, wraps: &[WrapInput], mut moment_arms: Option<&mut [f64]>) -> f64 {
-        let positions: Vec<Vector3<f64>> = (0..self.path.len()).map(|k| self.ground(self.path[k], points, wraps)).collect();
         if let Some(arms) = moment_arms.as_deref_mut() {
             arms.fill(0.0);
         }
         let mut length = 0.0;
+        let mut previous = match self.path.first() {
+            Some(&element) => self.ground(element, points, wraps),
+            None => return 0.0,
+        };
         for k in 1..self.path.len() {
+            let position = self.ground(self.path[k], points, wraps);
+            let start = std::mem::replace(&mut previous, position);
             if let (Element::Tangent { wrap: a, .. }, Element::Tangent { wrap: b, second }) = (self.path[k - 1], self.path[k]) {
                 if same_surface(wraps, a, b) {
                     if second {
@@ -164,7 +172,7 @@ impl WrapWork {
                     continue;
                 }
             }
-            let segment = positions[k] - positions[k - 1];
+            let segment = position - start;
             let distance = segment.norm();
             length += distance;
             if let Some(arms) = moment_arms.as_deref_mut() {
@@ -205,8 +213,12 @@ impl WrapWork {
         self.seen_dual.clear();
         let count = wraps.len();
         let single_wrap = count == 1;
-        let mut order: Vec<usize> = (0..count).collect();
-        let mut codes = vec![Code::NoWrap; count];
+        let mut order = std::mem::take(&mut self.order);
+        order.clear();
+        order.extend(0..count);
+        let mut codes = std::mem::take(&mut self.codes);
+        codes.clear();
+        codes.resize(count, Code::NoWrap);
         let passes = match count {
             0 => 0,
             1 => 1,
@@ -236,6 +248,8 @@ impl WrapWork {
                 self.remove(0);
             }
         }
+        self.order = order;
+        self.codes = codes;
     }
 
     fn remove(&mut self, wrap: usize) {

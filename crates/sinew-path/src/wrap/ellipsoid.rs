@@ -190,10 +190,9 @@ pub fn wrap<T: Real>(radii: [f64; 3], method: WrapMethod, quadrant: Quadrant, p1
     r1 = tangent_point(&a, &normal, offset, p1e, r1, &p1);
     r2 = tangent_point(&a, &normal, offset, p2e, r2, &p2);
 
-    let (mut length, points) = surface_length(&a, factor, &normal, offset, &r1, &r2, false);
-    if sign != 0.0 && !points.is_empty() {
+    let (mut length, ends) = surface_length(&a, factor, &normal, offset, &r1, &r2, false);
+    if let (true, Some((q1, q2))) = (sign != 0.0, ends) {
         // The short way round doubles back towards a straight part: go the far way.
-        let (q1, q2) = (points[0], points[points.len() - 1]);
         if unit(p1 - r1).dot(&unit(q1 - r1)).v() > 0.0 || unit(p2 - r2).dot(&unit(q2 - r2)).v() > 0.0 {
             length = surface_length(&a, factor, &normal, offset, &r1, &r2, true).0;
         }
@@ -317,13 +316,14 @@ fn solve4<T: Real>(mut h: [[T; 4]; 4], mut b: [T; 4]) -> Option<[T; 4]> {
 }
 
 /// Length (normalised) of the polyline over the ellipse cut by the plane from `r1` to `r2`,
-/// the short way or (`far`) the long way, and its interior points. Segments are about 1 mm in
+/// the short way or (`far`) the long way, and its first and last interior points (`None`
+/// when it has none). Segments are about 1 mm in
 /// model units, at most 499: their number decides the polyline's length to ~1e-6 m, so it is
 /// computed exactly as OpenSim does.
-fn surface_length<T: Real>(a: &V3<T>, factor: f64, n: &V3<T>, delta: T, r1: &V3<T>, r2: &V3<T>, far: bool) -> (T, Vec<V3<T>>) {
+fn surface_length<T: Real>(a: &V3<T>, factor: f64, n: &V3<T>, delta: T, r1: &V3<T>, r2: &V3<T>, far: bool) -> (T, Option<(V3<T>, V3<T>)>) {
     let chord = (*r1 - *r2).norm().v() / factor;
     if chord < SEGMENT_LENGTH {
-        return ((*r1 - *r2).norm(), Vec::new());
+        return ((*r1 - *r2).norm(), None);
     }
     let segments = ((chord / SEGMENT_LENGTH) as usize).min(MAX_SEGMENTS);
     let mut k_axis = 0;
@@ -341,7 +341,7 @@ fn surface_length<T: Real>(a: &V3<T>, factor: f64, n: &V3<T>, delta: T, r1: &V3<
     let step = if far { -(T::c(2.0 * PI) - angle) / segments as f64 } else { angle / segments as f64 };
     let z = unit(w1.cross(&w2));
     let y = z.cross(&w1);
-    let mut points = Vec::with_capacity(segments.saturating_sub(1));
+    let mut first = None;
     let mut previous = *r1;
     let mut length = T::c(0.0);
     let f2 = centre.component_div(a);
@@ -354,10 +354,10 @@ fn surface_length<T: Real>(a: &V3<T>, factor: f64, n: &V3<T>, delta: T, r1: &V3<
         let point = centre + direction * s;
         length += (point - previous).norm();
         previous = point;
-        points.push(point);
+        first.get_or_insert(point);
     }
     length += (*r2 - previous).norm();
-    (length, points)
+    (length, first.map(|first| (first, previous)))
 }
 
 /// The closest point to `p` on the ellipsoid of semi-axes `a` (Eberly's method, as OpenSim's
