@@ -5,7 +5,7 @@
 //! onto a common plane, and joined by a helix. A quadrant restricts the wrap to one side and
 //! forces it round that side when neither end is there.
 
-use super::geometry::{line_line, project_on_line, segment_plane, sign, unit};
+use super::geometry::{line_line, line_line_on_second, project_on_line, segment_plane, sign, unit};
 use super::real::{Real, V3};
 use std::f64::consts::PI;
 
@@ -196,13 +196,16 @@ fn helix<T: Real>(radius: f64, long_wrap: bool, r1: &mut V3<T>, r2: &mut V3<T>, 
         if single_wrap || samples < 2 || rounds >= 100 {
             return arc;
         }
+        let before = (*r1, *r2);
         let point = |r1: &V3<T>, t: f64| rotate_z(r1, theta * (sense * t)) + V3::z_axis() * (dz * t);
         let step = 1.0 / samples as f64;
         let first = point(r1, step);
         let moved1 = adjust(p1, r1, &first);
         let last = point(r1, 1.0 - step);
         let moved2 = adjust(p2, r2, &last);
-        if !(moved1 || moved2) {
+        // A round is a function of the tangent points alone: one that leaves them as they were
+        // (bit for bit) would be repeated unchanged until the cap, so the arc is final.
+        if !(moved1 || moved2) || (r1.identical(&before.0) && r2.identical(&before.1)) {
             return arc;
         }
         rounds += 1;
@@ -212,15 +215,18 @@ fn helix<T: Real>(radius: f64, long_wrap: bool, r1: &mut V3<T>, r2: &mut V3<T>, 
 /// Moves `r` along z when the line from `p` and the step to `w` are not tangent to within 0.1°.
 fn adjust<T: Real>(p: &V3<T>, r: &mut V3<T>, w: &V3<T>) -> bool {
     let z = V3::<T>::z_axis();
-    let incoming = unit(*r - *p).dot(&z).acos();
-    let outgoing = unit(*w - *r).dot(&z).acos();
-    if (incoming - outgoing).v().abs() <= 0.1f64.to_radians() {
+    // The test decides a branch only, so it runs on the values. `|acos a − acos b| ≥ |a − b|`,
+    // so a cosine gap clearly above the threshold settles it without the arc cosines.
+    let threshold = 0.1f64.to_radians();
+    let cos_in = unit((*r - *p).values()).dot(&V3::z_axis());
+    let cos_out = unit((*w - *r).values()).dot(&V3::z_axis());
+    if (cos_in - cos_out).abs() <= threshold + 1e-12 && (cos_in.acos() - cos_out.acos()).abs() <= threshold {
         return false;
     }
     let p_axis = project_on_line(p, r, &z);
     let w_axis = project_on_line(w, r, &z);
-    match line_line(p, w, &p_axis, &w_axis) {
-        Some((_, _, meeting, _)) => {
+    match line_line_on_second(p, w, &p_axis, &w_axis) {
+        Some(meeting) => {
             *r += (meeting - *r).s(1.5);
             true
         }

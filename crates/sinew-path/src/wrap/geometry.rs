@@ -47,6 +47,20 @@ pub fn line_line<T: Real>(a: &V3<T>, b: &V3<T>, c: &V3<T>, d: &V3<T>) -> Option<
     Some((*a + u1 * s, s / (*b - *a).norm(), *c + u2 * t, t / (*d - *c).norm()))
 }
 
+/// The point on the line `c`–`d` closest to the line `a`–`b`: [`line_line`]'s third output,
+/// computed by the same operations without the others.
+pub fn line_line_on_second<T: Real>(a: &V3<T>, b: &V3<T>, c: &V3<T>, d: &V3<T>) -> Option<V3<T>> {
+    let (u1, u2) = (unit(*b - *a), unit(*d - *c));
+    let cross = u1.cross(&u2);
+    let denominator = cross.norm_squared();
+    if denominator.v().abs() <= 2e-13 {
+        return None;
+    }
+    let ca = *c - *a;
+    let t = ca.dot(&u1.cross(&cross)) / denominator;
+    Some(*c + u2 * t)
+}
+
 /// Where the segment `a`–`b` crosses the plane `n·x + offset = 0` (with a 1e-5 margin on the
 /// segment parameter), or `None` when it is (nearly) parallel or misses.
 pub fn segment_plane<T: Real>(a: &V3<T>, b: &V3<T>, n: &V3<T>, offset: T) -> Option<V3<T>> {

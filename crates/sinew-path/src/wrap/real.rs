@@ -56,6 +56,8 @@ pub trait Real:
     fn sanitized(self) -> Self {
         self
     }
+    /// Whether `self` and `other` are the same bit for bit (value and derivatives).
+    fn identical(self, other: Self) -> bool;
     /// Integer power.
     fn powi(self, n: i32) -> Self {
         let mut result = Self::c(1.0);
@@ -96,6 +98,9 @@ impl Real for f64 {
     }
     fn powi(self, n: i32) -> f64 {
         f64::powi(self, n)
+    }
+    fn identical(self, other: f64) -> bool {
+        self.to_bits() == other.to_bits()
     }
 }
 
@@ -162,6 +167,9 @@ impl<const N: usize> Real for Dual<N> {
     }
     fn sanitized(self) -> Self {
         Dual { v: self.v, d: self.d.map(|d| if d.is_finite() { d } else { 0.0 }) }
+    }
+    fn identical(self, other: Self) -> bool {
+        self.v.identical(other.v) && self.d.iter().zip(&other.d).all(|(a, b)| a.identical(*b))
     }
 }
 
@@ -307,6 +315,14 @@ impl<T: Real> V3<T> {
     /// Componentwise quotient.
     pub fn component_div(&self, o: &Self) -> Self {
         V3::new(self.x / o.x, self.y / o.y, self.z / o.z)
+    }
+    /// Whether both vectors are the same bit for bit ([`Real::identical`]).
+    pub fn identical(&self, o: &Self) -> bool {
+        self.x.identical(o.x) && self.y.identical(o.y) && self.z.identical(o.z)
+    }
+    /// The values, as a vector of `f64`.
+    pub fn values(&self) -> V3<f64> {
+        V3::new(self.x.v(), self.y.v(), self.z.v())
     }
     /// The values, as nalgebra's vector.
     pub fn value(&self) -> nalgebra::Vector3<f64> {
