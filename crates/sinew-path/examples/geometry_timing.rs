@@ -46,4 +46,22 @@ fn main() {
         best = best.min(start.elapsed().as_secs_f64() / 200.0);
     }
     println!("all 50 paths, geometry only: best {:.1} µs per evaluation", best * 1e6);
+    // Per muscle: the best of 30 rounds of 30 evaluations at each pose.
+    let mut costs: Vec<(f64, &str)> = (0..paths.names().len())
+        .map(|m| {
+            let mut best = f64::INFINITY;
+            for _ in 0..30 {
+                let start = Instant::now();
+                for k in 0..90 {
+                    paths.evaluate_geometry(&states[k % 3], m, &mut geometry[m]);
+                    black_box(geometry[m].length);
+                }
+                best = best.min(start.elapsed().as_secs_f64() / 90.0);
+            }
+            (best, paths.names()[m].as_str())
+        })
+        .collect();
+    costs.sort_by(|a, b| b.0.total_cmp(&a.0));
+    let listed: Vec<String> = costs.iter().take(12).map(|(t, name)| format!("{name} {:.1}", t * 1e6)).collect();
+    println!("costliest paths (µs): {}", listed.join(", "));
 }

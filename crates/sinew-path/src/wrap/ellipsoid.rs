@@ -8,6 +8,8 @@
 //!
 //! All work happens in normalised units (scaled so that the mean radius is 1).
 
+pub use super::closest::closest_point;
+use super::closest::fan_direction_sum;
 use super::geometry::unit;
 use super::real::{Real, V3};
 use sinew_model::{Quadrant, WrapMethod};
@@ -27,8 +29,6 @@ const FAN_SAMPLES: usize = 300;
 const SEGMENT_LENGTH: f64 = 0.001;
 /// Most surface segments.
 const MAX_SEGMENTS: usize = 499;
-/// OpenSim's `ROUNDOFF_ERROR`, used for "is zero" tests.
-const ROUNDOFF: f64 = 2e-13;
 
 /// Result of wrapping one segment over an ellipsoid, in the ellipsoid's frame (model units).
 #[derive(Clone, Debug, PartialEq)]
@@ -46,10 +46,6 @@ pub enum EllipsoidWrap<T> {
         /// Length of the path over the surface from `r1` to `r2`.
         length: T,
     },
-}
-
-fn near_zero<T: Real>(x: T) -> bool {
-    x.v().abs() <= ROUNDOFF
 }
 
 /// `Σ(p_i/a_i)² − 1`.
@@ -132,15 +128,7 @@ pub fn wrap<T: Real>(radii: [f64; 3], method: WrapMethod, quadrant: Quadrant, p1
             c1 = axial[best];
             if alignment[best].v() < BLEND_MAX {
                 let midpoint = r1 + chord.s(0.5);
-                let mut direction_sum = V3::zeros();
-                let mut previous = axial[0];
-                for k in 1..FAN_SAMPLES - 1 {
-                    let sample = r1 + chord.s(k as f64 / FAN_SAMPLES as f64);
-                    let on_surface = closest_point(&a, &sample, None, previous);
-                    previous = on_surface;
-                    direction_sum += unit(on_surface - sample);
-                }
-                let fan_point = midpoint + unit(direction_sum);
+                let fan_point = midpoint + unit(fan_direction_sum(&a, &r1, &chord, FAN_SAMPLES, axial[0]));
                 if alignment[best].v() <= BLEND_MIN {
                     c1 = closest_point(&a, &fan_point, None, c1);
                     fan_weight = T::c(1.0);
@@ -358,120 +346,6 @@ fn surface_length<T: Real>(a: &V3<T>, factor: f64, n: &V3<T>, delta: T, r1: &V3<
     }
     length += (*r2 - previous).norm();
     (length, first.map(|first| (first, previous)))
-}
-
-/// The closest point to `p` on the ellipsoid of semi-axes `a` (Eberly's method, as OpenSim's
-/// `findClosestPoint`). With `forced_axis`, coordinate `i` of `p` is kept and the problem is
-/// solved on that plane's ellipse; otherwise a coordinate of `p` that is zero selects that
-/// planar case (the one whose other two radii sum smallest), else the general 3-D case, whose
-/// Newton iteration returns `fallback` if it does not converge in 64 steps, as OpenSim leaves
-/// its output untouched then.
-pub fn closest_point<T: Real>(a: &V3<T>, p: &V3<T>, forced_axis: Option<usize>, fallback: V3<T>) -> V3<T> {
-    let axis = forced_axis.or_else(|| {
-        let mut chosen: Option<(usize, f64)> = None;
-        for i in 0..3 {
-            if near_zero(p[i]) {
-                let sum = a[(i + 1) % 3].v() + a[(i + 2) % 3].v();
-                if chosen.is_none_or(|(_, best)| sum < best) {
-                    chosen = Some((i, sum));
-                }
-            }
-        }
-        chosen.map(|(i, _)| i)
-    });
-    match axis {
-        Some(0) => {
-            let (y, z) = closest_on_ellipse(a[1], a[2], p.y, p.z);
-            V3::new(p.x, y, z)
-        }
-        Some(1) => {
-            let (z, x) = closest_on_ellipse(a[2], a[0], p.z, p.x);
-            V3::new(x, p.y, z)
-        }
-        Some(_) => {
-            let (x, y) = closest_on_ellipse(a[0], a[1], p.x, p.y);
-            V3::new(x, y, p.z)
-        }
-        None => {
-            // Newton's iteration runs on the values; the derivatives of the root then follow
-            // from the implicit function theorem, dt = −(∂F/∂p · dp) / F'(t), which is exact
-            // at the root and costs one evaluation of F instead of an iteration in duals.
-            let (av, pv) = (a.value(), p.value());
-            let (u, v, w) = (pv.x, pv.y, pv.z);
-            let (a0, a1, a2) = (av.x * av.x, av.y * av.y, av.z * av.z);
-            let inside = (u / av.x).powi(2) + (v / av.y).powi(2) + (w / av.z).powi(2) < 1.0;
-            let mut t = if inside { 0.0 } else { av.x.max(av.y).max(av.z) * pv.norm() };
-            for _ in 0..64 {
-                let (pp, qq, rr) = (t + a0, t + a1, t + a2);
-                let f = (pp * qq * rr).powi(2) - a0 * u * u * (qq * rr).powi(2) - a1 * v * v * (pp * rr).powi(2)
-                    - a2 * w * w * (pp * qq).powi(2);
-                let df = 2.0
-                    * (pp * qq * rr * (qq * rr + pp * rr + pp * qq)
-                        - a0 * u * u * qq * rr * (qq + rr)
-                        - a1 * v * v * pp * rr * (pp + rr)
-                        - a2 * w * w * pp * qq * (pp + qq));
-                if f.abs() < 1e-9 {
-                    let (u, v, w) = (p.x, p.y, p.z);
-                    let (a0, a1, a2) = (a.x * a.x, a.y * a.y, a.z * a.z);
-                    let tc = T::c(t);
-                    let (pp, qq, rr) = (tc + a0, tc + a1, tc + a2);
-                    let fd = (pp * qq * rr).powi(2) - a0 * u * u * (qq * rr).powi(2) - a1 * v * v * (pp * rr).powi(2)
-                        - a2 * w * w * (pp * qq).powi(2);
-                    let t = tc - (fd - T::c(fd.v())) / df;
-                    let (pp, qq, rr) = (t + a0, t + a1, t + a2);
-                    return V3::new(a0 * u / pp, a1 * v / qq, a2 * w / rr);
-                }
-                t -= f / df;
-            }
-            fallback
-        }
-    }
-}
-
-/// Closest point to `(u, v)` on the ellipse `(x/α)² + (y/β)² = 1`.
-fn closest_on_ellipse<T: Real>(alpha: T, beta: T, u: T, v: T) -> (T, T) {
-    let (zero_u, zero_v) = (near_zero(u), near_zero(v));
-    let (al, be) = (alpha.v(), beta.v());
-    if zero_u && zero_v {
-        return if al < be { (if u.v() < 0.0 { -alpha } else { alpha }, v) } else { (u, if v.v() < 0.0 { -beta } else { beta }) };
-    }
-    if zero_u {
-        if al >= be || v.v().abs() >= be - al * al / be {
-            return (u, if v.v() >= 0.0 { beta } else { -beta });
-        }
-        let y = beta * beta * v / (beta * beta - alpha * alpha);
-        return (alpha * (-(y / beta).powi(2) + 1.0).abs().sqrt(), y);
-    }
-    if zero_v {
-        if be >= al || u.v().abs() >= al - be * be / al {
-            return (if u.v() >= 0.0 { alpha } else { -alpha }, v);
-        }
-        let x = alpha * alpha * u / (alpha * alpha - beta * beta);
-        return (x, beta * (-(x / alpha).powi(2) + 1.0).abs().sqrt());
-    }
-    // Newton on the values, then the implicit-function derivative of the root (see
-    // `closest_point`).
-    let (uv, vv) = (u.v(), v.v());
-    let (a2, b2) = (al * al, be * be);
-    let inside = (uv / al).powi(2) + (vv / be).powi(2) < 1.0;
-    let mut t = if inside { 0.0 } else { al.max(be) * (uv * uv + vv * vv).sqrt() };
-    let mut df = 1.0;
-    for _ in 0..64 {
-        let (pp, qq) = (t + a2, t + b2);
-        let f = (pp * qq).powi(2) - a2 * uv * uv * qq * qq - b2 * vv * vv * pp * pp;
-        df = 2.0 * (pp * qq * (pp + qq) - a2 * uv * uv * qq - b2 * vv * vv * pp);
-        if f.abs() < 1e-9 {
-            break;
-        }
-        t -= f / df;
-    }
-    let (a2, b2) = (alpha * alpha, beta * beta);
-    let tc = T::c(t);
-    let (pp, qq) = (tc + a2, tc + b2);
-    let f = (pp * qq).powi(2) - a2 * u * u * qq * qq - b2 * v * v * pp * pp;
-    let t = tc - (f - T::c(f.v())) / df;
-    let (pp, qq) = (t + a2, t + b2);
-    (a2 * u / pp, b2 * v / qq)
 }
 
 #[cfg(test)]

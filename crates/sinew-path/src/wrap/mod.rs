@@ -3,6 +3,7 @@
 //! ([`apply`]).
 
 pub mod apply;
+mod closest;
 pub mod cylinder;
 pub mod ellipsoid;
 pub mod geodesic;
