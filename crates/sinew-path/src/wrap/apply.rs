@@ -18,7 +18,9 @@
 use super::real::{Dual, V3};
 use super::{Outcome, Surface};
 use nalgebra::{Isometry3, Point3, Vector3};
-use sinew_model::{Twist, WrapMethod};
+use sinew_model::{Twist, WrapMethod, WrapShape};
+
+mod torus_choice;
 
 /// One wrap assignment of a path, at the current state.
 pub struct WrapInput<'a> {
@@ -100,6 +102,7 @@ pub struct WrapWork {
     /// Scratch: the order the assignments are processed in, and their last codes.
     order: Vec<usize>,
     codes: Vec<Code>,
+    torus_candidates: Vec<torus_choice::Candidate>,
 }
 
 /// The bit patterns of two points: a cache key that only identical inputs share.
@@ -269,16 +272,44 @@ impl WrapWork {
         let start = self.path.iter().position(|e| *e == Element::Point(start_point))?;
         let end = self.path.iter().position(|e| *e == Element::Point(end_point))?;
         let surface_pose = input.body_pose * input.surface.placement;
+        let (code, best) = if matches!(input.surface.shape, WrapShape::Torus { .. }) {
+            self.choose_torus_segment(k, start..end, points, wraps, single_wrap, &surface_pose)
+        } else {
+            self.choose_segment(k, start..end, points, wraps, single_wrap, &surface_pose)
+        };
+        if let Some((p, outcome)) = best {
+            if derivatives {
+                self.record(k, p, points, wraps, single_wrap, &surface_pose);
+            } else if let Some(t) = outcome.tangents() {
+                self.record_value(k, t, input.surface);
+            }
+            self.path.insert(p + 1, Element::Tangent { wrap: k, second: false });
+            self.path.insert(p + 2, Element::Tangent { wrap: k, second: true });
+        }
+        Some(code)
+    }
+
+    /// OpenSim's choice of the segment (index into the path, from `segments`) assignment `k`
+    /// wraps: the first mandatory wrap, else the usable one adding the least length; with the
+    /// return code of the last segment tried.
+    fn choose_segment(
+        &mut self,
+        k: usize,
+        segments: std::ops::Range<usize>,
+        points: &PointInput,
+        wraps: &[WrapInput],
+        single_wrap: bool,
+        surface_pose: &Isometry3<f64>,
+    ) -> (Code, Option<(usize, Outcome<f64>)>) {
+        let input = &wraps[k];
         let to_local = |x: &Vector3<f64>| V3::<f64>::from_value(&surface_pose.inverse_transform_point(&Point3::from(*x)).coords);
         let mut code = Code::NoWrap;
         let mut best: Option<(usize, Outcome<f64>)> = None;
         let mut least_change = f64::INFINITY;
-        for p in start..end {
+        for p in segments {
             let (a, b) = (self.path[p], self.path[p + 1]);
-            if let (Element::Tangent { wrap: wa, .. }, Element::Tangent { wrap: wb, .. }) = (a, b) {
-                if same_surface(wraps, wa, wb) {
-                    continue; // another assignment's arc
-                }
+            if self.is_arc(p, wraps) {
+                continue; // another assignment's arc
             }
             let (pa, pb) = (self.current(a, points, wraps).0, self.current(b, points, wraps).0);
             let id = key(&pa, &pb);
@@ -297,10 +328,7 @@ impl WrapWork {
                     break;
                 }
                 Outcome::Wrapped(Some(t)) => {
-                    let r1 = surface_pose * Point3::from(t.r1.value());
-                    let r2 = surface_pose * Point3::from(t.r2.value());
-                    let (ga, gb) = (self.ground(a, points, wraps), self.ground(b, points, wraps));
-                    let change = (ga - r1.coords).norm() + t.arc + (gb - r2.coords).norm() - (ga - gb).norm();
+                    let change = self.length_change((a, b), &t, surface_pose, points, wraps);
                     if change < least_change {
                         least_change = change;
                         best = Some((p, outcome));
@@ -309,16 +337,33 @@ impl WrapWork {
                 _ => {}
             }
         }
-        if let Some((p, outcome)) = best {
-            if derivatives {
-                self.record(k, p, points, wraps, single_wrap, &surface_pose);
-            } else if let Some(t) = outcome.tangents() {
-                self.record_value(k, t, input.surface);
-            }
-            self.path.insert(p + 1, Element::Tangent { wrap: k, second: false });
-            self.path.insert(p + 2, Element::Tangent { wrap: k, second: true });
+        (code, best)
+    }
+
+    /// Whether path segment `p` is the arc between an assignment's two tangent points.
+    fn is_arc(&self, p: usize, wraps: &[WrapInput]) -> bool {
+        match (self.path[p], self.path[p + 1]) {
+            (Element::Tangent { wrap: wa, .. }, Element::Tangent { wrap: wb, .. }) => same_surface(wraps, wa, wb),
+            _ => false,
         }
-        Some(code)
+    }
+
+    /// The change in length when segment `a`–`b` wraps with tangent points `t` (surface frame),
+    /// measured from the elements' [`WrapWork::ground`] positions, as OpenSim compares wraps.
+    fn length_change(&mut self, (a, b): (Element, Element), t: &super::Tangents<f64>, surface_pose: &Isometry3<f64>, points: &PointInput, wraps: &[WrapInput]) -> f64 {
+        let r1 = surface_pose * Point3::from(t.r1.value());
+        let r2 = surface_pose * Point3::from(t.r2.value());
+        let (ga, gb) = (self.ground(a, points, wraps), self.ground(b, points, wraps));
+        (ga - r1.coords).norm() + t.arc + (gb - r2.coords).norm() - (ga - gb).norm()
+    }
+
+    /// An element's [`WrapWork::ground`] position without freezing it (`None`: a tangent
+    /// point not frozen yet, which `ground` would freeze).
+    fn frozen_ground(&self, element: Element, points: &PointInput) -> Option<Vector3<f64>> {
+        match element {
+            Element::Point(i) => points.positions[i],
+            Element::Tangent { wrap, second } => self.tangents[wrap].frozen[second as usize].as_ref().map(|(x, _)| *x),
+        }
     }
 
     /// Stores assignment `k`'s tangent points and arc from its `f64` wrap, without rates.

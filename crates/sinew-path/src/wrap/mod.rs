@@ -107,22 +107,24 @@ impl Surface {
     /// on a torus; an ellipsoid plane cutting only a thin cap, which gives OpenSim a NaN length),
     /// the wrap is reported unusable, so the segment stays straight: sinew never returns NaN.
     pub fn wrap_local<T: Real>(&self, p1: V3<T>, p2: V3<T>, method: WrapMethod, single_wrap: bool) -> Outcome<T> {
-        let outcome = self.wrap_shape(p1, p2, method, single_wrap);
-        let clean = |t: &Tangents<T>| {
-            let v = |p: V3<T>| V3::new(p.x.sanitized(), p.y.sanitized(), p.z.sanitized());
-            Tangents { r1: v(t.r1), r2: v(t.r2), arc: t.arc.sanitized() }
-        };
-        match outcome {
-            Outcome::Wrapped(Some(t)) | Outcome::Mandatory(t)
-                if ![t.r1.x, t.r1.y, t.r1.z, t.r2.x, t.r2.y, t.r2.z, t.arc].iter().all(|x| x.v().is_finite()) =>
-            {
-                Outcome::Wrapped(None)
-            }
-            // Finite values whose derivatives are not (a wrap going all the way round, where
-            // the arc's plane is undefined): the derivative is taken as 0 there.
-            Outcome::Wrapped(Some(t)) => Outcome::Wrapped(Some(clean(&t))),
-            Outcome::Mandatory(t) => Outcome::Mandatory(clean(&t)),
-            other => other,
+        usable(self.wrap_shape(p1, p2, method, single_wrap))
+    }
+
+    /// For a torus, [`Surface::wrap_local`] in two stages: the local cylinder OpenSim wraps over
+    /// (`Some(None)`: no wrap), then [`Surface::wrap_torus_over`]. `None` for other shapes.
+    pub fn torus_cylinder<T: Real>(&self, p1: &V3<T>, p2: &V3<T>) -> Option<Option<torus::LocalCylinder<T>>> {
+        match self.shape {
+            WrapShape::Torus { outer_radius, .. } => Some(torus::LocalCylinder::new(outer_radius, self.quadrant, p1, p2)),
+            _ => None,
+        }
+    }
+
+    /// The second stage of a torus's [`Surface::wrap_local`]: the wrap over `local`, the
+    /// segment's local cylinder (from [`Surface::torus_cylinder`]).
+    pub fn wrap_torus_over<T: Real>(&self, local: &torus::LocalCylinder<T>, p1: &V3<T>, p2: &V3<T>, single_wrap: bool) -> Outcome<T> {
+        match self.shape {
+            WrapShape::Torus { inner_radius, .. } => usable(torus_outcome(local.wrap(inner_radius, p1, p2, single_wrap))),
+            _ => Outcome::NoWrap,
         }
     }
 
@@ -151,11 +153,38 @@ impl Surface {
                 ellipsoid::EllipsoidWrap::Inside => Outcome::Inside,
                 ellipsoid::EllipsoidWrap::Wrapped { r1, r2, length } => Outcome::Mandatory(Tangents { r1, r2, arc: length }),
             },
-            WrapShape::Torus { inner_radius, outer_radius } => match torus::wrap(*inner_radius, *outer_radius, self.quadrant, &p1, &p2, single_wrap) {
-                torus::TorusOutcome::NoWrap => Outcome::NoWrap,
-                torus::TorusOutcome::Rejected => Outcome::Wrapped(None),
-                torus::TorusOutcome::Wrapped(w) => Outcome::Wrapped(Some(Tangents { r1: w.r1, r2: w.r2, arc: w.arc })),
-            },
+            WrapShape::Torus { inner_radius, outer_radius } => {
+                torus_outcome(torus::wrap(*inner_radius, *outer_radius, self.quadrant, &p1, &p2, single_wrap))
+            }
         }
+    }
+}
+
+fn torus_outcome<T>(outcome: torus::TorusOutcome<T>) -> Outcome<T> {
+    match outcome {
+        torus::TorusOutcome::NoWrap => Outcome::NoWrap,
+        torus::TorusOutcome::Rejected => Outcome::Wrapped(None),
+        torus::TorusOutcome::Wrapped(w) => Outcome::Wrapped(Some(Tangents { r1: w.r1, r2: w.r2, arc: w.arc })),
+    }
+}
+
+/// A shape's outcome as sinew reports it: non-finite tangent points or arc make the wrap
+/// unusable; non-finite derivatives of finite values are taken as 0.
+fn usable<T: Real>(outcome: Outcome<T>) -> Outcome<T> {
+    let clean = |t: &Tangents<T>| {
+        let v = |p: V3<T>| V3::new(p.x.sanitized(), p.y.sanitized(), p.z.sanitized());
+        Tangents { r1: v(t.r1), r2: v(t.r2), arc: t.arc.sanitized() }
+    };
+    match outcome {
+        Outcome::Wrapped(Some(t)) | Outcome::Mandatory(t)
+            if ![t.r1.x, t.r1.y, t.r1.z, t.r2.x, t.r2.y, t.r2.z, t.arc].iter().all(|x| x.v().is_finite()) =>
+        {
+            Outcome::Wrapped(None)
+        }
+        // Finite values whose derivatives are not (a wrap going all the way round, where
+        // the arc's plane is undefined): the derivative is taken as 0 there.
+        Outcome::Wrapped(Some(t)) => Outcome::Wrapped(Some(clean(&t))),
+        Outcome::Mandatory(t) => Outcome::Mandatory(clean(&t)),
+        other => other,
     }
 }

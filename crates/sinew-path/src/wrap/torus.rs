@@ -29,23 +29,48 @@ pub enum TorusOutcome<T> {
 /// Wraps `p1`–`p2` (torus frame) over the torus of tube radius `inner_radius` and centre-circle
 /// radius `outer_radius` (OpenSim's names). `single_wrap`: the path has one wrap assignment.
 pub fn wrap<T: Real>(inner_radius: f64, outer_radius: f64, quadrant: Quadrant, p1: &V3<T>, p2: &V3<T>, single_wrap: bool) -> TorusOutcome<T> {
-    let Some(c) = centre_circle_point(outer_radius, quadrant, p1, p2) else {
-        return TorusOutcome::NoWrap;
-    };
-    // Local cylinder frame: rows x (towards the torus axis), y = −z of the torus, z = x × y.
-    let x = unit(-c);
-    let y = V3::c(0.0, 0.0, -1.0);
-    let z = x.cross(&y);
-    let to_local = |p: &V3<T>| {
-        let d = *p - c;
-        V3::new(x.dot(&d), y.dot(&d), z.dot(&d))
-    };
-    let (q1, q2) = (to_local(p1), to_local(p2));
-    let Ok(local) = cylinder::wrap(inner_radius, LOCAL_HALF_LENGTH, (0, 1.0), &q1, &q2, single_wrap) else {
-        return TorusOutcome::Rejected;
-    };
-    let back = |r: V3<T>| x * r.x + y * r.y + z * r.z + c;
-    TorusOutcome::Wrapped(CylinderWrap { r1: back(local.r1), r2: back(local.r2), ..local })
+    match LocalCylinder::new(outer_radius, quadrant, p1, p2) {
+        Some(local) => local.wrap(inner_radius, p1, p2, single_wrap),
+        None => TorusOutcome::NoWrap,
+    }
+}
+
+/// The straight cylinder OpenSim wraps a segment over instead of the torus (torus frame): its
+/// axis runs through a point of the centre circle along the circle's tangent there.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct LocalCylinder<T> {
+    /// The centre-circle point the axis passes through.
+    pub centre: V3<T>,
+    /// The cylinder frame's axes: `x` towards the torus axis, `y` = −z of the torus, and the
+    /// cylinder's axis `z = x × y` (unit).
+    pub axes: [V3<T>; 3],
+}
+
+impl<T: Real> LocalCylinder<T> {
+    /// The local cylinder for `p1`–`p2`, or `None` when no point of their line qualifies under
+    /// the quadrant (no wrap).
+    pub fn new(outer_radius: f64, quadrant: Quadrant, p1: &V3<T>, p2: &V3<T>) -> Option<Self> {
+        let c = centre_circle_point(outer_radius, quadrant, p1, p2)?;
+        let x = unit(-c);
+        let y = V3::c(0.0, 0.0, -1.0);
+        Some(LocalCylinder { centre: c, axes: [x, y, x.cross(&y)] })
+    }
+
+    /// Wraps `p1`–`p2` (torus frame) over this cylinder of radius `inner_radius`, on the side
+    /// facing the torus's hole.
+    pub fn wrap(&self, inner_radius: f64, p1: &V3<T>, p2: &V3<T>, single_wrap: bool) -> TorusOutcome<T> {
+        let (c, [x, y, z]) = (self.centre, self.axes);
+        let to_local = |p: &V3<T>| {
+            let d = *p - c;
+            V3::new(x.dot(&d), y.dot(&d), z.dot(&d))
+        };
+        let (q1, q2) = (to_local(p1), to_local(p2));
+        let Ok(local) = cylinder::wrap(inner_radius, LOCAL_HALF_LENGTH, (0, 1.0), &q1, &q2, single_wrap) else {
+            return TorusOutcome::Rejected;
+        };
+        let back = |r: V3<T>| x * r.x + y * r.y + z * r.z + c;
+        TorusOutcome::Wrapped(CylinderWrap { r1: back(local.r1), r2: back(local.r2), ..local })
+    }
 }
 
 /// The point of the centre circle (radius `radius`, z = 0) that OpenSim wraps about: from each
