@@ -8,6 +8,10 @@
 //! `−e·(∂b/∂q − ∂a/∂q)`; moving path points add the rate of their location functions, and the
 //! tangent points of a wrap move with the wrap surface's body (the length of an optimal wrap
 //! is stationary with respect to sliding the tangent points, so their sliding adds nothing).
+//!
+//! For the dynamics engine, [`PathSet::evaluate_geometry`] gives the same wrapping, nodes and
+//! length in `f64` only, with OpenSim's lengthening speed and the generalized forces of a
+//! tension applied as OpenSim applies it ([`PathGeometry`]).
 
 #![warn(missing_docs)]
 

@@ -103,6 +103,9 @@ pub struct WrapWork {
     order: Vec<usize>,
     codes: Vec<Code>,
     torus_candidates: Vec<torus_choice::Candidate>,
+    /// Tests only: try every torus candidate, as OpenSim's loop does.
+    #[cfg(test)]
+    exhaustive_torus: bool,
 }
 
 /// The bit patterns of two points: a cache key that only identical inputs share.
@@ -272,7 +275,11 @@ impl WrapWork {
         let start = self.path.iter().position(|e| *e == Element::Point(start_point))?;
         let end = self.path.iter().position(|e| *e == Element::Point(end_point))?;
         let surface_pose = input.body_pose * input.surface.placement;
-        let (code, best) = if matches!(input.surface.shape, WrapShape::Torus { .. }) {
+        #[cfg(test)]
+        let pruned = !self.exhaustive_torus;
+        #[cfg(not(test))]
+        let pruned = true;
+        let (code, best) = if pruned && matches!(input.surface.shape, WrapShape::Torus { .. }) {
             self.choose_torus_segment(k, start..end, points, wraps, single_wrap, &surface_pose)
         } else {
             self.choose_segment(k, start..end, points, wraps, single_wrap, &surface_pose)

@@ -142,3 +142,42 @@ fn detour_bound(a: &Vector3<f64>, b: &Vector3<f64>, local: &LocalCylinder<f64>, 
         f64::NEG_INFINITY
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use crate::wrap::apply::{PointInput, WrapWork};
+    use crate::PathSet;
+    use sinew_model::embedded;
+
+    /// The pruned choice is OpenSim's exhaustive one: same path elements and the same length,
+    /// bit for bit, for every MoBL-ARMS path (11 have a torus) at 300 seeded poses.
+    #[test]
+    fn pruned_torus_choice_is_the_exhaustive_one() {
+        let model = embedded::default_model();
+        let paths = PathSet::new(&model).unwrap();
+        let skeleton = paths.skeleton();
+        let mut state = skeleton.new_state();
+        let mut seed = 99u64;
+        let mut random = move || {
+            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let (mut pruned, mut exhaustive) = (WrapWork::default(), WrapWork { exhaustive_torus: true, ..WrapWork::default() });
+        for _ in 0..300 {
+            let q: Vec<f64> = skeleton
+                .free_coordinates()
+                .iter()
+                .map(|&c| model.coordinates[c].range[0] + (model.coordinates[c].range[1] - model.coordinates[c].range[0]) * random())
+                .collect();
+            skeleton.update(&q, &mut state);
+            for (m, path) in paths.paths.iter().enumerate() {
+                let positions: Vec<_> = path.points.iter().map(|p| paths.locate(p, &state).map(|(x, _)| x)).collect();
+                let wraps = paths.wrap_inputs(path, &state);
+                let points = PointInput { positions: &positions, jacobians: &[], free: 0 };
+                let (a, b) = (pruned.apply_geometry(&points, &wraps), exhaustive.apply_geometry(&points, &wraps));
+                assert_eq!(a.to_bits(), b.to_bits(), "{}: {a} vs {b}", paths.names[m]);
+                assert_eq!(pruned.path, exhaustive.path, "{}", paths.names[m]);
+            }
+        }
+    }
+}
