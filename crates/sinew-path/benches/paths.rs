@@ -55,6 +55,20 @@ fn all_paths(c: &mut Criterion) {
             black_box((total, &tau));
         })
     });
+    group.bench_function("50 paths geometry on 2 threads: lengths, speeds, generalized forces (f64)", |b| {
+        b.iter(|| {
+            k += 1;
+            skeleton.update(black_box(&POSES[k % 3]), &mut state);
+            tau.fill(0.0);
+            paths.evaluate_geometry_all(&state, &mut geometry, 2);
+            let mut total = 0.0;
+            for g in &geometry {
+                total += g.length + g.lengthening_speed(&state, &speeds);
+                g.add_generalized_forces(&state, 100.0, &mut tau);
+            }
+            black_box((total, &tau));
+        })
+    });
     group.finish();
 }
 

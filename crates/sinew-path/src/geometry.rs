@@ -80,6 +80,33 @@ impl PathSet {
     }
 }
 
+impl PathSet {
+    /// [`PathSet::evaluate_geometry`] for every muscle into `out` (one per muscle, model order),
+    /// on `threads` threads (`std::thread::scope`; 0 or 1: on the caller's alone). The threads
+    /// take muscles one at a time, so costly paths do not pile up on one of them. Spawning costs
+    /// tens of microseconds per call, so it pays only where the paths cost far more.
+    pub fn evaluate_geometry_all(&self, state: &KinematicState, out: &mut [PathGeometry], threads: usize) {
+        if threads <= 1 {
+            for (muscle, geometry) in out.iter_mut().enumerate() {
+                self.evaluate_geometry(state, muscle, geometry);
+            }
+            return;
+        }
+        let queue = std::sync::Mutex::new(out.iter_mut().enumerate());
+        let work = || loop {
+            let next = queue.lock().map(|mut q| q.next()).unwrap_or(None);
+            let Some((muscle, geometry)) = next else { break };
+            self.evaluate_geometry(state, muscle, geometry);
+        };
+        std::thread::scope(|scope| {
+            for _ in 1..threads {
+                scope.spawn(work);
+            }
+            work();
+        });
+    }
+}
+
 impl PathGeometry {
     /// The segments that carry the tension: `(a, b, e)` with `e` the unit direction from node
     /// `a` to node `b = a + 1` (see the module documentation for which count).

@@ -183,3 +183,23 @@ fn geometry_matches_the_exact_evaluation_and_its_power_balances() {
     assert!(failures.is_empty(), "{} failures:\n{}", failures.len(), failures.iter().take(40).cloned().collect::<Vec<_>>().join("\n"));
 }
 
+
+#[test]
+fn two_threads_give_the_same_geometry_as_one() {
+    // The same function on the same inputs: bit for bit.
+    let model = embedded::default_model();
+    let paths = PathSet::new(&model).unwrap();
+    let skeleton = paths.skeleton();
+    let mut state = skeleton.new_state();
+    let mut one = vec![PathGeometry::default(); paths.names().len()];
+    let mut two = one.clone();
+    for (q, _) in poses(&model, &paths).iter().take(20) {
+        skeleton.update(q, &mut state);
+        paths.evaluate_geometry_all(&state, &mut one, 1);
+        paths.evaluate_geometry_all(&state, &mut two, 2);
+        for (a, b) in one.iter().zip(&two) {
+            assert_eq!(a.length.to_bits(), b.length.to_bits());
+            assert_eq!(a.nodes, b.nodes);
+        }
+    }
+}
