@@ -18,7 +18,9 @@
 use super::real::{Dual, V3};
 use super::{Outcome, Surface};
 use nalgebra::{Isometry3, Point3, Vector3};
-use sinew_model::{Twist, WrapMethod};
+use sinew_model::{Twist, WrapMethod, WrapShape};
+
+mod torus_choice;
 
 /// One wrap assignment of a path, at the current state.
 pub struct WrapInput<'a> {
@@ -97,6 +99,13 @@ pub struct WrapWork {
     /// OpenSim's later passes mostly repeat earlier ones, and the wrap functions are pure.
     seen: Vec<(usize, [u64; 6], Outcome<f64>)>,
     seen_dual: Vec<(usize, [u64; 6], Outcome<Dual<6>>)>,
+    /// Scratch: the order the assignments are processed in, and their last codes.
+    order: Vec<usize>,
+    codes: Vec<Code>,
+    torus_candidates: Vec<torus_choice::Candidate>,
+    /// Tests only: try every torus candidate, as OpenSim's loop does.
+    #[cfg(test)]
+    exhaustive_torus: bool,
 }
 
 /// The bit patterns of two points: a cache key that only identical inputs share.
@@ -145,12 +154,17 @@ impl WrapWork {
     /// The path's length (straight segments between elements, arcs between an assignment's
     /// two tangent points) and, with `moment_arms`, `−dL/dq_free` into it.
     pub fn length(&mut self, points: &PointInput, wraps: &[WrapInput], mut moment_arms: Option<&mut [f64]>) -> f64 {
-        let positions: Vec<Vector3<f64>> = (0..self.path.len()).map(|k| self.ground(self.path[k], points, wraps)).collect();
         if let Some(arms) = moment_arms.as_deref_mut() {
             arms.fill(0.0);
         }
         let mut length = 0.0;
+        let mut previous = match self.path.first() {
+            Some(&element) => self.ground(element, points, wraps),
+            None => return 0.0,
+        };
         for k in 1..self.path.len() {
+            let position = self.ground(self.path[k], points, wraps);
+            let start = std::mem::replace(&mut previous, position);
             if let (Element::Tangent { wrap: a, .. }, Element::Tangent { wrap: b, second }) = (self.path[k - 1], self.path[k]) {
                 if same_surface(wraps, a, b) {
                     if second {
@@ -164,7 +178,7 @@ impl WrapWork {
                     continue;
                 }
             }
-            let segment = positions[k] - positions[k - 1];
+            let segment = position - start;
             let distance = segment.norm();
             length += distance;
             if let Some(arms) = moment_arms.as_deref_mut() {
@@ -183,6 +197,20 @@ impl WrapWork {
     /// Builds the path from the active points and wraps it; returns its length, and its moment
     /// arms into `moment_arms` (one per free coordinate).
     pub fn apply(&mut self, points: &PointInput, wraps: &[WrapInput], moment_arms: &mut [f64]) -> f64 {
+        self.wrap_path(points, wraps, true);
+        self.length(points, wraps, Some(moment_arms))
+    }
+
+    /// Builds and wraps the path as [`WrapWork::apply`] does, in `f64` only: the same choices,
+    /// tangent points and length, without their rates (tangent Jacobians and arc rates are left
+    /// empty, and `points.jacobians` is not read).
+    pub fn apply_geometry(&mut self, points: &PointInput, wraps: &[WrapInput]) -> f64 {
+        self.wrap_path(points, wraps, false);
+        self.length(points, wraps, None)
+    }
+
+    /// OpenSim's passes over the assignments; `derivatives`: record each chosen wrap's rates.
+    fn wrap_path(&mut self, points: &PointInput, wraps: &[WrapInput], derivatives: bool) {
         self.path.clear();
         self.path.extend((0..points.positions.len()).filter(|&i| points.positions[i].is_some()).map(Element::Point));
         self.tangents.clear();
@@ -191,8 +219,12 @@ impl WrapWork {
         self.seen_dual.clear();
         let count = wraps.len();
         let single_wrap = count == 1;
-        let mut order: Vec<usize> = (0..count).collect();
-        let mut codes = vec![Code::NoWrap; count];
+        let mut order = std::mem::take(&mut self.order);
+        order.clear();
+        order.extend(0..count);
+        let mut codes = std::mem::take(&mut self.codes);
+        codes.clear();
+        codes.resize(count, Code::NoWrap);
         let passes = match count {
             0 => 0,
             1 => 1,
@@ -207,7 +239,7 @@ impl WrapWork {
                 if !wraps[k].surface.active {
                     continue;
                 }
-                match self.process(k, points, wraps, single_wrap) {
+                match self.process(k, points, wraps, single_wrap, derivatives) {
                     Some(code) => codes[i] = code,
                     None => break 'passes, // no active point in range: OpenSim stops wrapping here
                 }
@@ -222,7 +254,8 @@ impl WrapWork {
                 self.remove(0);
             }
         }
-        self.length(points, wraps, Some(moment_arms))
+        self.order = order;
+        self.codes = codes;
     }
 
     fn remove(&mut self, wrap: usize) {
@@ -233,7 +266,7 @@ impl WrapWork {
     }
 
     /// Wraps assignment `k` over the current path; `None` when its range has no active point.
-    fn process(&mut self, k: usize, points: &PointInput, wraps: &[WrapInput], single_wrap: bool) -> Option<Code> {
+    fn process(&mut self, k: usize, points: &PointInput, wraps: &[WrapInput], single_wrap: bool, derivatives: bool) -> Option<Code> {
         let input = &wraps[k];
         let positions = points.positions;
         let last = input.last.min(positions.len() - 1);
@@ -242,16 +275,48 @@ impl WrapWork {
         let start = self.path.iter().position(|e| *e == Element::Point(start_point))?;
         let end = self.path.iter().position(|e| *e == Element::Point(end_point))?;
         let surface_pose = input.body_pose * input.surface.placement;
+        #[cfg(test)]
+        let pruned = !self.exhaustive_torus;
+        #[cfg(not(test))]
+        let pruned = true;
+        let (code, best) = if pruned && matches!(input.surface.shape, WrapShape::Torus { .. }) {
+            self.choose_torus_segment(k, start..end, points, wraps, single_wrap, &surface_pose)
+        } else {
+            self.choose_segment(k, start..end, points, wraps, single_wrap, &surface_pose)
+        };
+        if let Some((p, outcome)) = best {
+            if derivatives {
+                self.record(k, p, points, wraps, single_wrap, &surface_pose);
+            } else if let Some(t) = outcome.tangents() {
+                self.record_value(k, t, input.surface);
+            }
+            self.path.insert(p + 1, Element::Tangent { wrap: k, second: false });
+            self.path.insert(p + 2, Element::Tangent { wrap: k, second: true });
+        }
+        Some(code)
+    }
+
+    /// OpenSim's choice of the segment (index into the path, from `segments`) assignment `k`
+    /// wraps: the first mandatory wrap, else the usable one adding the least length; with the
+    /// return code of the last segment tried.
+    fn choose_segment(
+        &mut self,
+        k: usize,
+        segments: std::ops::Range<usize>,
+        points: &PointInput,
+        wraps: &[WrapInput],
+        single_wrap: bool,
+        surface_pose: &Isometry3<f64>,
+    ) -> (Code, Option<(usize, Outcome<f64>)>) {
+        let input = &wraps[k];
         let to_local = |x: &Vector3<f64>| V3::<f64>::from_value(&surface_pose.inverse_transform_point(&Point3::from(*x)).coords);
         let mut code = Code::NoWrap;
-        let mut best: Option<usize> = None;
+        let mut best: Option<(usize, Outcome<f64>)> = None;
         let mut least_change = f64::INFINITY;
-        for p in start..end {
+        for p in segments {
             let (a, b) = (self.path[p], self.path[p + 1]);
-            if let (Element::Tangent { wrap: wa, .. }, Element::Tangent { wrap: wb, .. }) = (a, b) {
-                if same_surface(wraps, wa, wb) {
-                    continue; // another assignment's arc
-                }
+            if self.is_arc(p, wraps) {
+                continue; // another assignment's arc
             }
             let (pa, pb) = (self.current(a, points, wraps).0, self.current(b, points, wraps).0);
             let id = key(&pa, &pb);
@@ -266,28 +331,57 @@ impl WrapWork {
             code = outcome.code();
             match outcome {
                 Outcome::Mandatory(_) => {
-                    best = Some(p);
+                    best = Some((p, outcome));
                     break;
                 }
                 Outcome::Wrapped(Some(t)) => {
-                    let r1 = surface_pose * Point3::from(t.r1.value());
-                    let r2 = surface_pose * Point3::from(t.r2.value());
-                    let (ga, gb) = (self.ground(a, points, wraps), self.ground(b, points, wraps));
-                    let change = (ga - r1.coords).norm() + t.arc + (gb - r2.coords).norm() - (ga - gb).norm();
+                    let change = self.length_change((a, b), &t, surface_pose, points, wraps);
                     if change < least_change {
                         least_change = change;
-                        best = Some(p);
+                        best = Some((p, outcome));
                     }
                 }
                 _ => {}
             }
         }
-        if let Some(p) = best {
-            self.record(k, p, points, wraps, single_wrap, &surface_pose);
-            self.path.insert(p + 1, Element::Tangent { wrap: k, second: false });
-            self.path.insert(p + 2, Element::Tangent { wrap: k, second: true });
+        (code, best)
+    }
+
+    /// Whether path segment `p` is the arc between an assignment's two tangent points.
+    fn is_arc(&self, p: usize, wraps: &[WrapInput]) -> bool {
+        match (self.path[p], self.path[p + 1]) {
+            (Element::Tangent { wrap: wa, .. }, Element::Tangent { wrap: wb, .. }) => same_surface(wraps, wa, wb),
+            _ => false,
         }
-        Some(code)
+    }
+
+    /// The change in length when segment `a`–`b` wraps with tangent points `t` (surface frame),
+    /// measured from the elements' [`WrapWork::ground`] positions, as OpenSim compares wraps.
+    fn length_change(&mut self, (a, b): (Element, Element), t: &super::Tangents<f64>, surface_pose: &Isometry3<f64>, points: &PointInput, wraps: &[WrapInput]) -> f64 {
+        let r1 = surface_pose * Point3::from(t.r1.value());
+        let r2 = surface_pose * Point3::from(t.r2.value());
+        let (ga, gb) = (self.ground(a, points, wraps), self.ground(b, points, wraps));
+        (ga - r1.coords).norm() + t.arc + (gb - r2.coords).norm() - (ga - gb).norm()
+    }
+
+    /// An element's [`WrapWork::ground`] position without freezing it (`None`: a tangent
+    /// point not frozen yet, which `ground` would freeze).
+    fn frozen_ground(&self, element: Element, points: &PointInput) -> Option<Vector3<f64>> {
+        match element {
+            Element::Point(i) => points.positions[i],
+            Element::Tangent { wrap, second } => self.tangents[wrap].frozen[second as usize].as_ref().map(|(x, _)| *x),
+        }
+    }
+
+    /// Stores assignment `k`'s tangent points and arc from its `f64` wrap, without rates.
+    fn record_value(&mut self, k: usize, t: &super::Tangents<f64>, surface: &Surface) {
+        let tangents = &mut self.tangents[k];
+        tangents.arc = t.arc;
+        tangents.arc_rate.clear();
+        for (side, r) in [t.r1, t.r2].into_iter().enumerate() {
+            tangents.location[side] = (surface.placement * Point3::from(r.value())).coords;
+            tangents.jacobian[side].clear();
+        }
     }
 
     /// Evaluates assignment `k`'s wrap of segment `p` in dual numbers and stores its tangent
