@@ -24,6 +24,8 @@ enum Command {
     MomentArms(commands::moment_arms::Args),
     /// Mass matrix and gravity holding torques in the free coordinates at poses.
     Dynamics(commands::dynamics::Args),
+    /// Steps per second of the muscle-driven simulation (one JSON line, like MuJoCo's baseline).
+    Bench(commands::bench::Args),
 }
 
 fn main() -> ExitCode {
@@ -33,6 +35,7 @@ fn main() -> ExitCode {
         Command::Summary(args) => commands::summary::run(args),
         Command::MomentArms(args) => commands::moment_arms::run(args),
         Command::Dynamics(args) => commands::dynamics::run(args),
+        Command::Bench(args) => commands::bench::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,
