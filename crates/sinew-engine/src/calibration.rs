@@ -111,7 +111,7 @@ fn length_ranges(model: &Model, paths: &PathSet, samples: usize) -> Vec<[f64; 2]
     let free = skeleton.free_coordinates().to_vec();
     let ranges: Vec<[f64; 2]> = free.iter().map(|&c| model.coordinates[c].range).collect();
     let mut state = skeleton.new_state();
-    let mut results = paths.new_results();
+    let mut results = vec![sinew_path::PathGeometry::default(); model.muscles.len()];
     let mut lengths = vec![Vec::with_capacity(samples + 1); model.muscles.len()];
     let defaults: Vec<f64> = free.iter().map(|&c| model.coordinates[c].default_value).collect();
     for sample in 0..=samples {
@@ -121,7 +121,7 @@ fn length_ranges(model: &Model, paths: &PathSet, samples: usize) -> Vec<[f64; 2]
             ranges.iter().enumerate().map(|(d, r)| r[0] + (r[1] - r[0]) * halton(sample, PRIMES[d % PRIMES.len()])).collect()
         };
         skeleton.update(&pose, &mut state);
-        paths.evaluate_all(&state, &mut results);
+        paths.evaluate_geometry_all(&state, &mut results, 1);
         for (seen, result) in lengths.iter_mut().zip(&results) {
             seen.push(result.length);
         }

@@ -99,16 +99,22 @@ impl LimitForces {
     /// (free coordinates). A force on a coupled coordinate `c = f(q_j)` contributes
     /// `s·f_c`, `s²·∂f_c/∂q_c`, `s²·∂f_c/∂q̇_c` with `s = dq_c/dq_j`.
     pub fn linearize(&self, state: &KinematicState, speeds: &[f64], out: &mut LimitLinearization) {
+        self.linearize_coordinates(&state.q, &state.dependence, speeds, out);
+    }
+
+    /// [`LimitForces::linearize`] from all coordinates' values `q` and each coordinate's
+    /// dependence on a free one (as in [`KinematicState`]), without the body poses.
+    pub fn linearize_coordinates(&self, q: &[f64], dependence: &[Option<(usize, f64)>], speeds: &[f64], out: &mut LimitLinearization) {
         let n = speeds.len();
         for v in [&mut out.forces, &mut out.stiffness, &mut out.damping] {
             v.clear();
             v.resize(n, 0.0);
         }
         for (index, l) in self.limits.iter().enumerate() {
-            let Some((free, slope)) = state.dependence[l.coordinate] else {
+            let Some((free, slope)) = dependence[l.coordinate] else {
                 continue;
             };
-            let q = state.q[l.coordinate];
+            let q = q[l.coordinate];
             let qdot = slope * speeds[free];
             let (x, y) = ((q - l.upper_limit) / l.transition, (l.lower_limit - q) / l.transition);
             let (up, low) = (quintic_step(x), quintic_step(y));

@@ -7,7 +7,7 @@ use nalgebra::{DMatrix, DVector, Isometry3};
 use sinew_dynamics::RigidBodies;
 use sinew_model::{KinematicState, Model, Skeleton};
 use sinew_muscle::{activation_rate, tension};
-use sinew_path::{PathResult, PathSet};
+use sinew_path::{PathGeometry, PathSet};
 
 /// Activation dynamics `ȧ = (u − a)/τ`.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -42,6 +42,48 @@ pub struct SimulationOptions {
     /// jumps between branches, and the derivative at the jump is meaningless): the muscle
     /// keeps its last good moment arms for the tick, and [`Simulation::path_glitches`] counts it.
     pub max_moment_arm: f64,
+    /// An exact path length further than this (m) from the one carried since the last exact
+    /// evaluation is taken for a jump to one of OpenSim's non-physiological wrap branches (a
+    /// torus or cylinder construction switching segment: ECRL jumps by 0.59 m, INFSP by 0.28 m,
+    /// and a capped cylinder adjustment can drift to hundreds of metres): it is refused, the
+    /// muscle keeps being carried from its last good evaluation, and
+    /// [`Simulation::path_glitches`] counts it. A new length that persists through 10 refusals
+    /// in a row and lies within half to one and a half times the muscle's calibrated length
+    /// range is accepted: the path has really changed. Smooth changes between refreshes are below
+    /// 0.1 mm (the `staggered_paths` test) and conditional path points switch by millimetres.
+    pub max_length_jump: f64,
+    /// Threads that evaluate the muscle paths (1: the caller's alone). Results are the same
+    /// bits on any number.
+    pub path_threads: usize,
+    /// How often each muscle's path is evaluated exactly (see [`PathRefresh`]).
+    pub path_refresh: PathRefresh,
+}
+
+/// How often muscle paths are evaluated exactly. OpenSim's wrapping costs ~0.6 ms for all 50
+/// MoBL-ARMS paths, six times a 1 kHz tick's budget; between exact evaluations a muscle's
+/// length is carried to first order, `l(q) ≈ l(q₀) − r(q₀)·(q − q₀)`, its moment arms held at
+/// `r(q₀)`, and its speed is `−r(q₀)·q̇`. Each muscle is evaluated exactly every `every` ticks
+/// (muscles staggered, so each tick evaluates about `1/every` of them) and at once when any
+/// free coordinate it spans has moved more than `max_drift` since its last exact evaluation. The error
+/// is second order in the drift: the `staggered_paths_stay_close_to_exact` test measures it.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PathRefresh {
+    /// Ticks between exact evaluations of one muscle (1: every tick, no approximation).
+    pub every: usize,
+    /// Largest change of any free coordinate (rad or m) before a muscle is evaluated again.
+    pub max_drift: f64,
+}
+
+impl PathRefresh {
+    /// Every path exactly at every tick.
+    pub const EXACT: PathRefresh = PathRefresh { every: 1, max_drift: 0.0 };
+}
+
+impl Default for PathRefresh {
+    /// Every 10 ticks, or after 0.01 rad of drift.
+    fn default() -> Self {
+        PathRefresh { every: 10, max_drift: 0.01 }
+    }
 }
 
 impl Default for SimulationOptions {
@@ -56,6 +98,9 @@ impl Default for SimulationOptions {
             damping: 0.0,
             max_speed: 1000.0,
             max_moment_arm: 0.2,
+            max_length_jump: 0.02,
+            path_threads: 1,
+            path_refresh: PathRefresh::default(),
         }
     }
 }
@@ -81,7 +126,7 @@ pub struct Simulation {
     activations: Vec<f64>,
     loads: Vec<ExternalLoad>,
     kinematics: KinematicState,
-    results: Vec<PathResult>,
+    results: Vec<PathGeometry>,
     lengths: Vec<f64>,
     speeds: Vec<f64>,
     tensions: Vec<f64>,
@@ -94,6 +139,14 @@ pub struct Simulation {
     path_glitches: Vec<usize>,
     enabled: Vec<bool>,
     saved_activations: Vec<f64>,
+    /// Per muscle, where its path was last evaluated exactly: (free coordinates, length).
+    exact_at: Vec<Option<(Vec<f64>, f64)>>,
+    /// Evaluations (ticks and state changes) so far, for staggering.
+    evaluations: usize,
+    /// Exact path evaluations so far.
+    exact_evaluations: usize,
+    /// Per muscle, exact evaluations refused in a row as jumps.
+    refusals: Vec<usize>,
     substeps: usize,
 }
 
@@ -137,7 +190,7 @@ impl Simulation {
         let kinematics = skeleton.new_state();
         let mut simulation = Simulation {
             bodies: RigidBodies::new(model),
-            results: paths.new_results(),
+            results: vec![PathGeometry::default(); paths.names().len()],
             paths,
             limits,
             calibration,
@@ -163,6 +216,10 @@ impl Simulation {
             path_glitches: vec![0; muscles],
             enabled: vec![true; muscles],
             saved_activations: vec![0.0; muscles],
+            exact_at: vec![None; muscles],
+            evaluations: 0,
+            exact_evaluations: 0,
+            refusals: vec![0; muscles],
             substeps: 0,
         };
         simulation.evaluate_muscles();
@@ -250,6 +307,7 @@ impl Simulation {
         self.check_vector("speeds", qdot, self.q.len())?;
         self.q.copy_from_slice(q);
         self.qdot.copy_from_slice(qdot);
+        self.exact_at.fill(None);
         self.evaluate_muscles();
         Ok(())
     }
@@ -358,8 +416,8 @@ impl Simulation {
         &self.tensions
     }
 
-    /// The path of muscle `index` as last evaluated (nodes, moment arms).
-    pub fn muscle_path(&self, index: usize) -> &PathResult {
+    /// The path of muscle `index` as last evaluated (nodes and length).
+    pub fn muscle_path(&self, index: usize) -> &PathGeometry {
         &self.results[index]
     }
 
@@ -387,6 +445,23 @@ impl Simulation {
     /// The moment arms (m) applied to muscle `index` in the last tick.
     pub fn moment_arms(&self, index: usize) -> &[f64] {
         &self.applied_arms[index]
+    }
+
+    /// The free coordinates at which muscle `index`'s path was last evaluated exactly (its
+    /// length and moment arms are carried from there; see [`PathRefresh`]).
+    pub fn path_reference(&self, index: usize) -> Option<&[f64]> {
+        self.exact_at[index].as_ref().map(|(q, _)| &q[..])
+    }
+
+    /// Whether muscle `index` is being carried past a refused path jump (see
+    /// [`SimulationOptions::max_length_jump`]).
+    pub fn path_refused(&self, index: usize) -> bool {
+        self.refusals[index] > 0
+    }
+
+    /// Exact path evaluations so far (see [`PathRefresh`]).
+    pub fn exact_path_evaluations(&self) -> usize {
+        self.exact_evaluations
     }
 
     /// Substeps the integrator took in the last tick.
@@ -426,21 +501,81 @@ impl Simulation {
             self.linearize_muscles();
             return;
         }
+        let refresh = self.options.path_refresh;
+        let tick = self.evaluations;
+        self.evaluations += 1;
+        let due: Vec<bool> = (0..self.results.len())
+            .map(|m| {
+                self.enabled[m]
+                    && match &self.exact_at[m] {
+                        None => true,
+                        Some((q0, _)) => {
+                            refresh.every <= 1
+                                || (tick + m) % refresh.every == 0
+                                || (0..q0.len()).any(|j| self.applied_arms[m][j].abs() > SPANNED && (q0[j] - self.q[j]).abs() > refresh.max_drift)
+                        }
+                    }
+            })
+            .collect();
+        if self.options.path_threads > 1 && due.iter().all(|&d| d) {
+            self.paths.evaluate_geometry_all(&self.kinematics, &mut self.results, self.options.path_threads);
+        } else {
+            for m in (0..self.results.len()).filter(|&m| due[m]) {
+                self.paths.evaluate_geometry(&self.kinematics, m, &mut self.results[m]);
+            }
+        }
+        let mut arms = vec![0.0; self.q.len()];
         for m in 0..self.results.len() {
             if !self.enabled[m] {
                 self.tensions[m] = 0.0;
                 continue;
             }
-            self.paths.evaluate(&self.kinematics, m, &mut self.results[m]);
-            let result = &self.results[m];
-            let arms = &mut self.applied_arms[m];
-            if result.moment_arms.iter().all(|r| r.abs() <= self.options.max_moment_arm) {
-                arms.copy_from_slice(&result.moment_arms);
-            } else {
+            let carried = self.exact_at[m]
+                .as_ref()
+                .map(|(q0, length)| length - self.applied_arms[m].iter().zip(q0.iter().zip(&self.q)).map(|(r, (a, b))| r * (b - a)).sum::<f64>());
+            let range = self.calibration.parameters[m].length_range;
+            let plausible = self.results[m].length > 0.5 * range[0] && self.results[m].length < 1.5 * range[1];
+            let jumped = due[m]
+                && match carried {
+                    // A jump is refused unless it persists on a plausible length for a while:
+                    // then the path has really moved (a conditional point, a wrap lifting off).
+                    Some(carried) => {
+                        !((self.results[m].length - carried).abs() <= self.options.max_length_jump)
+                            && !(plausible && self.refusals[m] >= PERSISTENT_JUMP)
+                    }
+                    None => !self.results[m].length.is_finite(),
+                };
+            if jumped {
                 self.path_glitches[m] += 1;
+                self.refusals[m] += 1;
+                if let Some(carried) = carried {
+                    // Carry on from here, so the refused branch is not re-tried every tick.
+                    self.exact_at[m] = Some((self.q.clone(), carried));
+                }
+            } else if due[m] {
+                self.refusals[m] = 0;
             }
-            self.lengths[m] = result.length;
-            self.speeds[m] = -arms.iter().zip(&self.qdot).map(|(r, v)| r * v).sum::<f64>();
+            if due[m] && !jumped {
+                self.exact_evaluations += 1;
+                let geometry = &self.results[m];
+                // Moment arms as OpenSim applies a tension: the generalized force of 1 N.
+                arms.fill(0.0);
+                geometry.add_generalized_forces(&self.kinematics, 1.0, &mut arms);
+                let plausible = arms.iter().all(|r| r.abs() <= self.options.max_moment_arm);
+                let speed = geometry.lengthening_speed(&self.kinematics, &self.qdot);
+                if plausible && speed.is_finite() {
+                    self.applied_arms[m].copy_from_slice(&arms);
+                    self.speeds[m] = speed;
+                } else {
+                    self.path_glitches[m] += 1;
+                    self.speeds[m] = -self.applied_arms[m].iter().zip(&self.qdot).map(|(r, v)| r * v).sum::<f64>();
+                }
+                self.lengths[m] = geometry.length;
+                self.exact_at[m] = Some((self.q.clone(), geometry.length));
+            } else if let Some(carried) = carried {
+                self.lengths[m] = carried;
+                self.speeds[m] = -self.applied_arms[m].iter().zip(&self.qdot).map(|(r, v)| r * v).sum::<f64>();
+            }
             self.tensions[m] = tension(&self.calibration.parameters[m], self.lengths[m], self.speeds[m], self.activations[m]);
             for (torque, arm) in self.muscle_torques.iter_mut().zip(&self.applied_arms[m]) {
                 *torque += arm * self.tensions[m];
@@ -601,6 +736,14 @@ struct TickDynamics<'a> {
     start: (Vec<f64>, Vec<f64>),
 }
 
+/// A moment arm above this (m) means the muscle spans the coordinate (one it does not span
+/// gives exactly zero: the bodies at both ends of every segment move together).
+const SPANNED: f64 = 1e-12;
+
+/// Refused jumps in a row after which a plausible new length is accepted (a path that has
+/// really changed, not a passing glitch).
+const PERSISTENT_JUMP: usize = 10;
+
 /// Most Newton iterations of the implicit part of a step.
 const KICK_ITERATIONS: usize = 6;
 
@@ -662,8 +805,10 @@ impl SplitDynamics for TickDynamics<'_> {
                 vk[i] = v[i] + change[i];
             }
             if sim.options.limits {
-                sim.skeleton().update(&qk, &mut self.state);
-                sim.limits.linearize(&self.state, &vk, &mut self.limits);
+                // Coordinates only (no poses): the limits depend on nothing else, and the
+                // slopes of the couplings barely change within a step.
+                let all = sim.skeleton().complete(&qk);
+                sim.limits.linearize_coordinates(&all, &self.state.dependence, &vk, &mut self.limits);
             } else {
                 self.limits = LimitLinearization { forces: vec![0.0; n], stiffness: vec![0.0; n], damping: vec![0.0; n] };
             }

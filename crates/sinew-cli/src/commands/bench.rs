@@ -20,6 +20,10 @@ pub struct Args {
     /// Steps run before measuring.
     #[arg(long, default_value_t = 1000)]
     warmup_steps: usize,
+    /// Threads evaluating the muscle paths (1 is the like-for-like figure against MuJoCo's
+    /// single thread).
+    #[arg(long, default_value_t = 1)]
+    threads: usize,
 }
 
 /// Runs the command: every muscle gets `u = 0.5 + 0.5·sin(2π·1 Hz·t + 2πk/n)`, set every step,
@@ -28,7 +32,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     anyhow::ensure!(args.seconds > 0.0 && args.seconds.is_finite(), "--seconds must be a positive number, got {}", args.seconds);
     let model = super::load_model(&args.model)?;
     let started = Instant::now();
-    let mut sim = Simulation::new(&model, SimulationOptions { dt: args.dt, ..SimulationOptions::default() })?;
+    let mut sim = Simulation::new(&model, SimulationOptions { dt: args.dt, path_threads: args.threads.max(1), ..SimulationOptions::default() })?;
     eprintln!("built the simulation (muscle calibration included) in {:.2} s", started.elapsed().as_secs_f64());
     let n = sim.muscle_names().len();
     let phases: Vec<f64> = (0..n).map(|k| 2.0 * std::f64::consts::PI * k as f64 / n.max(1) as f64).collect();
@@ -61,10 +65,12 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             "version": env!("CARGO_PKG_VERSION"),
             "model": args.model,
             "muscles": n,
+            "threads": args.threads.max(1),
             "dofs": sim.coordinates().len(),
             "steps_per_second": (steps as f64 / elapsed * 10.0).round() / 10.0,
             "simulated_seconds": sim.time(),
             "path_discontinuities": glitches,
+            "exact_paths_per_step": (sim.exact_path_evaluations() as f64 / (sim.time() / args.dt).max(1.0) * 100.0).round() / 100.0,
         })
     );
     Ok(())
