@@ -1,1 +1,42 @@
-//! placeholder
+//! The living lab: a room of rapier bodies (sliding door, bed, the RT-1 walker or any URDF
+//! robot, barbell, floor mat), virtual sensors with the article's signals, scenario files, and
+//! the main job that runs them ([`run`]): motion → target lengths → PID → muscles → skeleton,
+//! with the room pushing back on the hand.
+
+#![warn(missing_docs)]
+
+pub mod motion;
+pub mod record;
+pub mod replay;
+pub mod report;
+pub mod runner;
+pub mod scenario;
+pub mod scene;
+pub mod sensors;
+pub mod support;
+pub mod urdf;
+
+pub use runner::{run, RunOptions, RunOutcome};
+pub use scenario::{load, parse, LoadedScenario, Scenario, ScenarioError};
+
+use thiserror::Error;
+
+/// Why a run cannot go on.
+#[derive(Debug, Error)]
+pub enum LabError {
+    /// The scenario is wrong (names the field).
+    #[error(transparent)]
+    Scenario(#[from] ScenarioError),
+    /// The model cannot be used.
+    #[error("model: {0}")]
+    Model(String),
+    /// An input file (motion, replay) is wrong.
+    #[error("input: {0}")]
+    Input(String),
+    /// An output cannot be written.
+    #[error("output: {0}")]
+    Output(String),
+    /// The simulation refused an input or diverged.
+    #[error(transparent)]
+    Simulation(#[from] sinew_engine::SimulationError),
+}
