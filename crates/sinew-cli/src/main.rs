@@ -24,6 +24,8 @@ enum Command {
     MomentArms(commands::moment_arms::Args),
     /// Mass matrix and gravity holding torques in the free coordinates at poses.
     Dynamics(commands::dynamics::Args),
+    /// Run a living-lab scenario (the main job): recordings, plots and a report.
+    Run(commands::run::Args),
     /// Steps per second of the muscle-driven simulation (one JSON line, like MuJoCo's baseline).
     Bench(commands::bench::Args),
 }
@@ -36,6 +38,7 @@ fn main() -> ExitCode {
         Command::MomentArms(args) => commands::moment_arms::run(args),
         Command::Dynamics(args) => commands::dynamics::run(args),
         Command::Bench(args) => commands::bench::run(args),
+        Command::Run(args) => commands::run::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -26,12 +26,17 @@ pub struct ExternalLoad {
     pub torque: Vector3<f64>,
     /// The axes of `force` and `torque`.
     pub frame: LoadFrame,
+    /// When the force comes from a spring-damper to a point (a grasp): its stiffness (N/m)
+    /// and damping (N s/m), isotropic. The engine then applies the force's change over the
+    /// tick implicitly, as it does the muscles' (`∂τ/∂q = −k·JᵀJ`, `∂τ/∂q̇ = −c·JᵀJ`, `J` the
+    /// point's Jacobian), so a stiff grasp on a light hand stays stable at 1 ms.
+    pub spring: Option<(f64, f64)>,
 }
 
 impl ExternalLoad {
     /// A force in world axes at a point on `body` (body frame).
     pub fn force_at(body: usize, point: Vector3<f64>, force: Vector3<f64>) -> ExternalLoad {
-        ExternalLoad { body, point, force, torque: Vector3::zeros(), frame: LoadFrame::World }
+        ExternalLoad { body, point, force, torque: Vector3::zeros(), frame: LoadFrame::World, spring: None }
     }
 
     /// The force and torque in world axes and the point in ground, at `state`.
@@ -41,6 +46,22 @@ impl ExternalLoad {
         match self.frame {
             LoadFrame::World => (point, self.force, self.torque),
             LoadFrame::Body => (point, pose.rotation * self.force, pose.rotation * self.torque),
+        }
+    }
+
+    /// Adds `−k·JᵀJ` and `−c·JᵀJ` of a spring load to `stiffness` and `damping` (free
+    /// coordinates); nothing for other loads.
+    pub fn add_spring_linearization(&self, state: &KinematicState, stiffness: &mut nalgebra::DMatrix<f64>, damping: &mut nalgebra::DMatrix<f64>) {
+        let Some((k, c)) = self.spring else { return };
+        let (point, _, _) = self.in_world(state);
+        let origin = state.poses[self.body].translation.vector;
+        let rates: Vec<Vector3<f64>> = state.twists(self.body).iter().map(|t| t.point_rate(&point, &origin)).collect();
+        for (i, a) in rates.iter().enumerate() {
+            for (j, b) in rates.iter().enumerate() {
+                let jj = a.dot(b);
+                stiffness[(i, j)] -= k * jj;
+                damping[(i, j)] -= c * jj;
+            }
         }
     }
 

@@ -387,7 +387,8 @@ impl Simulation {
                 return Err(SimulationError::BadInput(format!("load on body {} of {}", load.body, self.kinematics.poses.len())));
             }
             let values = [load.point, load.force, load.torque];
-            if values.iter().any(|v| v.iter().any(|x| !x.is_finite())) {
+            let spring_ok = load.spring.is_none_or(|(k, c)| k >= 0.0 && c >= 0.0 && k.is_finite() && c.is_finite());
+            if !spring_ok || values.iter().any(|v| v.iter().any(|x| !x.is_finite())) {
                 return Err(SimulationError::BadInput(format!("load on `{}` is not finite", self.skeleton().body_names()[load.body])));
             }
         }
@@ -667,8 +668,16 @@ impl Simulation {
     /// the limit springs, gravity and the external loads.
     pub fn integrate(&mut self) -> Result<(), SimulationError> {
         let dt = self.options.dt;
+        let n = self.q.len();
+        let (mut stiffness, mut damping) = (self.muscle_stiffness.clone(), self.muscle_damping.clone());
+        for load in &self.loads {
+            load.add_spring_linearization(&self.kinematics, &mut stiffness, &mut damping);
+        }
+        debug_assert_eq!(stiffness.nrows(), n);
         let (mut q, mut qdot) = (self.q.clone(), self.qdot.clone());
         let mut dynamics = TickDynamics {
+            stiffness,
+            damping,
             simulation: &*self,
             state: self.kinematics.clone(),
             limits: LimitLinearization::default(),
@@ -729,6 +738,9 @@ impl Simulation {
 /// One tick's dynamics for the integrator: the tick's muscle torques held, everything else
 /// evaluated where the integrator asks.
 struct TickDynamics<'a> {
+    /// `∂τ/∂q` and `∂τ/∂q̇` of the forces held over the tick (muscles, spring loads).
+    stiffness: DMatrix<f64>,
+    damping: DMatrix<f64>,
     simulation: &'a Simulation,
     state: KinematicState,
     limits: LimitLinearization,
@@ -814,8 +826,8 @@ impl SplitDynamics for TickDynamics<'_> {
             }
             let dq = DVector::from_iterator(n, (0..n).map(|i| qk[i] - q0[i]));
             let dv = DVector::from_iterator(n, (0..n).map(|i| vk[i] - v0[i]));
-            let mut force = &sim.muscle_stiffness * dq + &sim.muscle_damping * dv;
-            let mut jacobian = &mass - &sim.muscle_damping * h - &sim.muscle_stiffness * (h * h);
+            let mut force = &self.stiffness * dq + &self.damping * dv;
+            let mut jacobian = &mass - &self.damping * h - &self.stiffness * (h * h);
             for i in 0..n {
                 force[i] += self.limits.forces[i] - sim.options.damping * vk[i];
                 jacobian[(i, i)] -= h * (self.limits.damping[i] - sim.options.damping) + h * h * self.limits.stiffness[i];

@@ -6,6 +6,7 @@
 #![warn(missing_docs)]
 
 pub mod motion;
+pub mod reach;
 pub mod record;
 pub mod replay;
 pub mod report;

@@ -38,7 +38,7 @@ impl TargetMotion {
     /// The scenario's motion for `model` (free coordinates in `free`, defaults `defaults`).
     pub fn new(loaded: &LoadedScenario, model: &Model, free_names: &[String], defaults: &[f64]) -> Result<TargetMotion, LabError> {
         match &loaded.scenario.motion {
-            Motion::Scripted { keyframes } => scripted(loaded, keyframes, free_names, defaults),
+            Motion::Scripted { keyframes } | Motion::Reach { keyframes, .. } => scripted(loaded, keyframes, free_names, defaults),
             Motion::Mot { file, renames } => {
                 let path = loaded.resolve(file);
                 let storage = Storage::read(&path).map_err(|e| LabError::Input(e.to_string()))?;

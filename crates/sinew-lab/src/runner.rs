@@ -117,6 +117,7 @@ pub fn run(loaded: &LoadedScenario, model: &Model, out: &Path, mut options: RunO
     let mut scene = Scene::new(loaded, Vector::from(hand_start), s.dt)?;
     warnings.extend(scene.warnings.iter().cloned());
     let sensors = SensorSet::new(loaded);
+    let mut grasps: Vec<ActiveGrasp> = Vec::new();
 
     // Targets at input frames.
     let frame_period = 1.0 / s.sensors.rate;
@@ -132,8 +133,48 @@ pub fn run(loaded: &LoadedScenario, model: &Model, out: &Path, mut options: RunO
             })
             .collect()
     };
+    let reach_object = match &s.motion {
+        crate::scenario::Motion::Reach { object, .. } => Some(object.clone()),
+        _ => None,
+    };
+    let ranges = sim.coordinate_ranges().to_vec();
+    let unreached = std::cell::Cell::new(0.0f64);
+    let skeleton = sim.skeleton().clone();
+    // The target pose at `time`: the motion's, or, while the hand holds the reach object, the
+    // pose nearest it that keeps the hand on the object's grasp point.
+    let target_pose = |time: f64, scene: &Scene, grasps: &[ActiveGrasp]| -> Vec<f64> {
+        let posture = motion.at(time);
+        let Some(object) = &reach_object else { return posture };
+        let (thorax, _) = thorax_at(&s.person.thorax, time);
+        let point = match grasps.iter().find(|a| &s.grasps[a.index].object == object) {
+            Some(grasp) => scene.anchor_state(&grasp.anchor).0,
+            None => {
+                // Not held yet: reach for where it would be held, from the posture's hand.
+                let mut state = skeleton.new_state();
+                skeleton.update(&posture, &mut state);
+                let hand_model = (state.poses[hand] * Point3::from(hand_local)).coords;
+                let hand_now = Vector3::from(thorax) + heading * hand_model;
+                match scene.grasp_point(object, Vector::from(hand_now)) {
+                    Some(p) => p,
+                    None => return posture,
+                }
+            }
+        };
+        let local = heading.inverse() * (Vector3::from(point) - Vector3::from(thorax));
+        let (pose, distance) = crate::reach::reach(&skeleton, hand, &hand_local, &local, &posture, &ranges);
+        if distance > 0.02 {
+            unreached.set(unreached.get().max(distance));
+        }
+        pose
+    };
+    // A reaching motion starts with the hand where it reaches for.
+    let first = target_pose(0.0, &scene, &grasps);
+    sim.set_state(&first, &vec![0.0; free.len()])?;
+    let (hand_start, _) = hand_world(&sim, 0.0);
+    scene.teleport_hand(Vector::from(hand_start));
     let mut frame_index = 0usize;
-    let mut frames = (target_lengths(&motion.at(0.0)), target_lengths(&motion.at(frame_period)));
+    let mut frame_poses = (first, target_pose(frame_period, &scene, &grasps));
+    let mut frames = (target_lengths(&frame_poses.0), target_lengths(&frame_poses.1));
     let gains = PidGains { kp: s.controller.kp, ki: s.controller.ki, kd: s.controller.kd };
     let mut pid = LengthPid::new(n, gains);
 
@@ -153,7 +194,6 @@ pub fn run(loaded: &LoadedScenario, model: &Model, out: &Path, mut options: RunO
     let ticks = (s.duration / s.dt).round() as usize;
     let record_every = ((0.01 / s.dt).round() as usize).max(1);
     let sensor_every = ((frame_period / s.dt).round() as usize).max(1);
-    let mut grasps: Vec<ActiveGrasp> = Vec::new();
     let mut grasp_done = vec![false; s.grasps.len()];
     let mut contact_on_hand = Vector3::zeros();
     let mut applied_targets = vec![false; s.robot_targets.len()];
@@ -177,8 +217,10 @@ pub fn run(loaded: &LoadedScenario, model: &Model, out: &Path, mut options: RunO
         let frame = (t / frame_period).floor() as usize;
         if frame != frame_index {
             frame_index = frame;
-            let next = target_lengths(&motion.at((frame + 1) as f64 * frame_period));
+            let pose = target_pose((frame + 1) as f64 * frame_period, &scene, &grasps);
+            let next = target_lengths(&pose);
             frames = (std::mem::take(&mut frames.1), next);
+            frame_poses = (std::mem::take(&mut frame_poses.1), pose);
         }
         let w = (t / frame_period - frame as f64).clamp(0.0, 1.0);
         let targets: Vec<f64> = frames.0.iter().zip(&frames.1).map(|(a, b)| a + (b - a) * w).collect();
@@ -209,6 +251,7 @@ pub fn run(loaded: &LoadedScenario, model: &Model, out: &Path, mut options: RunO
             }
         }
         grasps.retain(|a| s.grasps[a.index].release.is_none_or(|r| t < r));
+        scene.set_hand_contacts(grasps.is_empty());
 
         // External forces on the hand.
         let mut on_hand = contact_on_hand;
@@ -221,7 +264,8 @@ pub fn run(loaded: &LoadedScenario, model: &Model, out: &Path, mut options: RunO
         }
         let broken: Vec<usize> = grasps.iter().filter(|a| a.force_on_hand.norm() > s.grasps[a.index].break_force).map(|a| a.index).collect();
         for index in broken {
-            warnings.push(format!("t = {t:.3} s: the grasp of `{}` broke above {} N", s.grasps[index].object, s.grasps[index].break_force));
+            let force = grasps.iter().find(|a| a.index == index).map_or(0.0, |a| a.force_on_hand.norm());
+            warnings.push(format!("t = {t:.3} s: the grasp of `{}` broke: {force:.0} N, above {} N", s.grasps[index].object, s.grasps[index].break_force));
             grasps.retain(|a| a.index != index);
         }
         let mut torque = Vector3::zeros();
@@ -245,8 +289,15 @@ pub fn run(loaded: &LoadedScenario, model: &Model, out: &Path, mut options: RunO
             }
         }
         let inverse = heading.inverse();
-        let load = ExternalLoad { body: hand, point: hand_local, force: inverse * on_hand, torque: inverse * torque, frame: sinew_engine::LoadFrame::World };
-        sim.set_loads(vec![load])?;
+        // The grasps' springs as one load whose stiffness the engine treats implicitly; the
+        // rest (contacts, replay, support) as another.
+        let held: Vector3<f64> = grasps.iter().map(|a| a.force_on_hand).sum();
+        let (k, c) = grasps.iter().fold((0.0, 0.0), |(k, c), a| (k + s.grasps[a.index].stiffness, c + s.grasps[a.index].damping));
+        let spring = (!grasps.is_empty()).then_some((k, c));
+        let world = sinew_engine::LoadFrame::World;
+        let grasp_load = ExternalLoad { body: hand, point: hand_local, force: inverse * held, torque: Vector3::zeros(), frame: world, spring };
+        let other = ExternalLoad { body: hand, point: hand_local, force: inverse * (on_hand - held), torque: inverse * torque, frame: world, spring: None };
+        sim.set_loads(vec![grasp_load, other])?;
 
         // The engine's tick.
         if let Err(error) = sim.step() {
@@ -292,8 +343,9 @@ pub fn run(loaded: &LoadedScenario, model: &Model, out: &Path, mut options: RunO
             sensor_log.push(now, sensors.read(&frame))?;
         }
         if tick % record_every == 0 {
-            let target_pose = motion.at(now);
-            let row: Vec<f64> = sim.coordinates().iter().chain(&target_pose).map(|x| x.to_degrees()).collect();
+            let w = (now / frame_period - (now / frame_period).floor()).clamp(0.0, 1.0);
+            let pose: Vec<f64> = frame_poses.0.iter().zip(&frame_poses.1).map(|(a, b)| a + (b - a) * w).collect();
+            let row: Vec<f64> = sim.coordinates().iter().chain(&pose).map(|x| x.to_degrees()).collect();
             coordinates.push(now, row)?;
             let row: Vec<f64> = sim.excitations().iter().chain(sim.activations()).chain(sim.muscle_forces()).chain(sim.muscle_lengths()).copied().collect();
             muscles.push(now, row)?;
@@ -310,6 +362,9 @@ pub fn run(loaded: &LoadedScenario, model: &Model, out: &Path, mut options: RunO
                 }
             }
         }
+    }
+    if unreached.get() > 0.0 {
+        warnings.push(format!("the reaching motion could not put the hand on its target at some frames (up to {:.3} m away)", unreached.get()));
     }
     let glitches: usize = sim.path_glitches().iter().sum();
     if glitches > 0 {

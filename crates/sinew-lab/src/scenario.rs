@@ -161,6 +161,14 @@ pub enum Motion {
         /// The keyframes, in time order.
         keyframes: Vec<Keyframe>,
     },
+    /// Keyframes as a posture, and while the hand holds `object`, the pose nearest that posture
+    /// that keeps the hand on the object's grasp point ([`crate::reach`]).
+    Reach {
+        /// The object the hand holds.
+        object: String,
+        /// The posture keyframes.
+        keyframes: Vec<Keyframe>,
+    },
     /// An OpenSim `.mot` file (path relative to the scenario file), columns matched by name.
     Mot {
         /// The file.
@@ -288,6 +296,10 @@ pub struct Barbell {
 pub struct FloorMat {
     /// Name.
     pub name: String,
+    /// Centre of the mat on the floor (m, world x and z); `None`: under the person's first
+    /// thorax waypoint.
+    #[serde(default)]
+    pub position: Option<[f64; 2]>,
     /// Zone grid: along x, along z (the article's mat has 2 × 5 = 10).
     #[serde(default = "default_zones")]
     pub zones: [usize; 2],
@@ -494,7 +506,7 @@ fn validate(loaded: &LoadedScenario) -> Result<(), ScenarioError> {
         }
     }
     match &s.motion {
-        Motion::Scripted { keyframes } => {
+        Motion::Scripted { keyframes } | Motion::Reach { keyframes, .. } => {
             if keyframes.is_empty() {
                 return Err(loaded.invalid("motion.keyframes", "needs at least one keyframe"));
             }
@@ -556,6 +568,11 @@ fn validate(loaded: &LoadedScenario) -> Result<(), ScenarioError> {
                 positive(loaded, &at("size[0]"), m.size[0])?;
                 positive(loaded, &at("size[1]"), m.size[1])?;
             }
+        }
+    }
+    if let Motion::Reach { object, .. } = &s.motion {
+        if !names.contains(object) {
+            return Err(loaded.invalid("motion.object", format!("no object named `{object}`")));
         }
     }
     for (i, g) in s.grasps.iter().enumerate() {

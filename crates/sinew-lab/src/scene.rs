@@ -183,8 +183,40 @@ impl Scene {
         }
         let robot = self.robots.iter().find(|r| r.name == name)?;
         let link = robot.handle_link.as_ref().and_then(|l| robot.robot.links.get(l)).copied()?;
-        let local = self.world.bodies[link].position().inverse_transform_point(hand);
+        let point = self.closest_on_body(link, hand);
+        let local = self.world.bodies[link].position().inverse_transform_point(point);
         Some(Anchor { body: link, local })
+    }
+
+    /// The point of `body`'s colliders closest to `point` (world); the body's origin if it has
+    /// none.
+    pub fn closest_on_body(&self, body: RigidBodyHandle, point: Vector) -> Vector {
+        let Some(b) = self.world.bodies.get(body) else { return point };
+        let mut best = (f64::INFINITY, b.translation());
+        for &c in b.colliders() {
+            let collider = &self.world.colliders[c];
+            let projection = collider.shape().project_point(collider.position(), point, true);
+            let distance = (projection.point - point).length();
+            if distance < best.0 {
+                best = (distance, projection.point);
+            }
+        }
+        best.1
+    }
+
+    /// Where the hand would hold object `name` if it closed now at `hand` (world), without
+    /// placing anything: a door's handle (if placed), a barbell's centre, the closest point of a
+    /// robot's handle link.
+    pub fn grasp_point(&self, name: &str, hand: Vector) -> Option<Vector> {
+        if let Some(door) = self.doors.iter().find(|d| d.name == name) {
+            return door.handle.map(|local| self.world.bodies[door.panel].position().transform_point(local));
+        }
+        if let Some(bar) = self.barbells.iter().find(|b| b.name == name) {
+            return Some(self.world.bodies[bar.body].translation());
+        }
+        let robot = self.robots.iter().find(|r| r.name == name)?;
+        let link = robot.handle_link.as_ref().and_then(|l| robot.robot.links.get(l)).copied()?;
+        Some(self.closest_on_body(link, hand))
     }
 
     /// World position and velocity of an anchor.
@@ -207,6 +239,22 @@ impl Scene {
     pub fn push(&mut self, body: RigidBodyHandle, force: Vector, point: Vector) {
         if let Some(b) = self.world.bodies.get_mut(body) {
             b.add_force_at_point(force, point, true);
+        }
+    }
+
+    /// Lets the hand touch objects (`true`) or not (while it holds one, the grasp spring alone
+    /// carries the forces between them).
+    pub fn set_hand_contacts(&mut self, on: bool) {
+        let groups = if on { InteractionGroups::new(Group::GROUP_1, Group::ALL ^ Group::GROUP_2, InteractionTestMode::And) } else { InteractionGroups::none() };
+        if let Some(c) = self.world.colliders.get_mut(self.hand_collider) {
+            c.set_collision_groups(groups);
+        }
+    }
+
+    /// Puts the hand proxy at `position` at once (before the run starts).
+    pub fn teleport_hand(&mut self, position: Vector) {
+        if let Some(b) = self.world.bodies.get_mut(self.hand) {
+            b.set_translation(position, true);
         }
     }
 

@@ -6,7 +6,8 @@
 //!   direction, y up, z = x × y. (The grasp is a point spring, so the cell's torques are zero
 //!   and not listed.)
 //! - Robot `<robot>.F_x`, `F_y`, `F_z`: the force the hand applies to the robot's handle link
-//!   (N, world axes), grasp and contact together.
+//!   (N, world axes), grasp and contact together; `<robot>.handle_x`, `_y`, `_z`: the handle
+//!   link's position (m, world).
 //! - Floor mat `<mat>.F_M1` … `F_Mk` (N): the person stands with the feet 0.2 m apart under the
 //!   thorax; the vertical load on the feet is the body weight less what the hand carries
 //!   (the vertical force objects apply to the hand), shared by the two feet, each foot's share
@@ -65,10 +66,10 @@ impl SensorSet {
                 }
                 Object::Robot(r) => {
                     channels.push(Channel::Robot { name: r.name.clone() });
-                    labels.extend(["F_x", "F_y", "F_z"].iter().map(|s| format!("{}.{s}", r.name)));
+                    labels.extend(["F_x", "F_y", "F_z", "handle_x", "handle_y", "handle_z"].iter().map(|s| format!("{}.{s}", r.name)));
                 }
                 Object::FloorMat(m) => {
-                    channels.push(Channel::Mat { zones: m.zones, size: m.size, centre: [start[0], start[2]] });
+                    channels.push(Channel::Mat { zones: m.zones, size: m.size, centre: m.position.unwrap_or([start[0], start[2]]) });
                     labels.extend((1..=m.zones[0] * m.zones[1]).map(|k| format!("{}.F_M{k}", m.name)));
                 }
                 Object::Bed(_) | Object::Barbell(_) => {}
@@ -101,6 +102,10 @@ impl SensorSet {
                 Channel::Robot { name } => {
                     let on_handle: Vector3<f64> = -frame.grasps.iter().filter(|(n, _)| n == name).map(|(_, f)| *f).sum::<Vector3<f64>>() - frame.contact;
                     row.extend([on_handle.x, on_handle.y, on_handle.z]);
+                    let robot = frame.scene.robots.iter().find(|r| &r.name == name).expect("a robot of the scene");
+                    let handle = robot.handle_link.as_ref().and_then(|l| robot.robot.links.get(l)).map(|&b| frame.scene.world.bodies[b].translation());
+                    let p = handle.unwrap_or(rapier3d_f64::prelude::Vector::splat(f64::NAN));
+                    row.extend([p.x, p.y, p.z]);
                 }
                 Channel::Mat { zones, size, centre } => {
                     let feet_share = frame.support_progress.map_or(1.0, |p| 0.25 + 0.75 * p);

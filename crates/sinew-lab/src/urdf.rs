@@ -4,7 +4,8 @@
 //! Each link becomes a dynamic body with the link's inertial properties (a link without mass
 //! gets 1 g, so rapier can move it) and a collider per `<collision>` (box, cylinder, sphere,
 //! capsule; meshes are skipped with a warning); links attached by joints do not collide with
-//! each other. The root link is welded to the world at the robot's placement. Joints: `fixed`
+//! each other. The root link is a fixed body at the robot's placement (a mobile base is a
+//! driven joint from it, as the RT-1's `drive`). Joints: `fixed`
 //! → fixed joint; `revolute`/`continuous` → revolute joint (limits for revolute); `prismatic`
 //! → prismatic joint with limits. Every movable joint carries a motor driven by its target:
 //! a position target is a stiff spring-damper towards it, a velocity target a damper towards
@@ -98,7 +99,10 @@ pub fn load(world: &mut PhysicsWorld, name: &str, robot: &urdf_rs::Robot, placem
             tensor = Matrix::from_diagonal(Vector::splat(mass * 1e-4)); // no inertia given: a small sphere's
         }
         let properties = MassProperties::with_inertia_matrix(frame.translation, mass, tensor);
-        let body = RigidBodyBuilder::dynamic().pose(pose).additional_mass_properties(properties).build();
+        // The root is the robot's fixed frame in the room (a fixed body: welding a light link to
+        // the world by a joint leaves the impulse solver a mass ratio it cannot hold).
+        let builder = if link.name == root.name { RigidBodyBuilder::fixed() } else { RigidBodyBuilder::dynamic() };
+        let body = builder.pose(pose).additional_mass_properties(properties).build();
         let handle = world.insert_body(body);
         for collision in &link.collision {
             match collider_of(&collision.geometry) {
@@ -112,8 +116,6 @@ pub fn load(world: &mut PhysicsWorld, name: &str, robot: &urdf_rs::Robot, placem
         }
         loaded.links.insert(link.name.clone(), handle);
     }
-    let anchor = world.insert_body(RigidBodyBuilder::fixed().pose(placement).build());
-    world.insert_impulse_joint(anchor, loaded.links[&root.name], FixedJointBuilder::new().contacts_enabled(false));
     for joint in &robot.joints {
         let (parent, child) = (loaded.links[&joint.parent.link], loaded.links[&joint.child.link]);
         let frame1 = pose_of(&joint.origin);
@@ -122,7 +124,7 @@ pub fn load(world: &mut PhysicsWorld, name: &str, robot: &urdf_rs::Robot, placem
         let (data, driven): (GenericJoint, Option<JointAxis>) = match joint.joint_type {
             urdf_rs::JointType::Fixed => (FixedJointBuilder::new().local_frame1(frame1).contacts_enabled(false).build().into(), None),
             urdf_rs::JointType::Revolute | urdf_rs::JointType::Continuous => {
-                let mut builder = RevoluteJointBuilder::new(axis).local_anchor1(frame1.translation).contacts_enabled(false);
+                let mut builder = RevoluteJointBuilder::new(axis).contacts_enabled(false);
                 if joint.joint_type == urdf_rs::JointType::Revolute {
                     builder = builder.limits([joint.limit.lower, joint.limit.upper]);
                 }

@@ -5,6 +5,7 @@ pub mod dynamics;
 pub mod import;
 pub mod moment_arms;
 pub mod poses;
+pub mod run;
 pub mod summary;
 
 use anyhow::Context;
