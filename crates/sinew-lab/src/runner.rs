@@ -348,8 +348,9 @@ pub fn run(loaded: &LoadedScenario, model: &Model, out: &Path, mut options: RunO
             let row: Vec<f64> = sim.coordinates().iter().chain(&pose).map(|x| x.to_degrees()).collect();
             coordinates.push(now, row)?;
             let row: Vec<f64> = sim.excitations().iter().chain(sim.activations()).chain(sim.muscle_forces()).chain(sim.muscle_lengths()).copied().collect();
-            muscles.push(now, row)?;
-            external.push(now, vec![on_hand.x, on_hand.y, on_hand.z, torque.x, torque.y, torque.z])?;
+            // Excitations, activations, forces and loads acted over the tick that began at t.
+            muscles.push(t, row)?;
+            external.push(t, vec![on_hand.x, on_hand.y, on_hand.z, torque.x, torque.y, torque.z])?;
         }
         if tick % 100 == 0 {
             if let Some(progress) = options.progress.as_mut() {

@@ -1,0 +1,123 @@
+//! Every built-in scenario runs from the repository's `assets/` and produces its report, with
+//! the physically meaningful outcomes the article reports.
+
+use sinew_lab::{load, run, RunOptions};
+use sinew_model::embedded;
+use std::path::{Path, PathBuf};
+
+fn assets() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets/scenarios")
+}
+
+fn out(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("sinew-scenario-test-{}-{name}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    dir
+}
+
+fn report(dir: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(dir.join("report.json")).expect("report.json written")).expect("report.json parses")
+}
+
+/// Mean of a recorded column over `[from, to)` seconds.
+fn mean(dir: &Path, file: &str, column: &str, from: f64, to: f64) -> f64 {
+    let mut reader = csv::Reader::from_path(dir.join(file)).expect("recording");
+    let headers = reader.headers().unwrap().clone();
+    let c = headers.iter().position(|h| h == column).unwrap_or_else(|| panic!("no column {column}"));
+    let values: Vec<f64> = reader
+        .records()
+        .map(|r| r.unwrap())
+        .filter(|r| (from..to).contains(&r[0].parse::<f64>().unwrap()))
+        .map(|r| r[c].parse::<f64>().unwrap())
+        .collect();
+    values.iter().sum::<f64>() / values.len() as f64
+}
+
+fn max_abs(dir: &Path, file: &str, column: &str, from: f64, to: f64) -> f64 {
+    let mut reader = csv::Reader::from_path(dir.join(file)).expect("recording");
+    let headers = reader.headers().unwrap().clone();
+    let c = headers.iter().position(|h| h == column).unwrap();
+    reader
+        .records()
+        .map(|r| r.unwrap())
+        .filter(|r| (from..to).contains(&r[0].parse::<f64>().unwrap()))
+        .map(|r| r[c].parse::<f64>().unwrap().abs())
+        .fold(0.0, f64::max)
+}
+
+#[test]
+fn the_door_opens_under_the_hand_and_the_shoulder_flexors_work_for_it() {
+    let model = embedded::default_model();
+    let loaded = load(assets().join("door.ron")).expect("door.ron loads");
+    let dir = out("door");
+    let outcome = run(&loaded, &model, &dir, RunOptions::default()).expect("runs");
+    assert!(outcome.complete, "{:?}", outcome.stopped_because);
+    let r = report(&dir);
+    assert_eq!(r["complete"], true);
+    let opening = mean(&dir, "sensors.csv", "door.D_c", 9.5, 10.0);
+    let push = max_abs(&dir, "sensors.csv", "door.F_Hx", 4.5, 8.0);
+    println!("door: final D_c {opening:.2}, peak handle force along the opening {push:.1} N");
+    // The door ends open (a third or more of its 0.9 m travel), pushed through its 15 N
+    // friction and 10 N latch.
+    assert!(opening > 0.3, "the door opened only {opening}");
+    assert!(push > 15.0, "handle force {push} N while pushing");
+    // The same walk and arm sweep with no door to hold: what the door itself asks of the arm.
+    let mut free = loaded.clone();
+    free.scenario.grasps.clear();
+    let free_dir = out("door-free");
+    run(&free, &model, &free_dir, RunOptions::default()).expect("runs");
+    for muscle in ["DELT1", "CORB"] {
+        let column = format!("{muscle}.activation");
+        let (with_door, without) = (mean(&dir, "muscles.csv", &column, 5.0, 8.0), mean(&free_dir, "muscles.csv", &column, 5.0, 8.0));
+        let before = mean(&dir, "muscles.csv", &column, 3.6, 4.0);
+        println!("{muscle}: mean activation while opening {with_door:.4} (before grasping {before:.4}; same motion without the door {without:.4})");
+        // The article: anterior deltoid and coracobrachialis activations rise while opening the door.
+        assert!(with_door > without && with_door > before, "{muscle}: {with_door} vs {without} without the door, {before} before");
+    }
+}
+
+#[test]
+fn a_lower_bed_asks_more_of_biceps_and_coracobrachialis() {
+    let model = embedded::default_model();
+    let mut activity = Vec::new();
+    for height in [8, 40, 60] {
+        let loaded = load(assets().join(format!("rt1_bed_{height}cm.ron"))).expect("loads");
+        let dir = out(&format!("rt1-{height}"));
+        let outcome = run(&loaded, &model, &dir, RunOptions::default()).expect("runs");
+        assert!(outcome.complete, "{height} cm: {:?}", outcome.stopped_because);
+        let biceps = mean(&dir, "muscles.csv", "BIClong.activation", 2.0, 4.0) + mean(&dir, "muscles.csv", "BICshort.activation", 2.0, 4.0);
+        let corb = mean(&dir, "muscles.csv", "CORB.activation", 2.0, 4.0);
+        let handle = max_abs(&dir, "sensors.csv", "rt1.F_x", 2.0, 4.0);
+        println!("{height} cm bed: rising, biceps (long + short) {biceps:.4}, coracobrachialis {corb:.4}, peak handle force along x {handle:.1} N");
+        assert!(handle > 0.0, "the walker's handle should feel the hand");
+        activity.push((height, biceps, corb));
+    }
+    let (low, mid, high) = (activity[0], activity[1], activity[2]);
+    // The article: in the 8 cm case biceps and coracobrachialis work more than at 40 and 60 cm.
+    // In sinew the hand's support demand grows with lower beds by assumption (crate::support);
+    // what is simulated is which muscles answer it.
+    assert!(low.1 > mid.1 && low.1 > high.1, "biceps {activity:?}");
+    assert!(low.2 > mid.2 && low.2 > high.2, "coracobrachialis {activity:?}");
+}
+
+#[test]
+fn the_validation_moves_print_the_articles_peak_force_ratios() {
+    let model = embedded::default_model();
+    let loaded = load(assets().join("validation.ron")).expect("loads");
+    let dir = out("validation");
+    let outcome = run(&loaded, &model, &dir, RunOptions::default()).expect("runs");
+    assert!(outcome.complete, "{:?}", outcome.stopped_because);
+    let r = report(&dir);
+    let groups = r["ratios"].as_array().expect("ratios");
+    assert_eq!(groups.len(), 3);
+    for g in groups {
+        let error = g["mean_error"].as_f64().unwrap();
+        println!("{}: mean error ratio {error:.3} (article {})", g["group"], g["article_error"]);
+        assert!(error.is_finite() && g["article_error"].as_f64().unwrap() > 0.0);
+    }
+    let text = std::fs::read_to_string(dir.join("report.md")).unwrap();
+    assert!(text.contains("(article 0.125)") && text.contains("(article 0.030)") && text.contains("(article 0.127)"));
+    for plot in ["activation.svg", "force.svg", "angles.svg", "sensors.svg"] {
+        assert!(std::fs::metadata(dir.join(plot)).map(|m| m.len() > 1000).unwrap_or(false), "{plot}");
+    }
+}
