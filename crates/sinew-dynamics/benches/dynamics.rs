@@ -2,6 +2,9 @@
 //! 11 bodies): one evaluation of q̈ = M⁻¹(τ − C − ∂V/∂q), with the kinematics it needs.
 //!
 //! `cargo bench -p sinew-dynamics --bench dynamics`
+//!
+//! The first case is the separate functions (allocating, 3×3 jets); the second the engine's
+//! path, one pass into a reused [`sinew_dynamics::Workspace`].
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use nalgebra::DVector;
@@ -24,6 +27,15 @@ fn equations_of_motion(c: &mut Criterion) {
             let jets = skeleton.frame_jets(&q, &v);
             black_box(bodies.accelerations(&state, &jets, &tau))
         })
+    });
+    let mut workspace = bodies.workspace(&skeleton);
+    let (tau_free, mut qddot) = ([0.0; 7], [0.0; 7]);
+    group.bench_function("one pass, allocation-free (accelerations_into)", |b| {
+        b.iter(|| black_box(bodies.accelerations_into(&skeleton, black_box(&q), &v, &tau_free, &mut workspace, &mut qddot)))
+    });
+    group.bench_function("kinematics + motion alone (update_with_motion)", |b| {
+        let mut motions = workspace.motions().to_vec();
+        b.iter(|| skeleton.update_with_motion(black_box(&q), &v, &mut state, &mut motions))
     });
     group.bench_function("frame jets alone", |b| b.iter(|| black_box(skeleton.frame_jets(black_box(&q), &v))));
     group.bench_function("mass matrix alone", |b| {

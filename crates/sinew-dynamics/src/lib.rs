@@ -12,6 +12,12 @@
 
 #![warn(missing_docs)]
 
+pub mod cholesky;
+mod workspace;
+
+pub use workspace::Workspace;
+use workspace::Assembly;
+
 use nalgebra::{DMatrix, DVector, Matrix3, Point3, Vector3};
 use sinew_model::{FrameJet, KinematicState, Model};
 use serde::Serialize;
@@ -45,39 +51,16 @@ impl RigidBodies {
 
     /// The mass matrix in the free coordinates at `state` (kg m² for rotations).
     pub fn mass_matrix(&self, state: &KinematicState) -> DMatrix<f64> {
-        let n = state.free_count();
-        let mut m = DMatrix::zeros(n, n);
-        for (b, pose) in state.poses.iter().enumerate() {
-            let centre = (pose * Point3::from(self.centres[b])).coords;
-            let rotation = pose.rotation.to_rotation_matrix();
-            let inertia = rotation.matrix() * self.inertias[b] * rotation.matrix().transpose();
-            let twists = state.twists(b);
-            let linear: Vec<Vector3<f64>> = twists.iter().map(|t| t.point_rate(&centre, &pose.translation.vector)).collect();
-            for i in 0..n {
-                let spun = inertia * twists[i].angular;
-                for j in i..n {
-                    let entry = self.masses[b] * linear[i].dot(&linear[j]) + spun.dot(&twists[j].angular);
-                    m[(i, j)] += entry;
-                    if i != j {
-                        m[(j, i)] += entry;
-                    }
-                }
-            }
-        }
-        m
+        let mut assembly = Assembly::new(state.free_count());
+        self.assemble(state, None, &mut assembly);
+        assembly.mass
     }
 
     /// The gravity holding torques `+∂V/∂q` in the free coordinates at `state` (N m).
     pub fn gravity_torque(&self, state: &KinematicState) -> DVector<f64> {
-        let n = state.free_count();
-        let mut tau = DVector::zeros(n);
-        for (b, pose) in state.poses.iter().enumerate() {
-            let centre = (pose * Point3::from(self.centres[b])).coords;
-            for (j, twist) in state.twists(b).iter().enumerate() {
-                tau[j] -= self.masses[b] * self.gravity.dot(&twist.point_rate(&centre, &pose.translation.vector));
-            }
-        }
-        tau
+        let mut assembly = Assembly::new(state.free_count());
+        self.assemble(state, None, &mut assembly);
+        assembly.gravity
     }
 }
 

@@ -47,7 +47,38 @@ pub struct KinematicState {
     /// For each coordinate, the free coordinate it follows and `dq/dq_free` (`None` for a
     /// coordinate that follows no free one).
     pub dependence: Vec<Option<(usize, f64)>>,
+    /// For each coordinate, its rate and its acceleration at `q̈_free = 0` (the last
+    /// [`Skeleton::update_with_motion`]'s speeds).
+    coordinate_rates: Vec<[f64; 2]>,
     free_count: usize,
+}
+
+/// A body frame's first- and second-order motion in ground at free speeds `q̇` with
+/// `q̈ = 0`: the velocity-product ("bias") accelerations of the equations of motion.
+/// A point at `r` from the origin moves at `velocity + angular_velocity × r` and accelerates
+/// at `acceleration + angular_acceleration × r + angular_velocity × (angular_velocity × r)`.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct BodyMotion {
+    /// Angular velocity `ω` (rad/s), in ground.
+    pub angular_velocity: Vector3<f64>,
+    /// Angular acceleration `α` at `q̈ = 0` (rad/s²), in ground.
+    pub angular_acceleration: Vector3<f64>,
+    /// Velocity of the frame's origin (m/s), in ground.
+    pub velocity: Vector3<f64>,
+    /// Acceleration of the frame's origin at `q̈ = 0` (m/s²), in ground.
+    pub acceleration: Vector3<f64>,
+}
+
+impl BodyMotion {
+    /// The motion of the point at `r` (ground axes) from this frame's origin, fixed on the body.
+    pub fn shifted(&self, r: &Vector3<f64>) -> BodyMotion {
+        let omega = self.angular_velocity;
+        BodyMotion {
+            velocity: self.velocity + omega.cross(r),
+            acceleration: self.acceleration + self.angular_acceleration.cross(r) + omega.cross(&omega.cross(r)),
+            ..*self
+        }
+    }
 }
 
 impl KinematicState {
@@ -232,6 +263,7 @@ impl Skeleton {
             poses: vec![Isometry3::identity(); self.body_names.len()],
             jacobians: vec![Twist::default(); self.body_names.len() * free_count],
             dependence: vec![None; self.coordinate_names.len()],
+            coordinate_rates: vec![[0.0; 2]; self.coordinate_names.len()],
             free_count,
         };
         let defaults: Vec<f64> = self.free.iter().map(|&i| self.default_values[i]).collect();
@@ -247,6 +279,25 @@ impl Skeleton {
     /// point `o_F + R_F p_M`; a translation moves it along `R_F t_k`. The parent's own twist is
     /// carried to the child origin, and chain and couplings give `dθ_k/dq_free`.
     pub fn update(&self, free: &[f64], state: &mut KinematicState) {
+        self.update_impl(free, state, None);
+    }
+
+    /// [`Skeleton::update`], and in the same pass every body frame's [`BodyMotion`] at free
+    /// speeds `speeds` (into `motions`, one per body, model order).
+    ///
+    /// Down the tree: a frame fixed on the parent moves with the parent; each rotation
+    /// `θ_k` about ground direction `d_k` adds `d_k θ̇_k` to `ω` and `d_k θ̈_k + (ω × d_k) θ̇_k` to
+    /// `α` (`d_k` turns with the frames before it); each translation adds its rate and, seen
+    /// from the turning frame F, the Coriolis term `2 ω_F × R_F ṫ`. Rates and accelerations
+    /// of coupled coordinates follow the chain rule, `ẍ = f′ ẍ_in + f″ ẋ_in²`. The same
+    /// motion as [`Skeleton::frame_jets`], without the 3×3 products.
+    pub fn update_with_motion(&self, free: &[f64], speeds: &[f64], state: &mut KinematicState, motions: &mut [BodyMotion]) {
+        assert_eq!(speeds.len(), self.free.len(), "one speed per free coordinate");
+        assert_eq!(motions.len(), self.body_names.len(), "one motion per body");
+        self.update_impl(free, state, Some((speeds, motions)));
+    }
+
+    fn update_impl(&self, free: &[f64], state: &mut KinematicState, mut motion_out: Option<(&[f64], &mut [BodyMotion])>) {
         assert_eq!(free.len(), self.free.len(), "one value per free coordinate");
         state.q.copy_from_slice(&self.default_values);
         for (j, (&i, &v)) in self.free.iter().zip(free).enumerate() {
@@ -258,6 +309,16 @@ impl Skeleton {
             state.dependence[c.dependent] = state.dependence[c.independent]
                 .map(|(j, slope)| (j, slope * c.coupling.derivative(state.q[c.independent])));
         }
+        if let Some((speeds, _)) = &motion_out {
+            state.coordinate_rates.fill([0.0; 2]);
+            for (&i, &s) in self.free.iter().zip(speeds.iter()) {
+                state.coordinate_rates[i] = [s, 0.0];
+            }
+            for c in &self.couplings {
+                let x = state.q[c.independent];
+                state.coordinate_rates[c.dependent] = chain(&c.coupling.function, c.coupling.scale, x, state.coordinate_rates[c.independent]);
+            }
+        }
         let n = self.free.len();
         let q = &state.q;
         for joint in &self.joints {
@@ -268,8 +329,8 @@ impl Skeleton {
             let frame_f = parent_pose * joint.parent_frame;
             let mut rotation = UnitQuaternion::identity();
             let mut translation = Vector3::zeros();
-            // Per axis: (rate direction in F, is rotation, free column, dθ/dq_free).
-            let mut rates: [(Vector3<f64>, bool, usize, f64); 6] = [(Vector3::zeros(), false, 0, 0.0); 6];
+            // Per axis: (rate direction in F, is rotation, free column, dθ/dq_free, [θ̇, θ̈]).
+            let mut rates: [(Vector3<f64>, bool, usize, f64, [f64; 2]); 6] = [(Vector3::zeros(), false, 0, 0.0, [0.0; 2]); 6];
             let mut count = 0;
             for axis in &joint.axes {
                 let amount = axis.amount(q);
@@ -279,8 +340,12 @@ impl Skeleton {
                 let is_rotation = axis.motion == AxisMotion::Rotation;
                 if let Some((j, slope)) = dependence {
                     let direction = if is_rotation { rotation * axis.axis.into_inner() } else { axis.axis.into_inner() };
+                    let jet = match (&motion_out, axis.coordinate) {
+                        (Some(_), Some(c)) => chain(&axis.function, 1.0, q[c], state.coordinate_rates[c]),
+                        _ => [0.0; 2],
+                    };
                     if count < rates.len() {
-                        rates[count] = (direction, is_rotation, j, slope);
+                        rates[count] = (direction, is_rotation, j, slope, jet);
                         count += 1;
                     }
                 }
@@ -307,7 +372,7 @@ impl Skeleton {
                     None => Twist::default(),
                 };
             }
-            for &(direction, is_rotation, j, slope) in &rates[..count] {
+            for &(direction, is_rotation, j, slope, _) in &rates[..count] {
                 let direction = frame_f.rotation * direction * slope;
                 let twist = &mut state.jacobians[base + j];
                 if is_rotation {
@@ -316,6 +381,22 @@ impl Skeleton {
                 } else {
                     twist.linear += direction;
                 }
+            }
+            if let Some((_, motions)) = &mut motion_out {
+                let parent = joint.parent.map_or_else(BodyMotion::default, |p| motions[p]);
+                let frame = parent.shifted(&(frame_f.translation.vector - parent_pose.translation.vector));
+                let mut m = frame.shifted(&(pivot.coords - frame_f.translation.vector));
+                for &(direction, is_rotation, _, _, [rate, acceleration]) in &rates[..count] {
+                    let d = frame_f.rotation * direction;
+                    if is_rotation {
+                        m.angular_acceleration += d * acceleration + m.angular_velocity.cross(&d) * rate;
+                        m.angular_velocity += d * rate;
+                    } else {
+                        m.velocity += d * rate;
+                        m.acceleration += d * acceleration + frame.angular_velocity.cross(&d) * (2.0 * rate);
+                    }
+                }
+                motions[joint.child] = m.shifted(&(child_origin - pivot.coords));
             }
         }
     }
@@ -401,6 +482,15 @@ impl FrameJet {
 /// The axial vector of the skew part of `m`.
 fn vee(m: &nalgebra::Matrix3<f64>) -> Vector3<f64> {
     Vector3::new(m[(2, 1)] - m[(1, 2)], m[(0, 2)] - m[(2, 0)], m[(1, 0)] - m[(0, 1)]) * 0.5
+}
+
+/// Rate and acceleration of `scale·f(x)` for `x` moving at `[ẋ, ẍ]`: `[s f′ ẋ, s (f′ ẍ + f″ ẋ²)]`.
+fn chain(function: &Function, scale: f64, x: f64, [rate, acceleration]: [f64; 2]) -> [f64; 2] {
+    if rate == 0.0 && acceleration == 0.0 {
+        return [0.0; 2];
+    }
+    let d1 = function.derivative(x);
+    [scale * d1 * rate, scale * (d1 * acceleration + function.second_derivative(x) * rate * rate)]
 }
 
 /// `f(x(t))` to second order for `x(t) = x0 + x1·t + x2·t²`.
