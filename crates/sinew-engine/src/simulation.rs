@@ -3,8 +3,8 @@
 use crate::integrator::{advance, SplitDynamics};
 use crate::limits::LimitLinearization;
 use crate::{ExternalLoad, Integrator, LengthCalibration, LimitForces, MuscleCalibration, SimulationError};
-use nalgebra::{DMatrix, DVector, Isometry3};
-use sinew_dynamics::RigidBodies;
+use nalgebra::{DMatrix, Isometry3};
+use sinew_dynamics::{cholesky, RigidBodies, Workspace};
 use sinew_model::{KinematicState, Model, Skeleton};
 use sinew_muscle::{activation_rate, tension};
 use sinew_path::{PathGeometry, PathSet};
@@ -148,6 +148,8 @@ pub struct Simulation {
     /// Per muscle, exact evaluations refused in a row as jumps.
     refusals: Vec<usize>,
     substeps: usize,
+    /// The Step stage's buffers, kept from tick to tick (`None` until the first tick).
+    tick_buffers: Option<TickBuffers>,
 }
 
 impl Simulation {
@@ -221,6 +223,7 @@ impl Simulation {
             exact_evaluations: 0,
             refusals: vec![0; muscles],
             substeps: 0,
+            tick_buffers: None,
         };
         simulation.evaluate_muscles();
         Ok(simulation)
@@ -668,13 +671,10 @@ impl Simulation {
     pub fn integrate(&mut self) -> Result<(), SimulationError> {
         let dt = self.options.dt;
         let (mut q, mut qdot) = (self.q.clone(), self.qdot.clone());
-        let mut dynamics = TickDynamics {
-            simulation: &*self,
-            state: self.kinematics.clone(),
-            limits: LimitLinearization::default(),
-            start: (self.q.clone(), self.qdot.clone()),
-        };
+        let buffers = self.tick_buffers.take().unwrap_or_else(|| TickBuffers::new(self));
+        let mut dynamics = TickDynamics { simulation: &*self, buffers, start: (self.q.clone(), self.qdot.clone()) };
         let substeps = advance(self.options.integrator, &mut q, &mut qdot, dt, &mut dynamics);
+        self.tick_buffers = Some(dynamics.buffers);
         let culprit = match substeps {
             None => Some("the mass matrix is not positive definite (a singular pose)".to_string()),
             Some(_) => self.first_bad_coordinate(&q, &qdot),
@@ -720,9 +720,10 @@ impl Simulation {
         None
     }
 
-    /// The indices of the free coordinates that are not locked.
-    fn moving(&self) -> Vec<usize> {
-        (0..self.q.len()).filter(|&i| !self.locked[i]).collect()
+    /// The indices of the free coordinates that are not locked, into `out`.
+    fn moving_into(&self, out: &mut Vec<usize>) {
+        out.clear();
+        out.extend((0..self.q.len()).filter(|&i| !self.locked[i]));
     }
 }
 
@@ -730,10 +731,52 @@ impl Simulation {
 /// evaluated where the integrator asks.
 struct TickDynamics<'a> {
     simulation: &'a Simulation,
-    state: KinematicState,
-    limits: LimitLinearization,
+    buffers: TickBuffers,
     /// Coordinates and speeds at the tick's start, where the muscle torques were evaluated.
     start: (Vec<f64>, Vec<f64>),
+}
+
+/// What [`TickDynamics`] evaluates into: sized once, reused every stage and tick.
+#[derive(Clone, Debug)]
+struct TickBuffers {
+    /// Kinematics, `M`, `C` and `∂V/∂q` at the stage being evaluated.
+    workspace: Workspace,
+    limits: LimitLinearization,
+    /// The free coordinates not locked.
+    moving: Vec<usize>,
+    /// All coordinates (the limits read coupled ones too).
+    all: Vec<f64>,
+    /// `n × n`: the implicit step's matrix `M − h·D − h²·K`.
+    jacobian: DMatrix<f64>,
+    /// Per free coordinate: generalized forces, right-hand side, Newton iterate and step.
+    tau: Vec<f64>,
+    rhs: Vec<f64>,
+    change: Vec<f64>,
+    step: Vec<f64>,
+    qk: Vec<f64>,
+    vk: Vec<f64>,
+    /// Cholesky factor scratch.
+    factor: Vec<f64>,
+}
+
+impl TickBuffers {
+    fn new(sim: &Simulation) -> TickBuffers {
+        let n = sim.q.len();
+        TickBuffers {
+            workspace: sim.bodies.workspace(sim.paths.skeleton()),
+            limits: LimitLinearization::default(),
+            moving: Vec::with_capacity(n),
+            all: sim.paths.skeleton().default_coordinates(),
+            jacobian: DMatrix::zeros(n, n),
+            tau: vec![0.0; n],
+            rhs: vec![0.0; n],
+            change: vec![0.0; n],
+            step: vec![0.0; n],
+            qk: vec![0.0; n],
+            vk: vec![0.0; n],
+            factor: Vec::new(),
+        }
+    }
 }
 
 /// A moment arm above this (m) means the muscle spans the coordinate (one it does not span
@@ -747,39 +790,25 @@ const PERSISTENT_JUMP: usize = 10;
 /// Most Newton iterations of the implicit part of a step.
 const KICK_ITERATIONS: usize = 6;
 
-/// Solves `matrix[moving, moving] x = rhs[moving]`, zero elsewhere; `false` if not positive definite.
-fn solve_moving(matrix: &DMatrix<f64>, rhs: &DVector<f64>, moving: &[usize], out: &mut [f64]) -> bool {
-    out.fill(0.0);
-    if moving.is_empty() {
-        return true;
-    }
-    let reduced = DMatrix::from_fn(moving.len(), moving.len(), |r, c| matrix[(moving[r], moving[c])]);
-    let Some(cholesky) = reduced.cholesky() else {
-        return false;
-    };
-    let solution = cholesky.solve(&DVector::from_iterator(moving.len(), moving.iter().map(|&i| rhs[i])));
-    for (k, &i) in moving.iter().enumerate() {
-        out[i] = solution[k];
-    }
-    true
-}
-
 impl SplitDynamics for TickDynamics<'_> {
     /// `M q̈ = τ_m + Jᵀf − C − ∂V/∂q`, locked coordinates held still.
     fn smooth_acceleration(&mut self, q: &[f64], v: &[f64], out: &mut [f64]) -> bool {
         let sim = self.simulation;
-        let skeleton = sim.paths.skeleton();
-        skeleton.update(q, &mut self.state);
-        let jets = skeleton.frame_jets(q, v);
-        let mut tau = sim.muscle_torques.clone();
+        let b = &mut self.buffers;
+        let eom = sim.bodies.equations_of_motion(sim.paths.skeleton(), q, v, &mut b.workspace);
+        b.tau.copy_from_slice(&sim.muscle_torques);
         for load in &sim.loads {
-            load.add_generalized_forces(&self.state, &mut tau);
+            load.add_generalized_forces(eom.state(), &mut b.tau);
         }
-        let mut rhs = DVector::from_vec(tau) - sim.bodies.bias_forces(&self.state, &jets);
-        if sim.options.gravity {
-            rhs -= sim.bodies.gravity_torque(&self.state);
+        let (bias, gravity) = (eom.bias_forces(), eom.gravity_torque());
+        for i in 0..b.rhs.len() {
+            b.rhs[i] = b.tau[i] - bias[i];
+            if sim.options.gravity {
+                b.rhs[i] -= gravity[i];
+            }
         }
-        solve_moving(&sim.bodies.mass_matrix(&self.state), &rhs, &sim.moving(), out)
+        sim.moving_into(&mut b.moving);
+        b.workspace.solve(&b.moving, &b.rhs, out)
     }
 
     /// The limit springs and dampers, the extra damping, and the change of the muscles' held
@@ -791,14 +820,16 @@ impl SplitDynamics for TickDynamics<'_> {
         if !sim.options.limits && sim.options.damping == 0.0 && !sim.options.muscles {
             return true;
         }
-        let moving = sim.moving();
-        sim.paths.skeleton().update(q, &mut self.state);
-        let mass = sim.bodies.mass_matrix(&self.state);
+        let skeleton = sim.paths.skeleton();
+        let TickBuffers { workspace, limits, moving, all, jacobian, rhs: residual, change, step, qk, vk, factor, .. } = &mut self.buffers;
+        sim.moving_into(moving);
+        let eom = sim.bodies.mass_matrix_at(skeleton, q, workspace);
+        let (mass, dependence) = (eom.mass_matrix(), &eom.state().dependence);
         let (q0, v0) = &self.start;
+        let (stiffness, damping) = (&sim.muscle_stiffness, &sim.muscle_damping);
         // Newton's method on the implicit equation; the limit springs are strongly nonlinear
         // where they ramp in, and one linearization alone overshoots from tick to tick.
-        let mut change = DVector::zeros(n);
-        let (mut qk, mut vk) = (q.to_vec(), v.to_vec());
+        change.fill(0.0);
         for _ in 0..KICK_ITERATIONS {
             for i in 0..n {
                 qk[i] = q[i] + h * change[i];
@@ -807,22 +838,29 @@ impl SplitDynamics for TickDynamics<'_> {
             if sim.options.limits {
                 // Coordinates only (no poses): the limits depend on nothing else, and the
                 // slopes of the couplings barely change within a step.
-                let all = sim.skeleton().complete(&qk);
-                sim.limits.linearize_coordinates(&all, &self.state.dependence, &vk, &mut self.limits);
+                for (&i, &x) in skeleton.free_coordinates().iter().zip(qk.iter()) {
+                    all[i] = x;
+                }
+                skeleton.apply_couplings(all);
+                sim.limits.linearize_coordinates(all, dependence, vk, limits);
             } else {
-                self.limits = LimitLinearization { forces: vec![0.0; n], stiffness: vec![0.0; n], damping: vec![0.0; n] };
+                for part in [&mut limits.forces, &mut limits.stiffness, &mut limits.damping] {
+                    part.clear();
+                    part.resize(n, 0.0);
+                }
             }
-            let dq = DVector::from_iterator(n, (0..n).map(|i| qk[i] - q0[i]));
-            let dv = DVector::from_iterator(n, (0..n).map(|i| vk[i] - v0[i]));
-            let mut force = &sim.muscle_stiffness * dq + &sim.muscle_damping * dv;
-            let mut jacobian = &mass - &sim.muscle_damping * h - &sim.muscle_stiffness * (h * h);
             for i in 0..n {
-                force[i] += self.limits.forces[i] - sim.options.damping * vk[i];
-                jacobian[(i, i)] -= h * (self.limits.damping[i] - sim.options.damping) + h * h * self.limits.stiffness[i];
+                let (mut force, mut inertia) = (0.0, 0.0);
+                for j in 0..n {
+                    force += stiffness[(i, j)] * (qk[j] - q0[j]) + damping[(i, j)] * (vk[j] - v0[j]);
+                    inertia += mass[(i, j)] * change[j];
+                    jacobian[(i, j)] = mass[(i, j)] - damping[(i, j)] * h - stiffness[(i, j)] * (h * h);
+                }
+                force += limits.forces[i] - sim.options.damping * vk[i];
+                jacobian[(i, i)] -= h * (limits.damping[i] - sim.options.damping) + h * h * limits.stiffness[i];
+                residual[i] = force * h - inertia;
             }
-            let residual = force * h - &mass * &change;
-            let mut step = vec![0.0; n];
-            if !solve_moving(&jacobian, &residual, &moving, &mut step) {
+            if !cholesky::solve_subset(jacobian, moving, residual, step, factor) {
                 return false;
             }
             let size = step.iter().fold(0.0f64, |m, x| m.max(x.abs()));
