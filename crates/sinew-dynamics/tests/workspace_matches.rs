@@ -39,6 +39,7 @@ fn fast_path_matches_the_separate_functions() {
         let (m, c, g) = (bodies.mass_matrix(&state), bodies.bias_forces(&state, &jets), bodies.gravity_torque(&state));
         let fast = bodies.equations_of_motion(&skeleton, &q, &v, &mut workspace);
         assert_eq!(fast.state().poses, state.poses);
+        assert_eq!(state.poses, skeleton.body_poses(&state.q), "update's poses are body_poses'");
         assert_eq!(fast.state().jacobians, state.jacobians);
         assert_eq!(fast.mass_matrix(), &m);
         assert_eq!(fast.gravity_torque(), &g);

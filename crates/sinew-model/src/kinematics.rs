@@ -71,7 +71,11 @@ pub struct BodyMotion {
 
 impl BodyMotion {
     /// The motion of the point at `r` (ground axes) from this frame's origin, fixed on the body.
+    #[inline]
     pub fn shifted(&self, r: &Vector3<f64>) -> BodyMotion {
+        if *r == Vector3::zeros() {
+            return *self;
+        }
         let omega = self.angular_velocity;
         BodyMotion {
             velocity: self.velocity + omega.cross(r),
@@ -111,6 +115,8 @@ struct CompiledJoint {
     child: usize,
     parent_frame: Isometry3<f64>,
     child_frame_inverse: Isometry3<f64>,
+    /// Whether `child_frame_inverse` is the identity (then composing with it is skipped).
+    child_frame_identity: bool,
     axes: Vec<CompiledAxis>,
 }
 
@@ -151,6 +157,7 @@ impl Skeleton {
                     child,
                     parent_frame: joint.parent_frame.isometry(),
                     child_frame_inverse: joint.child_frame.isometry().inverse(),
+                    child_frame_identity: joint.child_frame.is_identity(),
                     axes: joint
                         .axes
                         .iter()
@@ -305,18 +312,19 @@ impl Skeleton {
             state.dependence[i] = Some((j, 1.0));
         }
         self.apply_couplings(&mut state.q);
-        for c in &self.couplings {
-            state.dependence[c.dependent] = state.dependence[c.independent]
-                .map(|(j, slope)| (j, slope * c.coupling.derivative(state.q[c.independent])));
-        }
         if let Some((speeds, _)) = &motion_out {
             state.coordinate_rates.fill([0.0; 2]);
             for (&i, &s) in self.free.iter().zip(speeds.iter()) {
                 state.coordinate_rates[i] = [s, 0.0];
             }
-            for c in &self.couplings {
-                let x = state.q[c.independent];
-                state.coordinate_rates[c.dependent] = chain(&c.coupling.function, c.coupling.scale, x, state.coordinate_rates[c.independent]);
+        }
+        let with_motion = motion_out.is_some();
+        for c in &self.couplings {
+            let (function, x) = (&c.coupling.function, state.q[c.independent]);
+            let d1 = function.derivative(x);
+            state.dependence[c.dependent] = state.dependence[c.independent].map(|(j, slope)| (j, slope * (c.coupling.scale * d1)));
+            if with_motion {
+                state.coordinate_rates[c.dependent] = chain(function, c.coupling.scale, x, d1, state.coordinate_rates[c.independent]);
             }
         }
         let n = self.free.len();
@@ -327,25 +335,21 @@ impl Skeleton {
                 None => (Isometry3::identity(), None),
             };
             let frame_f = parent_pose * joint.parent_frame;
+            let rotation_f = frame_f.rotation;
             let mut rotation = UnitQuaternion::identity();
             let mut translation = Vector3::zeros();
-            // Per axis: (rate direction in F, is rotation, free column, dθ/dq_free, [θ̇, θ̈]).
+            // Per axis: (rate direction in ground, is rotation, free column, dθ/dq_free, [θ̇, θ̈]).
             let mut rates: [(Vector3<f64>, bool, usize, f64, [f64; 2]); 6] = [(Vector3::zeros(), false, 0, 0.0, [0.0; 2]); 6];
             let mut count = 0;
             for axis in &joint.axes {
                 let amount = axis.amount(q);
-                let dependence = axis.coordinate.and_then(|c| {
-                    state.dependence[c].map(|(j, slope)| (j, slope * axis.function.derivative(q[c])))
-                });
                 let is_rotation = axis.motion == AxisMotion::Rotation;
-                if let Some((j, slope)) = dependence {
+                if let Some((c, Some((j, slope)))) = axis.coordinate.map(|c| (c, state.dependence[c])) {
+                    let d1 = axis.function.derivative(q[c]);
                     let direction = if is_rotation { rotation * axis.axis.into_inner() } else { axis.axis.into_inner() };
-                    let jet = match (&motion_out, axis.coordinate) {
-                        (Some(_), Some(c)) => chain(&axis.function, 1.0, q[c], state.coordinate_rates[c]),
-                        _ => [0.0; 2],
-                    };
+                    let jet = if with_motion { chain(&axis.function, 1.0, q[c], d1, state.coordinate_rates[c]) } else { [0.0; 2] };
                     if count < rates.len() {
-                        rates[count] = (direction, is_rotation, j, slope, jet);
+                        rates[count] = (rotation_f * direction, is_rotation, j, slope * d1, jet);
                         count += 1;
                     }
                 }
@@ -355,25 +359,26 @@ impl Skeleton {
                 }
             }
             let motion = Isometry3::from_parts(Translation3::from(translation), rotation);
-            let child_pose = frame_f * motion * joint.child_frame_inverse;
+            let mut child_pose = frame_f * motion;
+            if !joint.child_frame_identity {
+                child_pose *= joint.child_frame_inverse;
+            }
             state.poses[joint.child] = child_pose;
             let child_origin = child_pose.translation.vector;
-            let pivot = frame_f * nalgebra::Point3::from(translation);
+            let pivot = if translation == Vector3::zeros() { frame_f.translation.vector.into() } else { frame_f * nalgebra::Point3::from(translation) };
             let base = joint.child * n;
+            let lever = child_origin - parent_pose.translation.vector;
             for j in 0..n {
                 state.jacobians[base + j] = match parent_base {
-                    Some(pb) => {
+                    Some(pb) if state.jacobians[pb + j] != Twist::default() => {
                         let parent = state.jacobians[pb + j];
-                        Twist {
-                            angular: parent.angular,
-                            linear: parent.linear + parent.angular.cross(&(child_origin - parent_pose.translation.vector)),
-                        }
+                        Twist { angular: parent.angular, linear: parent.linear + parent.angular.cross(&lever) }
                     }
-                    None => Twist::default(),
+                    _ => Twist::default(),
                 };
             }
             for &(direction, is_rotation, j, slope, _) in &rates[..count] {
-                let direction = frame_f.rotation * direction * slope;
+                let direction = direction * slope;
                 let twist = &mut state.jacobians[base + j];
                 if is_rotation {
                     twist.angular += direction;
@@ -386,8 +391,7 @@ impl Skeleton {
                 let parent = joint.parent.map_or_else(BodyMotion::default, |p| motions[p]);
                 let frame = parent.shifted(&(frame_f.translation.vector - parent_pose.translation.vector));
                 let mut m = frame.shifted(&(pivot.coords - frame_f.translation.vector));
-                for &(direction, is_rotation, _, _, [rate, acceleration]) in &rates[..count] {
-                    let d = frame_f.rotation * direction;
+                for &(d, is_rotation, _, _, [rate, acceleration]) in &rates[..count] {
                     if is_rotation {
                         m.angular_acceleration += d * acceleration + m.angular_velocity.cross(&d) * rate;
                         m.angular_velocity += d * rate;
@@ -484,12 +488,12 @@ fn vee(m: &nalgebra::Matrix3<f64>) -> Vector3<f64> {
     Vector3::new(m[(2, 1)] - m[(1, 2)], m[(0, 2)] - m[(2, 0)], m[(1, 0)] - m[(0, 1)]) * 0.5
 }
 
-/// Rate and acceleration of `scale·f(x)` for `x` moving at `[ẋ, ẍ]`: `[s f′ ẋ, s (f′ ẍ + f″ ẋ²)]`.
-fn chain(function: &Function, scale: f64, x: f64, [rate, acceleration]: [f64; 2]) -> [f64; 2] {
+/// Rate and acceleration of `scale·f(x)` for `x` moving at `[ẋ, ẍ]`, with `d1 = f′(x)`:
+/// `[s f′ ẋ, s (f′ ẍ + f″ ẋ²)]`.
+fn chain(function: &Function, scale: f64, x: f64, d1: f64, [rate, acceleration]: [f64; 2]) -> [f64; 2] {
     if rate == 0.0 && acceleration == 0.0 {
         return [0.0; 2];
     }
-    let d1 = function.derivative(x);
     [scale * d1 * rate, scale * (d1 * acceleration + function.second_derivative(x) * rate * rate)]
 }
 
