@@ -14,40 +14,47 @@ pub fn solve_subset(matrix: &DMatrix<f64>, moving: &[usize], rhs: &[f64], out: &
         return true;
     }
     factor.clear();
-    factor.resize(k * k + k, 0.0);
-    let (l, y) = factor.split_at_mut(k * k);
-    // L[r][c] = (A[r][c] − Σ_{s<c} L[r][s] L[c][s]) / L[c][c], L[c][c] = √(A[c][c] − Σ L[c][s]²).
-    for r in 0..k {
-        for c in 0..=r {
-            let mut sum = matrix[(moving[r], moving[c])];
-            for s in 0..c {
-                sum -= l[r * k + s] * l[c * k + s];
-            }
-            if r == c {
-                if !(sum > 0.0 && sum.is_finite()) {
-                    return false;
-                }
-                l[r * k + r] = sum.sqrt();
-            } else {
-                l[r * k + c] = sum / l[c * k + c];
-            }
+    factor.resize(k * k + 2 * k, 0.0);
+    let (l, rest) = factor.split_at_mut(k * k);
+    let (inverse, y) = rest.split_at_mut(k);
+    for (r, &i) in moving.iter().enumerate() {
+        for (c, &j) in moving[..=r].iter().enumerate() {
+            l[r * k + c] = matrix[(i, j)];
+        }
+    }
+    // Column by column: L[c][c] = √(A[c][c] − Σ_{s<c} L[c][s]²), then every row below,
+    // L[r][c] = (A[r][c] − Σ_{s<c} L[r][s] L[c][s]) / L[c][c] (independent rows, one reciprocal).
+    for c in 0..k {
+        let (above, below) = l.split_at_mut((c + 1) * k);
+        let row_c = &mut above[c * k..c * k + c + 1];
+        let pivot = row_c[c] - dot(&row_c[..c], &row_c[..c]);
+        if !(pivot > 0.0 && pivot.is_finite()) {
+            return false;
+        }
+        row_c[c] = pivot.sqrt();
+        inverse[c] = 1.0 / row_c[c];
+        for row_r in below.chunks_exact_mut(k) {
+            row_r[c] = (row_r[c] - dot(&row_r[..c], &row_c[..c])) * inverse[c];
         }
     }
     for r in 0..k {
-        let mut sum = rhs[moving[r]];
-        for s in 0..r {
-            sum -= l[r * k + s] * y[s];
-        }
-        y[r] = sum / l[r * k + r];
+        y[r] = (rhs[moving[r]] - dot(&l[r * k..r * k + r], &y[..r])) * inverse[r];
     }
     for r in (0..k).rev() {
         let mut sum = y[r];
         for s in r + 1..k {
-            sum -= l[s * k + r] * out[moving[s]];
+            sum -= l[s * k + r] * y[s];
         }
-        out[moving[r]] = sum / l[r * k + r];
+        y[r] = sum * inverse[r];
+        out[moving[r]] = y[r];
     }
     true
+}
+
+/// `Σ a_i b_i` over equal-length slices.
+#[inline]
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
 
 #[cfg(test)]

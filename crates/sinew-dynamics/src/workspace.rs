@@ -146,12 +146,14 @@ impl RigidBodies {
             let mass = self.masses[b];
             let rotation = pose.rotation.to_rotation_matrix();
             let inertia = rotation.matrix() * self.inertias[b] * rotation.matrix().transpose();
+            let entries = out.mass.as_mut_slice();
             for (k, &i) in out.columns.iter().enumerate() {
-                let spun = inertia * twists[i].angular;
+                let (spun, rate) = (inertia * twists[i].angular, out.rates[i]);
                 for &j in &out.columns[k..] {
-                    out.mass[(i, j)] += mass * out.rates[i].dot(&out.rates[j]) + spun.dot(&twists[j].angular);
+                    // Column-major: entry (i, j) of the upper triangle.
+                    entries[i + j * n] += mass * rate.dot(&out.rates[j]) + spun.dot(&twists[j].angular);
                 }
-                out.gravity[i] -= mass * self.gravity.dot(&out.rates[i]);
+                out.gravity[i] -= mass * self.gravity.dot(&rate);
             }
             if let Some(motions) = motions {
                 let motion = &motions[b];
@@ -163,9 +165,10 @@ impl RigidBodies {
                 }
             }
         }
-        for i in 0..n {
-            for j in 0..i {
-                out.mass[(i, j)] = out.mass[(j, i)];
+        let entries = out.mass.as_mut_slice();
+        for j in 0..n {
+            for i in j + 1..n {
+                entries[i + j * n] = entries[j + i * n];
             }
         }
     }
