@@ -102,6 +102,19 @@ impl KinematicState {
     }
 }
 
+/// How one joint axis that follows a free coordinate moves at the current configuration.
+#[derive(Clone, Copy, Debug, Default)]
+struct AxisRate {
+    /// Its direction in ground (rotation axis, or translation direction).
+    direction: Vector3<f64>,
+    is_rotation: bool,
+    /// The free coordinate it follows, and `dθ/dq_free`.
+    column: usize,
+    slope: f64,
+    /// `[θ̇, θ̈]` at the speeds of [`Skeleton::update_with_motion`] (zero without them).
+    jet: [f64; 2],
+}
+
 #[derive(Clone, Debug)]
 struct CompiledCoupling {
     dependent: usize,
@@ -338,8 +351,7 @@ impl Skeleton {
             let rotation_f = frame_f.rotation;
             let mut rotation = UnitQuaternion::identity();
             let mut translation = Vector3::zeros();
-            // Per axis: (rate direction in ground, is rotation, free column, dθ/dq_free, [θ̇, θ̈]).
-            let mut rates: [(Vector3<f64>, bool, usize, f64, [f64; 2]); 6] = [(Vector3::zeros(), false, 0, 0.0, [0.0; 2]); 6];
+            let mut rates = [AxisRate::default(); 6];
             let mut count = 0;
             for axis in &joint.axes {
                 let amount = axis.amount(q);
@@ -349,7 +361,7 @@ impl Skeleton {
                     let direction = if is_rotation { rotation * axis.axis.into_inner() } else { axis.axis.into_inner() };
                     let jet = if with_motion { chain(&axis.function, 1.0, q[c], d1, state.coordinate_rates[c]) } else { [0.0; 2] };
                     if count < rates.len() {
-                        rates[count] = (rotation_f * direction, is_rotation, j, slope * d1, jet);
+                        rates[count] = AxisRate { direction: rotation_f * direction, is_rotation, column: j, slope: slope * d1, jet };
                         count += 1;
                     }
                 }
@@ -377,9 +389,9 @@ impl Skeleton {
                     _ => Twist::default(),
                 };
             }
-            for &(direction, is_rotation, j, slope, _) in &rates[..count] {
+            for &AxisRate { direction, is_rotation, column, slope, .. } in &rates[..count] {
                 let direction = direction * slope;
-                let twist = &mut state.jacobians[base + j];
+                let twist = &mut state.jacobians[base + column];
                 if is_rotation {
                     twist.angular += direction;
                     twist.linear += direction.cross(&(child_origin - pivot.coords));
@@ -391,7 +403,7 @@ impl Skeleton {
                 let parent = joint.parent.map_or_else(BodyMotion::default, |p| motions[p]);
                 let frame = parent.shifted(&(frame_f.translation.vector - parent_pose.translation.vector));
                 let mut m = frame.shifted(&(pivot.coords - frame_f.translation.vector));
-                for &(d, is_rotation, _, _, [rate, acceleration]) in &rates[..count] {
+                for &AxisRate { direction: d, is_rotation, jet: [rate, acceleration], .. } in &rates[..count] {
                     if is_rotation {
                         m.angular_acceleration += d * acceleration + m.angular_velocity.cross(&d) * rate;
                         m.angular_velocity += d * rate;
