@@ -47,7 +47,42 @@ pub struct KinematicState {
     /// For each coordinate, the free coordinate it follows and `dq/dq_free` (`None` for a
     /// coordinate that follows no free one).
     pub dependence: Vec<Option<(usize, f64)>>,
+    /// For each coordinate, its rate and its acceleration at `q̈_free = 0` (the last
+    /// [`Skeleton::update_with_motion`]'s speeds).
+    coordinate_rates: Vec<[f64; 2]>,
     free_count: usize,
+}
+
+/// A body frame's first- and second-order motion in ground at free speeds `q̇` with
+/// `q̈ = 0`: the velocity-product ("bias") accelerations of the equations of motion.
+/// A point at `r` from the origin moves at `velocity + angular_velocity × r` and accelerates
+/// at `acceleration + angular_acceleration × r + angular_velocity × (angular_velocity × r)`.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct BodyMotion {
+    /// Angular velocity `ω` (rad/s), in ground.
+    pub angular_velocity: Vector3<f64>,
+    /// Angular acceleration `α` at `q̈ = 0` (rad/s²), in ground.
+    pub angular_acceleration: Vector3<f64>,
+    /// Velocity of the frame's origin (m/s), in ground.
+    pub velocity: Vector3<f64>,
+    /// Acceleration of the frame's origin at `q̈ = 0` (m/s²), in ground.
+    pub acceleration: Vector3<f64>,
+}
+
+impl BodyMotion {
+    /// The motion of the point at `r` (ground axes) from this frame's origin, fixed on the body.
+    #[inline]
+    pub fn shifted(&self, r: &Vector3<f64>) -> BodyMotion {
+        if *r == Vector3::zeros() {
+            return *self;
+        }
+        let omega = self.angular_velocity;
+        BodyMotion {
+            velocity: self.velocity + omega.cross(r),
+            acceleration: self.acceleration + self.angular_acceleration.cross(r) + omega.cross(&omega.cross(r)),
+            ..*self
+        }
+    }
 }
 
 impl KinematicState {
@@ -67,6 +102,19 @@ impl KinematicState {
     }
 }
 
+/// How one joint axis that follows a free coordinate moves at the current configuration.
+#[derive(Clone, Copy, Debug, Default)]
+struct AxisRate {
+    /// Its direction in ground (rotation axis, or translation direction).
+    direction: Vector3<f64>,
+    is_rotation: bool,
+    /// The free coordinate it follows, and `dθ/dq_free`.
+    column: usize,
+    slope: f64,
+    /// `[θ̇, θ̈]` at the speeds of [`Skeleton::update_with_motion`] (zero without them).
+    jet: [f64; 2],
+}
+
 #[derive(Clone, Debug)]
 struct CompiledCoupling {
     dependent: usize,
@@ -80,6 +128,8 @@ struct CompiledJoint {
     child: usize,
     parent_frame: Isometry3<f64>,
     child_frame_inverse: Isometry3<f64>,
+    /// Whether `child_frame_inverse` is the identity (then composing with it is skipped).
+    child_frame_identity: bool,
     axes: Vec<CompiledAxis>,
 }
 
@@ -120,6 +170,7 @@ impl Skeleton {
                     child,
                     parent_frame: joint.parent_frame.isometry(),
                     child_frame_inverse: joint.child_frame.isometry().inverse(),
+                    child_frame_identity: joint.child_frame.is_identity(),
                     axes: joint
                         .axes
                         .iter()
@@ -232,6 +283,7 @@ impl Skeleton {
             poses: vec![Isometry3::identity(); self.body_names.len()],
             jacobians: vec![Twist::default(); self.body_names.len() * free_count],
             dependence: vec![None; self.coordinate_names.len()],
+            coordinate_rates: vec![[0.0; 2]; self.coordinate_names.len()],
             free_count,
         };
         let defaults: Vec<f64> = self.free.iter().map(|&i| self.default_values[i]).collect();
@@ -247,6 +299,25 @@ impl Skeleton {
     /// point `o_F + R_F p_M`; a translation moves it along `R_F t_k`. The parent's own twist is
     /// carried to the child origin, and chain and couplings give `dθ_k/dq_free`.
     pub fn update(&self, free: &[f64], state: &mut KinematicState) {
+        self.update_impl(free, state, None);
+    }
+
+    /// [`Skeleton::update`], and in the same pass every body frame's [`BodyMotion`] at free
+    /// speeds `speeds` (into `motions`, one per body, model order).
+    ///
+    /// Down the tree: a frame fixed on the parent moves with the parent; each rotation
+    /// `θ_k` about ground direction `d_k` adds `d_k θ̇_k` to `ω` and `d_k θ̈_k + (ω × d_k) θ̇_k` to
+    /// `α` (`d_k` turns with the frames before it); each translation adds its rate and, seen
+    /// from the turning frame F, the Coriolis term `2 ω_F × R_F ṫ`. Rates and accelerations
+    /// of coupled coordinates follow the chain rule, `ẍ = f′ ẍ_in + f″ ẋ_in²`. The same
+    /// motion as [`Skeleton::frame_jets`], without the 3×3 products.
+    pub fn update_with_motion(&self, free: &[f64], speeds: &[f64], state: &mut KinematicState, motions: &mut [BodyMotion]) {
+        assert_eq!(speeds.len(), self.free.len(), "one speed per free coordinate");
+        assert_eq!(motions.len(), self.body_names.len(), "one motion per body");
+        self.update_impl(free, state, Some((speeds, motions)));
+    }
+
+    fn update_impl(&self, free: &[f64], state: &mut KinematicState, mut motion_out: Option<(&[f64], &mut [BodyMotion])>) {
         assert_eq!(free.len(), self.free.len(), "one value per free coordinate");
         state.q.copy_from_slice(&self.default_values);
         for (j, (&i, &v)) in self.free.iter().zip(free).enumerate() {
@@ -254,9 +325,20 @@ impl Skeleton {
             state.dependence[i] = Some((j, 1.0));
         }
         self.apply_couplings(&mut state.q);
+        if let Some((speeds, _)) = &motion_out {
+            state.coordinate_rates.fill([0.0; 2]);
+            for (&i, &s) in self.free.iter().zip(speeds.iter()) {
+                state.coordinate_rates[i] = [s, 0.0];
+            }
+        }
+        let with_motion = motion_out.is_some();
         for c in &self.couplings {
-            state.dependence[c.dependent] = state.dependence[c.independent]
-                .map(|(j, slope)| (j, slope * c.coupling.derivative(state.q[c.independent])));
+            let (function, x) = (&c.coupling.function, state.q[c.independent]);
+            let d1 = function.derivative(x);
+            state.dependence[c.dependent] = state.dependence[c.independent].map(|(j, slope)| (j, slope * (c.coupling.scale * d1)));
+            if with_motion {
+                state.coordinate_rates[c.dependent] = chain(function, c.coupling.scale, x, d1, state.coordinate_rates[c.independent]);
+            }
         }
         let n = self.free.len();
         let q = &state.q;
@@ -266,21 +348,20 @@ impl Skeleton {
                 None => (Isometry3::identity(), None),
             };
             let frame_f = parent_pose * joint.parent_frame;
+            let rotation_f = frame_f.rotation;
             let mut rotation = UnitQuaternion::identity();
             let mut translation = Vector3::zeros();
-            // Per axis: (rate direction in F, is rotation, free column, dθ/dq_free).
-            let mut rates: [(Vector3<f64>, bool, usize, f64); 6] = [(Vector3::zeros(), false, 0, 0.0); 6];
+            let mut rates = [AxisRate::default(); 6];
             let mut count = 0;
             for axis in &joint.axes {
                 let amount = axis.amount(q);
-                let dependence = axis.coordinate.and_then(|c| {
-                    state.dependence[c].map(|(j, slope)| (j, slope * axis.function.derivative(q[c])))
-                });
                 let is_rotation = axis.motion == AxisMotion::Rotation;
-                if let Some((j, slope)) = dependence {
+                if let Some((c, Some((j, slope)))) = axis.coordinate.map(|c| (c, state.dependence[c])) {
+                    let d1 = axis.function.derivative(q[c]);
                     let direction = if is_rotation { rotation * axis.axis.into_inner() } else { axis.axis.into_inner() };
+                    let jet = if with_motion { chain(&axis.function, 1.0, q[c], d1, state.coordinate_rates[c]) } else { [0.0; 2] };
                     if count < rates.len() {
-                        rates[count] = (direction, is_rotation, j, slope);
+                        rates[count] = AxisRate { direction: rotation_f * direction, is_rotation, column: j, slope: slope * d1, jet };
                         count += 1;
                     }
                 }
@@ -290,32 +371,48 @@ impl Skeleton {
                 }
             }
             let motion = Isometry3::from_parts(Translation3::from(translation), rotation);
-            let child_pose = frame_f * motion * joint.child_frame_inverse;
+            let mut child_pose = frame_f * motion;
+            if !joint.child_frame_identity {
+                child_pose *= joint.child_frame_inverse;
+            }
             state.poses[joint.child] = child_pose;
             let child_origin = child_pose.translation.vector;
-            let pivot = frame_f * nalgebra::Point3::from(translation);
+            let pivot = if translation == Vector3::zeros() { frame_f.translation.vector.into() } else { frame_f * nalgebra::Point3::from(translation) };
             let base = joint.child * n;
+            let lever = child_origin - parent_pose.translation.vector;
             for j in 0..n {
                 state.jacobians[base + j] = match parent_base {
-                    Some(pb) => {
+                    Some(pb) if state.jacobians[pb + j] != Twist::default() => {
                         let parent = state.jacobians[pb + j];
-                        Twist {
-                            angular: parent.angular,
-                            linear: parent.linear + parent.angular.cross(&(child_origin - parent_pose.translation.vector)),
-                        }
+                        Twist { angular: parent.angular, linear: parent.linear + parent.angular.cross(&lever) }
                     }
-                    None => Twist::default(),
+                    _ => Twist::default(),
                 };
             }
-            for &(direction, is_rotation, j, slope) in &rates[..count] {
-                let direction = frame_f.rotation * direction * slope;
-                let twist = &mut state.jacobians[base + j];
+            for &AxisRate { direction, is_rotation, column, slope, .. } in &rates[..count] {
+                let direction = direction * slope;
+                let twist = &mut state.jacobians[base + column];
                 if is_rotation {
                     twist.angular += direction;
                     twist.linear += direction.cross(&(child_origin - pivot.coords));
                 } else {
                     twist.linear += direction;
                 }
+            }
+            if let Some((_, motions)) = &mut motion_out {
+                let parent = joint.parent.map_or_else(BodyMotion::default, |p| motions[p]);
+                let frame = parent.shifted(&(frame_f.translation.vector - parent_pose.translation.vector));
+                let mut m = frame.shifted(&(pivot.coords - frame_f.translation.vector));
+                for &AxisRate { direction: d, is_rotation, jet: [rate, acceleration], .. } in &rates[..count] {
+                    if is_rotation {
+                        m.angular_acceleration += d * acceleration + m.angular_velocity.cross(&d) * rate;
+                        m.angular_velocity += d * rate;
+                    } else {
+                        m.velocity += d * rate;
+                        m.acceleration += d * acceleration + frame.angular_velocity.cross(&d) * (2.0 * rate);
+                    }
+                }
+                motions[joint.child] = m.shifted(&(child_origin - pivot.coords));
             }
         }
     }
@@ -401,6 +498,15 @@ impl FrameJet {
 /// The axial vector of the skew part of `m`.
 fn vee(m: &nalgebra::Matrix3<f64>) -> Vector3<f64> {
     Vector3::new(m[(2, 1)] - m[(1, 2)], m[(0, 2)] - m[(2, 0)], m[(1, 0)] - m[(0, 1)]) * 0.5
+}
+
+/// Rate and acceleration of `scale·f(x)` for `x` moving at `[ẋ, ẍ]`, with `d1 = f′(x)`:
+/// `[s f′ ẋ, s (f′ ẍ + f″ ẋ²)]`.
+fn chain(function: &Function, scale: f64, x: f64, d1: f64, [rate, acceleration]: [f64; 2]) -> [f64; 2] {
+    if rate == 0.0 && acceleration == 0.0 {
+        return [0.0; 2];
+    }
+    [scale * d1 * rate, scale * (d1 * acceleration + function.second_derivative(x) * rate * rate)]
 }
 
 /// `f(x(t))` to second order for `x(t) = x0 + x1·t + x2·t²`.
