@@ -5,6 +5,7 @@
 
 #![warn(missing_docs)]
 
+pub mod experiment;
 pub mod motion;
 pub mod reach;
 pub mod record;

@@ -1,0 +1,75 @@
+//! `sinew experiment step-response`: the article's elbow tracking experiment.
+
+use anyhow::Context;
+use plotters::prelude::*;
+use sinew_lab::experiment::{run_all, table, StepCase, SPEEDS};
+use std::path::PathBuf;
+
+/// Arguments of `sinew experiment`.
+#[derive(clap::Args)]
+pub struct Args {
+    /// Which experiment (`step-response`).
+    name: String,
+    /// Model (embedded name or file).
+    #[arg(long, default_value = "mobl_arms")]
+    model: String,
+    /// Output folder for the table (Markdown, CSV) and plots.
+    #[arg(long, default_value = "runs/step-response")]
+    out: PathBuf,
+}
+
+/// Runs the command.
+pub fn run(args: Args) -> anyhow::Result<()> {
+    anyhow::ensure!(args.name == "step-response", "unknown experiment `{}` (known: step-response)", args.name);
+    let model = super::load_model(&args.model)?;
+    std::fs::create_dir_all(&args.out).with_context(|| format!("creating {}", args.out.display()))?;
+    let cases = run_all(&model, |c: &StepCase| eprintln!("{} rad/s, gains {:?}: final {:.1} deg", c.speed, c.gains, c.final_angle))?;
+    let text = table(&cases);
+    std::fs::write(args.out.join("step_response.md"), &text)?;
+    let mut csv = String::from("speed,kp,kd,ki,rise_s,settling_s,overshoot_percent,lag_s,final_deg\n");
+    let opt = |x: Option<f64>| x.map_or(String::new(), |v| format!("{v:.4}"));
+    for c in &cases {
+        csv.push_str(&format!("{},{},{},{},{},{},{:.2},{},{:.2}\n", c.speed, c.gains.0, c.gains.1, c.gains.2, opt(c.rise), opt(c.settling), c.overshoot, opt(c.lag), c.final_angle));
+    }
+    std::fs::write(args.out.join("step_response.csv"), csv)?;
+    for speed in SPEEDS {
+        let path = args.out.join(format!("step_response_{speed}rad_s.svg"));
+        plot(&path, speed, cases.iter().filter(|c| c.speed == speed).collect())?;
+    }
+    print!("{text}");
+    println!("table, CSV and plots in {}", args.out.display());
+    Ok(())
+}
+
+fn plot(path: &std::path::Path, speed: f64, cases: Vec<&StepCase>) -> anyhow::Result<()> {
+    let root = SVGBackend::new(path, (900, 520)).into_drawing_area();
+    root.fill(&WHITE).map_err(|e| anyhow::anyhow!("{e}"))?;
+    let end = cases.iter().filter_map(|c| c.times.last()).fold(0.0f64, |m, t| m.max(*t));
+    let top = cases.iter().flat_map(|c| c.angle.iter()).fold(100.0f64, |m, a| m.max(*a));
+    let mut chart = ChartBuilder::on(&root)
+        .caption(format!("elbow 0→90° at {speed} rad/s"), ("sans-serif", 20))
+        .margin(10)
+        .x_label_area_size(35)
+        .y_label_area_size(45)
+        .build_cartesian_2d(0.0..end, -5.0..top + 5.0)
+        .map_err(|e| anyhow::anyhow!("{e}"))?;
+    chart.configure_mesh().x_desc("time (s)").y_desc("elbow flexion (deg)").draw().map_err(|e| anyhow::anyhow!("{e}"))?;
+    if let Some(first) = cases.first() {
+        chart
+            .draw_series(LineSeries::new(first.times.iter().copied().zip(first.target.iter().copied()), BLACK.stroke_width(1)))
+            .map_err(|e| anyhow::anyhow!("{e}"))?
+            .label("target")
+            .legend(|(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], BLACK));
+    }
+    for (k, c) in cases.iter().enumerate() {
+        let colour = Palette99::pick(k).to_rgba();
+        chart
+            .draw_series(LineSeries::new(c.times.iter().copied().zip(c.angle.iter().copied()), colour.stroke_width(2)))
+            .map_err(|e| anyhow::anyhow!("{e}"))?
+            .label(format!("Kp/Kd/Ki {}/{}/{}", c.gains.0, c.gains.1, c.gains.2))
+            .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], colour));
+    }
+    chart.configure_series_labels().background_style(WHITE.mix(0.8)).border_style(BLACK).draw().map_err(|e| anyhow::anyhow!("{e}"))?;
+    root.present().map_err(|e| anyhow::anyhow!("{e}"))?;
+    Ok(())
+}
