@@ -26,6 +26,8 @@ enum Command {
     Dynamics(commands::dynamics::Args),
     /// Run a living-lab scenario (the main job): recordings, plots and a report.
     Run(commands::run::Args),
+    /// Follow a recorded motion (.mot) with the muscles; last line: JSON RMS error per coordinate.
+    Track(commands::track::Args),
     /// The article's experiments (`step-response`: the elbow tracking table and plots).
     Experiment(commands::experiment::Args),
     /// Steps per second of the muscle-driven simulation (one JSON line, like MuJoCo's baseline).
@@ -42,6 +44,7 @@ fn main() -> ExitCode {
         Command::Bench(args) => commands::bench::run(args),
         Command::Run(args) => commands::run::run(args),
         Command::Experiment(args) => commands::experiment::run(args),
+        Command::Track(args) => commands::track::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -107,3 +107,37 @@ fn bad_poses_are_refused_with_the_reason() {
     let run = sinew(&["moment-arms", "--sweep", "elbow:0:1:2", "--out", dir.join("o.csv").to_str().unwrap()]);
     assert!(String::from_utf8_lossy(&run.stderr).contains("not a free coordinate"));
 }
+
+#[test]
+fn track_follows_an_opensim_motion_of_another_model_within_five_degrees() {
+    // Arm26's reach, written by OpenSim (degrees, its own coordinate names), renamed onto
+    // MoBL-ARMS: shoulder elevation and elbow flexion.
+    let Some(shared) = shared() else { return };
+    let out = std::env::temp_dir().join(format!("sinew-track-{}", std::process::id()));
+    let motion = shared.join("reference/arm26_reach.mot");
+    let run = sinew(&[
+        "track",
+        "--motion",
+        motion.to_str().unwrap(),
+        "--rename",
+        "r_shoulder_elev=shoulder_elv",
+        "--rename",
+        "r_elbow_flex=elbow_flexion",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let stdout = String::from_utf8_lossy(&run.stdout);
+    let last: serde_json::Value = serde_json::from_str(stdout.lines().last().expect("a last line")).expect("the last line is JSON");
+    println!("{last}");
+    assert_eq!(last["frames"], 601);
+    for (coordinate, rms) in last["rms_deg"].as_object().expect("rms_deg") {
+        // Issue 6: RMS of simulated against target angle after the first 200 ms under 5 degrees.
+        assert!(rms.as_f64().unwrap() < 5.0, "{coordinate}: {rms} deg");
+    }
+    assert!(out.join("angles.svg").exists() && out.join("coordinates.sto").exists());
+    // A missing column is named, not guessed.
+    let bad = sinew(&["track", "--motion", motion.to_str().unwrap(), "--rename", "r_elbow_flex=no_such_coordinate", "--out", out.to_str().unwrap()]);
+    assert!(!bad.status.success());
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("no_such_coordinate"), "{}", String::from_utf8_lossy(&bad.stderr));
+}

@@ -197,7 +197,13 @@ impl CoordinateMotion {
     /// labels first (`--rename r_elbow_flex=elbow_flexion`). A file in degrees is converted to
     /// radians for rotational coordinates only.
     pub fn from_storage(storage: &Storage, model: &Model, renames: &[(String, String)]) -> Result<CoordinateMotion, StorageError> {
-        for (from, _) in renames {
+        for (from, to) in renames {
+            if model.coordinate_index(to).is_none() {
+                return Err(StorageError::Model {
+                    file: storage.file.clone(),
+                    message: format!("--rename {from}={to}: model {} has no coordinate `{to}`", model.name),
+                });
+            }
             if storage.column(from).is_none() {
                 return Err(StorageError::Model {
                     file: storage.file.clone(),

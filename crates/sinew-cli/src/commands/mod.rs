@@ -8,6 +8,7 @@ pub mod moment_arms;
 pub mod poses;
 pub mod run;
 pub mod summary;
+pub mod track;
 
 use anyhow::Context;
 use sinew_model::Model;

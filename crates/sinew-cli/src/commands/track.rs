@@ -1,0 +1,85 @@
+//! `sinew track`: follow a recorded motion with the muscles and report how well.
+
+use anyhow::Context;
+use serde_json::json;
+use sinew_input::storage::Storage;
+use sinew_lab::scenario::{Gains, LoadedScenario, Motion, Person, Scenario, Sensors};
+use sinew_lab::RunOptions;
+use std::path::PathBuf;
+
+/// Arguments of `sinew track`.
+#[derive(clap::Args)]
+pub struct Args {
+    /// Model: an embedded name, a sinew .json or an OpenSim .osim file.
+    #[arg(long, default_value = "mobl_arms")]
+    model: String,
+    /// The motion: an OpenSim `.mot`/`.sto` of coordinates (columns matched by name).
+    #[arg(long)]
+    motion: PathBuf,
+    /// Map a column of the file onto a model coordinate: `--rename from=to` (repeatable).
+    #[arg(long, value_parser = parse_rename)]
+    rename: Vec<(String, String)>,
+    /// Output folder: recordings, plots (angles.svg: target against simulated), report.
+    #[arg(long, default_value = "runs/track")]
+    out: PathBuf,
+    /// PID gains `kp,ki,kd` (default: the article's, Kd read per 30 Hz frame: 50,0.01,3.333).
+    #[arg(long, value_parser = parse_gains)]
+    gains: Option<Gains>,
+}
+
+fn parse_rename(text: &str) -> Result<(String, String), String> {
+    let (from, to) = text.split_once('=').ok_or_else(|| format!("`{text}`: expected from=to"))?;
+    Ok((from.trim().to_string(), to.trim().to_string()))
+}
+
+fn parse_gains(text: &str) -> Result<Gains, String> {
+    let values: Vec<f64> = text.split(',').map(|v| v.trim().parse::<f64>().map_err(|_| format!("`{v}` is not a number"))).collect::<Result<_, _>>()?;
+    match values[..] {
+        [kp, ki, kd] if values.iter().all(|v| v.is_finite()) => Ok(Gains { kp, ki, kd }),
+        _ => Err(format!("`{text}`: expected kp,ki,kd")),
+    }
+}
+
+/// Runs the command; its last stdout line is one JSON object.
+pub fn run(args: Args) -> anyhow::Result<()> {
+    let model = super::load_model(&args.model)?;
+    let storage = Storage::read(&args.motion).with_context(|| format!("reading {}", args.motion.display()))?;
+    let duration = storage.times.last().copied().unwrap_or(0.0);
+    anyhow::ensure!(duration > 0.0, "{}: the motion has no duration", args.motion.display());
+    let motion_file = std::fs::canonicalize(&args.motion).with_context(|| format!("{}", args.motion.display()))?;
+    let scenario = Scenario {
+        name: "track".into(),
+        description: format!("Tracking {}", args.motion.display()),
+        model: args.model.clone(),
+        duration,
+        dt: 0.001,
+        controller: args.gains.unwrap_or(Gains { kp: 50.0, ki: 0.01, kd: 100.0 / 30.0 }),
+        person: Person::default(),
+        motion: Motion::Mot { file: motion_file.display().to_string(), renames: args.rename.clone() },
+        objects: vec![],
+        grasps: vec![],
+        sensors: Sensors::default(),
+        replay: None,
+        support: None,
+        robot_targets: vec![],
+        relaxed_muscles: vec![],
+    };
+    let loaded = LoadedScenario { scenario, file: args.motion.display().to_string(), base: PathBuf::from(".") };
+    let outcome = sinew_lab::run(&loaded, &model, &args.out, RunOptions::default())?;
+    for warning in &outcome.warnings {
+        eprintln!("warning: {warning}");
+    }
+    let report: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(args.out.join("report.json"))?)?;
+    let mut rms = serde_json::Map::new();
+    for entry in report["rms_deg"].as_array().into_iter().flatten() {
+        if let (Some(name), Some(value)) = (entry[0].as_str(), entry[1].as_f64()) {
+            rms.insert(name.to_string(), json!((value * 1000.0).round() / 1000.0));
+        }
+    }
+    if let Some(reason) = &outcome.stopped_because {
+        eprintln!("stopped at t = {:.3} s: {reason}", outcome.simulated);
+    }
+    println!("{}", json!({ "rms_deg": rms, "frames": storage.times.len(), "warnings": outcome.warnings.len() }));
+    anyhow::ensure!(outcome.complete, "the run did not finish");
+    Ok(())
+}
