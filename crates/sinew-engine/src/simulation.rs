@@ -521,13 +521,10 @@ impl Simulation {
                     }
             })
             .collect();
-        if self.options.path_threads > 1 && due.iter().all(|&d| d) {
-            self.paths.evaluate_geometry_all(&self.kinematics, &mut self.results, self.options.path_threads);
-        } else {
-            for m in (0..self.results.len()).filter(|&m| due[m]) {
-                self.paths.evaluate_geometry(&self.kinematics, m, &mut self.results[m]);
-            }
-        }
+        // Threads pay for their start-up (tens of µs per tick) only when every path is due
+        // (measured: spawning for the ~17 due of a vigorous tick made it 3x slower).
+        let threads = if due.iter().all(|&d| d) { self.options.path_threads } else { 1 };
+        self.paths.evaluate_geometry_where(&self.kinematics, &mut self.results, threads, |m| due[m]);
         let mut arms = vec![0.0; self.q.len()];
         for m in 0..self.results.len() {
             if !self.enabled[m] {

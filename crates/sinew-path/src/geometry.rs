@@ -86,13 +86,19 @@ impl PathSet {
     /// take muscles one at a time, so costly paths do not pile up on one of them. Spawning costs
     /// tens of microseconds per call, so it pays only where the paths cost far more.
     pub fn evaluate_geometry_all(&self, state: &KinematicState, out: &mut [PathGeometry], threads: usize) {
+        self.evaluate_geometry_where(state, out, threads, |_| true);
+    }
+
+    /// [`PathSet::evaluate_geometry_all`] for the muscles `due` accepts only (the others' entries
+    /// are left as they were).
+    pub fn evaluate_geometry_where(&self, state: &KinematicState, out: &mut [PathGeometry], threads: usize, due: impl Fn(usize) -> bool + Sync) {
         if threads <= 1 {
-            for (muscle, geometry) in out.iter_mut().enumerate() {
+            for (muscle, geometry) in out.iter_mut().enumerate().filter(|(m, _)| due(*m)) {
                 self.evaluate_geometry(state, muscle, geometry);
             }
             return;
         }
-        let queue = std::sync::Mutex::new(out.iter_mut().enumerate());
+        let queue = std::sync::Mutex::new(out.iter_mut().enumerate().filter(|(m, _)| due(*m)));
         let work = || loop {
             let next = queue.lock().map(|mut q| q.next()).unwrap_or(None);
             let Some((muscle, geometry)) = next else { break };
