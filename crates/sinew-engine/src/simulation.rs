@@ -522,7 +522,8 @@ impl Simulation {
             })
             .collect();
         // Threads pay for their start-up (tens of µs per tick) only when every path is due
-        // (measured: spawning for the ~17 due of a vigorous tick made it 3x slower).
+        // (spawning for the ~17 paths due in a tick of `sinew bench` gave 774 instead of 2,771
+        // steps/s, measured with other builds running on the 2 cores).
         let threads = if due.iter().all(|&d| d) { self.options.path_threads } else { 1 };
         self.paths.evaluate_geometry_where(&self.kinematics, &mut self.results, threads, |m| due[m]);
         let mut arms = vec![0.0; self.q.len()];

@@ -17,6 +17,15 @@ pub enum TargetMotion {
         /// Free-coordinate values at each keyframe (rad), every coordinate filled in.
         poses: Vec<Vec<f64>>,
     },
+    /// Poses at sample times (from IK of a tracked recording), linear between them.
+    Sampled {
+        /// Sample times (s), increasing.
+        times: Vec<f64>,
+        /// Free coordinates at each (rad).
+        poses: Vec<Vec<f64>>,
+        /// Frames the IK could not use (too few joints), left out.
+        skipped: usize,
+    },
     /// A recorded motion, linear between its samples (OpenSim's own reading of a `.mot`).
     Recorded {
         /// The motion, per model coordinate.
@@ -39,6 +48,7 @@ impl TargetMotion {
     pub fn new(loaded: &LoadedScenario, model: &Model, free_names: &[String], defaults: &[f64]) -> Result<TargetMotion, LabError> {
         match &loaded.scenario.motion {
             Motion::Scripted { keyframes } | Motion::Reach { keyframes, .. } => scripted(loaded, keyframes, free_names, defaults),
+            Motion::Kinect { file, body_id } => kinect(loaded, model, file, *body_id),
             Motion::Mot { file, renames } => {
                 let path = loaded.resolve(file);
                 let storage = Storage::read(&path).map_err(|e| LabError::Input(e.to_string()))?;
@@ -65,11 +75,44 @@ impl TargetMotion {
                 let s = ease((t - times[k]) / (times[k + 1] - times[k]));
                 poses[k].iter().zip(&poses[k + 1]).map(|(a, b)| a + (b - a) * s).collect()
             }
+            TargetMotion::Sampled { times, poses, .. } => {
+                let k = times.partition_point(|&x| x <= t);
+                if k == 0 {
+                    return poses[0].clone();
+                }
+                if k >= times.len() {
+                    return poses[times.len() - 1].clone();
+                }
+                let s = (t - times[k - 1]) / (times[k] - times[k - 1]);
+                poses[k - 1].iter().zip(&poses[k]).map(|(a, b)| a + (b - a) * s).collect()
+            }
             TargetMotion::Recorded { motion, free, defaults } => {
                 free.iter().zip(defaults).map(|(&c, &d)| motion.value_at(c, t).unwrap_or(d)).collect()
             }
         }
     }
+}
+
+/// IK of every frame of a Kinect recording; times from the first frame's.
+fn kinect(loaded: &LoadedScenario, model: &Model, file: &str, body_id: Option<i64>) -> Result<TargetMotion, LabError> {
+    let recording = sinew_input::KinectRecording::read(loaded.resolve(file), body_id).map_err(|e| LabError::Input(e.to_string()))?;
+    let markers = sinew_ik::KinectArmMarkers::mobl_arms(model).ok_or_else(|| LabError::Model("the Kinect joint mapping needs MoBL-ARMS's bodies".into()))?;
+    let mut solver = sinew_ik::IkSolver::new(model, markers).map_err(|e| LabError::Model(e.to_string()))?;
+    let (mut times, mut poses, mut skipped) = (Vec::new(), Vec::new(), 0);
+    let start = recording.frames.first().map_or(0.0, |f| f.time);
+    for frame in &recording.frames {
+        match solver.solve(frame) {
+            Ok(solution) if times.last().is_none_or(|&t| frame.time - start > t) => {
+                times.push(frame.time - start);
+                poses.push(solution.free);
+            }
+            _ => skipped += 1,
+        }
+    }
+    if times.is_empty() {
+        return Err(LabError::Input(format!("{file}: no frame of the recording could be fitted")));
+    }
+    Ok(TargetMotion::Sampled { times, poses, skipped })
 }
 
 fn scripted(loaded: &LoadedScenario, keyframes: &[Keyframe], free_names: &[String], defaults: &[f64]) -> Result<TargetMotion, LabError> {

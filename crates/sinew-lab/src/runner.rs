@@ -86,6 +86,11 @@ pub fn run(loaded: &LoadedScenario, model: &Model, out: &Path, mut options: RunO
     let free = sim.coordinate_names().to_vec();
     let defaults = sim.coordinates().to_vec();
     let motion = TargetMotion::new(loaded, model, &free, &defaults)?;
+    if let TargetMotion::Sampled { skipped, .. } = &motion {
+        if *skipped > 0 {
+            warnings.push(format!("{skipped} tracked frames could not be fitted by IK (too few joints) and were left out"));
+        }
+    }
     let hand = sim.body_index("hand").map_err(|_| LabError::Model(format!("model `{}` has no body named `hand`", s.model)))?;
     let hand_local = hand_point(model, hand);
     let heading = UnitQuaternion::from_axis_angle(&Vector3::y_axis(), s.person.heading_deg.to_radians());

@@ -169,6 +169,15 @@ pub enum Motion {
         /// The posture keyframes.
         keyframes: Vec<Keyframe>,
     },
+    /// An Azure Kinect body-tracking recording (the `offline_processor` JSON), turned into
+    /// poses frame by frame by inverse kinematics ([`sinew_ik`]), linear between frames.
+    Kinect {
+        /// The file.
+        file: String,
+        /// The body to follow (`None`: the first one seen).
+        #[serde(default)]
+        body_id: Option<i64>,
+    },
     /// An OpenSim `.mot` file (path relative to the scenario file), columns matched by name.
     Mot {
         /// The file.
@@ -520,7 +529,7 @@ fn validate(loaded: &LoadedScenario) -> Result<(), ScenarioError> {
                 }
             }
         }
-        Motion::Mot { file, .. } => {
+        Motion::Mot { file, .. } | Motion::Kinect { file, .. } => {
             if !loaded.resolve(file).exists() {
                 return Err(loaded.invalid("motion.file", format!("`{file}` does not exist")));
             }

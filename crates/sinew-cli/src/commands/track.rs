@@ -13,7 +13,9 @@ pub struct Args {
     /// Model: an embedded name, a sinew .json or an OpenSim .osim file.
     #[arg(long, default_value = "mobl_arms")]
     model: String,
-    /// The motion: an OpenSim `.mot`/`.sto` of coordinates (columns matched by name).
+    /// The motion: an OpenSim `.mot`/`.sto` of coordinates (columns matched by name), or an
+    /// Azure Kinect body-tracking recording (`.json`, the offline_processor's format: IK per
+    /// frame).
     #[arg(long)]
     motion: PathBuf,
     /// Map a column of the file onto a model coordinate: `--rename from=to` (repeatable).
@@ -43,10 +45,18 @@ fn parse_gains(text: &str) -> Result<Gains, String> {
 /// Runs the command; its last stdout line is one JSON object.
 pub fn run(args: Args) -> anyhow::Result<()> {
     let model = super::load_model(&args.model)?;
-    let storage = Storage::read(&args.motion).with_context(|| format!("reading {}", args.motion.display()))?;
-    let duration = storage.times.last().copied().unwrap_or(0.0);
-    anyhow::ensure!(duration > 0.0, "{}: the motion has no duration", args.motion.display());
     let motion_file = std::fs::canonicalize(&args.motion).with_context(|| format!("{}", args.motion.display()))?;
+    let kinect = args.motion.extension().is_some_and(|e| e.eq_ignore_ascii_case("json"));
+    let (duration, frames, motion) = if kinect {
+        let recording = sinew_input::KinectRecording::read(&args.motion, None)?;
+        let (first, last) = (recording.frames.first().map_or(0.0, |f| f.time), recording.frames.last().map_or(0.0, |f| f.time));
+        (last - first, recording.frames.len(), Motion::Kinect { file: motion_file.display().to_string(), body_id: None })
+    } else {
+        let storage = Storage::read(&args.motion).with_context(|| format!("reading {}", args.motion.display()))?;
+        let duration = storage.times.last().copied().unwrap_or(0.0);
+        (duration, storage.times.len(), Motion::Mot { file: motion_file.display().to_string(), renames: args.rename.clone() })
+    };
+    anyhow::ensure!(duration > 0.0, "{}: the motion has no duration", args.motion.display());
     let scenario = Scenario {
         name: "track".into(),
         description: format!("Tracking {}", args.motion.display()),
@@ -55,7 +65,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         dt: 0.001,
         controller: args.gains.unwrap_or(Gains { kp: 50.0, ki: 0.01, kd: 100.0 / 30.0 }),
         person: Person::default(),
-        motion: Motion::Mot { file: motion_file.display().to_string(), renames: args.rename.clone() },
+        motion,
         objects: vec![],
         grasps: vec![],
         sensors: Sensors::default(),
@@ -79,7 +89,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if let Some(reason) = &outcome.stopped_because {
         eprintln!("stopped at t = {:.3} s: {reason}", outcome.simulated);
     }
-    println!("{}", json!({ "rms_deg": rms, "frames": storage.times.len(), "warnings": outcome.warnings.len() }));
+    println!("{}", json!({ "rms_deg": rms, "frames": frames, "warnings": outcome.warnings.len() }));
     anyhow::ensure!(outcome.complete, "the run did not finish");
     Ok(())
 }

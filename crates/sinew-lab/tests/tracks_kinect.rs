@@ -1,0 +1,77 @@
+//! A Kinect recording drives the arm: frames synthesised from MoBL-ARMS's own kinematics (the
+//! joints where `sinew_ik::KinectArmMarkers` puts them, in the depth camera's frame and
+//! millimetres, written as the offline_processor's JSON) go through IK to target poses and the
+//! muscles follow them.
+
+use nalgebra::{Isometry3, Matrix3, Point3, Rotation3, Translation3, UnitQuaternion, Vector3};
+use serde_json::json;
+use sinew_ik::KinectArmMarkers;
+use sinew_lab::motion::TargetMotion;
+use sinew_lab::{parse, run, RunOptions};
+use sinew_model::{embedded, Skeleton};
+
+/// The person 2 m in front of the camera, facing it: thorax x (forward) to camera −z, y (up) to
+/// camera −y (the camera's y points down), z (right) to camera −x.
+fn camera_from_thorax() -> Isometry3<f64> {
+    let rotation = Rotation3::from_matrix_unchecked(Matrix3::new(0.0, 0.0, -1.0, 0.0, -1.0, 0.0, -1.0, 0.0, 0.0));
+    Isometry3::from_parts(Translation3::new(0.1, -0.2, 2.0), UnitQuaternion::from_rotation_matrix(&rotation))
+}
+
+fn true_pose(t: f64) -> [f64; 7] {
+    let s = (t / 3.0).clamp(0.0, 1.0);
+    let ease = s * s * (3.0 - 2.0 * s);
+    [90f64.to_radians(), 35f64.to_radians(), 0.0, (20.0 + 80.0 * ease).to_radians(), 0.0, 0.0, 0.0]
+}
+
+#[test]
+fn a_kinect_recording_is_tracked_through_ik() {
+    let model = embedded::default_model();
+    let skeleton = Skeleton::new(&model).unwrap();
+    let markers = KinectArmMarkers::mobl_arms(&model).unwrap();
+    let camera = camera_from_thorax();
+    let mut frames = Vec::new();
+    for k in 0..=105 {
+        let t = k as f64 / 30.0;
+        let poses = skeleton.body_poses(&skeleton.complete(&true_pose(t)));
+        let mut joints = vec![json!([0.0, 0.0, 0.0]); 32];
+        for marker in markers.trunk.iter().chain(&markers.arm) {
+            let thorax = marker.body.map_or(Point3::from(marker.location), |b| poses[b] * Point3::from(marker.location));
+            let p = camera * thorax;
+            joints[marker.joint] = json!([p.x * 1000.0, p.y * 1000.0, p.z * 1000.0]);
+        }
+        let orientations = vec![json!([1.0, 0.0, 0.0, 0.0]); 32];
+        frames.push(json!({"timestamp_usec": (t * 1e6).round() as i64, "frame_id": k, "num_bodies": 1,
+            "bodies": [{"body_id": 1, "joint_positions": joints, "joint_orientations": orientations}]}));
+    }
+    let dir = std::env::temp_dir().join(format!("sinew-kinect-track-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let file = dir.join("recording.json");
+    std::fs::write(&file, json!({"joint_names": sinew_input::KINECT_JOINTS, "frames": frames}).to_string()).unwrap();
+    let scenario = format!(
+        r#"(name: "kinect", duration: 3.5, controller: (kp: 50.0, ki: 0.01, kd: 3.333), motion: Kinect(file: "{}"))"#,
+        file.display()
+    );
+    let loaded = parse(&scenario, "kinect.ron", dir.clone()).expect("parses");
+    // The IK's poses against the truth (no noise: the fit is exact up to its tolerance).
+    let sim = sinew_engine::Simulation::new(&model, sinew_engine::SimulationOptions::default()).unwrap();
+    let motion = TargetMotion::new(&loaded, &model, sim.coordinate_names(), sim.coordinates()).expect("IK of every frame");
+    let mut worst = 0.0f64;
+    for k in 0..=100 {
+        let t = k as f64 * 0.035;
+        let (ik, truth) = (motion.at(t), true_pose(t));
+        for j in [1, 3] {
+            worst = worst.max((ik[j] - truth[j]).abs().to_degrees());
+        }
+    }
+    println!("IK of the synthesised recording: worst shoulder_elv/elbow error {worst:.3} deg");
+    // Noise-free frames; linear interpolation between 30 Hz frames of an eased ramp adds < 0.1°.
+    assert!(worst < 0.5, "IK off by {worst} deg");
+    let outcome = run(&loaded, &model, &dir.join("out"), RunOptions::default()).expect("runs");
+    assert!(outcome.complete, "{:?}", outcome.stopped_because);
+    let report: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("out/report.json")).unwrap()).unwrap();
+    for entry in report["rms_deg"].as_array().unwrap() {
+        println!("tracking RMS {}: {:.2} deg", entry[0], entry[1].as_f64().unwrap());
+        assert!(entry[1].as_f64().unwrap() < 5.0, "{entry}");
+    }
+}
