@@ -8,7 +8,14 @@
 //! joint whose position is missing or not finite is `None` in its frame, so the IK can leave it
 //! out rather than pull towards zero. Structural problems (not JSON, joint names that are not
 //! the 32 of k4abt, a body whose joint list has the wrong length) are errors naming the frame.
+//!
+//! One element of `frames` is also what the live stream carries ([`crate::stream`]), read by
+//! [`KinectFrame::from_json`]. A body may carry `confidence_level`: 32 entries, each the
+//! k4abt level as a number (0 NONE, 1 LOW, 2 MEDIUM, 3 HIGH) or its name (`"NONE"`, ...,
+//! case-insensitive, `K4ABT_JOINT_CONFIDENCE_` prefix allowed); a joint at NONE is `None`
+//! (left out like a missing joint). The offline_processor files carry no such field.
 
+use crate::json::{finite, optional_int, optional_list, FieldError};
 use nalgebra::{Quaternion, UnitQuaternion, Vector3};
 use serde_json::Value;
 use std::path::Path;
@@ -129,67 +136,148 @@ impl KinectRecording {
         let frames = root.get("frames").and_then(Value::as_array).ok_or_else(|| format("frames".into(), "missing or not a list".into()))?;
         let mut followed = body_id;
         let mut recording = KinectRecording { body_id: body_id.unwrap_or(-1), frames: Vec::new(), dropped_frames: 0, invalid_joints: 0 };
-        for (k, frame) in frames.iter().enumerate() {
-            let place = |what: &str| format!("frames[{k}]{what}");
-            let time = frame
-                .get("timestamp_usec")
-                .and_then(Value::as_f64)
-                .filter(|t| t.is_finite())
-                .ok_or_else(|| format(place(".timestamp_usec"), "missing or not a number".into()))?
-                * 1e-6;
-            let frame_id = frame.get("frame_id").and_then(Value::as_i64).unwrap_or(k as i64);
-            let bodies = frame.get("bodies").and_then(Value::as_array).map(Vec::as_slice).unwrap_or(&[]);
-            let body = bodies.iter().enumerate().find(|(_, b)| {
-                let id = b.get("body_id").and_then(Value::as_i64);
-                followed.is_none() || id == followed
-            });
-            let Some((b, body)) = body else {
+        for (k, value) in frames.iter().enumerate() {
+            let frame = KinectFrame::from_json(value, followed, k as i64)
+                .map_err(|e| format(format!("frames[{k}].{}", e.place), e.message))?;
+            let Some(body) = frame.body else {
                 recording.dropped_frames += 1;
                 continue;
             };
             if followed.is_none() {
-                followed = body.get("body_id").and_then(Value::as_i64).or(Some(0));
-                recording.body_id = followed.unwrap_or(0);
+                followed = Some(body.body_id);
+                recording.body_id = body.body_id;
             }
-            if let Some(&last) = recording.frames.last().map(|f: &SkeletonFrame| &f.time) {
-                if time <= last {
-                    return Err(format(place(".timestamp_usec"), format!("time {time} s does not increase (previous {last} s)")));
+            if let Some(last) = recording.frames.last().map(|f| f.time) {
+                if frame.time <= last {
+                    return Err(format(
+                        format!("frames[{k}].timestamp_usec"),
+                        format!("time {} s does not increase (previous {last} s)", frame.time),
+                    ));
                 }
             }
-            let positions = body
-                .get("joint_positions")
-                .and_then(Value::as_array)
-                .ok_or_else(|| format(place(&format!(".bodies[{b}].joint_positions")), "missing or not a list".into()))?;
-            if positions.len() != 32 {
-                return Err(format(place(&format!(".bodies[{b}].joint_positions")), format!("{} joints, expected 32", positions.len())));
-            }
-            let mut joints = [None; 32];
-            for (j, p) in positions.iter().enumerate() {
-                let xyz: Option<Vec<f64>> = p.as_array().map(|a| a.iter().filter_map(Value::as_f64).collect());
-                match xyz {
-                    Some(v) if v.len() == 3 && v.iter().all(|x| x.is_finite()) => {
-                        joints[j] = Some(Vector3::new(v[0], v[1], v[2]) * 1e-3);
-                    }
-                    _ => recording.invalid_joints += 1,
-                }
-            }
-            let mut orientations = [None; 32];
-            if let Some(list) = body.get("joint_orientations").and_then(Value::as_array) {
-                for (j, o) in list.iter().take(32).enumerate() {
-                    let wxyz: Option<Vec<f64>> = o.as_array().map(|a| a.iter().filter_map(Value::as_f64).collect());
-                    if let Some(v) = wxyz.filter(|v| v.len() == 4 && v.iter().all(|x| x.is_finite())) {
-                        let q = Quaternion::new(v[0], v[1], v[2], v[3]);
-                        if (q.norm() - 1.0).abs() < 1e-3 {
-                            orientations[j] = Some(UnitQuaternion::from_quaternion(q));
-                        }
-                    }
-                }
-            }
-            recording.frames.push(SkeletonFrame { time, frame_id, joints, orientations });
+            recording.invalid_joints += body.invalid_joints;
+            recording.frames.push(body.skeleton);
         }
         if recording.frames.is_empty() {
             return Err(format("frames".into(), format!("no frame tracks body {}", body_id.map_or("(any)".into(), |b| b.to_string()))));
         }
         Ok(recording)
     }
+}
+
+/// A k4abt joint confidence level.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+pub enum JointConfidence {
+    /// The joint is out of range (too far from the camera): no position.
+    None,
+    /// Predicted, not observed (occluded).
+    Low,
+    /// Observed: the highest level the SDK currently gives.
+    Medium,
+    /// Reserved by the SDK for future use.
+    High,
+}
+
+impl JointConfidence {
+    /// The level from its number (0-3) or name, case-insensitive, with or without the
+    /// `K4ABT_JOINT_CONFIDENCE_` prefix.
+    pub fn from_json(value: &Value) -> Option<JointConfidence> {
+        let levels = [JointConfidence::None, JointConfidence::Low, JointConfidence::Medium, JointConfidence::High];
+        if let Some(n) = value.as_u64() {
+            return levels.get(usize::try_from(n).ok()?).copied();
+        }
+        let name = value.as_str()?.trim().to_ascii_uppercase();
+        let name = name.strip_prefix("K4ABT_JOINT_CONFIDENCE_").unwrap_or(&name);
+        ["NONE", "LOW", "MEDIUM", "HIGH"].iter().position(|l| *l == name).map(|i| levels[i])
+    }
+}
+
+/// One tracked body of a frame.
+#[derive(Clone, Debug, PartialEq)]
+pub struct KinectBody {
+    /// The SDK's body id (0 when the object gives none).
+    pub body_id: i64,
+    /// Its joints (m, depth-camera frame).
+    pub skeleton: SkeletonFrame,
+    /// Each joint's confidence level, where the object gives one.
+    pub confidence: [Option<JointConfidence>; 32],
+    /// Joints left out: missing, not finite, or at confidence NONE.
+    pub invalid_joints: usize,
+}
+
+/// One frame: an element of the offline_processor's `frames`, or a stream datagram's body.
+#[derive(Clone, Debug, PartialEq)]
+pub struct KinectFrame {
+    /// Device time (s), from `timestamp_usec`.
+    pub time: f64,
+    /// The SDK's frame number, when given.
+    pub frame_id: Option<i64>,
+    /// The body followed, when the frame has it.
+    pub body: Option<KinectBody>,
+}
+
+impl KinectFrame {
+    /// Reads one frame object, keeping the body `follow` (or the first one when `None`); the
+    /// skeleton's `frame_id` is `default_id` when the object gives none. Errors name the field
+    /// (`timestamp_usec`, `bodies[0].joint_positions`, ...).
+    pub fn from_json(value: &Value, follow: Option<i64>, default_id: i64) -> Result<KinectFrame, FieldError> {
+        let time = finite(value, "timestamp_usec")? * 1e-6;
+        let frame_id = optional_int(value, "frame_id")?;
+        let bodies = optional_list(value, "bodies")?.unwrap_or(&[]);
+        let id_of = |b: &Value| b.get("body_id").and_then(Value::as_i64).unwrap_or(0);
+        let chosen = bodies.iter().enumerate().find(|(_, b)| follow.is_none_or(|f| id_of(b) == f));
+        let body = match chosen {
+            None => None,
+            Some((b, body)) => {
+                let place = format!("bodies[{b}]");
+                let skeleton_id = frame_id.unwrap_or(default_id);
+                Some(read_body(body, id_of(body), time, skeleton_id).map_err(|e| FieldError::new(format!("{place}.{}", e.place), e.message))?)
+            }
+        };
+        Ok(KinectFrame { time, frame_id, body })
+    }
+}
+
+/// One body object: positions (mm → m), orientations and confidence levels.
+fn read_body(body: &Value, body_id: i64, time: f64, frame_id: i64) -> Result<KinectBody, FieldError> {
+    let positions = optional_list(body, "joint_positions")?.ok_or_else(|| FieldError::new("joint_positions", "missing or not a list"))?;
+    if positions.len() != 32 {
+        return Err(FieldError::new("joint_positions", format!("{} joints, expected 32", positions.len())));
+    }
+    let mut confidence = [None; 32];
+    if let Some(levels) = optional_list(body, "confidence_level")? {
+        if levels.len() != 32 {
+            return Err(FieldError::new("confidence_level", format!("{} levels, expected 32", levels.len())));
+        }
+        for (j, level) in levels.iter().enumerate() {
+            let parsed = JointConfidence::from_json(level);
+            confidence[j] = Some(parsed.ok_or_else(|| {
+                FieldError::new(format!("confidence_level[{j}]"), format!("not a k4abt confidence level (0-3, NONE..HIGH): {level}"))
+            })?);
+        }
+    }
+    let mut joints = [None; 32];
+    let mut invalid_joints = 0;
+    for (j, p) in positions.iter().enumerate() {
+        // As in the offline files, a joint that is not three finite numbers is missing.
+        let xyz: Option<Vec<f64>> = p.as_array().map(|a| a.iter().filter_map(Value::as_f64).collect());
+        let xyz = xyz.filter(|v| v.len() == 3 && v.iter().all(|x| x.is_finite()));
+        match xyz {
+            Some(v) if confidence[j] != Some(JointConfidence::None) => joints[j] = Some(Vector3::new(v[0], v[1], v[2]) * 1e-3),
+            _ => invalid_joints += 1,
+        }
+    }
+    let mut orientations = [None; 32];
+    if let Some(list) = body.get("joint_orientations").and_then(Value::as_array) {
+        for (j, o) in list.iter().take(32).enumerate() {
+            let wxyz: Option<Vec<f64>> = o.as_array().map(|a| a.iter().filter_map(Value::as_f64).collect());
+            if let Some(v) = wxyz.filter(|v| v.len() == 4 && v.iter().all(|x| x.is_finite())) {
+                let q = Quaternion::new(v[0], v[1], v[2], v[3]);
+                if (q.norm() - 1.0).abs() < 1e-3 {
+                    orientations[j] = Some(UnitQuaternion::from_quaternion(q));
+                }
+            }
+        }
+    }
+    Ok(KinectBody { body_id, skeleton: SkeletonFrame { time, frame_id, joints, orientations }, confidence, invalid_joints })
 }

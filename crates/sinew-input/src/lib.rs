@@ -1,11 +1,19 @@
 //! Motion input for sinew: OpenSim's storage files (`.mot`, `.sto`), read as OpenSim and other
 //! tools write them and written as OpenSim reads them; Azure Kinect body-tracking recordings in
-//! the JSON of the Body Tracking SDK's `offline_processor` sample.
+//! the JSON of the Body Tracking SDK's `offline_processor` sample; MediaPipe Pose/Hands and
+//! Leap Motion hand frames in JSON lines; and a live UDP stream of all of these plus model
+//! coordinates and force-sensor readings.
 
 #![warn(missing_docs)]
 
+pub mod json;
 pub mod kinect;
+pub mod landmark;
+pub mod mediapipe;
 pub mod storage;
 
-pub use kinect::{KinectError, KinectRecording, SkeletonFrame, KINECT_JOINTS};
+pub use json::{FieldError, LinesError};
+pub use kinect::{JointConfidence, KinectBody, KinectError, KinectFrame, KinectRecording, SkeletonFrame, KINECT_JOINTS};
+pub use landmark::Landmark;
+pub use mediapipe::{MediaPipeFrame, MediaPipeRecording, MIN_VISIBILITY, POSE_TO_KINECT};
 pub use storage::{CoordinateMotion, Storage, StorageError};
