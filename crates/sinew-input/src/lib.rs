@@ -9,11 +9,13 @@
 pub mod json;
 pub mod kinect;
 pub mod landmark;
+pub mod leap;
 pub mod mediapipe;
 pub mod storage;
 
 pub use json::{FieldError, LinesError};
 pub use kinect::{JointConfidence, KinectBody, KinectError, KinectFrame, KinectRecording, SkeletonFrame, KINECT_JOINTS};
 pub use landmark::Landmark;
+pub use leap::{LeapFrame, LeapHand, LeapOptions, LeapRecording, Side, LEAP_JOINTS};
 pub use mediapipe::{MediaPipeFrame, MediaPipeRecording, MIN_VISIBILITY, POSE_TO_KINECT};
 pub use storage::{CoordinateMotion, Storage, StorageError};
