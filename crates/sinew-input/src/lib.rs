@@ -12,6 +12,7 @@ pub mod landmark;
 pub mod leap;
 pub mod mediapipe;
 pub mod storage;
+pub mod stream;
 
 pub use json::{FieldError, LinesError};
 pub use kinect::{JointConfidence, KinectBody, KinectError, KinectFrame, KinectRecording, SkeletonFrame, KINECT_JOINTS};
@@ -19,3 +20,4 @@ pub use landmark::Landmark;
 pub use leap::{LeapFrame, LeapHand, LeapOptions, LeapRecording, Side, LEAP_JOINTS};
 pub use mediapipe::{MediaPipeFrame, MediaPipeRecording, MIN_VISIBILITY, POSE_TO_KINECT};
 pub use storage::{CoordinateMotion, Storage, StorageError};
+pub use stream::{send_json, StreamData, StreamError, StreamFrame, StreamKind, UdpSource, MAX_DATAGRAM};
