@@ -1,4 +1,5 @@
-//! One datagram's JSON object → what it carries, by its `"type"` field.
+//! One datagram's JSON object → what it carries, by its `"type"` field. (The camera frames
+//! are boxed: they are kilobytes, the other kinds a few words.)
 
 use super::StreamKind;
 use crate::json::{finite, kind, optional_int, FieldError};
@@ -10,9 +11,9 @@ use std::collections::BTreeMap;
 #[derive(Clone, Debug, PartialEq)]
 pub enum StreamData {
     /// One Azure Kinect frame (the body followed, if in view).
-    Kinect(KinectFrame),
+    Kinect(Box<KinectFrame>),
     /// One MediaPipe Pose/Hands frame.
-    MediaPipe(MediaPipeFrame),
+    MediaPipe(Box<MediaPipeFrame>),
     /// One Leap Motion frame.
     Leap(LeapFrame),
     /// Model coordinates by name (rad or m, as the model defines them).
@@ -81,9 +82,9 @@ pub(crate) fn read(kind: StreamKind, value: &Value, follow: Option<i64>, leap: &
     Ok(match kind {
         StreamKind::Kinect => {
             let frame_id = optional_int(value, "frame_id")?.ok_or_else(|| FieldError::new("frame_id", "missing"))?;
-            StreamData::Kinect(KinectFrame::from_json(value, follow, frame_id)?)
+            StreamData::Kinect(Box::new(KinectFrame::from_json(value, follow, frame_id)?))
         }
-        StreamKind::MediaPipe => StreamData::MediaPipe(MediaPipeFrame::from_json(value)?),
+        StreamKind::MediaPipe => StreamData::MediaPipe(Box::new(MediaPipeFrame::from_json(value)?)),
         StreamKind::Leap => StreamData::Leap(LeapFrame::from_json(value, leap)?),
         StreamKind::Coordinates => StreamData::Coordinates { time: finite(value, "time")?, values: named_numbers(value, "values")? },
         StreamKind::Forces => StreamData::Forces { time: finite(value, "time")?, sensors: named_numbers(value, "sensors")? },
