@@ -28,6 +28,8 @@ enum Command {
     Run(commands::run::Args),
     /// Follow a recorded motion (.mot) with the muscles; last line: JSON RMS error per coordinate.
     Track(commands::track::Args),
+    /// The live mode: UDP input streams in, 1 kHz real-time simulation, muscle states out over UDP.
+    Serve(commands::serve::Args),
     /// The article's experiments (`step-response`: the elbow tracking table and plots).
     Experiment(commands::experiment::Args),
     /// Steps per second of the muscle-driven simulation (one JSON line, like MuJoCo's baseline).
@@ -45,6 +47,7 @@ fn main() -> ExitCode {
         Command::Run(args) => commands::run::run(args),
         Command::Experiment(args) => commands::experiment::run(args),
         Command::Track(args) => commands::track::run(args),
+        Command::Serve(args) => commands::serve::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -6,6 +6,7 @@
 #![warn(missing_docs)]
 
 pub mod experiment;
+pub mod live;
 pub mod motion;
 pub mod reach;
 pub mod record;

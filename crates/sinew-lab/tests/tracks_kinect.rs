@@ -3,19 +3,12 @@
 //! millimetres, written as the offline_processor's JSON) go through IK to target poses and the
 //! muscles follow them.
 
-use nalgebra::{Isometry3, Matrix3, Point3, Rotation3, Translation3, UnitQuaternion, Vector3};
+mod common;
+
 use serde_json::json;
-use sinew_ik::KinectArmMarkers;
 use sinew_lab::motion::TargetMotion;
 use sinew_lab::{parse, run, RunOptions};
-use sinew_model::{embedded, Skeleton};
-
-/// The person 2 m in front of the camera, facing it: thorax x (forward) to camera −z, y (up) to
-/// camera −y (the camera's y points down), z (right) to camera −x.
-fn camera_from_thorax() -> Isometry3<f64> {
-    let rotation = Rotation3::from_matrix_unchecked(Matrix3::new(0.0, 0.0, -1.0, 0.0, -1.0, 0.0, -1.0, 0.0, 0.0));
-    Isometry3::from_parts(Translation3::new(0.1, -0.2, 2.0), UnitQuaternion::from_rotation_matrix(&rotation))
-}
+use sinew_model::embedded;
 
 fn true_pose(t: f64) -> [f64; 7] {
     let s = (t / 3.0).clamp(0.0, 1.0);
@@ -26,23 +19,7 @@ fn true_pose(t: f64) -> [f64; 7] {
 #[test]
 fn a_kinect_recording_is_tracked_through_ik() {
     let model = embedded::default_model();
-    let skeleton = Skeleton::new(&model).unwrap();
-    let markers = KinectArmMarkers::mobl_arms(&model).unwrap();
-    let camera = camera_from_thorax();
-    let mut frames = Vec::new();
-    for k in 0..=105 {
-        let t = k as f64 / 30.0;
-        let poses = skeleton.body_poses(&skeleton.complete(&true_pose(t)));
-        let mut joints = vec![json!([0.0, 0.0, 0.0]); 32];
-        for marker in markers.trunk.iter().chain(&markers.arm) {
-            let thorax = marker.body.map_or(Point3::from(marker.location), |b| poses[b] * Point3::from(marker.location));
-            let p = camera * thorax;
-            joints[marker.joint] = json!([p.x * 1000.0, p.y * 1000.0, p.z * 1000.0]);
-        }
-        let orientations = vec![json!([1.0, 0.0, 0.0, 0.0]); 32];
-        frames.push(json!({"timestamp_usec": (t * 1e6).round() as i64, "frame_id": k, "num_bodies": 1,
-            "bodies": [{"body_id": 1, "joint_positions": joints, "joint_orientations": orientations}]}));
-    }
+    let frames: Vec<_> = (0..=105).map(|k| common::kinect_frame(&model, &true_pose(k as f64 / 30.0), k as f64 / 30.0, k)).collect();
     let dir = std::env::temp_dir().join(format!("sinew-kinect-track-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();

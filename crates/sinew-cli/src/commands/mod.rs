@@ -7,6 +7,7 @@ pub mod import;
 pub mod moment_arms;
 pub mod poses;
 pub mod run;
+pub mod serve;
 pub mod summary;
 pub mod track;
 

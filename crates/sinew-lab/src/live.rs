@@ -1,0 +1,272 @@
+//! The article's live mode: input streams on UDP in, the simulation at 1 kHz in real time,
+//! muscle excitations, activations, forces and the pose out as UDP JSON datagrams.
+//!
+//! Inputs (the formats of `sinew_input::stream`): `kinect` and `mediapipe` frames go through IK
+//! to a target pose; `coordinates` set target values of named free coordinates; `forces` with
+//! `fx`, `fy`, `fz` (N, world axes) act on the hand. Whatever is wrong with an input — a garbage
+//! or oversized datagram, a frame the IK cannot fit, a coordinate out of its range — is counted
+//! and the simulation runs on the last good targets; nothing is lost silently.
+//!
+//! Outputs, one JSON object per datagram to `send_to`:
+//! `{"type": "sinew", "time": s, "frame_id": last input frame used or null, "coordinates":
+//! {name: rad}, "excitations": [...], "activations": [...], "forces": [N, ...]}` (muscles in model
+//! order), at `send_rate` and, in addition, right after the first tick that used a new input
+//! frame. The latency reported is from a frame's arrival (the socket is polled every 0.1 ms
+//! between ticks) to that first output.
+
+use crate::record::Recording;
+use crate::scenario::Gains;
+use crate::LabError;
+use nalgebra::Vector3;
+use serde::Deserialize;
+use serde_json::json;
+use sinew_control::{Controller, LengthPid, PidGains};
+use sinew_engine::{ExternalLoad, Simulation, SimulationOptions};
+use sinew_input::{StreamData, UdpSource};
+use sinew_model::Model;
+use sinew_path::PathGeometry;
+use std::net::UdpSocket;
+use std::path::Path;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::{Duration, Instant};
+
+/// `sinew serve`'s configuration (RON).
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ServeConfig {
+    /// Address to listen on for input datagrams.
+    pub listen: String,
+    /// Address to send outputs to.
+    pub send_to: String,
+    /// Output rate (Hz).
+    #[serde(default = "default_rate")]
+    pub send_rate: f64,
+    /// Stop after this many seconds (`None`: until Ctrl-C).
+    #[serde(default)]
+    pub duration: Option<f64>,
+    /// Length PID gains (default: the article's, Kd read per 30 Hz frame).
+    #[serde(default = "default_gains")]
+    pub controller: Gains,
+    /// The Kinect body to follow (`None`: the first seen).
+    #[serde(default)]
+    pub body_id: Option<i64>,
+}
+
+fn default_rate() -> f64 {
+    100.0
+}
+fn default_gains() -> Gains {
+    Gains { kp: 50.0, ki: 0.01, kd: 100.0 / 30.0 }
+}
+
+/// What a live session did.
+#[derive(Clone, Debug, Default)]
+pub struct ServeReport {
+    /// Ticks run.
+    pub ticks: u64,
+    /// Ticks that started later than their 1 ms slot.
+    pub late_ticks: u64,
+    /// Input frames turned into targets.
+    pub frames_used: u64,
+    /// Datagrams accepted, rejected, out of order, and frames that never arrived (frame-id gaps).
+    pub received: u64,
+    /// See `received`.
+    pub rejected: u64,
+    /// See `received`.
+    pub out_of_order: u64,
+    /// See `received`.
+    pub dropped: u64,
+    /// Accepted inputs not used (IK failed, coordinate out of range or unknown), counted.
+    pub unusable: u64,
+    /// Output datagrams sent.
+    pub sent: u64,
+    /// Arrival-to-first-output latencies (s), one per frame used.
+    pub latencies: Vec<f64>,
+    /// The first warnings, for the log.
+    pub warnings: Vec<String>,
+    /// Why it stopped, if not at the end of its duration or by Ctrl-C.
+    pub error: Option<String>,
+}
+
+impl ServeReport {
+    /// The `q`-quantile of the latencies (s).
+    pub fn latency_quantile(&self, q: f64) -> Option<f64> {
+        let mut sorted = self.latencies.clone();
+        sorted.sort_by(f64::total_cmp);
+        (!sorted.is_empty()).then(|| sorted[((sorted.len() - 1) as f64 * q).round() as usize])
+    }
+
+    fn warn(&mut self, message: String) {
+        self.unusable += 1;
+        if self.warnings.len() < 20 {
+            self.warnings.push(message);
+        }
+    }
+}
+
+/// Serves `model` live with `config` until its duration ends or `stop` is set; recordings go to
+/// `out` (flushed on every exit path).
+pub fn serve(model: &Model, config: &ServeConfig, out: &Path, stop: &AtomicBool) -> Result<ServeReport, LabError> {
+    std::fs::create_dir_all(out).map_err(|e| LabError::Output(format!("{}: {e}", out.display())))?;
+    let mut source = UdpSource::bind(config.listen.as_str()).map_err(|e| LabError::Input(e.to_string()))?;
+    source.follow_body(config.body_id);
+    let sink = UdpSocket::bind("0.0.0.0:0").and_then(|s| s.connect(config.send_to.as_str()).map(|_| s)).map_err(|e| LabError::Output(format!("UDP {}: {e}", config.send_to)))?;
+    let mut sim = Simulation::new(model, SimulationOptions::default())?;
+    let n = sim.muscle_names().len();
+    let names = sim.coordinate_names().to_vec();
+    let ranges = sim.coordinate_ranges().to_vec();
+    let mut ik = sinew_ik::KinectArmMarkers::mobl_arms(model).map(|m| sinew_ik::IkSolver::new(model, m)).transpose().map_err(|e| LabError::Model(e.to_string()))?;
+    let paths = sim.paths().clone();
+    let mut state = paths.skeleton().new_state();
+    let mut geometry = PathGeometry::default();
+    let mut target_lengths = |pose: &[f64]| -> Vec<f64> {
+        paths.skeleton().update(pose, &mut state);
+        (0..n)
+            .map(|m| {
+                paths.evaluate_geometry(&state, m, &mut geometry);
+                geometry.length
+            })
+            .collect()
+    };
+    let mut target_pose = sim.coordinates().to_vec();
+    let mut targets = target_lengths(&target_pose);
+    let g = config.controller;
+    let mut pid = LengthPid::new(n, PidGains { kp: g.kp, ki: g.ki, kd: g.kd });
+    let mut excitations = vec![0.0; n];
+    let hand = sim.body_index("hand").ok();
+    let mut hand_force = Vector3::zeros();
+    let mut coordinates = Recording::create(out, "coordinates", [names.clone(), names.iter().map(|c| format!("{c}_target")).collect()].concat(), true)?;
+    let muscle_names = sim.muscle_names().to_vec();
+    let mut muscles = Recording::create(out, "muscles", [muscle_names.iter().map(|m| format!("{m}.activation")).collect::<Vec<_>>(), muscle_names.iter().map(|m| format!("{m}.force")).collect()].concat(), false)?;
+
+    let mut report = ServeReport::default();
+    let dt = sim.options().dt;
+    let send_every = ((1.0 / config.send_rate.max(1e-3)) / dt).round().max(1.0) as u64;
+    let start = Instant::now();
+    let mut last_frame: Option<i64> = None;
+    let mut pending: Option<Instant> = None;
+    let mut frame_counter = 0i64;
+    loop {
+        let tick = report.ticks;
+        if stop.load(Ordering::Relaxed) || config.duration.is_some_and(|d| tick as f64 * dt >= d) {
+            break;
+        }
+        // Wait for this tick's slot, reading inputs as they come.
+        let slot = start + Duration::from_secs_f64(tick as f64 * dt);
+        if Instant::now() > slot + Duration::from_secs_f64(dt) {
+            report.late_ticks += 1;
+        }
+        let mut new_pose = false;
+        loop {
+            for result in source.poll() {
+                let arrival = Instant::now();
+                let frame = match result {
+                    Ok(frame) => frame,
+                    Err(error) => {
+                        if report.warnings.len() < 20 {
+                            report.warnings.push(error.to_string());
+                        }
+                        continue;
+                    }
+                };
+                match frame.data {
+                    StreamData::Kinect(kinect) => {
+                        let (Some(solver), Some(body)) = (ik.as_mut(), kinect.body.as_ref()) else {
+                            report.warn(format!("kinect frame {:?}: no body or no IK for this model", kinect.frame_id));
+                            continue;
+                        };
+                        match solver.solve(&body.skeleton) {
+                            Ok(solution) => {
+                                target_pose = solution.free;
+                                new_pose = true;
+                                last_frame = kinect.frame_id;
+                                pending = pending.or(Some(arrival));
+                            }
+                            Err(error) => report.warn(format!("kinect frame {:?}: {error}", kinect.frame_id)),
+                        }
+                    }
+                    StreamData::MediaPipe(frame) => {
+                        frame_counter += 1;
+                        let Some(solver) = ik.as_mut() else { continue };
+                        match solver.solve(&frame.to_skeleton_frame(frame.frame_id.unwrap_or(frame_counter))) {
+                            Ok(solution) => {
+                                target_pose = solution.free;
+                                new_pose = true;
+                                last_frame = frame.frame_id;
+                                pending = pending.or(Some(arrival));
+                            }
+                            Err(error) => report.warn(format!("mediapipe frame {:?}: {error}", frame.frame_id)),
+                        }
+                    }
+                    StreamData::Coordinates { values, .. } => {
+                        for (name, value) in values {
+                            match names.iter().position(|c| *c == name) {
+                                Some(j) if value >= ranges[j][0] - 1e-9 && value <= ranges[j][1] + 1e-9 => {
+                                    target_pose[j] = value;
+                                    new_pose = true;
+                                    pending = pending.or(Some(arrival));
+                                }
+                                Some(j) => report.warn(format!("coordinate `{name}` = {value} is outside its range [{}, {}]: ignored", ranges[j][0], ranges[j][1])),
+                                None => report.warn(format!("no free coordinate `{name}`: ignored")),
+                            }
+                        }
+                    }
+                    StreamData::Forces { sensors, .. } => {
+                        let get = |k: &str| sensors.get(k).copied();
+                        match (get("fx"), get("fy"), get("fz")) {
+                            (Some(x), Some(y), Some(z)) => hand_force = Vector3::new(x, y, z),
+                            _ => report.warn("forces datagram without fx, fy, fz: ignored".into()),
+                        }
+                    }
+                    StreamData::Leap(_) => report.warn("leap frames do not drive MoBL-ARMS's arm yet: ignored".into()),
+                }
+            }
+            let now = Instant::now();
+            if now >= slot {
+                break;
+            }
+            std::thread::sleep((slot - now).min(Duration::from_micros(100)));
+        }
+        if new_pose {
+            targets = target_lengths(&target_pose);
+            report.frames_used += 1;
+        }
+        pid.excite(sim.muscle_lengths(), &targets, dt, &mut excitations);
+        sim.set_excitations(&excitations)?;
+        if let Some(hand) = hand {
+            let local = Vector3::from(model.bodies[hand].mass_center);
+            sim.set_loads(vec![ExternalLoad::force_at(hand, local, hand_force)])?;
+        }
+        if let Err(error) = sim.step() {
+            report.error = Some(error.to_string());
+            break;
+        }
+        report.ticks += 1;
+        let first_output = pending.is_some() && new_pose;
+        if first_output || report.ticks % send_every == 0 {
+            let coordinates: serde_json::Map<String, serde_json::Value> = names.iter().zip(sim.coordinates()).map(|(c, q)| (c.clone(), json!(q))).collect();
+            let message = json!({"type": "sinew", "time": sim.time(), "frame_id": last_frame, "coordinates": coordinates,
+                "excitations": sim.excitations(), "activations": sim.activations(), "forces": sim.muscle_forces()});
+            if sinew_input::send_json(&sink, &message).is_ok() {
+                report.sent += 1;
+            }
+            if first_output {
+                if let Some(arrival) = pending.take() {
+                    report.latencies.push(arrival.elapsed().as_secs_f64());
+                }
+            }
+        }
+        if report.ticks % 10 == 0 {
+            let row: Vec<f64> = sim.coordinates().iter().chain(&target_pose).map(|x| x.to_degrees()).collect();
+            coordinates.push(sim.time(), row)?;
+            muscles.push(sim.time(), sim.activations().iter().chain(sim.muscle_forces()).copied().collect())?;
+        }
+    }
+    report.received = source.received();
+    report.rejected = source.rejected();
+    report.out_of_order = source.out_of_order();
+    report.dropped = source.dropped();
+    coordinates.finish(out)?;
+    muscles.finish(out)?;
+    Ok(report)
+}

@@ -1,0 +1,30 @@
+//! Shared by the tests: Azure Kinect frames synthesised from MoBL-ARMS's own kinematics.
+
+use nalgebra::{Isometry3, Matrix3, Point3, Rotation3, Translation3, UnitQuaternion};
+use serde_json::{json, Value};
+use sinew_ik::KinectArmMarkers;
+use sinew_model::{Model, Skeleton};
+
+/// The person 2 m in front of the camera, facing it: thorax x (forward) to camera −z, y (up) to
+/// camera −y (the camera's y points down), z (right) to camera −x.
+pub fn camera_from_thorax() -> Isometry3<f64> {
+    let rotation = Rotation3::from_matrix_unchecked(Matrix3::new(0.0, 0.0, -1.0, 0.0, -1.0, 0.0, -1.0, 0.0, 0.0));
+    Isometry3::from_parts(Translation3::new(0.1, -0.2, 2.0), UnitQuaternion::from_rotation_matrix(&rotation))
+}
+
+/// One frame of the offline_processor's JSON (an element of `frames`) with the tracked joints
+/// where `KinectArmMarkers` puts them at free coordinates `pose` (mm, camera frame).
+pub fn kinect_frame(model: &Model, pose: &[f64], time: f64, frame_id: i64) -> Value {
+    let skeleton = Skeleton::new(model).unwrap();
+    let markers = KinectArmMarkers::mobl_arms(model).unwrap();
+    let poses = skeleton.body_poses(&skeleton.complete(pose));
+    let camera = camera_from_thorax();
+    let mut joints = vec![json!([0.0, 0.0, 0.0]); 32];
+    for marker in markers.trunk.iter().chain(&markers.arm) {
+        let thorax = marker.body.map_or(Point3::from(marker.location), |b| poses[b] * Point3::from(marker.location));
+        let p = camera * thorax;
+        joints[marker.joint] = json!([p.x * 1000.0, p.y * 1000.0, p.z * 1000.0]);
+    }
+    json!({"timestamp_usec": (time * 1e6).round() as i64, "frame_id": frame_id, "num_bodies": 1,
+        "bodies": [{"body_id": 1, "joint_positions": joints, "joint_orientations": vec![json!([1.0, 0.0, 0.0, 0.0]); 32]}]})
+}
