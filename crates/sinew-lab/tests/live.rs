@@ -26,12 +26,12 @@ fn a_ten_second_kinect_stream_is_served_in_real_time() {
         body_id: None,
     };
     let out = std::env::temp_dir().join(format!("sinew-live-{}", std::process::id()));
-    let server_model = model.clone();
-    let server = std::thread::spawn(move || serve(&server_model, &config, &out, &AtomicBool::new(false)));
+    let (server_model, server_out) = (model.clone(), out.clone());
+    let server = std::thread::spawn(move || serve(&server_model, &config, &server_out, &AtomicBool::new(false)));
     std::thread::sleep(Duration::from_millis(300)); // the server builds its simulation
     let sender = UdpSocket::bind("127.0.0.1:0").unwrap();
     sender.connect(listen).unwrap();
-    let (mut sent_frames, mut skipped, mut garbage) = (0u64, 0u64, 0u64);
+    let (mut sent_frames, mut skipped, mut garbage, mut out_of_range) = (0u64, 0u64, 0u64, 0u64);
     let start = Instant::now();
     let mut received = Vec::new();
     for k in 0..300i64 {
@@ -49,6 +49,11 @@ fn a_ten_second_kinect_stream_is_served_in_real_time() {
             sender.send(b"\xff\xfe not json").unwrap();
             sender.send(br#"{"type": "coordinates", "time": 1.0, "values": {"elbow_flexion": NaN}}"#).unwrap();
             garbage += 2;
+        }
+        if k == 200 {
+            // Well-formed but out of range (elbow_flexion spans 0-130 deg): counted, not used.
+            sender.send(format!(r#"{{"type": "coordinates", "time": {t}, "values": {{"elbow_flexion": 4.0}}}}"#).as_bytes()).unwrap();
+            out_of_range += 1;
         }
         let next = start + Duration::from_secs_f64((k + 1) as f64 / 30.0);
         while Instant::now() < next {
@@ -79,10 +84,16 @@ fn a_ten_second_kinect_stream_is_served_in_real_time() {
     assert!(report.error.is_none(), "{:?}", report.error);
     // Every datagram is accounted for: frames accepted, frames the camera skipped counted as
     // dropped, garbage rejected.
-    assert_eq!(report.received, sent_frames);
+    assert_eq!(report.received, sent_frames + out_of_range);
     assert_eq!(report.dropped, skipped);
     assert_eq!(report.rejected, garbage);
-    assert_eq!(report.frames_used + report.unusable, sent_frames);
+    assert_eq!(report.unusable, out_of_range, "{:?}", report.warnings);
+    assert_eq!(report.frames_used, sent_frames);
+    assert!(report.warnings.iter().any(|w| w.contains("elbow_flexion") && w.contains("outside its range")));
+    // The recordings survive the session.
+    for file in ["coordinates.sto", "coordinates.csv", "muscles.sto"] {
+        assert!(out.join(file).exists(), "{file}");
+    }
     assert!(received.len() > 400, "only {} outputs arrived", received.len());
     let last = received.last().unwrap();
     assert_eq!(last["excitations"].as_array().unwrap().len(), 50);
