@@ -86,6 +86,12 @@ pub fn run(loaded: &LoadedScenario, model: &Model, out: &Path, mut options: RunO
     let free = sim.coordinate_names().to_vec();
     let defaults = sim.coordinates().to_vec();
     let motion = TargetMotion::new(loaded, model, &free, &defaults)?;
+    if let TargetMotion::Recorded { motion: recorded, free: indices, .. } = &motion {
+        let missing: Vec<&str> = recorded.missing(model).into_iter().filter(|name| indices.iter().any(|&i| model.coordinates[i].name == *name)).collect();
+        if !missing.is_empty() {
+            warnings.push(format!("the motion has no column for {}: held at the model's defaults", missing.join(", ")));
+        }
+    }
     if let TargetMotion::Sampled { skipped, .. } = &motion {
         if *skipped > 0 {
             warnings.push(format!("{skipped} tracked frames could not be fitted by IK (too few joints) and were left out"));
