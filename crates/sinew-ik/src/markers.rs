@@ -1,8 +1,8 @@
 //! Where the tracked joints sit on the model.
 
-use nalgebra::Vector3;
+use nalgebra::{Isometry3, Matrix3, Rotation3, UnitQuaternion, Vector3};
 use sinew_input::KINECT_JOINTS;
-use sinew_model::{Model, GROUND};
+use sinew_model::{Model, Skeleton, GROUND};
 
 /// A model point that a tracked joint follows.
 #[derive(Clone, Debug, PartialEq)]
@@ -18,6 +18,42 @@ pub struct VirtualMarker {
     pub proximal: bool,
 }
 
+/// A body whose orientation a tracked joint's frame follows.
+///
+/// The joint frame is fixed on the body: `R_camera_joint = R_camera_thorax · R_thorax_body(q) ·
+/// body_from_joint`, so the fit's target for the body is `R_thorax_body = R_camera_thorax⁻¹ ·
+/// R_camera_joint · body_from_joint⁻¹`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct OrientationMarker {
+    /// The tracked joint's index (k4abt order).
+    pub joint: usize,
+    /// The body the joint frame turns with.
+    pub body: usize,
+    /// The joint frame's axes in the body frame (the fixed offset between the two).
+    pub body_from_joint: UnitQuaternion<f64>,
+    /// Whether the body moves with the shoulder and elbow coordinates only (see
+    /// [`VirtualMarker::proximal`]).
+    pub proximal: bool,
+}
+
+/// The k4abt frame of a right-arm joint at MoBL-ARMS's reference pose, in the thorax frame
+/// (x forward, y up, z right): x along the segment towards the parent joint (`proximal`, from
+/// the joint's child to the joint), y forward (the thorax's x made normal to x), z = x × y
+/// (medial when the arm hangs).
+///
+/// This reads the SDK's figure (right side mirrored from the left, x along the bone) as
+/// discussed in Azure-Kinect-Sensor-SDK issues 654, 687 and 1414, where users report the
+/// documentation's figure and the SDK's output disagree for the hand (unverified). A real
+/// sensor's offsets should come from [`KinectArmMarkers::calibrate_orientations`] at a known
+/// pose; the fit itself only needs the offsets to be fixed, not this particular convention.
+pub fn k4abt_right_arm_frame(proximal: &Vector3<f64>) -> UnitQuaternion<f64> {
+    let x = proximal.normalize();
+    let forward = Vector3::x();
+    let y = (forward - x * x.dot(&forward)).normalize();
+    let z = x.cross(&y);
+    UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(Matrix3::from_columns(&[x, y, z])))
+}
+
 /// The Azure Kinect joints that drive MoBL-ARMS's right arm, and where they sit on it.
 ///
 /// Arm: SHOULDER_RIGHT at the glenohumeral centre (the humerus origin), ELBOW_RIGHT midway
@@ -28,12 +64,21 @@ pub struct VirtualMarker {
 /// SPINE_CHEST, SPINE_NAVEL, CLAVICLE_LEFT, SHOULDER_LEFT at estimates mirrored from the right
 /// side across the sagittal plane (z = 0). The estimates are generic; fitting them to a person
 /// (scaling) is future work.
+///
+/// Orientations: SHOULDER_RIGHT's frame turns with the humerus, ELBOW_RIGHT's with the radius
+/// (the forearm, pronation included: k4abt's elbow frame describes the elbow→wrist bone),
+/// WRIST_RIGHT's and HAND_RIGHT's with the hand. Their offsets are set at the reference pose
+/// (every free coordinate 0: the arm hanging, elbow straight, forearm and wrist neutral), where
+/// each joint's frame is [`k4abt_right_arm_frame`] of the segment from its child joint's
+/// point (ELBOW, WRIST, HAND, HANDTIP) to its own.
 #[derive(Clone, Debug, PartialEq)]
 pub struct KinectArmMarkers {
     /// Points fixed to the thorax, used to find its pose in the camera frame.
     pub trunk: Vec<VirtualMarker>,
     /// Points on the arm, used for the coordinates.
     pub arm: Vec<VirtualMarker>,
+    /// Joint frames on the arm's bodies, used for the coordinates when a frame carries them.
+    pub orientations: Vec<OrientationMarker>,
 }
 
 fn joint(name: &str) -> usize {
@@ -67,6 +112,46 @@ impl KinectArmMarkers {
             point("CLAVICLE_LEFT", GROUND, Vector3::new(0.0, 0.01, -0.06))?,
             point("SHOULDER_LEFT", GROUND, Vector3::new(-0.027, 0.0, -0.17))?,
         ];
-        Some(KinectArmMarkers { trunk, arm })
+        let skeleton = Skeleton::new(model).ok()?;
+        let mut state = skeleton.new_state();
+        skeleton.update(&vec![0.0; skeleton.free_coordinates().len()], &mut state);
+        let at_reference = |m: &VirtualMarker| m.body.map_or(m.location, |b| (state.poses[b] * nalgebra::Point3::from(m.location)).coords);
+        let point_of = |name: &str| arm.iter().find(|m| m.joint == joint(name)).map(at_reference);
+        let frame = |joint_name: &str, child: &str, body_name: &str| -> Option<OrientationMarker> {
+            let b = model.body_index(body_name)?;
+            let thorax_from_joint = k4abt_right_arm_frame(&(point_of(joint_name)? - point_of(child)?));
+            Some(OrientationMarker {
+                joint: joint(joint_name),
+                body: b,
+                body_from_joint: state.poses[b].rotation.inverse() * thorax_from_joint,
+                proximal: body_name == "humerus",
+            })
+        };
+        let orientations = vec![
+            frame("SHOULDER_RIGHT", "ELBOW_RIGHT", "humerus")?,
+            frame("ELBOW_RIGHT", "WRIST_RIGHT", "radius")?,
+            frame("WRIST_RIGHT", "HAND_RIGHT", "hand")?,
+            frame("HAND_RIGHT", "HANDTIP_RIGHT", "hand")?,
+        ];
+        Some(KinectArmMarkers { trunk, arm, orientations })
+    }
+
+    /// Sets every orientation offset from one frame at a known pose (a calibration, e.g. the
+    /// subject holding the reference pose, or any pose solved from positions):
+    /// `body_from_joint = R_thorax_body(free)⁻¹ · R_camera_thorax⁻¹ · R_camera_joint`. Joints
+    /// without an orientation in `orientations` keep their offsets.
+    pub fn calibrate_orientations(
+        &mut self,
+        skeleton: &Skeleton,
+        free: &[f64],
+        camera_from_thorax: &Isometry3<f64>,
+        orientations: &[Option<UnitQuaternion<f64>>; 32],
+    ) {
+        let poses = skeleton.body_poses(&skeleton.complete(free));
+        for m in &mut self.orientations {
+            if let Some(camera_from_joint) = orientations[m.joint] {
+                m.body_from_joint = poses[m.body].rotation.inverse() * camera_from_thorax.rotation.inverse() * camera_from_joint;
+            }
+        }
     }
 }

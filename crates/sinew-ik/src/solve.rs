@@ -1,6 +1,6 @@
 //! The per-frame solve: thorax pose by a rigid fit, free coordinates by damped least squares.
 
-use crate::markers::{KinectArmMarkers, VirtualMarker};
+use crate::markers::{KinectArmMarkers, OrientationMarker, VirtualMarker};
 use nalgebra::{DMatrix, DVector, Isometry3, Matrix3, Point3, Rotation3, Translation3, UnitQuaternion, Vector3};
 use sinew_input::SkeletonFrame;
 use sinew_model::{KinematicState, Model, ModelError, Skeleton};
@@ -33,10 +33,14 @@ pub struct IkSolution {
     pub camera_from_thorax: Isometry3<f64>,
     /// The free coordinates (model order of the skeleton's free coordinates).
     pub free: Vec<f64>,
-    /// RMS distance between the tracked arm joints and their model points (m).
+    /// RMS residual per 3-vector (m): joint positions as distances to their model points,
+    /// joint orientations as the angle to their model frames times
+    /// [`IkSolver::orientation_scale`].
     pub rms_residual: f64,
-    /// Tracked joints used (trunk + arm).
+    /// Tracked joint positions used (trunk + arm).
     pub joints_used: usize,
+    /// Tracked joint orientations used (arm).
+    pub orientations_used: usize,
     /// Iterations of the coordinate fit.
     pub iterations: usize,
 }
@@ -51,8 +55,28 @@ pub struct IkSolver {
     state: KinematicState,
     /// Most iterations per fit.
     pub max_iterations: usize,
-    /// RMS joint residual (m) above which a frame's fit is restarted from spread-out starts.
+    /// RMS residual (m, see [`IkSolution::rms_residual`]) above which a frame's fit is
+    /// restarted from spread-out starts.
     pub restart_residual: f64,
+    /// How much a joint orientation weighs against a position (m per rad): an orientation
+    /// residual is its rotation vector times this. The ratio of the noises, 10 mm / 5° =
+    /// 0.115 m/rad by default, weighs both as their noise does (maximum likelihood for
+    /// isotropic Gaussian noise). 0 leaves orientations out.
+    pub orientation_scale: f64,
+}
+
+/// One frame's fit targets, in the thorax frame.
+struct Targets {
+    /// Arm joint points and their tracked positions (m).
+    points: Vec<(VirtualMarker, Vector3<f64>)>,
+    /// Bodies, their tracked orientations `R_thorax_body`, and whether they are proximal.
+    frames: Vec<(usize, UnitQuaternion<f64>, bool)>,
+}
+
+impl Targets {
+    fn blocks(&self) -> usize {
+        self.points.len() + self.frames.len()
+    }
 }
 
 impl IkSolver {
@@ -62,7 +86,16 @@ impl IkSolver {
         let ranges = skeleton.free_coordinates().iter().map(|&i| model.coordinates[i].range).collect();
         let previous = skeleton.free_coordinates().iter().map(|&i| model.coordinates[i].default_value).collect();
         let state = skeleton.new_state();
-        Ok(IkSolver { skeleton, markers, ranges, previous, state, max_iterations: 50, restart_residual: 0.02 })
+        Ok(IkSolver {
+            skeleton,
+            markers,
+            ranges,
+            previous,
+            state,
+            max_iterations: 50,
+            restart_residual: 0.02,
+            orientation_scale: 0.01 / 5f64.to_radians(),
+        })
     }
 
     /// Starts the next solve from `free` (e.g. after a tracking loss).
@@ -81,15 +114,27 @@ impl IkSolver {
         }
         let camera_from_thorax = rigid_fit(&pairs);
         // 2. The arm's joints in the thorax frame.
-        let targets: Vec<(VirtualMarker, Vector3<f64>)> = self
+        let points: Vec<(VirtualMarker, Vector3<f64>)> = self
             .markers
             .arm
             .iter()
             .filter_map(|m| tracked(m).map(|p| (m.clone(), camera_from_thorax.inverse_transform_point(&Point3::from(p)).coords)))
             .collect();
-        if targets.len() < 3 {
-            return Err(IkError::TooFewArmJoints { found: targets.len() });
+        if points.len() < 3 {
+            return Err(IkError::TooFewArmJoints { found: points.len() });
         }
+        // The arm's joint frames as body orientations in the thorax frame; a joint without an
+        // orientation in this frame is left out, as a missing position is.
+        let frames = if self.orientation_scale > 0.0 {
+            let thorax_from_camera = camera_from_thorax.rotation.inverse();
+            let target = |m: &OrientationMarker| {
+                frame.orientations[m.joint].map(|r| (m.body, thorax_from_camera * r * m.body_from_joint.inverse(), m.proximal))
+            };
+            self.markers.orientations.iter().filter_map(target).collect()
+        } else {
+            Vec::new()
+        };
+        let targets = Targets { points, frames };
         let (mut free, mut rms, mut iterations) = self.fit(&targets);
         if rms > self.restart_residual {
             // Lost (a cold start far from the pose, or a jump in the input): start again from
@@ -111,7 +156,14 @@ impl IkSolver {
             }
         }
         self.previous.clone_from(&free);
-        Ok(IkSolution { camera_from_thorax, free, rms_residual: rms, joints_used: pairs.len() + targets.len(), iterations })
+        Ok(IkSolution {
+            camera_from_thorax,
+            free,
+            rms_residual: rms,
+            joints_used: pairs.len() + targets.points.len(),
+            orientations_used: targets.frames.len(),
+            iterations,
+        })
     }
 
     /// Starts at ¼, ½ and ¾ of the ranges of the first four free coordinates (the shoulder's
@@ -137,26 +189,33 @@ impl IkSolver {
 
     /// The best pose of a coarse search: first the first four free coordinates (MoBL-ARMS's
     /// shoulder and elbow) on an 8×8×8×6 grid against the joints on bodies up to the forearm,
-    /// then the remaining ones on a 12×3×5 grid against all joints.
-    fn grid_start(&mut self, targets: &[(VirtualMarker, Vector3<f64>)], base: &[f64]) -> Vec<f64> {
+    /// then the remaining ones on a 12×3×5 grid against all joints (orientations alike).
+    fn grid_start(&mut self, targets: &Targets, base: &[f64]) -> Vec<f64> {
         let n = base.len();
-        let proximal: Vec<&(VirtualMarker, Vector3<f64>)> =
-            targets.iter().filter(|(m, _)| m.proximal).collect();
+        let proximal = Targets {
+            points: targets.points.iter().filter(|(m, _)| m.proximal).cloned().collect(),
+            frames: targets.frames.iter().filter(|f| f.2).cloned().collect(),
+        };
         let mut poses = vec![Isometry3::identity(); self.state.poses.len()];
-        let mut cost_of = |skeleton: &Skeleton, q: &[f64], set: &[&(VirtualMarker, Vector3<f64>)]| {
+        let scale = self.orientation_scale;
+        let mut cost_of = |skeleton: &Skeleton, q: &[f64], set: &Targets| {
             skeleton.body_poses_into(&skeleton.complete(q), &mut poses);
-            set.iter()
+            let points = set
+                .points
+                .iter()
                 .map(|(m, target)| {
                     let p = m.body.map_or(m.location, |b| (poses[b] * Point3::from(m.location)).coords);
                     (p - target).norm_squared()
                 })
-                .sum::<f64>()
+                .sum::<f64>();
+            let frames = set.frames.iter().map(|(b, target, _)| (scale * poses[*b].rotation.angle_to(target)).powi(2)).sum::<f64>();
+            points + frames
         };
         let grid = |range: [f64; 2], count: usize| -> Vec<f64> {
             (0..count).map(|k| range[0] + (range[1] - range[0]) * (k as f64 + 0.5) / count as f64).collect()
         };
         let mut best = (f64::INFINITY, base.to_vec());
-        if n >= 4 && !proximal.is_empty() {
+        if n >= 4 && !proximal.points.is_empty() {
             let (g0, g1, g2, g3) = (grid(self.ranges[0], 8), grid(self.ranges[1], 8), grid(self.ranges[2], 8), grid(self.ranges[3], 6));
             let mut q = base.to_vec();
             for &a in &g0 {
@@ -177,7 +236,6 @@ impl IkSolver {
             }
         }
         if n >= 7 {
-            let all: Vec<&(VirtualMarker, Vector3<f64>)> = targets.iter().collect();
             let mut q = best.1.clone();
             let mut best_distal = (f64::INFINITY, q.clone());
             for &a in &grid(self.ranges[4], 12) {
@@ -186,7 +244,7 @@ impl IkSolver {
                         q[4] = a;
                         q[5] = b;
                         q[6] = c;
-                        let cost = cost_of(&self.skeleton, &q, &all);
+                        let cost = cost_of(&self.skeleton, &q, targets);
                         if cost < best_distal.0 {
                             best_distal = (cost, q.clone());
                         }
@@ -198,12 +256,26 @@ impl IkSolver {
         best.1
     }
 
-    /// Residuals (model point − target, 3 per target) and their Jacobian at `free`.
-    fn residuals(&mut self, free: &[f64], targets: &[(VirtualMarker, Vector3<f64>)], jacobian: Option<&mut DMatrix<f64>>) -> DVector<f64> {
+    /// Residuals and their Jacobian at `free`: per point, model point − target (m); per
+    /// orientation, `s · log(R_body · R_target⁻¹)` (the rotation vector in the thorax frame,
+    /// `s` = [`IkSolver::orientation_scale`]), whose rate is `s · ω_body` (exact at the solution,
+    /// first order in the residual's angle elsewhere).
+    fn residuals(&mut self, free: &[f64], targets: &Targets, jacobian: Option<&mut DMatrix<f64>>) -> DVector<f64> {
         self.skeleton.update(free, &mut self.state);
-        let mut e = DVector::zeros(3 * targets.len());
+        let mut e = DVector::zeros(3 * targets.blocks());
         let mut jac = jacobian;
-        for (k, (marker, target)) in targets.iter().enumerate() {
+        let scale = self.orientation_scale;
+        let offset = targets.points.len();
+        for (k, (body, target, _)) in targets.frames.iter().enumerate() {
+            let row = 3 * (offset + k);
+            e.fixed_rows_mut::<3>(row).copy_from(&((self.state.poses[*body].rotation * target.inverse()).scaled_axis() * scale));
+            if let Some(j) = jac.as_deref_mut() {
+                for (c, twist) in self.state.twists(*body).iter().enumerate() {
+                    j.fixed_view_mut::<3, 1>(row, c).copy_from(&(twist.angular * scale));
+                }
+            }
+        }
+        for (k, (marker, target)) in targets.points.iter().enumerate() {
             let (position, origin) = match marker.body {
                 Some(b) => ((self.state.poses[b] * Point3::from(marker.location)).coords, self.state.poses[b].translation.vector),
                 None => (marker.location, Vector3::zeros()),
@@ -219,13 +291,13 @@ impl IkSolver {
     }
 
     /// Levenberg-Marquardt from the previous solution, steps projected into the ranges.
-    fn fit(&mut self, targets: &[(VirtualMarker, Vector3<f64>)]) -> (Vec<f64>, f64, usize) {
+    fn fit(&mut self, targets: &Targets) -> (Vec<f64>, f64, usize) {
         let n = self.previous.len();
         let mut q = self.previous.clone();
         for (v, r) in q.iter_mut().zip(&self.ranges) {
             *v = v.clamp(r[0], r[1]);
         }
-        let mut jacobian = DMatrix::zeros(3 * targets.len(), n);
+        let mut jacobian = DMatrix::zeros(3 * targets.blocks(), n);
         let mut e = self.residuals(&q, targets, Some(&mut jacobian));
         let mut cost = e.norm_squared();
         let mut lambda = 1e-3;
@@ -265,7 +337,7 @@ impl IkSolver {
                 break;
             }
         }
-        (q, (cost / targets.len() as f64).sqrt(), iterations)
+        (q, (cost / targets.blocks() as f64).sqrt(), iterations)
     }
 }
 

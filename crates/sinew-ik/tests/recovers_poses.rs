@@ -39,21 +39,86 @@ fn camera_from_thorax(random: &mut Random, tilt: f64) -> Isometry3<f64> {
     Isometry3::from_parts(Translation3::new(0.05, -0.2, 2.0), rotation)
 }
 
-/// Per-coordinate RMS errors (deg) over `poses` random poses with noise `sigma` (m per axis),
-/// the worst error outside singular poses, and the worst joint residual (m).
-pub fn recover(poses: usize, sigma: f64, seed: u64) -> (Vec<(String, f64)>, f64, f64) {
+/// The synthetic frames' noise: on each joint position a Gaussian of `position` 3-D RMS (m;
+/// `position / √3` per axis), on each joint orientation a random rotation whose rotation vector
+/// is Gaussian with `orientation` RMS angle (rad; `orientation / √3` per axis). Independent
+/// between joints and frames, unbiased.
+#[derive(Clone, Copy, Debug)]
+pub struct Noise {
+    /// 3-D RMS position noise (m).
+    pub position: f64,
+    /// RMS orientation noise angle (rad).
+    pub orientation: f64,
+}
+
+/// Below this shoulder elevation (or within it of 180°) elv_angle and shoulder_rot turn the
+/// humerus about nearly one axis (gimbal lock): each alone means little there, so their errors
+/// are also given without those poses, and the humerus's orientation error over all poses.
+pub const GIMBAL: f64 = 10.0;
+
+/// How well a solver recovered random poses.
+#[derive(Clone, Debug)]
+pub struct Recovery {
+    /// The free coordinates' names.
+    pub names: Vec<String>,
+    /// RMS error per coordinate over all poses (deg).
+    pub rms: Vec<f64>,
+    /// RMS error per coordinate, elv_angle and shoulder_rot over poses outside the gimbal
+    /// (shoulder_elv within [GIMBAL, 180 − GIMBAL] deg) only, the others over all (deg).
+    pub rms_regular: Vec<f64>,
+    /// Poses left out of elv_angle's and shoulder_rot's `rms_regular`.
+    pub gimbal_poses: usize,
+    /// RMS angle between the recovered and the true humerus orientations (deg), all poses.
+    pub humerus_rms: f64,
+    /// RMS angle between the recovered and the true thorax orientations (deg), all poses.
+    pub thorax_rms: f64,
+    /// The worst coordinate error away from singular poses (shoulder_elv within 5° of 0 or
+    /// 180°, elbow within 5° of straight) (deg).
+    pub worst_regular: f64,
+    /// The worst frame's RMS residual (m).
+    pub worst_residual: f64,
+}
+
+impl Recovery {
+    /// RMS over the coordinates of `rms_regular` (deg).
+    pub fn overall_regular(&self) -> f64 {
+        (self.rms_regular.iter().map(|r| r * r).sum::<f64>() / self.rms_regular.len() as f64).sqrt()
+    }
+    /// RMS over the coordinates of `rms` (deg).
+    pub fn overall(&self) -> f64 {
+        (self.rms.iter().map(|r| r * r).sum::<f64>() / self.rms.len() as f64).sqrt()
+    }
+}
+
+/// A rotation whose rotation vector has i.i.d. Gaussian components of RMS angle `angle`.
+fn random_rotation(random: &mut Random, angle: f64) -> UnitQuaternion<f64> {
+    let v = Vector3::new(random.normal(), random.normal(), random.normal()) * (angle / 3f64.sqrt());
+    UnitQuaternion::from_scaled_axis(v)
+}
+
+/// Solves `poses` random poses with `noise`, giving the solver the joint orientations too when
+/// `orientations` (the frames, noise draws included, are the same either way).
+pub fn recover(poses: usize, noise: Noise, orientations: bool, seed: u64) -> Recovery {
     let model = embedded::default_model();
     let markers = KinectArmMarkers::mobl_arms(&model).unwrap();
     let skeleton = Skeleton::new(&model).unwrap();
+    let humerus = model.body_index("humerus").unwrap();
     let mut solver = IkSolver::new(&model, markers.clone()).unwrap();
     // Restart a fit that leaves more than twice the noise (or 0.1 mm without noise).
-    solver.restart_residual = (2.0 * sigma * 3f64.sqrt()).max(1e-4);
+    solver.restart_residual = (2.0 * noise.position).max(1e-4);
+    if !orientations {
+        solver.orientation_scale = 0.0;
+    } else if noise.orientation > 0.0 && noise.position > 0.0 {
+        solver.orientation_scale = noise.position / noise.orientation;
+    }
     let ranges: Vec<[f64; 2]> = skeleton.free_coordinates().iter().map(|&i| model.coordinates[i].range).collect();
     let names: Vec<String> = skeleton.free_coordinates().iter().map(|&i| model.coordinates[i].name.clone()).collect();
     let defaults: Vec<f64> = skeleton.free_coordinates().iter().map(|&i| model.coordinates[i].default_value).collect();
     let mut random = Random(seed);
     let mut state = skeleton.new_state();
-    let mut squared = vec![0.0; names.len()];
+    let mut solved = skeleton.new_state();
+    let (mut squared, mut squared_regular) = (vec![0.0; names.len()], vec![0.0; names.len()]);
+    let (mut regular_count, mut humerus_squared, mut thorax_squared) = (0usize, 0.0, 0.0);
     let (mut worst_regular, mut worst_residual) = (0.0f64, 0.0f64);
     for pose in 0..poses {
         let truth: Vec<f64> = ranges.iter().map(|r| r[0] + (r[1] - r[0]) * random.uniform()).collect();
@@ -65,32 +130,92 @@ pub fn recover(poses: usize, sigma: f64, seed: u64) -> (Vec<(String, f64)>, f64,
                 Some(b) => state.poses[b] * Point3::from(marker.location),
                 None => Point3::from(marker.location),
             };
-            let noise = Vector3::new(random.normal(), random.normal(), random.normal()) * sigma;
-            joints[marker.joint] = Some((camera * ground).coords + noise);
+            let n = Vector3::new(random.normal(), random.normal(), random.normal()) * (noise.position / 3f64.sqrt());
+            joints[marker.joint] = Some((camera * ground).coords + n);
+        }
+        // Joint frames as the markers define them: R_camera_joint = R_camera_thorax ·
+        // R_thorax_body · body_from_joint, then turned by the noise (in the camera frame).
+        let mut frames = [None; 32];
+        for m in &markers.orientations {
+            let exact = camera.rotation * state.poses[m.body].rotation * m.body_from_joint;
+            frames[m.joint] = Some(random_rotation(&mut random, noise.orientation) * exact);
+        }
+        if !orientations {
+            frames = [None; 32];
         }
         solver.reset(&defaults);
-        let solution = solver.solve(&SkeletonFrame { time: pose as f64 / 30.0, frame_id: pose as i64, joints, orientations: [None; 32] }).unwrap();
+        let frame = SkeletonFrame { time: pose as f64 / 30.0, frame_id: pose as i64, joints, orientations: frames };
+        let solution = solver.solve(&frame).unwrap();
         worst_residual = worst_residual.max(solution.rms_residual);
-        let singular = truth[1].to_degrees() < 5.0 || truth[1].to_degrees() > 175.0 || truth[3].to_degrees() < 5.0;
+        let elevation = truth[1].to_degrees();
+        let singular = elevation < 5.0 || elevation > 175.0 || truth[3].to_degrees() < 5.0;
+        let gimbal = elevation < GIMBAL || elevation > 180.0 - GIMBAL;
+        regular_count += usize::from(!gimbal);
         for (j, (a, b)) in solution.free.iter().zip(&truth).enumerate() {
             let error = (a - b).to_degrees();
             squared[j] += error * error;
+            if !gimbal || !(j == 0 || j == 2) {
+                squared_regular[j] += error * error;
+            }
             if !singular {
                 worst_regular = worst_regular.max(error.abs());
             }
         }
+        thorax_squared += solution.camera_from_thorax.rotation.angle_to(&camera.rotation).to_degrees().powi(2);
+        skeleton.update(&solution.free, &mut solved);
+        humerus_squared += solved.poses[humerus].rotation.angle_to(&state.poses[humerus].rotation).to_degrees().powi(2);
     }
-    let rms = names.into_iter().zip(squared).map(|(n, s)| (n, (s / poses as f64).sqrt())).collect();
-    (rms, worst_regular, worst_residual)
+    let rms = squared.iter().map(|s| (s / poses as f64).sqrt()).collect();
+    let rms_regular = squared_regular
+        .iter()
+        .enumerate()
+        .map(|(j, s)| (s / if j == 0 || j == 2 { regular_count } else { poses } as f64).sqrt())
+        .collect();
+    Recovery {
+        names,
+        rms,
+        rms_regular,
+        gimbal_poses: poses - regular_count,
+        humerus_rms: (humerus_squared / poses as f64).sqrt(),
+        thorax_rms: (thorax_squared / poses as f64).sqrt(),
+        worst_regular,
+        worst_residual,
+    }
+}
+
+/// Prints a recovery's table.
+pub fn print(label: &str, r: &Recovery) {
+    println!("{label}");
+    for (j, name) in r.names.iter().enumerate() {
+        println!("{name:>14}: RMS {:6.2} deg (outside the gimbal {:6.2})", r.rms[j], r.rms_regular[j]);
+    }
+    println!(
+        "all: RMS {:.2} deg (outside the gimbal {:.2}; {} gimbal poses); humerus orientation RMS {:.2} deg; thorax {:.2} deg; worst residual {:.2} mm",
+        r.overall(),
+        r.overall_regular(),
+        r.gimbal_poses,
+        r.humerus_rms,
+        r.thorax_rms,
+        r.worst_residual * 1e3
+    );
+}
+
+fn exact() -> Noise {
+    Noise { position: 0.0, orientation: 0.0 }
 }
 
 #[test]
 fn exact_frames_give_the_pose_back() {
-    let (rms, worst_regular, worst_residual) = recover(200, 0.0, 2026);
-    for (name, r) in &rms {
-        println!("{name:>14}: RMS {r:.4} deg");
-    }
-    println!("worst error away from singular poses {worst_regular:.2e} deg; worst joint residual {worst_residual:.2e} m");
-    assert!(worst_residual < 1e-6, "a frame was not fitted: {worst_residual} m");
-    assert!(worst_regular < 0.01, "worst {worst_regular} deg");
+    let r = recover(200, exact(), false, 2026);
+    print("positions only, no noise", &r);
+    assert!(r.worst_residual < 1e-6, "a frame was not fitted: {} m", r.worst_residual);
+    assert!(r.worst_regular < 0.01, "worst {} deg", r.worst_regular);
+}
+
+#[test]
+fn exact_frames_with_orientations_give_the_pose_back() {
+    let r = recover(200, exact(), true, 2026);
+    print("positions and orientations, no noise", &r);
+    assert!(r.worst_residual < 1e-6, "a frame was not fitted: {} m", r.worst_residual);
+    assert!(r.worst_regular < 0.01, "worst {} deg", r.worst_regular);
 }
