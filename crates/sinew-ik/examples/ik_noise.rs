@@ -17,12 +17,17 @@ fn main() {
     let poses: usize = args.get(3).and_then(|s| s.parse().ok()).unwrap_or(300);
     let noise = recovery::Noise { position: noise_mm * 1e-3, orientation: noise_deg.to_radians() };
     println!("{poses} random poses, {noise_mm} mm RMS position noise, {noise_deg} deg RMS orientation noise per joint");
-    let started = std::time::Instant::now();
-    let positions = recovery::recover(poses, noise, false, 2026);
-    let positions_time = started.elapsed().as_secs_f64() / poses as f64;
-    let started = std::time::Instant::now();
-    let both = recovery::recover(poses, noise, true, 2026);
-    let both_time = started.elapsed().as_secs_f64() / poses as f64;
-    recovery::print(&format!("positions only (cold start {:.2} ms per frame):", positions_time * 1e3), &positions);
-    recovery::print(&format!("positions and orientations (cold start {:.2} ms per frame):", both_time * 1e3), &both);
+    use recovery::Setup;
+    let setups = [
+        ("positions only, thorax from the trunk", Setup { orientations: false, fit_thorax: false }),
+        ("positions only, thorax and arm together", Setup { orientations: false, fit_thorax: true }),
+        ("positions and orientations, thorax from the trunk", Setup { orientations: true, fit_thorax: false }),
+        ("positions and orientations, thorax and arm together", Setup { orientations: true, fit_thorax: true }),
+    ];
+    for (label, setup) in setups {
+        let started = std::time::Instant::now();
+        let r = recovery::recover(poses, noise, setup, 2026);
+        let per_frame = started.elapsed().as_secs_f64() / poses as f64;
+        recovery::print(&format!("\n{label} (cold starts, {:.2} ms per frame):", per_frame * 1e3), &r);
+    }
 }

@@ -11,5 +11,5 @@
 mod markers;
 mod solve;
 
-pub use markers::{k4abt_right_arm_frame, KinectArmMarkers, OrientationMarker, VirtualMarker};
+pub use markers::{k4abt_joint_frame, KinectArmMarkers, OrientationMarker, VirtualMarker};
 pub use solve::{IkError, IkSolution, IkSolver};

@@ -27,8 +27,8 @@ pub struct VirtualMarker {
 pub struct OrientationMarker {
     /// The tracked joint's index (k4abt order).
     pub joint: usize,
-    /// The body the joint frame turns with.
-    pub body: usize,
+    /// The body the joint frame turns with (`None`: the thorax).
+    pub body: Option<usize>,
     /// The joint frame's axes in the body frame (the fixed offset between the two).
     pub body_from_joint: UnitQuaternion<f64>,
     /// Whether the body moves with the shoulder and elbow coordinates only (see
@@ -36,18 +36,19 @@ pub struct OrientationMarker {
     pub proximal: bool,
 }
 
-/// The k4abt frame of a right-arm joint at MoBL-ARMS's reference pose, in the thorax frame
-/// (x forward, y up, z right): x along the segment towards the parent joint (`proximal`, from
-/// the joint's child to the joint), y forward (the thorax's x made normal to x), z = x × y
-/// (medial when the arm hangs).
+/// The k4abt frame of a joint at MoBL-ARMS's reference pose, in the thorax frame (x forward,
+/// y up, z right), from the direction `along` of its bone: x along it, y forward (the thorax's
+/// x made normal to x), z = x × y.
 ///
-/// This reads the SDK's figure (right side mirrored from the left, x along the bone) as
-/// discussed in Azure-Kinect-Sensor-SDK issues 654, 687 and 1414, where users report the
-/// documentation's figure and the SDK's output disagree for the hand (unverified). A real
-/// sensor's offsets should come from [`KinectArmMarkers::calibrate_orientations`] at a known
-/// pose; the fit itself only needs the offsets to be fixed, not this particular convention.
-pub fn k4abt_right_arm_frame(proximal: &Vector3<f64>) -> UnitQuaternion<f64> {
-    let x = proximal.normalize();
+/// For the right arm's joints `along` points from the joint's child to the joint (up when the
+/// arm hangs; z is then medial), for the spine's from the joint to its child (up). This reads
+/// the SDK's figure (x along the bone, the right side's axes mirrored from the left's) as
+/// discussed in Azure-Kinect-Sensor-SDK issues 654, 687 and 1414, where users also report
+/// the figure and the SDK's output disagreeing for the hand (unverified). A real sensor's
+/// offsets should come from [`KinectArmMarkers::calibrate_orientations`] at a known pose; the
+/// fit itself only needs the offsets to be fixed, not this particular convention.
+pub fn k4abt_joint_frame(along: &Vector3<f64>) -> UnitQuaternion<f64> {
+    let x = along.normalize();
     let forward = Vector3::x();
     let y = (forward - x * x.dot(&forward)).normalize();
     let z = x.cross(&y);
@@ -65,12 +66,13 @@ pub fn k4abt_right_arm_frame(proximal: &Vector3<f64>) -> UnitQuaternion<f64> {
 /// side across the sagittal plane (z = 0). The estimates are generic; fitting them to a person
 /// (scaling) is future work.
 ///
-/// Orientations: SHOULDER_RIGHT's frame turns with the humerus, ELBOW_RIGHT's with the radius
+/// Orientations: SPINE_NAVEL's and SPINE_CHEST's frames turn with the thorax (their bones
+/// point to SPINE_CHEST and NECK), SHOULDER_RIGHT's frame with the humerus, ELBOW_RIGHT's with the radius
 /// (the forearm, pronation included: k4abt's elbow frame describes the elbow→wrist bone),
 /// WRIST_RIGHT's and HAND_RIGHT's with the hand. Their offsets are set at the reference pose
 /// (every free coordinate 0: the arm hanging, elbow straight, forearm and wrist neutral), where
-/// each joint's frame is [`k4abt_right_arm_frame`] of the segment from its child joint's
-/// point (ELBOW, WRIST, HAND, HANDTIP) to its own.
+/// each joint's frame is [`k4abt_joint_frame`] of its bone: for the arm from its child joint's
+/// point (ELBOW, WRIST, HAND, HANDTIP) to its own, for the spine from its own to its child's.
 #[derive(Clone, Debug, PartialEq)]
 pub struct KinectArmMarkers {
     /// Points fixed to the thorax, used to find its pose in the camera frame.
@@ -116,18 +118,22 @@ impl KinectArmMarkers {
         let mut state = skeleton.new_state();
         skeleton.update(&vec![0.0; skeleton.free_coordinates().len()], &mut state);
         let at_reference = |m: &VirtualMarker| m.body.map_or(m.location, |b| (state.poses[b] * nalgebra::Point3::from(m.location)).coords);
-        let point_of = |name: &str| arm.iter().find(|m| m.joint == joint(name)).map(at_reference);
+        let point_of = |name: &str| arm.iter().chain(&trunk).find(|m| m.joint == joint(name)).map(at_reference);
         let frame = |joint_name: &str, child: &str, body_name: &str| -> Option<OrientationMarker> {
-            let b = model.body_index(body_name)?;
-            let thorax_from_joint = k4abt_right_arm_frame(&(point_of(joint_name)? - point_of(child)?));
+            let b = body(body_name)?;
+            let bone = point_of(child)? - point_of(joint_name)?;
+            let thorax_from_joint = k4abt_joint_frame(&if b.is_some() { -bone } else { bone });
+            let thorax_from_body = b.map_or(UnitQuaternion::identity(), |b| state.poses[b].rotation);
             Some(OrientationMarker {
                 joint: joint(joint_name),
                 body: b,
-                body_from_joint: state.poses[b].rotation.inverse() * thorax_from_joint,
-                proximal: body_name == "humerus",
+                body_from_joint: thorax_from_body.inverse() * thorax_from_joint,
+                proximal: body_name != "radius" && body_name != "hand",
             })
         };
         let orientations = vec![
+            frame("SPINE_NAVEL", "SPINE_CHEST", GROUND)?,
+            frame("SPINE_CHEST", "NECK", GROUND)?,
             frame("SHOULDER_RIGHT", "ELBOW_RIGHT", "humerus")?,
             frame("ELBOW_RIGHT", "WRIST_RIGHT", "radius")?,
             frame("WRIST_RIGHT", "HAND_RIGHT", "hand")?,
@@ -150,7 +156,8 @@ impl KinectArmMarkers {
         let poses = skeleton.body_poses(&skeleton.complete(free));
         for m in &mut self.orientations {
             if let Some(camera_from_joint) = orientations[m.joint] {
-                m.body_from_joint = poses[m.body].rotation.inverse() * camera_from_thorax.rotation.inverse() * camera_from_joint;
+                let thorax_from_body = m.body.map_or(UnitQuaternion::identity(), |b| poses[b].rotation);
+                m.body_from_joint = thorax_from_body.inverse() * camera_from_thorax.rotation.inverse() * camera_from_joint;
             }
         }
     }

@@ -63,6 +63,8 @@ pub struct IkSolver {
     /// 0.115 m/rad by default, weighs both as their noise does (maximum likelihood for
     /// isotropic Gaussian noise). 0 leaves orientations out.
     pub orientation_scale: f64,
+    /// Whether to end each frame by fitting the thorax pose and the coordinates together.
+    pub fit_thorax: bool,
 }
 
 /// One frame's fit targets, in the thorax frame.
@@ -76,6 +78,22 @@ struct Targets {
 impl Targets {
     fn blocks(&self) -> usize {
         self.points.len() + self.frames.len()
+    }
+}
+
+/// One frame's measurements in the camera frame, for the thorax and the coordinates together.
+struct CameraTargets {
+    /// Trunk joint points and their tracked positions.
+    trunk: Vec<(VirtualMarker, Vector3<f64>)>,
+    /// Arm joint points and their tracked positions.
+    points: Vec<(VirtualMarker, Vector3<f64>)>,
+    /// Bodies (`None`: the thorax) and their tracked orientations `R_camera_body`.
+    frames: Vec<(Option<usize>, UnitQuaternion<f64>)>,
+}
+
+impl CameraTargets {
+    fn blocks(&self) -> usize {
+        self.trunk.len() + self.points.len() + self.frames.len()
     }
 }
 
@@ -95,6 +113,7 @@ impl IkSolver {
             max_iterations: 50,
             restart_residual: 0.02,
             orientation_scale: 0.01 / 5f64.to_radians(),
+            fit_thorax: true,
         })
     }
 
@@ -103,38 +122,43 @@ impl IkSolver {
         self.previous.copy_from_slice(free);
     }
 
-    /// Solves one frame.
+    /// Solves one frame: the thorax pose from the trunk's joints (a rigid fit of their
+    /// positions and the spine's orientations), the coordinates from the arm's joints with the
+    /// thorax held there (restarted from a coarse search when the fit is poor), then both
+    /// together from all joints when [`IkSolver::fit_thorax`].
     pub fn solve(&mut self, frame: &SkeletonFrame) -> Result<IkSolution, IkError> {
-        let tracked = |m: &VirtualMarker| frame.joints[m.joint];
-        // 1. Thorax pose from the trunk joints (Kabsch).
-        let pairs: Vec<(Vector3<f64>, Vector3<f64>)> =
-            self.markers.trunk.iter().filter_map(|m| tracked(m).map(|measured| (m.location, measured))).collect();
-        if pairs.len() < 3 {
-            return Err(IkError::TooFewTrunkJoints { found: pairs.len() });
+        // The measurements; a joint without a position or orientation in this frame is left
+        // out of that part of the fit.
+        let tracked = |m: &VirtualMarker| frame.joints[m.joint].map(|p| (m.clone(), p));
+        let trunk: Vec<(VirtualMarker, Vector3<f64>)> = self.markers.trunk.iter().filter_map(tracked).collect();
+        if trunk.len() < 3 {
+            return Err(IkError::TooFewTrunkJoints { found: trunk.len() });
         }
-        let camera_from_thorax = rigid_fit(&pairs);
-        // 2. The arm's joints in the thorax frame.
-        let points: Vec<(VirtualMarker, Vector3<f64>)> = self
-            .markers
-            .arm
-            .iter()
-            .filter_map(|m| tracked(m).map(|p| (m.clone(), camera_from_thorax.inverse_transform_point(&Point3::from(p)).coords)))
-            .collect();
+        let points: Vec<(VirtualMarker, Vector3<f64>)> = self.markers.arm.iter().filter_map(tracked).collect();
         if points.len() < 3 {
             return Err(IkError::TooFewArmJoints { found: points.len() });
         }
-        // The arm's joint frames as body orientations in the thorax frame; a joint without an
-        // orientation in this frame is left out, as a missing position is.
-        let frames = if self.orientation_scale > 0.0 {
-            let thorax_from_camera = camera_from_thorax.rotation.inverse();
-            let target = |m: &OrientationMarker| {
-                frame.orientations[m.joint].map(|r| (m.body, thorax_from_camera * r * m.body_from_joint.inverse(), m.proximal))
-            };
-            self.markers.orientations.iter().filter_map(target).collect()
+        let frames: Vec<(Option<usize>, UnitQuaternion<f64>)> = if self.orientation_scale > 0.0 {
+            let body_rotation = |m: &OrientationMarker| frame.orientations[m.joint].map(|r| (m.body, r * m.body_from_joint.inverse()));
+            self.markers.orientations.iter().filter_map(body_rotation).collect()
         } else {
             Vec::new()
         };
-        let targets = Targets { points, frames };
+        let measured = CameraTargets { trunk, points, frames };
+        // 1. Thorax pose (Kabsch, the spine's frames as weighted axis pairs).
+        let pairs: Vec<(Vector3<f64>, Vector3<f64>)> = measured.trunk.iter().map(|(m, p)| (m.location, *p)).collect();
+        let spine: Vec<UnitQuaternion<f64>> = measured.frames.iter().filter(|(b, _)| b.is_none()).map(|(_, r)| *r).collect();
+        let mut camera_from_thorax = rigid_fit_with_frames(&pairs, &spine, self.orientation_scale);
+        // 2. The coordinates, the arm's joints in that thorax frame.
+        let thorax_from_camera = camera_from_thorax.rotation.inverse();
+        let targets = Targets {
+            points: measured.points.iter().map(|(m, p)| (m.clone(), camera_from_thorax.inverse_transform_point(&Point3::from(*p)).coords)).collect(),
+            frames: measured
+                .frames
+                .iter()
+                .filter_map(|(b, r)| b.map(|b| (b, thorax_from_camera * r, self.markers.orientations.iter().any(|m| m.body == Some(b) && m.proximal))))
+                .collect(),
+        };
         let (mut free, mut rms, mut iterations) = self.fit(&targets);
         if rms > self.restart_residual {
             // Lost (a cold start far from the pose, or a jump in the input): start again from
@@ -155,13 +179,21 @@ impl IkSolver {
                 }
             }
         }
+        // 3. Thorax and coordinates together: the arm's joints (CLAVICLE_RIGHT and
+        // SHOULDER_RIGHT on the right, opposite the trunk's left-side joints) also hold the
+        // thorax.
+        if self.fit_thorax {
+            let ((t, q), r, i) = self.fit_with_thorax(&measured, (camera_from_thorax, free));
+            (camera_from_thorax, free, rms) = (t, q, r);
+            iterations += i;
+        }
         self.previous.clone_from(&free);
         Ok(IkSolution {
             camera_from_thorax,
             free,
             rms_residual: rms,
-            joints_used: pairs.len() + targets.points.len(),
-            orientations_used: targets.frames.len(),
+            joints_used: measured.trunk.len() + measured.points.len(),
+            orientations_used: measured.frames.len(),
             iterations,
         })
     }
@@ -256,30 +288,124 @@ impl IkSolver {
         best.1
     }
 
-    /// Residuals and their Jacobian at `free`: per point, model point − target (m); per
-    /// orientation, `s · log(R_body · R_target⁻¹)` (the rotation vector in the thorax frame,
-    /// `s` = [`IkSolver::orientation_scale`]), whose rate is `s · ω_body` (exact at the solution,
-    /// first order in the residual's angle elsewhere).
-    fn residuals(&mut self, free: &[f64], targets: &Targets, jacobian: Option<&mut DMatrix<f64>>) -> DVector<f64> {
-        self.skeleton.update(free, &mut self.state);
-        let mut e = DVector::zeros(3 * targets.blocks());
-        let mut jac = jacobian;
-        let scale = self.orientation_scale;
-        let offset = targets.points.len();
-        for (k, (body, target, _)) in targets.frames.iter().enumerate() {
-            let row = 3 * (offset + k);
-            e.fixed_rows_mut::<3>(row).copy_from(&((self.state.poses[*body].rotation * target.inverse()).scaled_axis() * scale));
-            if let Some(j) = jac.as_deref_mut() {
-                for (c, twist) in self.state.twists(*body).iter().enumerate() {
-                    j.fixed_view_mut::<3, 1>(row, c).copy_from(&(twist.angular * scale));
-                }
-            }
+    /// Levenberg-Marquardt for the coordinates from the previous solution, the thorax fixed.
+    fn fit(&mut self, targets: &Targets) -> (Vec<f64>, f64, usize) {
+        let mut q = self.previous.clone();
+        for (v, r) in q.iter_mut().zip(&self.ranges) {
+            *v = v.clamp(r[0], r[1]);
         }
-        for (k, (marker, target)) in targets.points.iter().enumerate() {
-            let (position, origin) = match marker.body {
-                Some(b) => ((self.state.poses[b] * Point3::from(marker.location)).coords, self.state.poses[b].translation.vector),
-                None => (marker.location, Vector3::zeros()),
+        let mut problem = CoordinateFit { skeleton: &self.skeleton, state: &mut self.state, ranges: &self.ranges, targets, scale: self.orientation_scale };
+        let (q, cost, iterations) = levenberg_marquardt(&mut problem, q, self.max_iterations);
+        (q, (cost / targets.blocks() as f64).sqrt(), iterations)
+    }
+
+    /// Levenberg-Marquardt for the thorax pose and the coordinates together, from `start`.
+    fn fit_with_thorax(&mut self, targets: &CameraTargets, start: (Isometry3<f64>, Vec<f64>)) -> ((Isometry3<f64>, Vec<f64>), f64, usize) {
+        let mut problem = JointFit { skeleton: &self.skeleton, state: &mut self.state, ranges: &self.ranges, targets, scale: self.orientation_scale };
+        let (x, cost, iterations) = levenberg_marquardt(&mut problem, start, self.max_iterations);
+        (x, (cost / targets.blocks() as f64).sqrt(), iterations)
+    }
+}
+
+/// A least-squares problem for [`levenberg_marquardt`].
+trait LeastSquares {
+    /// A point of the search space.
+    type Point: Clone;
+    /// The number of unknowns (the Jacobian's columns).
+    fn unknowns(&self) -> usize;
+    /// The number of residuals (the Jacobian's rows).
+    fn rows(&self) -> usize;
+    /// Residuals at `x`, and their Jacobian into `jacobian` when given.
+    fn residuals(&mut self, x: &Self::Point, jacobian: Option<&mut DMatrix<f64>>) -> DVector<f64>;
+    /// `x` moved by `step` (projected into the feasible set), and the largest change.
+    fn step(&self, x: &Self::Point, step: &DVector<f64>) -> (Self::Point, f64);
+}
+
+/// Damped least squares from `x`: `(JᵀJ + λ·diag(JᵀJ)) δ = −Jᵀe`, λ divided by 3 after a step
+/// that lowers the cost and multiplied by 4 otherwise; stops when a step moves less than 1e-9,
+/// when no step helps, or after `max_iterations`. Returns the point, `|e|²` and the iterations.
+fn levenberg_marquardt<P: LeastSquares>(problem: &mut P, mut x: P::Point, max_iterations: usize) -> (P::Point, f64, usize) {
+    let n = problem.unknowns();
+    let mut jacobian = DMatrix::zeros(problem.rows(), n);
+    let mut e = problem.residuals(&x, Some(&mut jacobian));
+    let mut cost = e.norm_squared();
+    let mut lambda = 1e-3;
+    let mut iterations = 0;
+    while iterations < max_iterations {
+        iterations += 1;
+        let jtj = jacobian.transpose() * &jacobian;
+        let gradient = jacobian.transpose() * &e;
+        let mut improved = false;
+        for _ in 0..10 {
+            let mut a = jtj.clone();
+            for i in 0..n {
+                a[(i, i)] += lambda * (jtj[(i, i)] + 1e-6);
+            }
+            let Some(step) = a.cholesky().map(|c| c.solve(&(-&gradient))) else {
+                lambda *= 10.0;
+                continue;
             };
+            let (trial, moved) = problem.step(&x, &step);
+            let trial_cost = problem.residuals(&trial, None).norm_squared();
+            if trial_cost < cost {
+                x = trial;
+                cost = trial_cost;
+                lambda = (lambda / 3.0).max(1e-9);
+                improved = true;
+                e = problem.residuals(&x, Some(&mut jacobian));
+                if moved < 1e-9 {
+                    iterations = max_iterations; // converged
+                }
+                break;
+            }
+            lambda *= 4.0;
+        }
+        if !improved {
+            break;
+        }
+    }
+    (x, cost, iterations)
+}
+
+/// A model point on `body` (`None`: the thorax) and its body's origin, in the thorax frame.
+fn model_point(state: &KinematicState, marker: &VirtualMarker) -> (Vector3<f64>, Vector3<f64>) {
+    match marker.body {
+        Some(b) => ((state.poses[b] * Point3::from(marker.location)).coords, state.poses[b].translation.vector),
+        None => (marker.location, Vector3::zeros()),
+    }
+}
+
+/// A body's orientation in the thorax frame (`None`: the thorax).
+fn model_rotation(state: &KinematicState, body: Option<usize>) -> UnitQuaternion<f64> {
+    body.map_or(UnitQuaternion::identity(), |b| state.poses[b].rotation)
+}
+
+/// The coordinates with the thorax fixed. Residuals: per point, model point − target (m); per
+/// orientation, `s · log(R_body · R_target⁻¹)` (the rotation vector in the thorax frame, `s` =
+/// [`IkSolver::orientation_scale`]), whose rate is taken as `s · ω_body` (exact at a zero
+/// residual, first order in the residual's angle elsewhere).
+struct CoordinateFit<'a> {
+    skeleton: &'a Skeleton,
+    state: &'a mut KinematicState,
+    ranges: &'a [[f64; 2]],
+    targets: &'a Targets,
+    scale: f64,
+}
+
+impl LeastSquares for CoordinateFit<'_> {
+    type Point = Vec<f64>;
+    fn unknowns(&self) -> usize {
+        self.ranges.len()
+    }
+    fn rows(&self) -> usize {
+        3 * self.targets.blocks()
+    }
+    fn residuals(&mut self, free: &Vec<f64>, jacobian: Option<&mut DMatrix<f64>>) -> DVector<f64> {
+        self.skeleton.update(free, self.state);
+        let mut e = DVector::zeros(self.rows());
+        let mut jac = jacobian;
+        for (k, (marker, target)) in self.targets.points.iter().enumerate() {
+            let (position, origin) = model_point(self.state, marker);
             e.fixed_rows_mut::<3>(3 * k).copy_from(&(position - target));
             if let (Some(j), Some(b)) = (jac.as_deref_mut(), marker.body) {
                 for (c, twist) in self.state.twists(b).iter().enumerate() {
@@ -287,68 +413,112 @@ impl IkSolver {
                 }
             }
         }
+        let offset = self.targets.points.len();
+        for (k, (body, target, _)) in self.targets.frames.iter().enumerate() {
+            let row = 3 * (offset + k);
+            e.fixed_rows_mut::<3>(row).copy_from(&((self.state.poses[*body].rotation * target.inverse()).scaled_axis() * self.scale));
+            if let Some(j) = jac.as_deref_mut() {
+                for (c, twist) in self.state.twists(*body).iter().enumerate() {
+                    j.fixed_view_mut::<3, 1>(row, c).copy_from(&(twist.angular * self.scale));
+                }
+            }
+        }
         e
     }
-
-    /// Levenberg-Marquardt from the previous solution, steps projected into the ranges.
-    fn fit(&mut self, targets: &Targets) -> (Vec<f64>, f64, usize) {
-        let n = self.previous.len();
-        let mut q = self.previous.clone();
-        for (v, r) in q.iter_mut().zip(&self.ranges) {
-            *v = v.clamp(r[0], r[1]);
-        }
-        let mut jacobian = DMatrix::zeros(3 * targets.blocks(), n);
-        let mut e = self.residuals(&q, targets, Some(&mut jacobian));
-        let mut cost = e.norm_squared();
-        let mut lambda = 1e-3;
-        let mut iterations = 0;
-        while iterations < self.max_iterations {
-            iterations += 1;
-            let jtj = jacobian.transpose() * &jacobian;
-            let gradient = jacobian.transpose() * &e;
-            let mut improved = false;
-            for _ in 0..10 {
-                let mut a = jtj.clone();
-                for i in 0..n {
-                    a[(i, i)] += lambda * (jtj[(i, i)] + 1e-6);
-                }
-                let Some(step) = a.cholesky().map(|c| c.solve(&(-&gradient))) else {
-                    lambda *= 10.0;
-                    continue;
-                };
-                let trial: Vec<f64> = (0..n).map(|i| (q[i] + step[i]).clamp(self.ranges[i][0], self.ranges[i][1])).collect();
-                let trial_e = self.residuals(&trial, targets, None);
-                let trial_cost = trial_e.norm_squared();
-                if trial_cost < cost {
-                    let moved = trial.iter().zip(&q).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
-                    q = trial;
-                    cost = trial_cost;
-                    lambda = (lambda / 3.0).max(1e-9);
-                    improved = true;
-                    e = self.residuals(&q, targets, Some(&mut jacobian));
-                    if moved < 1e-9 {
-                        iterations = self.max_iterations; // converged
-                    }
-                    break;
-                }
-                lambda *= 4.0;
-            }
-            if !improved {
-                break;
-            }
-        }
-        (q, (cost / targets.blocks() as f64).sqrt(), iterations)
+    fn step(&self, q: &Vec<f64>, step: &DVector<f64>) -> (Vec<f64>, f64) {
+        let trial: Vec<f64> = (0..q.len()).map(|i| (q[i] + step[i]).clamp(self.ranges[i][0], self.ranges[i][1])).collect();
+        let moved = trial.iter().zip(q).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+        (trial, moved)
     }
 }
 
-/// The rigid transform `T` minimising `Σ |T·a_i − b_i|²` over pairs `(a_i, b_i)` (Kabsch).
-pub fn rigid_fit(pairs: &[(Vector3<f64>, Vector3<f64>)]) -> Isometry3<f64> {
+/// The thorax pose `T` and the coordinates together, against every joint in the camera frame.
+/// The measurements are taken into the thorax frame at `T` (a rotation, so the residuals'
+/// norms are those in the camera frame) and compared as in [`CoordinateFit`], trunk joints
+/// with fixed model points and the thorax's own frame. `T` moves as `T · D`, `D = (exp(ω),
+/// τ)`: a measured point `b` in the thorax frame moves by `−ω × b − τ`, a measured
+/// orientation's residual by `s · ω` (to first order).
+struct JointFit<'a> {
+    skeleton: &'a Skeleton,
+    state: &'a mut KinematicState,
+    ranges: &'a [[f64; 2]],
+    targets: &'a CameraTargets,
+    scale: f64,
+}
+
+impl LeastSquares for JointFit<'_> {
+    type Point = (Isometry3<f64>, Vec<f64>);
+    fn unknowns(&self) -> usize {
+        self.ranges.len() + 6
+    }
+    fn rows(&self) -> usize {
+        3 * self.targets.blocks()
+    }
+    fn residuals(&mut self, (camera_from_thorax, free): &Self::Point, jacobian: Option<&mut DMatrix<f64>>) -> DVector<f64> {
+        self.skeleton.update(free, self.state);
+        let n = self.ranges.len();
+        let mut e = DVector::zeros(self.rows());
+        let mut jac = jacobian;
+        let thorax_from_camera = camera_from_thorax.rotation.inverse();
+        let all_points = self.targets.trunk.iter().map(|(m, p)| (m, p)).chain(self.targets.points.iter().map(|(m, p)| (m, p)));
+        let mut k = 0;
+        for (marker, measured) in all_points {
+            let (position, origin) = model_point(self.state, marker);
+            let target = camera_from_thorax.inverse_transform_point(&Point3::from(*measured)).coords;
+            e.fixed_rows_mut::<3>(3 * k).copy_from(&(position - target));
+            if let Some(j) = jac.as_deref_mut() {
+                if let Some(b) = marker.body {
+                    for (c, twist) in self.state.twists(b).iter().enumerate() {
+                        j.fixed_view_mut::<3, 1>(3 * k, c).copy_from(&twist.point_rate(&position, &origin));
+                    }
+                }
+                j.fixed_view_mut::<3, 3>(3 * k, n).copy_from(&(-target.cross_matrix()));
+                j.fixed_view_mut::<3, 3>(3 * k, n + 3).copy_from(&Matrix3::identity());
+            }
+            k += 1;
+        }
+        for (body, measured) in &self.targets.frames {
+            let target = thorax_from_camera * measured;
+            let residual = (model_rotation(self.state, *body) * target.inverse()).scaled_axis() * self.scale;
+            e.fixed_rows_mut::<3>(3 * k).copy_from(&residual);
+            if let Some(j) = jac.as_deref_mut() {
+                if let Some(b) = body {
+                    for (c, twist) in self.state.twists(*b).iter().enumerate() {
+                        j.fixed_view_mut::<3, 1>(3 * k, c).copy_from(&(twist.angular * self.scale));
+                    }
+                }
+                j.fixed_view_mut::<3, 3>(3 * k, n).copy_from(&(Matrix3::identity() * self.scale));
+            }
+            k += 1;
+        }
+        e
+    }
+    fn step(&self, (camera_from_thorax, q): &Self::Point, step: &DVector<f64>) -> (Self::Point, f64) {
+        let n = q.len();
+        let trial: Vec<f64> = (0..n).map(|i| (q[i] + step[i]).clamp(self.ranges[i][0], self.ranges[i][1])).collect();
+        let moved = trial.iter().zip(q).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+        let omega = Vector3::new(step[n], step[n + 1], step[n + 2]);
+        let tau = Vector3::new(step[n + 3], step[n + 4], step[n + 5]);
+        let moved = moved.max(omega.amax()).max(tau.amax());
+        ((camera_from_thorax * Isometry3::new(tau, omega), trial), moved)
+    }
+}
+
+/// The rigid transform `T` minimising `Σ |T·a_i − b_i|²` over pairs `(a_i, b_i)` (Kabsch)
+/// that also matches `T`'s rotation `R` to measured rotations `M_k`, each
+/// weighing `s²θ_k²` (θ_k the angle between `R` and `M_k`) to first order: the three axis pairs
+/// `(e_i, M_k e_i)` cost `w·Σ_i |R e_i − M_k e_i|² = 4w(1 − cos θ_k) ≈ 2w θ_k²`, so with
+/// `w = s²/2` Kabsch's `H = Σ a′b′ᵀ` gains `(s²/2) M_kᵀ`, and the centroids are untouched.
+fn rigid_fit_with_frames(pairs: &[(Vector3<f64>, Vector3<f64>)], rotations: &[UnitQuaternion<f64>], scale: f64) -> Isometry3<f64> {
     let count = pairs.len() as f64;
     let ca = pairs.iter().map(|(a, _)| a).sum::<Vector3<f64>>() / count;
     let cb = pairs.iter().map(|(_, b)| b).sum::<Vector3<f64>>() / count;
     let mut h = Matrix3::zeros();
     for (a, b) in pairs {
         h += (a - ca) * (b - cb).transpose();
+    }
+    for m in rotations {
+        h += m.to_rotation_matrix().matrix().transpose() * (scale * scale / 2.0);
     }
     let svd = h.svd(true, true);
     let (u, v_t) = (svd.u.expect("requested"), svd.v_t.expect("requested"));

@@ -96,14 +96,25 @@ fn random_rotation(random: &mut Random, angle: f64) -> UnitQuaternion<f64> {
     UnitQuaternion::from_scaled_axis(v)
 }
 
-/// Solves `poses` random poses with `noise`, giving the solver the joint orientations too when
-/// `orientations` (the frames, noise draws included, are the same either way).
-pub fn recover(poses: usize, noise: Noise, orientations: bool, seed: u64) -> Recovery {
+/// What the solver is given and does.
+#[derive(Clone, Copy, Debug)]
+pub struct Setup {
+    /// Give it the joint orientations too.
+    pub orientations: bool,
+    /// Let it end with the thorax and the coordinates fitted together.
+    pub fit_thorax: bool,
+}
+
+/// Solves `poses` random poses with `noise` (the frames, noise draws included, are the same
+/// whatever `setup`).
+pub fn recover(poses: usize, noise: Noise, setup: Setup, seed: u64) -> Recovery {
+    let orientations = setup.orientations;
     let model = embedded::default_model();
     let markers = KinectArmMarkers::mobl_arms(&model).unwrap();
     let skeleton = Skeleton::new(&model).unwrap();
     let humerus = model.body_index("humerus").unwrap();
     let mut solver = IkSolver::new(&model, markers.clone()).unwrap();
+    solver.fit_thorax = setup.fit_thorax;
     // Restart a fit that leaves more than twice the noise (or 0.1 mm without noise).
     solver.restart_residual = (2.0 * noise.position).max(1e-4);
     if !orientations {
@@ -137,7 +148,8 @@ pub fn recover(poses: usize, noise: Noise, orientations: bool, seed: u64) -> Rec
         // R_thorax_body · body_from_joint, then turned by the noise (in the camera frame).
         let mut frames = [None; 32];
         for m in &markers.orientations {
-            let exact = camera.rotation * state.poses[m.body].rotation * m.body_from_joint;
+            let thorax_from_body = m.body.map_or(UnitQuaternion::identity(), |b| state.poses[b].rotation);
+            let exact = camera.rotation * thorax_from_body * m.body_from_joint;
             frames[m.joint] = Some(random_rotation(&mut random, noise.orientation) * exact);
         }
         if !orientations {
@@ -206,7 +218,7 @@ fn exact() -> Noise {
 
 #[test]
 fn exact_frames_give_the_pose_back() {
-    let r = recover(200, exact(), false, 2026);
+    let r = recover(200, exact(), Setup { orientations: false, fit_thorax: true }, 2026);
     print("positions only, no noise", &r);
     assert!(r.worst_residual < 1e-6, "a frame was not fitted: {} m", r.worst_residual);
     assert!(r.worst_regular < 0.01, "worst {} deg", r.worst_regular);
@@ -214,7 +226,7 @@ fn exact_frames_give_the_pose_back() {
 
 #[test]
 fn exact_frames_with_orientations_give_the_pose_back() {
-    let r = recover(200, exact(), true, 2026);
+    let r = recover(200, exact(), Setup { orientations: true, fit_thorax: true }, 2026);
     print("positions and orientations, no noise", &r);
     assert!(r.worst_residual < 1e-6, "a frame was not fitted: {} m", r.worst_residual);
     assert!(r.worst_regular < 0.01, "worst {} deg", r.worst_regular);
