@@ -1,5 +1,6 @@
-//! One 30 Hz frame of IK (thorax fit + coordinate fit), warm-started from the previous frame's
-//! solution as in tracking. `cargo bench -p sinew-ik --bench ik`
+//! One 30 Hz frame of IK (thorax fit + coordinate fit + both together), warm-started from the
+//! previous frame's solution as in tracking, from joint positions with and without the joint
+//! orientations. `cargo bench -p sinew-ik --bench ik`
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
@@ -25,18 +26,28 @@ fn frame(c: &mut Criterion) {
                 let g = m.body.map_or(Point3::from(m.location), |b| state.poses[b] * Point3::from(m.location));
                 joints[m.joint] = Some((camera * g).coords + Vector3::new(0.003, -0.002, 0.004));
             }
-            SkeletonFrame { time: 0.0, frame_id: 0, joints, orientations: [None; 32] }
+            // Orientations as the markers define them, each turned by a fixed 3°.
+            let mut orientations = [None; 32];
+            let turn = UnitQuaternion::from_scaled_axis(Vector3::new(0.03, -0.03, 0.02));
+            for m in &markers.orientations {
+                let body = m.body.map_or(UnitQuaternion::identity(), |b| state.poses[b].rotation);
+                orientations[m.joint] = Some(turn * camera.rotation * body * m.body_from_joint);
+            }
+            SkeletonFrame { time: 0.0, frame_id: 0, joints, orientations }
         })
         .collect();
-    let mut solver = IkSolver::new(&model, markers).unwrap();
-    solver.solve(&frames[0]).unwrap();
-    let mut k = 0;
-    c.bench_function("ik frame (warm start)", |b| {
-        b.iter(|| {
-            k += 1;
-            black_box(solver.solve(&frames[k % 2]).unwrap())
-        })
-    });
+    let positions_only: Vec<SkeletonFrame> = frames.iter().map(|f| SkeletonFrame { orientations: [None; 32], ..f.clone() }).collect();
+    for (name, frames) in [("ik frame (warm start, positions)", &positions_only), ("ik frame (warm start, positions + orientations)", &frames)] {
+        let mut solver = IkSolver::new(&model, markers.clone()).unwrap();
+        solver.solve(&frames[0]).unwrap();
+        let mut k = 0;
+        c.bench_function(name, |b| {
+            b.iter(|| {
+                k += 1;
+                black_box(solver.solve(&frames[k % 2]).unwrap())
+            })
+        });
+    }
 }
 
 criterion_group!(benches, frame);

@@ -5,6 +5,13 @@
 //! arm's joints, expressed in the thorax frame, by damped least squares (Levenberg-Marquardt)
 //! on the point Jacobians, kept inside the coordinates' ranges, warm-started from the previous
 //! frame. Joints that are missing in a frame are left out of its fit, never pulled to zero.
+//!
+//! Where the tracker gives joint orientations (Azure Kinect does), they join both fits: the
+//! spine's frames hold the thorax with the trunk's points, the arm's frames hold the humerus,
+//! the forearm and the hand, each through a fixed offset between joint frame and body frame
+//! set at a reference pose ([`KinectArmMarkers`]), weighed against positions as their noises
+//! are ([`IkSolver::orientation_scale`]). A last fit moves the thorax and the coordinates
+//! together.
 
 #![warn(missing_docs)]
 

@@ -322,8 +322,8 @@ trait LeastSquares {
 }
 
 /// Damped least squares from `x`: `(JᵀJ + λ·diag(JᵀJ)) δ = −Jᵀe`, λ divided by 3 after a step
-/// that lowers the cost and multiplied by 4 otherwise; stops when a step moves less than 1e-9,
-/// when no step helps, or after `max_iterations`. Returns the point, `|e|²` and the iterations.
+/// that lowers the cost and multiplied by 4 otherwise; stops when a step moves less than 1e-9
+/// or lowers the cost by less than 1e-10 of it, when no step helps, or after `max_iterations`. Returns the point, `|e|²` and the iterations.
 fn levenberg_marquardt<P: LeastSquares>(problem: &mut P, mut x: P::Point, max_iterations: usize) -> (P::Point, f64, usize) {
     let n = problem.unknowns();
     let mut jacobian = DMatrix::zeros(problem.rows(), n);
@@ -331,7 +331,8 @@ fn levenberg_marquardt<P: LeastSquares>(problem: &mut P, mut x: P::Point, max_it
     let mut cost = e.norm_squared();
     let mut lambda = 1e-3;
     let mut iterations = 0;
-    while iterations < max_iterations {
+    let mut converged = false;
+    while iterations < max_iterations && !converged {
         iterations += 1;
         let jtj = jacobian.transpose() * &jacobian;
         let gradient = jacobian.transpose() * &e;
@@ -348,14 +349,13 @@ fn levenberg_marquardt<P: LeastSquares>(problem: &mut P, mut x: P::Point, max_it
             let (trial, moved) = problem.step(&x, &step);
             let trial_cost = problem.residuals(&trial, None).norm_squared();
             if trial_cost < cost {
+                let gain = cost - trial_cost;
                 x = trial;
                 cost = trial_cost;
                 lambda = (lambda / 3.0).max(1e-9);
                 improved = true;
                 e = problem.residuals(&x, Some(&mut jacobian));
-                if moved < 1e-9 {
-                    iterations = max_iterations; // converged
-                }
+                converged = moved < 1e-9 || gain < 1e-10 * cost;
                 break;
             }
             lambda *= 4.0;
@@ -375,6 +375,16 @@ fn model_point(state: &KinematicState, marker: &VirtualMarker) -> (Vector3<f64>,
     }
 }
 
+/// The inverse of SO(3)'s left Jacobian at rotation vector `phi`: `log(exp(δ)·exp(φ)) ≈ φ +
+/// J_l⁻¹(φ)·δ`, `J_l⁻¹ = I − ½[φ]× + (1/θ² − (1 + cos θ)/(2θ sin θ))[φ]×²`. The right one,
+/// for `log(exp(φ)·exp(δ))`, is `J_l⁻¹(−φ)`.
+fn left_jacobian_inverse(phi: &Vector3<f64>) -> Matrix3<f64> {
+    let theta = phi.norm();
+    let k = phi.cross_matrix();
+    let c = if theta < 1e-4 { 1.0 / 12.0 } else { 1.0 / (theta * theta) - (1.0 + theta.cos()) / (2.0 * theta * theta.sin()) };
+    Matrix3::identity() - k * 0.5 + k * k * c
+}
+
 /// A body's orientation in the thorax frame (`None`: the thorax).
 fn model_rotation(state: &KinematicState, body: Option<usize>) -> UnitQuaternion<f64> {
     body.map_or(UnitQuaternion::identity(), |b| state.poses[b].rotation)
@@ -382,8 +392,7 @@ fn model_rotation(state: &KinematicState, body: Option<usize>) -> UnitQuaternion
 
 /// The coordinates with the thorax fixed. Residuals: per point, model point − target (m); per
 /// orientation, `s · log(R_body · R_target⁻¹)` (the rotation vector in the thorax frame, `s` =
-/// [`IkSolver::orientation_scale`]), whose rate is taken as `s · ω_body` (exact at a zero
-/// residual, first order in the residual's angle elsewhere).
+/// [`IkSolver::orientation_scale`]), whose rate is `s · J_l⁻¹(log) · ω_body`.
 struct CoordinateFit<'a> {
     skeleton: &'a Skeleton,
     state: &'a mut KinematicState,
@@ -416,10 +425,12 @@ impl LeastSquares for CoordinateFit<'_> {
         let offset = self.targets.points.len();
         for (k, (body, target, _)) in self.targets.frames.iter().enumerate() {
             let row = 3 * (offset + k);
-            e.fixed_rows_mut::<3>(row).copy_from(&((self.state.poses[*body].rotation * target.inverse()).scaled_axis() * self.scale));
+            let log = (self.state.poses[*body].rotation * target.inverse()).scaled_axis();
+            e.fixed_rows_mut::<3>(row).copy_from(&(log * self.scale));
             if let Some(j) = jac.as_deref_mut() {
+                let rate = left_jacobian_inverse(&log) * self.scale;
                 for (c, twist) in self.state.twists(*body).iter().enumerate() {
-                    j.fixed_view_mut::<3, 1>(row, c).copy_from(&(twist.angular * self.scale));
+                    j.fixed_view_mut::<3, 1>(row, c).copy_from(&(rate * twist.angular));
                 }
             }
         }
@@ -437,7 +448,7 @@ impl LeastSquares for CoordinateFit<'_> {
 /// norms are those in the camera frame) and compared as in [`CoordinateFit`], trunk joints
 /// with fixed model points and the thorax's own frame. `T` moves as `T · D`, `D = (exp(ω),
 /// τ)`: a measured point `b` in the thorax frame moves by `−ω × b − τ`, a measured
-/// orientation's residual by `s · ω` (to first order).
+/// orientation's residual `s · log(E)` by `s · J_l⁻¹(−log E) · ω`.
 struct JointFit<'a> {
     skeleton: &'a Skeleton,
     state: &'a mut KinematicState,
@@ -479,15 +490,16 @@ impl LeastSquares for JointFit<'_> {
         }
         for (body, measured) in &self.targets.frames {
             let target = thorax_from_camera * measured;
-            let residual = (model_rotation(self.state, *body) * target.inverse()).scaled_axis() * self.scale;
-            e.fixed_rows_mut::<3>(3 * k).copy_from(&residual);
+            let log = (model_rotation(self.state, *body) * target.inverse()).scaled_axis();
+            e.fixed_rows_mut::<3>(3 * k).copy_from(&(log * self.scale));
             if let Some(j) = jac.as_deref_mut() {
                 if let Some(b) = body {
+                    let rate = left_jacobian_inverse(&log) * self.scale;
                     for (c, twist) in self.state.twists(*b).iter().enumerate() {
-                        j.fixed_view_mut::<3, 1>(3 * k, c).copy_from(&(twist.angular * self.scale));
+                        j.fixed_view_mut::<3, 1>(3 * k, c).copy_from(&(rate * twist.angular));
                     }
                 }
-                j.fixed_view_mut::<3, 3>(3 * k, n).copy_from(&(Matrix3::identity() * self.scale));
+                j.fixed_view_mut::<3, 3>(3 * k, n).copy_from(&(left_jacobian_inverse(&-log) * self.scale));
             }
             k += 1;
         }
