@@ -13,7 +13,8 @@ pub fn camera_from_thorax() -> Isometry3<f64> {
 }
 
 /// One frame of the offline_processor's JSON (an element of `frames`) with the tracked joints
-/// where `KinectArmMarkers` puts them at free coordinates `pose` (mm, camera frame).
+/// where `KinectArmMarkers` puts them at free coordinates `pose` (mm, camera frame), and no
+/// joint orientations (`null`: the IK then fits positions alone).
 pub fn kinect_frame(model: &Model, pose: &[f64], time: f64, frame_id: i64) -> Value {
     let skeleton = Skeleton::new(model).unwrap();
     let markers = KinectArmMarkers::mobl_arms(model).unwrap();
@@ -26,5 +27,5 @@ pub fn kinect_frame(model: &Model, pose: &[f64], time: f64, frame_id: i64) -> Va
         joints[marker.joint] = json!([p.x * 1000.0, p.y * 1000.0, p.z * 1000.0]);
     }
     json!({"timestamp_usec": (time * 1e6).round() as i64, "frame_id": frame_id, "num_bodies": 1,
-        "bodies": [{"body_id": 1, "joint_positions": joints, "joint_orientations": vec![json!([1.0, 0.0, 0.0, 0.0]); 32]}]})
+        "bodies": [{"body_id": 1, "joint_positions": joints, "joint_orientations": vec![Value::Null; 32]}]})
 }
