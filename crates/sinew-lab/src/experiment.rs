@@ -15,7 +15,6 @@ use crate::LabError;
 use sinew_control::{Controller, LengthPid, PidGains};
 use sinew_engine::{Simulation, SimulationOptions};
 use sinew_model::Model;
-use sinew_path::PathGeometry;
 
 /// The article's gain sets `(Kp, Kd, Ki)`.
 pub const GAIN_SETS: [(f64, f64, f64); 5] = [(10.0, 100.0, 0.01), (30.0, 100.0, 0.01), (50.0, 100.0, 0.01), (100.0, 200.0, 0.01), (150.0, 200.0, 0.01)];
@@ -66,9 +65,7 @@ pub fn run_case(model: &Model, gains: (f64, f64, f64), speed: f64) -> Result<Ste
     let step = 90f64.to_radians();
     let ramp_end = RAMP_START + step / speed;
     let duration = ramp_end + HOLD;
-    let paths = sim.paths().clone();
-    let mut state = paths.skeleton().new_state();
-    let mut geometry = PathGeometry::default();
+    let mut lengths = crate::motion::TargetLengths::new(sim.paths());
     let n = sim.muscle_names().len();
     let mut pid = LengthPid::new(n, PidGains { kp: gains.0, kd: gains.1, ki: gains.2 });
     let mut excitations = vec![0.0; n];
@@ -82,11 +79,7 @@ pub fn run_case(model: &Model, gains: (f64, f64, f64), speed: f64) -> Result<Ste
         let t = sim.time();
         let mut target_pose = pose.clone();
         target_pose[elbow] = target_at(t);
-        paths.skeleton().update(&target_pose, &mut state);
-        for &m in &spanning {
-            paths.evaluate_geometry(&state, m, &mut geometry);
-            targets[m] = geometry.length;
-        }
+        lengths.update(&target_pose, &spanning, &mut targets);
         pid.excite(sim.muscle_lengths(), &targets, sim.options().dt, &mut excitations);
         sim.set_excitations(&excitations)?;
         sim.step()?;

@@ -24,7 +24,6 @@ use sinew_control::{Controller, LengthPid, PidGains};
 use sinew_engine::{ExternalLoad, Simulation, SimulationOptions};
 use sinew_input::{StreamData, UdpSource};
 use sinew_model::Model;
-use sinew_path::PathGeometry;
 use std::net::UdpSocket;
 use std::path::Path;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -116,18 +115,8 @@ pub fn serve(model: &Model, config: &ServeConfig, out: &Path, stop: &AtomicBool)
     let names = sim.coordinate_names().to_vec();
     let ranges = sim.coordinate_ranges().to_vec();
     let mut ik = sinew_ik::KinectArmMarkers::mobl_arms(model).map(|m| sinew_ik::IkSolver::new(model, m)).transpose().map_err(|e| LabError::Model(e.to_string()))?;
-    let paths = sim.paths().clone();
-    let mut state = paths.skeleton().new_state();
-    let mut geometry = PathGeometry::default();
-    let mut target_lengths = |pose: &[f64]| -> Vec<f64> {
-        paths.skeleton().update(pose, &mut state);
-        (0..n)
-            .map(|m| {
-                paths.evaluate_geometry(&state, m, &mut geometry);
-                geometry.length
-            })
-            .collect()
-    };
+    let mut lengths = crate::motion::TargetLengths::new(sim.paths());
+    let mut target_lengths = |pose: &[f64]| lengths.at(pose);
     let mut target_pose = sim.coordinates().to_vec();
     let mut targets = target_lengths(&target_pose);
     let g = config.controller;

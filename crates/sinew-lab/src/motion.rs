@@ -154,3 +154,34 @@ pub fn thorax_at(waypoints: &[Waypoint], t: f64) -> ([f64; 3], [f64; 3]) {
     }
     (position, velocity)
 }
+
+/// The article's Targets stage: each muscle's musculotendon length at a target pose.
+pub struct TargetLengths {
+    paths: sinew_path::PathSet,
+    state: sinew_model::KinematicState,
+    geometry: sinew_path::PathGeometry,
+}
+
+impl TargetLengths {
+    /// For the muscles of `paths`.
+    pub fn new(paths: &sinew_path::PathSet) -> TargetLengths {
+        TargetLengths { state: paths.skeleton().new_state(), paths: paths.clone(), geometry: sinew_path::PathGeometry::default() }
+    }
+
+    /// Every muscle's length (m) at free coordinates `pose`, model order.
+    pub fn at(&mut self, pose: &[f64]) -> Vec<f64> {
+        let muscles: Vec<usize> = (0..self.paths.names().len()).collect();
+        let mut out = vec![0.0; muscles.len()];
+        self.update(pose, &muscles, &mut out);
+        out
+    }
+
+    /// The lengths of `muscles` only, into `out` (indexed by muscle).
+    pub fn update(&mut self, pose: &[f64], muscles: &[usize], out: &mut [f64]) {
+        self.paths.skeleton().update(pose, &mut self.state);
+        for &m in muscles {
+            self.paths.evaluate_geometry(&self.state, m, &mut self.geometry);
+            out[m] = self.geometry.length;
+        }
+    }
+}

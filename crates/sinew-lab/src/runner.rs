@@ -29,7 +29,6 @@ use rapier3d_f64::prelude::Vector;
 use sinew_control::{Controller, LengthPid, PidGains};
 use sinew_engine::{ExternalLoad, Simulation, SimulationOptions};
 use sinew_model::Model;
-use sinew_path::PathGeometry;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
@@ -132,18 +131,8 @@ pub fn run(loaded: &LoadedScenario, model: &Model, out: &Path, mut options: RunO
 
     // Targets at input frames.
     let frame_period = 1.0 / s.sensors.rate;
-    let paths = sim.paths().clone();
-    let mut target_state = paths.skeleton().new_state();
-    let mut geometry = PathGeometry::default();
-    let mut target_lengths = |pose: &[f64]| -> Vec<f64> {
-        paths.skeleton().update(pose, &mut target_state);
-        (0..n)
-            .map(|m| {
-                paths.evaluate_geometry(&target_state, m, &mut geometry);
-                geometry.length
-            })
-            .collect()
-    };
+    let mut lengths = crate::motion::TargetLengths::new(sim.paths());
+    let mut target_lengths = |pose: &[f64]| lengths.at(pose);
     let reach_object = match &s.motion {
         crate::scenario::Motion::Reach { object, .. } => Some(object.clone()),
         _ => None,

@@ -1,10 +1,12 @@
 //! The headless simulation of one person: state, one tick of the pipeline, and read-out.
 
-use crate::integrator::{advance, SplitDynamics};
-use crate::limits::LimitLinearization;
+mod tick;
+
+use crate::integrator::advance;
+use tick::{TickBuffers, TickDynamics};
 use crate::{ExternalLoad, Integrator, LengthCalibration, LimitForces, MuscleCalibration, SimulationError};
 use nalgebra::{DMatrix, Isometry3};
-use sinew_dynamics::{cholesky, RigidBodies, Workspace};
+use sinew_dynamics::RigidBodies;
 use sinew_model::{KinematicState, Model, Skeleton};
 use sinew_muscle::{activation_rate, tension};
 use sinew_path::{PathGeometry, PathSet};
@@ -732,61 +734,6 @@ impl Simulation {
     }
 }
 
-/// One tick's dynamics for the integrator: the tick's muscle torques held, everything else
-/// evaluated where the integrator asks.
-struct TickDynamics<'a> {
-    /// `∂τ/∂q` and `∂τ/∂q̇` of the forces held over the tick (muscles, spring loads).
-    stiffness: DMatrix<f64>,
-    damping: DMatrix<f64>,
-    simulation: &'a Simulation,
-    buffers: TickBuffers,
-    /// Coordinates and speeds at the tick's start, where the muscle torques were evaluated.
-    start: (Vec<f64>, Vec<f64>),
-}
-
-/// What [`TickDynamics`] evaluates into: sized once, reused every stage and tick.
-#[derive(Clone, Debug)]
-struct TickBuffers {
-    /// Kinematics, `M`, `C` and `∂V/∂q` at the stage being evaluated.
-    workspace: Workspace,
-    limits: LimitLinearization,
-    /// The free coordinates not locked.
-    moving: Vec<usize>,
-    /// All coordinates (the limits read coupled ones too).
-    all: Vec<f64>,
-    /// `n × n`: the implicit step's matrix `M − h·D − h²·K`.
-    jacobian: DMatrix<f64>,
-    /// Per free coordinate: generalized forces, right-hand side, Newton iterate and step.
-    tau: Vec<f64>,
-    rhs: Vec<f64>,
-    change: Vec<f64>,
-    step: Vec<f64>,
-    qk: Vec<f64>,
-    vk: Vec<f64>,
-    /// Cholesky factor scratch.
-    factor: Vec<f64>,
-}
-
-impl TickBuffers {
-    fn new(sim: &Simulation) -> TickBuffers {
-        let n = sim.q.len();
-        TickBuffers {
-            workspace: sim.bodies.workspace(sim.paths.skeleton()),
-            limits: LimitLinearization::default(),
-            moving: Vec::with_capacity(n),
-            all: sim.paths.skeleton().default_coordinates(),
-            jacobian: DMatrix::zeros(n, n),
-            tau: vec![0.0; n],
-            rhs: vec![0.0; n],
-            change: vec![0.0; n],
-            step: vec![0.0; n],
-            qk: vec![0.0; n],
-            vk: vec![0.0; n],
-            factor: Vec::new(),
-        }
-    }
-}
-
 /// A moment arm above this (m) means the muscle spans the coordinate (one it does not span
 /// gives exactly zero: the bodies at both ends of every segment move together).
 const SPANNED: f64 = 1e-12;
@@ -794,95 +741,3 @@ const SPANNED: f64 = 1e-12;
 /// Refused jumps in a row after which a plausible new length is accepted (a path that has
 /// really changed, not a passing glitch).
 const PERSISTENT_JUMP: usize = 10;
-
-/// Most Newton iterations of the implicit part of a step.
-const KICK_ITERATIONS: usize = 6;
-
-impl SplitDynamics for TickDynamics<'_> {
-    /// `M q̈ = τ_m + Jᵀf − C − ∂V/∂q`, locked coordinates held still.
-    fn smooth_acceleration(&mut self, q: &[f64], v: &[f64], out: &mut [f64]) -> bool {
-        let sim = self.simulation;
-        let b = &mut self.buffers;
-        let eom = sim.bodies.equations_of_motion(sim.paths.skeleton(), q, v, &mut b.workspace);
-        b.tau.copy_from_slice(&sim.muscle_torques);
-        for load in &sim.loads {
-            load.add_generalized_forces(eom.state(), &mut b.tau);
-        }
-        let (bias, gravity) = (eom.bias_forces(), eom.gravity_torque());
-        for i in 0..b.rhs.len() {
-            b.rhs[i] = b.tau[i] - bias[i];
-            if sim.options.gravity {
-                b.rhs[i] -= gravity[i];
-            }
-        }
-        sim.moving_into(&mut b.moving);
-        b.workspace.solve(&b.moving, &b.rhs, out)
-    }
-
-    /// The limit springs and dampers, the extra damping, and the change of the muscles' held
-    /// torques over the step, implicitly: `(M − h·D − h²·K) Δv = h·(τ_limits − c·v +
-    /// K_m (q − q₀) + D_m (v − v₀))`, `D`, `K` the sums of the limits' and muscles' parts.
-    fn implicit_kick(&mut self, q: &mut [f64], v: &mut [f64], h: f64) -> bool {
-        let sim = self.simulation;
-        let n = q.len();
-        if !sim.options.limits && sim.options.damping == 0.0 && !sim.options.muscles {
-            return true;
-        }
-        let skeleton = sim.paths.skeleton();
-        let TickBuffers { workspace, limits, moving, all, jacobian, rhs: residual, change, step, qk, vk, factor, .. } = &mut self.buffers;
-        sim.moving_into(moving);
-        let eom = sim.bodies.mass_matrix_at(skeleton, q, workspace);
-        let (mass, dependence) = (eom.mass_matrix(), &eom.state().dependence);
-        let (q0, v0) = &self.start;
-        let (stiffness, damping) = (&self.stiffness, &self.damping);
-        // Newton's method on the implicit equation; the limit springs are strongly nonlinear
-        // where they ramp in, and one linearization alone overshoots from tick to tick.
-        change.fill(0.0);
-        for _ in 0..KICK_ITERATIONS {
-            for i in 0..n {
-                qk[i] = q[i] + h * change[i];
-                vk[i] = v[i] + change[i];
-            }
-            if sim.options.limits {
-                // Coordinates only (no poses): the limits depend on nothing else, and the
-                // slopes of the couplings barely change within a step.
-                for (&i, &x) in skeleton.free_coordinates().iter().zip(qk.iter()) {
-                    all[i] = x;
-                }
-                skeleton.apply_couplings(all);
-                sim.limits.linearize_coordinates(all, dependence, vk, limits);
-            } else {
-                for part in [&mut limits.forces, &mut limits.stiffness, &mut limits.damping] {
-                    part.clear();
-                    part.resize(n, 0.0);
-                }
-            }
-            for i in 0..n {
-                let (mut force, mut inertia) = (0.0, 0.0);
-                for j in 0..n {
-                    force += stiffness[(i, j)] * (qk[j] - q0[j]) + damping[(i, j)] * (vk[j] - v0[j]);
-                    inertia += mass[(i, j)] * change[j];
-                    jacobian[(i, j)] = mass[(i, j)] - damping[(i, j)] * h - stiffness[(i, j)] * (h * h);
-                }
-                force += limits.forces[i] - sim.options.damping * vk[i];
-                jacobian[(i, i)] -= h * (limits.damping[i] - sim.options.damping) + h * h * limits.stiffness[i];
-                residual[i] = force * h - inertia;
-            }
-            if !cholesky::solve_subset(jacobian, moving, residual, step, factor) {
-                return false;
-            }
-            let size = step.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-            for i in 0..n {
-                change[i] += step[i];
-            }
-            if size < 1e-10 {
-                break;
-            }
-        }
-        for i in 0..n {
-            v[i] += change[i];
-            q[i] += h * change[i];
-        }
-        true
-    }
-}
