@@ -79,6 +79,9 @@ pub struct ServeReport {
     pub unusable: u64,
     /// Output datagrams sent.
     pub sent: u64,
+    /// Output datagrams the system refused (nobody listening at `send_to`: loopback answers
+    /// every other send on a connected socket with "connection refused").
+    pub undelivered: u64,
     /// Arrival-to-first-output latencies (s), one per frame used.
     pub latencies: Vec<f64>,
     /// The first warnings, for the log.
@@ -236,8 +239,9 @@ pub fn serve(model: &Model, config: &ServeConfig, out: &Path, stop: &AtomicBool)
             let coordinates: serde_json::Map<String, serde_json::Value> = names.iter().zip(sim.coordinates()).map(|(c, q)| (c.clone(), json!(q))).collect();
             let message = json!({"type": "sinew", "time": sim.time(), "frame_id": last_frame, "coordinates": coordinates,
                 "excitations": sim.excitations(), "activations": sim.activations(), "forces": sim.muscle_forces()});
-            if sinew_input::send_json(&sink, &message).is_ok() {
-                report.sent += 1;
+            match sinew_input::send_json(&sink, &message) {
+                Ok(()) => report.sent += 1,
+                Err(_) => report.undelivered += 1,
             }
             if first_output {
                 if let Some(arrival) = pending.take() {
