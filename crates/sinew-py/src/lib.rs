@@ -1,0 +1,204 @@
+//! Python bindings of sinew: `sinew.Simulation`, the headless engine, with its state as NumPy
+//! arrays.
+//!
+//! ```python
+//! import numpy as np, sinew
+//! sim = sinew.Simulation("mobl_arms")            # or a path to a sinew .json / OpenSim .osim
+//! sim.set_excitations(np.full(sim.muscle_count, 0.2))
+//! sim.apply_force("hand", [0.0, -20.0, 0.0])     # N, world axes, at the body's origin
+//! sim.step(100)                                  # 100 ticks of 1 ms; the GIL is released
+//! sim.coordinates, sim.activations, sim.muscle_forces
+//! ```
+//!
+//! Arrays handed out are new NumPy arrays (a copy of a few hundred numbers per call); arrays
+//! passed in are read in place. Bad calls raise `ValueError` (wrong shape, NaN, unknown name or
+//! model) or `RuntimeError` (a model that cannot be simulated, a simulation that diverged — its
+//! state is then the last good one), never crash the interpreter.
+
+use nalgebra::Vector3;
+use numpy::{PyArray1, PyArray2, PyReadonlyArray1};
+use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use pyo3::prelude::*;
+use sinew_engine::{ExternalLoad, Simulation, SimulationError, SimulationOptions};
+use sinew_model::Model;
+
+fn error(e: SimulationError) -> PyErr {
+    match e {
+        SimulationError::BadInput(_) | SimulationError::UnknownName { .. } => PyValueError::new_err(e.to_string()),
+        SimulationError::Model(_) | SimulationError::Diverged { .. } => PyRuntimeError::new_err(e.to_string()),
+    }
+}
+
+/// A model by embedded name (`mobl_arms`, `arm26`), sinew `.json` or OpenSim `.osim` path.
+fn load_model(spec: &str) -> PyResult<Model> {
+    if sinew_model::embedded::NAMES.contains(&spec) {
+        return sinew_model::embedded::model(spec).map_err(|e| PyRuntimeError::new_err(e.to_string()));
+    }
+    let path = std::path::Path::new(spec);
+    if !path.exists() {
+        return Err(PyValueError::new_err(format!(
+            "unknown model `{spec}`: give an embedded name ({}) or the path of a .json or .osim file",
+            sinew_model::embedded::NAMES.join(", ")
+        )));
+    }
+    if path.extension().is_some_and(|e| e.eq_ignore_ascii_case("osim")) {
+        return sinew_osim::import_file(path).map(|i| i.model).map_err(|e| PyValueError::new_err(e.to_string()));
+    }
+    Model::load(path).map_err(|e| PyValueError::new_err(e.to_string()))
+}
+
+fn vector(values: &[f64], what: &str) -> PyResult<Vector3<f64>> {
+    match values {
+        [x, y, z] if values.iter().all(|v| v.is_finite()) => Ok(Vector3::new(*x, *y, *z)),
+        [_, _, _] => Err(PyValueError::new_err(format!("{what} must be finite, got {values:?}"))),
+        _ => Err(PyValueError::new_err(format!("{what} needs 3 values, got {}", values.len()))),
+    }
+}
+
+/// One simulated person (the default model: MoBL-ARMS, 50 muscles, 7 free coordinates).
+#[pyclass(name = "Simulation", module = "sinew")]
+pub struct PySimulation {
+    inner: Simulation,
+    loads: Vec<ExternalLoad>,
+}
+
+#[pymethods]
+impl PySimulation {
+    /// `Simulation(model="mobl_arms", dt=0.001)`.
+    #[new]
+    #[pyo3(signature = (model = "mobl_arms", dt = 0.001))]
+    fn new(model: &str, dt: f64) -> PyResult<Self> {
+        let model = load_model(model)?;
+        let inner = Simulation::new(&model, SimulationOptions { dt, ..SimulationOptions::default() }).map_err(error)?;
+        Ok(PySimulation { inner, loads: Vec::new() })
+    }
+
+    /// Runs `n` ticks (the GIL is released meanwhile).
+    #[pyo3(signature = (n = 1))]
+    fn step(&mut self, py: Python<'_>, n: usize) -> PyResult<()> {
+        let inner = &mut self.inner;
+        py.detach(|| inner.run(n)).map_err(error)
+    }
+
+    /// Sets every muscle's excitation (a 1-D array, one value in [0, 1] per muscle).
+    fn set_excitations(&mut self, excitations: PyReadonlyArray1<'_, f64>) -> PyResult<()> {
+        let values = excitations.as_slice().map_err(|e| PyValueError::new_err(e.to_string()))?;
+        self.inner.set_excitations(values).map_err(error)
+    }
+
+    /// Sets the free coordinates (rad) and their speeds (rad/s).
+    fn set_state(&mut self, coordinates: PyReadonlyArray1<'_, f64>, speeds: PyReadonlyArray1<'_, f64>) -> PyResult<()> {
+        let q = coordinates.as_slice().map_err(|e| PyValueError::new_err(e.to_string()))?;
+        let v = speeds.as_slice().map_err(|e| PyValueError::new_err(e.to_string()))?;
+        self.inner.set_state(q, v).map_err(error)
+    }
+
+    /// Adds a force (N, world axes) at `point` (m, in the body's frame; default its origin) on
+    /// `body`, acting from the next tick until `clear_forces`.
+    #[pyo3(signature = (body, force, point = None))]
+    fn apply_force(&mut self, body: &str, force: Vec<f64>, point: Option<Vec<f64>>) -> PyResult<()> {
+        let index = self.inner.body_index(body).map_err(error)?;
+        let force = vector(&force, "force")?;
+        let point = match point {
+            Some(p) => vector(&p, "point")?,
+            None => Vector3::zeros(),
+        };
+        self.loads.push(ExternalLoad::force_at(index, point, force));
+        self.inner.set_loads(self.loads.clone()).map_err(error)
+    }
+
+    /// Removes every applied force.
+    fn clear_forces(&mut self) -> PyResult<()> {
+        self.loads.clear();
+        self.inner.set_loads(Vec::new()).map_err(error)
+    }
+
+    /// Simulated time (s).
+    #[getter]
+    fn time(&self) -> f64 {
+        self.inner.time()
+    }
+
+    /// Number of muscles.
+    #[getter]
+    fn muscle_count(&self) -> usize {
+        self.inner.muscle_names().len()
+    }
+
+    /// Muscle names, model order.
+    #[getter]
+    fn muscle_names(&self) -> Vec<String> {
+        self.inner.muscle_names().to_vec()
+    }
+
+    /// Free coordinate names, state order.
+    #[getter]
+    fn coordinate_names(&self) -> Vec<String> {
+        self.inner.coordinate_names().to_vec()
+    }
+
+    /// Body names, model order.
+    #[getter]
+    fn body_names(&self) -> Vec<String> {
+        self.inner.skeleton().body_names().to_vec()
+    }
+
+    /// Free coordinates (rad).
+    #[getter]
+    fn coordinates<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_slice(py, self.inner.coordinates())
+    }
+
+    /// Free coordinate speeds (rad/s).
+    #[getter]
+    fn speeds<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_slice(py, self.inner.speeds())
+    }
+
+    /// Excitations.
+    #[getter]
+    fn excitations<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_slice(py, self.inner.excitations())
+    }
+
+    /// Activations.
+    #[getter]
+    fn activations<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_slice(py, self.inner.activations())
+    }
+
+    /// Musculotendon lengths (m).
+    #[getter]
+    fn muscle_lengths<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_slice(py, self.inner.muscle_lengths())
+    }
+
+    /// Muscle tensions (N).
+    #[getter]
+    fn muscle_forces<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_slice(py, self.inner.muscle_forces())
+    }
+
+    /// Body poses in ground: one row per body, `[x, y, z, qw, qx, qy, qz]` (m; unit quaternion).
+    fn body_poses<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        let rows: Vec<Vec<f64>> = self
+            .inner
+            .body_poses()
+            .iter()
+            .map(|p| {
+                let (t, q) = (p.translation.vector, p.rotation);
+                vec![t.x, t.y, t.z, q.w, q.i, q.j, q.k]
+            })
+            .collect();
+        PyArray2::from_vec2(py, &rows).expect("rows of equal length")
+    }
+}
+
+/// The `sinew` Python module.
+#[pymodule]
+fn sinew(module: &Bound<'_, PyModule>) -> PyResult<()> {
+    module.add_class::<PySimulation>()?;
+    module.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    module.add("models", sinew_model::embedded::NAMES.to_vec())?;
+    Ok(())
+}
