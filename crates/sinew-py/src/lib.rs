@@ -16,7 +16,7 @@
 //! state is then the last good one), never crash the interpreter.
 
 use nalgebra::Vector3;
-use numpy::{PyArray1, PyArray2, PyReadonlyArray1};
+use numpy::{PyArray1, PyArray2, PyReadonlyArray1, PyUntypedArrayMethods};
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use sinew_engine::{ExternalLoad, Simulation, SimulationError, SimulationOptions};
@@ -56,7 +56,7 @@ fn vector(values: &[f64], what: &str) -> PyResult<Vector3<f64>> {
 }
 
 /// One simulated person (the default model: MoBL-ARMS, 50 muscles, 7 free coordinates).
-#[pyclass(name = "Simulation", module = "sinew")]
+#[pyclass(name = "Simulation", module = "sinew._native")]
 pub struct PySimulation {
     inner: Simulation,
     loads: Vec<ExternalLoad>,
@@ -179,6 +179,18 @@ impl PySimulation {
         PyArray1::from_slice(py, self.inner.muscle_forces())
     }
 
+    /// The hand's origin (m, model frame).
+    fn hand_position(&self) -> PyResult<Vec<f64>> {
+        hand_position(&self.inner)
+    }
+
+    /// Resets to free coordinates `q` at rest, muscles relaxed, forces cleared.
+    fn reset(&mut self, q: PyReadonlyArray1<'_, f64>) -> PyResult<()> {
+        let q = q.as_slice().map_err(|e| PyValueError::new_err(e.to_string()))?;
+        self.loads.clear();
+        self.inner.reset(q).map_err(error)
+    }
+
     /// Body poses in ground: one row per body, `[x, y, z, qw, qx, qy, qz]` (m; unit quaternion).
     fn body_poses<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
         let rows: Vec<Vec<f64>> = self
@@ -194,10 +206,102 @@ impl PySimulation {
     }
 }
 
-/// The `sinew` Python module.
+/// `n` simulations of one model stepped together on native threads (for vectorised
+/// environments). Deterministic: each simulation's result does not depend on the threads.
+#[pyclass(name = "VectorSimulation", module = "sinew._native")]
+pub struct PyVectorSimulation {
+    sims: Vec<Simulation>,
+}
+
+#[pymethods]
+impl PyVectorSimulation {
+    /// `VectorSimulation(n, model="mobl_arms", dt=0.001)`.
+    #[new]
+    #[pyo3(signature = (n, model = "mobl_arms", dt = 0.001))]
+    fn new(n: usize, model: &str, dt: f64) -> PyResult<Self> {
+        if n == 0 {
+            return Err(PyValueError::new_err("a vector of simulations needs at least one"));
+        }
+        let model = load_model(model)?;
+        let first = Simulation::new(&model, SimulationOptions { dt, ..SimulationOptions::default() }).map_err(error)?;
+        // One calibration for all (it samples the paths at a few hundred poses).
+        let sims = (0..n)
+            .map(|_| Simulation::with_calibration(&model, first.paths().clone(), first.calibration().clone(), *first.options()))
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(error)?;
+        Ok(PyVectorSimulation { sims })
+    }
+
+    /// Number of simulations.
+    fn __len__(&self) -> usize {
+        self.sims.len()
+    }
+
+    /// Sets excitations `(n, muscles)` and runs `ticks` ticks of every simulation on `threads`
+    /// threads (the GIL is released). A simulation that fails raises `RuntimeError` naming it;
+    /// the others have stepped.
+    #[pyo3(signature = (excitations, ticks = 1, threads = 1))]
+    fn step(&mut self, py: Python<'_>, excitations: numpy::PyReadonlyArray2<'_, f64>, ticks: usize, threads: usize) -> PyResult<()> {
+        let shape = excitations.shape();
+        let muscles = self.sims[0].muscle_names().len();
+        if shape != [self.sims.len(), muscles] {
+            return Err(PyValueError::new_err(format!("excitations must have shape ({}, {muscles}), got {shape:?}", self.sims.len())));
+        }
+        let values = excitations.as_slice().map_err(|e| PyValueError::new_err(e.to_string()))?;
+        for (k, sim) in self.sims.iter_mut().enumerate() {
+            sim.set_excitations(&values[k * muscles..(k + 1) * muscles]).map_err(|e| PyValueError::new_err(format!("simulation {k}: {e}")))?;
+        }
+        let sims = &mut self.sims;
+        let results: Vec<Result<(), String>> = py.detach(|| {
+            let threads = threads.clamp(1, sims.len());
+            let chunk = sims.len().div_ceil(threads);
+            std::thread::scope(|scope| {
+                let handles: Vec<_> = sims
+                    .chunks_mut(chunk)
+                    .enumerate()
+                    .map(|(c, part)| scope.spawn(move || part.iter_mut().enumerate().map(|(i, s)| s.run(ticks).map_err(|e| format!("simulation {}: {e}", c * chunk + i))).collect::<Vec<_>>()))
+                    .collect();
+                handles.into_iter().flat_map(|h| h.join().unwrap_or_else(|_| vec![Err("a stepping thread panicked".to_string())])).collect()
+            })
+        });
+        match results.into_iter().find_map(Result::err) {
+            Some(message) => Err(PyRuntimeError::new_err(message)),
+            None => Ok(()),
+        }
+    }
+
+    /// Free coordinates of every simulation, `(n, coordinates)`.
+    fn coordinates<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray2<f64>> {
+        let rows: Vec<Vec<f64>> = self.sims.iter().map(|s| s.coordinates().to_vec()).collect();
+        PyArray2::from_vec2(py, &rows).expect("rows of equal length")
+    }
+
+    /// The hand's centre of mass of every simulation (m, model frame), `(n, 3)`.
+    fn hand_positions<'py>(&self, py: Python<'py>) -> PyResult<Bound<'py, PyArray2<f64>>> {
+        let rows = self.sims.iter().map(hand_position).collect::<PyResult<Vec<_>>>()?;
+        Ok(PyArray2::from_vec2(py, &rows).expect("rows of equal length"))
+    }
+
+    /// Resets simulation `index` to free coordinates `q` at rest, muscles relaxed.
+    fn reset(&mut self, index: usize, q: PyReadonlyArray1<'_, f64>) -> PyResult<()> {
+        let q = q.as_slice().map_err(|e| PyValueError::new_err(e.to_string()))?;
+        let sim = self.sims.get_mut(index).ok_or_else(|| PyValueError::new_err(format!("no simulation {index}")))?;
+        sim.reset(q).map_err(error)
+    }
+}
+
+fn hand_position(sim: &Simulation) -> PyResult<Vec<f64>> {
+    let hand = sim.body_index("hand").map_err(error)?;
+    let p = sim.body_poses()[hand] * nalgebra::Point3::origin();
+    Ok(vec![p.x, p.y, p.z])
+}
+
+/// The native part of the `sinew` Python package (`sinew._native`).
 #[pymodule]
-fn sinew(module: &Bound<'_, PyModule>) -> PyResult<()> {
+#[pyo3(name = "_native")]
+fn native(module: &Bound<'_, PyModule>) -> PyResult<()> {
     module.add_class::<PySimulation>()?;
+    module.add_class::<PyVectorSimulation>()?;
     module.add("__version__", env!("CARGO_PKG_VERSION"))?;
     module.add("models", sinew_model::embedded::NAMES.to_vec())?;
     Ok(())

@@ -317,6 +317,29 @@ impl Simulation {
         Ok(())
     }
 
+    /// Starts over: time 0, free coordinates `q` at rest, muscles relaxed (excitations and
+    /// activations 0), no loads, and the path refresh's schedule from its beginning, so that a
+    /// reset simulation gives the same numbers as a new one (locks and options are kept).
+    pub fn reset(&mut self, q: &[f64]) -> Result<(), SimulationError> {
+        self.check_vector("coordinates", q, self.q.len())?;
+        self.time = 0.0;
+        self.q.copy_from_slice(q);
+        self.qdot.fill(0.0);
+        self.excitations.fill(0.0);
+        self.activations.fill(0.0);
+        self.saved_activations.fill(0.0);
+        self.loads.clear();
+        self.exact_at.fill(None);
+        self.refusals.fill(0);
+        self.evaluations = 0;
+        self.substeps = 0;
+        for arms in &mut self.applied_arms {
+            arms.fill(0.0);
+        }
+        self.evaluate_muscles();
+        Ok(())
+    }
+
     /// Holds free coordinate `index` at `value` (no motion) or releases it (`None`).
     pub fn lock(&mut self, index: usize, value: Option<f64>) -> Result<(), SimulationError> {
         if index >= self.q.len() {
