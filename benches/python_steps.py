@@ -5,7 +5,7 @@ MyoSuite-style MuJoCo stepping of ../shared/models/mujoco/uitb_mobl_arms/ in the
 One environment step = 10 ticks of 1 ms with the action held (as sinew.envs.ReachEnv does).
     python3 -m venv .venv && .venv/bin/pip install maturin numpy gymnasium mujoco==4.0.0
     (build and install the wheel as the README shows), then
-    .venv/bin/python benches/python_steps.py [--envs 4] [--seconds 3]
+    .venv/bin/python benches/python_steps.py [--envs 8] [--seconds 3]
 Prints one JSON line.
 """
 import argparse, json, time
@@ -15,7 +15,7 @@ import numpy as np
 import sinew
 
 ap = argparse.ArgumentParser()
-ap.add_argument("--envs", type=int, default=4)
+ap.add_argument("--envs", type=int, default=8)
 ap.add_argument("--seconds", type=float, default=3.0)
 ap.add_argument("--mujoco", default="../shared/models/mujoco/uitb_mobl_arms/bm_model_mujoco4.xml")
 a = ap.parse_args()

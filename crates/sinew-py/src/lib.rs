@@ -253,16 +253,29 @@ impl PyVectorSimulation {
         }
         let sims = &mut self.sims;
         let results: Vec<Result<(), String>> = py.detach(|| {
+            // The threads take simulations one at a time from a shared queue, so one slow
+            // person does not hold back a whole fixed share.
             let threads = threads.clamp(1, sims.len());
-            let chunk = sims.len().div_ceil(threads);
-            std::thread::scope(|scope| {
-                let handles: Vec<_> = sims
-                    .chunks_mut(chunk)
-                    .enumerate()
-                    .map(|(c, part)| scope.spawn(move || part.iter_mut().enumerate().map(|(i, s)| s.run(ticks).map_err(|e| format!("simulation {}: {e}", c * chunk + i))).collect::<Vec<_>>()))
-                    .collect();
-                handles.into_iter().flat_map(|h| h.join().unwrap_or_else(|_| vec![Err("a stepping thread panicked".to_string())])).collect()
-            })
+            let queue = std::sync::Mutex::new(sims.iter_mut().enumerate());
+            let work = || {
+                let mut outcomes = Vec::new();
+                loop {
+                    let next = queue.lock().map(|mut q| q.next()).unwrap_or(None);
+                    let Some((k, sim)) = next else { break };
+                    outcomes.push((k, sim.run(ticks).map_err(|e| format!("simulation {k}: {e}"))));
+                }
+                outcomes
+            };
+            let mut outcomes: Vec<(usize, Result<(), String>)> = std::thread::scope(|scope| {
+                let helpers: Vec<_> = (1..threads).map(|_| scope.spawn(work)).collect();
+                let mut all = work();
+                for helper in helpers {
+                    all.extend(helper.join().unwrap_or_else(|_| vec![(usize::MAX, Err("a stepping thread panicked".to_string()))]));
+                }
+                all
+            });
+            outcomes.sort_by_key(|(k, _)| *k);
+            outcomes.into_iter().map(|(_, r)| r).collect()
         });
         match results.into_iter().find_map(Result::err) {
             Some(message) => Err(PyRuntimeError::new_err(message)),
