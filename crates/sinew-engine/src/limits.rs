@@ -54,7 +54,8 @@ pub struct LimitLinearization {
 }
 
 impl LimitForces {
-    /// The limit forces of `model`; `None` when one names a coordinate the model lacks.
+    /// The limit forces of `model`; an error naming the force when one names a coordinate the
+    /// model lacks.
     pub fn new(model: &Model) -> Result<LimitForces, String> {
         let limits = model
             .coordinate_limit_forces

@@ -161,34 +161,15 @@ pub fn serve(model: &Model, config: &ServeConfig, out: &Path, stop: &AtomicBool)
                         continue;
                     }
                 };
-                match frame.data {
+                // Camera frames (Kinect, MediaPipe) go through the IK; the rest set targets directly.
+                let camera = match frame.data {
                     StreamData::Kinect(kinect) => {
-                        let (Some(solver), Some(body)) = (ik.as_mut(), kinect.body.as_ref()) else {
-                            report.warn(format!("kinect frame {:?}: no body or no IK for this model", kinect.frame_id));
-                            continue;
-                        };
-                        match solver.solve(&body.skeleton) {
-                            Ok(solution) => {
-                                target_pose = solution.free;
-                                new_pose = true;
-                                last_frame = kinect.frame_id;
-                                pending = pending.or(Some(arrival));
-                            }
-                            Err(error) => report.warn(format!("kinect frame {:?}: {error}", kinect.frame_id)),
-                        }
+                        let kinect = *kinect;
+                        Some(("kinect", kinect.frame_id, kinect.body.map(|b| b.skeleton)))
                     }
                     StreamData::MediaPipe(frame) => {
                         frame_counter += 1;
-                        let Some(solver) = ik.as_mut() else { continue };
-                        match solver.solve(&frame.to_skeleton_frame(frame.frame_id.unwrap_or(frame_counter))) {
-                            Ok(solution) => {
-                                target_pose = solution.free;
-                                new_pose = true;
-                                last_frame = frame.frame_id;
-                                pending = pending.or(Some(arrival));
-                            }
-                            Err(error) => report.warn(format!("mediapipe frame {:?}: {error}", frame.frame_id)),
-                        }
+                        Some(("mediapipe", frame.frame_id, Some(frame.to_skeleton_frame(frame.frame_id.unwrap_or(frame_counter)))))
                     }
                     StreamData::Coordinates { values, .. } => {
                         for (name, value) in values {
@@ -202,6 +183,7 @@ pub fn serve(model: &Model, config: &ServeConfig, out: &Path, stop: &AtomicBool)
                                 None => report.warn(format!("no free coordinate `{name}`: ignored")),
                             }
                         }
+                        None
                     }
                     StreamData::Forces { sensors, .. } => {
                         let get = |k: &str| sensors.get(k).copied();
@@ -209,8 +191,26 @@ pub fn serve(model: &Model, config: &ServeConfig, out: &Path, stop: &AtomicBool)
                             (Some(x), Some(y), Some(z)) => hand_force = Vector3::new(x, y, z),
                             _ => report.warn("forces datagram without fx, fy, fz: ignored".into()),
                         }
+                        None
                     }
-                    StreamData::Leap(_) => report.warn("leap frames do not drive MoBL-ARMS's arm yet: ignored".into()),
+                    StreamData::Leap(_) => {
+                        report.warn("leap frames do not drive MoBL-ARMS's arm yet: ignored".into());
+                        None
+                    }
+                };
+                let Some((kind, frame_id, skeleton)) = camera else { continue };
+                let (Some(solver), Some(skeleton)) = (ik.as_mut(), skeleton) else {
+                    report.warn(format!("{kind} frame {frame_id:?}: no body or no IK for this model"));
+                    continue;
+                };
+                match solver.solve(&skeleton) {
+                    Ok(solution) => {
+                        target_pose = solution.free;
+                        new_pose = true;
+                        last_frame = frame_id;
+                        pending = pending.or(Some(arrival));
+                    }
+                    Err(error) => report.warn(format!("{kind} frame {frame_id:?}: {error}")),
                 }
             }
             let now = Instant::now();
@@ -263,3 +263,4 @@ pub fn serve(model: &Model, config: &ServeConfig, out: &Path, stop: &AtomicBool)
     muscles.finish(out)?;
     Ok(report)
 }
+

@@ -305,12 +305,17 @@ pub fn run(loaded: &LoadedScenario, model: &Model, out: &Path, mut options: RunO
             break;
         }
 
+        // What a grasp's object applies to the hand: its spring, plus the support it gives.
+        let held_by = |a: &ActiveGrasp| {
+            let supports = s.support.as_ref().is_some_and(|sp| sp.object == s.grasps[a.index].object);
+            a.force_on_hand + if supports { support_force } else { Vector3::zeros() }
+        };
+
         // The room: reactions, the hand proxy, robots, rapier's step.
         scene.clear_forces();
         for grasp in &grasps {
             let (point, _) = scene.anchor_state(&grasp.anchor);
-            let support_share = if s.support.as_ref().is_some_and(|sp| sp.object == s.grasps[grasp.index].object) { support_force } else { Vector3::zeros() };
-            let reaction = -(grasp.force_on_hand + support_share);
+            let reaction = -held_by(grasp);
             scene.push(grasp.anchor.body, Vector::from(reaction), point);
         }
         let (hand_next, _) = hand_world(&sim, sim.time());
@@ -331,9 +336,8 @@ pub fn run(loaded: &LoadedScenario, model: &Model, out: &Path, mut options: RunO
         let now = sim.time();
         if tick % sensor_every == 0 {
             let frame = SensorFrame {
-                t: now,
                 scene: &scene,
-                grasps: grasps.iter().map(|a| (s.grasps[a.index].object.as_str(), a.force_on_hand + if s.support.as_ref().is_some_and(|sp| sp.object == s.grasps[a.index].object) { support_force } else { Vector3::zeros() })).collect(),
+                grasps: grasps.iter().map(|a| (s.grasps[a.index].object.as_str(), held_by(a))).collect(),
                 contact: contact_on_hand,
                 thorax: Vector3::from(thorax_at(&s.person.thorax, now).0),
                 weight,

@@ -21,8 +21,6 @@ use nalgebra::Vector3;
 
 /// What the sensors read from, at one sample.
 pub struct SensorFrame<'a> {
-    /// Time (s).
-    pub t: f64,
     /// The room.
     pub scene: &'a Scene,
     /// Per active grasp: the object's name and the force it applies to the hand (N, world).
@@ -124,7 +122,6 @@ impl SensorSet {
                 Channel::Contact => row.push(frame.contact.norm()),
             }
         }
-        let _ = frame.t;
         row
     }
 }
