@@ -30,6 +30,8 @@ enum Command {
     Track(commands::track::Args),
     /// The live mode: UDP input streams in, 1 kHz real-time simulation, muscle states out over UDP.
     Serve(commands::serve::Args),
+    /// Open the living-lab viewer (the `sinew-viewer` binary): a live run or a recording.
+    View(commands::view::Args),
     /// The article's experiments (`step-response`: the elbow tracking table and plots).
     Experiment(commands::experiment::Args),
     /// Steps per second of the muscle-driven simulation (one JSON line, like MuJoCo's baseline).
@@ -48,6 +50,7 @@ fn main() -> ExitCode {
         Command::Experiment(args) => commands::experiment::run(args),
         Command::Track(args) => commands::track::run(args),
         Command::Serve(args) => commands::serve::run(args),
+        Command::View(args) => commands::view::run(args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

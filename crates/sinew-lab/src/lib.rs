@@ -8,6 +8,7 @@
 pub mod experiment;
 pub mod live;
 pub mod motion;
+pub mod observe;
 pub mod reach;
 pub mod record;
 pub mod replay;

@@ -18,6 +18,7 @@
 //! walk at a steady pace has none to speak of, and sit-to-stand rises in 2 s).
 
 use crate::motion::{thorax_at, TargetMotion};
+use crate::observe::{HandPush, TickView};
 use crate::record::Recording;
 use crate::replay::ForceReplay;
 use crate::scenario::{LoadedScenario, Object};
@@ -42,6 +43,9 @@ pub struct RunOptions<'a> {
     pub progress: Option<&'a mut dyn FnMut(f64)>,
     /// Set from outside (Ctrl-C) to stop the run early; recordings and the report are written.
     pub stop: Option<&'a AtomicBool>,
+    /// Called after every tick with the run's state; what it returns acts on the next tick
+    /// (see [`crate::observe`]).
+    pub observer: Option<&'a mut dyn FnMut(&TickView) -> HandPush>,
 }
 
 /// A grasp in progress.
@@ -199,6 +203,9 @@ pub fn run(loaded: &LoadedScenario, model: &Model, out: &Path, mut options: RunO
     let mut applied_targets = vec![false; s.robot_targets.len()];
     let mut stopped_because = None;
     let mut excitations = vec![0.0; n];
+    let sensor_labels = sensors.labels();
+    let mut last_sensors: Vec<f64> = Vec::new();
+    let mut push = HandPush::default();
     let weight = s.person.body_mass * 9.81;
     let bed_height = s.support.as_ref().and_then(|sp| {
         s.objects.iter().find_map(|o| match o {
@@ -254,7 +261,7 @@ pub fn run(loaded: &LoadedScenario, model: &Model, out: &Path, mut options: RunO
         scene.set_hand_contacts(grasps.is_empty());
 
         // External forces on the hand.
-        let mut on_hand = contact_on_hand;
+        let mut on_hand = contact_on_hand + push.force;
         for grasp in &mut grasps {
             let g = &s.grasps[grasp.index];
             let (point, velocity) = scene.anchor_state(&grasp.anchor);
@@ -344,7 +351,8 @@ pub fn run(loaded: &LoadedScenario, model: &Model, out: &Path, mut options: RunO
                 support_progress: s.support.as_ref().map(|sp| support::progress(now, sp.start, sp.end)),
                 hand_load: on_hand,
             };
-            sensor_log.push(now, sensors.read(&frame))?;
+            last_sensors = sensors.read(&frame);
+            sensor_log.push(now, last_sensors.clone())?;
         }
         if tick % record_every == 0 {
             let w = (now / frame_period - (now / frame_period).floor()).clamp(0.0, 1.0);
@@ -355,6 +363,22 @@ pub fn run(loaded: &LoadedScenario, model: &Model, out: &Path, mut options: RunO
             // Excitations, activations, forces and loads acted over the tick that began at t.
             muscles.push(t, row)?;
             external.push(t, vec![on_hand.x, on_hand.y, on_hand.z, torque.x, torque.y, torque.z])?;
+        }
+        if let Some(observer) = options.observer.as_mut() {
+            let view = TickView {
+                sim: &sim,
+                scene: &scene,
+                thorax: Vector3::from(thorax_at(&s.person.thorax, now).0),
+                heading,
+                sensor_labels: &sensor_labels,
+                sensors: &last_sensors,
+                hand_load: on_hand,
+            };
+            push = observer(&view);
+            if push.stop {
+                stopped_because = Some("stopped by the observer".to_string());
+                break;
+            }
         }
         if tick % 100 == 0 {
             if let Some(progress) = options.progress.as_mut() {

@@ -10,6 +10,7 @@ pub mod run;
 pub mod serve;
 pub mod summary;
 pub mod track;
+pub mod view;
 
 use anyhow::Context;
 use sinew_model::Model;

@@ -39,7 +39,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     bar.set_style(ProgressStyle::with_template("{spinner} {msg} [{bar:40}] {pos}/{len} ms simulated, {elapsed} elapsed, eta {eta}").unwrap_or_else(|_| ProgressStyle::default_bar()).progress_chars("=> "));
     bar.set_message(scenario.name.clone());
     let mut progress = |t: f64| bar.set_position((t * 1000.0).round() as u64);
-    let outcome = sinew_lab::run(&loaded, &model, &out, RunOptions { realtime: args.realtime, progress: Some(&mut progress), stop: Some(&stop) })?;
+    let outcome = sinew_lab::run(&loaded, &model, &out, RunOptions { realtime: args.realtime, progress: Some(&mut progress), stop: Some(&stop), observer: None })?;
     bar.finish_and_clear();
     for warning in &outcome.warnings {
         eprintln!("warning: {warning}");

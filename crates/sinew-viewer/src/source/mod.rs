@@ -1,0 +1,44 @@
+//! Where the viewer's snapshots come from: a live run, a recording, or a still scene.
+
+pub mod live;
+pub mod replay;
+pub mod still;
+pub mod table;
+
+pub use live::{Live, LiveControl};
+pub use replay::Replay;
+pub use still::Still;
+pub use still::snapshot as still_snapshot;
+
+use crate::snapshot::Layout;
+
+/// A source of snapshots.
+pub enum Source {
+    /// A simulation running now.
+    Live(Live),
+    /// A recording, played on the viewer's clock.
+    Replay(Replay),
+    /// One fixed scene (tests, screenshots of a pose).
+    Still(Still),
+}
+
+impl Source {
+    /// What is drawn.
+    pub fn layout(&self) -> &Layout {
+        match self {
+            Source::Live(live) => live.layout(),
+            Source::Replay(replay) => replay.layout(),
+            Source::Still(still) => &still.layout,
+        }
+    }
+
+    /// Whether the viewer's clock can be moved freely (scrubbing).
+    pub fn can_scrub(&self) -> bool {
+        matches!(self, Source::Replay(_))
+    }
+
+    /// Whether the hand can be pushed.
+    pub fn can_push(&self) -> bool {
+        matches!(self, Source::Live(_))
+    }
+}
