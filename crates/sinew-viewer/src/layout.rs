@@ -9,6 +9,10 @@ use sinew_lab::scene::Scene;
 use sinew_model::Model;
 use std::path::{Path, PathBuf};
 
+/// The grid the bone meshes are simplified on (m): 1.5 mm keeps their shape at any distance
+/// the viewer shows them from, and a fraction of their vertices.
+pub const WELD_CELL: f32 = 0.0015;
+
 /// The folders searched for bone meshes by default: the STL copies of MoBL-ARMS's meshes
 /// beside the repository (`../shared/models/mujoco/uitb_mobl_arms/assets`), from the working
 /// directory and from this crate's folder.
@@ -66,7 +70,7 @@ pub fn bones(model: &Model, dirs: &[PathBuf], warnings: &mut Vec<String>) -> (Ve
     for (i, body) in model.bodies.iter().enumerate() {
         if !body.meshes.is_empty() && use_meshes {
             if let Some(meshes) = read_meshes(&body.meshes, dirs, warnings) {
-                shapes.push(BoneShape::Meshes(meshes));
+                shapes.push(BoneShape::Meshes(vec![crate::weld::weld(&crate::weld::join(&meshes), WELD_CELL)]));
                 continue;
             }
             use_meshes = false; // one kind of drawing for the whole arm
@@ -77,7 +81,11 @@ pub fn bones(model: &Model, dirs: &[PathBuf], warnings: &mut Vec<String>) -> (Ve
         // Meshes found for some bodies only: capsules for all, so the arm looks of a piece.
         shapes = (0..model.bodies.len()).map(|i| capsule(model, i, &poses, &index)).collect();
     }
-    let trunk = if use_meshes { read_meshes(&["thorax.vtp".to_string()], dirs, &mut Vec::new()).map_or(BoneShape::Hidden, BoneShape::Meshes) } else { BoneShape::Hidden };
+    let trunk = if use_meshes {
+        read_meshes(&["thorax.vtp".to_string()], dirs, &mut Vec::new()).map_or(BoneShape::Hidden, |m| BoneShape::Meshes(vec![crate::weld::weld(&crate::weld::join(&m), WELD_CELL)]))
+    } else {
+        BoneShape::Hidden
+    };
     (shapes, trunk)
 }
 

@@ -22,5 +22,6 @@ pub mod probe;
 pub mod snapshot;
 pub mod source;
 pub mod stl;
+pub mod weld;
 
 pub use error::ViewerError;

@@ -9,7 +9,7 @@ use anyhow::Context;
 use bevy::prelude::*;
 use bevy::window::{PresentMode, WindowResolution};
 use clap::Parser;
-use sinew_viewer::app::{Automation, Clock, Selection, ViewerPlugin, ViewerSource};
+use sinew_viewer::app::{Automation, Clock, Quality, Selection, ViewerPlugin, ViewerSource};
 use sinew_viewer::source::{Live, Replay, Source};
 use std::path::PathBuf;
 
@@ -55,6 +55,9 @@ struct Args {
     /// Quit after this many seconds.
     #[arg(long)]
     quit_after: Option<f64>,
+    /// Antialias with 4x MSAA even on a software renderer (where it is off: it costs 2-3x the frame time there).
+    #[arg(long)]
+    msaa: bool,
 }
 
 fn size(text: &str) -> anyhow::Result<(u32, u32)> {
@@ -99,9 +102,15 @@ fn main() -> anyhow::Result<()> {
         present_mode: PresentMode::AutoNoVsync,
         ..default()
     };
+    let software = sinew_viewer::probe::software_only();
+    let quality = Quality { gpu_preprocessing: !software, msaa: args.msaa || !software };
+    if software {
+        eprintln!("software renderer (no GPU): GPU preprocessing and MSAA off (--msaa turns MSAA back on)");
+    }
     let automation = Automation { screenshot: args.screenshot.clone().map(|p| (p, args.screenshot_after)), measure: args.measure.map(|s| (3.0, s)), quit_after: args.quit_after };
     let exit = App::new()
-        .add_plugins(DefaultPlugins.set(WindowPlugin { primary_window: Some(window), ..default() }))
+        .add_plugins(sinew_viewer::app::plugins(Some(window), quality))
+        .insert_resource(quality)
         .insert_resource(ViewerSource(source))
         .insert_resource(Clock { time: args.start, playing: !args.paused, speed: args.speed, step: false })
         .insert_resource(selection)

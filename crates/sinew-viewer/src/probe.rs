@@ -26,3 +26,8 @@ pub fn vulkan_devices() -> Vec<Device> {
         })
         .collect()
 }
+
+/// Whether rendering will be in software: no Vulkan device, or only CPU ones (lavapipe).
+pub fn software_only() -> bool {
+    vulkan_devices().iter().all(|d| d.kind == "Cpu")
+}

@@ -21,10 +21,12 @@ impl Default for Pose {
 /// A triangle mesh in a body's frame (m).
 #[derive(Clone, Debug, Default, PartialEq)]
 pub struct TriangleMesh {
-    /// Vertex positions, three per triangle.
+    /// Vertex positions.
     pub positions: Vec<[f32; 3]>,
-    /// One normal per vertex (the triangle's).
+    /// One normal per vertex.
     pub normals: Vec<[f32; 3]>,
+    /// Three vertex indices per triangle (empty: the positions taken three by three).
+    pub indices: Vec<u32>,
 }
 
 /// How a bone is drawn.

@@ -87,7 +87,7 @@ fn with_normals(positions: Vec<[f32; 3]>) -> TriangleMesh {
         let n = if length > 0.0 { [n[0] / length, n[1] / length, n[2] / length] } else { [0.0, 1.0, 0.0] };
         normals.extend([n; 3]);
     }
-    TriangleMesh { positions, normals }
+    TriangleMesh { positions, normals, indices: Vec::new() }
 }
 
 #[cfg(test)]

@@ -1,7 +1,7 @@
 //! The orbit camera: left-drag turns it about its focus, right-drag moves the focus, the wheel
 //! zooms; the focus follows the person's shoulder until moved.
 
-use super::{Push, RenderToImage, Shown};
+use super::{Push, Quality, RenderToImage, Shown};
 use bevy::camera::RenderTarget;
 use bevy::core_pipeline::tonemapping::Tonemapping;
 use bevy::input::mouse::{AccumulatedMouseMotion, AccumulatedMouseScroll, MouseScrollUnit};
@@ -26,7 +26,7 @@ pub struct Orbit {
 
 impl Default for Orbit {
     fn default() -> Self {
-        Orbit { focus: Vec3::new(0.0, 1.1, 0.0), yaw: 0.9, pitch: 0.3, distance: 2.6, follow: true, offset: Vec3::new(0.25, -0.25, 0.0) }
+        Orbit { focus: Vec3::new(0.0, 1.1, 0.0), yaw: 1.75, pitch: 0.35, distance: 2.0, follow: true, offset: Vec3::new(0.25, -0.2, 0.1) }
     }
 }
 
@@ -39,9 +39,12 @@ impl Orbit {
 }
 
 /// Spawns the camera (into the [`RenderToImage`] target when there is one).
-pub fn spawn(mut commands: Commands, target: Option<Res<RenderToImage>>) {
+pub fn spawn(mut commands: Commands, target: Option<Res<RenderToImage>>, quality: Res<Quality>) {
     let orbit = Orbit::default();
-    let mut camera = commands.spawn((Camera3d::default(), Tonemapping::None, orbit.transform(), orbit, Camera { clear_color: ClearColorConfig::Custom(Color::srgb(0.12, 0.13, 0.16)), ..default() }, AmbientLight { brightness: 400.0, ..default() }));
+    let mut camera = commands.spawn((Camera3d::default(), Tonemapping::None, orbit.transform(), orbit, Camera { clear_color: ClearColorConfig::Custom(Color::srgb(0.12, 0.13, 0.16)), ..default() }));
+    if !quality.msaa {
+        camera.insert(Msaa::Off);
+    }
     if let Some(target) = target {
         camera.insert(RenderTarget::Image(target.0.clone().into()));
     }

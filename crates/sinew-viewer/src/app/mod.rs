@@ -10,6 +10,7 @@ mod automation;
 mod camera;
 mod controls;
 mod draw;
+mod matte;
 mod panel;
 mod pick;
 mod plot;
@@ -17,6 +18,7 @@ mod scene;
 
 pub use automation::Automation;
 pub use camera::Orbit;
+pub use matte::{Matte, MattePlugin};
 pub use panel::FrameRate;
 
 use crate::snapshot::Snapshot;
@@ -68,6 +70,46 @@ pub struct Push {
     pub force: Vec3,
 }
 
+/// How much the renderer is asked for: on a software renderer (Mesa's lavapipe) bevy's GPU
+/// preprocessing (compute passes building instance buffers) and 4x MSAA cost more than the
+/// whole rest of a frame, so both are turned off there.
+#[derive(Resource, Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Quality {
+    /// Build instance buffers on the GPU (bevy's default).
+    pub gpu_preprocessing: bool,
+    /// 4x multisample antialiasing.
+    pub msaa: bool,
+}
+
+impl Default for Quality {
+    fn default() -> Self {
+        Quality { gpu_preprocessing: true, msaa: true }
+    }
+}
+
+/// bevy's default plugins as the viewer needs them: `window` as the primary window (`None`:
+/// no window, no winit, for off-screen rendering), and the renderer set up for `quality`.
+pub fn plugins(window: Option<Window>, quality: Quality) -> bevy::app::PluginGroupBuilder {
+    let mut plugins = DefaultPlugins.build();
+    plugins = match window {
+        Some(window) => plugins.set(WindowPlugin { primary_window: Some(window), ..default() }),
+        None => plugins
+            .set(WindowPlugin { primary_window: None, exit_condition: bevy::window::ExitCondition::DontExit, close_when_requested: false, ..default() })
+            .disable::<bevy::winit::WinitPlugin>(),
+    };
+    if !quality.gpu_preprocessing {
+        use bevy::render::settings::{RenderCreation, WgpuFeatures, WgpuSettings};
+        let x = std::env::var("X_DISABLE").unwrap_or_default();
+        let mut disabled = WgpuFeatures::empty();
+        if x.contains("bindless") { disabled |= WgpuFeatures::TEXTURE_BINDING_ARRAY | WgpuFeatures::BUFFER_BINDING_ARRAY; }
+        if x.contains("indirect") { disabled |= WgpuFeatures::INDIRECT_FIRST_INSTANCE; }
+        if x.contains("immediates") { disabled |= WgpuFeatures::IMMEDIATES; }
+        let settings = WgpuSettings { disabled_features: Some(disabled), ..default() };
+        plugins = plugins.set(bevy::render::RenderPlugin { render_creation: RenderCreation::Automatic(Box::new(settings)), ..default() });
+    }
+    plugins
+}
+
 /// Render into this image instead of a window (off-screen tests).
 #[derive(Resource, Clone)]
 pub struct RenderToImage(pub Handle<Image>);
@@ -87,13 +129,25 @@ pub enum ViewerSet {
 pub struct ViewerPlugin;
 
 impl Plugin for ViewerPlugin {
+    fn finish(&self, app: &mut App) {
+        let quality = app.world().get_resource::<Quality>().copied().unwrap_or_default();
+        if !quality.gpu_preprocessing {
+            use bevy::render::batching::gpu_preprocessing::{GpuPreprocessingMode, GpuPreprocessingSupport};
+            if let Some(render) = app.get_sub_app_mut(bevy::render::RenderApp) {
+                render.insert_resource(GpuPreprocessingSupport { max_supported_mode: GpuPreprocessingMode::None });
+            }
+        }
+    }
+
     fn build(&self, app: &mut App) {
+        app.add_plugins(MattePlugin);
         app.init_resource::<Shown>()
             .init_resource::<Clock>()
             .init_resource::<Selection>()
             .init_resource::<Push>()
             .init_resource::<FrameRate>()
             .init_resource::<Automation>()
+            .init_resource::<Quality>()
             .configure_sets(Update, (ViewerSet::Input, ViewerSet::Advance, ViewerSet::Draw).chain())
             .add_systems(Startup, (scene::spawn, camera::spawn, panel::spawn, plot::spawn, draw::configure))
             .add_systems(Update, (controls::keys, controls::timeline, pick::click, pick::drag, camera::orbit).chain().in_set(ViewerSet::Input))

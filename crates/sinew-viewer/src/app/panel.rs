@@ -45,16 +45,18 @@ pub fn spawn(mut commands: Commands, source: Res<ViewerSource>) {
     let text = |size: f32| (font(size), TextColor(Color::srgb(0.92, 0.92, 0.92)));
     let at = |top: Option<f32>, left: Option<f32>, right: Option<f32>, bottom: Option<f32>| Node {
         position_type: PositionType::Absolute,
+        padding: UiRect::all(Val::Px(4.0)),
         top: top.map_or(Val::Auto, Val::Px),
         left: left.map_or(Val::Auto, Val::Px),
         right: right.map_or(Val::Auto, Val::Px),
         bottom: bottom.map_or(Val::Auto, Val::Px),
         ..default()
     };
-    commands.spawn((Text::new(""), text(16.0), at(Some(8.0), Some(10.0), None, None), PanelText::Status));
-    commands.spawn((Text::new(HELP), text(12.0), at(Some(30.0), Some(10.0), None, None)));
-    commands.spawn((Text::new(""), text(13.0), at(Some(8.0), None, Some(10.0), None), PanelText::Sensors));
-    commands.spawn((Text::new("click a muscle"), text(14.0), at(None, Some(10.0), None, Some(TIMELINE_MARGIN + TIMELINE_HEIGHT + 8.0)), PanelText::Muscle));
+    let shade = BackgroundColor(Color::srgba(0.0, 0.0, 0.0, 0.55));
+    commands.spawn((Text::new(""), text(16.0), at(Some(8.0), Some(10.0), None, None), shade, PanelText::Status));
+    commands.spawn((Text::new(HELP), text(12.0), at(Some(36.0), Some(10.0), None, None), shade));
+    commands.spawn((Text::new(""), text(13.0), at(Some(8.0), None, Some(10.0), None), shade, PanelText::Sensors));
+    commands.spawn((Text::new("click a muscle"), text(14.0), at(None, Some(10.0), None, Some(TIMELINE_MARGIN + TIMELINE_HEIGHT + 8.0)), shade, PanelText::Muscle));
     if source.0.can_scrub() {
         let bar = Node { position_type: PositionType::Absolute, left: Val::Px(TIMELINE_MARGIN), right: Val::Px(TIMELINE_MARGIN), bottom: Val::Px(TIMELINE_MARGIN), height: Val::Px(TIMELINE_HEIGHT), ..default() };
         commands.spawn((bar, BackgroundColor(Color::srgba(1.0, 1.0, 1.0, 0.15)))).with_children(|bar| {

@@ -29,7 +29,7 @@ pub struct Legend(pub usize);
 /// Spawns the plot's image node and legend.
 pub fn spawn(mut commands: Commands, mut images: ResMut<Assets<Image>>) {
     let size = Extent3d { width: WIDTH, height: HEIGHT, depth_or_array_layers: 1 };
-    let image = images.add(Image::new_fill(size, TextureDimension::D2, &[20, 22, 28, 200], TextureFormat::Rgba8UnormSrgb, RenderAssetUsages::default()));
+    let image = images.add(Image::new_fill(size, TextureDimension::D2, &[20, 22, 28, 255], TextureFormat::Rgba8UnormSrgb, RenderAssetUsages::default()));
     let node = Node { position_type: PositionType::Absolute, right: Val::Px(10.0), bottom: Val::Px(40.0), width: Val::Px(WIDTH as f32), height: Val::Px(HEIGHT as f32), ..default() };
     commands.spawn((ImageNode::new(image.clone()), node));
     for k in 0..COLOURS.len() {
@@ -91,7 +91,7 @@ pub fn update(shown: Res<Shown>, selection: Res<Selection>, source: Res<ViewerSo
     let Some(mut image) = images.get_mut(&plot.image) else { return };
     let Some(pixels) = image.data.as_mut() else { return };
     for px in pixels.chunks_exact_mut(4) {
-        px.copy_from_slice(&[20, 22, 28, 200]);
+        px.copy_from_slice(&[20, 22, 28, 255]);
     }
     for level in [0.0, 0.5, 1.0] {
         let y = ((1.0 - level) * (HEIGHT - 1) as f64) as i32;

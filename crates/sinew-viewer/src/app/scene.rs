@@ -1,7 +1,7 @@
 //! The solid things: bones, trunk and room objects spawned from the layout, placed every
 //! frame from the snapshot.
 
-use super::{Shown, ViewerSource};
+use super::{Matte, Shown, ViewerSource};
 use crate::snapshot::{BoneShape, ObjectKind, ObjectShape, Pose, TriangleMesh};
 use bevy::asset::RenderAssetUsages;
 use bevy::mesh::{Indices, PrimitiveTopology};
@@ -25,11 +25,11 @@ pub fn transform(pose: &Pose) -> Transform {
 }
 
 fn triangle_mesh(mesh: &TriangleMesh) -> Mesh {
-    let count = mesh.positions.len() as u32;
+    let indices = if mesh.indices.is_empty() { (0..mesh.positions.len() as u32).collect() } else { mesh.indices.clone() };
     Mesh::new(PrimitiveTopology::TriangleList, RenderAssetUsages::RENDER_WORLD)
         .with_inserted_attribute(Mesh::ATTRIBUTE_POSITION, mesh.positions.clone())
         .with_inserted_attribute(Mesh::ATTRIBUTE_NORMAL, mesh.normals.clone())
-        .with_inserted_indices(Indices::U32((0..count).collect()))
+        .with_inserted_indices(Indices::U32(indices))
 }
 
 /// The colour of a room object.
@@ -52,10 +52,10 @@ fn object_mesh(shape: &ObjectShape) -> Mesh {
     }
 }
 
-/// Spawns the bones, the trunk, the room and the lights.
-pub fn spawn(mut commands: Commands, source: Res<ViewerSource>, mut meshes: ResMut<Assets<Mesh>>, mut materials: ResMut<Assets<StandardMaterial>>) {
+/// Spawns the bones, the trunk and the room (lit by the matte material itself).
+pub fn spawn(mut commands: Commands, source: Res<ViewerSource>, mut meshes: ResMut<Assets<Mesh>>, mut materials: ResMut<Assets<Matte>>) {
     let layout = source.0.layout();
-    let bone = materials.add(StandardMaterial { base_color: Color::srgb(0.9, 0.87, 0.8), perceptual_roughness: 0.8, ..default() });
+    let bone = materials.add(Matte::new(Color::srgb(0.9, 0.87, 0.8)));
     let spawn_shape = |commands: &mut Commands, meshes: &mut Assets<Mesh>, shape: &BoneShape, parent: Entity| match shape {
         BoneShape::Meshes(list) => {
             for mesh in list {
@@ -73,18 +73,25 @@ pub fn spawn(mut commands: Commands, source: Res<ViewerSource>, mut meshes: ResM
         }
         BoneShape::Hidden => {}
     };
+    let hide = std::env::var("X_HIDE").unwrap_or_default();
     for (i, shape) in layout.bones.iter().enumerate() {
+        if hide.contains("bones") { continue; }
         let parent = commands.spawn((Bone(i), Transform::IDENTITY, Visibility::Visible)).id();
         spawn_shape(&mut commands, &mut meshes, shape, parent);
     }
     let trunk = commands.spawn((Trunk, Transform::IDENTITY, Visibility::Visible)).id();
-    spawn_shape(&mut commands, &mut meshes, &layout.trunk, trunk);
+    if !hide.contains("trunk") { spawn_shape(&mut commands, &mut meshes, &layout.trunk, trunk); }
     for (i, object) in layout.objects.iter().enumerate() {
-        let material = materials.add(StandardMaterial { base_color: object_colour(object.kind), perceptual_roughness: 0.9, ..default() });
-        commands.spawn((RoomPiece(i), Mesh3d(meshes.add(object_mesh(&object.shape))), MeshMaterial3d(material), Transform::IDENTITY));
+        if hide.contains("room") || (hide.contains("floor") && object.kind == ObjectKind::Floor) { continue; }
+        let material = materials.add(Matte::new(object_colour(object.kind)));
+        let mut shape = object.shape;
+        if let (ObjectKind::Floor, ObjectShape::Cuboid(h), Ok(v)) = (object.kind, &mut shape, std::env::var("X_FLOOR")) {
+            let v: f32 = v.parse().unwrap_or(20.0);
+            h[0] = h[0].min(v);
+            h[2] = h[2].min(v);
+        }
+        commands.spawn((RoomPiece(i), Mesh3d(meshes.add(object_mesh(&shape))), MeshMaterial3d(material), Transform::IDENTITY));
     }
-    commands.spawn((DirectionalLight { illuminance: 9000.0, shadow_maps_enabled: false, ..default() }, Transform::from_xyz(2.0, 4.0, 3.0).looking_at(Vec3::ZERO, Vec3::Y)));
-    commands.spawn((DirectionalLight { illuminance: 2500.0, shadow_maps_enabled: false, ..default() }, Transform::from_xyz(-3.0, 2.0, -2.0).looking_at(Vec3::ZERO, Vec3::Y)));
 }
 
 /// Puts bones, trunk and room objects where the snapshot has them.
