@@ -119,9 +119,10 @@ mod tests {
     #[test]
     fn a_cylinder_arc_keeps_its_radius_and_climbs() {
         let shape = WrapShape::Cylinder { radius: 0.01, length: 0.1 };
-        let (a, b) = (Vector3::new(0.01, 0.0, -0.01), Vector3::new(-0.01, 0.0001, 0.01));
+        let (a, b) = (Vector3::new(0.01, 0.0, -0.01), Vector3::new(0.01 * 3.0f64.cos(), 0.01 * 3.0f64.sin(), 0.01));
         let mid = arc_point(&shape, &a, &b, 0.5).expect("an arc");
         assert!((mid.xy().norm() - 0.01).abs() < 1e-9);
-        assert!(mid.z.abs() < 1e-12 && mid.y > 0.0);
+        assert!(mid.z.abs() < 1e-12);
+        assert!((mid.y.atan2(mid.x) - 1.5).abs() < 1e-12, "halfway round the shorter way");
     }
 }

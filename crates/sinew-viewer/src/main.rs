@@ -103,13 +103,13 @@ fn main() -> anyhow::Result<()> {
         ..default()
     };
     let software = sinew_viewer::probe::software_only();
-    let quality = Quality { gpu_preprocessing: !software, msaa: args.msaa || !software };
-    if software {
-        eprintln!("software renderer (no GPU): GPU preprocessing and MSAA off (--msaa turns MSAA back on)");
+    let quality = Quality { msaa: args.msaa || !software };
+    if software && !args.msaa {
+        eprintln!("software renderer (no GPU): MSAA off (--msaa turns it on)");
     }
     let automation = Automation { screenshot: args.screenshot.clone().map(|p| (p, args.screenshot_after)), measure: args.measure.map(|s| (3.0, s)), quit_after: args.quit_after };
     let exit = App::new()
-        .add_plugins(sinew_viewer::app::plugins(Some(window), quality))
+        .add_plugins(sinew_viewer::app::plugins(Some(window)))
         .insert_resource(quality)
         .insert_resource(ViewerSource(source))
         .insert_resource(Clock { time: args.start, playing: !args.paused, speed: args.speed, step: false })

@@ -9,10 +9,8 @@ use bevy::asset::RenderAssetUsages;
 use bevy::prelude::*;
 use bevy::render::render_resource::{Extent3d, TextureDimension, TextureFormat, TextureUsages};
 use bevy::render::view::screenshot::{Screenshot, ScreenshotCaptured};
-use bevy::window::ExitCondition;
-use bevy::winit::WinitPlugin;
 use sinew_engine::{Simulation, SimulationOptions};
-use sinew_viewer::app::{Orbit, RenderToImage, ViewerPlugin, ViewerSource};
+use sinew_viewer::app::{Orbit, Quality, RenderToImage, ViewerPlugin, ViewerSource};
 use sinew_viewer::source::{still, Source, Still};
 use std::sync::{Arc, Mutex};
 
@@ -63,11 +61,9 @@ fn scene(sim: &mut Simulation, model: &sinew_model::Model, a: f64) -> Source {
 /// The app rendering into an image; the image's handle.
 fn app(source: Source) -> (App, Handle<Image>) {
     let mut app = App::new();
-    app.add_plugins(
-        DefaultPlugins
-            .set(WindowPlugin { primary_window: None, exit_condition: ExitCondition::DontExit, close_when_requested: false, ..default() })
-            .disable::<WinitPlugin>(),
-    );
+    app.add_plugins(sinew_viewer::app::plugins(None));
+    // As the viewer runs on a software renderer.
+    app.insert_resource(Quality { msaa: !sinew_viewer::probe::software_only() });
     let size = Extent3d { width: WIDTH, height: HEIGHT, depth_or_array_layers: 1 };
     let mut image = Image::new_fill(size, TextureDimension::D2, &[0, 0, 0, 255], TextureFormat::Rgba8UnormSrgb, RenderAssetUsages::default());
     image.texture_descriptor.usage = TextureUsages::TEXTURE_BINDING | TextureUsages::COPY_SRC | TextureUsages::COPY_DST | TextureUsages::RENDER_ATTACHMENT;
@@ -131,11 +127,13 @@ fn renders_the_arm_and_colours_muscles_by_activation() {
     let model = sinew_model::embedded::default_model();
     let mut sim = Simulation::new(&model, SimulationOptions::default()).expect("the default model simulates");
     let (mut app, image) = app(scene(&mut sim, &model, 0.0));
-    // Look at the arm from the front, close.
+    // Look at the arm from the front, close (the camera exists after the first update).
+    app.update();
     for mut orbit in app.world_mut().query::<&mut Orbit>().iter_mut(app.world_mut()) {
-        orbit.distance = 1.1;
-        orbit.yaw = 0.3;
-        orbit.pitch = 0.15;
+        orbit.distance = 0.9;
+        orbit.yaw = 0.35;
+        orbit.pitch = 0.1;
+        orbit.offset = Vec3::new(0.05, -0.25, 0.2);
     }
     let rest = settle(&mut app, &image, 300);
     let rest_path = save(&rest, "viewer_rest.png");

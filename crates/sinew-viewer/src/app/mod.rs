@@ -70,26 +70,23 @@ pub struct Push {
     pub force: Vec3,
 }
 
-/// How much the renderer is asked for: on a software renderer (Mesa's lavapipe) bevy's GPU
-/// preprocessing (compute passes building instance buffers) and 4x MSAA cost more than the
-/// whole rest of a frame, so both are turned off there.
+/// How much the renderer is asked for. On a software renderer (Mesa's lavapipe on 2 cores)
+/// 4x MSAA costs about as much as the rest of the frame, so it is off there.
 #[derive(Resource, Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Quality {
-    /// Build instance buffers on the GPU (bevy's default).
-    pub gpu_preprocessing: bool,
     /// 4x multisample antialiasing.
     pub msaa: bool,
 }
 
 impl Default for Quality {
     fn default() -> Self {
-        Quality { gpu_preprocessing: true, msaa: true }
+        Quality { msaa: true }
     }
 }
 
 /// bevy's default plugins as the viewer needs them: `window` as the primary window (`None`:
-/// no window, no winit, for off-screen rendering), and the renderer set up for `quality`.
-pub fn plugins(window: Option<Window>, quality: Quality) -> bevy::app::PluginGroupBuilder {
+/// no window, no winit, for off-screen rendering).
+pub fn plugins(window: Option<Window>) -> bevy::app::PluginGroupBuilder {
     let mut plugins = DefaultPlugins.build();
     plugins = match window {
         Some(window) => plugins.set(WindowPlugin { primary_window: Some(window), ..default() }),
@@ -97,16 +94,6 @@ pub fn plugins(window: Option<Window>, quality: Quality) -> bevy::app::PluginGro
             .set(WindowPlugin { primary_window: None, exit_condition: bevy::window::ExitCondition::DontExit, close_when_requested: false, ..default() })
             .disable::<bevy::winit::WinitPlugin>(),
     };
-    if !quality.gpu_preprocessing {
-        use bevy::render::settings::{RenderCreation, WgpuFeatures, WgpuSettings};
-        let x = std::env::var("X_DISABLE").unwrap_or_default();
-        let mut disabled = WgpuFeatures::empty();
-        if x.contains("bindless") { disabled |= WgpuFeatures::TEXTURE_BINDING_ARRAY | WgpuFeatures::BUFFER_BINDING_ARRAY; }
-        if x.contains("indirect") { disabled |= WgpuFeatures::INDIRECT_FIRST_INSTANCE; }
-        if x.contains("immediates") { disabled |= WgpuFeatures::IMMEDIATES; }
-        let settings = WgpuSettings { disabled_features: Some(disabled), ..default() };
-        plugins = plugins.set(bevy::render::RenderPlugin { render_creation: RenderCreation::Automatic(Box::new(settings)), ..default() });
-    }
     plugins
 }
 
@@ -129,16 +116,6 @@ pub enum ViewerSet {
 pub struct ViewerPlugin;
 
 impl Plugin for ViewerPlugin {
-    fn finish(&self, app: &mut App) {
-        let quality = app.world().get_resource::<Quality>().copied().unwrap_or_default();
-        if !quality.gpu_preprocessing {
-            use bevy::render::batching::gpu_preprocessing::{GpuPreprocessingMode, GpuPreprocessingSupport};
-            if let Some(render) = app.get_sub_app_mut(bevy::render::RenderApp) {
-                render.insert_resource(GpuPreprocessingSupport { max_supported_mode: GpuPreprocessingMode::None });
-            }
-        }
-    }
-
     fn build(&self, app: &mut App) {
         app.add_plugins(MattePlugin);
         app.init_resource::<Shown>()

@@ -19,6 +19,9 @@ pub struct Trunk;
 #[derive(Component, Debug, Clone, Copy)]
 pub struct RoomPiece(pub usize);
 
+/// Half the width of the floor drawn (m).
+pub const FLOOR_HALF_WIDTH: f32 = 6.0;
+
 /// A pose as a bevy transform.
 pub fn transform(pose: &Pose) -> Transform {
     Transform { translation: Vec3::from_array(pose.translation), rotation: Quat::from_array(pose.rotation).normalize(), scale: Vec3::ONE }
@@ -73,22 +76,19 @@ pub fn spawn(mut commands: Commands, source: Res<ViewerSource>, mut meshes: ResM
         }
         BoneShape::Hidden => {}
     };
-    let hide = std::env::var("X_HIDE").unwrap_or_default();
     for (i, shape) in layout.bones.iter().enumerate() {
-        if hide.contains("bones") { continue; }
         let parent = commands.spawn((Bone(i), Transform::IDENTITY, Visibility::Visible)).id();
         spawn_shape(&mut commands, &mut meshes, shape, parent);
     }
     let trunk = commands.spawn((Trunk, Transform::IDENTITY, Visibility::Visible)).id();
-    if !hide.contains("trunk") { spawn_shape(&mut commands, &mut meshes, &layout.trunk, trunk); }
+    spawn_shape(&mut commands, &mut meshes, &layout.trunk, trunk);
     for (i, object) in layout.objects.iter().enumerate() {
-        if hide.contains("room") || (hide.contains("floor") && object.kind == ObjectKind::Floor) { continue; }
         let material = materials.add(Matte::new(object_colour(object.kind)));
         let mut shape = object.shape;
-        if let (ObjectKind::Floor, ObjectShape::Cuboid(h), Ok(v)) = (object.kind, &mut shape, std::env::var("X_FLOOR")) {
-            let v: f32 = v.parse().unwrap_or(20.0);
-            h[0] = h[0].min(v);
-            h[2] = h[2].min(v);
+        if let (ObjectKind::Floor, ObjectShape::Cuboid(half)) = (object.kind, &mut shape) {
+            // rapier's floor is 40 m square; 12 m of it is the room.
+            half[0] = half[0].min(FLOOR_HALF_WIDTH);
+            half[2] = half[2].min(FLOOR_HALF_WIDTH);
         }
         commands.spawn((RoomPiece(i), Mesh3d(meshes.add(object_mesh(&shape))), MeshMaterial3d(material), Transform::IDENTITY));
     }
