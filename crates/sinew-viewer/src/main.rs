@@ -9,7 +9,7 @@ use anyhow::Context;
 use bevy::prelude::*;
 use bevy::window::{PresentMode, WindowResolution};
 use clap::Parser;
-use sinew_viewer::app::{Automation, Clock, Quality, Selection, ViewerPlugin, ViewerSource};
+use sinew_viewer::app::{Automation, Clock, Orbit, Quality, Selection, StartView, ViewerPlugin, ViewerSource};
 use sinew_viewer::source::{Live, Replay, Source};
 use std::path::PathBuf;
 
@@ -40,6 +40,9 @@ struct Args {
     /// Muscles to select and plot from the start (repeat).
     #[arg(long)]
     select: Vec<String>,
+    /// Camera: `YAW:PITCH:DISTANCE` (degrees, degrees, m) about the person's shoulder.
+    #[arg(long)]
+    view: Option<String>,
     /// Window size, `WIDTHxHEIGHT`.
     #[arg(long, default_value = "1280x720")]
     size: String,
@@ -68,8 +71,16 @@ fn size(text: &str) -> anyhow::Result<(u32, u32)> {
     Ok((w, h))
 }
 
+fn view(text: &str) -> anyhow::Result<Orbit> {
+    let parts: Vec<f32> = text.split(':').map(str::parse).collect::<Result<_, _>>().with_context(|| format!("--view `{text}`: expected YAW:PITCH:DISTANCE, e.g. 100:20:2"))?;
+    let [yaw, pitch, distance] = parts[..] else { anyhow::bail!("--view `{text}`: expected three numbers YAW:PITCH:DISTANCE") };
+    anyhow::ensure!(distance > 0.0 && distance.is_finite() && pitch.abs() < 89.0, "--view `{text}`: pitch within ±89°, distance positive");
+    Ok(Orbit { yaw: yaw.to_radians(), pitch: pitch.to_radians(), distance, ..Orbit::default() })
+}
+
 fn main() -> anyhow::Result<()> {
     let args = Args::parse();
+    let orbit = args.view.as_deref().map(view).transpose()?;
     let (width, height) = size(&args.size)?;
     anyhow::ensure!(args.speed.is_finite() && args.speed > 0.0, "--speed must be a positive number, got {}", args.speed);
     let loaded = sinew_lab::load(&args.scenario)?;
@@ -84,7 +95,7 @@ fn main() -> anyhow::Result<()> {
         Some(dir) => Source::Replay(Replay::open(loaded, &model, dir, &mesh_dirs)?),
         None => {
             let out = args.out.clone().unwrap_or_else(|| PathBuf::from("runs").join(format!("{}-live", loaded.scenario.name)));
-            Source::Live(Live::start(loaded, model, out, &mesh_dirs)?)
+            Source::Live(Live::start(loaded, model, out, &mesh_dirs, args.paused)?)
         }
     };
     for warning in &source.layout().warnings {
@@ -115,6 +126,7 @@ fn main() -> anyhow::Result<()> {
         .insert_resource(Clock { time: args.start, playing: !args.paused, speed: args.speed, step: false })
         .insert_resource(selection)
         .insert_resource(automation)
+        .insert_resource(StartView(orbit.unwrap_or_default()))
         .add_plugins(ViewerPlugin)
         .run();
     match exit {

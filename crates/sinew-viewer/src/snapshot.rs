@@ -153,6 +153,7 @@ pub struct Snapshot {
     pub hand: [f32; 3],
     /// The room's load on the hand (N, world).
     pub hand_load: [f32; 3],
-    /// The viewer's own push on the hand (N, world), zero when none.
+    /// The viewer's push on the hand that [`Snapshot::hand_load`] includes (N, world), zero
+    /// when none.
     pub push: [f32; 3],
 }

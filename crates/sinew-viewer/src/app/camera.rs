@@ -38,9 +38,13 @@ impl Orbit {
     }
 }
 
+/// The camera's first orbit.
+#[derive(Resource, Debug, Clone, Copy, Default)]
+pub struct StartView(pub Orbit);
+
 /// Spawns the camera (into the [`RenderToImage`] target when there is one).
-pub fn spawn(mut commands: Commands, target: Option<Res<RenderToImage>>, quality: Res<Quality>) {
-    let orbit = Orbit::default();
+pub fn spawn(mut commands: Commands, target: Option<Res<RenderToImage>>, quality: Res<Quality>, start: Option<Res<StartView>>) {
+    let orbit = start.map_or_else(Orbit::default, |s| s.0);
     let mut camera = commands.spawn((Camera3d::default(), Tonemapping::None, orbit.transform(), orbit, Camera { clear_color: ClearColorConfig::Custom(Color::srgb(0.12, 0.13, 0.16)), ..default() }));
     if !quality.msaa {
         camera.insert(Msaa::Off);

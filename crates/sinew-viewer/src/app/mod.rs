@@ -17,7 +17,7 @@ mod plot;
 mod scene;
 
 pub use automation::Automation;
-pub use camera::Orbit;
+pub use camera::{Orbit, StartView};
 pub use matte::{Matte, MattePlugin};
 pub use panel::FrameRate;
 

@@ -63,10 +63,12 @@ pub struct Live {
 const PUBLISH_EVERY: Duration = Duration::from_millis(8);
 
 impl Live {
-    /// Starts `loaded` on `model`, recording into `out`; returns once the first tick has run.
-    pub fn start(loaded: LoadedScenario, model: Model, out: PathBuf, mesh_dirs: &[PathBuf]) -> Result<Live, ViewerError> {
+    /// Starts `loaded` on `model`, recording into `out`, held after its first tick if `paused`;
+    /// returns once the first tick has run.
+    pub fn start(loaded: LoadedScenario, model: Model, out: PathBuf, mesh_dirs: &[PathBuf], paused: bool) -> Result<Live, ViewerError> {
         let mut layout = layout::person(&loaded.scenario.name, &model, mesh_dirs, loaded.scenario.duration);
         let shared = Arc::new(Shared::default());
+        lock(&shared.control).paused = paused;
         let (first_tx, first_rx) = mpsc::channel::<Layout>();
         let thread_shared = Arc::clone(&shared);
         let base = layout.clone();
@@ -138,6 +140,8 @@ fn run(loaded: &LoadedScenario, model: &Model, out: PathBuf, base: Layout, share
     let mut handles = Vec::new();
     let mut anchor = (Instant::now(), 0.0f64, 1.0f64);
     let mut published = Instant::now() - PUBLISH_EVERY;
+    // The push this tick applied (returned by the previous call): part of the view's hand load.
+    let mut applied = [0.0f32; 3];
     let mut observer = |view: &TickView| -> HandPush {
         if let Some((sender, mut layout)) = first.take() {
             let (objects, h) = layout::room(view.scene);
@@ -163,7 +167,7 @@ fn run(loaded: &LoadedScenario, model: &Model, out: PathBuf, base: Layout, share
                 break;
             }
             // Held: show where it stands, then wait for the viewer.
-            publish(shared, view, &arcs, &handles, hand, &hand_local, control.push);
+            publish(shared, view, &arcs, &handles, hand, &hand_local, applied);
             published = Instant::now();
             control = shared.wake.wait_timeout(control, Duration::from_millis(50)).map(|(g, _)| g).unwrap_or_else(|p| p.into_inner().0);
             anchor = (Instant::now(), now_sim, control.speed);
@@ -187,9 +191,10 @@ fn run(loaded: &LoadedScenario, model: &Model, out: PathBuf, base: Layout, share
             }
         }
         if published.elapsed() >= PUBLISH_EVERY || stepped {
-            publish(shared, view, &arcs, &handles, hand, &hand_local, push);
+            publish(shared, view, &arcs, &handles, hand, &hand_local, applied);
             published = Instant::now();
         }
+        applied = push;
         HandPush { force: Vector3::new(push[0] as f64, push[1] as f64, push[2] as f64), stop: false }
     };
     std::fs::create_dir_all(&out).map_err(|e| sinew_lab::LabError::Output(format!("{}: {e}", out.display())))?;
