@@ -12,6 +12,7 @@ use clap::Parser;
 use sinew_viewer::app::{Automation, Clock, Orbit, Quality, Selection, StartView, ViewerPlugin, ViewerSource};
 use sinew_viewer::source::{Live, Replay, Source};
 use std::path::PathBuf;
+use std::process::ExitCode;
 
 /// The living-lab viewer: bones, muscles coloured by activation, the room, sensors.
 #[derive(Parser, Debug)]
@@ -78,8 +79,17 @@ fn view(text: &str) -> anyhow::Result<Orbit> {
     Ok(Orbit { yaw: yaw.to_radians(), pitch: pitch.to_radians(), distance, ..Orbit::default() })
 }
 
-fn main() -> anyhow::Result<()> {
-    let args = Args::parse();
+fn main() -> ExitCode {
+    match run(Args::parse()) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(error) => {
+            eprintln!("error: {error:#}");
+            ExitCode::FAILURE
+        }
+    }
+}
+
+fn run(args: Args) -> anyhow::Result<()> {
     let orbit = args.view.as_deref().map(view).transpose()?;
     let (width, height) = size(&args.size)?;
     anyhow::ensure!(args.speed.is_finite() && args.speed > 0.0, "--speed must be a positive number, got {}", args.speed);
