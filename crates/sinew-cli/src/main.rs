@@ -22,6 +22,8 @@ enum Command {
     Summary(commands::summary::Args),
     /// Muscle lengths and moment arms (-dL/dq) at poses or over a sweep, with SVG plots.
     MomentArms(commands::moment_arms::Args),
+    /// Fit every muscle path with polynomials (the engine's fast path model) and write the fit.
+    FitPaths(commands::fit_paths::Args),
     /// Mass matrix and gravity holding torques in the free coordinates at poses.
     Dynamics(commands::dynamics::Args),
     /// Run a living-lab scenario (the main job): recordings, plots and a report.
@@ -43,6 +45,7 @@ fn main() -> ExitCode {
         Command::Summary(args) => commands::summary::run(args),
         Command::MomentArms(args) => commands::moment_arms::run(args),
         Command::Dynamics(args) => commands::dynamics::run(args),
+        Command::FitPaths(args) => commands::fit_paths::run(args),
         Command::Bench(args) => commands::bench::run(args),
         Command::Run(args) => commands::run::run(args),
         Command::Experiment(args) => commands::experiment::run(args),

@@ -37,4 +37,4 @@ pub use integrator::Integrator;
 pub use inverse::inverse_dynamics;
 pub use limits::{LimitForces, LimitLinearization};
 pub use loads::{ExternalLoad, LoadFrame};
-pub use simulation::{ActivationModel, PathRefresh, Simulation, SimulationOptions};
+pub use simulation::{ActivationModel, PathModel, PathRefresh, Simulation, SimulationOptions};

@@ -18,6 +18,7 @@
 mod compile;
 mod evaluate;
 mod geometry;
+pub mod fit;
 pub mod wrap;
 
 pub use compile::{PathError, PathSet};

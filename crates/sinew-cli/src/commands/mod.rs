@@ -2,6 +2,7 @@
 
 pub mod bench;
 pub mod dynamics;
+pub mod fit_paths;
 pub mod experiment;
 pub mod import;
 pub mod moment_arms;

@@ -1,5 +1,6 @@
 //! The headless simulation of one person: state, one tick of the pipeline, and read-out.
 
+mod fitted;
 mod tick;
 
 use crate::integrator::advance;
@@ -9,7 +10,9 @@ use nalgebra::{DMatrix, Isometry3};
 use sinew_dynamics::RigidBodies;
 use sinew_model::{KinematicState, Model, Skeleton};
 use sinew_muscle::{activation_rate, tension};
+use sinew_path::fit::{FittedPaths, FittedState};
 use sinew_path::{PathGeometry, PathSet};
+use std::sync::Arc;
 
 /// Activation dynamics `ȧ = (u − a)/τ`.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -57,8 +60,23 @@ pub struct SimulationOptions {
     /// Threads that evaluate the muscle paths (1: the caller's alone). Results are the same
     /// bits on any number.
     pub path_threads: usize,
-    /// How often each muscle's path is evaluated exactly (see [`PathRefresh`]).
+    /// How often each muscle's path is evaluated exactly (see [`PathRefresh`]) when paths are exact.
     pub path_refresh: PathRefresh,
+    /// Where muscle lengths and moment arms come from.
+    pub path_model: PathModel,
+}
+
+/// Where muscle lengths and moment arms come from at each tick.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum PathModel {
+    /// The model's path fit ([`sinew_path::fit`]: polynomials fitted to OpenSim's wrapping, all
+    /// 50 MoBL-ARMS paths in tens of microseconds) when there is one: the embedded fit for the
+    /// embedded MoBL-ARMS model, or one given by [`Simulation::set_path_fit`]. Without a fit,
+    /// as [`PathModel::Exact`].
+    #[default]
+    Fitted,
+    /// OpenSim's wrapping evaluated exactly, staggered by [`SimulationOptions::path_refresh`].
+    Exact,
 }
 
 /// How often muscle paths are evaluated exactly. OpenSim's wrapping costs ~0.6 ms for all 50
@@ -103,6 +121,7 @@ impl Default for SimulationOptions {
             max_length_jump: 0.02,
             path_threads: 1,
             path_refresh: PathRefresh::default(),
+            path_model: PathModel::default(),
         }
     }
 }
@@ -150,6 +169,11 @@ pub struct Simulation {
     /// Per muscle, exact evaluations refused in a row as jumps.
     refusals: Vec<usize>,
     substeps: usize,
+    /// The model's path fit, if it has one (used in [`PathModel::Fitted`] mode).
+    fitted: Option<Arc<FittedPaths>>,
+    fitted_state: FittedState,
+    /// The free coordinates `kinematics` was computed at (NaN before the first time).
+    kinematics_at: Vec<f64>,
     /// The Step stage's buffers, kept from tick to tick (`None` until the first tick).
     tick_buffers: Option<TickBuffers>,
 }
@@ -192,7 +216,12 @@ impl Simulation {
         let n = q.len();
         let muscles = model.muscles.len();
         let kinematics = skeleton.new_state();
+        let fitted = sinew_path::fit::embedded_fit(model);
+        let fitted_state = fitted.as_ref().map(|f| f.new_state()).unwrap_or_default();
         let mut simulation = Simulation {
+            fitted,
+            fitted_state,
+            kinematics_at: vec![f64::NAN; n],
             bodies: RigidBodies::new(model),
             results: vec![PathGeometry::default(); paths.names().len()],
             paths,
@@ -445,7 +474,8 @@ impl Simulation {
         &self.tensions
     }
 
-    /// The path of muscle `index` as last evaluated (nodes and length).
+    /// The path of muscle `index` as last evaluated exactly (nodes and length; with fitted
+    /// paths, never: [`Simulation::exact_muscle_path`] evaluates it at the current pose).
     pub fn muscle_path(&self, index: usize) -> &PathGeometry {
         &self.results[index]
     }
@@ -521,12 +551,18 @@ impl Simulation {
 
     /// Paths, lengths, speeds, tensions and their generalized forces at the current state.
     fn evaluate_muscles(&mut self) {
-        let skeleton = self.paths.skeleton();
-        skeleton.update(&self.q, &mut self.kinematics);
+        if self.kinematics_at != self.q {
+            self.paths.skeleton().update(&self.q, &mut self.kinematics);
+            self.kinematics_at.clone_from(&self.q);
+        }
         self.muscle_torques.fill(0.0);
         if !self.options.muscles {
             // A passive skeleton: paths are not needed (lengths keep their last values).
             self.tensions.fill(0.0);
+            self.linearize_muscles();
+            return;
+        }
+        if self.options.path_model == PathModel::Fitted && self.evaluate_fitted_muscles() {
             self.linearize_muscles();
             return;
         }
@@ -723,6 +759,7 @@ impl Simulation {
         }
         self.time += dt;
         self.paths.skeleton().update(&self.q, &mut self.kinematics);
+        self.kinematics_at.clone_from(&self.q);
         self.saved_activations.clone_from(&self.activations);
         Ok(())
     }

@@ -1,0 +1,56 @@
+//! The MuscleForce stage on fitted paths ([`sinew_path::fit`]): every muscle's length and
+//! moment arms from its polynomial at every tick, no exact wrapping in the loop.
+
+use super::Simulation;
+use sinew_muscle::tension;
+use sinew_path::PathGeometry;
+
+impl Simulation {
+    /// Lengths, speeds, tensions and generalized forces from the path fit at the current pose.
+    pub(super) fn evaluate_fitted_muscles(&mut self) -> bool {
+        let Some(fit) = self.fitted.clone() else { return false };
+        let n = self.q.len();
+        let enabled = &self.enabled;
+        fit.evaluate_where(&self.q, &mut self.fitted_state, |m| enabled[m]);
+        for m in 0..self.lengths.len() {
+            if !self.enabled[m] {
+                self.tensions[m] = 0.0;
+                continue;
+            }
+            let arms = &self.fitted_state.moment_arms[m * n..(m + 1) * n];
+            self.applied_arms[m].copy_from_slice(arms);
+            self.lengths[m] = self.fitted_state.lengths[m];
+            self.speeds[m] = -arms.iter().zip(&self.qdot).map(|(r, v)| r * v).sum::<f64>();
+            self.tensions[m] = tension(&self.calibration.parameters[m], self.lengths[m], self.speeds[m], self.activations[m]);
+            for (torque, arm) in self.muscle_torques.iter_mut().zip(arms) {
+                *torque += arm * self.tensions[m];
+            }
+        }
+        true
+    }
+
+    /// Whether the muscles' lengths and moment arms come from a path fit (see
+    /// [`super::PathModel`]) rather than from exact wrapping.
+    pub fn uses_fitted_paths(&self) -> bool {
+        self.options.path_model == super::PathModel::Fitted && self.fitted.is_some()
+    }
+
+    /// Uses `fit` for this simulation's paths (in [`super::PathModel::Fitted`] mode); it must
+    /// have been fitted to this simulation's model.
+    pub fn set_path_fit(&mut self, fit: std::sync::Arc<sinew_path::fit::FittedPaths>) -> Result<(), crate::SimulationError> {
+        if fit.muscle_count() != self.lengths.len() {
+            return Err(crate::SimulationError::BadInput(format!("the path fit has {} muscles, the model {}", fit.muscle_count(), self.lengths.len())));
+        }
+        self.fitted_state = fit.new_state();
+        self.fitted = Some(fit);
+        Ok(())
+    }
+
+    /// Muscle `index`'s path evaluated exactly (OpenSim's wrapping) at the current pose: its
+    /// nodes, for drawing, whichever path model drives the dynamics.
+    pub fn exact_muscle_path(&self, index: usize) -> PathGeometry {
+        let mut geometry = PathGeometry::default();
+        self.paths.evaluate_geometry(&self.kinematics, index, &mut geometry);
+        geometry
+    }
+}
