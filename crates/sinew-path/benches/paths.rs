@@ -1,5 +1,6 @@
 //! All 50 MoBL-ARMS muscle paths: kinematics (poses and Jacobians), wrapping, lengths,
-//! lengthening speeds and moment arms (OpenSim-exact), and geometry only (lengths, OpenSim's
+//! lengthening speeds and moment arms (OpenSim-exact), the fitted paths the engine runs on
+//! (lengths, speeds, moment arms from the embedded polynomial fit), and geometry only (lengths, OpenSim's
 //! lengthening speeds, generalized forces of a tension), at three poses in turn.
 //!
 //! `cargo bench -p sinew-path --bench paths`
@@ -67,6 +68,16 @@ fn all_paths(c: &mut Criterion) {
                 g.add_generalized_forces(&state, 100.0, &mut tau);
             }
             black_box((total, &tau));
+        })
+    });
+    let fitted = sinew_path::fit::embedded_fit(&model).expect("the embedded fit belongs to the default model");
+    let mut fitted_state = fitted.new_state();
+    group.bench_function("50 fitted paths: lengths, speeds, moment arms", |b| {
+        b.iter(|| {
+            k += 1;
+            fitted.evaluate(black_box(&POSES[k % 3]), &mut fitted_state);
+            let n = speeds.len();
+            black_box((0..fitted.muscle_count()).map(|m| fitted_state.lengths[m] - fitted_state.moment_arms[m * n..(m + 1) * n].iter().zip(&speeds).map(|(r, v)| r * v).sum::<f64>()).sum::<f64>())
         })
     });
     group.finish();

@@ -70,6 +70,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             "steps_per_second": (steps as f64 / elapsed * 10.0).round() / 10.0,
             "simulated_seconds": sim.time(),
             "path_discontinuities": glitches,
+            "fitted_paths": sim.fitted_muscle_count(),
             "exact_paths_per_step": (sim.exact_path_evaluations() as f64 / (sim.time() / args.dt).max(1.0) * 100.0).round() / 100.0,
         })
     );

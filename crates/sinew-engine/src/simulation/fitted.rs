@@ -6,15 +6,22 @@ use sinew_muscle::tension;
 use sinew_path::PathGeometry;
 
 impl Simulation {
-    /// Lengths, speeds, tensions and generalized forces from the path fit at the current pose.
-    pub(super) fn evaluate_fitted_muscles(&mut self) -> bool {
-        let Some(fit) = self.fitted.clone() else { return false };
+    /// Whether muscle `m`'s length and moment arms come from the path fit this tick.
+    pub(super) fn is_fitted(&self, m: usize) -> bool {
+        self.options.path_model == super::PathModel::Fitted && self.fitted.as_ref().is_some_and(|f| f.is_reliable(m))
+    }
+
+    /// Lengths, speeds, tensions and generalized forces of the fitted muscles at the current pose.
+    pub(super) fn evaluate_fitted_muscles(&mut self) {
+        let Some(fit) = self.fitted.clone() else { return };
+        if self.options.path_model != super::PathModel::Fitted {
+            return;
+        }
         let n = self.q.len();
         let enabled = &self.enabled;
-        fit.evaluate_where(&self.q, &mut self.fitted_state, |m| enabled[m]);
+        fit.evaluate_where(&self.q, &mut self.fitted_state, |m| enabled[m] && fit.is_reliable(m));
         for m in 0..self.lengths.len() {
-            if !self.enabled[m] {
-                self.tensions[m] = 0.0;
+            if !self.enabled[m] || !fit.is_reliable(m) {
                 continue;
             }
             let arms = &self.fitted_state.moment_arms[m * n..(m + 1) * n];
@@ -26,13 +33,12 @@ impl Simulation {
                 *torque += arm * self.tensions[m];
             }
         }
-        true
     }
 
-    /// Whether the muscles' lengths and moment arms come from a path fit (see
-    /// [`super::PathModel`]) rather than from exact wrapping.
-    pub fn uses_fitted_paths(&self) -> bool {
-        self.options.path_model == super::PathModel::Fitted && self.fitted.is_some()
+    /// How many muscles take their lengths and moment arms from the path fit (see
+    /// [`super::PathModel`]); the others are evaluated exactly.
+    pub fn fitted_muscle_count(&self) -> usize {
+        (0..self.lengths.len()).filter(|&m| self.is_fitted(m)).count()
     }
 
     /// Uses `fit` for this simulation's paths (in [`super::PathModel::Fitted`] mode); it must

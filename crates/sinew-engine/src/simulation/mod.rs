@@ -562,16 +562,15 @@ impl Simulation {
             self.linearize_muscles();
             return;
         }
-        if self.options.path_model == PathModel::Fitted && self.evaluate_fitted_muscles() {
-            self.linearize_muscles();
-            return;
-        }
+        // Muscles with a reliable fit first; the others (and all, without a fit) exactly below.
+        self.evaluate_fitted_muscles();
         let refresh = self.options.path_refresh;
         let tick = self.evaluations;
         self.evaluations += 1;
         let due: Vec<bool> = (0..self.results.len())
             .map(|m| {
                 self.enabled[m]
+                    && !self.is_fitted(m)
                     && match &self.exact_at[m] {
                         None => true,
                         Some((q0, _)) => {
@@ -591,6 +590,9 @@ impl Simulation {
         for m in 0..self.results.len() {
             if !self.enabled[m] {
                 self.tensions[m] = 0.0;
+                continue;
+            }
+            if self.is_fitted(m) {
                 continue;
             }
             let carried = self.exact_at[m]

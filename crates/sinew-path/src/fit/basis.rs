@@ -59,6 +59,11 @@ impl ChebyshevBasis {
         self.degree
     }
 
+    /// Total degree of term `t`.
+    pub fn term_degree(&self, t: usize) -> usize {
+        self.exponents[t].iter().map(|&e| e as usize).sum()
+    }
+
     /// Number of terms of total degree at most `degree`.
     pub fn terms(&self, degree: usize) -> usize {
         self.prefix[degree.min(self.degree)]

@@ -10,6 +10,7 @@ pub struct FittedPaths {
     free: usize,
     groups: Vec<Group>,
     muscles: Vec<FastMuscle>,
+    reliable: Vec<bool>,
 }
 
 /// Muscles spanning the same coordinates over the same box share one basis.
@@ -88,12 +89,17 @@ impl FittedPaths {
                 FastMuscle { group, value_terms, slope_terms, coefficients }
             })
             .collect();
-        Ok(FittedPaths { free, groups, muscles })
+        Ok(FittedPaths { free, groups, muscles, reliable: fit.muscles.iter().map(|m| m.reliable).collect() })
     }
 
     /// Number of muscles.
     pub fn muscle_count(&self) -> usize {
         self.muscles.len()
+    }
+
+    /// Whether muscle `m`'s fit is one to use (see [`super::MuscleFit::reliable`]).
+    pub fn is_reliable(&self, m: usize) -> bool {
+        self.reliable[m]
     }
 
     /// A state to evaluate into, sized for these paths.

@@ -66,7 +66,16 @@ pub struct MuscleFit {
     pub coefficients: Vec<f64>,
     /// How well the fit reproduces the exact evaluator.
     pub report: FitReport,
+    /// Whether the engine should use this fit: false when over half of the fitting samples lie
+    /// off the branch followed from the default pose (the polynomial would then be continuing
+    /// its branch over most of the box with no samples); such a muscle is evaluated exactly.
+    /// Where fewer are off it (SUP: 48%, OpenSim switching branch at pro_sup 4°; ECRL: 22%, a
+    /// torus wrap jumping by 0.59 m), the fit continues the followed branch smoothly.
+    pub reliable: bool,
 }
+
+/// The largest share of fitting samples off the followed branch for a fit to be reliable.
+pub const MAX_OFF_BRANCH_SHARE: f64 = 0.5;
 
 /// How a fit compares with the exact evaluator (at samples it was not fitted to).
 #[derive(Clone, Debug, Default, PartialEq, Serialize, Deserialize)]

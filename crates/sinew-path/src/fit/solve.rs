@@ -1,7 +1,7 @@
 //! Fitting the path polynomials to the exact evaluator.
 
 use super::basis::ChebyshevBasis;
-use super::{model_fingerprint, FitError, FitReport, MuscleFit, PathFit, FORMAT, VERSION};
+use super::{model_fingerprint, FitError, FitReport, MuscleFit, PathFit, FORMAT, MAX_OFF_BRANCH_SHARE, VERSION};
 use crate::PathSet;
 use nalgebra::{DMatrix, DVector};
 use sinew_model::Model;
@@ -113,13 +113,16 @@ impl PathFit {
             let fitting = sample(1, fit_count);
             // Validation points continue the same Halton sequence, so they fall between the fitted ones.
             let validation = sample(1 + fit_count, validation_count);
+            // The branch of each path to follow is the one the model's default pose is on.
+            let start: Vec<f64> = span.iter().zip(&domain).map(|(&c, [a, b])| (2.0 * (defaults[c] - a) / (b - a) - 1.0).clamp(-1.0, 1.0)).collect();
             let design = design_matrix(&basis, &fitting.points, &domain, options.moment_arm_weight);
             let normal = design.tr_mul(&design);
             for (i, &m) in members.iter().enumerate() {
-                let fit = fit_muscle(&basis, &design, &normal, &fitting, &validation, i, &domain, options);
+                let fit = fit_muscle(&basis, &design, &normal, &fitting, &validation, i, &domain, &start, options);
                 let (degree, coefficients, report) = fit;
                 progress(FitProgress::Fitted { muscle: &paths.names()[m], degree, report: &report });
-                fits[m] = Some(MuscleFit { name: paths.names()[m].clone(), coordinates: span.clone(), domain: domain.clone(), degree, coefficients, report });
+                let reliable = report.outliers as f64 <= MAX_OFF_BRANCH_SHARE * report.samples as f64;
+                fits[m] = Some(MuscleFit { name: paths.names()[m].clone(), coordinates: span.clone(), domain: domain.clone(), degree, coefficients, report, reliable });
             }
         }
         Ok(PathFit {
@@ -247,34 +250,47 @@ fn implausible(length: f64, arms: &[f64], median: f64, options: &FitOptions) -> 
 
 /// Fits the group's muscle `i`: (degree, coefficients, report).
 #[allow(clippy::too_many_arguments)]
-fn fit_muscle(basis: &ChebyshevBasis, design: &DMatrix<f64>, normal: &DMatrix<f64>, fitting: &Samples, validation: &Samples, i: usize, domain: &[[f64; 2]], options: &FitOptions) -> (usize, Vec<f64>, FitReport) {
+fn fit_muscle(basis: &ChebyshevBasis, design: &DMatrix<f64>, normal: &DMatrix<f64>, fitting: &Samples, validation: &Samples, i: usize, domain: &[[f64; 2]], start: &[f64], options: &FitOptions) -> (usize, Vec<f64>, FitReport) {
     let dims = basis.dims();
     let rows_per = 1 + dims;
     let weight = options.moment_arm_weight;
-    let y = targets(fitting, i, weight);
+    let mut y = targets(fitting, i, weight);
+    let half_width: Vec<f64> = domain.iter().map(|[a, b]| 0.5 * (b - a)).collect();
     let mut sorted: Vec<f64> = fitting.lengths.iter().map(|l| l[i]).filter(|l| l.is_finite()).collect();
     sorted.sort_by(f64::total_cmp);
     let median = sorted.get(sorted.len() / 2).copied().unwrap_or(0.0);
-    let mut outlier: Vec<bool> = (0..fitting.points.len()).map(|s| implausible(fitting.lengths[s][i], &fitting.arms[s][i], median, options)).collect();
-    // Normal equations of the kept samples: the group's, less the outliers' rows.
+    let plausible: Vec<bool> = (0..fitting.points.len()).map(|s| !implausible(fitting.lengths[s][i], &fitting.arms[s][i], median, options)).collect();
+    // Implausible samples' targets are zeroed so that removing their rows cancels exactly.
+    for (s, &keep) in plausible.iter().enumerate() {
+        if !keep {
+            y.rows_mut(s * rows_per, rows_per).fill(0.0);
+        }
+    }
+    let mut outlier: Vec<bool> = branch_followed_from(basis, design, &y, &plausible, fitting, i, start, &half_width, rows_per).into_iter().map(|on| !on).collect();
+    // Normal equations of the kept samples: the group's, less the outliers' rows: all of an
+    // implausible sample's, only the length row of a plausible one off the followed branch.
+    // Its moment arms stay, so that beyond a branch switch the fit follows the slope of the
+    // path OpenSim takes there, offset by the jump, instead of extrapolating freely.
     let mut kept_normal = normal.clone();
     let mut kept_rhs = design.tr_mul(&y);
     let mut removed = vec![false; outlier.len()];
+    for s in (0..outlier.len()).filter(|&s| !plausible[s]) {
+        let rows = design.rows(s * rows_per, rows_per);
+        kept_normal -= rows.tr_mul(&rows);
+        removed[s] = true;
+    }
     let top = basis.degree();
     let mut coefficients = DVector::zeros(basis.terms(top));
     for _round in 0..4 {
         for s in 0..outlier.len() {
             if outlier[s] && !removed[s] {
-                let rows = design.rows(s * rows_per, rows_per);
-                kept_normal -= rows.tr_mul(&rows);
-                let mut ys = y.rows(s * rows_per, rows_per).into_owned();
-                // A non-finite target (already excluded) must not poison the sums.
-                ys.iter_mut().for_each(|v| if !v.is_finite() { *v = 0.0 });
-                kept_rhs -= rows.tr_mul(&ys);
+                let row = design.row(s * rows_per);
+                kept_normal -= row.tr_mul(&row);
+                kept_rhs -= row.transpose() * y[s * rows_per];
                 removed[s] = true;
             }
         }
-        coefficients = solve_prefix(&kept_normal, &kept_rhs, basis.terms(top));
+        coefficients = solve_prefix(basis, &kept_normal, &kept_rhs, basis.terms(top));
         // Residuals of the length rows at the kept samples.
         let residuals: Vec<f64> = (0..outlier.len())
             .filter(|&s| !outlier[s])
@@ -301,7 +317,7 @@ fn fit_muscle(basis: &ChebyshevBasis, design: &DMatrix<f64>, normal: &DMatrix<f6
     let mut tried: Vec<(f64, usize, DVector<f64>, FitReport)> = Vec::new();
     for degree in 1..=top {
         let terms = basis.terms(degree);
-        let c = if degree == top { coefficients.clone() } else { solve_prefix(&kept_normal, &kept_rhs, terms) };
+        let c = if degree == top { coefficients.clone() } else { solve_prefix(basis, &kept_normal, &kept_rhs, terms) };
         let mut report = validate(basis, &c, validation, i, domain, median, threshold, options);
         report.samples = outlier.len();
         report.outliers = outlier.iter().filter(|&&o| o).count();
@@ -319,13 +335,59 @@ fn fit_muscle(basis: &ChebyshevBasis, design: &DMatrix<f64>, normal: &DMatrix<f6
     (degree, c.iter().copied().collect(), report)
 }
 
-/// Solves the leading `terms × terms` block of the normal equations (with a tiny ridge for
-/// the rare rank-deficient group).
-fn solve_prefix(normal: &DMatrix<f64>, rhs: &DVector<f64>, terms: usize) -> DVector<f64> {
+/// Which samples lie on the branch of the path that contains the pose `start` (scaled
+/// coordinates): the branch is followed outwards from `start` in growing boxes, each box's
+/// samples kept when within [`BRANCH_JUMP`] of a low-degree fit to the previous box's kept
+/// samples. Where OpenSim's wrapping switches branch (SUP jumps 41 mm at pro_sup 4°, ECRL and
+/// TMIN by up to metres), the samples beyond the switch are left out instead of averaged in.
+#[allow(clippy::too_many_arguments)]
+fn branch_followed_from(basis: &ChebyshevBasis, design: &DMatrix<f64>, y: &DVector<f64>, plausible: &[bool], fitting: &Samples, i: usize, start: &[f64], half_width: &[f64], rows_per: usize) -> Vec<bool> {
+    let distance: Vec<f64> = fitting.points.iter().map(|x| x.iter().zip(start).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max)).collect();
+    let mut member: Vec<bool> = plausible.to_vec();
+    let Some(nearest) = (0..member.len()).filter(|&s| plausible[s]).min_by(|&a, &b| distance[a].total_cmp(&distance[b])) else {
+        return member;
+    };
+    // Until there is a fit, samples are judged by the first-order prediction from the sample
+    // nearest the start, `L_n − r_n·(q − q_n)`.
+    let linear = |s: usize| {
+        let change: f64 = (0..start.len()).map(|k| fitting.arms[nearest][i][k] * (fitting.points[s][k] - fitting.points[nearest][k]) * half_width[k]).sum();
+        fitting.lengths[nearest][i] - change
+    };
+    let mut fit: Option<(usize, DVector<f64>)> = None;
+    for radius in [0.05, 0.1, 0.2, 0.35, 0.5, 0.75, 1.0, 1.25, 1.5, 1.75, 2.0] {
+        for s in 0..member.len() {
+            let predicted = match &fit {
+                Some((terms, c)) => design.row(s * rows_per).columns(0, *terms).dot(&c.transpose()),
+                None => linear(s),
+            };
+            member[s] = plausible[s] && distance[s] <= radius + 1e-12 && (predicted - y[s * rows_per]).abs() <= BRANCH_JUMP;
+        }
+        let kept: Vec<usize> = (0..member.len()).filter(|&s| member[s]).collect();
+        // A degree the kept samples determine three times over, at most 5 (a guide, not the fit).
+        let equations = kept.len() * rows_per;
+        let degree = (1..=basis.degree().min(5)).rev().find(|&d| 3 * basis.terms(d) <= equations).unwrap_or(0);
+        if degree == 0 {
+            continue;
+        }
+        let terms = basis.terms(degree);
+        let rows: Vec<usize> = kept.iter().flat_map(|&s| (s * rows_per)..(s * rows_per + rows_per)).collect();
+        let a = design.select_rows(&rows).columns(0, terms).into_owned();
+        let b = DVector::from_iterator(rows.len(), rows.iter().map(|&r| y[r]));
+        fit = Some((terms, solve_prefix(basis, &a.tr_mul(&a), &a.tr_mul(&b), terms)));
+    }
+    member
+}
+
+/// Solves the leading `terms × terms` block of the normal equations, with a smoothness prior:
+/// `λ·(1 + deg_t)⁴` times the block's mean diagonal added to term `t`'s diagonal. Where samples
+/// cover the box the prior changes nothing measurable (λ = 1e-8: the highest degrees are damped
+/// by about 1e-4 of their data weight); where a path's branch has no samples (beyond a branch
+/// switch) it keeps the polynomial from swinging, so the followed branch continues gently.
+fn solve_prefix(basis: &ChebyshevBasis, normal: &DMatrix<f64>, rhs: &DVector<f64>, terms: usize) -> DVector<f64> {
     let mut block = normal.view((0, 0), (terms, terms)).into_owned();
-    let ridge = 1e-12 * (0..terms).map(|t| block[(t, t)]).sum::<f64>() / terms as f64;
+    let mean = (0..terms).map(|t| block[(t, t)]).sum::<f64>() / terms as f64;
     for t in 0..terms {
-        block[(t, t)] += ridge;
+        block[(t, t)] += SMOOTHNESS * mean * ((1 + basis.term_degree(t)) as f64).powi(4);
     }
     let b = rhs.rows(0, terms).into_owned();
     match block.clone().cholesky() {
@@ -333,6 +395,9 @@ fn solve_prefix(normal: &DMatrix<f64>, rhs: &DVector<f64>, terms: usize) -> DVec
         None => block.svd(true, true).solve(&b, 1e-14).unwrap_or_else(|_| DVector::zeros(terms)),
     }
 }
+
+/// The weight λ of [`solve_prefix`]'s smoothness prior.
+const SMOOTHNESS: f64 = 1e-8;
 
 /// Compares a fit with the exact values at the validation samples.
 #[allow(clippy::too_many_arguments)]
