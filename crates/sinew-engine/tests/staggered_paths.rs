@@ -9,12 +9,13 @@
 
 mod common;
 
-use sinew_engine::SimulationOptions;
+use sinew_engine::{PathModel, SimulationOptions};
 use sinew_path::PathGeometry;
 
 #[test]
 fn staggered_paths_stay_close_to_exact() {
-    let mut sim = common::simulation(SimulationOptions::default());
+    // The exact path model (the default runs on the embedded path fit: `tests/fitted_paths.rs`).
+    let mut sim = common::simulation(SimulationOptions { path_model: PathModel::Exact, ..SimulationOptions::default() });
     let paths = sim.paths().clone();
     let mut state = paths.skeleton().new_state();
     let mut geometry = PathGeometry::default();
