@@ -6,6 +6,7 @@
 #![warn(missing_docs)]
 
 pub mod experiment;
+pub mod lab;
 pub mod live;
 pub mod motion;
 pub mod reach;
@@ -19,6 +20,7 @@ pub mod sensors;
 pub mod support;
 pub mod urdf;
 
+pub use lab::{HandLoad, Lab};
 pub use runner::{run, RunOptions, RunOutcome};
 pub use scenario::{load, parse, LoadedScenario, Scenario, ScenarioError};
 

@@ -43,6 +43,18 @@ impl DoorBody {
     pub fn opening(&self, world: &PhysicsWorld) -> f64 {
         (world.bodies[self.panel].translation() - self.closed).dot(self.axis)
     }
+
+    /// How fast the door opens (m/s; negative while it closes).
+    pub fn speed(&self, world: &PhysicsWorld) -> f64 {
+        world.bodies[self.panel].linvel().dot(self.axis)
+    }
+
+    /// The panel's centre (m, world) and its half extents along the world axes (m).
+    pub fn panel_box(&self, world: &PhysicsWorld) -> (Vector, Vector) {
+        let body = &world.bodies[self.panel];
+        let half = body.colliders().first().and_then(|&c| world.colliders.get(c)).and_then(|c| c.shape().as_cuboid()).map_or(Vector::ZERO, |cuboid| cuboid.half_extents);
+        (body.translation(), half)
+    }
 }
 
 /// A barbell in the scene.
