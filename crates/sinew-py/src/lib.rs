@@ -10,13 +10,18 @@
 //! sim.coordinates, sim.activations, sim.muscle_forces
 //! ```
 //!
+//! `sinew.Lab` (module `lab`) steps a living-lab scenario's room with the simulation.
+//!
 //! Arrays handed out are new NumPy arrays (a copy of a few hundred numbers per call); arrays
 //! passed in are read in place. Bad calls raise `ValueError` (wrong shape, NaN, unknown name or
 //! model) or `RuntimeError` (a model that cannot be simulated, a simulation that diverged — its
 //! state is then the last good one), never crash the interpreter.
 
+mod drawing;
+mod lab;
+
 use nalgebra::Vector3;
-use numpy::{PyArray1, PyArray2, PyReadonlyArray1, PyUntypedArrayMethods};
+use numpy::{PyArray1, PyArray2, PyArray3, PyReadonlyArray1, PyUntypedArrayMethods};
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use sinew_engine::{ExternalLoad, Simulation, SimulationError, SimulationOptions};
@@ -60,6 +65,8 @@ fn vector(values: &[f64], what: &str) -> PyResult<Vector3<f64>> {
 pub struct PySimulation {
     inner: Simulation,
     loads: Vec<ExternalLoad>,
+    /// Jointed bodies `(parent, child)`, for drawing.
+    bones: Vec<(Option<usize>, usize)>,
 }
 
 #[pymethods]
@@ -70,7 +77,8 @@ impl PySimulation {
     fn new(model: &str, dt: f64) -> PyResult<Self> {
         let model = load_model(model)?;
         let inner = Simulation::new(&model, SimulationOptions { dt, ..SimulationOptions::default() }).map_err(error)?;
-        Ok(PySimulation { inner, loads: Vec::new() })
+        let bones = drawing::bone_pairs(&model, &inner);
+        Ok(PySimulation { inner, loads: Vec::new(), bones })
     }
 
     /// Runs `n` ticks (the GIL is released meanwhile).
@@ -204,6 +212,18 @@ impl PySimulation {
             .collect();
         PyArray2::from_vec2(py, &rows).expect("rows of equal length")
     }
+
+    /// For drawing: bones as `(k, 2, 3)` segment ends between jointed bodies' origins (m, model
+    /// frame; the ground is its origin).
+    fn bone_segments<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray3<f64>> {
+        drawing::bone_segments(py, &self.inner, &self.bones, |p| p)
+    }
+
+    /// For drawing: every muscle's path nodes as last evaluated (m, model frame), an `(n, 3)`
+    /// array each, model order.
+    fn muscle_paths<'py>(&self, py: Python<'py>) -> Vec<Bound<'py, PyArray2<f64>>> {
+        drawing::muscle_paths(py, &self.inner, |p| p)
+    }
 }
 
 /// `n` simulations of one model stepped together on native threads (for vectorised
@@ -315,6 +335,7 @@ fn hand_position(sim: &Simulation) -> PyResult<Vec<f64>> {
 fn native(module: &Bound<'_, PyModule>) -> PyResult<()> {
     module.add_class::<PySimulation>()?;
     module.add_class::<PyVectorSimulation>()?;
+    module.add_class::<lab::PyLab>()?;
     module.add("__version__", env!("CARGO_PKG_VERSION"))?;
     module.add("models", sinew_model::embedded::NAMES.to_vec())?;
     Ok(())

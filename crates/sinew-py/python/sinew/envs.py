@@ -11,12 +11,22 @@
   after ``max_steps`` steps; a diverged simulation ends it with reward -10;
 - ``reset(seed=...)`` draws the target uniformly in a box in front of the shoulder reachable by
   the arm (the same seed gives the same targets and, the engine being deterministic, the same
-  trajectories); ``render()`` returns ``None`` (no render mode is offered yet).
+  trajectories);
+- ``render()``: with ``render_mode="rgb_array"`` an RGB image (``uint8``, 240 x 480 x 3) of the
+  arm from behind and from above (``sinew.render``), the target a green disc; with
+  ``render_mode=None`` it returns ``None``.
+
+``DoorEnv`` (``sinew/Door-v0``), the living lab's sliding door: see ``sinew.door_env``.
 """
 import gymnasium as gym
 import numpy as np
 
 from ._native import Simulation
+from .render import Canvas
+
+# What the reach image shows (model frame, m): [x, y, z] ranges.
+REACH_VIEW = [[-0.3, 0.7], [-0.8, 0.3], [-0.3, 0.7]]
+TARGET_COLOUR = np.array([20, 160, 60], dtype=np.uint8)
 
 # Targets in the model frame (x forward, y up, z right; the thorax's origin), metres.
 TARGET_LOW = np.array([0.25, -0.35, 0.10])
@@ -26,9 +36,12 @@ TARGET_HIGH = np.array([0.45, 0.05, 0.35])
 class ReachEnv(gym.Env):
     """Bring the hand to a target with the 50 muscles."""
 
-    metadata = {"render_modes": []}
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 100}
 
-    def __init__(self, ticks=10, max_steps=200, model="mobl_arms"):
+    def __init__(self, ticks=10, max_steps=200, model="mobl_arms", render_mode=None):
+        if render_mode not in (None, "rgb_array"):
+            raise ValueError(f"render_mode must be None or 'rgb_array', got {render_mode!r}")
+        self.render_mode = render_mode
         self.sim = Simulation(model)
         self.ticks, self.max_steps = ticks, max_steps
         self.muscles = self.sim.muscle_count
@@ -69,7 +82,16 @@ class ReachEnv(gym.Env):
         return self._observation(), reward, terminated, truncated, {"distance": distance}
 
     def render(self):
-        return None
+        if self.render_mode is None:
+            return None
+        canvas = Canvas(REACH_VIEW)
+        canvas.trunk()
+        canvas.arm(self.sim.bone_segments(), self.sim.muscle_paths(), self.sim.activations)
+        canvas.point(self.target, TARGET_COLOUR, radius=4)
+        return canvas.image
 
+
+from .door_env import DoorEnv  # noqa: E402  (registered below beside ReachEnv)
 
 gym.register(id="sinew/Reach-v0", entry_point="sinew.envs:ReachEnv", max_episode_steps=200)
+gym.register(id="sinew/Door-v0", entry_point="sinew.envs:DoorEnv", max_episode_steps=300)

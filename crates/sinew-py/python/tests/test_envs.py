@@ -12,7 +12,8 @@ from sinew.envs import ReachEnv
 
 
 def test_reach_passes_the_env_checker():
-    check_env(ReachEnv(), skip_render_check=True)
+    check_env(ReachEnv())
+    check_env(gym.make("sinew/Reach-v0", render_mode="rgb_array").unwrapped)
     env = gym.make("sinew/Reach-v0")
     observation, info = env.reset(seed=3)
     assert observation.shape == env.observation_space.shape
