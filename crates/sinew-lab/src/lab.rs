@@ -133,7 +133,9 @@ impl Lab {
     }
 
     /// Starts over: time 0, the arm at rest at `pose` with its muscles relaxed, the room as the
-    /// scenario builds it, no grasp formed yet, no warnings.
+    /// scenario builds it, no grasp formed yet, no warnings. Whatever ran before, the ticks after
+    /// a reset give the same numbers (those of a new `Lab` only to about 1e-4: the new simulation's
+    /// `set_state` keeps path-refresh bookkeeping that `Simulation::reset` clears).
     pub fn reset(&mut self, pose: &[f64]) -> Result<(), LabError> {
         self.sim.reset(pose)?;
         let (hand, _) = self.hand_world(0.0);

@@ -7,14 +7,17 @@ body (``SWEEP``) at a level drawn per episode, the others at a low level, with p
 all from ``numpy.random.default_rng(seed)``. With the environment seeded the same way, an
 episode's return depends on its seed only, not on the worker that ran it nor on the order.
 
-On this machine (Ray starts a local cluster of ``--workers`` CPUs):
-    python examples/ray_rollouts.py --workers 2 --episodes 8
+On this machine (Ray starts a local cluster of ``--workers`` CPUs on 127.0.0.1), from the
+repository's root (from ``crates/sinew-py/python`` the source folder ``sinew/``, which lacks the
+compiled part, would shadow the installed package in Ray's workers):
+    python crates/sinew-py/python/examples/ray_rollouts.py --workers 2 --episodes 8
 On a Ray cluster (``ray start --head`` on one machine, ``ray start --address=HEAD:6379`` on the
 others, sinew's wheel installed on every one):
-    python examples/ray_rollouts.py --address auto --workers 16 --episodes 256
+    python crates/sinew-py/python/examples/ray_rollouts.py --address auto --workers 16 --episodes 256
 """
 import argparse
 import json
+import os
 import time
 
 import gymnasium as gym
@@ -79,6 +82,13 @@ def rollouts(seeds, workers=2, steps=100):
     return results
 
 
+def start_local_ray(cpus):
+    """Starts a Ray of ``cpus`` CPUs on this machine, on the loopback address only, with no
+    dashboard and no usage reporting."""
+    os.environ.setdefault("RAY_USAGE_STATS_ENABLED", "0")
+    ray.init(num_cpus=cpus, include_dashboard=False, _node_ip_address="127.0.0.1")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--address", default=None, help="a Ray cluster's address ('auto' finds a local head); default: start a local Ray")
@@ -87,7 +97,7 @@ def main():
     ap.add_argument("--steps", type=int, default=100, help="steps per episode (10 ms each)")
     a = ap.parse_args()
     if a.address is None:
-        ray.init(num_cpus=a.workers, include_dashboard=False)
+        start_local_ray(a.workers)
     else:
         ray.init(address=a.address)
     started = time.perf_counter()

@@ -13,6 +13,8 @@ red (activation 1); boxes (door panels) are filled rectangles, outlines thin rec
 (hand, handle, target) discs. No depth test: things are drawn in the order they are asked for
 (the environments draw boxes, then muscles, bones over them, then points).
 """
+import functools
+
 import numpy as np
 
 BACKGROUND = np.array([246, 244, 238], dtype=np.uint8)
@@ -30,6 +32,15 @@ def activation_colour(activation):
     """The colour of a muscle at ``activation`` in [0, 1]: blue to red, linearly."""
     a = float(np.clip(activation, 0.0, 1.0))
     return ((1.0 - a) * RELAXED + a * ACTIVE).astype(np.uint8)
+
+
+@functools.lru_cache(maxsize=None)
+def _disc(radius):
+    """Pixel offsets (k, 2) of a disc of ``radius`` pixels."""
+    span = np.arange(-radius, radius + 1)
+    dx, dy = np.meshgrid(span, span)
+    inside = (dx * dx + dy * dy) <= radius * radius + radius
+    return np.stack([dx[inside], dy[inside]], axis=1)
 
 
 class Canvas:
@@ -64,14 +75,11 @@ class Canvas:
         """Colours discs of ``radius`` pixels at ``pixels`` (n, 2), clipped to view ``view``."""
         if len(pixels) == 0:
             return
-        r = int(max(radius, 0))
-        offsets = [(dx, dy) for dx in range(-r, r + 1) for dy in range(-r, r + 1) if dx * dx + dy * dy <= r * r + r]
-        centres = np.rint(pixels).astype(np.int64)
-        left, right = view * self.size, (view + 1) * self.size
-        for dx, dy in offsets:
-            c, w = centres[:, 0] + dx, centres[:, 1] + dy
-            keep = (c >= left) & (c < right) & (w >= 0) & (w < self.size)
-            self.image[w[keep], c[keep]] = colour
+        offsets = _disc(int(max(radius, 0)))
+        covered = (np.rint(pixels).astype(np.int64)[:, None, :] + offsets[None, :, :]).reshape(-1, 2)
+        c, w = covered[:, 0], covered[:, 1]
+        keep = (c >= view * self.size) & (c < (view + 1) * self.size) & (w >= 0) & (w < self.size)
+        self.image[w[keep], c[keep]] = colour
 
     def polyline(self, points, colour, radius=1):
         """Segments joining ``points`` (n, 3) in order, ``radius`` pixels thick, in both views."""
@@ -80,10 +88,13 @@ class Canvas:
             return
         for view in (0, 1):
             ends = self._pixels(points, view)
-            for a, b in zip(ends[:-1], ends[1:]):
-                n = int(np.ceil(np.linalg.norm(b - a))) + 1
-                t = np.linspace(0.0, 1.0, n)[:, None]
-                self._stamp(a + (b - a) * t, colour, radius, view)
+            starts, steps = ends[:-1], ends[1:] - ends[:-1]
+            # About one sample per pixel along each segment, all segments at once.
+            counts = np.ceil(np.linalg.norm(steps, axis=1)).astype(np.int64) + 1
+            segment = np.repeat(np.arange(len(starts)), counts)
+            first = np.cumsum(counts) - counts
+            t = (np.arange(counts.sum()) - first[segment]) / np.maximum(counts[segment] - 1, 1)
+            self._stamp(starts[segment] + steps[segment] * t[:, None], colour, radius, view)
 
     def point(self, position, colour, radius=4):
         """A disc of ``radius`` pixels at ``position`` (3,), in both views."""

@@ -2,6 +2,7 @@
 finite and each depends on its seed only (not on the worker nor the order)."""
 import importlib.util
 import math
+import os
 from pathlib import Path
 
 import pytest
@@ -20,7 +21,9 @@ def load_example():
 
 def test_rollouts_on_two_workers_are_finite_and_seeded():
     example = load_example()
-    ray.init(num_cpus=2, include_dashboard=False, runtime_env={"py_modules": [str(EXAMPLE)]})
+    os.environ.setdefault("RAY_USAGE_STATS_ENABLED", "0")
+    # On the loopback address only; the workers import the example as a module.
+    ray.init(num_cpus=2, include_dashboard=False, _node_ip_address="127.0.0.1", runtime_env={"py_modules": [str(EXAMPLE)]})
     try:
         forward = example.rollouts([0, 1, 2, 3], workers=2, steps=30)
         backward = example.rollouts([3, 2, 1, 0], workers=2, steps=30)
