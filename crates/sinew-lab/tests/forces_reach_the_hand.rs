@@ -87,17 +87,22 @@ fn a_walker_driven_into_the_hand_pushes_it_and_is_pushed_back() {
     let mut reader = csv::Reader::from_path(dir.join("sensors.csv")).unwrap();
     let headers = reader.headers().unwrap().clone();
     let column = |name: &str| headers.iter().position(|h| h == name).unwrap();
-    let (fx, contact) = (column("rt1.F_x"), column("hand.contact"));
-    let (mut on_handle, mut on_hand) = (0.0f64, 0.0f64);
+    let (fx, fy, fz, contact) = (column("rt1.F_x"), column("rt1.F_y"), column("rt1.F_z"), column("hand.contact"));
+    let (mut on_handle, mut on_hand) = ([0.0f64; 3], 0.0f64);
     for record in reader.records().map(|r| r.unwrap()) {
-        let (a, b): (f64, f64) = (record[fx].parse().unwrap(), record[contact].parse().unwrap());
-        if b > on_hand {
-            (on_hand, on_handle) = (b, a);
+        let force = [fx, fy, fz].map(|c| record[c].parse::<f64>().unwrap());
+        let felt: f64 = record[contact].parse().unwrap();
+        if felt > on_hand {
+            (on_hand, on_handle) = (felt, force);
         }
     }
-    println!("peak contact on the hand {on_hand:.1} N; the walker's handle felt {on_handle:.1} N along x then");
-    // Both sides feel it: the hand is pushed (contact force > 1 N) and the handle is pushed
-    // back towards +x by the same contact (the handle's sensor reads the hand's force on it).
+    let magnitude = on_handle.iter().map(|f| f * f).sum::<f64>().sqrt();
+    println!("peak contact on the hand {on_hand:.1} N; the walker's handle felt {on_handle:.1?} N ({magnitude:.1} N) then");
+    // Both sides feel it: the hand is pushed (contact force > 1 N), and the handle's sensor,
+    // sampled at the same instant, reads the same contact from the other side: the same
+    // magnitude (1%, the two are one rapier contact read twice) pushing it back towards +x.
+    // (Its direction is the contact normal's: at the peak the hand bears mostly down on it.)
     assert!(on_hand > 1.0, "the hand felt {on_hand} N");
-    assert!(on_handle > 0.5 * on_hand, "the handle felt {on_handle} N along +x against {on_hand} N on the hand");
+    assert!((magnitude - on_hand).abs() <= 0.01 * on_hand, "the handle felt {magnitude} N against {on_hand} N on the hand");
+    assert!(on_handle[0] > 0.0, "the handle is pushed towards {:?}", on_handle);
 }
