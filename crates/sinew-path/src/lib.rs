@@ -12,6 +12,11 @@
 //! For the dynamics engine, [`PathSet::evaluate_geometry`] gives the same wrapping, nodes and
 //! length in `f64` only, with OpenSim's lengthening speed and the generalized forces of a
 //! tension applied as OpenSim applies it ([`PathGeometry`]).
+//!
+//! For speed, [`fit`] fits each muscle's length with a polynomial of the coordinates it spans
+//! (moment arms its exact derivatives), validated against the exact evaluator: all 50
+//! MoBL-ARMS paths in microseconds instead of milliseconds, and smooth where OpenSim's
+//! wrapping jumps.
 
 #![warn(missing_docs)]
 
