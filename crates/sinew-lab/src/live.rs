@@ -67,6 +67,9 @@ pub struct ServeReport {
     pub late_ticks: u64,
     /// Input frames turned into targets.
     pub frames_used: u64,
+    /// Usable frames replaced by a newer one before a tick could use them (the loop fell behind
+    /// and two arrived within one tick): counted, not used, no latency recorded.
+    pub superseded: u64,
     /// Datagrams accepted, rejected, out of order, and frames that never arrived (frame-id gaps).
     pub received: u64,
     /// See `received`.
@@ -149,6 +152,7 @@ pub fn serve(model: &Model, config: &ServeConfig, out: &Path, stop: &AtomicBool)
             report.late_ticks += 1;
         }
         let mut new_pose = false;
+        let mut camera_pose_waiting = false;
         loop {
             for result in source.poll() {
                 let arrival = Instant::now();
@@ -205,6 +209,10 @@ pub fn serve(model: &Model, config: &ServeConfig, out: &Path, stop: &AtomicBool)
                 };
                 match solver.solve(&skeleton) {
                     Ok(solution) => {
+                        if camera_pose_waiting {
+                            report.superseded += 1;
+                        }
+                        camera_pose_waiting = true;
                         target_pose = solution.free;
                         new_pose = true;
                         last_frame = frame_id;

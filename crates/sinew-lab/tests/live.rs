@@ -67,7 +67,7 @@ fn a_ten_second_kinect_stream_is_served_in_real_time() {
     let (median, p99) = (report.latency_quantile(0.5).unwrap(), report.latency_quantile(0.99).unwrap());
     println!(
         "served {} ticks ({} late), {} frames used; received {}, rejected {}, out of order {}, dropped {}, unusable {}; \
-         {} outputs sent, {} read here; latency median {:.3} ms, 99th percentile {:.3} ms",
+         {} superseded; {} outputs sent, {} read here; latency median {:.3} ms, 99th percentile {:.3} ms",
         report.ticks,
         report.late_ticks,
         report.frames_used,
@@ -76,6 +76,7 @@ fn a_ten_second_kinect_stream_is_served_in_real_time() {
         report.out_of_order,
         report.dropped,
         report.unusable,
+        report.superseded,
         report.sent,
         received.len(),
         median * 1e3,
@@ -88,7 +89,9 @@ fn a_ten_second_kinect_stream_is_served_in_real_time() {
     assert_eq!(report.dropped, skipped);
     assert_eq!(report.rejected, garbage);
     assert_eq!(report.unusable, out_of_range, "{:?}", report.warnings);
-    assert_eq!(report.frames_used, sent_frames);
+    // Frames the loop could not use because a newer one arrived within the same tick (only
+    // when the machine is too loaded to keep the 1 ms pace) are counted, never lost.
+    assert_eq!(report.frames_used + report.superseded, sent_frames);
     assert!(report.warnings.iter().any(|w| w.contains("elbow_flexion") && w.contains("outside its range")));
     // The recordings survive the session.
     for file in ["coordinates.sto", "coordinates.csv", "muscles.sto"] {

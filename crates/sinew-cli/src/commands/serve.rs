@@ -39,8 +39,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     }
     let ms = |q: f64| report.latency_quantile(q).map_or("—".to_string(), |v| format!("{:.3}", v * 1e3));
     println!(
-        "{} ticks ({} late), {} input frames used; datagrams received {}, rejected {}, out of order {}, frames dropped {}, inputs unusable {}; {} outputs sent, {} refused (no listener); latency median {} ms, 99th percentile {} ms",
-        report.ticks, report.late_ticks, report.frames_used, report.received, report.rejected, report.out_of_order, report.dropped, report.unusable, report.sent, report.undelivered, ms(0.5), ms(0.99)
+        "{} ticks ({} late), {} input frames used, {} superseded by a newer one within a tick; datagrams received {}, rejected {}, out of order {}, frames dropped {}, inputs unusable {}; {} outputs sent, {} refused (no listener); latency median {} ms, 99th percentile {} ms",
+        report.ticks, report.late_ticks, report.frames_used, report.superseded, report.received, report.rejected, report.out_of_order, report.dropped, report.unusable, report.sent, report.undelivered, ms(0.5), ms(0.99)
     );
     match report.error {
         Some(error) => anyhow::bail!("stopped: {error} (recordings in {})", args.out.display()),
