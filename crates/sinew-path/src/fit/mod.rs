@@ -149,7 +149,7 @@ impl PathFit {
                 || muscle.domain.len() != dims
                 || muscle.coordinates.iter().any(|&c| c >= fit.free_coordinates.len())
                 || muscle.coefficients.len() != expected
-                || muscle.domain.iter().any(|[a, b]| !(a < b) || !a.is_finite() || !b.is_finite())
+                || muscle.domain.iter().any(|[a, b]| !a.is_finite() || !b.is_finite() || a >= b)
                 || muscle.coefficients.iter().any(|c| !c.is_finite());
             if bad {
                 return Err(FitError::Format { what: format!("{what}: muscles[{m}] ({})", muscle.name), why: "inconsistent coordinates, domain, degree or coefficients".into() });

@@ -297,7 +297,7 @@ fn fit_muscle(basis: &ChebyshevBasis, design: &DMatrix<f64>, normal: &DMatrix<f6
             .map(|s| (design.row(s * rows_per).dot(&coefficients.transpose()) - y[s * rows_per]).abs())
             .collect();
         let rms = (residuals.iter().map(|r| r * r).sum::<f64>() / residuals.len().max(1) as f64).sqrt();
-        let threshold = (8.0 * rms).max(1e-3).min(BRANCH_JUMP);
+        let threshold = (8.0 * rms).clamp(1e-3, BRANCH_JUMP);
         let mut changed = false;
         for s in 0..outlier.len() {
             if !outlier[s] && (design.row(s * rows_per).dot(&coefficients.transpose()) - y[s * rows_per]).abs() > threshold {
