@@ -38,7 +38,7 @@ pub fn bone_segments<'py>(py: Python<'py>, sim: &Simulation, bones: &[(Option<us
 pub fn muscle_paths<'py>(py: Python<'py>, sim: &Simulation, place: impl Fn(Vector3<f64>) -> Vector3<f64>) -> Vec<Bound<'py, PyArray2<f64>>> {
     (0..sim.muscle_names().len())
         .map(|m| {
-            let nodes: Vec<Vec<f64>> = sim.muscle_path(m).nodes.iter().map(|node| place(node.position).as_slice().to_vec()).collect();
+            let nodes: Vec<Vec<f64>> = sim.exact_muscle_path(m).nodes.iter().map(|node| place(node.position).as_slice().to_vec()).collect();
             if nodes.is_empty() {
                 PyArray2::zeros(py, [0, 3], false)
             } else {

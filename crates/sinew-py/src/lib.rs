@@ -231,6 +231,9 @@ impl PySimulation {
 #[pyclass(name = "VectorSimulation", module = "sinew._native")]
 pub struct PyVectorSimulation {
     sims: Vec<Simulation>,
+    /// Worker threads kept between calls, by thread count (starting threads on every call cost
+    /// a tenth of the 2-thread speed-up).
+    pools: std::collections::BTreeMap<usize, rayon::ThreadPool>,
 }
 
 #[pymethods]
@@ -249,7 +252,7 @@ impl PyVectorSimulation {
             .map(|_| Simulation::with_calibration(&model, first.paths().clone(), first.calibration().clone(), *first.options()))
             .collect::<Result<Vec<_>, _>>()
             .map_err(error)?;
-        Ok(PyVectorSimulation { sims })
+        Ok(PyVectorSimulation { sims, pools: Default::default() })
     }
 
     /// Number of simulations.
@@ -271,31 +274,21 @@ impl PyVectorSimulation {
         for (k, sim) in self.sims.iter_mut().enumerate() {
             sim.set_excitations(&values[k * muscles..(k + 1) * muscles]).map_err(|e| PyValueError::new_err(format!("simulation {k}: {e}")))?;
         }
-        let sims = &mut self.sims;
+        let threads = threads.clamp(1, self.sims.len());
+        if threads > 1 && !self.pools.contains_key(&threads) {
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().map_err(|e| PyRuntimeError::new_err(format!("starting {threads} threads: {e}")))?;
+            self.pools.insert(threads, pool);
+        }
+        let (sims, pool) = (&mut self.sims, self.pools.get(&threads));
         let results: Vec<Result<(), String>> = py.detach(|| {
-            // The threads take simulations one at a time from a shared queue, so one slow
-            // person does not hold back a whole fixed share.
-            let threads = threads.clamp(1, sims.len());
-            let queue = std::sync::Mutex::new(sims.iter_mut().enumerate());
-            let work = || {
-                let mut outcomes = Vec::new();
-                loop {
-                    let next = queue.lock().map(|mut q| q.next()).unwrap_or(None);
-                    let Some((k, sim)) = next else { break };
-                    outcomes.push((k, sim.run(ticks).map_err(|e| format!("simulation {k}: {e}"))));
-                }
-                outcomes
-            };
-            let mut outcomes: Vec<(usize, Result<(), String>)> = std::thread::scope(|scope| {
-                let helpers: Vec<_> = (1..threads).map(|_| scope.spawn(work)).collect();
-                let mut all = work();
-                for helper in helpers {
-                    all.extend(helper.join().unwrap_or_else(|_| vec![(usize::MAX, Err("a stepping thread panicked".to_string()))]));
-                }
-                all
-            });
-            outcomes.sort_by_key(|(k, _)| *k);
-            outcomes.into_iter().map(|(_, r)| r).collect()
+            use rayon::prelude::*;
+            let step = |(k, sim): (usize, &mut Simulation)| sim.run(ticks).map_err(|e| format!("simulation {k}: {e}"));
+            match pool {
+                // Work stealing hands out one simulation at a time, so one slow person does not
+                // hold back a whole fixed share.
+                Some(pool) => pool.install(|| sims.par_iter_mut().enumerate().with_max_len(1).map(step).collect()),
+                None => sims.iter_mut().enumerate().map(step).collect(),
+            }
         });
         match results.into_iter().find_map(Result::err) {
             Some(message) => Err(PyRuntimeError::new_err(message)),
