@@ -65,7 +65,7 @@ pub fn run_case(model: &Model, gains: (f64, f64, f64), speed: f64) -> Result<Ste
     let step = 90f64.to_radians();
     let ramp_end = RAMP_START + step / speed;
     let duration = ramp_end + HOLD;
-    let mut lengths = crate::motion::TargetLengths::new(sim.paths());
+    let mut lengths = crate::motion::TargetLengths::new(&sim);
     let n = sim.muscle_names().len();
     let mut pid = LengthPid::new(n, PidGains { kp: gains.0, kd: gains.1, ki: gains.2 });
     let mut excitations = vec![0.0; n];

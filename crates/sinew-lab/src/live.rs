@@ -121,7 +121,7 @@ pub fn serve(model: &Model, config: &ServeConfig, out: &Path, stop: &AtomicBool)
     let names = sim.coordinate_names().to_vec();
     let ranges = sim.coordinate_ranges().to_vec();
     let mut ik = sinew_ik::KinectArmMarkers::mobl_arms(model).map(|m| sinew_ik::IkSolver::new(model, m)).transpose().map_err(|e| LabError::Model(e.to_string()))?;
-    let mut lengths = crate::motion::TargetLengths::new(sim.paths());
+    let mut lengths = crate::motion::TargetLengths::new(&sim);
     let mut target_lengths = |pose: &[f64]| lengths.at(pose);
     let mut target_pose = sim.coordinates().to_vec();
     let mut targets = target_lengths(&target_pose);

@@ -155,17 +155,27 @@ pub fn thorax_at(waypoints: &[Waypoint], t: f64) -> ([f64; 3], [f64; 3]) {
     (position, velocity)
 }
 
-/// The article's Targets stage: each muscle's musculotendon length at a target pose.
+/// The article's Targets stage: each muscle's musculotendon length at a target pose, from the
+/// same path model the simulation runs on (its path fit for fitted muscles, exact wrapping for
+/// the others), so that a held target pose gives zero length error.
 pub struct TargetLengths {
     paths: sinew_path::PathSet,
     state: sinew_model::KinematicState,
     geometry: sinew_path::PathGeometry,
+    fitted: Option<(std::sync::Arc<sinew_path::fit::FittedPaths>, sinew_path::fit::FittedState)>,
+    uses_fit: Vec<bool>,
 }
 
 impl TargetLengths {
-    /// For the muscles of `paths`.
-    pub fn new(paths: &sinew_path::PathSet) -> TargetLengths {
-        TargetLengths { state: paths.skeleton().new_state(), paths: paths.clone(), geometry: sinew_path::PathGeometry::default() }
+    /// For the muscles of `sim`, as `sim` computes their lengths.
+    pub fn new(sim: &sinew_engine::Simulation) -> TargetLengths {
+        let paths = sim.paths();
+        let fitted = sim.path_fit().map(|fit| {
+            let state = fit.new_state();
+            (fit, state)
+        });
+        let uses_fit = (0..paths.names().len()).map(|m| sim.is_fitted(m)).collect();
+        TargetLengths { state: paths.skeleton().new_state(), paths: paths.clone(), geometry: sinew_path::PathGeometry::default(), fitted, uses_fit }
     }
 
     /// Every muscle's length (m) at free coordinates `pose`, model order.
@@ -178,10 +188,21 @@ impl TargetLengths {
 
     /// The lengths of `muscles` only, into `out` (indexed by muscle).
     pub fn update(&mut self, pose: &[f64], muscles: &[usize], out: &mut [f64]) {
-        self.paths.skeleton().update(pose, &mut self.state);
+        if let Some((fit, state)) = &mut self.fitted {
+            let uses_fit = &self.uses_fit;
+            fit.evaluate_where(pose, state, |m| uses_fit[m]);
+        }
+        if muscles.iter().any(|&m| !self.uses_fit[m]) {
+            self.paths.skeleton().update(pose, &mut self.state);
+        }
         for &m in muscles {
-            self.paths.evaluate_geometry(&self.state, m, &mut self.geometry);
-            out[m] = self.geometry.length;
+            out[m] = match &self.fitted {
+                Some((_, state)) if self.uses_fit[m] => state.lengths[m],
+                _ => {
+                    self.paths.evaluate_geometry(&self.state, m, &mut self.geometry);
+                    self.geometry.length
+                }
+            };
         }
     }
 }

@@ -94,7 +94,7 @@ pub fn run(loaded: &LoadedScenario, model: &Model, out: &Path, mut options: RunO
 
     // Targets at input frames.
     let frame_period = 1.0 / s.sensors.rate;
-    let mut lengths = crate::motion::TargetLengths::new(lab.simulation().paths());
+    let mut lengths = crate::motion::TargetLengths::new(lab.simulation());
     let mut target_lengths = |pose: &[f64]| lengths.at(pose);
     let reach_object = match &s.motion {
         crate::scenario::Motion::Reach { object, .. } => Some(object.clone()),

@@ -24,6 +24,7 @@ use nalgebra::Vector3;
 use numpy::{PyArray1, PyArray2, PyArray3, PyReadonlyArray1, PyUntypedArrayMethods};
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
+use sinew_control::{Controller, LengthPid, PidGains};
 use sinew_engine::{ExternalLoad, Simulation, SimulationError, SimulationOptions};
 use sinew_model::Model;
 
@@ -64,6 +65,8 @@ fn vector(values: &[f64], what: &str) -> PyResult<Vector3<f64>> {
 #[pyclass(name = "Simulation", module = "sinew._native")]
 pub struct PySimulation {
     inner: Simulation,
+    /// The article's length PID and its target lengths, when attached.
+    pid: Option<(LengthPid, Vec<f64>)>,
     loads: Vec<ExternalLoad>,
     /// Jointed bodies `(parent, child)`, for drawing.
     bones: Vec<(Option<usize>, usize)>,
@@ -78,14 +81,55 @@ impl PySimulation {
         let model = load_model(model)?;
         let inner = Simulation::new(&model, SimulationOptions { dt, ..SimulationOptions::default() }).map_err(error)?;
         let bones = drawing::bone_pairs(&model, &inner);
-        Ok(PySimulation { inner, loads: Vec::new(), bones })
+        Ok(PySimulation { inner, pid: None, loads: Vec::new(), bones })
     }
 
-    /// Runs `n` ticks (the GIL is released meanwhile).
+    /// Runs `n` ticks (the GIL is released meanwhile). With a PID attached
+    /// (`set_pid_targets`), each tick's excitations come from it.
     #[pyo3(signature = (n = 1))]
     fn step(&mut self, py: Python<'_>, n: usize) -> PyResult<()> {
-        let inner = &mut self.inner;
-        py.detach(|| inner.run(n)).map_err(error)
+        let (inner, pid) = (&mut self.inner, &mut self.pid);
+        py.detach(|| match pid {
+            None => inner.run(n),
+            Some((pid, targets)) => {
+                let mut excitations = inner.excitations().to_vec();
+                for _ in 0..n {
+                    pid.excite(inner.muscle_lengths(), targets, inner.options().dt, &mut excitations);
+                    inner.set_excitations(&excitations)?;
+                    inner.step()?;
+                }
+                Ok(())
+            }
+        })
+        .map_err(error)
+    }
+
+    /// Attaches the article's controller: every tick, excitations from the PID on each muscle's
+    /// length error against its length at the target pose `targets` (free coordinates, rad;
+    /// lengths from the simulation's own path model). Gains per metre: `kp`, `ki` (per metre
+    /// second), `kd` (second per metre; the article's 100 read per second, see the README).
+    #[pyo3(signature = (targets, kp = 50.0, ki = 0.01, kd = 100.0))]
+    fn set_pid_targets(&mut self, targets: PyReadonlyArray1<'_, f64>, kp: f64, ki: f64, kd: f64) -> PyResult<()> {
+        let pose = targets.as_slice().map_err(|e| PyValueError::new_err(e.to_string()))?;
+        let n = self.inner.coordinate_names().len();
+        if pose.len() != n {
+            return Err(PyValueError::new_err(format!("targets must have {n} values (the free coordinates), got {}", pose.len())));
+        }
+        if let Some(i) = pose.iter().position(|v| !v.is_finite()) {
+            return Err(PyValueError::new_err(format!("targets[{i}] ({}) is {}", self.inner.coordinate_names()[i], pose[i])));
+        }
+        if let Some((name, value)) = [("kp", kp), ("ki", ki), ("kd", kd)].into_iter().find(|(_, v)| !v.is_finite() || *v < 0.0) {
+            return Err(PyValueError::new_err(format!("gain {name} must be a finite number >= 0, got {value}")));
+        }
+        let lengths = sinew_lab::motion::TargetLengths::new(&self.inner).at(pose);
+        let pid = LengthPid::new(lengths.len(), PidGains { kp, ki, kd });
+        self.pid = Some((pid, lengths));
+        Ok(())
+    }
+
+    /// Detaches the PID (excitations stay as last set).
+    fn clear_pid(&mut self) {
+        self.pid = None;
     }
 
     /// Sets every muscle's excitation (a 1-D array, one value in [0, 1] per muscle).

@@ -6,8 +6,9 @@ use sinew_muscle::tension;
 use sinew_path::PathGeometry;
 
 impl Simulation {
-    /// Whether muscle `m`'s length and moment arms come from the path fit this tick.
-    pub(super) fn is_fitted(&self, m: usize) -> bool {
+    /// Whether muscle `m`'s length and moment arms come from the path fit (see
+    /// [`super::PathModel`]); otherwise they come from exact wrapping.
+    pub fn is_fitted(&self, m: usize) -> bool {
         self.options.path_model == super::PathModel::Fitted && self.fitted.as_ref().is_some_and(|f| f.is_reliable(m))
     }
 
@@ -39,6 +40,12 @@ impl Simulation {
     /// [`super::PathModel`]); the others are evaluated exactly.
     pub fn fitted_muscle_count(&self) -> usize {
         (0..self.lengths.len()).filter(|&m| self.is_fitted(m)).count()
+    }
+
+    /// The path fit in use (in [`super::PathModel::Fitted`] mode, when the model has one), for
+    /// computing lengths consistent with the simulation's, as target lengths must be.
+    pub fn path_fit(&self) -> Option<std::sync::Arc<sinew_path::fit::FittedPaths>> {
+        (self.options.path_model == super::PathModel::Fitted).then(|| self.fitted.clone()).flatten()
     }
 
     /// Uses `fit` for this simulation's paths (in [`super::PathModel::Fitted`] mode); it must

@@ -101,3 +101,33 @@ def test_a_diverging_simulation_raises_and_keeps_its_last_good_state():
     with pytest.raises(RuntimeError, match="diverged"):
         sim.step(1)
     assert np.array_equal(sim.coordinates, before)
+
+
+def test_the_length_pid_brings_the_elbow_to_its_target():
+    # The article's controller attached from Python: the elbow (others held at their defaults)
+    # driven to 60 degrees by the 50 muscles' length errors. Kd 3.333 s/m, the article's 100
+    # read per 30 Hz frame (README, Control); after 1.5 s the elbow is within 10 degrees of the
+    # target (the step-response experiment settles to about 1 degree; 10 allows gravity's sag
+    # with every other joint free).
+    sim = sinew.Simulation()
+    names = sim.coordinate_names
+    target = sim.coordinates.copy()
+    elbow = names.index("elbow_flexion")
+    target[elbow] = np.radians(60.0)
+    sim.set_pid_targets(target, kp=50.0, ki=0.01, kd=3.333)
+    sim.step(1500)
+    assert abs(np.degrees(sim.coordinates[elbow]) - 60.0) < 10.0, np.degrees(sim.coordinates)
+    assert sim.excitations.max() > 0.0
+    sim.clear_pid()
+
+
+def test_pid_targets_are_checked():
+    sim = sinew.Simulation()
+    with pytest.raises(ValueError, match="free coordinates"):
+        sim.set_pid_targets(np.zeros(3))
+    bad = sim.coordinates.copy()
+    bad[2] = np.nan
+    with pytest.raises(ValueError, match="shoulder_rot"):
+        sim.set_pid_targets(bad)
+    with pytest.raises(ValueError, match="kd"):
+        sim.set_pid_targets(sim.coordinates, kd=-1.0)
