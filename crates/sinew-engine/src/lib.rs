@@ -6,7 +6,8 @@
 //!
 //! 1. Activation: `a ← a + dt·ȧ(u, a)` (Eq. 9);
 //! 2. MuscleForce: paths at the current pose, each muscle's length `l`, lengthening speed `l̇`
-//!    and moment arms `r = −∂l/∂q` ([`sinew_path`], OpenSim's wrapping); tension
+//!    and moment arms `r = −∂l/∂q` ([`sinew_path`]: by default the model's path fit, polynomials
+//!    fitted to OpenSim's wrapping, [`PathModel`]; or the exact wrapping, staggered); tension
 //!    `T = −(gain(l, l̇)·a + bias(l))` (the article's Eqs. 1-8, [`sinew_muscle`]) and its
 //!    generalized forces `τ_m = Σ r·T`;
 //! 3. Step: the skeleton's equations of motion `M(q) q̈ + C(q, q̇) + ∂V/∂q = τ_m + τ_limits + Jᵀ f`
