@@ -18,6 +18,7 @@
 use crate::SimulationError;
 use sinew_model::{Model, Skeleton};
 use sinew_muscle::{ActivationDynamics, MuscleParameters};
+use sinew_path::sampling::halton;
 use sinew_path::PathSet;
 
 /// How a muscle's normalised length is obtained from its musculotendon length.
@@ -118,7 +119,7 @@ fn length_ranges(model: &Model, paths: &PathSet, samples: usize) -> Vec<[f64; 2]
         let pose: Vec<f64> = if sample == 0 {
             defaults.clone()
         } else {
-            ranges.iter().enumerate().map(|(d, r)| r[0] + (r[1] - r[0]) * halton(sample, PRIMES[d % PRIMES.len()])).collect()
+            ranges.iter().enumerate().map(|(d, r)| r[0] + (r[1] - r[0]) * halton(sample, d)).collect()
         };
         skeleton.update(&pose, &mut state);
         paths.evaluate_geometry_all(&state, &mut results, 1);
@@ -140,16 +141,3 @@ fn length_ranges(model: &Model, paths: &PathSet, samples: usize) -> Vec<[f64; 2]
 /// OpenSim's wrapping has non-physiological branches at a few percent of poses (LAT1 reaches
 /// 1.48 m, ECRL 0.91 m against a typical 0.3 m) that would stretch `L0` several times over.
 const PERCENTILES: [f64; 2] = [0.01, 0.99];
-
-const PRIMES: [usize; 10] = [2, 3, 5, 7, 11, 13, 17, 19, 23, 29];
-
-/// The `index`-th element of the van der Corput sequence in `base`.
-fn halton(mut index: usize, base: usize) -> f64 {
-    let (mut value, mut scale) = (0.0, 1.0);
-    while index > 0 {
-        scale /= base as f64;
-        value += scale * (index % base) as f64;
-        index /= base;
-    }
-    value
-}

@@ -24,6 +24,7 @@ mod compile;
 mod evaluate;
 mod geometry;
 pub mod fit;
+pub mod sampling;
 pub mod wrap;
 
 pub use compile::{PathError, PathSet};

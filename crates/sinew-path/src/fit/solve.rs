@@ -2,6 +2,7 @@
 
 use super::basis::ChebyshevBasis;
 use super::{model_fingerprint, FitError, FitReport, MuscleFit, PathFit, FORMAT, MAX_OFF_BRANCH_SHARE, VERSION};
+use crate::sampling::halton;
 use crate::PathSet;
 use nalgebra::{DMatrix, DVector};
 use sinew_model::Model;
@@ -143,7 +144,7 @@ fn spanned_coordinates(paths: &PathSet, ranges: &[[f64; 2]], options: &FitOption
     let mut results = paths.new_results();
     let mut largest = vec![vec![0.0f64; ranges.len()]; results.len()];
     for s in 1..=256 {
-        let pose: Vec<f64> = ranges.iter().enumerate().map(|(d, r)| r[0] + (r[1] - r[0]) * halton(s, PRIMES[d])).collect();
+        let pose: Vec<f64> = ranges.iter().enumerate().map(|(d, r)| r[0] + (r[1] - r[0]) * halton(s, d)).collect();
         skeleton.update(&pose, &mut state);
         paths.evaluate_all(&state, &mut results);
         for (seen, result) in largest.iter_mut().zip(&results) {
@@ -172,7 +173,7 @@ fn sample_exact(paths: &PathSet, defaults: &[f64], span: &[usize], domain: &[[f6
                     let mut result = crate::PathResult::default();
                     let mut out = Samples { points: Vec::new(), lengths: Vec::new(), arms: Vec::new() };
                     for s in (first + t * chunk)..(first + ((t + 1) * chunk).min(count)) {
-                        let point: Vec<f64> = (0..span.len()).map(|k| 2.0 * halton(s, PRIMES[k]) - 1.0).collect();
+                        let point: Vec<f64> = (0..span.len()).map(|k| 2.0 * halton(s, k) - 1.0).collect();
                         let mut pose = defaults.to_vec();
                         for (k, &c) in span.iter().enumerate() {
                             pose[c] = domain[k][0] + (domain[k][1] - domain[k][0]) * 0.5 * (point[k] + 1.0);
@@ -444,16 +445,3 @@ fn validate(basis: &ChebyshevBasis, c: &DVector<f64>, validation: &Samples, i: u
 /// A length this far (m) from a smooth fit is one of OpenSim's outlying branches: the largest
 /// smooth fitting errors are a fraction of a millimetre, the branches centimetres to metres away.
 const BRANCH_JUMP: f64 = 5e-3;
-
-const PRIMES: [usize; 8] = [2, 3, 5, 7, 11, 13, 17, 19];
-
-/// The `index`-th element of the van der Corput sequence in `base`.
-fn halton(mut index: usize, base: usize) -> f64 {
-    let (mut value, mut scale) = (0.0, 1.0);
-    while index > 0 {
-        scale /= base as f64;
-        value += scale * (index % base) as f64;
-        index /= base;
-    }
-    value
-}
