@@ -164,35 +164,28 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
             return unsafe { dot_fused(a, b) };
         }
     }
-    dot_portable(a, b)
+    dot_in_eights::<false>(a, b)
 }
 
-/// The portable sum, in eight independent partial sums so that it vectorises.
-fn dot_portable(a: &[f64], b: &[f64]) -> f64 {
-    let n = a.len().min(b.len());
-    let (a, b) = (&a[..n], &b[..n]);
-    let mut sums = [0.0; 8];
-    let chunks = n / 8 * 8;
-    for (x, y) in a[..chunks].chunks_exact(8).zip(b[..chunks].chunks_exact(8)) {
-        for i in 0..8 {
-            sums[i] += x[i] * y[i];
-        }
-    }
-    let rest: f64 = a[chunks..].iter().zip(&b[chunks..]).map(|(x, y)| x * y).sum();
-    sums.iter().sum::<f64>() + rest
-}
-
-/// The same sum with fused multiply-adds in 256-bit registers.
+/// The sum compiled for 256-bit registers with fused multiply-adds.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx2,fma")]
 unsafe fn dot_fused(a: &[f64], b: &[f64]) -> f64 {
+    dot_in_eights::<true>(a, b)
+}
+
+/// The sum in eight independent partial sums (so that it vectorises), each step a fused
+/// multiply-add when `FUSED` (only where the processor has FMA: elsewhere `mul_add` is a
+/// slow library call).
+#[inline(always)]
+fn dot_in_eights<const FUSED: bool>(a: &[f64], b: &[f64]) -> f64 {
     let n = a.len().min(b.len());
     let (a, b) = (&a[..n], &b[..n]);
     let mut sums = [0.0; 8];
     let chunks = n / 8 * 8;
     for (x, y) in a[..chunks].chunks_exact(8).zip(b[..chunks].chunks_exact(8)) {
         for i in 0..8 {
-            sums[i] = x[i].mul_add(y[i], sums[i]);
+            sums[i] = if FUSED { x[i].mul_add(y[i], sums[i]) } else { sums[i] + x[i] * y[i] };
         }
     }
     let rest: f64 = a[chunks..].iter().zip(&b[chunks..]).map(|(x, y)| x * y).sum();
