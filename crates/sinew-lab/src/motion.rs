@@ -164,6 +164,8 @@ pub struct TargetLengths {
     geometry: sinew_path::PathGeometry,
     fitted: Option<(std::sync::Arc<sinew_path::fit::FittedPaths>, sinew_path::fit::FittedState)>,
     uses_fit: Vec<bool>,
+    /// The fitted muscles a [`TargetLengths::update`] asks for (a reused mask).
+    wanted: Vec<bool>,
 }
 
 impl TargetLengths {
@@ -175,7 +177,8 @@ impl TargetLengths {
             (fit, state)
         });
         let uses_fit = (0..paths.names().len()).map(|m| sim.is_fitted(m)).collect();
-        TargetLengths { state: paths.skeleton().new_state(), paths: paths.clone(), geometry: sinew_path::PathGeometry::default(), fitted, uses_fit }
+        let wanted = vec![false; paths.names().len()];
+        TargetLengths { state: paths.skeleton().new_state(), paths: paths.clone(), geometry: sinew_path::PathGeometry::default(), fitted, uses_fit, wanted }
     }
 
     /// Every muscle's length (m) at free coordinates `pose`, model order.
@@ -189,8 +192,10 @@ impl TargetLengths {
     /// The lengths of `muscles` only, into `out` (indexed by muscle).
     pub fn update(&mut self, pose: &[f64], muscles: &[usize], out: &mut [f64]) {
         if let Some((fit, state)) = &mut self.fitted {
-            let uses_fit = &self.uses_fit;
-            fit.evaluate_where(pose, state, |m| uses_fit[m]);
+            self.wanted.fill(false);
+            muscles.iter().for_each(|&m| self.wanted[m] = self.uses_fit[m]);
+            let wanted = &self.wanted;
+            fit.evaluate_where(pose, state, |m| wanted[m]);
         }
         if muscles.iter().any(|&m| !self.uses_fit[m]) {
             self.paths.skeleton().update(pose, &mut self.state);

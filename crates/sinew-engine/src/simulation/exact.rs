@@ -12,6 +12,9 @@ impl Simulation {
         let refresh = self.options.path_refresh;
         let tick = self.evaluations;
         self.evaluations += 1;
+        if (0..self.results.len()).all(|m| !self.enabled[m] || self.is_fitted(m)) {
+            return; // every muscle that pulls comes from the fit
+        }
         let due: Vec<bool> = (0..self.results.len())
             .map(|m| {
                 self.enabled[m]
@@ -33,11 +36,7 @@ impl Simulation {
         self.paths.evaluate_geometry_where(&self.kinematics, &mut self.results, threads, |m| due[m]);
         let mut arms = vec![0.0; self.q.len()];
         for m in 0..self.results.len() {
-            if !self.enabled[m] {
-                self.tensions[m] = 0.0;
-                continue;
-            }
-            if self.is_fitted(m) {
+            if !self.enabled[m] || self.is_fitted(m) {
                 continue;
             }
             let carried = self.exact_at[m].as_ref().map(|(q0, length)| {

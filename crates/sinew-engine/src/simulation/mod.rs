@@ -563,7 +563,12 @@ impl Simulation {
             self.linearize_muscles();
             return;
         }
-        // Muscles with a reliable fit first; the others (and all, without a fit) exactly below.
+        for (tension, &enabled) in self.tensions.iter_mut().zip(&self.enabled) {
+            if !enabled {
+                *tension = 0.0;
+            }
+        }
+        // Muscles with a reliable fit first; the others (and all, without a fit) exactly.
         self.evaluate_fitted_muscles();
         self.evaluate_exact_muscles();
         self.linearize_muscles();
