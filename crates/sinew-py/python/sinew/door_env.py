@@ -38,6 +38,7 @@ import gymnasium as gym
 import numpy as np
 
 from ._native import Lab
+from .actions import checked_excitations
 from .render import TRUNK_CORNERS, Canvas
 
 # What the door image shows (world, m): [x, y, z] ranges.
@@ -100,12 +101,7 @@ class DoorEnv(gym.Env):
         return self._observation(), self._info()
 
     def step(self, action):
-        action = np.asarray(action, dtype=np.float64)
-        if action.shape != (self.muscles,):
-            raise ValueError(f"action must have shape ({self.muscles},), got {action.shape}")
-        if not np.all(np.isfinite(action)):
-            raise ValueError("action has non-finite values")
-        action = np.clip(action, 0.0, 1.0)
+        action = checked_excitations(action, self.muscles)
         self.steps += 1
         truncated = self.steps >= self.max_steps
         try:

@@ -22,6 +22,7 @@ import gymnasium as gym
 import numpy as np
 
 from ._native import Simulation
+from .actions import checked_excitations
 from .render import Canvas
 
 # What the reach image shows (model frame, m): [x, y, z] ranges.
@@ -64,12 +65,7 @@ class ReachEnv(gym.Env):
         return self._observation(), {"target": self.target.copy()}
 
     def step(self, action):
-        action = np.asarray(action, dtype=np.float64)
-        if action.shape != (self.muscles,):
-            raise ValueError(f"action must have shape ({self.muscles},), got {action.shape}")
-        if not np.all(np.isfinite(action)):
-            raise ValueError("action has non-finite values")
-        self.sim.set_excitations(np.clip(action, 0.0, 1.0))
+        self.sim.set_excitations(checked_excitations(action, self.muscles))
         self.steps += 1
         try:
             self.sim.step(self.ticks)
