@@ -10,15 +10,21 @@
 //! sim.coordinates, sim.activations, sim.muscle_forces
 //! ```
 //!
+//! `sinew.Lab` (module `lab`) steps a living-lab scenario's room with the simulation.
+//!
 //! Arrays handed out are new NumPy arrays (a copy of a few hundred numbers per call); arrays
 //! passed in are read in place. Bad calls raise `ValueError` (wrong shape, NaN, unknown name or
 //! model) or `RuntimeError` (a model that cannot be simulated, a simulation that diverged — its
 //! state is then the last good one), never crash the interpreter.
 
+mod drawing;
+mod lab;
+
 use nalgebra::Vector3;
-use numpy::{PyArray1, PyArray2, PyReadonlyArray1, PyUntypedArrayMethods};
+use numpy::{PyArray1, PyArray2, PyArray3, PyReadonlyArray1, PyUntypedArrayMethods};
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
+use sinew_control::{Controller, LengthPid, PidGains};
 use sinew_engine::{ExternalLoad, Simulation, SimulationError, SimulationOptions};
 use sinew_model::Model;
 
@@ -59,7 +65,11 @@ fn vector(values: &[f64], what: &str) -> PyResult<Vector3<f64>> {
 #[pyclass(name = "Simulation", module = "sinew._native")]
 pub struct PySimulation {
     inner: Simulation,
+    /// The article's length PID and its target lengths, when attached.
+    pid: Option<(LengthPid, Vec<f64>)>,
     loads: Vec<ExternalLoad>,
+    /// Jointed bodies `(parent, child)`, for drawing.
+    bones: Vec<(Option<usize>, usize)>,
 }
 
 #[pymethods]
@@ -70,14 +80,56 @@ impl PySimulation {
     fn new(model: &str, dt: f64) -> PyResult<Self> {
         let model = load_model(model)?;
         let inner = Simulation::new(&model, SimulationOptions { dt, ..SimulationOptions::default() }).map_err(error)?;
-        Ok(PySimulation { inner, loads: Vec::new() })
+        let bones = drawing::bone_pairs(&model, &inner);
+        Ok(PySimulation { inner, pid: None, loads: Vec::new(), bones })
     }
 
-    /// Runs `n` ticks (the GIL is released meanwhile).
+    /// Runs `n` ticks (the GIL is released meanwhile). With a PID attached
+    /// (`set_pid_targets`), each tick's excitations come from it.
     #[pyo3(signature = (n = 1))]
     fn step(&mut self, py: Python<'_>, n: usize) -> PyResult<()> {
-        let inner = &mut self.inner;
-        py.detach(|| inner.run(n)).map_err(error)
+        let (inner, pid) = (&mut self.inner, &mut self.pid);
+        py.detach(|| match pid {
+            None => inner.run(n),
+            Some((pid, targets)) => {
+                let mut excitations = inner.excitations().to_vec();
+                for _ in 0..n {
+                    pid.excite(inner.muscle_lengths(), targets, inner.options().dt, &mut excitations);
+                    inner.set_excitations(&excitations)?;
+                    inner.step()?;
+                }
+                Ok(())
+            }
+        })
+        .map_err(error)
+    }
+
+    /// Attaches the article's controller: every tick, excitations from the PID on each muscle's
+    /// length error against its length at the target pose `targets` (free coordinates, rad;
+    /// lengths from the simulation's own path model). Gains per metre: `kp`, `ki` (per metre
+    /// second), `kd` (second per metre; the article's 100 read per second, see the README).
+    #[pyo3(signature = (targets, kp = 50.0, ki = 0.01, kd = 100.0))]
+    fn set_pid_targets(&mut self, targets: PyReadonlyArray1<'_, f64>, kp: f64, ki: f64, kd: f64) -> PyResult<()> {
+        let pose = targets.as_slice().map_err(|e| PyValueError::new_err(e.to_string()))?;
+        let n = self.inner.coordinate_names().len();
+        if pose.len() != n {
+            return Err(PyValueError::new_err(format!("targets must have {n} values (the free coordinates), got {}", pose.len())));
+        }
+        if let Some(i) = pose.iter().position(|v| !v.is_finite()) {
+            return Err(PyValueError::new_err(format!("targets[{i}] ({}) is {}", self.inner.coordinate_names()[i], pose[i])));
+        }
+        if let Some((name, value)) = [("kp", kp), ("ki", ki), ("kd", kd)].into_iter().find(|(_, v)| !v.is_finite() || *v < 0.0) {
+            return Err(PyValueError::new_err(format!("gain {name} must be a finite number >= 0, got {value}")));
+        }
+        let lengths = sinew_lab::motion::TargetLengths::new(&self.inner).at(pose);
+        let pid = LengthPid::new(lengths.len(), PidGains { kp, ki, kd });
+        self.pid = Some((pid, lengths));
+        Ok(())
+    }
+
+    /// Detaches the PID (excitations stay as last set).
+    fn clear_pid(&mut self) {
+        self.pid = None;
     }
 
     /// Sets every muscle's excitation (a 1-D array, one value in [0, 1] per muscle).
@@ -204,6 +256,18 @@ impl PySimulation {
             .collect();
         PyArray2::from_vec2(py, &rows).expect("rows of equal length")
     }
+
+    /// For drawing: bones as `(k, 2, 3)` segment ends between jointed bodies' origins (m, model
+    /// frame; the ground is its origin).
+    fn bone_segments<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray3<f64>> {
+        drawing::bone_segments(py, &self.inner, &self.bones, |p| p)
+    }
+
+    /// For drawing: every muscle's path nodes as last evaluated (m, model frame), an `(n, 3)`
+    /// array each, model order.
+    fn muscle_paths<'py>(&self, py: Python<'py>) -> Vec<Bound<'py, PyArray2<f64>>> {
+        drawing::muscle_paths(py, &self.inner, |p| p)
+    }
 }
 
 /// `n` simulations of one model stepped together on native threads (for vectorised
@@ -211,6 +275,9 @@ impl PySimulation {
 #[pyclass(name = "VectorSimulation", module = "sinew._native")]
 pub struct PyVectorSimulation {
     sims: Vec<Simulation>,
+    /// Worker threads kept between calls, by thread count (starting threads on every call cost
+    /// a tenth of the 2-thread speed-up).
+    pools: std::collections::BTreeMap<usize, rayon::ThreadPool>,
 }
 
 #[pymethods]
@@ -229,7 +296,7 @@ impl PyVectorSimulation {
             .map(|_| Simulation::with_calibration(&model, first.paths().clone(), first.calibration().clone(), *first.options()))
             .collect::<Result<Vec<_>, _>>()
             .map_err(error)?;
-        Ok(PyVectorSimulation { sims })
+        Ok(PyVectorSimulation { sims, pools: Default::default() })
     }
 
     /// Number of simulations.
@@ -251,31 +318,21 @@ impl PyVectorSimulation {
         for (k, sim) in self.sims.iter_mut().enumerate() {
             sim.set_excitations(&values[k * muscles..(k + 1) * muscles]).map_err(|e| PyValueError::new_err(format!("simulation {k}: {e}")))?;
         }
-        let sims = &mut self.sims;
+        let threads = threads.clamp(1, self.sims.len());
+        if threads > 1 && !self.pools.contains_key(&threads) {
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().map_err(|e| PyRuntimeError::new_err(format!("starting {threads} threads: {e}")))?;
+            self.pools.insert(threads, pool);
+        }
+        let (sims, pool) = (&mut self.sims, self.pools.get(&threads));
         let results: Vec<Result<(), String>> = py.detach(|| {
-            // The threads take simulations one at a time from a shared queue, so one slow
-            // person does not hold back a whole fixed share.
-            let threads = threads.clamp(1, sims.len());
-            let queue = std::sync::Mutex::new(sims.iter_mut().enumerate());
-            let work = || {
-                let mut outcomes = Vec::new();
-                loop {
-                    let next = queue.lock().map(|mut q| q.next()).unwrap_or(None);
-                    let Some((k, sim)) = next else { break };
-                    outcomes.push((k, sim.run(ticks).map_err(|e| format!("simulation {k}: {e}"))));
-                }
-                outcomes
-            };
-            let mut outcomes: Vec<(usize, Result<(), String>)> = std::thread::scope(|scope| {
-                let helpers: Vec<_> = (1..threads).map(|_| scope.spawn(work)).collect();
-                let mut all = work();
-                for helper in helpers {
-                    all.extend(helper.join().unwrap_or_else(|_| vec![(usize::MAX, Err("a stepping thread panicked".to_string()))]));
-                }
-                all
-            });
-            outcomes.sort_by_key(|(k, _)| *k);
-            outcomes.into_iter().map(|(_, r)| r).collect()
+            use rayon::prelude::*;
+            let step = |(k, sim): (usize, &mut Simulation)| sim.run(ticks).map_err(|e| format!("simulation {k}: {e}"));
+            match pool {
+                // Work stealing hands out one simulation at a time, so one slow person does not
+                // hold back a whole fixed share.
+                Some(pool) => pool.install(|| sims.par_iter_mut().enumerate().with_max_len(1).map(step).collect()),
+                None => sims.iter_mut().enumerate().map(step).collect(),
+            }
         });
         match results.into_iter().find_map(Result::err) {
             Some(message) => Err(PyRuntimeError::new_err(message)),
@@ -315,6 +372,7 @@ fn hand_position(sim: &Simulation) -> PyResult<Vec<f64>> {
 fn native(module: &Bound<'_, PyModule>) -> PyResult<()> {
     module.add_class::<PySimulation>()?;
     module.add_class::<PyVectorSimulation>()?;
+    module.add_class::<lab::PyLab>()?;
     module.add("__version__", env!("CARGO_PKG_VERSION"))?;
     module.add("models", sinew_model::embedded::NAMES.to_vec())?;
     Ok(())

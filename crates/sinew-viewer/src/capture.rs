@@ -69,7 +69,7 @@ pub fn simulation_muscles(placement: &Placement, arcs: &WrapArcs, sim: &sinew_en
     (0..sim.muscle_names().len())
         .map(|m| {
             let values = MuscleValues { excitation: sim.excitations()[m], activation: sim.activations()[m], force: sim.muscle_forces()[m], length: sim.muscle_lengths()[m] };
-            muscle(placement, arcs, sim.body_poses(), &sim.muscle_path(m).nodes, values)
+            muscle(placement, arcs, sim.body_poses(), &sim.exact_muscle_path(m).nodes, values)
         })
         .collect()
 }

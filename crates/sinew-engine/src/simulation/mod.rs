@@ -1,5 +1,7 @@
 //! The headless simulation of one person: state, one tick of the pipeline, and read-out.
 
+mod exact;
+mod fitted;
 mod tick;
 
 use crate::integrator::advance;
@@ -9,7 +11,9 @@ use nalgebra::{DMatrix, Isometry3};
 use sinew_dynamics::RigidBodies;
 use sinew_model::{KinematicState, Model, Skeleton};
 use sinew_muscle::{activation_rate, tension};
+use sinew_path::fit::{FittedPaths, FittedState};
 use sinew_path::{PathGeometry, PathSet};
+use std::sync::Arc;
 
 /// Activation dynamics `ȧ = (u − a)/τ`.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -57,8 +61,23 @@ pub struct SimulationOptions {
     /// Threads that evaluate the muscle paths (1: the caller's alone). Results are the same
     /// bits on any number.
     pub path_threads: usize,
-    /// How often each muscle's path is evaluated exactly (see [`PathRefresh`]).
+    /// How often each muscle's path is evaluated exactly (see [`PathRefresh`]) when paths are exact.
     pub path_refresh: PathRefresh,
+    /// Where muscle lengths and moment arms come from.
+    pub path_model: PathModel,
+}
+
+/// Where muscle lengths and moment arms come from at each tick.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum PathModel {
+    /// The model's path fit ([`sinew_path::fit`]: polynomials fitted to OpenSim's wrapping, all
+    /// 50 MoBL-ARMS paths in tens of microseconds) when there is one: the embedded fit for the
+    /// embedded MoBL-ARMS model, or one given by [`Simulation::set_path_fit`]. Without a fit,
+    /// as [`PathModel::Exact`].
+    #[default]
+    Fitted,
+    /// OpenSim's wrapping evaluated exactly, staggered by [`SimulationOptions::path_refresh`].
+    Exact,
 }
 
 /// How often muscle paths are evaluated exactly. OpenSim's wrapping costs ~0.6 ms for all 50
@@ -103,6 +122,7 @@ impl Default for SimulationOptions {
             max_length_jump: 0.02,
             path_threads: 1,
             path_refresh: PathRefresh::default(),
+            path_model: PathModel::default(),
         }
     }
 }
@@ -150,6 +170,11 @@ pub struct Simulation {
     /// Per muscle, exact evaluations refused in a row as jumps.
     refusals: Vec<usize>,
     substeps: usize,
+    /// The model's path fit, if it has one (used in [`PathModel::Fitted`] mode).
+    fitted: Option<Arc<FittedPaths>>,
+    fitted_state: FittedState,
+    /// The free coordinates `kinematics` was computed at (NaN before the first time).
+    kinematics_at: Vec<f64>,
     /// The Step stage's buffers, kept from tick to tick (`None` until the first tick).
     tick_buffers: Option<TickBuffers>,
 }
@@ -192,7 +217,12 @@ impl Simulation {
         let n = q.len();
         let muscles = model.muscles.len();
         let kinematics = skeleton.new_state();
+        let fitted = sinew_path::fit::embedded_fit(model);
+        let fitted_state = fitted.as_ref().map(|f| f.new_state()).unwrap_or_default();
         let mut simulation = Simulation {
+            fitted,
+            fitted_state,
+            kinematics_at: vec![f64::NAN; n],
             bodies: RigidBodies::new(model),
             results: vec![PathGeometry::default(); paths.names().len()],
             paths,
@@ -445,7 +475,8 @@ impl Simulation {
         &self.tensions
     }
 
-    /// The path of muscle `index` as last evaluated (nodes and length).
+    /// The path of muscle `index` as last evaluated exactly (nodes and length; with fitted
+    /// paths, never: [`Simulation::exact_muscle_path`] evaluates it at the current pose).
     pub fn muscle_path(&self, index: usize) -> &PathGeometry {
         &self.results[index]
     }
@@ -521,8 +552,10 @@ impl Simulation {
 
     /// Paths, lengths, speeds, tensions and their generalized forces at the current state.
     fn evaluate_muscles(&mut self) {
-        let skeleton = self.paths.skeleton();
-        skeleton.update(&self.q, &mut self.kinematics);
+        if self.kinematics_at != self.q {
+            self.paths.skeleton().update(&self.q, &mut self.kinematics);
+            self.kinematics_at.clone_from(&self.q);
+        }
         self.muscle_torques.fill(0.0);
         if !self.options.muscles {
             // A passive skeleton: paths are not needed (lengths keep their last values).
@@ -530,84 +563,14 @@ impl Simulation {
             self.linearize_muscles();
             return;
         }
-        let refresh = self.options.path_refresh;
-        let tick = self.evaluations;
-        self.evaluations += 1;
-        let due: Vec<bool> = (0..self.results.len())
-            .map(|m| {
-                self.enabled[m]
-                    && match &self.exact_at[m] {
-                        None => true,
-                        Some((q0, _)) => {
-                            refresh.every <= 1
-                                || (tick + m) % refresh.every == 0
-                                || (0..q0.len()).any(|j| self.applied_arms[m][j].abs() > SPANNED && (q0[j] - self.q[j]).abs() > refresh.max_drift)
-                        }
-                    }
-            })
-            .collect();
-        // Threads pay for their start-up (tens of µs per tick) only when every path is due
-        // (spawning for the ~17 paths due in a tick of `sinew bench` gave 774 instead of 2,771
-        // steps/s, measured with other builds running on the 2 cores).
-        let threads = if due.iter().all(|&d| d) { self.options.path_threads } else { 1 };
-        self.paths.evaluate_geometry_where(&self.kinematics, &mut self.results, threads, |m| due[m]);
-        let mut arms = vec![0.0; self.q.len()];
-        for m in 0..self.results.len() {
-            if !self.enabled[m] {
-                self.tensions[m] = 0.0;
-                continue;
-            }
-            let carried = self.exact_at[m]
-                .as_ref()
-                .map(|(q0, length)| length - self.applied_arms[m].iter().zip(q0.iter().zip(&self.q)).map(|(r, (a, b))| r * (b - a)).sum::<f64>());
-            let range = self.calibration.parameters[m].length_range;
-            let plausible = self.results[m].length > 0.5 * range[0] && self.results[m].length < 1.5 * range[1];
-            let jumped = due[m]
-                && match carried {
-                    // A jump is refused unless it persists on a plausible length for a while:
-                    // then the path has really moved (a conditional point, a wrap lifting off).
-                    Some(carried) => {
-                        !((self.results[m].length - carried).abs() <= self.options.max_length_jump)
-                            && !(plausible && self.refusals[m] >= PERSISTENT_JUMP)
-                    }
-                    None => !self.results[m].length.is_finite(),
-                };
-            if jumped {
-                self.path_glitches[m] += 1;
-                self.refusals[m] += 1;
-                if let Some(carried) = carried {
-                    // Carry on from here, so the refused branch is not re-tried every tick.
-                    self.exact_at[m] = Some((self.q.clone(), carried));
-                }
-            } else if due[m] {
-                self.refusals[m] = 0;
-            }
-            if due[m] && !jumped {
-                self.exact_evaluations += 1;
-                let geometry = &self.results[m];
-                // Moment arms as OpenSim applies a tension: the generalized force of 1 N.
-                arms.fill(0.0);
-                geometry.add_generalized_forces(&self.kinematics, 1.0, &mut arms);
-                let plausible = arms.iter().all(|r| r.abs() <= self.options.max_moment_arm);
-                let speed = geometry.lengthening_speed(&self.kinematics, &self.qdot);
-                if plausible && speed.is_finite() {
-                    self.applied_arms[m].copy_from_slice(&arms);
-                    self.speeds[m] = speed;
-                } else {
-                    self.path_glitches[m] += 1;
-                    self.speeds[m] = -self.applied_arms[m].iter().zip(&self.qdot).map(|(r, v)| r * v).sum::<f64>();
-                }
-                self.lengths[m] = geometry.length;
-                self.exact_at[m] = Some((self.q.clone(), geometry.length));
-            } else if let Some(carried) = carried {
-                self.lengths[m] = carried;
-                self.speeds[m] = -self.applied_arms[m].iter().zip(&self.qdot).map(|(r, v)| r * v).sum::<f64>();
-            }
-            self.tensions[m] = tension(&self.calibration.parameters[m], self.lengths[m], self.speeds[m], self.activations[m]);
-            for (torque, arm) in self.muscle_torques.iter_mut().zip(&self.applied_arms[m]) {
-                *torque += arm * self.tensions[m];
+        for (tension, &enabled) in self.tensions.iter_mut().zip(&self.enabled) {
+            if !enabled {
+                *tension = 0.0;
             }
         }
+        // Muscles with a reliable fit first; the others (and all, without a fit) exactly.
+        self.evaluate_fitted_muscles();
+        self.evaluate_exact_muscles();
         self.linearize_muscles();
     }
 
@@ -723,6 +686,7 @@ impl Simulation {
         }
         self.time += dt;
         self.paths.skeleton().update(&self.q, &mut self.kinematics);
+        self.kinematics_at.clone_from(&self.q);
         self.saved_activations.clone_from(&self.activations);
         Ok(())
     }
@@ -756,11 +720,3 @@ impl Simulation {
         out.extend((0..self.q.len()).filter(|&i| !self.locked[i]));
     }
 }
-
-/// A moment arm above this (m) means the muscle spans the coordinate (one it does not span
-/// gives exactly zero: the bodies at both ends of every segment move together).
-const SPANNED: f64 = 1e-12;
-
-/// Refused jumps in a row after which a plausible new length is accepted (a path that has
-/// really changed, not a passing glitch).
-const PERSISTENT_JUMP: usize = 10;
