@@ -1,5 +1,6 @@
 //! Compiling the model's muscle paths into index-based form.
 
+use crate::wrap::apply::UnsettledPasses;
 use crate::wrap::Surface;
 use nalgebra::Vector3;
 use sinew_model::{Function, Model, ModelError, PathPointKind, Skeleton, GROUND};
@@ -22,6 +23,7 @@ pub struct PathSet {
     pub(crate) paths: Vec<CompiledPath>,
     pub(crate) surfaces: Vec<Surface>,
     pub(crate) coordinate_ranges: Vec<[f64; 2]>,
+    pub(crate) unsettled: UnsettledPasses,
 }
 
 #[derive(Clone, Debug)]
@@ -106,7 +108,16 @@ impl PathSet {
             paths,
             surfaces,
             coordinate_ranges: model.coordinates.iter().map(|c| c.range).collect(),
+            unsettled: UnsettledPasses::Shortest,
         })
+    }
+
+    /// The same paths, keeping `policy`'s state where OpenSim's wrap passes do not settle
+    /// (default [`UnsettledPasses::Shortest`]; [`UnsettledPasses::LastPass`] is OpenSim's own
+    /// choice, jumps included).
+    pub fn with_unsettled_passes(mut self, policy: UnsettledPasses) -> PathSet {
+        self.unsettled = policy;
+        self
     }
 
     /// The skeleton the paths move with.

@@ -117,6 +117,7 @@ impl PathSet {
         let points = PointInput { positions: &result.points, jacobians: &result.point_jacobians, free: n };
         result.moment_arms.clear();
         result.moment_arms.resize(n, 0.0);
+        result.work.unsettled = self.unsettled;
         result.length = result.work.apply(&points, &wraps, &mut result.moment_arms);
         // Nodes at the positions the length was measured at, with their Jacobians.
         result.nodes.clear();

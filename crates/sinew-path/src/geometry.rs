@@ -58,6 +58,7 @@ impl PathSet {
         }
         let wraps = self.wrap_inputs(path, state);
         let points = PointInput { positions: &out.points, jacobians: &[], free: 0 };
+        out.work.unsettled = self.unsettled;
         out.length = out.work.apply_geometry(&points, &wraps);
         out.nodes.clear();
         out.node_rates.clear();

@@ -103,6 +103,8 @@ pub struct WrapWork {
     order: Vec<usize>,
     codes: Vec<Code>,
     torus_candidates: Vec<torus_choice::Candidate>,
+    /// What to keep when OpenSim's passes do not settle.
+    pub unsettled: UnsettledPasses,
     /// Tests only: try every torus candidate, as OpenSim's loop does.
     #[cfg(test)]
     exhaustive_torus: bool,
@@ -210,13 +212,33 @@ impl WrapWork {
     }
 
     /// OpenSim's passes over the assignments; `derivatives`: record each chosen wrap's rates.
+    /// With [`UnsettledPasses::Shortest`], passes that do not settle are repeated up to the
+    /// shortest state they visited (they are deterministic).
     fn wrap_path(&mut self, points: &PointInput, wraps: &[WrapInput], derivatives: bool) {
+        self.seen.clear();
+        self.seen_dual.clear();
+        let passes = match wraps.len() {
+            0 => 0,
+            1 => 1,
+            _ => MAX_PASSES,
+        };
+        let mut lengths = [f64::INFINITY; MAX_PASSES];
+        let unsettled = self.passes(points, wraps, derivatives, passes, &mut lengths);
+        if let (Unsettled::Yes, UnsettledPasses::Shortest) = (unsettled, self.unsettled) {
+            let shortest = (0..passes).min_by(|&a, &b| lengths[a].total_cmp(&lengths[b])).unwrap_or(0);
+            if shortest + 1 < passes {
+                self.passes(points, wraps, derivatives, shortest + 1, &mut lengths);
+            }
+        }
+    }
+
+    /// Up to `passes` of OpenSim's passes from the straight path; the length after each into
+    /// `lengths`. `Unsettled::Yes` when the last pass still changed the length by 0.5 mm or more.
+    fn passes(&mut self, points: &PointInput, wraps: &[WrapInput], derivatives: bool, passes: usize, lengths: &mut [f64; MAX_PASSES]) -> Unsettled {
         self.path.clear();
         self.path.extend((0..points.positions.len()).filter(|&i| points.positions[i].is_some()).map(Element::Point));
         self.tangents.clear();
         self.tangents.resize(wraps.len(), TangentPoints::default());
-        self.seen.clear();
-        self.seen_dual.clear();
         let count = wraps.len();
         let single_wrap = count == 1;
         let mut order = std::mem::take(&mut self.order);
@@ -225,12 +247,8 @@ impl WrapWork {
         let mut codes = std::mem::take(&mut self.codes);
         codes.clear();
         codes.resize(count, Code::NoWrap);
-        let passes = match count {
-            0 => 0,
-            1 => 1,
-            _ => 8,
-        };
         let mut last_length = f64::INFINITY;
+        let mut unsettled = Unsettled::No;
         'passes: for pass in 0..passes {
             for i in 0..count {
                 let k = order[i];
@@ -245,8 +263,12 @@ impl WrapWork {
                 }
             }
             let length = self.length(points, wraps, None);
+            lengths[pass] = length;
             if (length - last_length).abs() < 0.0005 {
                 break;
+            }
+            if pass + 1 == MAX_PASSES {
+                unsettled = Unsettled::Yes;
             }
             last_length = length;
             if pass == 0 && count > 1 && codes[0] == Code::NoWrap && codes[1] == Code::Inside {
@@ -256,6 +278,7 @@ impl WrapWork {
         }
         self.order = order;
         self.codes = codes;
+        unsettled
     }
 
     fn remove(&mut self, wrap: usize) {
@@ -436,6 +459,32 @@ impl WrapWork {
 
 fn same_surface(wraps: &[WrapInput], a: usize, b: usize) -> bool {
     std::ptr::eq(wraps[a].surface, wraps[b].surface)
+}
+
+/// OpenSim's passes over a path's wrap assignments when it has two or more.
+const MAX_PASSES: usize = 8;
+
+/// What a path with two or more wrap assignments keeps when OpenSim's passes do not settle:
+/// the length still changes by 0.5 mm or more after the 8th pass, because the passes cycle
+/// between states (a wrap engaging in every other pass, its neighbour's arc recomputed for a
+/// segment that then disappears). MoBL-ARMS's INFSP does so at shoulder elevation 129.4-130.4°
+/// and PECM1 above 179.2°; `docs/wrap_jumps.md` has the cases.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum UnsettledPasses {
+    /// The state the 8th pass lands in, as OpenSim does: it flips with the pose (INFSP jumps
+    /// by 280 mm and back), and can be a mixture no pass measured (a torus arc of 289 mm
+    /// between tangent points 7 mm apart).
+    #[default]
+    LastPass,
+    /// The shortest state the passes visited. Wherever the passes settle this is OpenSim's
+    /// result; [`crate::PathSet`] uses it.
+    Shortest,
+}
+
+/// Whether OpenSim's passes ended without the length settling.
+enum Unsettled {
+    Yes,
+    No,
 }
 
 /// OpenSim's wrap return codes.
