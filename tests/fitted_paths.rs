@@ -163,7 +163,8 @@ fn fitted_moment_arms_are_the_fitted_lengths_derivatives() {
 fn fitted_paths_are_continuous_where_opensim_jumps() {
     // The continuity sweep: every free coordinate across its range in 0.1° steps, the
     // others at their defaults. OpenSim's wrapping (the exact evaluator) jumps by more than
-    // 0.5 mm at some steps; the fitted paths may not jump anywhere (their largest step is the
+    // 0.5 mm at some steps (46, each listed in `tests/path_continuity.rs`); the fitted paths may
+    // not jump anywhere (their largest step is the
     // slope times 0.1°: under 0.5 mm for moment arms under 0.29 m).
     let model = embedded::default_model();
     let paths = PathSet::new(&model).unwrap();
@@ -199,6 +200,6 @@ fn fitted_paths_are_continuous_where_opensim_jumps() {
             std::mem::swap(&mut state, &mut previous);
         }
     }
-    println!("OpenSim's wrapping jumps by over 0.5 mm at {} steps: {}", exact_jumps.len(), exact_jumps.join("; "));
+    println!("the exact evaluator jumps by over 0.5 mm at {} steps: {}", exact_jumps.len(), exact_jumps.join("; "));
     assert!(fitted_jumps.is_empty(), "fitted paths jump by over 0.5 mm at: {}", fitted_jumps.join("; "));
 }
