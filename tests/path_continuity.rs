@@ -2,14 +2,13 @@
 //! each free coordinate of MoBL-ARMS swept over its whole range in 0.1° steps, the others at
 //! their defaults; every muscle-length step over 0.5 mm is a jump. The only jumps allowed are
 //! the ones listed below, each with its reason (`docs/wrap_jumps.md` has the analysis: OpenSim
-//! 4.6 itself shows every one of them at the same step and by the same size, to 1e-8 m, except
-//! where sinew departs from OpenSim on purpose, marked so).
+//! 4.6 itself shows every one of them at the same step and by the same size, to 1e-8 m).
 //!
 //! The list must be exact: a jump that is not on it fails, and so does an entry that no longer
 //! jumps (remove it, and say why in the doc).
 
 use sinew::model::embedded;
-use sinew::path::{PathGeometry, PathSet};
+use sinew::path::{PathGeometry, PathSet, UnsettledPasses};
 
 /// Jumps of more than this between neighbouring 0.1° samples are reported (the 0.5 mm).
 const JUMP_M: f64 = 5e-4;
@@ -40,9 +39,9 @@ enum Reason {
     /// A cylinder wrap the long way round measured as 2π − θ with θ signed (the helix goes
     /// 1.5 turns): SUP's reference rows beyond pro_sup 4° are on that branch, so it is kept.
     HelixTurn,
-    /// What is left of a cycle of OpenSim's passes that sinew settles on its shortest state
-    /// (`UnsettledPasses::Shortest`): the quadrant cylinder engaging the far way (see
-    /// QuadrantRule) inside the cycle.
+    /// OpenSim's passes over several wraps do not settle (they cycle between states) and the
+    /// 8th pass's state is kept, as OpenSim keeps it. `UnsettledPasses::Shortest` (opt-in)
+    /// keeps the shortest state instead; see `shortest_state_calms_unsettled_passes`.
     Unsettled,
 }
 use Reason::*;
@@ -65,10 +64,20 @@ const ALLOWED: &[(&str, &str, f64, Reason)] = &[
     ("LAT2", "shoulder_elv", 107.2, PassState), // TMAJ_LAThum / LAT_TMAJhh exchange
     ("LAT3", "shoulder_elv", 119.4, PassState),
     ("TMAJ", "shoulder_elv", 123.9, PassState),
-    ("INFSP", "shoulder_elv", 129.4, Unsettled), // infsp_new (-x) engages the far way (118 mm arc)
-    ("INFSP", "shoulder_elv", 130.5, Unsettled), // ... and disengages
+    ("INFSP", "shoulder_elv", 129.4, Unsettled), // the 8th pass: infsp_new (-x) off, a 289 mm torus arc (+280 mm)
+    ("INFSP", "shoulder_elv", 129.5, Unsettled),
+    ("INFSP", "shoulder_elv", 129.6, Unsettled),
+    ("INFSP", "shoulder_elv", 129.7, Unsettled),
+    ("INFSP", "shoulder_elv", 129.8, Unsettled),
+    ("INFSP", "shoulder_elv", 129.9, Unsettled),
+    ("INFSP", "shoulder_elv", 130.1, Unsettled),
+    ("INFSP", "shoulder_elv", 130.2, Unsettled),
+    ("INFSP", "shoulder_elv", 130.3, Unsettled),
+    ("INFSP", "shoulder_elv", 130.4, Unsettled),
+    ("INFSP", "shoulder_elv", 130.5, Unsettled), // the cycle ends (-279 mm)
     ("PECM2", "shoulder_elv", 148.3, PassState),
     ("PECM2", "shoulder_elv", 148.4, PassState), // settles after one pass instead of four
+    ("PECM1", "shoulder_elv", 179.2, Unsettled), // a 3-state cycle; the 8th pass lands on another state
     // shoulder_rot
     ("TRIlong", "shoulder_rot", -73.8, QuadrantRule), // TRIlongglen (+x) lets go
     ("SUBSC", "shoulder_rot", -70.4, WrapBranch), // SUBSCAP ellipsoid (hybrid) plane swings
@@ -95,7 +104,6 @@ const ALLOWED: &[(&str, &str, f64, Reason)] = &[
     ("EDCM", "deviation", 1.0, FarTorus),
     // flexion
     ("ECRB", "flexion", -65.1, FarTorus), // the torus over the humerus-radius segment lets go
-    ("ECRL", "flexion", -50.9, Unsettled), // on ECRL's far-torus branch (below -22.2°)
     ("ECRL", "flexion", -50.5, PassState), // on the far-torus branch; not traced further
     ("ECRL", "flexion", -22.2, FarTorus), // torus moves from humerus-radius (921 mm) to the wrist segment
     ("EDCM", "flexion", -13.9, FarTorus),
@@ -150,4 +158,45 @@ fn exact_paths_jump_only_where_listed() {
         .collect();
     assert!(unexpected.is_empty(), "jumps not on the list: {}", unexpected.join("; "));
     assert!(stale.is_empty(), "listed jumps that no longer happen (update the list and docs/wrap_jumps.md): {}", stale.join("; "));
+}
+
+/// INFSP's jumps over shoulder elevation 129-131° (the others at their defaults) under `policy`:
+/// (number of steps over 0.5 mm, the largest step in metres).
+fn infsp_jumps(policy: UnsettledPasses) -> (usize, f64) {
+    let model = embedded::default_model();
+    let paths = PathSet::new(&model).unwrap().with_unsettled_passes(policy);
+    let skeleton = paths.skeleton();
+    let free = skeleton.free_coordinates().to_vec();
+    let elevation = free.iter().position(|&c| model.coordinates[c].name == "shoulder_elv").unwrap();
+    let infsp = paths.names().iter().position(|n| n == "INFSP").unwrap();
+    let mut q: Vec<f64> = free.iter().map(|&c| model.coordinates[c].default_value).collect();
+    let mut kinematics = skeleton.new_state();
+    let mut geometry = vec![PathGeometry::default(); paths.names().len()];
+    let (mut count, mut largest, mut previous) = (0, 0.0_f64, f64::NAN);
+    for k in 0..=200 {
+        q[elevation] = (129.0 + 0.01 * k as f64).to_radians();
+        skeleton.update(&q, &mut kinematics);
+        paths.evaluate_geometry_all(&kinematics, &mut geometry, 1);
+        let step = (geometry[infsp].length - previous).abs();
+        if step > JUMP_M {
+            count += 1;
+            largest = largest.max(step);
+        }
+        previous = geometry[infsp].length;
+    }
+    (count, largest)
+}
+
+#[test]
+fn shortest_state_calms_unsettled_passes() {
+    // OpenSim's choice (the default) cycles through states between 129.4° and 130.5°: steps of
+    // 0.01° see the 280 mm excursion and the drifting helix's small jumps (the 0.1° sweep above
+    // lists 11). Keeping the shortest state visited leaves only the two switches of the far-way
+    // cylinder wrap (92 mm each, docs/wrap_jumps.md). Bounds: the counts and sizes measured, with
+    // room for where a 0.01° grid falls (at least 5 vs at most 2; over 0.2 m vs under 0.1 m).
+    let (opensim_count, opensim_largest) = infsp_jumps(UnsettledPasses::LastPass);
+    let (shortest_count, shortest_largest) = infsp_jumps(UnsettledPasses::Shortest);
+    println!("INFSP 129-131 deg in 0.01 deg steps: OpenSim's last pass {opensim_count} jumps (largest {:.1} mm), shortest state {shortest_count} (largest {:.1} mm)", opensim_largest * 1e3, shortest_largest * 1e3);
+    assert!(opensim_count >= 5 && opensim_largest > 0.2, "OpenSim's unsettled passes at INFSP were expected to jump: {opensim_count}, {opensim_largest} m");
+    assert!(shortest_count <= 2 && shortest_largest < 0.1, "shortest state: {shortest_count} jumps, largest {shortest_largest} m");
 }

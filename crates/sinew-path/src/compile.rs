@@ -108,13 +108,13 @@ impl PathSet {
             paths,
             surfaces,
             coordinate_ranges: model.coordinates.iter().map(|c| c.range).collect(),
-            unsettled: UnsettledPasses::Shortest,
+            unsettled: UnsettledPasses::LastPass,
         })
     }
 
     /// The same paths, keeping `policy`'s state where OpenSim's wrap passes do not settle
-    /// (default [`UnsettledPasses::Shortest`]; [`UnsettledPasses::LastPass`] is OpenSim's own
-    /// choice, jumps included).
+    /// (default [`UnsettledPasses::LastPass`], OpenSim's own choice, jumps included;
+    /// [`UnsettledPasses::Shortest`] keeps the shortest state the passes visited).
     pub fn with_unsettled_passes(mut self, policy: UnsettledPasses) -> PathSet {
         self.unsettled = policy;
         self

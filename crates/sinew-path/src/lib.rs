@@ -30,3 +30,4 @@ pub mod wrap;
 pub use compile::{PathError, PathSet};
 pub use evaluate::{PathNode, PathResult, PointForce};
 pub use geometry::PathGeometry;
+pub use wrap::apply::UnsettledPasses;

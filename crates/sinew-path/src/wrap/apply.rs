@@ -477,7 +477,7 @@ pub enum UnsettledPasses {
     #[default]
     LastPass,
     /// The shortest state the passes visited. Wherever the passes settle this is OpenSim's
-    /// result; [`crate::PathSet`] uses it.
+    /// result; [`crate::PathSet::with_unsettled_passes`] chooses it.
     Shortest,
 }
 
