@@ -12,11 +12,23 @@
 //! set at a reference pose ([`KinectArmMarkers`]), weighed against positions as their noises
 //! are ([`IkSolver::orientation_scale`]). A last fit moves the thorax and the coordinates
 //! together.
+//!
+//! A Leap Motion hand adds points on the hand ([`LeapHandMarkers`]: the wrist and the
+//! index..pinky carpometacarpal and knuckle points, nothing beyond the knuckles since the
+//! model's fingers do not move), already in the camera frame, weighed against the Kinect's
+//! joints by their noises ([`IkSolver::hand_weight`]). A hand alone, between body frames, refits
+//! only the forearm's rotation and the wrist, the rest held ([`IkSolver::solve_hand`]);
+//! [`ArmTracker`] pairs the two streams in time.
 
 #![warn(missing_docs)]
 
+mod fit;
+mod hand;
 mod markers;
 mod solve;
+mod tracker;
 
+pub use hand::{LeapHandMarkers, LeapMarker, LeapPoint};
 pub use markers::{k4abt_joint_frame, KinectArmMarkers, OrientationMarker, VirtualMarker};
 pub use solve::{IkError, IkSolution, IkSolver};
+pub use tracker::{ArmTracker, TrackedBody};

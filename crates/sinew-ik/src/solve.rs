@@ -1,8 +1,10 @@
 //! The per-frame solve: thorax pose by a rigid fit, free coordinates by damped least squares.
 
+use crate::fit::{levenberg_marquardt, LeastSquares, rigid_fit_with_frames, CameraTargets, CoordinateFit, HandFit, JointFit, PointTarget, Targets};
+use crate::hand::{LeapHandMarkers, LeapPoint};
 use crate::markers::{KinectArmMarkers, OrientationMarker, VirtualMarker};
-use nalgebra::{DMatrix, DVector, Isometry3, Matrix3, Point3, Rotation3, Translation3, UnitQuaternion, Vector3};
-use sinew_input::SkeletonFrame;
+use nalgebra::{Isometry3, Point3, UnitQuaternion, Vector3};
+use sinew_input::{LeapHand, Side, SkeletonFrame};
 use sinew_model::{KinematicState, Model, ModelError, Skeleton};
 use thiserror::Error;
 
@@ -19,6 +21,31 @@ pub enum IkError {
     #[error("only {found} arm joints tracked (need 3)")]
     TooFewArmJoints {
         /// How many were tracked.
+        found: usize,
+    },
+    /// A hand alone was given before any body frame was solved: the thorax, the shoulder and
+    /// the elbow are not observable from a hand.
+    #[error("a hand alone cannot place the arm: no body frame has been solved yet")]
+    NoBodyPose,
+    /// A hand was given but the solver has no hand mapping ([`IkSolver::with_hand_markers`]).
+    #[error("no hand mapping for this model")]
+    NoHandMarkers,
+    /// A Leap frame without a right hand (none in view, or only the left).
+    #[error("no right hand in the Leap frame")]
+    NoRightHand,
+    /// The hand is the wrong one (the model's arm is on the other side).
+    #[error("a {found:?} hand; the model's arm is the {wanted:?} one")]
+    WrongHand {
+        /// The hand given.
+        found: Side,
+        /// The model's side.
+        wanted: Side,
+    },
+    /// Too few of the hand's mapped points were tracked (missing, not finite or below
+    /// [`IkSolver::min_hand_confidence`]) to give its orientation.
+    #[error("only {found} hand points usable (need 3)")]
+    TooFewHandPoints {
+        /// How many were usable.
         found: usize,
     },
     /// The model cannot be compiled.
@@ -41,6 +68,8 @@ pub struct IkSolution {
     pub joints_used: usize,
     /// Tracked joint orientations used (arm).
     pub orientations_used: usize,
+    /// Leap hand points used.
+    pub hand_points_used: usize,
     /// Iterations of the coordinate fit.
     pub iterations: usize,
 }
@@ -65,36 +94,18 @@ pub struct IkSolver {
     pub orientation_scale: f64,
     /// Whether to end each frame by fitting the thorax pose and the coordinates together.
     pub fit_thorax: bool,
-}
-
-/// One frame's fit targets, in the thorax frame.
-struct Targets {
-    /// Arm joint points and their tracked positions (m).
-    points: Vec<(VirtualMarker, Vector3<f64>)>,
-    /// Bodies, their tracked orientations `R_thorax_body`, and whether they are proximal.
-    frames: Vec<(usize, UnitQuaternion<f64>, bool)>,
-}
-
-impl Targets {
-    fn blocks(&self) -> usize {
-        self.points.len() + self.frames.len()
-    }
-}
-
-/// One frame's measurements in the camera frame, for the thorax and the coordinates together.
-struct CameraTargets {
-    /// Trunk joint points and their tracked positions.
-    trunk: Vec<(VirtualMarker, Vector3<f64>)>,
-    /// Arm joint points and their tracked positions.
-    points: Vec<(VirtualMarker, Vector3<f64>)>,
-    /// Bodies (`None`: the thorax) and their tracked orientations `R_camera_body`.
-    frames: Vec<(Option<usize>, UnitQuaternion<f64>)>,
-}
-
-impl CameraTargets {
-    fn blocks(&self) -> usize {
-        self.trunk.len() + self.points.len() + self.frames.len()
-    }
+    /// How much a Leap point weighs against a Kinect joint: its residual is scaled by this, the
+    /// ratio of their noises (Kinect 10 mm over Leap 2.5 mm at the hand: 4 by default, each Leap
+    /// point then counting as 16 Kinect joints, maximum likelihood for isotropic Gaussian
+    /// noise). A real set-up should count the Leap-to-camera calibration's error in the Leap's
+    /// noise. Weighted residuals read in Kinect metres ([`IkSolution::rms_residual`]).
+    pub hand_weight: f64,
+    /// Leap points whose confidence (the hand's, [`sinew_input::Landmark::confidence`]) is
+    /// below this are left out (0.5 by default); points without a confidence are used.
+    pub min_hand_confidence: f64,
+    hand: Option<LeapHandMarkers>,
+    /// The thorax pose of the last body frame solved (what a hand alone is fitted against).
+    last_thorax: Option<Isometry3<f64>>,
 }
 
 impl IkSolver {
@@ -114,7 +125,48 @@ impl IkSolver {
             restart_residual: 0.02,
             orientation_scale: 0.01 / 5f64.to_radians(),
             fit_thorax: true,
+            hand_weight: 4.0,
+            min_hand_confidence: 0.5,
+            hand: None,
+            last_thorax: None,
         })
+    }
+
+    /// The solver with a Leap hand mapping, for [`IkSolver::solve_with_hand`] and
+    /// [`IkSolver::solve_hand`]. The model's arm is the right one (MoBL-ARMS).
+    pub fn with_hand_markers(mut self, markers: LeapHandMarkers) -> IkSolver {
+        self.hand = Some(markers);
+        self
+    }
+
+    /// The hand mapping, if any.
+    pub fn hand_markers(&self) -> Option<&LeapHandMarkers> {
+        self.hand.as_ref()
+    }
+
+    /// The thorax pose of the last body frame solved (`None` before the first).
+    pub fn last_thorax(&self) -> Option<Isometry3<f64>> {
+        self.last_thorax
+    }
+
+    /// The hand's usable points as fit targets in the camera frame: right hands only; a point
+    /// missing, not finite or below [`IkSolver::min_hand_confidence`] is left out.
+    fn hand_points(&self, hand: &LeapHand) -> Result<Vec<PointTarget>, IkError> {
+        let markers = self.hand.as_ref().ok_or(IkError::NoHandMarkers)?;
+        if hand.side != Side::Right {
+            return Err(IkError::WrongHand { found: hand.side, wanted: Side::Right });
+        }
+        let usable = |m: &crate::hand::LeapMarker| {
+            let landmark = match m.point {
+                LeapPoint::Wrist => hand.wrist,
+                LeapPoint::Palm => hand.palm,
+                LeapPoint::Joint(j) => hand.joints.get(j).copied().flatten(),
+            }?;
+            let confident = landmark.confidence.is_none_or(|c| c >= self.min_hand_confidence);
+            (confident && landmark.position.iter().all(|x| x.is_finite()))
+                .then(|| PointTarget { body: Some(m.body), location: m.location, proximal: false, measured: landmark.position, weight: self.hand_weight })
+        };
+        Ok(markers.points.iter().filter_map(usable).collect())
     }
 
     /// Starts the next solve from `free` (e.g. after a tracking loss).
@@ -127,14 +179,32 @@ impl IkSolver {
     /// thorax held there (restarted from a coarse search when the fit is poor), then both
     /// together from all joints when [`IkSolver::fit_thorax`].
     pub fn solve(&mut self, frame: &SkeletonFrame) -> Result<IkSolution, IkError> {
+        self.solve_with_hand(frame, None)
+    }
+
+    /// Solves one body frame with a Leap hand's points besides (already in the camera frame:
+    /// `sinew_input::LeapOptions::transform` set to the Leap's pose in the depth camera's
+    /// frame), as [`IkSolver::solve`] does: the hand's points join the arm's joints, each
+    /// weighing [`IkSolver::hand_weight`] against a Kinect joint, in the coordinate fit and in
+    /// the final fit with the thorax. A hand with too few usable points adds what it has; a
+    /// hand with none, or `None`, leaves the Kinect's joints alone. Errors as [`IkSolver::solve`],
+    /// and [`IkError::NoHandMarkers`] / [`IkError::WrongHand`] for a hand that cannot be mapped.
+    pub fn solve_with_hand(&mut self, frame: &SkeletonFrame, hand: Option<&LeapHand>) -> Result<IkSolution, IkError> {
         // The measurements; a joint without a position or orientation in this frame is left
         // out of that part of the fit.
-        let tracked = |m: &VirtualMarker| frame.joints[m.joint].map(|p| (m.clone(), p));
-        let trunk: Vec<(VirtualMarker, Vector3<f64>)> = self.markers.trunk.iter().filter_map(tracked).collect();
+        let finite = |p: &Vector3<f64>| p.iter().all(|x| x.is_finite());
+        let tracked = |m: &VirtualMarker| frame.joints[m.joint].filter(finite).map(|p| PointTarget::kinect(m, p));
+        let trunk: Vec<PointTarget> = self.markers.trunk.iter().filter_map(tracked).collect();
         if trunk.len() < 3 {
             return Err(IkError::TooFewTrunkJoints { found: trunk.len() });
         }
-        let points: Vec<(VirtualMarker, Vector3<f64>)> = self.markers.arm.iter().filter_map(tracked).collect();
+        let mut points: Vec<PointTarget> = self.markers.arm.iter().filter_map(tracked).collect();
+        let hand_points = match hand {
+            Some(hand) => self.hand_points(hand)?,
+            None => Vec::new(),
+        };
+        let hand_points_used = hand_points.len();
+        points.extend(hand_points);
         if points.len() < 3 {
             return Err(IkError::TooFewArmJoints { found: points.len() });
         }
@@ -146,18 +216,33 @@ impl IkSolver {
         };
         let measured = CameraTargets { trunk, points, frames };
         // 1. Thorax pose (Kabsch, the spine's frames as weighted axis pairs).
-        let pairs: Vec<(Vector3<f64>, Vector3<f64>)> = measured.trunk.iter().map(|(m, p)| (m.location, *p)).collect();
+        let pairs: Vec<(Vector3<f64>, Vector3<f64>)> = measured.trunk.iter().map(|p| (p.location, p.measured)).collect();
         let spine: Vec<UnitQuaternion<f64>> = measured.frames.iter().filter(|(b, _)| b.is_none()).map(|(_, r)| *r).collect();
         let mut camera_from_thorax = rigid_fit_with_frames(&pairs, &spine, self.orientation_scale);
         // 2. The coordinates, the arm's joints in that thorax frame.
         let thorax_from_camera = camera_from_thorax.rotation.inverse();
         let targets = Targets {
-            points: measured.points.iter().map(|(m, p)| (m.clone(), camera_from_thorax.inverse_transform_point(&Point3::from(*p)).coords)).collect(),
+            points: measured
+                .points
+                .iter()
+                .map(|p| PointTarget { measured: camera_from_thorax.inverse_transform_point(&Point3::from(p.measured)).coords, ..p.clone() })
+                .collect(),
             frames: measured
                 .frames
                 .iter()
                 .filter_map(|(b, r)| b.map(|b| (b, thorax_from_camera * r, self.markers.orientations.iter().any(|m| m.body == Some(b) && m.proximal))))
                 .collect(),
+        };
+        // With a hand, this stage runs on the Kinect's joints first (when it has 3 on the arm)
+        // and the hand's points join after: from a cold start their pull into the wrist's and
+        // the forearm's rotations otherwise holds the shoulder in a wrong valley (the recovery
+        // test found shoulder_rot 14° RMS off over regular poses that way, 5° this way).
+        let full = targets;
+        let kinect_first = hand_points_used > 0 && full.points.len() - hand_points_used >= 3;
+        let targets = if kinect_first {
+            Targets { points: full.points[..full.points.len() - hand_points_used].to_vec(), frames: full.frames.clone() }
+        } else {
+            Targets { points: full.points.clone(), frames: full.frames.clone() }
         };
         let (mut free, mut rms, mut iterations) = self.fit(&targets);
         if rms > self.restart_residual {
@@ -179,6 +264,12 @@ impl IkSolver {
                 }
             }
         }
+        if kinect_first {
+            self.previous.clone_from(&free);
+            let (q, r, i) = self.fit(&full);
+            (free, rms) = (q, r);
+            iterations += i;
+        }
         // 3. Thorax and coordinates together: the arm's joints (CLAVICLE_RIGHT and
         // SHOULDER_RIGHT on the right, opposite the trunk's left-side joints) also hold the
         // thorax.
@@ -188,12 +279,92 @@ impl IkSolver {
             iterations += i;
         }
         self.previous.clone_from(&free);
+        self.last_thorax = Some(camera_from_thorax);
         Ok(IkSolution {
             camera_from_thorax,
             free,
             rms_residual: rms,
-            joints_used: measured.trunk.len() + measured.points.len(),
+            joints_used: measured.trunk.len() + measured.points.len() - hand_points_used,
             orientations_used: measured.frames.len(),
+            hand_points_used,
+            iterations,
+        })
+    }
+
+    /// A Leap hand alone (between body frames, or when the body is lost): the thorax, the
+    /// shoulder and the elbow cannot be seen from a hand, so they stay as the last body frame
+    /// (the thorax pose) and the last solution (the coordinates) left them, and only the
+    /// mapping's [`LeapHandMarkers::hand_only`] coordinates (MoBL-ARMS: `pro_sup`, `deviation`,
+    /// `flexion`) are fitted, to the hand's orientation: the points' offsets from their centroid,
+    /// so that a hand displaced as a whole (the held arm being stale) does not tilt the fit.
+    /// The held forearm's orientation is taken as current: when the arm has moved since the last
+    /// body frame, its change goes into the wrist's coordinates. Needs 3 usable hand points and
+    /// a body frame solved before ([`IkError::NoBodyPose`]); the solution's
+    /// `camera_from_thorax` is the held one, `joints_used` 0.
+    pub fn solve_hand(&mut self, hand: &LeapHand) -> Result<IkSolution, IkError> {
+        let measured = self.hand_points(hand)?;
+        let camera_from_thorax = self.last_thorax.ok_or(IkError::NoBodyPose)?;
+        if measured.len() < 3 {
+            return Err(IkError::TooFewHandPoints { found: measured.len() });
+        }
+        let points: Vec<PointTarget> = measured
+            .into_iter()
+            .map(|p| PointTarget { measured: camera_from_thorax.inverse_transform_point(&Point3::from(p.measured)).coords, ..p })
+            .collect();
+        let fitted = self.hand.as_ref().map(|h| h.hand_only.clone()).unwrap_or_default();
+        let mut q = self.previous.clone();
+        for (v, r) in q.iter_mut().zip(&self.ranges) {
+            *v = v.clamp(r[0], r[1]);
+        }
+        let mut problem = HandFit { skeleton: &self.skeleton, state: &mut self.state, ranges: &self.ranges, points: &points, fitted: &fitted };
+        let (mut free, mut cost, mut iterations) = levenberg_marquardt(&mut problem, q.clone(), self.max_iterations);
+        if (cost / points.len() as f64).sqrt() > self.restart_residual {
+            // Lost (a jump, or stuck at a range's end): start again from the best point of a
+            // 12 × 4 × 7 grid over the fitted coordinates' ranges (for MoBL-ARMS: 15° of
+            // pro_sup, 9° of deviation, 20° of flexion apart).
+            let counts = [12, 4, 7];
+            let grids: Vec<Vec<f64>> = fitted
+                .iter()
+                .enumerate()
+                .map(|(k, &i)| {
+                    let (r, count) = (self.ranges[i], counts.get(k).copied().unwrap_or(3));
+                    (0..count).map(|c| r[0] + (r[1] - r[0]) * (c as f64 + 0.5) / count as f64).collect()
+                })
+                .collect();
+            let mut best = (f64::INFINITY, q.clone());
+            let mut index = vec![0usize; fitted.len()];
+            'grid: loop {
+                let mut trial = q.clone();
+                for (k, &i) in fitted.iter().enumerate() {
+                    trial[i] = grids[k][index[k]];
+                }
+                let c = problem.residuals(&trial, None).norm_squared();
+                if c < best.0 {
+                    best = (c, trial);
+                }
+                for k in 0..index.len() {
+                    index[k] += 1;
+                    if index[k] < grids[k].len() {
+                        continue 'grid;
+                    }
+                    index[k] = 0;
+                }
+                break;
+            }
+            let (q2, c2, i2) = levenberg_marquardt(&mut problem, best.1, self.max_iterations);
+            iterations += i2;
+            if c2 < cost {
+                (free, cost) = (q2, c2);
+            }
+        }
+        self.previous.clone_from(&free);
+        Ok(IkSolution {
+            camera_from_thorax,
+            free,
+            rms_residual: (cost / points.len() as f64).sqrt(),
+            joints_used: 0,
+            orientations_used: 0,
+            hand_points_used: points.len(),
             iterations,
         })
     }
@@ -225,7 +396,7 @@ impl IkSolver {
     fn grid_start(&mut self, targets: &Targets, base: &[f64]) -> Vec<f64> {
         let n = base.len();
         let proximal = Targets {
-            points: targets.points.iter().filter(|(m, _)| m.proximal).cloned().collect(),
+            points: targets.points.iter().filter(|p| p.proximal).cloned().collect(),
             frames: targets.frames.iter().filter(|f| f.2).cloned().collect(),
         };
         let mut poses = vec![Isometry3::identity(); self.state.poses.len()];
@@ -235,9 +406,9 @@ impl IkSolver {
             let points = set
                 .points
                 .iter()
-                .map(|(m, target)| {
-                    let p = m.body.map_or(m.location, |b| (poses[b] * Point3::from(m.location)).coords);
-                    (p - target).norm_squared()
+                .map(|t| {
+                    let p = t.body.map_or(t.location, |b| (poses[b] * Point3::from(t.location)).coords);
+                    ((p - t.measured) * t.weight).norm_squared()
                 })
                 .sum::<f64>();
             let frames = set.frames.iter().map(|(b, target, _)| (scale * poses[*b].rotation.angle_to(target)).powi(2)).sum::<f64>();
@@ -307,236 +478,3 @@ impl IkSolver {
     }
 }
 
-/// A least-squares problem for [`levenberg_marquardt`].
-trait LeastSquares {
-    /// A point of the search space.
-    type Point: Clone;
-    /// The number of unknowns (the Jacobian's columns).
-    fn unknowns(&self) -> usize;
-    /// The number of residuals (the Jacobian's rows).
-    fn rows(&self) -> usize;
-    /// Residuals at `x`, and their Jacobian into `jacobian` when given.
-    fn residuals(&mut self, x: &Self::Point, jacobian: Option<&mut DMatrix<f64>>) -> DVector<f64>;
-    /// `x` moved by `step` (projected into the feasible set), and the largest change.
-    fn step(&self, x: &Self::Point, step: &DVector<f64>) -> (Self::Point, f64);
-}
-
-/// Damped least squares from `x`: `(JᵀJ + λ·diag(JᵀJ)) δ = −Jᵀe`, λ divided by 3 after a step
-/// that lowers the cost and multiplied by 4 otherwise; stops when a step moves less than 1e-9
-/// or lowers the cost by less than 1e-10 of it, when no step helps, or after `max_iterations`. Returns the point, `|e|²` and the iterations.
-fn levenberg_marquardt<P: LeastSquares>(problem: &mut P, mut x: P::Point, max_iterations: usize) -> (P::Point, f64, usize) {
-    let n = problem.unknowns();
-    let mut jacobian = DMatrix::zeros(problem.rows(), n);
-    let mut e = problem.residuals(&x, Some(&mut jacobian));
-    let mut cost = e.norm_squared();
-    let mut lambda = 1e-3;
-    let mut iterations = 0;
-    let mut converged = false;
-    while iterations < max_iterations && !converged {
-        iterations += 1;
-        let jtj = jacobian.transpose() * &jacobian;
-        let gradient = jacobian.transpose() * &e;
-        let mut improved = false;
-        for _ in 0..10 {
-            let mut a = jtj.clone();
-            for i in 0..n {
-                a[(i, i)] += lambda * (jtj[(i, i)] + 1e-6);
-            }
-            let Some(step) = a.cholesky().map(|c| c.solve(&(-&gradient))) else {
-                lambda *= 10.0;
-                continue;
-            };
-            let (trial, moved) = problem.step(&x, &step);
-            let trial_cost = problem.residuals(&trial, None).norm_squared();
-            if trial_cost < cost {
-                let gain = cost - trial_cost;
-                x = trial;
-                cost = trial_cost;
-                lambda = (lambda / 3.0).max(1e-9);
-                improved = true;
-                e = problem.residuals(&x, Some(&mut jacobian));
-                converged = moved < 1e-9 || gain < 1e-10 * cost;
-                break;
-            }
-            lambda *= 4.0;
-        }
-        if !improved {
-            break;
-        }
-    }
-    (x, cost, iterations)
-}
-
-/// A model point on `body` (`None`: the thorax) and its body's origin, in the thorax frame.
-fn model_point(state: &KinematicState, marker: &VirtualMarker) -> (Vector3<f64>, Vector3<f64>) {
-    match marker.body {
-        Some(b) => ((state.poses[b] * Point3::from(marker.location)).coords, state.poses[b].translation.vector),
-        None => (marker.location, Vector3::zeros()),
-    }
-}
-
-/// The inverse of SO(3)'s left Jacobian at rotation vector `phi`: `log(exp(δ)·exp(φ)) ≈ φ +
-/// J_l⁻¹(φ)·δ`, `J_l⁻¹ = I − ½[φ]× + (1/θ² − (1 + cos θ)/(2θ sin θ))[φ]×²`. The right one,
-/// for `log(exp(φ)·exp(δ))`, is `J_l⁻¹(−φ)`.
-fn left_jacobian_inverse(phi: &Vector3<f64>) -> Matrix3<f64> {
-    let theta = phi.norm();
-    let k = phi.cross_matrix();
-    let c = if theta < 1e-4 { 1.0 / 12.0 } else { 1.0 / (theta * theta) - (1.0 + theta.cos()) / (2.0 * theta * theta.sin()) };
-    Matrix3::identity() - k * 0.5 + k * k * c
-}
-
-/// A body's orientation in the thorax frame (`None`: the thorax).
-fn model_rotation(state: &KinematicState, body: Option<usize>) -> UnitQuaternion<f64> {
-    body.map_or(UnitQuaternion::identity(), |b| state.poses[b].rotation)
-}
-
-/// The coordinates with the thorax fixed. Residuals: per point, model point − target (m); per
-/// orientation, `s · log(R_body · R_target⁻¹)` (the rotation vector in the thorax frame, `s` =
-/// [`IkSolver::orientation_scale`]), whose rate is `s · J_l⁻¹(log) · ω_body`.
-struct CoordinateFit<'a> {
-    skeleton: &'a Skeleton,
-    state: &'a mut KinematicState,
-    ranges: &'a [[f64; 2]],
-    targets: &'a Targets,
-    scale: f64,
-}
-
-impl LeastSquares for CoordinateFit<'_> {
-    type Point = Vec<f64>;
-    fn unknowns(&self) -> usize {
-        self.ranges.len()
-    }
-    fn rows(&self) -> usize {
-        3 * self.targets.blocks()
-    }
-    fn residuals(&mut self, free: &Vec<f64>, jacobian: Option<&mut DMatrix<f64>>) -> DVector<f64> {
-        self.skeleton.update(free, self.state);
-        let mut e = DVector::zeros(self.rows());
-        let mut jac = jacobian;
-        for (k, (marker, target)) in self.targets.points.iter().enumerate() {
-            let (position, origin) = model_point(self.state, marker);
-            e.fixed_rows_mut::<3>(3 * k).copy_from(&(position - target));
-            if let (Some(j), Some(b)) = (jac.as_deref_mut(), marker.body) {
-                for (c, twist) in self.state.twists(b).iter().enumerate() {
-                    j.fixed_view_mut::<3, 1>(3 * k, c).copy_from(&twist.point_rate(&position, &origin));
-                }
-            }
-        }
-        let offset = self.targets.points.len();
-        for (k, (body, target, _)) in self.targets.frames.iter().enumerate() {
-            let row = 3 * (offset + k);
-            let log = (self.state.poses[*body].rotation * target.inverse()).scaled_axis();
-            e.fixed_rows_mut::<3>(row).copy_from(&(log * self.scale));
-            if let Some(j) = jac.as_deref_mut() {
-                let rate = left_jacobian_inverse(&log) * self.scale;
-                for (c, twist) in self.state.twists(*body).iter().enumerate() {
-                    j.fixed_view_mut::<3, 1>(row, c).copy_from(&(rate * twist.angular));
-                }
-            }
-        }
-        e
-    }
-    fn step(&self, q: &Vec<f64>, step: &DVector<f64>) -> (Vec<f64>, f64) {
-        let trial: Vec<f64> = (0..q.len()).map(|i| (q[i] + step[i]).clamp(self.ranges[i][0], self.ranges[i][1])).collect();
-        let moved = trial.iter().zip(q).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
-        (trial, moved)
-    }
-}
-
-/// The thorax pose `T` and the coordinates together, against every joint in the camera frame.
-/// The measurements are taken into the thorax frame at `T` (a rotation, so the residuals'
-/// norms are those in the camera frame) and compared as in [`CoordinateFit`], trunk joints
-/// with fixed model points and the thorax's own frame. `T` moves as `T · D`, `D = (exp(ω),
-/// τ)`: a measured point `b` in the thorax frame moves by `−ω × b − τ`, a measured
-/// orientation's residual `s · log(E)` by `s · J_l⁻¹(−log E) · ω`.
-struct JointFit<'a> {
-    skeleton: &'a Skeleton,
-    state: &'a mut KinematicState,
-    ranges: &'a [[f64; 2]],
-    targets: &'a CameraTargets,
-    scale: f64,
-}
-
-impl LeastSquares for JointFit<'_> {
-    type Point = (Isometry3<f64>, Vec<f64>);
-    fn unknowns(&self) -> usize {
-        self.ranges.len() + 6
-    }
-    fn rows(&self) -> usize {
-        3 * self.targets.blocks()
-    }
-    fn residuals(&mut self, (camera_from_thorax, free): &Self::Point, jacobian: Option<&mut DMatrix<f64>>) -> DVector<f64> {
-        self.skeleton.update(free, self.state);
-        let n = self.ranges.len();
-        let mut e = DVector::zeros(self.rows());
-        let mut jac = jacobian;
-        let thorax_from_camera = camera_from_thorax.rotation.inverse();
-        let all_points = self.targets.trunk.iter().map(|(m, p)| (m, p)).chain(self.targets.points.iter().map(|(m, p)| (m, p)));
-        let mut k = 0;
-        for (marker, measured) in all_points {
-            let (position, origin) = model_point(self.state, marker);
-            let target = camera_from_thorax.inverse_transform_point(&Point3::from(*measured)).coords;
-            e.fixed_rows_mut::<3>(3 * k).copy_from(&(position - target));
-            if let Some(j) = jac.as_deref_mut() {
-                if let Some(b) = marker.body {
-                    for (c, twist) in self.state.twists(b).iter().enumerate() {
-                        j.fixed_view_mut::<3, 1>(3 * k, c).copy_from(&twist.point_rate(&position, &origin));
-                    }
-                }
-                j.fixed_view_mut::<3, 3>(3 * k, n).copy_from(&(-target.cross_matrix()));
-                j.fixed_view_mut::<3, 3>(3 * k, n + 3).copy_from(&Matrix3::identity());
-            }
-            k += 1;
-        }
-        for (body, measured) in &self.targets.frames {
-            let target = thorax_from_camera * measured;
-            let log = (model_rotation(self.state, *body) * target.inverse()).scaled_axis();
-            e.fixed_rows_mut::<3>(3 * k).copy_from(&(log * self.scale));
-            if let Some(j) = jac.as_deref_mut() {
-                if let Some(b) = body {
-                    let rate = left_jacobian_inverse(&log) * self.scale;
-                    for (c, twist) in self.state.twists(*b).iter().enumerate() {
-                        j.fixed_view_mut::<3, 1>(3 * k, c).copy_from(&(rate * twist.angular));
-                    }
-                }
-                j.fixed_view_mut::<3, 3>(3 * k, n).copy_from(&(left_jacobian_inverse(&-log) * self.scale));
-            }
-            k += 1;
-        }
-        e
-    }
-    fn step(&self, (camera_from_thorax, q): &Self::Point, step: &DVector<f64>) -> (Self::Point, f64) {
-        let n = q.len();
-        let trial: Vec<f64> = (0..n).map(|i| (q[i] + step[i]).clamp(self.ranges[i][0], self.ranges[i][1])).collect();
-        let moved = trial.iter().zip(q).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
-        let omega = Vector3::new(step[n], step[n + 1], step[n + 2]);
-        let tau = Vector3::new(step[n + 3], step[n + 4], step[n + 5]);
-        let moved = moved.max(omega.amax()).max(tau.amax());
-        ((camera_from_thorax * Isometry3::new(tau, omega), trial), moved)
-    }
-}
-
-/// The rigid transform `T` minimising `Σ |T·a_i − b_i|²` over pairs `(a_i, b_i)` (Kabsch)
-/// that also matches `T`'s rotation `R` to measured rotations `M_k`, each
-/// weighing `s²θ_k²` (θ_k the angle between `R` and `M_k`) to first order: the three axis pairs
-/// `(e_i, M_k e_i)` cost `w·Σ_i |R e_i − M_k e_i|² = 4w(1 − cos θ_k) ≈ 2w θ_k²`, so with
-/// `w = s²/2` Kabsch's `H = Σ a′b′ᵀ` gains `(s²/2) M_kᵀ`, and the centroids are untouched.
-fn rigid_fit_with_frames(pairs: &[(Vector3<f64>, Vector3<f64>)], rotations: &[UnitQuaternion<f64>], scale: f64) -> Isometry3<f64> {
-    let count = pairs.len() as f64;
-    let ca = pairs.iter().map(|(a, _)| a).sum::<Vector3<f64>>() / count;
-    let cb = pairs.iter().map(|(_, b)| b).sum::<Vector3<f64>>() / count;
-    let mut h = Matrix3::zeros();
-    for (a, b) in pairs {
-        h += (a - ca) * (b - cb).transpose();
-    }
-    for m in rotations {
-        h += m.to_rotation_matrix().matrix().transpose() * (scale * scale / 2.0);
-    }
-    let svd = h.svd(true, true);
-    let (u, v_t) = (svd.u.expect("requested"), svd.v_t.expect("requested"));
-    let mut correction = Matrix3::identity();
-    correction[(2, 2)] = (v_t.transpose() * u.transpose()).determinant().signum();
-    let rotation = v_t.transpose() * correction * u.transpose();
-    let rotation = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(rotation));
-    Isometry3::from_parts(Translation3::from(cb - rotation * ca), rotation)
-}
