@@ -1,11 +1,12 @@
 //! One 30 Hz frame of IK (thorax fit + coordinate fit + both together), warm-started from the
 //! previous frame's solution as in tracking, from joint positions with and without the joint
-//! orientations. `cargo bench -p sinew-ik --bench ik`
+//! orientations, and with a Leap hand's 9 points besides; and a Leap hand alone between body
+//! frames (the wrist refitted, the arm held). `cargo bench -p sinew-ik --bench ik`
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
-use sinew_ik::{IkSolver, KinectArmMarkers};
-use sinew_input::SkeletonFrame;
+use sinew_ik::{IkSolver, KinectArmMarkers, LeapHandMarkers, LeapPoint};
+use sinew_input::{Landmark, LeapHand, Side, SkeletonFrame};
 use sinew_model::{embedded, Skeleton};
 use std::hint::black_box;
 
@@ -36,6 +37,25 @@ fn frame(c: &mut Criterion) {
             SkeletonFrame { time: 0.0, frame_id: 0, joints, orientations }
         })
         .collect();
+    // The Leap's points at the same poses, offset by a fixed 1-2 mm.
+    let hand_markers = LeapHandMarkers::mobl_arms(&model).unwrap();
+    let hands: Vec<LeapHand> = poses
+        .iter()
+        .map(|q| {
+            skeleton.update(q, &mut state);
+            let mut hand = LeapHand { id: 1, side: Side::Right, palm: None, wrist: None, joints: [None; 25] };
+            for m in &hand_markers.points {
+                let p = (camera * (state.poses[m.body] * Point3::from(m.location))).coords + Vector3::new(0.001, 0.0015, -0.001);
+                let landmark = Some(Landmark { position: p, confidence: Some(0.9) });
+                match m.point {
+                    LeapPoint::Wrist => hand.wrist = landmark,
+                    LeapPoint::Palm => hand.palm = landmark,
+                    LeapPoint::Joint(j) => hand.joints[j] = landmark,
+                }
+            }
+            hand
+        })
+        .collect();
     let positions_only: Vec<SkeletonFrame> = frames.iter().map(|f| SkeletonFrame { orientations: [None; 32], ..f.clone() }).collect();
     for (name, frames) in [("ik frame (warm start, positions)", &positions_only), ("ik frame (warm start, positions + orientations)", &frames)] {
         let mut solver = IkSolver::new(&model, markers.clone()).unwrap();
@@ -48,6 +68,26 @@ fn frame(c: &mut Criterion) {
             })
         });
     }
+    for (name, frames) in [("ik frame (warm start, positions + Leap hand)", &positions_only), ("ik frame (warm start, positions + orientations + Leap hand)", &frames)] {
+        let mut solver = IkSolver::new(&model, markers.clone()).unwrap().with_hand_markers(hand_markers.clone());
+        solver.solve_with_hand(&frames[0], Some(&hands[0])).unwrap();
+        let mut k = 0;
+        c.bench_function(name, |b| {
+            b.iter(|| {
+                k += 1;
+                black_box(solver.solve_with_hand(&frames[k % 2], Some(&hands[k % 2])).unwrap())
+            })
+        });
+    }
+    let mut solver = IkSolver::new(&model, markers.clone()).unwrap().with_hand_markers(hand_markers.clone());
+    solver.solve_with_hand(&frames[0], Some(&hands[0])).unwrap();
+    let mut k = 0;
+    c.bench_function("ik Leap hand alone (warm start)", |b| {
+        b.iter(|| {
+            k += 1;
+            black_box(solver.solve_hand(&hands[k % 2]).unwrap())
+        })
+    });
 }
 
 criterion_group!(benches, frame);
