@@ -2,20 +2,25 @@
 //! muscle excitations, activations, forces and the pose out as UDP JSON datagrams.
 //!
 //! Inputs (the formats of `sinew_input::stream`): `kinect` and `mediapipe` frames go through IK
-//! to a target pose; `coordinates` set target values of named free coordinates; `forces` with
+//! to a target pose; `leap` frames (with `leap_to_camera` configured) add the right hand: each
+//! refits the wrist at once (`pro_sup`, `deviation`, `flexion`, the rest held from the last body
+//! frame) and is kept for the next body frame, which is solved with the newest hand that
+//! arrived within `hand_max_age` of it (`sinew_ik::ArmTracker`, on arrival times: the devices'
+//! clocks differ); `coordinates` set target values of named free coordinates; `forces` with
 //! `fx`, `fy`, `fz` (N, world axes) act on the hand. Whatever is wrong with an input — a garbage
 //! or oversized datagram, a frame the IK cannot fit, a coordinate out of its range — is counted
 //! and the simulation runs on the last good targets; nothing is lost silently.
 //!
 //! Outputs, one JSON object per datagram to `send_to`:
-//! `{"type": "sinew", "time": s, "frame_id": last input frame used or null, "coordinates":
+//! `{"type": "sinew", "time": s, "frame_id": last body frame used or null, "hand_frame_id":
+//! last Leap frame used or null, "coordinates":
 //! {name: rad}, "excitations": [...], "activations": [...], "forces": [N, ...]}` (muscles in model
 //! order), at `send_rate` and, in addition, right after the first tick that used a new input
 //! frame. The latency reported is from a frame's arrival (the socket is polled every 0.1 ms
 //! between ticks) to that first output.
 
 use crate::record::Recording;
-use crate::scenario::Gains;
+use crate::scenario::{Gains, LeapPlacement};
 use crate::LabError;
 use nalgebra::Vector3;
 use serde::Deserialize;
@@ -49,6 +54,18 @@ pub struct ServeConfig {
     /// The Kinect body to follow (`None`: the first seen).
     #[serde(default)]
     pub body_id: Option<i64>,
+    /// The Leap device's pose in the Kinect's depth-camera frame (`None`: Leap frames are
+    /// counted as unusable, since their points cannot be put beside the body's).
+    #[serde(default)]
+    pub leap_to_camera: Option<LeapPlacement>,
+    /// The largest gap (s) between the arrivals of a body frame and of the hand solved with it
+    /// (0.05 by default).
+    #[serde(default = "default_hand_age")]
+    pub hand_max_age: f64,
+}
+
+fn default_hand_age() -> f64 {
+    0.05
 }
 
 fn default_rate() -> f64 {
@@ -78,8 +95,20 @@ pub struct ServeReport {
     pub out_of_order: u64,
     /// See `received`.
     pub dropped: u64,
-    /// Accepted inputs not used (IK failed, coordinate out of range or unknown), counted.
+    /// Accepted inputs not used (IK failed, coordinate out of range or unknown, Leap frames
+    /// without a usable right hand), counted.
     pub unusable: u64,
+    /// Leap frames whose right hand set the wrist's targets (a tick that took up a hand
+    /// refit; the hand also joins the next body frame within `hand_max_age`).
+    pub hand_frames_used: u64,
+    /// Leap frames refitted but replaced by a newer Leap frame within the same tick (counted,
+    /// not used), as `superseded` for camera frames.
+    pub hand_superseded: u64,
+    /// Leap frames not used (no right hand, too few usable points, no body frame solved yet, no
+    /// `leap_to_camera`): also counted in `unusable`.
+    pub hand_frames_unusable: u64,
+    /// Body frames solved together with a Leap hand.
+    pub body_frames_with_hand: u64,
     /// Output datagrams sent.
     pub sent: u64,
     /// Output datagrams the system refused (nobody listening at `send_to`: loopback answers
@@ -101,6 +130,11 @@ impl ServeReport {
         (!sorted.is_empty()).then(|| sorted[((sorted.len() - 1) as f64 * q).round() as usize])
     }
 
+    fn warn_hand(&mut self, message: String) {
+        self.hand_frames_unusable += 1;
+        self.warn(message);
+    }
+
     fn warn(&mut self, message: String) {
         self.unusable += 1;
         if self.warnings.len() < 20 {
@@ -115,12 +149,30 @@ pub fn serve(model: &Model, config: &ServeConfig, out: &Path, stop: &AtomicBool)
     std::fs::create_dir_all(out).map_err(|e| LabError::Output(format!("{}: {e}", out.display())))?;
     let mut source = UdpSource::bind(config.listen.as_str()).map_err(|e| LabError::Input(e.to_string()))?;
     source.follow_body(config.body_id);
+    let leap_placed = match &config.leap_to_camera {
+        Some(placement) => {
+            source.set_leap_options(placement.options().map_err(|e| LabError::Input(format!("leap_to_camera: {e}")))?);
+            true
+        }
+        None => false,
+    };
     let sink = UdpSocket::bind("0.0.0.0:0").and_then(|s| s.connect(config.send_to.as_str()).map(|_| s)).map_err(|e| LabError::Output(format!("UDP {}: {e}", config.send_to)))?;
     let mut sim = Simulation::new(model, SimulationOptions::default())?;
     let n = sim.muscle_names().len();
     let names = sim.coordinate_names().to_vec();
     let ranges = sim.coordinate_ranges().to_vec();
-    let mut ik = sinew_ik::KinectArmMarkers::mobl_arms(model).map(|m| sinew_ik::IkSolver::new(model, m)).transpose().map_err(|e| LabError::Model(e.to_string()))?;
+    let mut ik = match sinew_ik::KinectArmMarkers::mobl_arms(model) {
+        Some(markers) => {
+            let mut solver = sinew_ik::IkSolver::new(model, markers).map_err(|e| LabError::Model(e.to_string()))?;
+            if let Some(hand) = sinew_ik::LeapHandMarkers::mobl_arms(model) {
+                solver = solver.with_hand_markers(hand);
+            }
+            let mut tracker = sinew_ik::ArmTracker::new(solver);
+            tracker.hand_max_age = config.hand_max_age;
+            Some(tracker)
+        }
+        None => None,
+    };
     let mut lengths = crate::motion::TargetLengths::new(&sim);
     let mut target_lengths = |pose: &[f64]| lengths.at(pose);
     let mut target_pose = sim.coordinates().to_vec();
@@ -139,6 +191,7 @@ pub fn serve(model: &Model, config: &ServeConfig, out: &Path, stop: &AtomicBool)
     let send_every = ((1.0 / config.send_rate.max(1e-3)) / dt).round().max(1.0) as u64;
     let start = Instant::now();
     let mut last_frame: Option<i64> = None;
+    let mut last_hand_frame: Option<i64> = None;
     let mut pending: Option<Instant> = None;
     let mut frame_counter = 0i64;
     loop {
@@ -153,6 +206,8 @@ pub fn serve(model: &Model, config: &ServeConfig, out: &Path, stop: &AtomicBool)
         }
         let mut new_pose = false;
         let mut camera_pose_waiting = false;
+        let mut other_pose = false; // a body frame or coordinates set targets this tick
+        let mut hand_pose_waiting = false;
         loop {
             for result in source.poll() {
                 let arrival = Instant::now();
@@ -181,6 +236,7 @@ pub fn serve(model: &Model, config: &ServeConfig, out: &Path, stop: &AtomicBool)
                                 Some(j) if value >= ranges[j][0] - 1e-9 && value <= ranges[j][1] + 1e-9 => {
                                     target_pose[j] = value;
                                     new_pose = true;
+                                    other_pose = true;
                                     pending = pending.or(Some(arrival));
                                 }
                                 Some(j) => report.warn(format!("coordinate `{name}` = {value} is outside its range [{}, {}]: ignored", ranges[j][0], ranges[j][1])),
@@ -197,24 +253,43 @@ pub fn serve(model: &Model, config: &ServeConfig, out: &Path, stop: &AtomicBool)
                         }
                         None
                     }
-                    StreamData::Leap(_) => {
-                        report.warn("leap frames do not drive MoBL-ARMS's arm yet: ignored".into());
+                    StreamData::Leap(leap) => {
+                        let time = arrival.duration_since(start).as_secs_f64();
+                        match ik.as_mut() {
+                            None => report.warn_hand(format!("leap frame {:?}: no IK for this model", leap.frame_id)),
+                            Some(_) if !leap_placed => report.warn_hand(format!("leap frame {:?}: no leap_to_camera in the configuration: ignored", leap.frame_id)),
+                            Some(tracker) => match tracker.hand(&leap, time) {
+                                Ok(solution) => {
+                                    if hand_pose_waiting {
+                                        report.hand_superseded += 1;
+                                    }
+                                    hand_pose_waiting = true;
+                                    target_pose = solution.free;
+                                    new_pose = true;
+                                    last_hand_frame = leap.frame_id;
+                                    pending = pending.or(Some(arrival));
+                                }
+                                Err(error) => report.warn_hand(format!("leap frame {:?}: {error}", leap.frame_id)),
+                            },
+                        }
                         None
                     }
                 };
                 let Some((kind, frame_id, skeleton)) = camera else { continue };
-                let (Some(solver), Some(skeleton)) = (ik.as_mut(), skeleton) else {
+                let (Some(tracker), Some(skeleton)) = (ik.as_mut(), skeleton) else {
                     report.warn(format!("{kind} frame {frame_id:?}: no body or no IK for this model"));
                     continue;
                 };
-                match solver.solve(&skeleton) {
-                    Ok(solution) => {
+                match tracker.body(&skeleton, arrival.duration_since(start).as_secs_f64()) {
+                    Ok(tracked) => {
                         if camera_pose_waiting {
                             report.superseded += 1;
                         }
+                        report.body_frames_with_hand += u64::from(tracked.hand_time.is_some());
                         camera_pose_waiting = true;
-                        target_pose = solution.free;
+                        target_pose = tracked.solution.free;
                         new_pose = true;
+                        other_pose = true;
                         last_frame = frame_id;
                         pending = pending.or(Some(arrival));
                     }
@@ -229,7 +304,8 @@ pub fn serve(model: &Model, config: &ServeConfig, out: &Path, stop: &AtomicBool)
         }
         if new_pose {
             targets = target_lengths(&target_pose);
-            report.frames_used += 1;
+            report.frames_used += u64::from(other_pose);
+            report.hand_frames_used += u64::from(hand_pose_waiting);
         }
         pid.excite(sim.muscle_lengths(), &targets, dt, &mut excitations);
         sim.set_excitations(&excitations)?;
@@ -245,7 +321,7 @@ pub fn serve(model: &Model, config: &ServeConfig, out: &Path, stop: &AtomicBool)
         let first_output = pending.is_some() && new_pose;
         if first_output || report.ticks % send_every == 0 {
             let coordinates: serde_json::Map<String, serde_json::Value> = names.iter().zip(sim.coordinates()).map(|(c, q)| (c.clone(), json!(q))).collect();
-            let message = json!({"type": "sinew", "time": sim.time(), "frame_id": last_frame, "coordinates": coordinates,
+            let message = json!({"type": "sinew", "time": sim.time(), "frame_id": last_frame, "hand_frame_id": last_hand_frame, "coordinates": coordinates,
                 "excitations": sim.excitations(), "activations": sim.activations(), "forces": sim.muscle_forces()});
             match sinew_input::send_json(&sink, &message) {
                 Ok(()) => report.sent += 1,

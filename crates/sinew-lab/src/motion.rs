@@ -1,7 +1,7 @@
 //! Target motions of the arm: scripted keyframes or a recorded `.mot` file, as free-coordinate
 //! targets at any time; and the trunk's path.
 
-use crate::scenario::{Keyframe, LoadedScenario, Motion, Waypoint};
+use crate::scenario::{HandRecording, Keyframe, LoadedScenario, Motion, Waypoint};
 use crate::LabError;
 use sinew_input::storage::{CoordinateMotion, Storage};
 use sinew_model::Model;
@@ -25,6 +25,9 @@ pub enum TargetMotion {
         poses: Vec<Vec<f64>>,
         /// Frames the IK could not use (too few joints), left out.
         skipped: usize,
+        /// Hand frames used (a Leap recording beside a Kinect one), and those left out (no
+        /// right hand, too few points, before the first body frame).
+        hand: (usize, usize),
     },
     /// A recorded motion, linear between its samples (OpenSim's own reading of a `.mot`).
     Recorded {
@@ -48,7 +51,7 @@ impl TargetMotion {
     pub fn new(loaded: &LoadedScenario, model: &Model, free_names: &[String], defaults: &[f64]) -> Result<TargetMotion, LabError> {
         match &loaded.scenario.motion {
             Motion::Scripted { keyframes } | Motion::Reach { keyframes, .. } => scripted(loaded, keyframes, free_names, defaults),
-            Motion::Kinect { file, body_id } => kinect(loaded, model, file, *body_id),
+            Motion::Kinect { file, body_id, hand } => kinect(loaded, model, file, *body_id, hand.as_ref()),
             Motion::Mot { file, renames } => {
                 let path = loaded.resolve(file);
                 let storage = Storage::read(&path).map_err(|e| LabError::Input(e.to_string()))?;
@@ -94,25 +97,84 @@ impl TargetMotion {
 }
 
 /// IK of every frame of a Kinect recording; times from the first frame's.
-fn kinect(loaded: &LoadedScenario, model: &Model, file: &str, body_id: Option<i64>) -> Result<TargetMotion, LabError> {
+///
+/// With a Leap recording beside it, its frames are placed on the Kinect's clock (`t_kinect =
+/// t_leap + offset`; by default the first frames of the two taken as simultaneous) and taken in
+/// time order with the Kinect's (a Leap frame first at equal times) by `sinew_ik::ArmTracker`:
+/// each Kinect frame solved with the newest hand within 50 ms, each Leap frame refitting the
+/// wrist (`pro_sup`, `deviation`, `flexion`) between them. The targets then follow the Kinect's
+/// frames for the other coordinates (linear between them, as without a hand) and every frame
+/// of either device for the wrist's.
+fn kinect(loaded: &LoadedScenario, model: &Model, file: &str, body_id: Option<i64>, hand: Option<&HandRecording>) -> Result<TargetMotion, LabError> {
     let recording = sinew_input::KinectRecording::read(loaded.resolve(file), body_id).map_err(|e| LabError::Input(e.to_string()))?;
     let markers = sinew_ik::KinectArmMarkers::mobl_arms(model).ok_or_else(|| LabError::Model("the Kinect joint mapping needs MoBL-ARMS's bodies".into()))?;
     let mut solver = sinew_ik::IkSolver::new(model, markers).map_err(|e| LabError::Model(e.to_string()))?;
-    let (mut times, mut poses, mut skipped) = (Vec::new(), Vec::new(), 0);
     let start = recording.frames.first().map_or(0.0, |f| f.time);
+    let mut hand_frames = Vec::new();
+    if let Some(hand) = hand {
+        let options = hand.leap_to_camera.options().map_err(|e| LabError::Input(format!("{}: leap_to_camera: {e}", hand.file)))?;
+        let leap = sinew_input::LeapRecording::read(loaded.resolve(&hand.file), &options).map_err(|e| LabError::Input(e.to_string()))?;
+        let markers = sinew_ik::LeapHandMarkers::mobl_arms(model).ok_or_else(|| LabError::Model("the Leap hand mapping needs MoBL-ARMS's hand".into()))?;
+        solver = solver.with_hand_markers(markers);
+        let offset = hand.offset.unwrap_or_else(|| start - leap.frames.first().map_or(0.0, |f| f.time));
+        hand_frames = leap.frames.into_iter().map(|f| (f.time + offset - start, f)).collect();
+    }
+    let hand_only = solver.hand_markers().map(|m| m.hand_only.clone()).unwrap_or_default();
+    let mut tracker = sinew_ik::ArmTracker::new(solver);
+    // Body samples (all coordinates) and wrist samples (body and hand frames alike).
+    let (mut body, mut wrist): (Vec<(f64, Vec<f64>)>, Vec<(f64, Vec<f64>)>) = (Vec::new(), Vec::new());
+    let (mut skipped, mut hands_used, mut hands_skipped) = (0, 0, 0);
+    let mut leap = hand_frames.iter().peekable();
+    let push = |series: &mut Vec<(f64, Vec<f64>)>, t: f64, q: Vec<f64>| {
+        if series.last().is_none_or(|(last, _)| t > *last) {
+            series.push((t, q));
+        }
+    };
     for frame in &recording.frames {
-        match solver.solve(frame) {
-            Ok(solution) if times.last().is_none_or(|&t| frame.time - start > t) => {
-                times.push(frame.time - start);
-                poses.push(solution.free);
+        let t = frame.time - start;
+        while let Some((th, h)) = leap.next_if(|(th, _)| *th <= t) {
+            match tracker.hand(h, *th) {
+                Ok(solution) => {
+                    hands_used += 1;
+                    push(&mut wrist, *th, solution.free);
+                }
+                Err(_) => hands_skipped += 1,
+            }
+        }
+        match tracker.body(frame, t) {
+            Ok(tracked) if body.last().is_none_or(|(last, _)| t > *last) => {
+                push(&mut wrist, t, tracked.solution.free.clone());
+                body.push((t, tracked.solution.free));
             }
             _ => skipped += 1,
         }
     }
-    if times.is_empty() {
+    hands_skipped += leap.count(); // after the last Kinect frame: no body to hold
+    if body.is_empty() {
         return Err(LabError::Input(format!("{file}: no frame of the recording could be fitted")));
     }
-    Ok(TargetMotion::Sampled { times, poses, skipped })
+    let body_times: Vec<f64> = body.iter().map(|(t, _)| *t).collect();
+    let body_poses: Vec<Vec<f64>> = body.into_iter().map(|(_, q)| q).collect();
+    if hand_only.is_empty() || wrist.len() == body_times.len() {
+        return Ok(TargetMotion::Sampled { times: body_times, poses: body_poses, skipped, hand: (hands_used, hands_skipped) });
+    }
+    // Every sample time of either series; the body's coordinates linear between its samples,
+    // the wrist's between theirs.
+    let body_motion = TargetMotion::Sampled { times: body_times, poses: body_poses, skipped, hand: (0, 0) };
+    let wrist_times: Vec<f64> = wrist.iter().map(|(t, _)| *t).collect();
+    let wrist_motion = TargetMotion::Sampled { times: wrist_times.clone(), poses: wrist.into_iter().map(|(_, q)| q).collect(), skipped: 0, hand: (0, 0) };
+    let poses = wrist_times
+        .iter()
+        .map(|&t| {
+            let mut q = body_motion.at(t);
+            let w = wrist_motion.at(t);
+            for &j in &hand_only {
+                q[j] = w[j];
+            }
+            q
+        })
+        .collect();
+    Ok(TargetMotion::Sampled { times: wrist_times, poses, skipped, hand: (hands_used, hands_skipped) })
 }
 
 fn scripted(loaded: &LoadedScenario, keyframes: &[Keyframe], free_names: &[String], defaults: &[f64]) -> Result<TargetMotion, LabError> {

@@ -81,7 +81,10 @@ pub fn run(loaded: &LoadedScenario, model: &Model, out: &Path, mut options: RunO
             warnings.push(format!("the motion has no column for {}: held at the model's defaults", missing.join(", ")));
         }
     }
-    if let TargetMotion::Sampled { skipped, .. } = &motion {
+    if let TargetMotion::Sampled { skipped, hand, .. } = &motion {
+        if hand.1 > 0 {
+            warnings.push(format!("{} of {} hand frames could not be used (no right hand, too few points, or no body frame to hold) and were left out", hand.1, hand.0 + hand.1));
+        }
         if *skipped > 0 {
             warnings.push(format!("{skipped} tracked frames could not be fitted by IK (too few joints) and were left out"));
         }

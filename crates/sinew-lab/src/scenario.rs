@@ -99,6 +99,47 @@ fn default_dt() -> f64 {
     0.001
 }
 
+/// Where a Leap Motion device sits in the Kinect's depth-camera frame: `p_camera = R·p_leap +
+/// t` (m, after the Leap's millimetres are turned into metres). Measured once per set-up
+/// (e.g. from points both devices see); the IK's hand weighting assumes its error is small
+/// against the Leap's few millimetres.
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub struct LeapPlacement {
+    /// `t` (m).
+    pub translation: [f64; 3],
+    /// `R` as a unit quaternion `[w, x, y, z]` (normalised when read; must not be zero).
+    pub rotation: [f64; 4],
+}
+
+impl LeapPlacement {
+    /// The reader's options: the transform, or why it is not one (a zero or non-finite
+    /// quaternion, a non-finite translation).
+    pub fn options(&self) -> Result<sinew_input::LeapOptions, String> {
+        let [w, x, y, z] = self.rotation;
+        let q = nalgebra::Quaternion::new(w, x, y, z);
+        if !(self.translation.iter().chain(&self.rotation).all(|v| v.is_finite()) && q.norm() > 1e-9) {
+            return Err(format!("not a rigid transform: translation {:?}, rotation {:?}", self.translation, self.rotation));
+        }
+        let transform = nalgebra::Isometry3::from_parts(nalgebra::Translation3::from(nalgebra::Vector3::from(self.translation)), nalgebra::UnitQuaternion::from_quaternion(q));
+        Ok(sinew_input::LeapOptions { transform })
+    }
+}
+
+/// A Leap Motion recording beside a Kinect one ([`Motion::Kinect`]).
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct HandRecording {
+    /// The JSON-lines file (`sinew_input::leap`'s format).
+    pub file: String,
+    /// The device's pose in the depth camera's frame.
+    pub leap_to_camera: LeapPlacement,
+    /// `t_kinect = t_leap + offset` (s, device times of the two files); `None`: the two
+    /// recordings' first frames are taken as simultaneous (both started together).
+    #[serde(default)]
+    pub offset: Option<f64>,
+}
+
 /// Gains of the article's length PID (per metre of length error).
 #[derive(Clone, Copy, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -177,6 +218,11 @@ pub enum Motion {
         /// The body to follow (`None`: the first one seen).
         #[serde(default)]
         body_id: Option<i64>,
+        /// A Leap Motion recording of the same session: its right hand joins the IK
+        /// (`sinew_ik::ArmTracker`: each Leap frame refits the wrist, each Kinect frame is
+        /// solved with the newest hand within 50 ms).
+        #[serde(default)]
+        hand: Option<HandRecording>,
     },
     /// An OpenSim `.mot` file (path relative to the scenario file), columns matched by name.
     Mot {
@@ -532,6 +578,17 @@ fn validate(loaded: &LoadedScenario) -> Result<(), ScenarioError> {
         Motion::Mot { file, .. } | Motion::Kinect { file, .. } => {
             if !loaded.resolve(file).exists() {
                 return Err(loaded.invalid("motion.file", format!("`{file}` does not exist")));
+            }
+            if let Motion::Kinect { hand: Some(hand), .. } = &s.motion {
+                if !loaded.resolve(&hand.file).exists() {
+                    return Err(loaded.invalid("motion.hand.file", format!("`{}` does not exist", hand.file)));
+                }
+                if let Err(e) = hand.leap_to_camera.options() {
+                    return Err(loaded.invalid("motion.hand.leap_to_camera", e));
+                }
+                if hand.offset.is_some_and(|o| !o.is_finite()) {
+                    return Err(loaded.invalid("motion.hand.offset", "must be a finite number"));
+                }
             }
         }
     }

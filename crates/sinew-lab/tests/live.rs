@@ -24,6 +24,8 @@ fn a_ten_second_kinect_stream_is_served_in_real_time() {
         duration: Some(10.5),
         controller: Gains { kp: 50.0, ki: 0.01, kd: 100.0 / 30.0 },
         body_id: None,
+        leap_to_camera: None,
+        hand_max_age: 0.05,
     };
     let out = std::env::temp_dir().join(format!("sinew-live-{}", std::process::id()));
     let (server_model, server_out) = (model.clone(), out.clone());

@@ -50,7 +50,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let (duration, frames, motion) = if kinect {
         let recording = sinew_input::KinectRecording::read(&args.motion, None)?;
         let (first, last) = (recording.frames.first().map_or(0.0, |f| f.time), recording.frames.last().map_or(0.0, |f| f.time));
-        (last - first, recording.frames.len(), Motion::Kinect { file: motion_file.display().to_string(), body_id: None })
+        (last - first, recording.frames.len(), Motion::Kinect { file: motion_file.display().to_string(), body_id: None, hand: None })
     } else {
         let storage = Storage::read(&args.motion).with_context(|| format!("reading {}", args.motion.display()))?;
         let duration = storage.times.last().copied().unwrap_or(0.0);
