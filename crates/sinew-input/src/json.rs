@@ -149,8 +149,11 @@ pub(crate) fn numbers(value: &Value, want: usize, place: &str) -> Result<Option<
     Ok(Some(out))
 }
 
-/// `[x, y, z]` as a point (see [`numbers`]).
+/// `[x, y, z]` as a point (see [`numbers`]); `null` (a point the tracker lost) is `None`.
 pub(crate) fn point(value: &Value, place: &str) -> Result<Option<Vector3<f64>>, FieldError> {
+    if value.is_null() {
+        return Ok(None);
+    }
     Ok(numbers(value, 3, place)?.map(|v| Vector3::new(v[0], v[1], v[2])))
 }
 

@@ -33,7 +33,7 @@
 //!   (required, exactly 25 points in the order above).
 //! - Points are `[x, y, z]` in millimetres in the Leap frame: right-handed, origin at the top
 //!   centre of the device, +y up, +z toward the user, +x along the device's long side. A point
-//!   with `null` or a non-finite number is `None` (left out, never zeroed).
+//!   that is `null`, or has a `null` or non-finite number, is `None` (left out, never zeroed).
 //!
 //! Positions come out in metres, then moved by [`LeapOptions::transform`]:
 //! `p_out = R·(p_mm / 1000) + t`. The default is the identity (the Leap frame itself); to use

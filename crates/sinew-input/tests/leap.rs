@@ -54,6 +54,10 @@ fn unseen_points_are_left_out() {
     let text = line(0, &[hand("right").replacen("[30, 203, -3]", "[30, null, -3]", 1)]);
     let h = &LeapRecording::parse(&text, "leap.jsonl", &LeapOptions::default()).unwrap().frames[0].hands[0];
     assert!(h.joints[3].is_none() && h.joints[4].is_some());
+    // A whole point `null` (what a sender writes for a lost joint) is left out too.
+    let text = line(0, &[hand("right").replacen("[30, 203, -3]", "null", 1)]);
+    let h = &LeapRecording::parse(&text, "leap.jsonl", &LeapOptions::default()).unwrap().frames[0].hands[0];
+    assert!(h.joints[3].is_none() && h.joints[4].is_some());
 }
 
 #[test]

@@ -1,0 +1,205 @@
+//! Live mode with a Leap hand: a 30 Hz Kinect stream that has lost the hand (HAND, HANDTIP and
+//! THUMB null, so its joints do not see the wrist) and a 100 Hz Leap stream of the right hand,
+//! both synthesised from MoBL-ARMS's own kinematics (no noise) and sent over loopback for 5 s.
+//! The Leap frames must be used (counted) and the wrist must follow them; bad Leap input (a
+//! NaN, no hand, a left hand, a hand without usable points, frames before any body frame,
+//! garbage) is counted, never a panic.
+
+mod common;
+
+use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
+use serde_json::{json, Value};
+use sinew_ik::{LeapHandMarkers, LeapPoint};
+use sinew_lab::live::{serve, ServeConfig};
+use sinew_lab::scenario::{Gains, LeapPlacement};
+use sinew_model::{embedded, Model, Skeleton};
+use std::net::UdpSocket;
+use std::sync::atomic::AtomicBool;
+use std::time::{Duration, Instant};
+
+/// The arm's true pose at `t`: the shoulder and elbow moving slowly, the forearm's rotation and
+/// the wrist swinging (periods 6-8 s: slow against the PID's lag of tens of milliseconds).
+fn truth(t: f64) -> [f64; 7] {
+    let d = |x: f64| x.to_radians();
+    [d(90.0), d(35.0 + 5.0 * (0.5 * t).sin()), 0.0, d(80.0 + 10.0 * (0.6 * t).sin()), d(40.0 * (0.8 * t).sin()), d(8.0 + 8.0 * (1.0 * t).sin()), d(30.0 * (0.9 * t).sin())]
+}
+
+/// The Leap's pose in the depth camera's frame: 1.6 m from the camera, turned 90° about x.
+fn leap_to_camera() -> Isometry3<f64> {
+    Isometry3::from_parts(Translation3::new(0.1, 0.2, 1.6), UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::FRAC_PI_2))
+}
+
+/// One Leap datagram of the right hand at `pose`: the mapped points where `LeapHandMarkers`
+/// puts them (mm, Leap frame), the other joints null.
+fn leap_datagram(model: &Model, pose: &[f64], time: f64, frame_id: i64) -> Value {
+    let skeleton = Skeleton::new(model).unwrap();
+    let markers = LeapHandMarkers::mobl_arms(model).unwrap();
+    let poses = skeleton.body_poses(&skeleton.complete(pose));
+    let to_leap = leap_to_camera().inverse() * common::camera_from_thorax();
+    let mm = |body: usize, location: &Vector3<f64>| {
+        let p = to_leap * (poses[body] * Point3::from(*location)) * 1000.0;
+        json!([p.x, p.y, p.z])
+    };
+    let mut joints = vec![Value::Null; 25];
+    let mut wrist = Value::Null;
+    for m in &markers.points {
+        match m.point {
+            LeapPoint::Wrist => wrist = mm(m.body, &m.location),
+            LeapPoint::Joint(j) => joints[j] = mm(m.body, &m.location),
+            LeapPoint::Palm => {}
+        }
+    }
+    json!({"type": "leap", "timestamp_usec": (time * 1e6).round() as i64, "frame_id": frame_id,
+        "hands": [{"id": 1, "side": "right", "confidence": 0.95, "wrist": wrist, "joints": joints}]})
+}
+
+#[test]
+fn leap_frames_drive_the_wrist_live() {
+    let model = embedded::default_model();
+    let names: Vec<String> = {
+        let skeleton = Skeleton::new(&model).unwrap();
+        skeleton.free_coordinates().iter().map(|&i| model.coordinates[i].name.clone()).collect()
+    };
+    let outputs = UdpSocket::bind("127.0.0.1:0").unwrap();
+    outputs.set_read_timeout(Some(Duration::from_millis(5))).unwrap();
+    let listen = UdpSocket::bind("127.0.0.1:0").unwrap().local_addr().unwrap();
+    let placement = leap_to_camera();
+    let q = placement.rotation.quaternion();
+    let config = ServeConfig {
+        listen: listen.to_string(),
+        send_to: outputs.local_addr().unwrap().to_string(),
+        send_rate: 50.0,
+        duration: Some(5.5),
+        controller: Gains { kp: 50.0, ki: 0.01, kd: 100.0 / 30.0 },
+        body_id: None,
+        leap_to_camera: Some(LeapPlacement { translation: placement.translation.vector.into(), rotation: [q.w, q.i, q.j, q.k] }),
+        hand_max_age: 0.05,
+    };
+    let out = std::env::temp_dir().join(format!("sinew-live-leap-{}", std::process::id()));
+    let (server_model, server_out) = (model.clone(), out.clone());
+    let server = std::thread::spawn(move || serve(&server_model, &config, &server_out, &AtomicBool::new(false)));
+    std::thread::sleep(Duration::from_millis(300));
+    let sender = UdpSocket::bind("127.0.0.1:0").unwrap();
+    sender.connect(listen).unwrap();
+
+    let (mut kinect_sent, mut leap_good, mut leap_unusable, mut rejected) = (0u64, 0u64, 0u64, 0u64);
+    let (mut kinect_id, mut leap_id) = (0i64, 0i64);
+    let start = Instant::now();
+    let mut received: Vec<Value> = Vec::new();
+    for i in 0..500i64 {
+        let t = i as f64 * 0.01;
+        let pose = truth(t);
+        let mut leap = leap_datagram(&model, &pose, t, leap_id);
+        leap_id += 1;
+        match i {
+            // Before any body frame (the first is sent at i = 3, after the Leap's): the hand
+            // cannot place the arm (it is kept for the first body frame).
+            0..=3 => leap_unusable += 1,
+            100 => {
+                leap["hands"] = json!([]); // the hand left the view
+                leap_unusable += 1;
+            }
+            150 => {
+                leap["hands"][0]["side"] = "left".into(); // only the other hand
+                leap_unusable += 1;
+            }
+            200 => {
+                leap["hands"][0]["joints"] = json!(vec![Value::Null; 25]);
+                leap["hands"][0]["wrist"] = Value::Null; // nothing usable
+                leap_unusable += 1;
+            }
+            _ => leap_good += 1,
+        }
+        let mut text = leap.to_string();
+        if i == 250 {
+            // A NaN is not JSON: the whole datagram is rejected (and its frame id missed).
+            text = text.replacen("\"confidence\":0.95", "\"confidence\":NaN", 1);
+            assert!(text.contains("NaN"));
+            leap_good -= 1;
+            rejected += 1;
+        }
+        sender.send(text.as_bytes()).unwrap();
+        if i == 300 {
+            sender.send(b"\x00\x01 leap?").unwrap();
+            rejected += 1;
+        }
+        if i % 3 == 0 && i >= 3 {
+            let mut frame = common::kinect_frame(&model, &pose, t, kinect_id);
+            kinect_id += 1;
+            for j in 15..=17 {
+                frame["bodies"][0]["joint_positions"][j] = Value::Null; // HAND, HANDTIP, THUMB lost
+            }
+            frame["type"] = "kinect".into();
+            sender.send(frame.to_string().as_bytes()).unwrap();
+            kinect_sent += 1;
+        }
+        let next = start + Duration::from_secs_f64((i + 1) as f64 * 0.01);
+        while Instant::now() < next {
+            let mut buffer = [0u8; 65536];
+            if let Ok(n) = outputs.recv(&mut buffer) {
+                received.push(serde_json::from_slice(&buffer[..n]).expect("outputs are JSON"));
+            }
+        }
+    }
+    let report = server.join().unwrap().expect("serves");
+    println!(
+        "ticks {} ({} late), body frames used {} (+{} superseded, {} with a hand), hand frames used {} (+{} superseded, {} unusable); received {}, rejected {}, dropped {}; warnings {:?}",
+        report.ticks,
+        report.late_ticks,
+        report.frames_used,
+        report.superseded,
+        report.body_frames_with_hand,
+        report.hand_frames_used,
+        report.hand_superseded,
+        report.hand_frames_unusable,
+        report.received,
+        report.rejected,
+        report.dropped,
+        report.warnings
+    );
+    assert!(report.error.is_none(), "{:?}", report.error);
+    // Every datagram is accounted for.
+    assert_eq!(report.rejected, rejected);
+    assert_eq!(report.received, kinect_sent + leap_good + leap_unusable);
+    assert_eq!(report.dropped, 1, "the rejected Leap frame's id");
+    assert_eq!(report.hand_frames_unusable, leap_unusable, "{:?}", report.warnings);
+    assert_eq!(report.unusable, leap_unusable, "{:?}", report.warnings);
+    // Leap frames 10 ms apart share a tick only when the sender (which rebuilds the skeleton
+    // for every datagram) or the server falls behind and catches up in a burst: counted as
+    // superseded (a quarter of them on this 2-core machine under another build's load).
+    assert_eq!(report.hand_frames_used + report.hand_superseded, leap_good);
+    assert_eq!(report.frames_used + report.superseded, kinect_sent);
+    // Nearly every body frame finds a hand within 50 ms (not the ones right after the hand
+    // was lost or unusable).
+    assert!(report.body_frames_with_hand + 5 >= kinect_sent, "{} of {kinect_sent}", report.body_frames_with_hand);
+    for reason in ["no body frame", "no right hand", "only 0 hand points"] {
+        assert!(report.warnings.iter().any(|w| w.contains(reason)), "{reason}: {:?}", report.warnings);
+    }
+    // The wrist follows the Leap: the simulated coordinates in the outputs against the truth at
+    // the Leap frame each was computed from, over the last 4 s. The Kinect alone sees nothing
+    // of the wrist here (it would stay near its start; the truth's RMS is 21-28°). Tolerance 5°:
+    // the PID follows the 10 ms-spaced targets with a lag of a few tens of ms, at most 2-3° at
+    // these speeds, plus its steady error.
+    let column = |name: &str| names.iter().position(|n| n == name).unwrap();
+    let mut squared = [0.0; 3];
+    let mut count = 0;
+    for message in &received {
+        let Some(id) = message["hand_frame_id"].as_i64() else { continue };
+        let t = id as f64 * 0.01;
+        if t < 1.0 {
+            continue;
+        }
+        let true_pose = truth(t);
+        for (k, name) in ["pro_sup", "deviation", "flexion"].iter().enumerate() {
+            let simulated = message["coordinates"][*name].as_f64().unwrap();
+            squared[k] += (simulated - true_pose[column(name)]).to_degrees().powi(2);
+        }
+        count += 1;
+    }
+    assert!(count > 150, "only {count} outputs with a hand frame");
+    for (k, name) in ["pro_sup", "deviation", "flexion"].iter().enumerate() {
+        let rms = (squared[k] / count as f64).sqrt();
+        println!("{name}: simulated vs Leap truth RMS {rms:.2} deg over {count} outputs");
+        assert!(rms < 5.0, "{name}: {rms} deg");
+    }
+}
