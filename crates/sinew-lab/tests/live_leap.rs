@@ -7,12 +7,10 @@
 
 mod common;
 
-use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 use serde_json::{json, Value};
-use sinew_ik::{LeapHandMarkers, LeapPoint};
 use sinew_lab::live::{serve, ServeConfig};
 use sinew_lab::scenario::{Gains, LeapPlacement};
-use sinew_model::{embedded, Model, Skeleton};
+use sinew_model::{embedded, Skeleton};
 use std::net::UdpSocket;
 use std::sync::atomic::AtomicBool;
 use std::time::{Duration, Instant};
@@ -24,34 +22,7 @@ fn truth(t: f64) -> [f64; 7] {
     [d(90.0), d(35.0 + 5.0 * (0.5 * t).sin()), 0.0, d(80.0 + 10.0 * (0.6 * t).sin()), d(40.0 * (0.8 * t).sin()), d(8.0 + 8.0 * (1.0 * t).sin()), d(30.0 * (0.9 * t).sin())]
 }
 
-/// The Leap's pose in the depth camera's frame: 1.6 m from the camera, turned 90° about x.
-fn leap_to_camera() -> Isometry3<f64> {
-    Isometry3::from_parts(Translation3::new(0.1, 0.2, 1.6), UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::FRAC_PI_2))
-}
-
-/// One Leap datagram of the right hand at `pose`: the mapped points where `LeapHandMarkers`
-/// puts them (mm, Leap frame), the other joints null.
-fn leap_datagram(model: &Model, pose: &[f64], time: f64, frame_id: i64) -> Value {
-    let skeleton = Skeleton::new(model).unwrap();
-    let markers = LeapHandMarkers::mobl_arms(model).unwrap();
-    let poses = skeleton.body_poses(&skeleton.complete(pose));
-    let to_leap = leap_to_camera().inverse() * common::camera_from_thorax();
-    let mm = |body: usize, location: &Vector3<f64>| {
-        let p = to_leap * (poses[body] * Point3::from(*location)) * 1000.0;
-        json!([p.x, p.y, p.z])
-    };
-    let mut joints = vec![Value::Null; 25];
-    let mut wrist = Value::Null;
-    for m in &markers.points {
-        match m.point {
-            LeapPoint::Wrist => wrist = mm(m.body, &m.location),
-            LeapPoint::Joint(j) => joints[j] = mm(m.body, &m.location),
-            LeapPoint::Palm => {}
-        }
-    }
-    json!({"type": "leap", "timestamp_usec": (time * 1e6).round() as i64, "frame_id": frame_id,
-        "hands": [{"id": 1, "side": "right", "confidence": 0.95, "wrist": wrist, "joints": joints}]})
-}
+use common::{leap_frame, leap_to_camera};
 
 #[test]
 fn leap_frames_drive_the_wrist_live() {
@@ -89,7 +60,8 @@ fn leap_frames_drive_the_wrist_live() {
     for i in 0..500i64 {
         let t = i as f64 * 0.01;
         let pose = truth(t);
-        let mut leap = leap_datagram(&model, &pose, t, leap_id);
+        let mut leap = leap_frame(&model, &pose, t, leap_id);
+        leap["type"] = "leap".into();
         leap_id += 1;
         match i {
             // Before any body frame (the first is sent at i = 3, after the Leap's): the hand

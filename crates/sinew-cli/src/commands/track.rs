@@ -3,7 +3,7 @@
 use anyhow::Context;
 use serde_json::json;
 use sinew_input::storage::Storage;
-use sinew_lab::scenario::{Gains, LoadedScenario, Motion, Person, Scenario, Sensors};
+use sinew_lab::scenario::{Gains, HandRecording, LeapPlacement, LoadedScenario, Motion, Person, Scenario, Sensors};
 use sinew_lab::RunOptions;
 use std::path::PathBuf;
 
@@ -18,6 +18,19 @@ pub struct Args {
     /// frame).
     #[arg(long)]
     motion: PathBuf,
+    /// A Leap Motion recording (JSON lines) of the same session beside a Kinect `--motion`: its
+    /// right hand joins the IK (each Leap frame refits the wrist, each Kinect frame is solved
+    /// with the newest hand within 50 ms). Needs `--leap-to-camera`.
+    #[arg(long, requires = "leap_to_camera")]
+    hand: Option<PathBuf>,
+    /// The Leap's pose in the Kinect's depth-camera frame, `tx,ty,tz,qw,qx,qy,qz` (m; unit
+    /// quaternion): `p_camera = R·p_leap + t`.
+    #[arg(long, value_parser = parse_placement)]
+    leap_to_camera: Option<LeapPlacement>,
+    /// `t_kinect = t_leap + offset` (s, the two files' device times); default: their first
+    /// frames taken as simultaneous.
+    #[arg(long, allow_hyphen_values = true)]
+    hand_offset: Option<f64>,
     /// Map a column of the file onto a model coordinate: `--rename from=to` (repeatable).
     #[arg(long, value_parser = parse_rename)]
     rename: Vec<(String, String)>,
@@ -34,6 +47,17 @@ fn parse_rename(text: &str) -> Result<(String, String), String> {
     Ok((from.trim().to_string(), to.trim().to_string()))
 }
 
+fn parse_placement(text: &str) -> Result<LeapPlacement, String> {
+    let values: Vec<f64> = text.split(',').map(|v| v.trim().parse::<f64>().map_err(|_| format!("`{v}` is not a number"))).collect::<Result<_, _>>()?;
+    match values[..] {
+        [tx, ty, tz, qw, qx, qy, qz] => {
+            let placement = LeapPlacement { translation: [tx, ty, tz], rotation: [qw, qx, qy, qz] };
+            placement.options().map(|_| placement)
+        }
+        _ => Err(format!("`{text}`: expected tx,ty,tz,qw,qx,qy,qz")),
+    }
+}
+
 fn parse_gains(text: &str) -> Result<Gains, String> {
     let values: Vec<f64> = text.split(',').map(|v| v.trim().parse::<f64>().map_err(|_| format!("`{v}` is not a number"))).collect::<Result<_, _>>()?;
     match values[..] {
@@ -47,10 +71,18 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let model = super::load_model(&args.model)?;
     let motion_file = std::fs::canonicalize(&args.motion).with_context(|| format!("{}", args.motion.display()))?;
     let kinect = args.motion.extension().is_some_and(|e| e.eq_ignore_ascii_case("json"));
+    anyhow::ensure!(kinect || args.hand.is_none(), "--hand goes with a Kinect recording (.json) as --motion");
     let (duration, frames, motion) = if kinect {
         let recording = sinew_input::KinectRecording::read(&args.motion, None)?;
         let (first, last) = (recording.frames.first().map_or(0.0, |f| f.time), recording.frames.last().map_or(0.0, |f| f.time));
-        (last - first, recording.frames.len(), Motion::Kinect { file: motion_file.display().to_string(), body_id: None, hand: None })
+        let hand = match (&args.hand, args.leap_to_camera) {
+            (Some(file), Some(leap_to_camera)) => {
+                let file = std::fs::canonicalize(file).with_context(|| format!("{}", file.display()))?;
+                Some(HandRecording { file: file.display().to_string(), leap_to_camera, offset: args.hand_offset })
+            }
+            _ => None,
+        };
+        (last - first, recording.frames.len(), Motion::Kinect { file: motion_file.display().to_string(), body_id: None, hand })
     } else {
         let storage = Storage::read(&args.motion).with_context(|| format!("reading {}", args.motion.display()))?;
         let duration = storage.times.last().copied().unwrap_or(0.0);

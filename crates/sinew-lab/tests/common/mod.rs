@@ -1,8 +1,10 @@
-//! Shared by the tests: Azure Kinect frames synthesised from MoBL-ARMS's own kinematics.
+//! Shared by the tests: Azure Kinect frames and Leap Motion hands synthesised from MoBL-ARMS's
+//! own kinematics.
+#![allow(dead_code)] // each test uses part of it
 
-use nalgebra::{Isometry3, Matrix3, Point3, Rotation3, Translation3, UnitQuaternion};
+use nalgebra::{Isometry3, Matrix3, Point3, Rotation3, Translation3, UnitQuaternion, Vector3};
 use serde_json::{json, Value};
-use sinew_ik::KinectArmMarkers;
+use sinew_ik::{KinectArmMarkers, LeapHandMarkers, LeapPoint};
 use sinew_model::{Model, Skeleton};
 
 /// The person 2 m in front of the camera, facing it: thorax x (forward) to camera −z, y (up) to
@@ -28,4 +30,34 @@ pub fn kinect_frame(model: &Model, pose: &[f64], time: f64, frame_id: i64) -> Va
     }
     json!({"timestamp_usec": (time * 1e6).round() as i64, "frame_id": frame_id, "num_bodies": 1,
         "bodies": [{"body_id": 1, "joint_positions": joints, "joint_orientations": vec![Value::Null; 32]}]})
+}
+
+/// The Leap's pose in the depth camera's frame: 1.6 m from the camera, turned 90° about x.
+pub fn leap_to_camera() -> Isometry3<f64> {
+    Isometry3::from_parts(Translation3::new(0.1, 0.2, 1.6), UnitQuaternion::from_axis_angle(&Vector3::x_axis(), std::f64::consts::FRAC_PI_2))
+}
+
+/// One Leap frame (a line of the JSON-lines format) of the right hand at free coordinates
+/// `pose`: the mapped points where `LeapHandMarkers` puts them (mm, Leap frame, the device at
+/// [`leap_to_camera`]), the other joints null.
+pub fn leap_frame(model: &Model, pose: &[f64], time: f64, frame_id: i64) -> Value {
+    let skeleton = Skeleton::new(model).unwrap();
+    let markers = LeapHandMarkers::mobl_arms(model).unwrap();
+    let poses = skeleton.body_poses(&skeleton.complete(pose));
+    let to_leap = leap_to_camera().inverse() * camera_from_thorax();
+    let mm = |body: usize, location: &Vector3<f64>| {
+        let p = to_leap * (poses[body] * Point3::from(*location)) * 1000.0;
+        json!([p.x, p.y, p.z])
+    };
+    let mut joints = vec![Value::Null; 25];
+    let mut wrist = Value::Null;
+    for m in &markers.points {
+        match m.point {
+            LeapPoint::Wrist => wrist = mm(m.body, &m.location),
+            LeapPoint::Joint(j) => joints[j] = mm(m.body, &m.location),
+            LeapPoint::Palm => {}
+        }
+    }
+    json!({"timestamp_usec": (time * 1e6).round() as i64, "frame_id": frame_id,
+        "hands": [{"id": 1, "side": "right", "confidence": 0.95, "wrist": wrist, "joints": joints}]})
 }
