@@ -164,7 +164,7 @@ impl IkSolver {
             }?;
             let confident = landmark.confidence.is_none_or(|c| c >= self.min_hand_confidence);
             (confident && landmark.position.iter().all(|x| x.is_finite()))
-                .then(|| PointTarget { body: Some(m.body), location: m.location, proximal: false, measured: landmark.position, weight: self.hand_weight })
+                .then_some(PointTarget { body: Some(m.body), location: m.location, proximal: false, measured: landmark.position, weight: self.hand_weight })
         };
         Ok(markers.points.iter().filter_map(usable).collect())
     }

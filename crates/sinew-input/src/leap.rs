@@ -15,6 +15,10 @@
 //! Names in [`LEAP_JOINTS`]. The palm position and the wrist (`arm.next_joint`) are carried
 //! beside the 25 points, not among them.
 //!
+//! The IK (`sinew_ik::LeapHandMarkers`) fits the right hand's wrist and the index..pinky
+//! metacarpal bases and knuckles (points 5, 6, 10, 11, 15, 16, 20, 21) on MoBL-ARMS's rigid
+//! hand; the finger points beyond the knuckles, the thumb and the palm are read but not fitted.
+//!
 //! # File format
 //!
 //! UTF-8, one JSON object per line (blank lines skipped), in increasing time:

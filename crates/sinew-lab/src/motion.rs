@@ -122,7 +122,8 @@ fn kinect(loaded: &LoadedScenario, model: &Model, file: &str, body_id: Option<i6
     let hand_only = solver.hand_markers().map(|m| m.hand_only.clone()).unwrap_or_default();
     let mut tracker = sinew_ik::ArmTracker::new(solver);
     // Body samples (all coordinates) and wrist samples (body and hand frames alike).
-    let (mut body, mut wrist): (Vec<(f64, Vec<f64>)>, Vec<(f64, Vec<f64>)>) = (Vec::new(), Vec::new());
+    let mut body: Vec<(f64, Vec<f64>)> = Vec::new();
+    let mut wrist: Vec<(f64, Vec<f64>)> = Vec::new();
     let (mut skipped, mut hands_used, mut hands_skipped) = (0, 0, 0);
     let mut leap = hand_frames.iter().peekable();
     let push = |series: &mut Vec<(f64, Vec<f64>)>, t: f64, q: Vec<f64>| {

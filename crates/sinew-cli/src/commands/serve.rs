@@ -14,7 +14,8 @@ pub struct Args {
     #[arg(long, default_value = "mobl_arms")]
     model: String,
     /// Configuration (RON): `(listen: "127.0.0.1:9870", send_to: "127.0.0.1:9871", send_rate: 100.0,
-    /// duration: None, controller: (kp: 50.0, ki: 0.01, kd: 3.333), body_id: None)`.
+    /// duration: None, controller: (kp: 50.0, ki: 0.01, kd: 3.333), body_id: None, leap_to_camera:
+    /// None, hand_max_age: 0.05)`.
     #[arg(long)]
     config: PathBuf,
     /// Folder for the recordings.
@@ -39,8 +40,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     }
     let ms = |q: f64| report.latency_quantile(q).map_or("—".to_string(), |v| format!("{:.3}", v * 1e3));
     println!(
-        "{} ticks ({} late), {} input frames used, {} superseded by a newer one within a tick; datagrams received {}, rejected {}, out of order {}, frames dropped {}, inputs unusable {}; {} outputs sent, {} refused (no listener); latency median {} ms, 99th percentile {} ms",
-        report.ticks, report.late_ticks, report.frames_used, report.superseded, report.received, report.rejected, report.out_of_order, report.dropped, report.unusable, report.sent, report.undelivered, ms(0.5), ms(0.99)
+        "{} ticks ({} late), {} input frames used, {} superseded by a newer one within a tick; Leap hands used {} (+{} superseded, {} unusable), body frames with a hand {}; datagrams received {}, rejected {}, out of order {}, frames dropped {}, inputs unusable {}; {} outputs sent, {} refused (no listener); latency median {} ms, 99th percentile {} ms",
+        report.ticks, report.late_ticks, report.frames_used, report.superseded, report.hand_frames_used, report.hand_superseded, report.hand_frames_unusable, report.body_frames_with_hand, report.received, report.rejected, report.out_of_order, report.dropped, report.unusable, report.sent, report.undelivered, ms(0.5), ms(0.99)
     );
     match report.error {
         Some(error) => anyhow::bail!("stopped: {error} (recordings in {})", args.out.display()),
