@@ -15,6 +15,10 @@
 //! Names in [`LEAP_JOINTS`]. The palm position and the wrist (`arm.next_joint`) are carried
 //! beside the 25 points, not among them.
 //!
+//! The IK (`sinew_ik::LeapHandMarkers`) fits the right hand's wrist and the index..pinky
+//! metacarpal bases and knuckles (points 5, 6, 10, 11, 15, 16, 20, 21) on MoBL-ARMS's rigid
+//! hand; the finger points beyond the knuckles, the thumb and the palm are read but not fitted.
+//!
 //! # File format
 //!
 //! UTF-8, one JSON object per line (blank lines skipped), in increasing time:
@@ -33,7 +37,7 @@
 //!   (required, exactly 25 points in the order above).
 //! - Points are `[x, y, z]` in millimetres in the Leap frame: right-handed, origin at the top
 //!   centre of the device, +y up, +z toward the user, +x along the device's long side. A point
-//!   with `null` or a non-finite number is `None` (left out, never zeroed).
+//!   that is `null`, or has a `null` or non-finite number, is `None` (left out, never zeroed).
 //!
 //! Positions come out in metres, then moved by [`LeapOptions::transform`]:
 //! `p_out = R·(p_mm / 1000) + t`. The default is the identity (the Leap frame itself); to use
