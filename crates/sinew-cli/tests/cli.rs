@@ -1,5 +1,9 @@
 //! The `sinew` command line, run as a user runs it.
 
+// Kinect and Leap frames synthesised from the model, shared with sinew-lab's tests.
+#[path = "../../sinew-lab/tests/common/mod.rs"]
+mod common;
+
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
@@ -140,4 +144,78 @@ fn track_follows_an_opensim_motion_of_another_model_within_five_degrees() {
     let bad = sinew(&["track", "--motion", motion.to_str().unwrap(), "--rename", "r_elbow_flex=no_such_coordinate", "--out", out.to_str().unwrap()]);
     assert!(!bad.status.success());
     assert!(String::from_utf8_lossy(&bad.stderr).contains("no_such_coordinate"), "{}", String::from_utf8_lossy(&bad.stderr));
+}
+
+/// The wrist's targets (pro_sup, deviation, flexion) of a `sinew track` run, against `truth`:
+/// RMS in degrees over 0.2-1.9 s, read from the run's `coordinates.csv`.
+fn wrist_target_rms(out: &Path, truth: impl Fn(f64) -> [f64; 7]) -> f64 {
+    let mut reader = csv::Reader::from_path(out.join("coordinates.csv")).expect("coordinates.csv");
+    let header = reader.headers().unwrap().clone();
+    let column = |name: &str| header.iter().position(|h| h == name).unwrap_or_else(|| panic!("no column {name}"));
+    let columns = [column("time"), column("pro_sup_target"), column("deviation_target"), column("flexion_target")];
+    let (mut sum, mut count) = (0.0, 0);
+    for row in reader.records() {
+        let row = row.unwrap();
+        let value = |i: usize| row[columns[i]].parse::<f64>().unwrap();
+        let t = value(0);
+        if !(0.2..=1.9).contains(&t) {
+            continue;
+        }
+        let q = truth(t);
+        for (i, j) in [(1, 4), (2, 5), (3, 6)] {
+            sum += (value(i) - q[j].to_degrees()).powi(2);
+            count += 1;
+        }
+    }
+    (sum / count as f64).sqrt()
+}
+
+#[test]
+fn track_takes_a_leap_recording_beside_a_kinect_one() {
+    // A Kinect recording whose hand is lost (HAND, HANDTIP, THUMB null) while the wrist moves,
+    // and a Leap recording of the same motion on its own clock (5 s ahead), both synthesised
+    // from the model without noise. With `--hand` the wrist's targets follow the Leap (sinew-lab's
+    // tracks_kinect test measures a worst error of 1.86° from the elbow moving between Kinect
+    // frames: bound 2.5° RMS); without it the Kinect cannot see the wrist and its targets stay
+    // put (the wrist moves by up to 40°: bound, more than 3 times the error with the Leap).
+    let model = sinew_model::embedded::default_model();
+    let truth = |t: f64| {
+        let s = (t / 3.0).clamp(0.0, 1.0);
+        let elbow = 20.0 + 80.0 * s * s * (3.0 - 2.0 * s);
+        [90f64, 35.0, 0.0, elbow, 40.0 * (0.8 * t).sin(), 8.0 + 8.0 * t.sin(), 30.0 * (0.9 * t).sin()].map(f64::to_radians)
+    };
+    let frames: Vec<serde_json::Value> = (0..=60)
+        .map(|k| {
+            let t = k as f64 / 30.0;
+            let mut frame = common::kinect_frame(&model, &truth(t), t, k);
+            for j in 15..=17 {
+                frame["bodies"][0]["joint_positions"][j] = serde_json::Value::Null;
+            }
+            frame
+        })
+        .collect();
+    let hand: Vec<String> = (0..=200).map(|k| common::leap_frame(&model, &truth(k as f64 * 0.01), 5.0 + k as f64 * 0.01, k).to_string()).collect();
+    let dir = scratch("track-leap");
+    let (kinect, leap) = (dir.join("recording.json"), dir.join("hand.jsonl"));
+    std::fs::write(&kinect, serde_json::json!({"joint_names": sinew_input::KINECT_JOINTS, "frames": frames}).to_string()).unwrap();
+    std::fs::write(&leap, hand.join("\n")).unwrap();
+    let placement = common::leap_to_camera();
+    let (t, q) = (placement.translation.vector, placement.rotation.quaternion());
+    let leap_to_camera = format!("{},{},{},{},{},{},{}", t.x, t.y, t.z, q.w, q.i, q.j, q.k);
+
+    let (with, without) = (dir.join("with"), dir.join("without"));
+    let run = sinew(&["track", "--motion", kinect.to_str().unwrap(), "--hand", leap.to_str().unwrap(), "--leap-to-camera", &leap_to_camera, "--hand-offset", "-5", "--out", with.to_str().unwrap()]);
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let last: serde_json::Value = serde_json::from_str(String::from_utf8_lossy(&run.stdout).lines().last().expect("a last line")).expect("JSON");
+    assert_eq!(last["frames"], 61, "{last}");
+    let run = sinew(&["track", "--motion", kinect.to_str().unwrap(), "--out", without.to_str().unwrap()]);
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let (leap_rms, kinect_rms) = (wrist_target_rms(&with, truth), wrist_target_rms(&without, truth));
+    println!("wrist targets against the true wrist: {leap_rms:.2} deg RMS with the Leap, {kinect_rms:.2} deg without");
+    assert!(leap_rms < 2.5, "{leap_rms} deg with the Leap");
+    assert!(kinect_rms > 3.0 * leap_rms, "without the Leap {kinect_rms} deg, with {leap_rms} deg");
+    // --hand without the Leap's placement is refused by name.
+    let bad = sinew(&["track", "--motion", kinect.to_str().unwrap(), "--hand", leap.to_str().unwrap(), "--out", with.to_str().unwrap()]);
+    assert!(!bad.status.success());
+    assert!(String::from_utf8_lossy(&bad.stderr).contains("leap-to-camera"), "{}", String::from_utf8_lossy(&bad.stderr));
 }
