@@ -5,8 +5,8 @@
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
-use sinew_ik::{IkSolver, KinectArmMarkers, LeapHandMarkers, LeapPoint};
-use sinew_input::{Landmark, LeapHand, Side, SkeletonFrame};
+use sinew_ik::{IkSolver, KinectArmMarkers, LeapHandMarkers};
+use sinew_input::{Landmark, LeapHand, SkeletonFrame};
 use sinew_model::{embedded, Skeleton};
 use std::hint::black_box;
 
@@ -43,17 +43,7 @@ fn frame(c: &mut Criterion) {
         .iter()
         .map(|q| {
             skeleton.update(q, &mut state);
-            let mut hand = LeapHand { id: 1, side: Side::Right, palm: None, wrist: None, joints: [None; 25] };
-            for m in &hand_markers.points {
-                let p = (camera * (state.poses[m.body] * Point3::from(m.location))).coords + Vector3::new(0.001, 0.0015, -0.001);
-                let landmark = Some(Landmark { position: p, confidence: Some(0.9) });
-                match m.point {
-                    LeapPoint::Wrist => hand.wrist = landmark,
-                    LeapPoint::Palm => hand.palm = landmark,
-                    LeapPoint::Joint(j) => hand.joints[j] = landmark,
-                }
-            }
-            hand
+            hand_markers.hand_at(&state.poses, |p| Some(Landmark { position: (camera * p).coords + Vector3::new(0.001, 0.0015, -0.001), confidence: Some(0.9) }))
         })
         .collect();
     let positions_only: Vec<SkeletonFrame> = frames.iter().map(|f| SkeletonFrame { orientations: [None; 32], ..f.clone() }).collect();

@@ -1,7 +1,7 @@
 //! Where a Leap Motion hand's points sit on the model.
 
-use nalgebra::Vector3;
-use sinew_input::LEAP_JOINTS;
+use nalgebra::{Isometry3, Point3, Vector3};
+use sinew_input::{Landmark, LeapHand, Side, LEAP_JOINTS};
 use sinew_model::{Model, Skeleton};
 
 /// Which point of a Leap hand a marker follows.
@@ -80,6 +80,23 @@ fn leap_joint(name: &str) -> usize {
 }
 
 impl LeapHandMarkers {
+    /// The right hand a Leap would report with the bodies at `poses` (model frame, as
+    /// `Skeleton::body_poses` gives them), for synthetic frames (tests, benchmarks, a virtual
+    /// sensor): each fitted point's model-frame position goes through `place` (e.g. into the
+    /// camera frame, with noise; `None` leaves it out); the points no marker follows are `None`.
+    pub fn hand_at(&self, poses: &[Isometry3<f64>], mut place: impl FnMut(Point3<f64>) -> Option<Landmark>) -> LeapHand {
+        let mut hand = LeapHand { id: 1, side: Side::Right, palm: None, wrist: None, joints: [None; 25] };
+        for m in &self.points {
+            let landmark = place(poses[m.body] * Point3::from(m.location));
+            match m.point {
+                LeapPoint::Wrist => hand.wrist = landmark,
+                LeapPoint::Palm => hand.palm = landmark,
+                LeapPoint::Joint(j) => hand.joints[j] = landmark,
+            }
+        }
+        hand
+    }
+
     /// The mapping for MoBL-ARMS (bodies and coordinates looked up by name in `model`);
     /// `None` when the model lacks one of them.
     pub fn mobl_arms(model: &Model) -> Option<LeapHandMarkers> {

@@ -12,37 +12,13 @@
 //! between points and frames. The Leap's finger points beyond the knuckles and its thumb are
 //! filled with a random curl of the fingers, which the fit must ignore.
 
-use nalgebra::{Isometry3, Matrix3, Point3, Rotation3, Translation3, UnitQuaternion, Vector3};
+mod common;
+
+use common::{camera_from_thorax, Random};
+use nalgebra::{Isometry3, Point3, UnitQuaternion, Vector3};
 use sinew_ik::{IkError, IkSolver, KinectArmMarkers, LeapHandMarkers, LeapPoint};
 use sinew_input::{Landmark, LeapHand, Side, SkeletonFrame};
 use sinew_model::{embedded, KinematicState, Model, Skeleton};
-
-struct Random(u64);
-
-impl Random {
-    fn uniform(&mut self) -> f64 {
-        self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn normal(&mut self) -> f64 {
-        let (u, v) = (self.uniform().max(1e-300), self.uniform());
-        (-2.0 * u.ln()).sqrt() * (std::f64::consts::TAU * v).cos()
-    }
-    /// A 3-D Gaussian of `rms` 3-D RMS (`rms / √3` per axis).
-    fn vector(&mut self, rms: f64) -> Vector3<f64> {
-        Vector3::new(self.normal(), self.normal(), self.normal()) * (rms / 3f64.sqrt())
-    }
-}
-
-/// A person facing the camera 2 m away (thorax x to camera −z, y to −y, z to −x), tilted at
-/// random by up to `tilt` rad.
-fn camera_from_thorax(random: &mut Random, tilt: f64) -> Isometry3<f64> {
-    let facing = Matrix3::new(0.0, 0.0, -1.0, 0.0, -1.0, 0.0, -1.0, 0.0, 0.0);
-    let axis = Vector3::new(random.normal(), random.normal(), random.normal()).normalize();
-    let wobble = UnitQuaternion::from_axis_angle(&nalgebra::Unit::new_normalize(axis), tilt * random.uniform());
-    let rotation = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(facing)) * wobble;
-    Isometry3::from_parts(Translation3::new(0.05, -0.2, 2.0), rotation)
-}
 
 struct Scene {
     model: Model,
@@ -95,15 +71,13 @@ impl Scene {
             let p = camera * (state.poses[hand_body] * Point3::from(curl));
             hand.joints[j] = Some(Landmark { position: p.coords, confidence: Some(0.9) });
         }
-        for m in &self.hand.points {
-            let p = (camera * (state.poses[m.body] * Point3::from(m.location))).coords + random.vector(noise);
-            let landmark = Some(Landmark { position: p, confidence: Some(0.9) });
-            match m.point {
-                LeapPoint::Wrist => hand.wrist = landmark,
-                LeapPoint::Palm => hand.palm = landmark,
-                LeapPoint::Joint(j) => hand.joints[j] = landmark,
+        let fitted = self.hand.hand_at(&state.poses, |p| Some(Landmark { position: (camera * p).coords + random.vector(noise), confidence: Some(0.9) }));
+        for (joint, point) in hand.joints.iter_mut().zip(fitted.joints) {
+            if point.is_some() {
+                *joint = point;
             }
         }
+        hand.wrist = fitted.wrist;
         hand
     }
 }

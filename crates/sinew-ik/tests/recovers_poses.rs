@@ -17,34 +17,13 @@
 //! least 10° from 0 or 180° (the gimbal, where each alone turns the humerus about nearly the
 //! same axis: there the humerus's orientation is the measure, 2.8° RMS over all poses).
 
-use nalgebra::{Isometry3, Matrix3, Point3, Rotation3, Translation3, UnitQuaternion, Vector3};
+mod common;
+
+use common::{camera_from_thorax, Random};
+use nalgebra::{Point3, UnitQuaternion, Vector3};
 use sinew_ik::{IkSolver, KinectArmMarkers};
 use sinew_input::SkeletonFrame;
 use sinew_model::{embedded, Skeleton};
-
-struct Random(u64);
-
-impl Random {
-    fn uniform(&mut self) -> f64 {
-        self.0 = self.0.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-        (self.0 >> 11) as f64 / (1u64 << 53) as f64
-    }
-    /// Standard normal (Box-Muller).
-    fn normal(&mut self) -> f64 {
-        let (u, v) = (self.uniform().max(1e-300), self.uniform());
-        (-2.0 * u.ln()).sqrt() * (std::f64::consts::TAU * v).cos()
-    }
-}
-
-/// A person facing the camera: model x (forward) towards the camera (−z), y (up) to −y,
-/// z (right) to the camera's −x; tilted by up to `tilt` rad; 2 m away.
-fn camera_from_thorax(random: &mut Random, tilt: f64) -> Isometry3<f64> {
-    let facing = Matrix3::new(0.0, 0.0, -1.0, 0.0, -1.0, 0.0, -1.0, 0.0, 0.0);
-    let axis = Vector3::new(random.normal(), random.normal(), random.normal()).normalize();
-    let wobble = UnitQuaternion::from_axis_angle(&nalgebra::Unit::new_normalize(axis), tilt * random.uniform());
-    let rotation = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(facing)) * wobble;
-    Isometry3::from_parts(Translation3::new(0.05, -0.2, 2.0), rotation)
-}
 
 /// The synthetic frames' noise: on each joint position a Gaussian of `position` 3-D RMS (m;
 /// `position / √3` per axis), on each joint orientation a random rotation whose rotation vector

@@ -4,7 +4,8 @@
 
 use nalgebra::{Isometry3, Matrix3, Point3, Rotation3, Translation3, UnitQuaternion, Vector3};
 use serde_json::{json, Value};
-use sinew_ik::{KinectArmMarkers, LeapHandMarkers, LeapPoint};
+use sinew_ik::{KinectArmMarkers, LeapHandMarkers};
+use sinew_input::Landmark;
 use sinew_model::{Model, Skeleton};
 
 /// The person 2 m in front of the camera, facing it: thorax x (forward) to camera −z, y (up) to
@@ -45,19 +46,10 @@ pub fn leap_frame(model: &Model, pose: &[f64], time: f64, frame_id: i64) -> Valu
     let markers = LeapHandMarkers::mobl_arms(model).unwrap();
     let poses = skeleton.body_poses(&skeleton.complete(pose));
     let to_leap = leap_to_camera().inverse() * camera_from_thorax();
-    let mm = |body: usize, location: &Vector3<f64>| {
-        let p = to_leap * (poses[body] * Point3::from(*location)) * 1000.0;
-        json!([p.x, p.y, p.z])
-    };
-    let mut joints = vec![Value::Null; 25];
-    let mut wrist = Value::Null;
-    for m in &markers.points {
-        match m.point {
-            LeapPoint::Wrist => wrist = mm(m.body, &m.location),
-            LeapPoint::Joint(j) => joints[j] = mm(m.body, &m.location),
-            LeapPoint::Palm => {}
-        }
-    }
+    let hand = markers.hand_at(&poses, |p| Some(Landmark { position: (to_leap * p).coords * 1000.0, confidence: None }));
+    let mm = |point: &Option<Landmark>| point.map_or(Value::Null, |l| json!([l.position.x, l.position.y, l.position.z]));
+    let joints: Vec<Value> = hand.joints.iter().map(mm).collect();
+    let wrist = mm(&hand.wrist);
     json!({"timestamp_usec": (time * 1e6).round() as i64, "frame_id": frame_id,
         "hands": [{"id": 1, "side": "right", "confidence": 0.95, "wrist": wrist, "joints": joints}]})
 }
