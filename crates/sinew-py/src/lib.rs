@@ -290,12 +290,10 @@ impl PyVectorSimulation {
             return Err(PyValueError::new_err("a vector of simulations needs at least one"));
         }
         let model = load_model(model)?;
+        // One simulation built, the others its copies: the calibration (which samples the paths
+        // at a few hundred poses) and the lookup of the embedded path fit are done once.
         let first = Simulation::new(&model, SimulationOptions { dt, ..SimulationOptions::default() }).map_err(error)?;
-        // One calibration for all (it samples the paths at a few hundred poses).
-        let sims = (0..n)
-            .map(|_| Simulation::with_calibration(&model, first.paths().clone(), first.calibration().clone(), *first.options()))
-            .collect::<Result<Vec<_>, _>>()
-            .map_err(error)?;
+        let sims = vec![first; n];
         Ok(PyVectorSimulation { sims, pools: Default::default() })
     }
 
