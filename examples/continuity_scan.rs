@@ -1,41 +1,41 @@
-//! Sweeps each free coordinate of MoBL-ARMS over its whole range in 0.1° steps (the others at
-//! their defaults) and prints every muscle-length jump over 0.5 mm between neighbouring samples.
-//! OpenSim's own wrapping has such jumps; this lists them (about 80 s).
+//! Writes every muscle's length over issue 3's continuity sweep as CSV, for comparison with
+//! OpenSim: each free coordinate of MoBL-ARMS over its whole range in 0.1° steps
+//! (`q = low + (high − low)·k/n`), the others at their defaults, exact paths (OpenSim's
+//! wrapping). Columns `coordinate,k,q_rad,<muscle>...` (m), the layout
+//! `tools/opensim_continuity_sweep.py` writes from OpenSim; `tools/compare_continuity.py`
+//! compares the two and lists the jumps (`docs/wrap_jumps.md`). About 80 s.
 //!
-//! `cargo run --release --example continuity_scan`
+//! `cargo run --release --example continuity_scan -- sinew_sweep.csv`
 
 use sinew::model::embedded;
-use sinew::path::PathSet;
-fn main() {
+use sinew::path::{PathGeometry, PathSet};
+use std::io::Write;
+
+fn main() -> Result<(), Box<dyn std::error::Error>> {
+    let out_path = std::env::args().nth(1).ok_or("usage: continuity_scan <out.csv>")?;
     let model = embedded::default_model();
-    let paths = PathSet::new(&model).unwrap();
-    let sk = paths.skeleton();
-    let defaults: Vec<f64> = sk.free_coordinates().iter().map(|&i| model.coordinates[i].default_value).collect();
-    let mut st = sk.new_state();
-    let mut res = paths.new_results();
-    let t0 = std::time::Instant::now();
-    let mut count = 0;
-    for (j, &ci) in sk.free_coordinates().iter().enumerate() {
-        let c = &model.coordinates[ci];
-        let steps = ((c.range[1] - c.range[0]).to_degrees() / 0.1).floor() as usize;
-        let mut prev: Option<Vec<f64>> = None;
+    let paths = PathSet::new(&model)?;
+    let skeleton = paths.skeleton();
+    let free = skeleton.free_coordinates().to_vec();
+    let defaults: Vec<f64> = free.iter().map(|&c| model.coordinates[c].default_value).collect();
+    let mut kinematics = skeleton.new_state();
+    let mut geometry = vec![PathGeometry::default(); paths.names().len()];
+    let mut out = std::io::BufWriter::new(std::fs::File::create(&out_path)?);
+    writeln!(out, "coordinate,k,q_rad,{}", paths.names().join(","))?;
+    for (j, &c) in free.iter().enumerate() {
+        let [low, high] = model.coordinates[c].range;
+        let steps = ((high - low).to_degrees() / 0.1).round() as usize;
         for k in 0..=steps {
             let mut q = defaults.clone();
-            q[j] = c.range[0] + (k as f64 * 0.1).to_radians();
-            sk.update(&q, &mut st);
-            paths.evaluate_all(&st, &mut res);
-            let lengths: Vec<f64> = res.iter().map(|r| r.length).collect();
-            if let Some(p) = &prev {
-                for m in 0..lengths.len() {
-                    let jump = (lengths[m] - p[m]).abs();
-                    if jump.is_nan() || jump > 5e-4 {
-                        count += 1;
-                        println!("{} {} at {:.1} deg: {:.3} mm", c.name, paths.names()[m], q[j].to_degrees(), jump * 1e3);
-                    }
-                }
-            }
-            prev = Some(lengths);
+            q[j] = low + (high - low) * k as f64 / steps as f64;
+            skeleton.update(&q, &mut kinematics);
+            paths.evaluate_geometry_all(&kinematics, &mut geometry, 2);
+            let lengths: Vec<String> = geometry.iter().map(|g| format!("{:?}", g.length)).collect();
+            writeln!(out, "{},{},{:?},{}", model.coordinates[c].name, k, q[j], lengths.join(","))?;
         }
+        eprintln!("{}: {} steps", model.coordinates[c].name, steps + 1);
     }
-    println!("{count} jumps, {:.1} s", t0.elapsed().as_secs_f64());
+    out.flush()?;
+    eprintln!("wrote {out_path}");
+    Ok(())
 }

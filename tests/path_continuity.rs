@@ -2,7 +2,7 @@
 //! each free coordinate of MoBL-ARMS swept over its whole range in 0.1° steps, the others at
 //! their defaults; every muscle-length step over 0.5 mm is a jump. The only jumps allowed are
 //! the ones listed below, each with its reason (`docs/wrap_jumps.md` has the analysis: OpenSim
-//! 4.6 itself shows every one of them at the same step and by the same size, to 1e-8 m).
+//! 4.6 itself shows every one of them at the same step and by the same size, to 1e-11 m).
 //!
 //! The list must be exact: a jump that is not on it fails, and so does an entry that no longer
 //! jumps (remove it, and say why in the doc).
