@@ -8,6 +8,7 @@
 //! `cargo run --release --example continuity_scan -- sinew_sweep.csv`
 
 use sinew::model::embedded;
+use sinew::path::sampling::coordinate_sweeps;
 use sinew::path::{PathGeometry, PathSet};
 use std::io::Write;
 
@@ -22,19 +23,20 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut geometry = vec![PathGeometry::default(); paths.names().len()];
     let mut out = std::io::BufWriter::new(std::fs::File::create(&out_path)?);
     writeln!(out, "coordinate,k,q_rad,{}", paths.names().join(","))?;
-    for (j, &c) in free.iter().enumerate() {
-        let [low, high] = model.coordinates[c].range;
-        let steps = ((high - low).to_degrees() / 0.1).round() as usize;
-        for k in 0..=steps {
-            let mut q = defaults.clone();
-            q[j] = low + (high - low) * k as f64 / steps as f64;
-            skeleton.update(&q, &mut kinematics);
-            paths.evaluate_geometry_all(&kinematics, &mut geometry, 2);
-            let lengths: Vec<String> = geometry.iter().map(|g| format!("{:?}", g.length)).collect();
-            writeln!(out, "{},{},{:?},{}", model.coordinates[c].name, k, q[j], lengths.join(","))?;
+    let ranges: Vec<[f64; 2]> = free.iter().map(|&c| model.coordinates[c].range).collect();
+    let mut written = Ok(());
+    coordinate_sweeps(&ranges, &defaults, 0.1, |j, k, q| {
+        if k == 0 {
+            eprintln!("sweeping {}", model.coordinates[free[j]].name);
         }
-        eprintln!("{}: {} steps", model.coordinates[c].name, steps + 1);
-    }
+        skeleton.update(q, &mut kinematics);
+        paths.evaluate_geometry_all(&kinematics, &mut geometry, 2);
+        let lengths: Vec<String> = geometry.iter().map(|g| format!("{:?}", g.length)).collect();
+        if written.is_ok() {
+            written = writeln!(out, "{},{},{:?},{}", model.coordinates[free[j]].name, k, q[j], lengths.join(","));
+        }
+    });
+    written?;
     out.flush()?;
     eprintln!("wrote {out_path}");
     Ok(())

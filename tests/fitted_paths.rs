@@ -17,6 +17,7 @@ mod common;
 
 use sinew::model::{embedded, Model};
 use sinew::path::fit::{embedded_fit, FittedPaths, PathFit, MOBL_ARMS_FIT_JSON};
+use sinew::path::sampling::coordinate_sweeps;
 use sinew::path::PathSet;
 use std::collections::BTreeMap;
 
@@ -163,43 +164,25 @@ fn fitted_moment_arms_are_the_fitted_lengths_derivatives() {
 fn fitted_paths_are_continuous_where_opensim_jumps() {
     // The continuity sweep: every free coordinate across its range in 0.1° steps, the
     // others at their defaults. OpenSim's wrapping (the exact evaluator) jumps by more than
-    // 0.5 mm at some steps (46, each listed in `tests/path_continuity.rs`); the fitted paths may
-    // not jump anywhere (their largest step is the
-    // slope times 0.1°: under 0.5 mm for moment arms under 0.29 m).
+    // 0.5 mm at 55 steps, each listed and checked in `tests/path_continuity.rs`; the fitted
+    // paths may not jump anywhere (their largest step is the slope times 0.1°: under 0.5 mm for
+    // moment arms under 0.29 m).
     let model = embedded::default_model();
     let paths = PathSet::new(&model).unwrap();
     let fast = FittedPaths::new(&PathFit::from_json(MOBL_ARMS_FIT_JSON, "embedded").unwrap()).unwrap();
-    let skeleton = paths.skeleton();
-    let free = skeleton.free_coordinates().to_vec();
+    let free = paths.skeleton().free_coordinates().to_vec();
+    let ranges: Vec<[f64; 2]> = free.iter().map(|&c| model.coordinates[c].range).collect();
     let defaults: Vec<f64> = free.iter().map(|&c| model.coordinates[c].default_value).collect();
     let (mut state, mut previous) = (fast.new_state(), fast.new_state());
-    let mut kinematics = skeleton.new_state();
-    let mut geometry = vec![sinew::path::PathGeometry::default(); paths.names().len()];
-    let mut exact_previous = vec![f64::NAN; paths.names().len()];
-    let (mut fitted_jumps, mut exact_jumps) = (Vec::new(), Vec::new());
-    for (j, &c) in free.iter().enumerate() {
-        let [low, high] = model.coordinates[c].range;
-        let steps = ((high - low).to_degrees() / 0.1).round() as usize;
-        for k in 0..=steps {
-            let mut q = defaults.clone();
-            q[j] = low + (high - low) * k as f64 / steps as f64;
-            fast.evaluate(&q, &mut state);
-            skeleton.update(&q, &mut kinematics);
-            paths.evaluate_geometry_all(&kinematics, &mut geometry, 2);
-            for m in 0..paths.names().len() {
-                let name = &paths.names()[m];
-                let at = format!("{name} at {} {:.1} deg", model.coordinates[c].name, q[j].to_degrees());
-                if k > 0 && (state.lengths[m] - previous.lengths[m]).abs() > 5e-4 {
-                    fitted_jumps.push(at.clone());
-                }
-                if k > 0 && (geometry[m].length - exact_previous[m]).abs() > 5e-4 {
-                    exact_jumps.push(format!("{at} ({:+.1} mm)", (geometry[m].length - exact_previous[m]) * 1e3));
-                }
-                exact_previous[m] = geometry[m].length;
+    let mut fitted_jumps = Vec::new();
+    coordinate_sweeps(&ranges, &defaults, 0.1, |j, k, q| {
+        fast.evaluate(q, &mut state);
+        for m in 0..paths.names().len() {
+            if k > 0 && (state.lengths[m] - previous.lengths[m]).abs() > 5e-4 {
+                fitted_jumps.push(format!("{} at {} {:.1} deg", paths.names()[m], model.coordinates[free[j]].name, q[j].to_degrees()));
             }
-            std::mem::swap(&mut state, &mut previous);
         }
-    }
-    println!("the exact evaluator jumps by over 0.5 mm at {} steps: {}", exact_jumps.len(), exact_jumps.join("; "));
+        std::mem::swap(&mut state, &mut previous);
+    });
     assert!(fitted_jumps.is_empty(), "fitted paths jump by over 0.5 mm at: {}", fitted_jumps.join("; "));
 }

@@ -8,6 +8,7 @@
 //! jumps (remove it, and say why in the doc).
 
 use sinew::model::embedded;
+use sinew::path::sampling::coordinate_sweeps;
 use sinew::path::{PathGeometry, PathSet, UnsettledPasses};
 
 /// Jumps of more than this between neighbouring 0.1° samples are reported (the 0.5 mm).
@@ -117,29 +118,25 @@ fn exact_paths_jump_only_where_listed() {
     let paths = PathSet::new(&model).unwrap();
     let skeleton = paths.skeleton();
     let free = skeleton.free_coordinates().to_vec();
+    let ranges: Vec<[f64; 2]> = free.iter().map(|&c| model.coordinates[c].range).collect();
     let defaults: Vec<f64> = free.iter().map(|&c| model.coordinates[c].default_value).collect();
     let mut kinematics = skeleton.new_state();
     let mut geometry = vec![PathGeometry::default(); paths.names().len()];
     let mut previous = vec![f64::NAN; paths.names().len()];
     let mut jumps = Vec::new();
-    for (j, &c) in free.iter().enumerate() {
-        let [low, high] = model.coordinates[c].range;
-        let steps = ((high - low).to_degrees() / 0.1).round() as usize;
-        for k in 0..=steps {
-            let mut q = defaults.clone();
-            q[j] = low + (high - low) * k as f64 / steps as f64;
-            skeleton.update(&q, &mut kinematics);
-            paths.evaluate_geometry_all(&kinematics, &mut geometry, 2);
-            for (m, g) in geometry.iter().enumerate() {
-                assert!(g.length.is_finite(), "{} at {} {:.1} deg: length {}", paths.names()[m], model.coordinates[c].name, q[j].to_degrees(), g.length);
-                if k > 0 && (g.length - previous[m]).abs() > JUMP_M {
-                    let angle = (q[j].to_degrees() * 10.0).round() / 10.0;
-                    jumps.push((paths.names()[m].clone(), model.coordinates[c].name.clone(), angle, g.length - previous[m]));
-                }
-                previous[m] = g.length;
+    coordinate_sweeps(&ranges, &defaults, 0.1, |j, k, q| {
+        let coordinate = &model.coordinates[free[j]].name;
+        skeleton.update(q, &mut kinematics);
+        paths.evaluate_geometry_all(&kinematics, &mut geometry, 2);
+        for (m, g) in geometry.iter().enumerate() {
+            assert!(g.length.is_finite(), "{} at {coordinate} {:.1} deg: length {}", paths.names()[m], q[j].to_degrees(), g.length);
+            if k > 0 && (g.length - previous[m]).abs() > JUMP_M {
+                let angle = (q[j].to_degrees() * 10.0).round() / 10.0;
+                jumps.push((paths.names()[m].clone(), coordinate.clone(), angle, g.length - previous[m]));
             }
+            previous[m] = g.length;
         }
-    }
+    });
     let listed = |(muscle, coordinate, angle): (&str, &str, f64)| {
         ALLOWED.iter().find(|(m, c, a, _)| *m == muscle && *c == coordinate && (a - angle).abs() < 0.05)
     };
