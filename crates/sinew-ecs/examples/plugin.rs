@@ -22,7 +22,7 @@ fn main() {
     let model = embedded::default_model();
     let simulation = Simulation::new(&model, SimulationOptions::default()).expect("the default model simulates");
     let mut app = App::new();
-    app.add_plugins((TimePlugin, SinewPlugin::new(simulation)));
+    app.add_plugins((TimePlugin, SinewPlugin::new(simulation).with_time_step()));
     // Five fixed ticks per app update, whatever the wall clock says (reproducible).
     app.insert_resource(TimeUpdateStrategy::FixedTimesteps(5));
     app.add_systems(FixedUpdate, excite_deltoids.in_set(SinewStage::Control));

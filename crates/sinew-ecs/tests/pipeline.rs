@@ -89,7 +89,7 @@ fn stages_run_in_the_documented_order() {
 #[test]
 fn the_plugin_steps_a_bevy_app_at_the_fixed_rate() {
     let mut app = App::new();
-    app.add_plugins((TimePlugin, SinewPlugin::new(simulation())));
+    app.add_plugins((TimePlugin, SinewPlugin::new(simulation()).with_time_step()));
     app.insert_resource(TimeUpdateStrategy::FixedTimesteps(5));
     for _ in 0..4 {
         app.update();
@@ -102,4 +102,32 @@ fn the_plugin_steps_a_bevy_app_at_the_fixed_rate() {
     // And the schedule is there to run by hand, too.
     app.world_mut().run_schedule(FixedUpdate);
     assert_eq!(app.world().resource::<SimulationStatus>().ticks, 16);
+}
+
+#[derive(Resource, Default)]
+struct UserTicks(u64);
+
+fn user_system(mut ticks: ResMut<UserTicks>) {
+    ticks.0 += 1;
+}
+
+#[test]
+fn the_plugin_leaves_the_apps_fixed_time_step_and_systems_as_they_were() {
+    use bevy_time::{Fixed, Time};
+    let mut app = App::new();
+    app.add_plugins(TimePlugin);
+    // The user's own game at 64 Hz, with their own FixedUpdate system.
+    app.insert_resource(Time::<Fixed>::from_hz(64.0));
+    app.init_resource::<UserTicks>();
+    app.add_systems(FixedUpdate, user_system);
+    app.add_plugins(SinewPlugin::new(simulation()));
+    app.insert_resource(TimeUpdateStrategy::FixedTimesteps(3));
+    for _ in 0..4 {
+        app.update();
+    }
+    let step = app.world().resource::<Time<Fixed>>().timestep();
+    assert_eq!(step, std::time::Duration::from_secs_f64(1.0 / 64.0), "the app's fixed time step was changed");
+    // Their system and sinew's ran in the same fixed ticks: 3 per update after the first.
+    assert_eq!(app.world().resource::<UserTicks>().0, 9);
+    assert_eq!(app.world().resource::<SimulationStatus>().ticks, 9);
 }

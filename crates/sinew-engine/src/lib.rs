@@ -25,12 +25,14 @@
 #![warn(missing_docs)]
 
 mod calibration;
+mod control;
 mod error;
 mod integrator;
 mod inverse;
 mod limits;
 mod loads;
 mod simulation;
+mod stage;
 
 pub use calibration::{LengthCalibration, MuscleCalibration};
 pub use error::SimulationError;
@@ -38,4 +40,6 @@ pub use integrator::Integrator;
 pub use inverse::inverse_dynamics;
 pub use limits::{LimitForces, LimitLinearization};
 pub use loads::{ExternalLoad, LoadFrame};
+pub use control::{CmcGains, ComputedMuscleControl, ControllerChoice, MuscleController, ResidualSummary, TargetFrame};
 pub use simulation::{ActivationModel, PathModel, PathRefresh, Simulation, SimulationOptions};
+pub use stage::Stage;

@@ -11,9 +11,13 @@
 //! - overshoot: the largest excess over 90°, in percent of the step;
 //! - lag: the time the simulated angle takes to reach half the step (45°) after the target did.
 
+use crate::lab::Lab;
+use crate::motion::TargetLengths;
+use crate::pipeline::{Pipeline, TargetSource};
+use crate::scenario::LoadedScenario;
 use crate::LabError;
-use sinew_control::{Controller, LengthPid, PidGains};
-use sinew_engine::{Simulation, SimulationOptions};
+use sinew_control::PidGains;
+use sinew_engine::{CmcGains, ControllerChoice, Simulation, SimulationOptions, TargetFrame};
 use sinew_model::Model;
 
 /// The article's gain sets `(Kp, Kd, Ki)`.
@@ -28,7 +32,9 @@ const HOLD: f64 = 1.0;
 /// One case's trajectory and figures.
 #[derive(Clone, Debug)]
 pub struct StepCase {
-    /// Gains `(Kp, Kd, Ki)`.
+    /// The controller's name.
+    pub controller: String,
+    /// Gains: `(Kp, Kd, Ki)` of the length PID; `(Kp, Kv, 0)` of computed muscle control.
     pub gains: (f64, f64, f64),
     /// Ramp speed (rad/s).
     pub speed: f64,
@@ -50,43 +56,85 @@ pub struct StepCase {
     pub final_angle: f64,
 }
 
-/// Runs one case on `model`.
-pub fn run_case(model: &Model, gains: (f64, f64, f64), speed: f64) -> Result<StepCase, LabError> {
-    let mut sim = Simulation::new(model, SimulationOptions::default())?;
-    let elbow = sim.coordinate_index("elbow_flexion")?;
-    let mut pose = sim.coordinates().to_vec();
-    pose[elbow] = 0.0;
-    sim.set_state(&pose, &vec![0.0; pose.len()])?;
-    for i in 0..pose.len() {
-        if i != elbow {
-            sim.lock(i, Some(pose[i]))?;
-        }
+/// The ramp as a tick's targets: the elbow's target angle, speed and (zero) acceleration at
+/// every tick, every other coordinate held; target lengths (for the length PID) of the muscles
+/// spanning the elbow only, the others' kept at their starting lengths.
+struct Ramp {
+    pose: Vec<f64>,
+    elbow: usize,
+    speed: f64,
+    step: f64,
+    spanning: Vec<usize>,
+    lengths: Vec<f64>,
+}
+
+impl Ramp {
+    fn angle(&self, t: f64) -> f64 {
+        ((t - RAMP_START) * self.speed).clamp(0.0, self.step)
     }
+}
+
+impl TargetSource for Ramp {
+    fn targets(&mut self, lab: &Lab, lengths: Option<&mut TargetLengths>, frame: &mut TargetFrame) -> Result<(), LabError> {
+        let t = lab.simulation().time();
+        let mut pose = self.pose.clone();
+        pose[self.elbow] = self.angle(t);
+        frame.velocity = vec![0.0; pose.len()];
+        frame.acceleration = vec![0.0; pose.len()];
+        let moving = t >= RAMP_START && self.angle(t) < self.step;
+        frame.velocity[self.elbow] = if moving { self.speed } else { 0.0 };
+        if let Some(lengths) = lengths {
+            lengths.update(&pose, &self.spanning, &mut self.lengths);
+            frame.lengths.clone_from(&self.lengths);
+        }
+        frame.pose = pose;
+        Ok(())
+    }
+}
+
+/// Runs one case of the length PID with gains `(Kp, Kd, Ki)` on `model`.
+pub fn run_case(model: &Model, gains: (f64, f64, f64), speed: f64) -> Result<StepCase, LabError> {
+    run_controller(model, &ControllerChoice::LengthPid(PidGains { kp: gains.0, kd: gains.1, ki: gains.2 }), speed)
+}
+
+/// Runs the ramp at `speed` (rad/s) with the controller `choice` on `model`, through the one
+/// tick ([`Pipeline::tick`]) in a room with nothing in it.
+pub fn run_controller(model: &Model, choice: &ControllerChoice, speed: f64) -> Result<StepCase, LabError> {
     let step = 90f64.to_radians();
     let ramp_end = RAMP_START + step / speed;
     let duration = ramp_end + HOLD;
-    let mut lengths = crate::motion::TargetLengths::new(&sim);
+    let loaded = LoadedScenario::bare("step-response", "mobl_arms", duration);
+    let sim = Simulation::new(model, SimulationOptions::default())?;
+    let elbow = sim.coordinate_index("elbow_flexion")?;
+    let mut pose = sim.coordinates().to_vec();
+    pose[elbow] = 0.0;
+    let mut lab = Lab::new(&loaded, model, sim, &pose)?;
+    for i in 0..pose.len() {
+        if i != elbow {
+            lab.simulation_mut().lock(i, Some(pose[i]))?;
+        }
+    }
+    lab.place(&pose)?;
+    let sim = lab.simulation();
     let n = sim.muscle_names().len();
-    let mut pid = LengthPid::new(n, PidGains { kp: gains.0, kd: gains.1, ki: gains.2 });
-    let mut excitations = vec![0.0; n];
-    let target_at = |t: f64| ((t - RAMP_START) * speed).clamp(0.0, step);
     // Only the muscles that span the elbow change their target length.
     let spanning: Vec<usize> = (0..n).filter(|&m| sim.moment_arms(m)[elbow].abs() > 1e-12).collect();
-    let mut targets = sim.muscle_lengths().to_vec();
-    let mut case = StepCase { gains, speed, times: vec![], target: vec![], angle: vec![], rise: None, settling: None, overshoot: 0.0, lag: None, final_angle: 0.0 };
-    let ticks = (duration / sim.options().dt).round() as usize;
+    let mut ramp = Ramp { pose: pose.clone(), elbow, speed, step, spanning, lengths: sim.muscle_lengths().to_vec() };
+    let (name, gains) = match *choice {
+        ControllerChoice::LengthPid(g) => ("length PID", (g.kp, g.kd, g.ki)),
+        ControllerChoice::Cmc(CmcGains { kp, kv, .. }) => ("computed muscle control", (kp, kv, 0.0)),
+    };
+    let mut pipeline = Pipeline::new(lab, choice);
+    let mut case = StepCase { controller: name.into(), gains, speed, times: vec![], target: vec![], angle: vec![], rise: None, settling: None, overshoot: 0.0, lag: None, final_angle: 0.0 };
+    let dt = pipeline.lab().simulation().options().dt;
+    let ticks = (duration / dt).round() as usize;
     for tick in 0..ticks {
-        let t = sim.time();
-        let mut target_pose = pose.clone();
-        target_pose[elbow] = target_at(t);
-        lengths.update(&target_pose, &spanning, &mut targets);
-        pid.excite(sim.muscle_lengths(), &targets, sim.options().dt, &mut excitations);
-        sim.set_excitations(&excitations)?;
-        sim.step()?;
+        pipeline.tick(&mut ramp)?;
         if tick % 5 == 0 {
-            case.times.push(sim.time());
-            case.target.push(target_at(sim.time()).to_degrees());
-            case.angle.push(sim.coordinates()[elbow].to_degrees());
+            let now = pipeline.lab().simulation().time();
+            case.times.push(now);
+            case.target.push(ramp.angle(now).to_degrees());
+            case.angle.push(pipeline.lab().simulation().coordinates()[elbow].to_degrees());
         }
     }
     figures(&mut case, ramp_end);
@@ -114,7 +162,18 @@ fn figures(case: &mut StepCase, ramp_end: f64) {
     case.final_angle = angle.last().copied().unwrap_or(f64::NAN);
 }
 
-/// All 15 cases (5 gain sets × 3 speeds).
+/// Computed muscle control at the three speeds, with `gains`.
+pub fn run_cmc(model: &Model, gains: CmcGains, mut progress: impl FnMut(&StepCase)) -> Result<Vec<StepCase>, LabError> {
+    let mut cases = Vec::new();
+    for &speed in &SPEEDS {
+        let case = run_controller(model, &ControllerChoice::Cmc(gains), speed)?;
+        progress(&case);
+        cases.push(case);
+    }
+    Ok(cases)
+}
+
+/// All 15 cases of the length PID (5 gain sets × 3 speeds).
 pub fn run_all(model: &Model, mut progress: impl FnMut(&StepCase)) -> Result<Vec<StepCase>, LabError> {
     let mut cases = Vec::new();
     for &speed in &SPEEDS {
@@ -129,15 +188,14 @@ pub fn run_all(model: &Model, mut progress: impl FnMut(&StepCase)) -> Result<Vec
 
 /// The table as Markdown.
 pub fn table(cases: &[StepCase]) -> String {
-    let mut text = String::from("| speed (rad/s) | Kp/Kd/Ki | rise (ms) | settling after target (ms) | overshoot (%) | lag at 45° (ms) | final (deg) |\n|---|---|---|---|---|---|---|\n");
+    let mut text = String::from("| speed (rad/s) | controller: Kp/Kd/Ki (PID), Kp/Kv (CMC) | rise (ms) | settling after target (ms) | overshoot (%) | lag at 45° (ms) | final (deg) |\n|---|---|---|---|---|---|---|\n");
     let ms = |x: Option<f64>| x.map_or("—".to_string(), |v| format!("{:.0}", v * 1000.0));
     for c in cases {
         text.push_str(&format!(
-            "| {} | {}/{}/{} | {} | {} | {:.1} | {} | {:.1} |\n",
+            "| {} | {} {} | {} | {} | {:.1} | {} | {:.1} |\n",
             c.speed,
-            c.gains.0,
-            c.gains.1,
-            c.gains.2,
+            c.controller,
+            if c.controller == "length PID" { format!("{}/{}/{}", c.gains.0, c.gains.1, c.gains.2) } else { format!("{}/{}", c.gains.0, c.gains.1) },
             ms(c.rise),
             ms(c.settling),
             c.overshoot,

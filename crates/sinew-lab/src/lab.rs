@@ -154,8 +154,10 @@ impl Lab {
         Ok(())
     }
 
-    /// One tick with `excitations` (one per muscle; the scenario's relaxed muscles get 0): the
-    /// grasps, the loads on the hand, the engine's tick, the room's answer. A diverged engine
+    /// One tick's stages after Control, in [`sinew_engine::Stage::ORDER`], with `excitations`
+    /// (one per muscle; the scenario's relaxed muscles get 0): Activation and MuscleForce (the
+    /// engine's), ExternalForce (the grasps form, release and break, the loads on the hand),
+    /// Step (the skeleton's, then the room's answer). A diverged engine
     /// gives `LabError::Simulation(SimulationError::Diverged { .. })` with the arm at its last
     /// good state and the room not stepped.
     pub fn step(&mut self, excitations: &[f64]) -> Result<(), LabError> {
@@ -172,6 +174,11 @@ impl Lab {
             }
             self.sim.set_excitations(&held)?;
         }
+        // Activation and MuscleForce: the engine's first two stages.
+        self.sim.advance_activations();
+        self.sim.compute_muscle_forces()?;
+
+        // ExternalForce: the room's loads on the hand.
 
         // Grasps form and release.
         let (hand_position, hand_velocity) = self.hand_world(t);
@@ -241,8 +248,8 @@ impl Lab {
         let other = ExternalLoad { body: hand, point, force: inverse * (on_hand - held), torque: inverse * torque, frame: LoadFrame::World, spring: None };
         self.sim.set_loads(vec![grasp_load, other])?;
 
-        // The engine's tick.
-        self.sim.step()?;
+        // Step: the skeleton, then the room.
+        self.sim.integrate()?;
 
         // The room: reactions, the hand proxy, robots, rapier's step.
         self.scene.clear_forces();
@@ -353,6 +360,17 @@ impl Lab {
     /// The scenario.
     pub fn scenario(&self) -> &LoadedScenario {
         &self.loaded
+    }
+
+    /// The muscles the scenario holds at zero excitation (`relaxed_muscles`), by index.
+    pub fn relaxed_muscles(&self) -> &[usize] {
+        &self.relaxed
+    }
+
+    /// The engine, to change between ticks (locks, options); the room does not follow a
+    /// state set here (use [`Lab::place`] for that).
+    pub fn simulation_mut(&mut self) -> &mut Simulation {
+        &mut self.sim
     }
 
     /// The hand's body index and its grasp point in the body's frame (m).

@@ -10,6 +10,7 @@ pub mod lab;
 pub mod live;
 pub mod motion;
 pub mod observe;
+pub mod pipeline;
 pub mod reach;
 pub mod record;
 pub mod replay;
@@ -19,13 +20,23 @@ pub mod scenario;
 pub mod scene;
 pub mod sensors;
 pub mod support;
+pub mod targets;
 pub mod urdf;
 
 pub use lab::{HandLoad, Lab};
-pub use runner::{run, RunOptions, RunOutcome};
+pub use pipeline::{Pipeline, TargetSource};
+pub use runner::{run_ticks, RunOptions, RunOutcome, RunRecordings};
 pub use scenario::{load, parse, LoadedScenario, Scenario, ScenarioError};
 
 use thiserror::Error;
+
+/// Runs a scenario ([`run_ticks`]) and writes its report ([`report::write`]) into `out`:
+/// `sinew run`'s job.
+pub fn run(loaded: &LoadedScenario, model: &sinew_model::Model, out: &std::path::Path, options: RunOptions) -> Result<RunOutcome, LabError> {
+    let outcome = run_ticks(loaded, model, out, options)?;
+    report::write(loaded, &outcome)?;
+    Ok(outcome)
+}
 
 /// Why a run cannot go on.
 #[derive(Debug, Error)]

@@ -19,14 +19,16 @@
 //! frame. The latency reported is from a frame's arrival (the socket is polled every 0.1 ms
 //! between ticks) to that first output.
 
+use crate::lab::Lab;
+use crate::motion::TargetLengths;
+use crate::pipeline::{Pipeline, TargetSource};
 use crate::record::Recording;
-use crate::scenario::{Gains, LeapPlacement};
+use crate::scenario::{ControllerSpec, LeapPlacement, LoadedScenario};
 use crate::LabError;
 use nalgebra::Vector3;
 use serde::Deserialize;
 use serde_json::json;
-use sinew_control::{Controller, LengthPid, PidGains};
-use sinew_engine::{ExternalLoad, Simulation, SimulationOptions};
+use sinew_engine::{Simulation, SimulationOptions, TargetFrame};
 use sinew_input::{StreamData, UdpSource};
 use sinew_model::Model;
 use std::net::UdpSocket;
@@ -48,9 +50,13 @@ pub struct ServeConfig {
     /// Stop after this many seconds (`None`: until Ctrl-C).
     #[serde(default)]
     pub duration: Option<f64>,
-    /// Length PID gains (default: the article's, Kd read per 30 Hz frame).
-    #[serde(default = "default_gains")]
-    pub controller: Gains,
+    /// The person's controller (`None`: the room scenario's, else computed muscle control).
+    #[serde(default)]
+    pub controller: Option<ControllerSpec>,
+    /// A scenario file whose room (objects, grasps, the person's place, sensors) the streamed
+    /// person is in; its motion is not used (the streams give the targets). `None`: no room.
+    #[serde(default)]
+    pub scenario: Option<String>,
     /// The Kinect body to follow (`None`: the first seen).
     #[serde(default)]
     pub body_id: Option<i64>,
@@ -70,9 +76,6 @@ fn default_hand_age() -> f64 {
 
 fn default_rate() -> f64 {
     100.0
-}
-fn default_gains() -> Gains {
-    Gains { kp: 50.0, ki: 0.01, kd: 100.0 / 30.0 }
 }
 
 /// What a live session did.
@@ -157,8 +160,11 @@ pub fn serve(model: &Model, config: &ServeConfig, out: &Path, stop: &AtomicBool)
         None => false,
     };
     let sink = UdpSocket::bind("0.0.0.0:0").and_then(|s| s.connect(config.send_to.as_str()).map(|_| s)).map_err(|e| LabError::Output(format!("UDP {}: {e}", config.send_to)))?;
-    let mut sim = Simulation::new(model, SimulationOptions::default())?;
-    let n = sim.muscle_names().len();
+    let loaded = match &config.scenario {
+        Some(file) => crate::load(file)?,
+        None => LoadedScenario::bare("serve", "mobl_arms", config.duration.unwrap_or(f64::INFINITY)),
+    };
+    let sim = Simulation::new(model, SimulationOptions { dt: loaded.scenario.dt, ..SimulationOptions::default() })?;
     let names = sim.coordinate_names().to_vec();
     let ranges = sim.coordinate_ranges().to_vec();
     let mut ik = match sinew_ik::KinectArmMarkers::mobl_arms(model) {
@@ -173,21 +179,20 @@ pub fn serve(model: &Model, config: &ServeConfig, out: &Path, stop: &AtomicBool)
         }
         None => None,
     };
-    let mut lengths = crate::motion::TargetLengths::new(&sim);
-    let mut target_lengths = |pose: &[f64]| lengths.at(pose);
     let mut target_pose = sim.coordinates().to_vec();
-    let mut targets = target_lengths(&target_pose);
-    let g = config.controller;
-    let mut pid = LengthPid::new(n, PidGains { kp: g.kp, ki: g.ki, kd: g.kd });
-    let mut excitations = vec![0.0; n];
-    let hand = sim.body_index("hand").ok();
     let mut hand_force = Vector3::zeros();
+    let choice = config.controller.unwrap_or(loaded.scenario.controller).choice();
+    let lab = Lab::new(&loaded, model, sim, &target_pose)?;
+    let mut pipeline = Pipeline::new(lab, &choice);
+    let mut held = HeldTargets::new(&target_pose);
+    let sim = pipeline.lab().simulation();
     let mut coordinates = Recording::create(out, "coordinates", [names.clone(), names.iter().map(|c| format!("{c}_target")).collect()].concat(), true)?;
     let muscle_names = sim.muscle_names().to_vec();
     let mut muscles = Recording::create(out, "muscles", [muscle_names.iter().map(|m| format!("{m}.activation")).collect::<Vec<_>>(), muscle_names.iter().map(|m| format!("{m}.force")).collect()].concat(), false)?;
 
     let mut report = ServeReport::default();
     let dt = sim.options().dt;
+    let names = names.clone();
     let send_every = ((1.0 / config.send_rate.max(1e-3)) / dt).round().max(1.0) as u64;
     let start = Instant::now();
     let mut last_frame: Option<i64> = None;
@@ -303,20 +308,18 @@ pub fn serve(model: &Model, config: &ServeConfig, out: &Path, stop: &AtomicBool)
             std::thread::sleep((slot - now).min(Duration::from_micros(100)));
         }
         if new_pose {
-            targets = target_lengths(&target_pose);
+            held.set(&target_pose, start.elapsed().as_secs_f64());
             report.frames_used += u64::from(other_pose);
             report.hand_frames_used += u64::from(hand_pose_waiting);
         }
-        pid.excite(sim.muscle_lengths(), &targets, dt, &mut excitations);
-        sim.set_excitations(&excitations)?;
-        if let Some(hand) = hand {
-            let local = Vector3::from(model.bodies[hand].mass_center);
-            sim.set_loads(vec![ExternalLoad::force_at(hand, local, hand_force)])?;
-        }
-        if let Err(error) = sim.step() {
+        // The one tick: the held targets, the controller, the room's and the stream's loads.
+        pipeline.lab_mut().set_hand_push(hand_force);
+        held.now = start.elapsed().as_secs_f64();
+        if let Err(error) = pipeline.tick(&mut held) {
             report.error = Some(error.to_string());
             break;
         }
+        let sim = pipeline.lab().simulation();
         report.ticks += 1;
         let first_output = pending.is_some() && new_pose;
         if first_output || report.ticks % send_every == 0 {
@@ -348,3 +351,55 @@ pub fn serve(model: &Model, config: &ServeConfig, out: &Path, stop: &AtomicBool)
     Ok(report)
 }
 
+
+/// The live mode's targets: the newest pose from the streams, held until the next, with its
+/// speed estimated from the last two poses' arrival times (no look-ahead exists live: the
+/// pose is carried forward at that speed for at most [`HeldTargets::MAX_EXTRAPOLATION`] s,
+/// and the acceleration is taken as zero).
+struct HeldTargets {
+    pose: Vec<f64>,
+    velocity: Vec<f64>,
+    /// When the pose arrived (s since the start).
+    at: f64,
+    /// Wall-clock time of the tick (s since the start).
+    now: f64,
+    /// Target lengths at `pose`, recomputed when it changes (for controllers that read them).
+    lengths: Option<Vec<f64>>,
+}
+
+impl HeldTargets {
+    /// How far ahead of its last pose a live target is carried (s): one 30 Hz frame.
+    const MAX_EXTRAPOLATION: f64 = 1.0 / 30.0;
+
+    fn new(pose: &[f64]) -> HeldTargets {
+        HeldTargets { pose: pose.to_vec(), velocity: vec![0.0; pose.len()], at: 0.0, now: 0.0, lengths: None }
+    }
+
+    /// A new pose that arrived at `time` (s).
+    fn set(&mut self, pose: &[f64], time: f64) {
+        let gap = time - self.at;
+        for j in 0..pose.len() {
+            self.velocity[j] = if gap > 1e-3 && gap < 0.2 { (pose[j] - self.pose[j]) / gap } else { 0.0 };
+        }
+        self.pose.copy_from_slice(pose);
+        self.at = time;
+        self.lengths = None;
+    }
+}
+
+impl TargetSource for HeldTargets {
+    fn targets(&mut self, _lab: &Lab, lengths: Option<&mut TargetLengths>, frame: &mut TargetFrame) -> Result<(), LabError> {
+        let ahead = (self.now - self.at).clamp(0.0, Self::MAX_EXTRAPOLATION);
+        frame.pose.clear();
+        frame.pose.extend(self.pose.iter().zip(&self.velocity).map(|(q, v)| q + v * ahead));
+        frame.velocity.clone_from(&self.velocity);
+        frame.acceleration.clear();
+        frame.acceleration.resize(self.pose.len(), 0.0);
+        if let Some(lengths) = lengths {
+            // The length PID reads the held pose's lengths, as the article's live loop does.
+            let values = self.lengths.get_or_insert_with(|| lengths.at(&self.pose));
+            frame.lengths.clone_from(values);
+        }
+        Ok(())
+    }
+}

@@ -61,9 +61,10 @@ pub struct Scenario {
     /// Dynamics tick (s); the article's is 1 ms.
     #[serde(default = "default_dt")]
     pub dt: f64,
-    /// The length PID's gains.
+    /// The person's controller: `Cmc(kp: 400, kv: 40)` (computed muscle control, the default)
+    /// or `LengthPid(kp: 50, ki: 0.01, kd: 3.333)` (the article's, reproduction mode).
     #[serde(default)]
-    pub controller: Gains,
+    pub controller: ControllerSpec,
     /// Where the person is and how the trunk moves.
     #[serde(default)]
     pub person: Person,
@@ -138,6 +139,116 @@ pub struct HandRecording {
     /// recordings' first frames are taken as simultaneous (both started together).
     #[serde(default)]
     pub offset: Option<f64>,
+}
+
+impl LoadedScenario {
+    /// A scenario with no room (no objects, grasps, replay or support), the person standing
+    /// still at the origin with the model's default pose as the motion and the default
+    /// controller: the frame for drivers whose targets come from elsewhere (the live mode
+    /// without a room, the experiments).
+    pub fn bare(name: &str, model: &str, duration: f64) -> LoadedScenario {
+        let scenario = Scenario {
+            name: name.into(),
+            description: String::new(),
+            model: model.into(),
+            duration,
+            dt: default_dt(),
+            controller: ControllerSpec::default(),
+            person: Person::default(),
+            motion: Motion::Scripted { keyframes: vec![Keyframe { time: 0.0, degrees: Default::default() }] },
+            objects: vec![],
+            grasps: vec![],
+            sensors: Sensors::default(),
+            replay: None,
+            support: None,
+            robot_targets: vec![],
+            relaxed_muscles: vec![],
+        };
+        LoadedScenario { scenario, file: format!("<{name}>"), base: std::path::PathBuf::from(".") }
+    }
+}
+
+/// A person's controller as a scenario or the live configuration names it.
+#[derive(Clone, Copy, Debug, Deserialize, PartialEq)]
+#[serde(deny_unknown_fields)]
+pub enum ControllerSpec {
+    /// Real-time computed muscle control (`sinew_engine::ComputedMuscleControl`): feedback
+    /// gains on the coordinates and the residual actuators' scale.
+    Cmc {
+        /// Position gain (1/s², default 400).
+        #[serde(default = "cmc_kp")]
+        kp: f64,
+        /// Velocity gain (1/s, default 40).
+        #[serde(default = "cmc_kv")]
+        kv: f64,
+        /// Residual actuators' scale ρ (N m, default 0.01): a residual `r` costs `(r/ρ)²`.
+        #[serde(default = "cmc_residual_scale")]
+        residual_scale: f64,
+        /// A residual above this (N m, default 1) flags the tick in the report.
+        #[serde(default = "cmc_residual_flag")]
+        residual_flag: f64,
+    },
+    /// The article's length PID (per metre of length error; its Kd of 100 read per 30 Hz frame
+    /// is 3.333).
+    LengthPid {
+        /// Proportional (1/m).
+        kp: f64,
+        /// Integral (1/(m s)).
+        ki: f64,
+        /// Derivative (s/m).
+        kd: f64,
+    },
+}
+
+fn cmc_kp() -> f64 {
+    sinew_engine::CmcGains::default().kp
+}
+fn cmc_kv() -> f64 {
+    sinew_engine::CmcGains::default().kv
+}
+fn cmc_residual_scale() -> f64 {
+    sinew_engine::CmcGains::default().residual_scale
+}
+fn cmc_residual_flag() -> f64 {
+    sinew_engine::CmcGains::default().residual_flag
+}
+
+impl Default for ControllerSpec {
+    /// Computed muscle control with its default gains.
+    fn default() -> Self {
+        ControllerSpec::Cmc { kp: cmc_kp(), kv: cmc_kv(), residual_scale: cmc_residual_scale(), residual_flag: cmc_residual_flag() }
+    }
+}
+
+impl ControllerSpec {
+    /// The engine's controller choice.
+    pub fn choice(&self) -> sinew_engine::ControllerChoice {
+        match *self {
+            ControllerSpec::Cmc { kp, kv, residual_scale, residual_flag } => sinew_engine::ControllerChoice::Cmc(sinew_engine::CmcGains { kp, kv, residual_scale, residual_flag }),
+            ControllerSpec::LengthPid { kp, ki, kd } => sinew_engine::ControllerChoice::LengthPid(sinew_control::PidGains { kp, ki, kd }),
+        }
+    }
+
+    /// The article's length PID with its gains as the built-in scenarios read them (Kd per
+    /// 30 Hz frame).
+    pub fn article_pid() -> ControllerSpec {
+        ControllerSpec::LengthPid { kp: 50.0, ki: 0.01, kd: 100.0 / 30.0 }
+    }
+
+    /// Checks the gains: finite, non-negative, the residual scale positive.
+    pub fn check(&self) -> Result<(), String> {
+        let (values, scale): (Vec<f64>, Option<f64>) = match *self {
+            ControllerSpec::Cmc { kp, kv, residual_scale, residual_flag } => (vec![kp, kv, residual_flag], Some(residual_scale)),
+            ControllerSpec::LengthPid { kp, ki, kd } => (vec![kp, ki, kd], None),
+        };
+        if let Some(v) = values.iter().find(|v| !(v.is_finite() && **v >= 0.0)) {
+            return Err(format!("gains must be finite and not negative, got {v}"));
+        }
+        if let Some(scale) = scale.filter(|r| !(r.is_finite() && *r > 0.0)) {
+            return Err(format!("residual_scale must be a positive number, got {scale}"));
+        }
+        Ok(())
+    }
 }
 
 /// Gains of the article's length PID (per metre of length error).
@@ -548,7 +659,7 @@ fn validate(loaded: &LoadedScenario) -> Result<(), ScenarioError> {
     if s.dt > 0.01 {
         return Err(loaded.invalid("dt", format!("{} s is too long for muscle dynamics (at most 0.01 s)", s.dt)));
     }
-    finite(loaded, "controller", &[s.controller.kp, s.controller.ki, s.controller.kd])?;
+    s.controller.check().map_err(|e| loaded.invalid("controller", e))?;
     positive(loaded, "sensors.rate", s.sensors.rate)?;
     positive(loaded, "person.body_mass", s.person.body_mass)?;
     if s.person.thorax.is_empty() {

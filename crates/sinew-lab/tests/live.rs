@@ -5,7 +5,7 @@
 mod common;
 
 use sinew_lab::live::{serve, ServeConfig};
-use sinew_lab::scenario::Gains;
+use sinew_lab::scenario::ControllerSpec;
 use sinew_model::embedded;
 use std::net::UdpSocket;
 use std::sync::atomic::AtomicBool;
@@ -22,7 +22,8 @@ fn a_ten_second_kinect_stream_is_served_in_real_time() {
         send_to: outputs.local_addr().unwrap().to_string(),
         send_rate: 50.0,
         duration: Some(10.5),
-        controller: Gains { kp: 50.0, ki: 0.01, kd: 100.0 / 30.0 },
+        controller: Some(ControllerSpec::article_pid()),
+        scenario: None,
         body_id: None,
         leap_to_camera: None,
         hand_max_age: 0.05,

@@ -9,7 +9,7 @@ mod common;
 
 use serde_json::{json, Value};
 use sinew_lab::live::{serve, ServeConfig};
-use sinew_lab::scenario::{Gains, LeapPlacement};
+use sinew_lab::scenario::{ControllerSpec, LeapPlacement};
 use sinew_model::{embedded, Skeleton};
 use std::net::UdpSocket;
 use std::sync::atomic::AtomicBool;
@@ -41,7 +41,8 @@ fn leap_frames_drive_the_wrist_live() {
         send_to: outputs.local_addr().unwrap().to_string(),
         send_rate: 50.0,
         duration: Some(5.5),
-        controller: Gains { kp: 50.0, ki: 0.01, kd: 100.0 / 30.0 },
+        controller: Some(ControllerSpec::article_pid()),
+        scenario: None,
         body_id: None,
         leap_to_camera: Some(LeapPlacement { translation: placement.translation.vector.into(), rotation: [q.w, q.i, q.j, q.k] }),
         hand_max_age: 0.05,

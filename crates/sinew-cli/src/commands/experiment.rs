@@ -2,7 +2,7 @@
 
 use anyhow::Context;
 use plotters::prelude::*;
-use sinew_lab::experiment::{run_all, table, StepCase, SPEEDS};
+use sinew_lab::experiment::{run_all, run_cmc, table, StepCase, SPEEDS};
 use std::path::PathBuf;
 
 /// Arguments of `sinew experiment`.
@@ -16,6 +16,10 @@ pub struct Args {
     /// Output folder for the table (Markdown, CSV) and plots.
     #[arg(long, default_value = "runs/step-response")]
     out: PathBuf,
+    /// The controller: `pid` (the article's length PID with its five gain sets, the article's
+    /// table) or `cmc` (computed muscle control with its default gains).
+    #[arg(long, default_value = "pid", value_parser = ["pid", "cmc"])]
+    controller: String,
 }
 
 /// Runs the command.
@@ -23,7 +27,11 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     anyhow::ensure!(args.name == "step-response", "unknown experiment `{}` (known: step-response)", args.name);
     let model = super::load_model(&args.model)?;
     std::fs::create_dir_all(&args.out).with_context(|| format!("creating {}", args.out.display()))?;
-    let cases = run_all(&model, |c: &StepCase| eprintln!("{} rad/s, gains {:?}: final {:.1} deg", c.speed, c.gains, c.final_angle))?;
+    let progress = |c: &StepCase| eprintln!("{} rad/s, {} {:?}: final {:.1} deg", c.speed, c.controller, c.gains, c.final_angle);
+    let cases = match args.controller.as_str() {
+        "cmc" => run_cmc(&model, sinew_engine::CmcGains::default(), progress)?,
+        _ => run_all(&model, progress)?,
+    };
     let text = table(&cases);
     std::fs::write(args.out.join("step_response.md"), &text)?;
     let mut csv = String::from("speed,kp,kd,ki,rise_s,settling_s,overshoot_percent,lag_s,final_deg\n");
@@ -66,7 +74,7 @@ fn plot(path: &std::path::Path, speed: f64, cases: Vec<&StepCase>) -> anyhow::Re
         chart
             .draw_series(LineSeries::new(c.times.iter().copied().zip(c.angle.iter().copied()), colour.stroke_width(2)))
             .map_err(|e| anyhow::anyhow!("{e}"))?
-            .label(format!("Kp/Kd/Ki {}/{}/{}", c.gains.0, c.gains.1, c.gains.2))
+            .label(if c.controller == "length PID" { format!("Kp/Kd/Ki {}/{}/{}", c.gains.0, c.gains.1, c.gains.2) } else { format!("CMC Kp/Kv {}/{}", c.gains.0, c.gains.1) })
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], colour));
     }
     chart.configure_series_labels().background_style(WHITE.mix(0.8)).border_style(BLACK).draw().map_err(|e| anyhow::anyhow!("{e}"))?;

@@ -3,7 +3,7 @@
 use anyhow::Context;
 use serde_json::json;
 use sinew_input::storage::Storage;
-use sinew_lab::scenario::{Gains, HandRecording, LeapPlacement, LoadedScenario, Motion, Person, Scenario, Sensors};
+use sinew_lab::scenario::{ControllerSpec, Gains, HandRecording, LeapPlacement, LoadedScenario, Motion, Person, Scenario, Sensors};
 use sinew_lab::RunOptions;
 use std::path::PathBuf;
 
@@ -37,7 +37,12 @@ pub struct Args {
     /// Output folder: recordings, plots (angles.svg: target against simulated), report.
     #[arg(long, default_value = "runs/track")]
     out: PathBuf,
-    /// PID gains `kp,ki,kd` (default: the article's, Kd read per 30 Hz frame: 50,0.01,3.333).
+    /// The controller: `cmc` (computed muscle control, the default) or `pid` (the article's
+    /// length PID).
+    #[arg(long, default_value = "cmc", value_parser = ["cmc", "pid"])]
+    controller: String,
+    /// The length PID's gains `kp,ki,kd` (default: the article's, Kd read per 30 Hz frame:
+    /// 50,0.01,3.333); implies `--controller pid`.
     #[arg(long, value_parser = parse_gains)]
     gains: Option<Gains>,
 }
@@ -95,7 +100,11 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         model: args.model.clone(),
         duration,
         dt: 0.001,
-        controller: args.gains.unwrap_or(Gains { kp: 50.0, ki: 0.01, kd: 100.0 / 30.0 }),
+        controller: match (args.gains, args.controller.as_str()) {
+            (Some(Gains { kp, ki, kd }), _) => ControllerSpec::LengthPid { kp, ki, kd },
+            (None, "pid") => ControllerSpec::article_pid(),
+            (None, _) => ControllerSpec::default(),
+        },
         person: Person::default(),
         motion,
         objects: vec![],

@@ -2,6 +2,7 @@
 
 mod exact;
 mod fitted;
+mod reach;
 mod tick;
 
 use crate::integrator::advance;
