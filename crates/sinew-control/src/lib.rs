@@ -4,8 +4,17 @@
 //! [`LengthPid`] is the article's controller (its Eqs. 11-14): with the length error
 //! `e = l_mt − l_T` (positive when the muscle is longer than it should be, so it must pull),
 //! `u = clamp(Kp·e + Ki·∫e dt + Kd·de/dt, 0, 1)`, defaults Kp 50, Kd 100, Ki 0.01 (per metre).
+//!
+//! [`StaticOptimization`] is the inner solve of a computed-muscle controller: once per tick the
+//! least-effort activations (within what each can reach in the tick) that produce the desired
+//! joint torques, with penalised reserve torques for what they cannot (see
+//! [`static_optimization`]).
 
 #![warn(missing_docs)]
+
+pub mod static_optimization;
+
+pub use static_optimization::{SoError, SoProblem, SoSolution, SoStats, StaticOptimization};
 
 use serde::{Deserialize, Serialize};
 
