@@ -46,19 +46,29 @@
 //! `ρ` the multiplier `y = r/ρ²` magnifies the rounding of the `m × m` solve, and this brings the
 //! free muscles' gradients back to the rounding of `r`. Forming it costs `O(|F|·m²)`, the rest `O(n·m + m³)`.
 //!
-//! Then a ratio test: if the way from `a` to the subproblem's minimiser leaves the box, `a` goes
-//! as far as it can and the muscle that blocks is held at its bound; otherwise `a` moves to the
-//! minimiser, where `y` is the true multiplier, and the held muscles' gradients are checked: the
-//! one whose bound pushes the wrong way the most (beyond a relative tolerance) is freed, and if
-//! none does, `a` satisfies KKT and is the answer. Each iteration lowers `f` or changes the
-//! working set without raising it, so no working set recurs (barring degenerate ties) and the
-//! method ends in finitely many steps; an iteration cap backs that up (see
-//! [`SoError::NotConverged`]).
+//! Two phases use that subproblem. Phase 1, block principal pivoting (Júdice & Pires): a muscle
+//! is infeasible when it is free and its subproblem value leaves the box, or held and its
+//! gradient pushes it off its bound; all infeasible muscles swap at once (held at the bound
+//! crossed, or freed), and when none is infeasible the point is a KKT point, the answer. It
+//! needs few steps when the muscles are weakly coupled, but may cycle otherwise, so it runs only
+//! (up to 10 steps) while the number of infeasible muscles falls.
+//!
+//! Phase 2, from phase 1's point, is the primal active-set method, which is guaranteed to end: a
+//! ratio test — if the way from `a` to the subproblem's minimiser leaves the box, `a` goes as far
+//! as it can and the muscle that blocks is held at its bound; otherwise `a` moves to the
+//! minimiser, where `y` is the true multiplier, and the held muscle whose bound pushes the wrong
+//! way the most (beyond a relative tolerance) is freed; if none does, `a` satisfies KKT. Each
+//! iteration lowers `f` or changes the working set without raising it, so no working set recurs
+//! (barring degenerate ties) and the method ends in finitely many steps; an iteration cap backs
+//! that up (see [`SoError::NotConverged`]). Its steps change one hold at a time, so there `c`
+//! and `M` are updated by rank one (`O(m²)`) instead of rebuilt and the refinement is skipped;
+//! a step that reaches the minimiser is redone from freshly built ones, refined, before its
+//! multipliers are trusted, so the answer is as accurate either way.
 //!
 //! A muscle whose bounds are equal is fixed there and never freed.
 //!
-//! A cold solve starts from the minimiser with every muscle free, clipped into the box (the
-//! clipped muscles held). A warm solve — every solve after the first with the same sizes, until
+//! A cold solve starts with every muscle free (its first step is the unconstrained minimiser).
+//! A warm solve — every solve after the first with the same sizes, until
 //! [`StaticOptimization::reset`] — starts from the previous working set and activations
 //! (clipped into the new box): when successive ticks change little, the first subproblem is
 //! already the answer and the solve is one iteration.
@@ -102,7 +112,7 @@ pub struct SoSolution {
 pub struct SoStats {
     /// Subproblems solved (each one `m × m` factorisation); 1 when a warm start was already right.
     pub iterations: usize,
-    /// Muscles held at a bound at the solution (those with equal bounds included).
+    /// Muscles at one of their bounds at the solution (those with equal bounds included).
     pub active_bounds: usize,
 }
 
@@ -201,6 +211,9 @@ enum Hold {
     Fixed,
 }
 
+/// Phase-1 (block-pivoting) steps before the primal active-set method takes over.
+const PIVOTING_STEPS: usize = 10;
+
 /// The static-optimisation solver: its workspace and warm-start state. See the
 /// [module docs](self) for the problem and the method.
 #[derive(Clone, Debug)]
@@ -264,8 +277,9 @@ impl StaticOptimization {
         solver
     }
 
-    /// The iteration cap: by default `4·muscles + 20` (a solve rarely needs more than the number
-    /// of bounds that change; see [`SoError::NotConverged`]). Set when the sizes change.
+    /// The iteration cap (subproblems solved, both phases): by default `4·muscles + 20`; a cold
+    /// solve of 50 × 7 took at most 90 in the tests, a warm one usually 1 (see
+    /// [`SoError::NotConverged`]). Reset to the default when the sizes change.
     pub fn max_iterations(&self) -> usize {
         self.max_iterations
     }
@@ -339,7 +353,7 @@ impl StaticOptimization {
         out.activations.copy_from_slice(&self.activations);
         residuals(problem, &self.activations, &mut out.residuals);
         let iterations = result?;
-        let active_bounds = self.hold.iter().filter(|h| **h != Hold::Free).count();
+        let active_bounds = (0..n).filter(|&i| out.activations[i] == problem.lower[i] || out.activations[i] == problem.upper[i]).count();
         Ok(SoStats { iterations, active_bounds })
     }
 
@@ -363,41 +377,90 @@ impl StaticOptimization {
                 self.activations[i] = a;
             }
         } else {
-            // Cold: the minimiser with every muscle free (but the fixed ones), clipped.
+            // Cold: every muscle free but the fixed ones.
             for i in 0..self.muscles {
-                let fixed = lo[i] == hi[i];
-                self.hold[i] = if fixed { Hold::Fixed } else { Hold::Free };
+                self.hold[i] = if lo[i] == hi[i] { Hold::Fixed } else { Hold::Free };
                 self.activations[i] = lo[i];
-            }
-            iterations += 1;
-            if let Err(()) = self.subproblem(problem) {
-                self.activations.copy_from_slice(lo);
-                return Err(SoError::Numerical { iterations });
-            }
-            for i in 0..self.muscles {
-                if self.hold[i] == Hold::Free {
-                    let t = self.trial[i];
-                    if t <= lo[i] {
-                        self.hold[i] = Hold::Lower;
-                        self.activations[i] = lo[i];
-                    } else if t >= hi[i] {
-                        self.hold[i] = Hold::Upper;
-                        self.activations[i] = hi[i];
-                    } else {
-                        self.activations[i] = t;
-                    }
-                }
             }
         }
 
-        let mut just_freed: Option<usize> = None;
-        loop {
+        // Phase 1: block principal pivoting (Júdice & Pires). A muscle is infeasible when it is
+        // free and its subproblem value leaves the box, or held and its gradient pushes it off
+        // its bound; every infeasible muscle swaps (held at the bound it crossed, or freed) at
+        // once. None infeasible: a KKT point, the answer. This is fast when H is near diagonal
+        // (reachable targets) but can cycle when the reserves couple the muscles strongly, so it
+        // runs only while the number of infeasible muscles falls; phase 2 takes over then.
+        let mut fewest = usize::MAX;
+        for _ in 0..PIVOTING_STEPS {
             if iterations >= self.max_iterations {
                 return Err(SoError::NotConverged { iterations });
             }
             iterations += 1;
             if let Err(()) = self.subproblem(problem) {
                 return Err(SoError::Numerical { iterations });
+            }
+            let mut infeasible = 0;
+            for i in 0..self.muscles {
+                let bad = match self.hold[i] {
+                    Hold::Free => self.trial[i] < lo[i] || self.trial[i] > hi[i],
+                    Hold::Lower | Hold::Upper => self.pushes_off(i, problem) > 0.0,
+                    Hold::Fixed => false,
+                };
+                infeasible += usize::from(bad);
+            }
+            if infeasible == 0 {
+                for i in 0..self.muscles {
+                    if self.hold[i] == Hold::Free {
+                        self.activations[i] = self.trial[i];
+                    }
+                }
+                return Ok(iterations);
+            }
+            let swap = infeasible < fewest;
+            fewest = fewest.min(infeasible);
+            for i in 0..self.muscles {
+                match self.hold[i] {
+                    Hold::Free => {
+                        let t = self.trial[i];
+                        if t < lo[i] && swap {
+                            (self.hold[i], self.activations[i]) = (Hold::Lower, lo[i]);
+                        } else if t > hi[i] && swap {
+                            (self.hold[i], self.activations[i]) = (Hold::Upper, hi[i]);
+                        } else {
+                            self.activations[i] = t.clamp(lo[i], hi[i]);
+                        }
+                    }
+                    // Freed where it is (at its bound): `activations` stays feasible.
+                    Hold::Lower | Hold::Upper if swap && self.pushes_off(i, problem) > 0.0 => self.hold[i] = Hold::Free,
+                    _ => {}
+                }
+            }
+            if !swap {
+                break;
+            }
+        }
+
+        // Phase 2: the primal active-set method from phase 1's (feasible) point. Its steps
+        // change one hold at a time, so `c` and `M` are updated by rank one rather than
+        // rebuilt, and the refinement is skipped, while the step is blocked; a step that is not
+        // is redone from a fresh `c` and `M` with refinement (`exact`) before the multipliers
+        // are trusted, so the answer is as accurate as phase 1's.
+        let mut just_freed: Option<usize> = None;
+        self.assemble(problem);
+        let mut exact = true;
+        loop {
+            if iterations >= self.max_iterations {
+                return Err(SoError::NotConverged { iterations });
+            }
+            iterations += 1;
+            if self.solve_reduced(problem, exact).is_err() {
+                if exact {
+                    return Err(SoError::Numerical { iterations });
+                }
+                // The updated M lost definiteness to rounding: rebuild it.
+                self.assemble(problem);
+                exact = true;
+                continue;
             }
 
             // Ratio test along a → trial.
@@ -438,7 +501,14 @@ impl StaticOptimization {
                 }
                 self.hold[k] = side;
                 self.activations[k] = if side == Hold::Lower { lo[k] } else { hi[k] };
+                self.toggle(problem, k, false);
+                exact = false;
                 just_freed = None;
+                continue;
+            }
+            if !exact {
+                self.assemble(problem);
+                exact = true;
                 continue;
             }
 
@@ -449,48 +519,56 @@ impl StaticOptimization {
                 }
             }
             let mut worst: Option<(usize, f64)> = None;
-            let arms = problem.arms.as_slice();
-            let m = self.coordinates;
             for i in 0..self.muscles {
-                let sign = match self.hold[i] {
-                    Hold::Lower => 1.0,
-                    Hold::Upper => -1.0,
-                    Hold::Free | Hold::Fixed => continue,
-                };
-                if self.stuck[i] {
-                    continue;
-                }
-                let column = &arms[i * m..(i + 1) * m];
-                let (mut dot, mut size) = (0.0, 0.0);
-                for (aj, yj) in column.iter().zip(&self.multipliers) {
-                    dot += aj * yj;
-                    size += (aj * yj).abs();
-                }
-                let wa = problem.weights[i] * self.activations[i];
-                let gradient = wa - dot;
-                // Held at the lower bound the gradient must be ≥ 0, at the upper ≤ 0.
-                let violation = -sign * gradient;
-                if violation > self.tolerance * (wa.abs() + size) && worst.is_none_or(|(_, v)| violation > v) {
-                    worst = Some((i, violation));
+                if matches!(self.hold[i], Hold::Lower | Hold::Upper) && !self.stuck[i] {
+                    let excess = self.pushes_off(i, problem);
+                    if excess > 0.0 && worst.is_none_or(|(_, v)| excess > v) {
+                        worst = Some((i, excess));
+                    }
                 }
             }
             match worst {
                 None => return Ok(iterations),
                 Some((k, _)) => {
                     self.hold[k] = Hold::Free;
+                    self.toggle(problem, k, true);
+                    exact = false;
                     just_freed = Some(k);
                 }
             }
         }
     }
 
+    /// How far held muscle `i`'s gradient `g_i = w_i a_i − A_iᵀ y` (with `y` in `multipliers`)
+    /// pushes it off its bound beyond the tolerance: positive when it should be freed (at the
+    /// lower bound `g_i < 0`, at the upper `g_i > 0`), the excess over `tolerance · (w_i|a_i| +
+    /// Σ_j |A[j,i] y_j|)`.
+    fn pushes_off(&self, i: usize, problem: &SoProblem<'_>) -> f64 {
+        let m = self.coordinates;
+        let sign = if self.hold[i] == Hold::Lower { 1.0 } else { -1.0 };
+        let column = &problem.arms.as_slice()[i * m..(i + 1) * m];
+        let (mut dot, mut size) = (0.0, 0.0);
+        for (a, y) in column.iter().zip(&self.multipliers) {
+            dot += a * y;
+            size += (a * y).abs();
+        }
+        let wa = problem.weights[i] * self.activations[i];
+        -sign * (wa - dot) - self.tolerance * (wa.abs() + size)
+    }
+
     /// Minimises over the free muscles with the others held: `y` into `multipliers`, the free
     /// muscles' `W_F⁻¹ A_Fᵀ y` into `trial`. `Err` if the reduced matrix is not numerically
     /// positive definite or a value is not finite.
     fn subproblem(&mut self, problem: &SoProblem<'_>) -> Result<(), ()> {
+        self.assemble(problem);
+        self.solve_reduced(problem, true)
+    }
+
+    /// `c = b − Σ_held A_i a_i` into `rhs` and `M = diag(ρ²) + Σ_free A_i A_iᵀ / w_i` (lower
+    /// triangle) into `reduced`, from scratch.
+    fn assemble(&mut self, problem: &SoProblem<'_>) {
         let m = self.coordinates;
         let arms = problem.arms.as_slice();
-        // c = b − Σ_held A_i a_i;  M = diag(ρ²) + Σ_free A_i A_iᵀ / w_i (lower triangle).
         self.rhs.copy_from_slice(problem.target);
         self.reduced.fill(0.0);
         for j in 0..m {
@@ -499,14 +577,7 @@ impl StaticOptimization {
         for i in 0..self.muscles {
             let column = &arms[i * m..(i + 1) * m];
             if self.hold[i] == Hold::Free {
-                let s = self.inverse_weights[i];
-                for j in 0..m {
-                    let t = column[j] * s;
-                    let row = &mut self.reduced[j * m..j * m + j + 1];
-                    for (mjk, ak) in row.iter_mut().zip(column) {
-                        *mjk += t * ak;
-                    }
-                }
+                rank_one(&mut self.reduced, column, self.inverse_weights[i], m);
             } else {
                 let a = self.activations[i];
                 for (cj, aj) in self.rhs.iter_mut().zip(column) {
@@ -514,6 +585,26 @@ impl StaticOptimization {
                 }
             }
         }
+    }
+
+    /// Updates `rhs` and `reduced` for muscle `i` freed (`freed`) or held (at its current
+    /// activation): `M ± A_i A_iᵀ / w_i`, `c ± A_i a_i`.
+    fn toggle(&mut self, problem: &SoProblem<'_>, i: usize, freed: bool) {
+        let m = self.coordinates;
+        let column = &problem.arms.as_slice()[i * m..(i + 1) * m];
+        let sign = if freed { 1.0 } else { -1.0 };
+        rank_one(&mut self.reduced, column, sign * self.inverse_weights[i], m);
+        let a = sign * self.activations[i];
+        for (cj, aj) in self.rhs.iter_mut().zip(column) {
+            *cj += aj * a;
+        }
+    }
+
+    /// Solves the subproblem whose `c` and `M` are in `rhs` and `reduced`: `y` into
+    /// `multipliers`, the free muscles' `W_F⁻¹ A_Fᵀ y` into `trial`, refined when `refine`.
+    fn solve_reduced(&mut self, problem: &SoProblem<'_>, refine: bool) -> Result<(), ()> {
+        let m = self.coordinates;
+        let arms = problem.arms.as_slice();
         cholesky(&self.reduced, &mut self.factor, m)?;
         self.multipliers.copy_from_slice(&self.rhs);
         cholesky_solve(&self.factor, &mut self.multipliers, m);
@@ -525,6 +616,9 @@ impl StaticOptimization {
                 let column = &arms[i * m..(i + 1) * m];
                 self.trial[i] = dot(column, &self.multipliers) * self.inverse_weights[i];
             }
+        }
+        if !refine {
+            return Ok(());
         }
         // One step of iterative refinement in the muscles' space. With small ρ, y = r/ρ² is
         // sensitive: M y = c solved to rounding (relative to |M||y|) leaves the true residual
@@ -574,6 +668,16 @@ impl StaticOptimization {
         }
         for (y, p) in self.multipliers.iter_mut().zip(&self.inverse_scale2) {
             *y *= p;
+        }
+    }
+}
+
+/// `M += s · a aᵀ` on the lower triangle (row-major `m × m`).
+fn rank_one(matrix: &mut [f64], a: &[f64], s: f64, m: usize) {
+    for j in 0..m {
+        let t = a[j] * s;
+        for (mjk, ak) in matrix[j * m..j * m + j + 1].iter_mut().zip(a) {
+            *mjk += t * ak;
         }
     }
 }
