@@ -31,12 +31,17 @@ pub struct ExternalLoad {
     /// tick implicitly, as it does the muscles' (`∂τ/∂q = −k·JᵀJ`, `∂τ/∂q̇ = −c·JᵀJ`, `J` the
     /// point's Jacobian), so a stiff grasp on a light hand stays stable at 1 ms.
     pub spring: Option<(f64, f64)>,
+    /// The apparent mass (kg, a 3×3 matrix in world axes) of what the load comes from, as felt
+    /// at the point: a held barbell's `m·I`, a door on its rail's `m·e·eᵀ`. Not used by the
+    /// integration (the load's force already carries it, a tick late); controllers use it to
+    /// anticipate how the force will change when they accelerate the point.
+    pub payload: nalgebra::Matrix3<f64>,
 }
 
 impl ExternalLoad {
     /// A force in world axes at a point on `body` (body frame).
     pub fn force_at(body: usize, point: Vector3<f64>, force: Vector3<f64>) -> ExternalLoad {
-        ExternalLoad { body, point, force, torque: Vector3::zeros(), frame: LoadFrame::World, spring: None }
+        ExternalLoad { body, point, force, torque: Vector3::zeros(), frame: LoadFrame::World, spring: None, payload: nalgebra::Matrix3::zeros() }
     }
 
     /// The force and torque in world axes and the point in ground, at `state`.
@@ -61,6 +66,22 @@ impl ExternalLoad {
                 let jj = a.dot(b);
                 stiffness[(i, j)] -= k * jj;
                 damping[(i, j)] -= c * jj;
+            }
+        }
+    }
+
+    /// Adds `Jᵀ Λ J`, the payload's apparent inertia in the free coordinates, to `inertia`.
+    pub fn add_payload_inertia(&self, state: &KinematicState, inertia: &mut nalgebra::DMatrix<f64>) {
+        if self.payload == nalgebra::Matrix3::zeros() {
+            return;
+        }
+        let (point, _, _) = self.in_world(state);
+        let origin = state.poses[self.body].translation.vector;
+        let rates: Vec<Vector3<f64>> = state.twists(self.body).iter().map(|t| t.point_rate(&point, &origin)).collect();
+        for (i, a) in rates.iter().enumerate() {
+            let pa = self.payload * a;
+            for (j, b) in rates.iter().enumerate() {
+                inertia[(i, j)] += pa.dot(b);
             }
         }
     }

@@ -41,7 +41,7 @@ fn the_muscles_make_the_forces_asked_of_them_and_hold_a_raised_arm() {
     let mut cmc = ComputedMuscleControl::new(&sim, CmcGains::default());
     let target = TargetFrame::still(&pose);
     let mut u = vec![0.0; sim.muscle_names().len()];
-    let mut worst = 0.0f64;
+    let (mut worst, mut largest_residual) = (0.0f64, 0.0f64);
     for tick in 0..1000 {
         cmc.excite(&sim, &target, &mut u);
         sim.set_excitations(&u).unwrap();
@@ -55,6 +55,9 @@ fn the_muscles_make_the_forces_asked_of_them_and_hold_a_raised_arm() {
         for (j, (made, want)) in sim.muscle_torques().iter().zip(&planned).enumerate() {
             assert!((made - want).abs() < 0.01 * want.abs() + 0.05, "tick {tick}, {}: muscles make {made} N m, planned {want}", names[j]);
         }
+        if tick >= 50 {
+            largest_residual = cmc.residuals().unwrap().iter().fold(largest_residual, |m, r| m.max(r.abs()));
+        }
         sim.integrate().unwrap();
         if tick >= 300 {
             for (q, p) in sim.coordinates().iter().zip(&pose) {
@@ -62,10 +65,11 @@ fn the_muscles_make_the_forces_asked_of_them_and_hold_a_raised_arm() {
             }
         }
     }
-    let summary = cmc.residual_summary().unwrap();
-    println!("held within {:.3} deg after 0.3 s; residuals largest {:?}", worst.to_degrees(), summary.largest);
-    // Gravity on a raised arm is well within the muscles' strength: no residual above the flag,
-    // and the pose held within a tenth of a degree.
-    assert_eq!(summary.flagged_ticks, 0, "residuals: {:?}", summary.largest);
+    println!("held within {:.3} deg after 0.3 s; largest residual after 50 ms {largest_residual:.2e} N m", worst.to_degrees());
+    // The muscles start relaxed: one tick raises an activation by at most dt/τ_act = 0.1, so
+    // the first ticks cannot hold the arm against gravity (the residuals say so). Once they
+    // have had 50 ms, gravity on a raised arm is well within their strength: no residual above
+    // 0.01 N m, and the pose held within a tenth of a degree after 0.3 s.
+    assert!(largest_residual < 0.01, "residual {largest_residual} N m after 50 ms");
     assert!(worst.to_degrees() < 0.1, "drifted {} deg", worst.to_degrees());
 }

@@ -244,8 +244,11 @@ impl Lab {
         let (k, c) = self.grasps.iter().fold((0.0, 0.0), |(k, c), a| (k + s.grasps[a.index].stiffness, c + s.grasps[a.index].damping));
         let spring = (!self.grasps.is_empty()).then_some((k, c));
         let (hand, point) = (self.hand, self.hand_local);
-        let grasp_load = ExternalLoad { body: hand, point, force: inverse * held, torque: Vector3::zeros(), frame: LoadFrame::World, spring };
-        let other = ExternalLoad { body: hand, point, force: inverse * (on_hand - held), torque: inverse * torque, frame: LoadFrame::World, spring: None };
+        // What the held objects weigh at the hand, for a controller to anticipate (model axes).
+        let rotation = inverse.to_rotation_matrix();
+        let payload: nalgebra::Matrix3<f64> = self.grasps.iter().map(|a| rotation.matrix() * self.scene.apparent_mass(&a.anchor) * rotation.matrix().transpose()).sum();
+        let grasp_load = ExternalLoad { body: hand, point, force: inverse * held, torque: Vector3::zeros(), frame: LoadFrame::World, spring, payload };
+        let other = ExternalLoad { body: hand, point, force: inverse * (on_hand - held), torque: inverse * torque, frame: LoadFrame::World, spring: None, payload: nalgebra::Matrix3::zeros() };
         self.sim.set_loads(vec![grasp_load, other])?;
 
         // Step: the skeleton, then the room.

@@ -232,6 +232,25 @@ impl Scene {
     }
 
     /// World position and velocity of an anchor.
+    /// The apparent mass (kg, world axes) of `anchor`'s body felt at the anchor: a door's mass
+    /// along its rail (`m·e·eᵀ`), a free body's `m·I` (its rotation left out), nothing for a
+    /// fixed or kinematic body (a robot's driven links, the bed).
+    pub fn apparent_mass(&self, anchor: &Anchor) -> nalgebra::Matrix3<f64> {
+        let body = &self.world.bodies[anchor.body];
+        if !body.is_dynamic() {
+            return nalgebra::Matrix3::zeros();
+        }
+        let mass = body.mass();
+        match self.doors.iter().find(|d| d.panel == anchor.body) {
+            Some(door) => {
+                let e = nalgebra::Vector3::new(door.axis.x, door.axis.y, door.axis.z);
+                mass * e * e.transpose()
+            }
+            None => nalgebra::Matrix3::identity() * mass,
+        }
+    }
+
+    /// Where `anchor` is and how fast it moves (m, m/s; world).
     pub fn anchor_state(&self, anchor: &Anchor) -> (Vector, Vector) {
         let body = &self.world.bodies[anchor.body];
         let point = body.position().transform_point(anchor.local);

@@ -6,10 +6,12 @@
 //! ([`TargetFrame`]):
 //!
 //! 1. desired accelerations `q̈* = q̈_t + Kv (q̇_t − q̇) + Kp (q_t − q)` (locked coordinates: 0);
-//! 2. the generalized forces the muscles must supply, `τ* = M q̈* + C + ∂V/∂q − Jᵀ f − τ_limits +
-//!    c q̇`, with the loads the simulation holds from the last tick (a grasped object's spring,
-//!    contacts, replayed or streamed forces), the coordinate-limit springs and any extra
-//!    damping `c`;
+//! 2. the generalized forces the muscles must supply, `τ* = (M + Jᵀ Λ J) q̈* + C + ∂V/∂q − Jᵀ f
+//!    − τ_limits + c q̇`, with the loads the simulation holds from the last tick (contacts,
+//!    replayed or streamed forces), the coordinate-limit springs and any extra damping `c`;
+//!    a held object (its load's `payload`, the apparent mass Λ at the hand: a barbell's `m·I`,
+//!    a door's mass along its rail) is anticipated as inertia the hand carries, and only the
+//!    rest of its force (weight, friction) is taken from the last tick, low-passed over 20 ms;
 //! 3. static optimisation ([`sinew_control::StaticOptimization`]): `min Σ aᵢ² + Σ (r_j/ρ)²`
 //!    subject to `Σᵢ r_ji (F_i^a aᵢ + F_i^p) + r_j = τ*_j` and `aᵢ` within what one tick of
 //!    activation dynamics can reach from the current activation
@@ -37,6 +39,10 @@ use nalgebra::DMatrix;
 use serde::{Deserialize, Serialize};
 use sinew_control::{SoProblem, SoSolution, StaticOptimization};
 use sinew_dynamics::Workspace;
+
+/// Time constant (s) of the low-pass on a held object's non-inertial force (its weight,
+/// friction): long against the 1 ms tick's differencing noise, short against a door's latch.
+const PAYLOAD_FILTER: f64 = 0.02;
 
 /// Gains of computed muscle control.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
@@ -90,6 +96,13 @@ pub struct ComputedMuscleControl {
     scale: Vec<f64>,
     desired: Vec<f64>,
     demand: Vec<f64>,
+    /// Speeds at the last tick (for the acceleration the payloads last felt) and `Jᵀ Λ J`.
+    last_speeds: Option<(f64, Vec<f64>)>,
+    payload_inertia: DMatrix<f64>,
+    /// Generalized forces of the held objects' loads, and their non-inertial rest, filtered.
+    held: Vec<f64>,
+    held_filtered: Vec<f64>,
+    was_holding: bool,
     external: Vec<f64>,
     solution: SoSolution,
     relaxed: Vec<bool>,
@@ -112,6 +125,11 @@ impl ComputedMuscleControl {
             scale: vec![gains.residual_scale.max(1e-9); n],
             desired: vec![0.0; n],
             demand: vec![0.0; n],
+            last_speeds: None,
+            payload_inertia: DMatrix::zeros(n, n),
+            held: vec![0.0; n],
+            held_filtered: vec![0.0; n],
+            was_holding: false,
             external: vec![0.0; n],
             solution: SoSolution { activations: vec![0.0; m], residuals: vec![0.0; n] },
             relaxed: vec![false; m],
@@ -154,19 +172,57 @@ impl ComputedMuscleControl {
         let options = sim.options();
         let eom = sim.bodies().equations_of_motion(sim.skeleton(), q, qdot, &mut self.workspace);
         let (mass, bias, gravity) = (eom.mass_matrix(), eom.bias_forces(), eom.gravity_torque());
+        // Loads: those without a payload as they acted last tick; those of held objects (a
+        // barbell, a door) split into the payload's inertia, `−Jᵀ Λ J q̈` with Λ its apparent
+        // mass at the hand, which is anticipated at q̈* below, and the rest (its weight, a
+        // door's friction and latch), low-passed over PAYLOAD_FILTER seconds: that rest is
+        // last tick's spring force plus the inertia it carried, `Jᵀ f + Jᵀ Λ J q̈_last`, with
+        // q̈_last differenced from the speeds (noisy at 1 kHz, hence the filter).
         self.external.fill(0.0);
+        self.payload_inertia.fill(0.0);
+        self.held.fill(0.0);
         for load in sim.loads() {
-            load.add_generalized_forces(eom.state(), &mut self.external);
+            if load.payload == nalgebra::Matrix3::zeros() {
+                load.add_generalized_forces(eom.state(), &mut self.external);
+            } else {
+                load.add_generalized_forces(eom.state(), &mut self.held);
+                load.add_payload_inertia(eom.state(), &mut self.payload_inertia);
+            }
         }
+        let dt = options.dt;
+        let holding = self.payload_inertia.iter().any(|x| *x != 0.0);
+        let consecutive = self.last_speeds.as_ref().is_some_and(|(at, _)| (sim.time() - at - dt).abs() < 0.5 * dt);
+        if holding {
+            for j in 0..n {
+                let mut rest = self.held[j];
+                if let (true, Some((_, last))) = (consecutive, &self.last_speeds) {
+                    for k in 0..n {
+                        rest += self.payload_inertia[(j, k)] * (qdot[k] - last[k]) / dt;
+                    }
+                }
+                self.held_filtered[j] = if self.was_holding { self.held_filtered[j] + (rest - self.held_filtered[j]) * (dt / PAYLOAD_FILTER).min(1.0) } else { rest };
+            }
+        }
+        self.was_holding = holding;
         for j in 0..n {
             let mut tau = bias[j] - self.external[j] + options.damping * qdot[j];
+            if holding {
+                tau -= self.held_filtered[j];
+            }
             if options.gravity {
                 tau += gravity[j];
             }
             for k in 0..n {
-                tau += mass[(j, k)] * self.desired[k];
+                tau += (mass[(j, k)] + self.payload_inertia[(j, k)]) * self.desired[k];
             }
             self.target[j] = tau;
+        }
+        match &mut self.last_speeds {
+            Some((at, last)) => {
+                *at = sim.time();
+                last.copy_from_slice(qdot);
+            }
+            None => self.last_speeds = Some((sim.time(), qdot.to_vec())),
         }
         // The limit springs help (or hinder) as they will.
         self.external.fill(0.0);
@@ -244,6 +300,8 @@ impl MuscleController for ComputedMuscleControl {
 
     fn reset(&mut self) {
         self.optimizer.reset();
+        self.last_speeds = None;
+        self.was_holding = false;
         let n = self.summary.largest.len();
         self.summary = ResidualSummary { largest: vec![(0.0, 0.0); n], sum_of_squares: vec![0.0; n], ..ResidualSummary::default() };
         self.solution.residuals.fill(0.0);
