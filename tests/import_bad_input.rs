@@ -200,3 +200,24 @@ fn skipped_parts_are_listed_as_warnings() {
     let import = import_str(&text, FILE).unwrap();
     assert!(import.warnings.iter().any(|w| w.contains("PointActuator") && w.contains("skipped")), "{:?}", import.warnings);
 }
+
+/// Issue 20: a file nested 15,000 elements deep (105 kB) overflowed the stack of `sinew import`
+/// and `sinew summary`; it is refused before parsing, naming the file, the line and the bound.
+#[test]
+fn nesting_fifteen_thousand_deep_is_refused_not_a_stack_overflow() {
+    let deep = format!("<OpenSimDocument Version=\"40000\">\n<Model name=\"m\">\n{}{}</Model></OpenSimDocument>\n", "<a>".repeat(15_000), "</a>".repeat(15_000));
+    assert!(deep.len() > 105_000);
+    let e = import_error(&deep);
+    assert_eq!(e.line, Some(3), "{e}");
+    assert_eq!(e.to_string(), format!("test-model.osim:3: elements are nested more than {} deep (an OpenSim model nests about a dozen); refused before parsing", sinew::osim::MAX_DEPTH));
+    // A file on disk is named by its path.
+    let path = std::env::temp_dir().join(format!("sinew-deep-{}.osim", std::process::id()));
+    std::fs::write(&path, &deep).unwrap();
+    let e = sinew::osim::import_file(&path).unwrap_err();
+    assert_eq!(e.file, path.display().to_string());
+    assert!(e.message.contains("nested more than 256 deep"), "{e}");
+    // At the bound itself the depth is no error (the model is refused for what it lacks).
+    let at_bound = format!("<OpenSimDocument Version=\"40000\"><Model name=\"m\">{}{}</Model></OpenSimDocument>", "<a>".repeat(254), "</a>".repeat(254));
+    let e = import_error(&at_bound);
+    assert!(!e.message.contains("nested"), "{e}");
+}

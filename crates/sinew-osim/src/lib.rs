@@ -15,6 +15,7 @@
 #![warn(missing_docs)]
 
 mod bodies;
+mod depth;
 mod forces;
 mod function;
 mod joints;
@@ -23,6 +24,8 @@ mod xml;
 use sinew_model::{Model, Provenance, FORMAT_VERSION};
 use std::path::Path;
 use thiserror::Error;
+
+pub use depth::MAX_DEPTH;
 use xml::{child, Reader};
 
 /// A model read from an `.osim` file, and what the importer skipped or found suspicious.
@@ -76,6 +79,14 @@ pub fn import_str(text: &str, file: &str) -> Result<Import, ImportError> {
     let whole = |message: String| ImportError { file: file.to_string(), element: String::new(), line: None, message };
     if text.trim().is_empty() {
         return Err(whole("the file is empty".into()));
+    }
+    if let Some(line) = depth::too_deep(text, MAX_DEPTH) {
+        return Err(ImportError {
+            file: file.to_string(),
+            element: String::new(),
+            line: Some(line),
+            message: format!("elements are nested more than {MAX_DEPTH} deep (an OpenSim model nests about a dozen); refused before parsing"),
+        });
     }
     let options = roxmltree::ParsingOptions { allow_dtd: false, nodes_limit: 10_000_000 };
     let doc = roxmltree::Document::parse_with_options(text, options).map_err(|e| malformed(text, file, e))?;
