@@ -91,7 +91,22 @@ pub struct KinectRecording {
     pub dropped_frames: usize,
     /// Joints that were missing or not finite, over all kept frames.
     pub invalid_joints: usize,
+    /// Frames of the body left out as unusable ([`KinectBody::unusable`]).
+    pub rejected_frames: usize,
+    /// Why frames were left out, one line each (the first [`MAX_WARNINGS`], then a count).
+    pub warnings: Vec<String>,
 }
+
+/// Farthest a joint may be from the camera (mm, per axis): 10 m, beyond the Azure Kinect's depth
+/// range (at most 5.46 m). A joint farther (1e300) is a broken file.
+pub const MAX_JOINT_DISTANCE_MM: f64 = 10_000.0;
+
+/// Largest gap between two kept frames (s): an hour (the longest scenario) without the body
+/// is not one session; a gap of 1e9 s made `sinew track` simulate 30 years.
+pub const MAX_GAP: f64 = 3600.0;
+
+/// Warnings listed one by one before they are only counted.
+pub const MAX_WARNINGS: usize = 10;
 
 /// The canonical name of a k4abt joint name (case-insensitive; `SPINE_NAVAL` accepted).
 fn canonical(name: &str) -> String {
@@ -135,7 +150,7 @@ impl KinectRecording {
         }
         let frames = root.get("frames").and_then(Value::as_array).ok_or_else(|| format("frames".into(), "missing or not a list".into()))?;
         let mut followed = body_id;
-        let mut recording = KinectRecording { body_id: body_id.unwrap_or(-1), frames: Vec::new(), dropped_frames: 0, invalid_joints: 0 };
+        let mut recording = KinectRecording { body_id: body_id.unwrap_or(-1), frames: Vec::new(), dropped_frames: 0, invalid_joints: 0, rejected_frames: 0, warnings: Vec::new() };
         for (k, value) in frames.iter().enumerate() {
             let frame = KinectFrame::from_json(value, followed, k as i64)
                 .map_err(|e| format(format!("frames[{k}].{}", e.place), e.message))?;
@@ -147,6 +162,13 @@ impl KinectRecording {
                 followed = Some(body.body_id);
                 recording.body_id = body.body_id;
             }
+            if let Some(reason) = &body.unusable {
+                recording.rejected_frames += 1;
+                if recording.warnings.len() < MAX_WARNINGS {
+                    recording.warnings.push(format!("{file}: frames[{k}] (body {}): {reason}: frame left out", body.body_id));
+                }
+                continue;
+            }
             if let Some(last) = recording.frames.last().map(|f| f.time) {
                 if frame.time <= last {
                     return Err(format(
@@ -154,9 +176,18 @@ impl KinectRecording {
                         format!("time {} s does not increase (previous {last} s)", frame.time),
                     ));
                 }
+                if frame.time - last > MAX_GAP {
+                    return Err(format(
+                        format!("frames[{k}].timestamp_usec"),
+                        format!("{} s after the previous frame of the body, more than {MAX_GAP} s: not one session", frame.time - last),
+                    ));
+                }
             }
             recording.invalid_joints += body.invalid_joints;
             recording.frames.push(body.skeleton);
+        }
+        if recording.rejected_frames > MAX_WARNINGS {
+            recording.warnings.push(format!("{file}: {} frames left out in all as unusable ({} listed)", recording.rejected_frames, MAX_WARNINGS));
         }
         if recording.frames.is_empty() {
             return Err(format("frames".into(), format!("no frame tracks body {}", body_id.map_or("(any)".into(), |b| b.to_string()))));
@@ -203,6 +234,10 @@ pub struct KinectBody {
     pub confidence: [Option<JointConfidence>; 32],
     /// Joints left out: missing, not finite, or at confidence NONE.
     pub invalid_joints: usize,
+    /// Why the whole body cannot be used, if so: a joint position given as text (or other
+    /// non-numbers), a joint beyond [`MAX_JOINT_DISTANCE_MM`], or every joint at the camera's
+    /// origin (what a tracker writes for no body). A recording leaves such frames out.
+    pub unusable: Option<String>,
 }
 
 /// One frame: an element of the offline_processor's `frames`, or a stream datagram's body.
@@ -258,7 +293,21 @@ fn read_body(body: &Value, body_id: i64, time: f64, frame_id: i64) -> Result<Kin
     }
     let mut joints = [None; 32];
     let mut invalid_joints = 0;
+    let mut unusable = None;
+    let mut at_origin = 0;
     for (j, p) in positions.iter().enumerate() {
+        if unusable.is_none() {
+            let values = p.as_array().map_or(&[][..], Vec::as_slice);
+            if values.iter().any(|v| !(v.is_number() || v.is_null())) {
+                let shown: String = p.to_string().chars().take(80).collect();
+                unusable = Some(format!("joint_positions[{j}] ({}) is {shown}, not numbers", KINECT_JOINTS[j]));
+            } else if let Some(far) = values.iter().filter_map(Value::as_f64).find(|v| v.abs() > MAX_JOINT_DISTANCE_MM) {
+                unusable = Some(format!("joint_positions[{j}] ({}) has {} mm, beyond {MAX_JOINT_DISTANCE_MM} mm from the camera", KINECT_JOINTS[j], crate::show_number(far)));
+            }
+            if values.len() == 3 && values.iter().all(|v| v.as_f64() == Some(0.0)) {
+                at_origin += 1;
+            }
+        }
         // As in the offline files, a joint that is not three finite numbers is missing.
         let xyz: Option<Vec<f64>> = p.as_array().map(|a| a.iter().filter_map(Value::as_f64).collect());
         let xyz = xyz.filter(|v| v.len() == 3 && v.iter().all(|x| x.is_finite()));
@@ -279,5 +328,8 @@ fn read_body(body: &Value, body_id: i64, time: f64, frame_id: i64) -> Result<Kin
             }
         }
     }
-    Ok(KinectBody { body_id, skeleton: SkeletonFrame { time, frame_id, joints, orientations }, confidence, invalid_joints })
+    if unusable.is_none() && at_origin == 32 {
+        unusable = Some("all 32 joints at the camera's origin (0, 0, 0): no tracked body".into());
+    }
+    Ok(KinectBody { body_id, skeleton: SkeletonFrame { time, frame_id, joints, orientations }, confidence, invalid_joints, unusable })
 }

@@ -21,3 +21,13 @@ pub use leap::{LeapFrame, LeapHand, LeapOptions, LeapRecording, Side, LEAP_JOINT
 pub use mediapipe::{MediaPipeFrame, MediaPipeRecording, MIN_VISIBILITY, POSE_TO_KINECT};
 pub use storage::{CoordinateMotion, Storage, StorageError};
 pub use stream::{send_json, StreamData, StreamError, StreamFrame, StreamKind, UdpSource, MAX_DATAGRAM};
+
+/// A number for a message: as written for ordinary sizes, in exponent form from 10^6 up and
+/// below 10^-4 (1e300 prints as `1e300`, not 301 digits).
+pub fn show_number(value: f64) -> String {
+    if value.is_finite() && (value.abs() >= 1e6 || (value != 0.0 && value.abs() < 1e-4)) {
+        format!("{value:e}")
+    } else {
+        format!("{value}")
+    }
+}

@@ -2,6 +2,16 @@
 //! a line of tab- (or space-) separated column labels starting with `time`, then one row of
 //! numbers per sample.
 //!
+//! What is read follows OpenSim 4.6 (`tools/opensim_storage_cases.py` runs its `Storage` and
+//! `TimeSeriesTable` readers on the cases of `tests/data/mot/`): the rows are what follows the
+//! column labels, whatever the header's `nRows` and `nColumns` say (a disagreement is a
+//! warning; OpenSim's `TimeSeriesTable` ignores both, its older `Storage` misreads); a blank line
+//! is passed over (as `Storage` does; `TimeSeriesTable` stops there), with a warning. Refused, as
+//! OpenSim's `TimeSeriesTable` refuses: no `endheader`, a first column that is not `time`, a row
+//! with more or fewer values than labels, times that do not increase. Also refused although
+//! OpenSim reads them (as NaN): values that are not finite numbers, since no motion can follow
+//! them. A file with no rows is read (OpenSim reads it) but maps onto no motion.
+//!
 //! [`Storage`] is the file as written (labels, times, values, `inDegrees`); [`CoordinateMotion`]
 //! maps it onto a model's coordinates: columns matched by coordinate name (after renames),
 //! rotational coordinates converted to radians when the file is in degrees, coordinates the file
@@ -33,6 +43,20 @@ pub enum StorageError {
         /// What is wrong.
         message: String,
     },
+    /// A value no person has (beyond [`MAX_ANGLE`] or [`MAX_TRANSLATION`]).
+    #[error("{file}: column `{column}`, row {row} (time {time} s): {message}")]
+    Value {
+        /// The file.
+        file: String,
+        /// The column's label.
+        column: String,
+        /// The data row (1-based, after the labels).
+        row: usize,
+        /// Its time (s).
+        time: f64,
+        /// What is wrong, with the value.
+        message: String,
+    },
     /// The file does not fit the model.
     #[error("{file}: {message}")]
     Model {
@@ -58,6 +82,9 @@ pub struct Storage {
     pub values: Vec<Vec<f64>>,
     /// The header's `inDegrees` (OpenSim's default when absent: no).
     pub in_degrees: bool,
+    /// Where the file disagrees with itself but OpenSim reads it (`nRows`, `nColumns` against
+    /// the data, blank lines, no rows), each naming the file and line.
+    pub warnings: Vec<String>,
 }
 
 impl Storage {
@@ -75,7 +102,9 @@ impl Storage {
         let mut lines = text.lines().enumerate().map(|(i, l)| (i + 1, l.trim_end_matches('\r')));
         let mut name = String::new();
         let mut in_degrees = false;
-        let mut declared_rows: Option<usize> = None;
+        let mut declared_rows: Option<(usize, usize)> = None;
+        let mut declared_columns: Option<(usize, usize)> = None;
+        let mut warnings = Vec::new();
         let mut header_closed = false;
         for (number, line) in lines.by_ref() {
             let trimmed = line.trim();
@@ -93,9 +122,13 @@ impl Storage {
                             other => return Err(error(number, format!("inDegrees={other}: expected yes or no"))),
                         }
                     }
-                    "nRows" | "datarows" => {
-                        declared_rows = Some(value.parse().map_err(|_| error(number, format!("{key}={value} is not a count")))?)
-                    }
+                    // OpenSim's TimeSeriesTable ignores both; they are checked against the data
+                    // below, for warnings.
+                    "nRows" | "datarows" | "nColumns" | "datacolumns" => match value.parse::<usize>() {
+                        Ok(count) if key.ends_with("ows") => declared_rows = Some((number, count)),
+                        Ok(count) => declared_columns = Some((number, count)),
+                        Err(_) => warnings.push(format!("{file}:{number}: {key}={value} is not a count: ignored (the data gives the count)")),
+                    },
                     _ => {}
                 }
             } else if number == 1 {
@@ -113,12 +146,19 @@ impl Storage {
             return Err(error(label_line, format!("the first column is `{}`, not `time`", labels.first().map_or("", String::as_str))));
         }
         labels.remove(0);
+        if let Some((line, columns)) = declared_columns.filter(|&(_, c)| c != labels.len() + 1) {
+            warnings.push(format!("{file}:{line}: the header declares nColumns={columns} but line {label_line} labels {} columns (time and {}): the labels are read", labels.len() + 1, labels.len()));
+        }
         let mut times = Vec::new();
         let mut values = Vec::new();
+        let mut blank_lines = Vec::new();
+        let mut last_row_line = 0;
         for (number, line) in lines {
             if line.trim().is_empty() {
+                blank_lines.push(number);
                 continue;
             }
+            last_row_line = number;
             let row: Vec<f64> = split(line)
                 .enumerate()
                 .map(|(k, token)| match token.parse::<f64>() {
@@ -140,15 +180,21 @@ impl Storage {
             times.push(row[0]);
             values.push(row[1..].to_vec());
         }
+        // Blank lines at the end are what editors leave; only those between rows are reported.
+        blank_lines.retain(|&l| l < last_row_line);
+        if let Some(&first) = blank_lines.first() {
+            warnings.push(format!(
+                "{file}:{first}: {} blank line(s) between rows, passed over (OpenSim's Storage reads on; its TimeSeriesTable stops at the first)",
+                blank_lines.len()
+            ));
+        }
         if times.is_empty() {
-            return Err(error(text.lines().count(), "no data rows".into()));
+            warnings.push(format!("{file}:{}: no data rows", text.lines().count()));
         }
-        if let Some(rows) = declared_rows {
-            if rows != times.len() {
-                return Err(error(1, format!("the header declares {rows} rows but the file has {}", times.len())));
-            }
+        if let Some((line, rows)) = declared_rows.filter(|&(_, r)| r != times.len()) {
+            warnings.push(format!("{file}:{line}: the header declares nRows={rows} but the file has {} rows: the {} rows are read", times.len(), times.len()));
         }
-        Ok(Storage { file: file.to_string(), name, labels, times, values, in_degrees })
+        Ok(Storage { file: file.to_string(), name, labels, times, values, in_degrees, warnings })
     }
 
     /// The file's text, as OpenSim writes it (tab-separated, `inDegrees` as given).
@@ -190,7 +236,17 @@ pub struct CoordinateMotion {
     pub coordinates: Vec<Option<Vec<f64>>>,
     /// Column labels that match no coordinate (after renames), ignored.
     pub unused_columns: Vec<String>,
+    /// The storage's warnings ([`Storage::warnings`]).
+    pub warnings: Vec<String>,
 }
+
+/// The largest rotational coordinate value a motion may give (rad): 10 rad (573°), more than
+/// any joint of a person turns (a full turn is 6.28 rad) yet above any unwrapped angle a motion
+/// capture writes. A larger value is a broken file (1e300 degrees ran to an RMS of `inf`).
+pub const MAX_ANGLE: f64 = 10.0;
+
+/// The largest translational coordinate value a motion may give (m): 10 m, more than a lab.
+pub const MAX_TRANSLATION: f64 = 10.0;
 
 impl CoordinateMotion {
     /// Maps `storage` onto `model`. `renames` are `(from, to)` pairs applied to the file's
@@ -216,6 +272,9 @@ impl CoordinateMotion {
             .iter()
             .map(|label| renames.iter().find(|(from, _)| from == label).map_or(label.as_str(), |(_, to)| to.as_str()))
             .collect();
+        if storage.times.is_empty() {
+            return Err(StorageError::Model { file: storage.file.clone(), message: "no data rows: no motion to follow".into() });
+        }
         let mut coordinates = vec![None; model.coordinates.len()];
         let mut unused_columns = Vec::new();
         for (column, label) in renamed.iter().enumerate() {
@@ -224,8 +283,25 @@ impl CoordinateMotion {
                     return Err(StorageError::Model { file: storage.file.clone(), message: format!("two columns give coordinate {label}") })
                 }
                 Some(i) => {
-                    let factor = if storage.in_degrees && model.coordinates[i].kind == CoordinateKind::Rotational { 1f64.to_radians() } else { 1.0 };
-                    coordinates[i] = Some(storage.values.iter().map(|row| row[column] * factor).collect());
+                    let rotational = model.coordinates[i].kind == CoordinateKind::Rotational;
+                    let factor = if storage.in_degrees && rotational { 1f64.to_radians() } else { 1.0 };
+                    let (bound, unit) = if rotational { (MAX_ANGLE, "rad") } else { (MAX_TRANSLATION, "m") };
+                    let samples: Vec<f64> = storage.values.iter().map(|row| row[column] * factor).collect();
+                    if let Some(row) = samples.iter().position(|v| !(v.abs() <= bound)) {
+                        let written = storage.values[row][column];
+                        return Err(StorageError::Value {
+                            file: storage.file.clone(),
+                            column: storage.labels[column].clone(),
+                            row: row + 1,
+                            time: storage.times[row],
+                            message: format!(
+                                "{}{} is beyond ±{bound} {unit}, more than a person's {label} can reach",
+                                crate::show_number(written),
+                                if storage.in_degrees && rotational { " deg" } else { "" }
+                            ),
+                        });
+                    }
+                    coordinates[i] = Some(samples);
                 }
                 None => unused_columns.push(storage.labels[column].clone()),
             }
@@ -240,7 +316,7 @@ impl CoordinateMotion {
                 ),
             });
         }
-        Ok(CoordinateMotion { times: storage.times.clone(), coordinates, unused_columns })
+        Ok(CoordinateMotion { times: storage.times.clone(), coordinates, unused_columns, warnings: storage.warnings.clone() })
     }
 
     /// Names of the model's coordinates the file lacks.

@@ -74,3 +74,37 @@ fn broken_files_say_where() {
         assert!(e.starts_with("take.json") && e.contains(expected), "{expected}: {e}");
     }
 }
+
+/// Issue 20: joints given as strings, at 1e300 mm or all at zero were used as positions; such a
+/// frame is left out, counted and described in a warning.
+#[test]
+fn frames_with_joints_no_body_has_are_left_out_with_a_warning() {
+    let good = body(1, 0.0);
+    let strings = good.replacen("[14, -1400, 2000.0]", "[\"14\", \"-1400\", \"2000\"]", 1);
+    let far = good.replacen("[14, -1400, 2000.0]", "[1e300, -1400, 2000.0]", 1);
+    let zeros = {
+        let joints: Vec<String> = (0..32).map(|_| "[0, 0, 0]".to_string()).collect();
+        format!("{{\"body_id\": 1, \"joint_positions\": [{}]}}", joints.join(", "))
+    };
+    assert!(strings != good && far != good);
+    let frames = [frame(0, &[good.clone()]), frame(33333, &[strings]), frame(66666, &[far]), frame(99999, &[zeros]), frame(133332, &[good])];
+    let r = KinectRecording::parse(&recording(&frames.join(", ")), "take.json", None).unwrap();
+    assert_eq!((r.frames.len(), r.rejected_frames, r.dropped_frames), (2, 3, 0));
+    assert_eq!(r.frames.iter().map(|f| f.frame_id).collect::<Vec<_>>(), vec![0, 4]);
+    assert_eq!(
+        r.warnings,
+        vec![
+            "take.json: frames[1] (body 1): joint_positions[14] (WRIST_RIGHT) is [\"14\",\"-1400\",\"2000\"], not numbers: frame left out",
+            "take.json: frames[2] (body 1): joint_positions[14] (WRIST_RIGHT) has 1e300 mm, beyond 10000 mm from the camera: frame left out",
+            "take.json: frames[3] (body 1): all 32 joints at the camera's origin (0, 0, 0): no tracked body: frame left out",
+        ]
+    );
+}
+
+/// A gap of 1e9 s between two frames made `sinew track` simulate for 30 years.
+#[test]
+fn a_gap_of_more_than_an_hour_is_refused_naming_the_frame() {
+    let text = recording(&[frame(0, &[body(1, 0.0)]), frame(1_000_000_000_000_000, &[body(1, 0.0)])].join(", "));
+    let e = KinectRecording::parse(&text, "take.json", None).unwrap_err().to_string();
+    assert_eq!(e, "take.json: frames[1].timestamp_usec: 1000000000 s after the previous frame of the body, more than 3600 s: not one session");
+}

@@ -57,6 +57,8 @@ fn unmatched_and_renamed_columns_are_reported() {
     assert!(e.contains("no column `elbow`"), "{e}");
 }
 
+/// (A header's `nRows` disagreeing with the data, and a file without rows, are read as OpenSim
+/// reads them, with warnings: `tests/storage_cases.rs`.)
 #[test]
 fn malformed_files_name_the_line() {
     let good = "motion\nversion=1\nnRows=2\nnColumns=2\ninDegrees=no\nendheader\ntime\tknee\n0\t0.1\n0.01\t0.2\n";
@@ -66,10 +68,8 @@ fn malformed_files_name_the_line() {
         (good.replace("0.01\t0.2", "0.01\tNaN"), 9, "not a finite number"),
         (good.replace("0.01\t0.2", "0.01\t0.2\t0.3"), 9, "3 values for 2 columns"),
         (good.replace("0.01\t0.2", "0\t0.2"), 9, "does not increase"),
-        (good.replace("nRows=2", "nRows=5"), 1, "declares 5 rows"),
         (good.replace("time\tknee", "t\tknee"), 7, "not `time`"),
         (good.replace("inDegrees=no", "inDegrees=maybe"), 5, "expected yes or no"),
-        ("motion\nendheader\ntime\tknee\n".to_string(), 0, "no data rows"),
     ] {
         let e = Storage::parse(&text, "m.mot").unwrap_err();
         let shown = e.to_string();

@@ -81,6 +81,7 @@ impl Recording {
             times: self.times.clone(),
             values: self.rows.clone(),
             in_degrees: self.in_degrees,
+            warnings: Vec::new(),
         };
         let path = dir.join(format!("{}.sto", self.name));
         std::fs::write(&path, storage.to_text()).map_err(|e| LabError::Output(format!("{}: {e}", path.display())))

@@ -80,6 +80,7 @@ pub fn run(loaded: &LoadedScenario, model: &Model, out: &Path, mut options: RunO
     let defaults = sim.coordinates().to_vec();
     let motion = TargetMotion::new(loaded, model, &free, &defaults)?;
     if let TargetMotion::Recorded { motion: recorded, free: indices, .. } = &motion {
+        warnings.extend(recorded.warnings.iter().cloned());
         let missing: Vec<&str> = recorded.missing(model).into_iter().filter(|name| indices.iter().any(|&i| model.coordinates[i].name == *name)).collect();
         if !missing.is_empty() {
             warnings.push(format!("the motion has no column for {}: held at the model's defaults", missing.join(", ")));
@@ -170,7 +171,7 @@ pub fn run(loaded: &LoadedScenario, model: &Model, out: &Path, mut options: RunO
     for tick in 0..ticks {
         let t = lab.simulation().time();
         if options.stop.is_some_and(|flag| flag.load(Ordering::Relaxed)) {
-            stopped_because = Some("interrupted (Ctrl-C)".to_string());
+            stopped_because = Some("interrupted (SIGINT/Ctrl-C or SIGTERM)".to_string());
             break;
         }
         // Targets: the two input frames around t, linearly between.
