@@ -48,7 +48,8 @@ pub enum ScenarioError {
 #[derive(Clone, Debug, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Scenario {
-    /// Name, used for the output folder.
+    /// Name, used for the output folder (`runs/<name>`): a plain folder name, see
+    /// [`plain_name`].
     pub name: String,
     /// What it shows (free text for the report).
     #[serde(default)]
@@ -498,9 +499,21 @@ impl LoadedScenario {
         }
     }
 
-    /// A field error.
+    /// A field error (field and message cut to an [`excerpt`]: they may quote the input).
     pub fn invalid(&self, field: impl Into<String>, message: impl Into<String>) -> ScenarioError {
-        ScenarioError::Invalid { file: self.file.clone(), field: field.into(), message: message.into() }
+        ScenarioError::Invalid { file: self.file.clone(), field: excerpt(&field.into()), message: excerpt(&message.into()) }
+    }
+}
+
+/// Most characters of the input an error quotes.
+pub const EXCERPT: usize = 200;
+
+/// `text` if it is at most [`EXCERPT`] characters, else its first ones and how long it was: a
+/// 50 MB junk scenario was echoed whole on stderr.
+pub fn excerpt(text: &str) -> String {
+    match text.char_indices().nth(EXCERPT) {
+        None => text.to_string(),
+        Some((end, _)) => format!("{}… ({} characters in all)", &text[..end], text.chars().count()),
     }
 }
 
@@ -519,7 +532,7 @@ pub fn parse(text: &str, file: &str, base: PathBuf) -> Result<LoadedScenario, Sc
         file: file.to_string(),
         line: e.span.start.line,
         column: e.span.start.col,
-        message: e.code.to_string(),
+        message: excerpt(&e.code.to_string()),
     })?;
     let loaded = LoadedScenario { scenario, file: file.to_string(), base };
     validate(&loaded)?;
@@ -530,7 +543,52 @@ fn positive(loaded: &LoadedScenario, field: &str, value: f64) -> Result<(), Scen
     if value > 0.0 && value.is_finite() {
         Ok(())
     } else {
-        Err(loaded.invalid(field, format!("must be a positive number, got {value}")))
+        Err(loaded.invalid(field, format!("must be a positive number, got {}", sinew_input::show_number(value))))
+    }
+}
+
+/// Bounds on values no person or lab has (README, "Scenario files"): a value beyond them is a
+/// typo or a broken file, refused with its field named.
+pub mod bounds {
+    /// Longest scenario (s): an hour, a long lab session (3.6 million ticks at 1 ms).
+    pub const MAX_DURATION: f64 = 3600.0;
+    /// Shortest tick (s): 10 µs (100,000 ticks per simulated second).
+    pub const MIN_DT: f64 = 1e-5;
+    /// Longest tick (s) with which every built-in scenario (`assets/scenarios/`) runs to its end
+    /// (the door diverged at 7.35 s with 0.01 s).
+    pub const MAX_DT: f64 = 0.002;
+    /// Largest PID gain (kp 1/m, ki 1/(m s), kd s/m): 100 times the article's kp of 50 and kd of
+    /// 100; gains are zero or more (a negative gain is positive feedback).
+    pub const MAX_GAIN: f64 = 10_000.0;
+    /// Heaviest object (kg): a door, a barbell, a person (`person.body_mass`).
+    pub const MAX_MASS: f64 = 1000.0;
+    /// Farthest position from the origin (m, per axis): a room, not a city.
+    pub const MAX_POSITION: f64 = 100.0;
+    /// Largest size, door width or travel (m).
+    pub const MAX_SIZE: f64 = 20.0;
+    /// Largest force (N): friction, latch, grasp break force.
+    pub const MAX_FORCE: f64 = 100_000.0;
+    /// Largest robot joint speed target (m/s or rad/s): a walker moves at about 1 m/s.
+    pub const MAX_SPEED: f64 = 10.0;
+    /// Largest robot joint position target (m or rad).
+    pub const MAX_JOINT_POSITION: f64 = 100.0;
+    /// Largest keyframe angle (deg): 10 rad, as for recorded motions.
+    pub const MAX_DEGREES: f64 = 573.0;
+    /// Largest Leap-to-Kinect time offset (s).
+    pub const MAX_OFFSET: f64 = 3600.0;
+    /// Highest sensor rate (Hz): at most one sample per 1 ms tick.
+    pub const MAX_RATE: f64 = 1000.0;
+    /// Stiffest grasp spring (N/m) and its largest damping (N s/m).
+    pub const MAX_STIFFNESS: f64 = 1e6;
+}
+
+/// Refuses `value` outside `[low, high]` (and NaN), naming `field` and the bound.
+fn within(loaded: &LoadedScenario, field: &str, value: f64, low: f64, high: f64, unit: &str) -> Result<(), ScenarioError> {
+    if value >= low && value <= high {
+        Ok(())
+    } else {
+        let (value, low, high) = (sinew_input::show_number(value), sinew_input::show_number(low), sinew_input::show_number(high));
+        Err(loaded.invalid(field, format!("{value} {unit} is outside [{low}, {high}] {unit}, beyond any person or lab")))
     }
 }
 
@@ -541,21 +599,45 @@ fn finite(loaded: &LoadedScenario, field: &str, values: &[f64]) -> Result<(), Sc
     }
 }
 
-fn validate(loaded: &LoadedScenario) -> Result<(), ScenarioError> {
+/// Whether `name` can be a folder of its own under `runs/`: 1 to 100 letters, digits, `-`, `_`
+/// and `.`, not `.` alone and without `..` (so never a path: no separator, no parent, not
+/// absolute).
+pub fn plain_name(name: &str) -> bool {
+    (1..=100).contains(&name.len()) && name != "." && !name.contains("..") && name.chars().all(|c| c.is_ascii_alphanumeric() || "-_.".contains(c))
+}
+
+/// Checks a scenario's fields (what [`parse`] does after reading): files exist, names resolve,
+/// values are within [`bounds`].
+pub fn validate(loaded: &LoadedScenario) -> Result<(), ScenarioError> {
     let s = &loaded.scenario;
-    positive(loaded, "duration", s.duration)?;
-    positive(loaded, "dt", s.dt)?;
-    if s.dt > 0.01 {
-        return Err(loaded.invalid("dt", format!("{} s is too long for muscle dynamics (at most 0.01 s)", s.dt)));
+    if !plain_name(&s.name) {
+        let shown: String = s.name.chars().take(100).collect();
+        return Err(loaded.invalid("name", format!("`{shown}` is not a plain folder name (1 to 100 letters, digits, `-`, `_`, `.`; no `..`, no `/`): it names the output folder runs/<name>")));
     }
+    use bounds::*;
+    positive(loaded, "duration", s.duration)?;
+    within(loaded, "duration", s.duration, 0.0, MAX_DURATION, "s")?;
+    positive(loaded, "dt", s.dt)?;
+    if s.dt > MAX_DT {
+        return Err(loaded.invalid("dt", format!("{} s is too long: the built-in scenarios diverge above {MAX_DT} s", s.dt)));
+    }
+    within(loaded, "dt", s.dt, MIN_DT, MAX_DT, "s")?;
     finite(loaded, "controller", &[s.controller.kp, s.controller.ki, s.controller.kd])?;
+    for (field, gain, unit) in [("controller.kp", s.controller.kp, "1/m"), ("controller.ki", s.controller.ki, "1/(m s)"), ("controller.kd", s.controller.kd, "s/m")] {
+        within(loaded, field, gain, 0.0, MAX_GAIN, unit)?;
+    }
     positive(loaded, "sensors.rate", s.sensors.rate)?;
+    within(loaded, "sensors.rate", s.sensors.rate, 0.0, MAX_RATE, "Hz")?;
     positive(loaded, "person.body_mass", s.person.body_mass)?;
+    within(loaded, "person.body_mass", s.person.body_mass, 0.0, MAX_MASS, "kg")?;
     if s.person.thorax.is_empty() {
         return Err(loaded.invalid("person.thorax", "needs at least one waypoint"));
     }
     for (i, w) in s.person.thorax.iter().enumerate() {
         finite(loaded, &format!("person.thorax[{i}]"), &[w.time, w.position[0], w.position[1], w.position[2]])?;
+        for (axis, x) in w.position.iter().enumerate() {
+            within(loaded, &format!("person.thorax[{i}].position[{axis}]"), *x, -MAX_POSITION, MAX_POSITION, "m")?;
+        }
         if i > 0 && w.time <= s.person.thorax[i - 1].time {
             return Err(loaded.invalid(format!("person.thorax[{i}].time"), "waypoint times must increase"));
         }
@@ -572,6 +654,7 @@ fn validate(loaded: &LoadedScenario) -> Result<(), ScenarioError> {
                 }
                 for (name, value) in &k.degrees {
                     finite(loaded, &format!("motion.keyframes[{i}].degrees.{name}"), &[*value])?;
+                    within(loaded, &format!("motion.keyframes[{i}].degrees.{name}"), *value, -MAX_DEGREES, MAX_DEGREES, "deg")?;
                 }
             }
         }
@@ -589,6 +672,9 @@ fn validate(loaded: &LoadedScenario) -> Result<(), ScenarioError> {
                 if hand.offset.is_some_and(|o| !o.is_finite()) {
                     return Err(loaded.invalid("motion.hand.offset", "must be a finite number"));
                 }
+                if let Some(offset) = hand.offset {
+                    within(loaded, "motion.hand.offset", offset, -MAX_OFFSET, MAX_OFFSET, "s")?;
+                }
             }
         }
     }
@@ -598,11 +684,26 @@ fn validate(loaded: &LoadedScenario) -> Result<(), ScenarioError> {
         if !names.insert(object.name().to_string()) {
             return Err(loaded.invalid(format!("objects[{i}].name"), format!("`{}` is used twice", object.name())));
         }
+        let position: &[f64] = match object {
+            Object::Door(d) => &d.position,
+            Object::Bed(b) => &b.position,
+            Object::Robot(r) => &r.position,
+            Object::FloorMat(m) => m.position.as_ref().map_or(&[][..], |p| &p[..]),
+            Object::Barbell(_) => &[],
+        };
+        for (axis, x) in position.iter().enumerate() {
+            within(loaded, &at(&format!("position[{axis}]")), *x, -MAX_POSITION, MAX_POSITION, "m")?;
+        }
         match object {
             Object::Door(d) => {
                 positive(loaded, &at("mass"), d.mass)?;
                 positive(loaded, &at("travel"), d.travel)?;
                 positive(loaded, &at("width"), d.width)?;
+                within(loaded, &at("mass"), d.mass, 0.0, MAX_MASS, "kg")?;
+                within(loaded, &at("travel"), d.travel, 0.0, MAX_SIZE, "m")?;
+                within(loaded, &at("width"), d.width, 0.0, MAX_SIZE, "m")?;
+                within(loaded, &at("friction"), d.friction, 0.0, MAX_FORCE, "N")?;
+                within(loaded, &at("latch"), d.latch, 0.0, MAX_FORCE, "N")?;
                 if !(d.friction >= 0.0) {
                     return Err(loaded.invalid(at("friction"), format!("must be zero or more, got {}", d.friction)));
                 }
@@ -626,7 +727,10 @@ fn validate(loaded: &LoadedScenario) -> Result<(), ScenarioError> {
                     return Err(loaded.invalid(at("urdf"), format!("`{}` does not exist", r.urdf)));
                 }
             }
-            Object::Barbell(b) => positive(loaded, &at("mass"), b.mass)?,
+            Object::Barbell(b) => {
+                positive(loaded, &at("mass"), b.mass)?;
+                within(loaded, &at("mass"), b.mass, 0.0, MAX_MASS, "kg")?;
+            }
             Object::FloorMat(m) => {
                 if m.zones[0] == 0 || m.zones[1] == 0 {
                     return Err(loaded.invalid(at("zones"), "needs at least one zone each way"));
@@ -648,6 +752,10 @@ fn validate(loaded: &LoadedScenario) -> Result<(), ScenarioError> {
         positive(loaded, &format!("grasps[{i}].break_force"), g.break_force)?;
         positive(loaded, &format!("grasps[{i}].stiffness"), g.stiffness)?;
         positive(loaded, &format!("grasps[{i}].reach"), g.reach)?;
+        within(loaded, &format!("grasps[{i}].break_force"), g.break_force, 0.0, MAX_FORCE, "N")?;
+        within(loaded, &format!("grasps[{i}].stiffness"), g.stiffness, 0.0, MAX_STIFFNESS, "N/m")?;
+        within(loaded, &format!("grasps[{i}].damping"), g.damping, 0.0, MAX_STIFFNESS, "N s/m")?;
+        within(loaded, &format!("grasps[{i}].reach"), g.reach, 0.0, MAX_SIZE, "m")?;
         if !(g.damping >= 0.0) {
             return Err(loaded.invalid(format!("grasps[{i}].damping"), format!("must be zero or more, got {}", g.damping)));
         }
@@ -670,6 +778,11 @@ fn validate(loaded: &LoadedScenario) -> Result<(), ScenarioError> {
     for (i, t) in s.robot_targets.iter().enumerate() {
         if !s.objects.iter().any(|o| matches!(o, Object::Robot(r) if r.name == t.robot)) {
             return Err(loaded.invalid(format!("robot_targets[{i}].robot"), format!("no robot named `{}`", t.robot)));
+        }
+        finite(loaded, &format!("robot_targets[{i}].time"), &[t.time])?;
+        match t.target {
+            JointTarget::Velocity(v) => within(loaded, &format!("robot_targets[{i}].target"), v, -MAX_SPEED, MAX_SPEED, "m/s or rad/s")?,
+            JointTarget::Position(x) => within(loaded, &format!("robot_targets[{i}].target"), x, -MAX_JOINT_POSITION, MAX_JOINT_POSITION, "m or rad")?,
         }
     }
     Ok(())

@@ -88,7 +88,7 @@ fn a_leap_recording_beside_a_kinect_one_gives_the_wrist() {
     let placement = common::leap_to_camera();
     let (t, q) = (placement.translation.vector, placement.rotation.quaternion());
     let scenario = format!(
-        r#"(name: "kinect+leap", duration: 2.0, motion: Kinect(file: "recording.json", hand: Some((file: "hand.jsonl",
+        r#"(name: "kinect_leap", duration: 2.0, motion: Kinect(file: "recording.json", hand: Some((file: "hand.jsonl",
             leap_to_camera: (translation: ({}, {}, {}), rotation: ({}, {}, {}, {})), offset: Some(-5.0)))))"#,
         t.x, t.y, t.z, q.w, q.i, q.j, q.k
     );
