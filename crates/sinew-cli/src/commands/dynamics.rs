@@ -19,6 +19,8 @@ pub struct Args {
 
 /// Runs the command.
 pub fn run(args: Args) -> anyhow::Result<()> {
+    let inputs = args.poses.inputs();
+    super::output::refuse_overwriting([args.out.clone()], inputs.iter().map(PathBuf::as_path))?;
     let model = super::load_model(&args.poses.model)?;
     let phantoms: Vec<&str> = model.bodies.iter().filter(|b| b.is_phantom()).map(|b| b.name.as_str()).collect();
     if !phantoms.is_empty() {

@@ -16,12 +16,23 @@ pub struct Args {
     /// Output folder for the table (Markdown, CSV) and plots.
     #[arg(long, default_value = "runs/step-response")]
     out: PathBuf,
+    /// Write into `--out` even while another sinew process is writing there (its lock file).
+    #[arg(long)]
+    force: bool,
 }
 
 /// Runs the command.
 pub fn run(args: Args) -> anyhow::Result<()> {
     anyhow::ensure!(args.name == "step-response", "unknown experiment `{}` (known: step-response)", args.name);
     let model = super::load_model(&args.model)?;
+    let written: Vec<String> = ["step_response.md".to_string(), "step_response.csv".to_string()].into_iter().chain(SPEEDS.iter().map(|speed| format!("step_response_{speed}rad_s.svg"))).collect();
+    let names: Vec<&str> = written.iter().map(String::as_str).collect();
+    let model_file = super::model_file(&args.model);
+    super::output::refuse_overwriting_in(&args.out, &names, model_file.as_deref())?;
+    let (_lock, lock_warnings) = super::output::OutputLock::acquire(&args.out, args.force)?;
+    for warning in &lock_warnings {
+        eprintln!("warning: {warning}");
+    }
     std::fs::create_dir_all(&args.out).with_context(|| format!("creating {}", args.out.display()))?;
     let cases = run_all(&model, |c: &StepCase| eprintln!("{} rad/s, gains {:?}: final {:.1} deg", c.speed, c.gains, c.final_angle))?;
     let text = table(&cases);

@@ -24,6 +24,8 @@ pub struct Args {
 /// Runs the command: samples the exact paths, fits, prints a line per muscle (degree, outlying
 /// samples, validation errors) and a JSON summary as the last line.
 pub fn run(args: Args) -> anyhow::Result<()> {
+    let inputs = super::model_file(&args.model).into_iter().collect::<Vec<_>>();
+    super::output::refuse_overwriting([args.out.clone()], inputs.iter().map(PathBuf::as_path))?;
     let model = super::load_model(&args.model)?;
     let paths = PathSet::new(&model)?;
     let options = FitOptions { threads: args.threads.max(1), ..FitOptions::default() };

@@ -16,6 +16,7 @@ pub struct Args {
 /// Imports, writes the model, prints the warnings (stderr), the summary, and last the counts as
 /// one JSON line (stdout).
 pub fn run(args: Args) -> anyhow::Result<()> {
+    super::output::refuse_overwriting([args.out.clone()], [args.model.as_path()])?;
     let import = sinew_osim::import_file(&args.model)?;
     for warning in &import.warnings {
         eprintln!("warning: {warning}");

@@ -6,6 +6,7 @@ pub mod fit_paths;
 pub mod experiment;
 pub mod import;
 pub mod moment_arms;
+pub mod output;
 pub mod poses;
 pub mod run;
 pub mod serve;
@@ -15,7 +16,25 @@ pub mod view;
 
 use anyhow::Context;
 use sinew_model::Model;
-use std::path::Path;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
+
+/// The model file behind a model spec (`None` for an embedded name).
+pub fn model_file(spec: &str) -> Option<PathBuf> {
+    (!sinew_model::embedded::NAMES.contains(&spec)).then(|| PathBuf::from(spec))
+}
+
+/// A flag set by SIGINT (Ctrl-C) and SIGTERM alike (`ctrlc`'s `termination` feature; SIGHUP
+/// too), for a command to stop, flush its recordings and mark its report incomplete.
+pub fn stop_on_signals() -> Arc<AtomicBool> {
+    let stop = Arc::new(AtomicBool::new(false));
+    let flag = stop.clone();
+    if let Err(error) = ctrlc::set_handler(move || flag.store(true, Ordering::Relaxed)) {
+        eprintln!("warning: no signal handler ({error}): Ctrl-C and SIGTERM end the process without flushing");
+    }
+    stop
+}
 
 /// Loads a model given as an embedded name (`mobl_arms`, `arm26`), a sinew `.json` file or an
 /// OpenSim `.osim` file (imported on the fly; warnings go to stderr).

@@ -21,6 +21,8 @@ pub struct Args {
 
 /// Runs the command.
 pub fn run(args: Args) -> anyhow::Result<()> {
+    let inputs = args.poses.inputs();
+    super::output::refuse_overwriting([args.out.clone()], inputs.iter().map(PathBuf::as_path))?;
     let model = super::load_model(&args.poses.model)?;
     let paths = PathSet::new(&model)?;
     let free_names: Vec<String> =

@@ -19,6 +19,13 @@ pub struct PoseArgs {
     pub sweep: Option<String>,
 }
 
+impl PoseArgs {
+    /// The files these options read (the model file, the poses file).
+    pub fn inputs(&self) -> Vec<PathBuf> {
+        super::model_file(&self.model).into_iter().chain(self.poses.clone()).collect()
+    }
+}
+
 /// The poses the options ask for, in order (the file's, then the sweep's), and the swept free
 /// coordinate's index if there is a sweep.
 pub fn collect(args: &PoseArgs, model: &Model, skeleton: &Skeleton) -> anyhow::Result<(Vec<Pose>, Option<usize>)> {
@@ -52,6 +59,10 @@ pub struct Pose {
     pub swept_deg: Option<f64>,
 }
 
+/// The most poses a `--sweep` may ask for: 10,000 (a 0.01° step over 100°; `moment-arms` writes
+/// 350 rows per pose for MoBL-ARMS, 3.5 million rows at this bound).
+pub const MAX_SWEEP_POINTS: usize = 10_000;
+
 /// Parses `coordinate:start_deg:stop_deg:points`; returns the free coordinate index, start, stop, count.
 fn parse_sweep(text: &str, free_names: &[String]) -> anyhow::Result<(usize, f64, f64, usize)> {
     let parts: Vec<&str> = text.split(':').collect();
@@ -66,6 +77,9 @@ fn parse_sweep(text: &str, free_names: &[String]) -> anyhow::Result<(usize, f64,
         bail!("--sweep {text}: start and stop must be numbers (degrees)");
     };
     let count: usize = count.parse().ok().filter(|c| *c >= 1).with_context(|| format!("--sweep {text}: points must be a whole number >= 1"))?;
+    if count > MAX_SWEEP_POINTS {
+        bail!("--sweep {text}: {count} points is more than {MAX_SWEEP_POINTS} (a sweep of 10^9 points wrote 5.3 GB in 20 s); sweep a narrower range or in parts");
+    }
     Ok((coordinate, start, stop, count))
 }
 

@@ -3,9 +3,8 @@
 use anyhow::Context;
 use indicatif::{ProgressBar, ProgressStyle};
 use sinew_lab::RunOptions;
+use sinew_lab::scenario::{LoadedScenario, Motion, Object};
 use std::path::PathBuf;
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::Arc;
 
 /// Arguments of `sinew run`.
 #[derive(clap::Args)]
@@ -21,6 +20,28 @@ pub struct Args {
     /// No progress bar.
     #[arg(long)]
     quiet: bool,
+    /// Write into `--out` even while another sinew process is writing there (its lock file).
+    #[arg(long)]
+    force: bool,
+}
+
+/// The files a scenario reads: itself, its model file, motion, hand, replay and URDF files.
+pub fn scenario_inputs(loaded: &LoadedScenario, scenario_file: &std::path::Path) -> Vec<PathBuf> {
+    let s = &loaded.scenario;
+    let mut inputs = vec![scenario_file.to_path_buf()];
+    inputs.extend(super::model_file(&s.model));
+    if let Motion::Mot { file, .. } | Motion::Kinect { file, .. } = &s.motion {
+        inputs.push(loaded.resolve(file));
+    }
+    if let Motion::Kinect { hand: Some(hand), .. } = &s.motion {
+        inputs.push(loaded.resolve(&hand.file));
+    }
+    inputs.extend(s.replay.iter().map(|file| loaded.resolve(file)));
+    inputs.extend(s.objects.iter().filter_map(|o| match o {
+        Object::Robot(r) => Some(loaded.resolve(&r.urdf)),
+        _ => None,
+    }));
+    inputs
 }
 
 /// Runs the command.
@@ -29,12 +50,13 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let scenario = &loaded.scenario;
     let model = super::load_model(&scenario.model).with_context(|| format!("{}: model", loaded.file))?;
     let out = args.out.clone().unwrap_or_else(|| PathBuf::from("runs").join(&scenario.name));
-    let stop = Arc::new(AtomicBool::new(false));
-    {
-        let stop = stop.clone();
-        // A second Ctrl-C while the first is being handled ends the process the usual way.
-        let _ = ctrlc::set_handler(move || stop.store(true, Ordering::Relaxed));
+    let inputs = scenario_inputs(&loaded, &args.scenario);
+    super::output::refuse_overwriting_in(&out, &super::output::RUN_OUTPUTS, inputs.iter().map(PathBuf::as_path))?;
+    let (_lock, lock_warnings) = super::output::OutputLock::acquire(&out, args.force)?;
+    for warning in &lock_warnings {
+        eprintln!("warning: {warning}");
     }
+    let stop = super::stop_on_signals();
     let bar = if args.quiet { ProgressBar::hidden() } else { ProgressBar::new((scenario.duration * 1000.0).round() as u64) };
     bar.set_style(ProgressStyle::with_template("{spinner} {msg} [{bar:40}] {pos}/{len} ms simulated, {elapsed} elapsed, eta {eta}").unwrap_or_else(|_| ProgressStyle::default_bar()).progress_chars("=> "));
     bar.set_message(scenario.name.clone());

@@ -4,8 +4,6 @@
 use anyhow::Context;
 use sinew_lab::live::{serve, ServeConfig};
 use std::path::PathBuf;
-use std::sync::atomic::{AtomicBool, Ordering};
-use std::sync::Arc;
 
 /// Arguments of `sinew serve`.
 #[derive(clap::Args)]
@@ -21,28 +19,56 @@ pub struct Args {
     /// Folder for the recordings.
     #[arg(long, default_value = "runs/serve")]
     out: PathBuf,
+    /// Write into `--out` even while another sinew process is writing there (its lock file).
+    #[arg(long)]
+    force: bool,
 }
 
-/// Runs the command until its duration ends or Ctrl-C.
+/// Runs the command until its duration ends, Ctrl-C or SIGTERM.
 pub fn run(args: Args) -> anyhow::Result<()> {
     let model = super::load_model(&args.model)?;
     let text = std::fs::read_to_string(&args.config).with_context(|| format!("reading {}", args.config.display()))?;
     let config: ServeConfig = ron::from_str(&text).map_err(|e| anyhow::anyhow!("{}:{}:{}: {}", args.config.display(), e.span.start.line, e.span.start.col, e.code))?;
-    let stop = Arc::new(AtomicBool::new(false));
-    {
-        let stop = stop.clone();
-        let _ = ctrlc::set_handler(move || stop.store(true, Ordering::Relaxed));
+    let inputs: Vec<PathBuf> = [args.config.clone()].into_iter().chain(super::model_file(&args.model)).collect();
+    super::output::refuse_overwriting_in(&args.out, &super::output::RUN_OUTPUTS, inputs.iter().map(PathBuf::as_path))?;
+    let (_lock, lock_warnings) = super::output::OutputLock::acquire(&args.out, args.force)?;
+    for warning in &lock_warnings {
+        eprintln!("warning: {warning}");
     }
-    eprintln!("listening on {}, sending to {} at {} Hz (Ctrl-C stops)", config.listen, config.send_to, config.send_rate);
+    let stop = super::stop_on_signals();
+    eprintln!("listening on {}, sending to {} at {} Hz (Ctrl-C or SIGTERM stops)", config.listen, config.send_to, config.send_rate);
     let report = serve(&model, &config, &args.out, &stop)?;
     for warning in &report.warnings {
         eprintln!("warning: {warning}");
     }
     let ms = |q: f64| report.latency_quantile(q).map_or("—".to_string(), |v| format!("{:.3}", v * 1e3));
-    println!(
+    let summary = format!(
         "{} ticks ({} late), {} input frames used, {} superseded by a newer one within a tick; Leap hands used {} (+{} superseded, {} unusable), body frames with a hand {}; datagrams received {}, rejected {}, out of order {}, frames dropped {}, inputs unusable {}; {} outputs sent, {} refused (no listener); latency median {} ms, 99th percentile {} ms",
         report.ticks, report.late_ticks, report.frames_used, report.superseded, report.hand_frames_used, report.hand_superseded, report.hand_frames_unusable, report.body_frames_with_hand, report.received, report.rejected, report.out_of_order, report.dropped, report.unusable, report.sent, report.undelivered, ms(0.5), ms(0.99)
     );
+    println!("{summary}");
+    // report.md: the summary, marked INCOMPLETE when a signal came before the configured
+    // duration ended (with no duration a signal is the usual end), or an error stopped it.
+    let seconds = report.ticks as f64 * 1e-3;
+    let signalled = stop.load(std::sync::atomic::Ordering::Relaxed);
+    let incomplete = match (&report.error, config.duration) {
+        (Some(error), _) => Some(format!("stopped at t = {seconds:.3} s: {error}")),
+        (None, Some(duration)) if signalled && seconds < duration => Some(format!("stopped at t = {seconds:.3} s of {duration} s by SIGINT/Ctrl-C or SIGTERM")),
+        _ => None,
+    };
+    let mut text = format!("# sinew serve\n\nmodel {}, configuration {}\n\n", args.model, args.config.display());
+    if let Some(reason) = &incomplete {
+        text.push_str(&format!("**INCOMPLETE: {reason}**\n\n"));
+    } else if signalled {
+        text.push_str(&format!("stopped at t = {seconds:.3} s by SIGINT/Ctrl-C or SIGTERM\n\n"));
+    }
+    text.push_str(&summary);
+    text.push('\n');
+    for warning in &report.warnings {
+        text.push_str(&format!("\n- warning: {warning}"));
+    }
+    let path = args.out.join("report.md");
+    std::fs::write(&path, text).with_context(|| format!("writing {}", path.display()))?;
     match report.error {
         Some(error) => anyhow::bail!("stopped: {error} (recordings in {})", args.out.display()),
         None => Ok(()),

@@ -40,6 +40,9 @@ pub struct Args {
     /// PID gains `kp,ki,kd` (default: the article's, Kd read per 30 Hz frame: 50,0.01,3.333).
     #[arg(long, value_parser = parse_gains)]
     gains: Option<Gains>,
+    /// Write into `--out` even while another sinew process is writing there (its lock file).
+    #[arg(long)]
+    force: bool,
 }
 
 fn parse_rename(text: &str) -> Result<(String, String), String> {
@@ -69,11 +72,18 @@ fn parse_gains(text: &str) -> Result<Gains, String> {
 /// Runs the command; its last stdout line is one JSON object.
 pub fn run(args: Args) -> anyhow::Result<()> {
     let model = super::load_model(&args.model)?;
+    let inputs: Vec<PathBuf> = [args.motion.clone()].into_iter().chain(args.hand.clone()).chain(super::model_file(&args.model)).collect();
+    super::output::refuse_overwriting_in(&args.out, &super::output::RUN_OUTPUTS, inputs.iter().map(PathBuf::as_path))?;
     let motion_file = std::fs::canonicalize(&args.motion).with_context(|| format!("{}", args.motion.display()))?;
     let kinect = args.motion.extension().is_some_and(|e| e.eq_ignore_ascii_case("json"));
     anyhow::ensure!(kinect || args.hand.is_none(), "--hand goes with a Kinect recording (.json) as --motion");
+    let mut input_warnings = 0;
     let (duration, frames, motion) = if kinect {
         let recording = sinew_input::KinectRecording::read(&args.motion, None)?;
+        for warning in &recording.warnings {
+            eprintln!("warning: {warning}");
+        }
+        input_warnings = recording.warnings.len();
         let (first, last) = (recording.frames.first().map_or(0.0, |f| f.time), recording.frames.last().map_or(0.0, |f| f.time));
         let hand = match (&args.hand, args.leap_to_camera) {
             (Some(file), Some(leap_to_camera)) => {
@@ -107,21 +117,38 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         relaxed_muscles: vec![],
     };
     let loaded = LoadedScenario { scenario, file: args.motion.display().to_string(), base: PathBuf::from(".") };
-    let outcome = sinew_lab::run(&loaded, &model, &args.out, RunOptions::default())?;
+    // The bounds a scenario file meets (duration at most an hour, gains): the motion gives the
+    // duration here.
+    sinew_lab::scenario::validate(&loaded)?;
+    let (_lock, lock_warnings) = super::output::OutputLock::acquire(&args.out, args.force)?;
+    for warning in &lock_warnings {
+        eprintln!("warning: {warning}");
+    }
+    let stop = super::stop_on_signals();
+    let outcome = sinew_lab::run(&loaded, &model, &args.out, RunOptions { stop: Some(&stop), ..RunOptions::default() })?;
     for warning in &outcome.warnings {
         eprintln!("warning: {warning}");
     }
     let report: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(args.out.join("report.json"))?)?;
+    // Every coordinate of the report is in the line: a non-finite RMS (report.json writes it
+    // as null) is `null`, with a warning, never left out.
     let mut rms = serde_json::Map::new();
+    let mut warnings = outcome.warnings.len() + input_warnings;
     for entry in report["rms_deg"].as_array().into_iter().flatten() {
-        if let (Some(name), Some(value)) = (entry[0].as_str(), entry[1].as_f64()) {
-            rms.insert(name.to_string(), json!((value * 1000.0).round() / 1000.0));
-        }
+        let Some(name) = entry[0].as_str() else { continue };
+        match entry[1].as_f64().filter(|v| v.is_finite()) {
+            Some(value) => rms.insert(name.to_string(), json!((value * 1000.0).round() / 1000.0)),
+            None => {
+                eprintln!("warning: {name}: the tracking error is not a finite number (the simulation or the target went out of bounds); reported as null");
+                warnings += 1;
+                rms.insert(name.to_string(), serde_json::Value::Null)
+            }
+        };
     }
     if let Some(reason) = &outcome.stopped_because {
         eprintln!("stopped at t = {:.3} s: {reason}", outcome.simulated);
     }
-    println!("{}", json!({ "rms_deg": rms, "frames": frames, "warnings": outcome.warnings.len() }));
+    println!("{}", json!({ "rms_deg": rms, "frames": frames, "warnings": warnings }));
     anyhow::ensure!(outcome.complete, "the run did not finish");
     Ok(())
 }
