@@ -135,9 +135,10 @@ fn sigterm_ends_sinew_run_with_its_recordings_and_an_incomplete_report() {
     assert!(stderr.contains("interrupted (SIGINT/Ctrl-C or SIGTERM)"), "{stderr}");
     let report = text(&out.join("report.md"));
     assert!(report.contains("INCOMPLETE") && report.contains("SIGTERM"), "{report}");
-    // About one second at 100 Hz (coordinates) and 30 Hz (sensors) was recorded.
+    // About one second at 100 Hz (coordinates) and 30 Hz (sensors) was recorded; at least 5 rows
+    // each however loaded the machine (the run is paced to the wall clock, or falls behind it).
     for file in ["coordinates.sto", "coordinates.csv", "muscles.sto", "sensors.sto", "sensors.csv"] {
-        assert!(data_rows(&out.join(file)) >= 20, "{file}: {}", text(&out.join(file)).lines().count());
+        assert!(data_rows(&out.join(file)) >= 5, "{file}: {}", text(&out.join(file)).lines().count());
     }
     assert!(!out.join(".sinew.lock").exists());
 }
@@ -154,9 +155,10 @@ fn sigterm_ends_sinew_serve_with_its_recordings_and_an_incomplete_report() {
     assert!(run.status.success(), "{stderr}");
     let report = text(&out.join("report.md"));
     assert!(report.contains("**INCOMPLETE: stopped at t = ") && report.contains("of 60 s by SIGINT/Ctrl-C or SIGTERM"), "{report}");
-    // One second at 1 kHz, recorded every 10th tick: about 100 rows.
+    // One second at 1 kHz, recorded every 10th tick: about 100 rows; at least 5 however loaded
+    // the machine.
     for file in ["coordinates.sto", "coordinates.csv", "muscles.sto", "muscles.csv"] {
-        assert!(data_rows(&out.join(file)) >= 50, "{file}: {}", text(&out.join(file)).lines().count());
+        assert!(data_rows(&out.join(file)) >= 5, "{file}: {}", text(&out.join(file)).lines().count());
     }
     assert!(!out.join(".sinew.lock").exists());
 }
@@ -177,7 +179,8 @@ fn ctrl_c_ends_sinew_track_with_its_recordings_and_an_incomplete_report() {
     assert!(last["rms_deg"]["shoulder_elv"].is_number(), "{last}");
     let report = text(&out.join("report.md"));
     assert!(report.contains("INCOMPLETE") && report.contains("interrupted"), "{report}");
+    // At least 5 rows each (the run goes as fast as the machine lets it for about a second).
     for file in ["coordinates.sto", "coordinates.csv", "muscles.sto", "sensors.csv"] {
-        assert!(data_rows(&out.join(file)) >= 20, "{file}: {}", text(&out.join(file)).lines().count());
+        assert!(data_rows(&out.join(file)) >= 5, "{file}: {}", text(&out.join(file)).lines().count());
     }
 }

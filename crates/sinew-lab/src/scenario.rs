@@ -555,8 +555,10 @@ pub mod bounds {
     /// Shortest tick (s): 10 µs (100,000 ticks per simulated second).
     pub const MIN_DT: f64 = 1e-5;
     /// Longest tick (s) with which every built-in scenario (`assets/scenarios/`) runs to its end
-    /// (the door diverged at 7.35 s with 0.01 s).
-    pub const MAX_DT: f64 = 0.002;
+    /// (`tests/longest_tick.rs`; searched in 1 ms steps: at 0.007 s the door's mass matrix loses
+    /// positive definiteness at 0.12 s, at 0.0075 s door_task's and rt1_bed_8cm's, at 0.01 s the
+    /// door diverges at 7.35 s).
+    pub const MAX_DT: f64 = 0.006;
     /// Largest PID gain (kp 1/m, ki 1/(m s), kd s/m): 100 times the article's kp of 50 and kd of
     /// 100; gains are zero or more (a negative gain is positive feedback).
     pub const MAX_GAIN: f64 = 10_000.0;

@@ -74,9 +74,9 @@ fn values_beyond_any_person_or_lab_are_refused_with_the_field() {
             format!(r#"(name: "x", duration: 1.0, {MOTION}, objects: [{walker}], robot_targets: [(robot: "rt1", joint: "drive", time: 0.0, target: Velocity(1e300))])"#),
             "robot_targets[0].target: 1e300 m/s or rad/s is outside [-10, 10] m/s or rad/s",
         ),
-        (format!(r#"(name: "x", duration: 1.0, dt: 1e-300, {MOTION})"#), "bad.ron: dt: 1e-300 s is outside [1e-5, 0.002] s"),
+        (format!(r#"(name: "x", duration: 1.0, dt: 1e-300, {MOTION})"#), "bad.ron: dt: 1e-300 s is outside [1e-5, 0.006] s"),
         (format!(r#"(name: "x", duration: 1e9, {MOTION})"#), "bad.ron: duration: 1e9 s is outside [0, 3600] s"),
-        (format!(r#"(name: "x", duration: 1.0, dt: 0.01, {MOTION})"#), "bad.ron: dt: 0.01 s is too long: the built-in scenarios diverge above 0.002 s"),
+        (format!(r#"(name: "x", duration: 1.0, dt: 0.007, {MOTION})"#), "bad.ron: dt: 0.007 s is too long: the built-in scenarios diverge above 0.006 s"),
         (format!(r#"(name: "x", duration: 1.0, person: (thorax: [(time: 0.0, position: (0.0, 1e9, 0.0))]), {MOTION})"#), "person.thorax[0].position[1]: 1e9 m is outside [-100, 100] m"),
         (format!(r#"(name: "x", duration: 1.0, motion: Scripted(keyframes: [(time: 0.0, degrees: {{"shoulder_elv": 1e300}})]))"#), "motion.keyframes[0].degrees.shoulder_elv: 1e300 deg is outside [-573, 573] deg"),
     ];

@@ -38,7 +38,8 @@ fn every_built_in_scenario_runs_to_its_end_at_the_longest_tick() {
     }
 }
 
-/// The search for `MAX_DT`: `SINEW_PROBE_DT=0.003 cargo test --release -p sinew-lab --test
+/// The search for `MAX_DT` (0.006 ran all six to the end; 0.007 stops the door at 0.12 s):
+/// `SINEW_PROBE_DT=0.007 cargo test --release -p sinew-lab --test
 /// longest_tick -- --ignored --nocapture` prints how far each scenario runs at that tick.
 #[test]
 #[ignore]
