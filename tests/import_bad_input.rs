@@ -216,8 +216,9 @@ fn nesting_fifteen_thousand_deep_is_refused_not_a_stack_overflow() {
     let e = sinew::osim::import_file(&path).unwrap_err();
     assert_eq!(e.file, path.display().to_string());
     assert!(e.message.contains("nested more than 256 deep"), "{e}");
-    // At the bound itself the depth is no error (the model is refused for what it lacks).
+    // At the bound itself (256 deep) the file imports: an empty model, its unknown <a> skipped.
     let at_bound = format!("<OpenSimDocument Version=\"40000\"><Model name=\"m\">{}{}</Model></OpenSimDocument>", "<a>".repeat(254), "</a>".repeat(254));
-    let e = import_error(&at_bound);
-    assert!(!e.message.contains("nested"), "{e}");
+    let import = import_str(&at_bound, FILE).unwrap();
+    assert_eq!(import.warnings.len(), 1, "{:?}", import.warnings);
+    assert!(import.warnings[0].contains("<a> is not supported and was skipped"), "{:?}", import.warnings);
 }
