@@ -86,6 +86,7 @@ pub struct RunOutcome {
 /// The motion's warnings: columns a recording lacks, frames the IK could not fit.
 fn motion_warnings(motion: &TargetMotion, model: &Model, warnings: &mut Vec<String>) {
     if let TargetMotion::Recorded { motion: recorded, free: indices, .. } = motion {
+        warnings.extend(recorded.warnings.iter().cloned());
         let missing: Vec<&str> = recorded.missing(model).into_iter().filter(|name| indices.iter().any(|&i| model.coordinates[i].name == *name)).collect();
         if !missing.is_empty() {
             warnings.push(format!("the motion has no column for {}: held at the model's defaults", missing.join(", ")));
@@ -151,7 +152,7 @@ pub fn run_ticks(loaded: &LoadedScenario, model: &Model, out: &Path, mut options
     for tick in 0..ticks {
         let t = pipeline.lab().simulation().time();
         if options.stop.is_some_and(|flag| flag.load(Ordering::Relaxed)) {
-            stopped_because = Some("interrupted (Ctrl-C)".to_string());
+            stopped_because = Some("interrupted (SIGINT/Ctrl-C or SIGTERM)".to_string());
             break;
         }
         match pipeline.tick(&mut source) {

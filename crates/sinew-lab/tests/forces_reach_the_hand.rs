@@ -72,7 +72,7 @@ fn a_walker_driven_into_the_hand_pushes_it_and_is_pushed_back() {
     let scenario = format!(
         r#"(
             name: "walker-contact", duration: 1.5,
-            controller: (kp: 50.0, ki: 0.01, kd: 5.0),
+            controller: LengthPid(kp: 50.0, ki: 0.01, kd: 5.0),
             person: (thorax: [(time: 0.0, position: (0.05, 1.35, 0.0))]),
             motion: Scripted(keyframes: [(time: 0.0, degrees: {{"elv_angle": 80.0, "shoulder_elv": 30.0, "elbow_flexion": 40.0}})]),
             objects: [Robot((name: "rt1", urdf: "{}", position: (0.9, 0.0, 0.0), handle_link: Some("handle")))],

@@ -26,7 +26,7 @@ fn a_kinect_recording_is_tracked_through_ik() {
     let file = dir.join("recording.json");
     std::fs::write(&file, json!({"joint_names": sinew_input::KINECT_JOINTS, "frames": frames}).to_string()).unwrap();
     let scenario = format!(
-        r#"(name: "kinect", duration: 3.5, controller: (kp: 50.0, ki: 0.01, kd: 3.333), motion: Kinect(file: "{}"))"#,
+        r#"(name: "kinect", duration: 3.5, controller: LengthPid(kp: 50.0, ki: 0.01, kd: 3.333), motion: Kinect(file: "{}"))"#,
         file.display()
     );
     let loaded = parse(&scenario, "kinect.ron", dir.clone()).expect("parses");
@@ -88,7 +88,7 @@ fn a_leap_recording_beside_a_kinect_one_gives_the_wrist() {
     let placement = common::leap_to_camera();
     let (t, q) = (placement.translation.vector, placement.rotation.quaternion());
     let scenario = format!(
-        r#"(name: "kinect+leap", duration: 2.0, motion: Kinect(file: "recording.json", hand: Some((file: "hand.jsonl",
+        r#"(name: "kinect_leap", duration: 2.0, motion: Kinect(file: "recording.json", hand: Some((file: "hand.jsonl",
             leap_to_camera: (translation: ({}, {}, {}), rotation: ({}, {}, {}, {})), offset: Some(-5.0)))))"#,
         t.x, t.y, t.z, q.w, q.i, q.j, q.k
     );
