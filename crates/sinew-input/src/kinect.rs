@@ -236,6 +236,24 @@ impl KinectFrame {
         };
         Ok(KinectFrame { time, frame_id, body })
     }
+
+    /// Reads one frame object with every body in it (the live stream chooses among them):
+    /// `(time, frame_id, bodies)`.
+    pub(crate) fn all_bodies(value: &Value, default_id: i64) -> Result<(f64, Option<i64>, Vec<KinectBody>), FieldError> {
+        let time = finite(value, "timestamp_usec")? * 1e-6;
+        let frame_id = optional_int(value, "frame_id")?;
+        let bodies = optional_list(value, "bodies")?.unwrap_or(&[]);
+        let skeleton_id = frame_id.unwrap_or(default_id);
+        let bodies = bodies
+            .iter()
+            .enumerate()
+            .map(|(b, body)| {
+                let id = body.get("body_id").and_then(Value::as_i64).unwrap_or(0);
+                read_body(body, id, time, skeleton_id).map_err(|e| FieldError::new(format!("bodies[{b}].{}", e.place), e.message))
+            })
+            .collect::<Result<_, _>>()?;
+        Ok((time, frame_id, bodies))
+    }
 }
 
 /// One body object: positions (mm → m), orientations and confidence levels.

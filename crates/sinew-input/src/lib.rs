@@ -20,4 +20,7 @@ pub use landmark::Landmark;
 pub use leap::{LeapFrame, LeapHand, LeapOptions, LeapRecording, Side, LEAP_JOINTS};
 pub use mediapipe::{MediaPipeFrame, MediaPipeRecording, MIN_VISIBILITY, POSE_TO_KINECT};
 pub use storage::{CoordinateMotion, Storage, StorageError};
-pub use stream::{send_json, StreamData, StreamError, StreamFrame, StreamKind, UdpSource, MAX_DATAGRAM};
+pub use stream::{
+    send_json, send_signed, Allowed, Allowlist, AuthError, BodyFollower, Key, Limits, RejectReason, StreamData, StreamError, StreamFrame, StreamKind,
+    UdpSource, MAX_DATAGRAM,
+};
