@@ -22,5 +22,5 @@ pub use mediapipe::{MediaPipeFrame, MediaPipeRecording, MIN_VISIBILITY, POSE_TO_
 pub use storage::{CoordinateMotion, Storage, StorageError};
 pub use stream::{
     send_json, send_signed, Allowed, Allowlist, AuthError, BodyFollower, Key, Limits, RejectReason, StreamData, StreamError, StreamFrame, StreamKind,
-    UdpSource, MAX_DATAGRAM,
+    UdpSource, MAX_DATAGRAM, MAX_FRAME_GAP,
 };

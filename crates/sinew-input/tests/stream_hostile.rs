@@ -255,4 +255,11 @@ fn poll_until_stops_at_its_deadline() {
     assert_eq!(source.poll_until(Instant::now()).len(), 1);
     assert_eq!(collect(&mut source, 199).len(), 199);
     assert_eq!(source.received(), 200);
+    // Nothing was lost before reading (Linux reports the socket's drops).
+    if cfg!(target_os = "linux") {
+        assert_eq!(source.kernel_drops(), Some(0));
+        // The 4 MiB buffer asked for, or the system's cap (net.core.rmem_max, doubled).
+        println!("receive buffer {} bytes", source.receive_buffer().unwrap());
+        assert!(source.receive_buffer().unwrap() >= 400_000);
+    }
 }

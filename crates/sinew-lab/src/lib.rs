@@ -39,6 +39,9 @@ pub enum LabError {
     /// An input file (motion, replay) is wrong.
     #[error("input: {0}")]
     Input(String),
+    /// A configuration value that cannot be used (names the field).
+    #[error("configuration: {0}")]
+    Config(String),
     /// An output cannot be written.
     #[error("output: {0}")]
     Output(String),

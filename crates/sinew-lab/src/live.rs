@@ -18,6 +18,20 @@
 //! order), at `send_rate` and, in addition, right after the first tick that used a new input
 //! frame. The latency reported is from a frame's arrival (the socket is polled every 0.1 ms
 //! between ticks) to that first output.
+//!
+//! Hostile input (issue 20; rules in `crates/sinew-input/STREAMS.md`): only the senders in
+//! `allow` are read (loopback by default), signed with `key` when one is set; times, forces and
+//! points out of bounds are rejected, counted by reason in [`ServeReport::rejections`]; a
+//! sender's clock may jump or restart (followed after 5 consistent datagrams); the Kinect body
+//! is chosen by position. The IK runs on its own thread (`live/ik_worker.rs`): the tick loop
+//! hands it the newest frame and never waits for it; reading the socket stops at each tick's
+//! slot, so a flood of datagrams delays no tick by more than one datagram's parse.
+
+mod ik_worker;
+mod lateness;
+mod setup;
+
+pub use lateness::TickLateness;
 
 use crate::record::Recording;
 use crate::scenario::{Gains, LeapPlacement};
@@ -27,10 +41,12 @@ use serde::Deserialize;
 use serde_json::json;
 use sinew_control::{Controller, LengthPid, PidGains};
 use sinew_engine::{ExternalLoad, Simulation, SimulationOptions};
-use sinew_input::{StreamData, UdpSource};
+use ik_worker::{IkWorker, Job, Outcome};
+use sinew_input::StreamData;
+use std::collections::BTreeMap;
 use sinew_model::Model;
-use std::net::UdpSocket;
-use std::path::Path;
+use std::net::{SocketAddr, UdpSocket};
+use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::{Duration, Instant};
 
@@ -42,16 +58,17 @@ pub struct ServeConfig {
     pub listen: String,
     /// Address to send outputs to.
     pub send_to: String,
-    /// Output rate (Hz).
+    /// Output rate (Hz): finite and above 0 (refused otherwise).
     #[serde(default = "default_rate")]
     pub send_rate: f64,
-    /// Stop after this many seconds (`None`: until Ctrl-C).
+    /// Stop after this many seconds, finite and ≥ 0 (`None`: until Ctrl-C).
     #[serde(default)]
     pub duration: Option<f64>,
     /// Length PID gains (default: the article's, Kd read per 30 Hz frame).
     #[serde(default = "default_gains")]
     pub controller: Gains,
-    /// The Kinect body to follow (`None`: the first seen).
+    /// The Kinect body to follow (`None`: by position — the body nearest to the last one
+    /// followed, re-acquired after 1 s without it; STREAMS.md, "Which body").
     #[serde(default)]
     pub body_id: Option<i64>,
     /// The Leap device's pose in the Kinect's depth-camera frame (`None`: Leap frames are
@@ -62,6 +79,41 @@ pub struct ServeConfig {
     /// (0.05 by default).
     #[serde(default = "default_hand_age")]
     pub hand_max_age: f64,
+    /// Who may send inputs: `"loopback"` (127.0.0.0/8 and ::1, any port), an IP address (any
+    /// port) or an address and port; `["loopback"]` by default. Datagrams from anyone else are
+    /// rejected and counted by sender ([`ServeReport::refused_senders`]).
+    #[serde(default = "default_allow")]
+    pub allow: Vec<String>,
+    /// A shared key (hex digits, at least 32): every datagram must then be signed with
+    /// HMAC-SHA256 (the wire format in STREAMS.md, "Senders").
+    #[serde(default)]
+    pub key: Option<String>,
+    /// A file holding the key's hex digits, instead of `key`.
+    #[serde(default)]
+    pub key_file: Option<PathBuf>,
+}
+
+impl ServeConfig {
+    /// Listening on `listen` and sending to `send_to`, everything else at its default.
+    pub fn new(listen: impl Into<String>, send_to: impl Into<String>) -> ServeConfig {
+        ServeConfig {
+            listen: listen.into(),
+            send_to: send_to.into(),
+            send_rate: default_rate(),
+            duration: None,
+            controller: default_gains(),
+            body_id: None,
+            leap_to_camera: None,
+            hand_max_age: default_hand_age(),
+            allow: default_allow(),
+            key: None,
+            key_file: None,
+        }
+    }
+}
+
+fn default_allow() -> Vec<String> {
+    vec!["loopback".into()]
 }
 
 fn default_hand_age() -> f64 {
@@ -78,21 +130,48 @@ fn default_gains() -> Gains {
 /// What a live session did.
 #[derive(Clone, Debug, Default)]
 pub struct ServeReport {
+    /// The address the input socket was bound to (the port chosen when `listen` asked for 0).
+    pub listening: Option<SocketAddr>,
     /// Ticks run.
     pub ticks: u64,
     /// Ticks that started later than their 1 ms slot.
     pub late_ticks: u64,
+    /// How late each tick started after its slot (quantiles: [`TickLateness::quantile`]).
+    pub tick_lateness: TickLateness,
     /// Input frames turned into targets.
     pub frames_used: u64,
-    /// Usable frames replaced by a newer one before a tick could use them (the loop fell behind
-    /// and two arrived within one tick): counted, not used, no latency recorded.
+    /// Body frames replaced by a newer one before they were used: waiting for the IK worker
+    /// when a newer one came, or solved within the same tick as a newer one. Counted, not used,
+    /// no latency recorded.
     pub superseded: u64,
-    /// Datagrams accepted, rejected, out of order, and frames that never arrived (frame-id gaps).
+    /// Datagrams accepted, rejected (all reasons), out of order, and frames that never arrived
+    /// (frame-id gaps). Every datagram read is in exactly one of received, rejected and
+    /// out_of_order.
     pub received: u64,
-    /// See `received`.
+    /// See `received`; by reason in `rejections`.
     pub rejected: u64,
+    /// Rejected datagrams by reason (`sinew_input::RejectReason::name`: `not_allowed`,
+    /// `bad_mac`, `oversized`, `not_utf8`, `json`, `type`, `field`, `out_of_bounds`, `bad_time`,
+    /// `off_clock`), reasons that occurred only.
+    pub rejections: BTreeMap<String, u64>,
+    /// Datagrams refused as not allowed, by sender address (`"(others)"` beyond the first 64
+    /// addresses).
+    pub refused_senders: BTreeMap<String, u64>,
+    /// New clock epochs followed (a sender's clock jumped or restarted).
+    pub clock_epochs: u64,
+    /// Frame-id jumps too large to be losses (the sender renumbered), not counted in `dropped`.
+    pub renumbered: u64,
+    /// Kinect bodies acquired (the first followed, and each after the followed one was lost).
+    pub body_acquisitions: u64,
+    /// Frames handed to the IK worker and not applied when the session ended (still waiting,
+    /// being solved, or solved after the last tick).
+    pub ik_unfinished: u64,
     /// See `received`.
     pub out_of_order: u64,
+    /// Datagrams the operating system dropped before they could be read (a full receive
+    /// buffer; Linux only, `None` elsewhere): with `received`, `rejected` and `out_of_order`,
+    /// every datagram that reached the port.
+    pub kernel_drops: Option<u64>,
     /// See `received`.
     pub dropped: u64,
     /// Accepted inputs not used (IK failed, coordinate out of range or unknown, Leap frames
@@ -101,8 +180,8 @@ pub struct ServeReport {
     /// Leap frames whose right hand set the wrist's targets (a tick that took up a hand
     /// refit; the hand also joins the next body frame within `hand_max_age`).
     pub hand_frames_used: u64,
-    /// Leap frames refitted but replaced by a newer Leap frame within the same tick (counted,
-    /// not used), as `superseded` for camera frames.
+    /// Leap frames replaced by a newer Leap frame before they were used (waiting for the IK
+    /// worker, or refitted within the same tick), as `superseded` for camera frames.
     pub hand_superseded: u64,
     /// Leap frames not used (no right hand, too few usable points, no body frame solved yet, no
     /// `leap_to_camera`): also counted in `unusable`.
@@ -144,11 +223,17 @@ impl ServeReport {
 }
 
 /// Serves `model` live with `config` until its duration ends or `stop` is set; recordings go to
-/// `out` (flushed on every exit path).
+/// `out` (flushed on every exit path). A configuration that cannot work (see
+/// [`ServeConfig::validate`]) is refused before anything starts. Once the input socket is
+/// bound, its address (the port chosen for `listen` port 0) and any warning are written to
+/// stderr, and kept in the report.
 pub fn serve(model: &Model, config: &ServeConfig, out: &Path, stop: &AtomicBool) -> Result<ServeReport, LabError> {
+    let (mut source, listening, warnings) = setup::open_source(config)?;
+    eprintln!("sinew serve: listening on {listening}");
+    for warning in &warnings {
+        eprintln!("sinew serve: warning: {warning}");
+    }
     std::fs::create_dir_all(out).map_err(|e| LabError::Output(format!("{}: {e}", out.display())))?;
-    let mut source = UdpSource::bind(config.listen.as_str()).map_err(|e| LabError::Input(e.to_string()))?;
-    source.follow_body(config.body_id);
     let leap_placed = match &config.leap_to_camera {
         Some(placement) => {
             source.set_leap_options(placement.options().map_err(|e| LabError::Input(format!("leap_to_camera: {e}")))?);
@@ -161,7 +246,7 @@ pub fn serve(model: &Model, config: &ServeConfig, out: &Path, stop: &AtomicBool)
     let n = sim.muscle_names().len();
     let names = sim.coordinate_names().to_vec();
     let ranges = sim.coordinate_ranges().to_vec();
-    let mut ik = match sinew_ik::KinectArmMarkers::mobl_arms(model) {
+    let tracker = match sinew_ik::KinectArmMarkers::mobl_arms(model) {
         Some(markers) => {
             let mut solver = sinew_ik::IkSolver::new(model, markers).map_err(|e| LabError::Model(e.to_string()))?;
             if let Some(hand) = sinew_ik::LeapHandMarkers::mobl_arms(model) {
@@ -186,10 +271,14 @@ pub fn serve(model: &Model, config: &ServeConfig, out: &Path, stop: &AtomicBool)
     let muscle_names = sim.muscle_names().to_vec();
     let mut muscles = Recording::create(out, "muscles", [muscle_names.iter().map(|m| format!("{m}.activation")).collect::<Vec<_>>(), muscle_names.iter().map(|m| format!("{m}.force")).collect()].concat(), false)?;
 
-    let mut report = ServeReport::default();
+    let mut report = ServeReport { listening: Some(listening), warnings, ..ServeReport::default() };
     let dt = sim.options().dt;
     let send_every = ((1.0 / config.send_rate.max(1e-3)) / dt).round().max(1.0) as u64;
     let start = Instant::now();
+    let ik = match tracker {
+        Some(tracker) => Some(IkWorker::spawn(tracker, start).map_err(|e| LabError::Model(format!("cannot start the IK thread: {e}")))?),
+        None => None,
+    };
     let mut last_frame: Option<i64> = None;
     let mut last_hand_frame: Option<i64> = None;
     let mut pending: Option<Instant> = None;
@@ -209,7 +298,10 @@ pub fn serve(model: &Model, config: &ServeConfig, out: &Path, stop: &AtomicBool)
         let mut other_pose = false; // a body frame or coordinates set targets this tick
         let mut hand_pose_waiting = false;
         loop {
-            for result in source.poll() {
+            // Read until the slot (at least 0.25 ms when late, so that a flood is still read),
+            // hand body and hand frames to the IK worker, then take up what it has solved.
+            let deadline = slot.max(Instant::now() + Duration::from_micros(250));
+            for result in source.poll_until(deadline) {
                 let arrival = Instant::now();
                 let frame = match result {
                     Ok(frame) => frame,
@@ -254,46 +346,51 @@ pub fn serve(model: &Model, config: &ServeConfig, out: &Path, stop: &AtomicBool)
                         None
                     }
                     StreamData::Leap(leap) => {
-                        let time = arrival.duration_since(start).as_secs_f64();
-                        match ik.as_mut() {
+                        match ik.as_ref() {
                             None => report.warn_hand(format!("leap frame {:?}: no IK for this model", leap.frame_id)),
                             Some(_) if !leap_placed => report.warn_hand(format!("leap frame {:?}: no leap_to_camera in the configuration: ignored", leap.frame_id)),
-                            Some(tracker) => match tracker.hand(&leap, time) {
-                                Ok(solution) => {
-                                    if hand_pose_waiting {
-                                        report.hand_superseded += 1;
-                                    }
-                                    hand_pose_waiting = true;
-                                    target_pose = solution.free;
-                                    new_pose = true;
-                                    last_hand_frame = leap.frame_id;
-                                    pending = pending.or(Some(arrival));
-                                }
-                                Err(error) => report.warn_hand(format!("leap frame {:?}: {error}", leap.frame_id)),
-                            },
+                            Some(worker) => report.hand_superseded += u64::from(worker.submit(Job::Hand { leap: Box::new(leap), arrival })),
                         }
                         None
                     }
                 };
                 let Some((kind, frame_id, skeleton)) = camera else { continue };
-                let (Some(tracker), Some(skeleton)) = (ik.as_mut(), skeleton) else {
+                let (Some(worker), Some(skeleton)) = (ik.as_ref(), skeleton) else {
                     report.warn(format!("{kind} frame {frame_id:?}: no body or no IK for this model"));
                     continue;
                 };
-                match tracker.body(&skeleton, arrival.duration_since(start).as_secs_f64()) {
-                    Ok(tracked) => {
-                        if camera_pose_waiting {
-                            report.superseded += 1;
+                report.superseded += u64::from(worker.submit(Job::Body { kind, frame_id, skeleton: Box::new(skeleton), arrival }));
+            }
+            for outcome in ik.iter().flat_map(IkWorker::outcomes) {
+                match outcome {
+                    Outcome::Body { kind, frame_id, arrival, result } => match result {
+                        Ok((free, with_hand)) => {
+                            if camera_pose_waiting {
+                                report.superseded += 1;
+                            }
+                            report.body_frames_with_hand += u64::from(with_hand);
+                            camera_pose_waiting = true;
+                            target_pose = free;
+                            new_pose = true;
+                            other_pose = true;
+                            last_frame = frame_id;
+                            pending = pending.or(Some(arrival));
                         }
-                        report.body_frames_with_hand += u64::from(tracked.hand_time.is_some());
-                        camera_pose_waiting = true;
-                        target_pose = tracked.solution.free;
-                        new_pose = true;
-                        other_pose = true;
-                        last_frame = frame_id;
-                        pending = pending.or(Some(arrival));
-                    }
-                    Err(error) => report.warn(format!("{kind} frame {frame_id:?}: {error}")),
+                        Err(error) => report.warn(format!("{kind} frame {frame_id:?}: {error}")),
+                    },
+                    Outcome::Hand { frame_id, arrival, result } => match result {
+                        Ok(free) => {
+                            if hand_pose_waiting {
+                                report.hand_superseded += 1;
+                            }
+                            hand_pose_waiting = true;
+                            target_pose = free;
+                            new_pose = true;
+                            last_hand_frame = frame_id;
+                            pending = pending.or(Some(arrival));
+                        }
+                        Err(error) => report.warn_hand(format!("leap frame {frame_id:?}: {error}")),
+                    },
                 }
             }
             let now = Instant::now();
@@ -302,6 +399,7 @@ pub fn serve(model: &Model, config: &ServeConfig, out: &Path, stop: &AtomicBool)
             }
             std::thread::sleep((slot - now).min(Duration::from_micros(100)));
         }
+        report.tick_lateness.record(Instant::now().saturating_duration_since(slot));
         if new_pose {
             targets = target_lengths(&target_pose);
             report.frames_used += u64::from(other_pose);
@@ -339,10 +437,20 @@ pub fn serve(model: &Model, config: &ServeConfig, out: &Path, stop: &AtomicBool)
             muscles.push(sim.time(), sim.activations().iter().chain(sim.muscle_forces()).copied().collect())?;
         }
     }
+    report.ik_unfinished = ik.map_or(0, IkWorker::finish);
     report.received = source.received();
     report.rejected = source.rejected();
     report.out_of_order = source.out_of_order();
     report.dropped = source.dropped();
+    report.rejections = source.rejections().filter(|(_, n)| *n > 0).map(|(r, n)| (r.name().to_string(), n)).collect();
+    report.refused_senders = source.refused_senders().iter().map(|(ip, n)| (ip.to_string(), *n)).collect();
+    if source.refused_other_senders() > 0 {
+        report.refused_senders.insert("(others)".into(), source.refused_other_senders());
+    }
+    report.kernel_drops = source.kernel_drops();
+    report.clock_epochs = source.clock_epochs();
+    report.renumbered = source.renumbered();
+    report.body_acquisitions = source.body_acquisitions();
     coordinates.finish(out)?;
     muscles.finish(out)?;
     Ok(report)

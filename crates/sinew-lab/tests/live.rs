@@ -18,14 +18,10 @@ fn a_ten_second_kinect_stream_is_served_in_real_time() {
     outputs.set_read_timeout(Some(Duration::from_millis(200))).unwrap();
     let listen = UdpSocket::bind("127.0.0.1:0").unwrap().local_addr().unwrap(); // a free port
     let config = ServeConfig {
-        listen: listen.to_string(),
-        send_to: outputs.local_addr().unwrap().to_string(),
         send_rate: 50.0,
         duration: Some(10.5),
         controller: Gains { kp: 50.0, ki: 0.01, kd: 100.0 / 30.0 },
-        body_id: None,
-        leap_to_camera: None,
-        hand_max_age: 0.05,
+        ..ServeConfig::new(listen.to_string(), outputs.local_addr().unwrap().to_string())
     };
     let out = std::env::temp_dir().join(format!("sinew-live-{}", std::process::id()));
     let (server_model, server_out) = (model.clone(), out.clone());
@@ -69,7 +65,8 @@ fn a_ten_second_kinect_stream_is_served_in_real_time() {
     let (median, p99) = (report.latency_quantile(0.5).unwrap(), report.latency_quantile(0.99).unwrap());
     println!(
         "served {} ticks ({} late), {} frames used; received {}, rejected {}, out of order {}, dropped {}, unusable {}; \
-         {} superseded; {} outputs sent, {} read here; latency median {:.3} ms, 99th percentile {:.3} ms",
+         {} superseded; {} outputs sent, {} read here; latency median {:.3} ms, 99th percentile {:.3} ms; \
+         tick lateness median {:.3} ms, 99th percentile {:.3} ms",
         report.ticks,
         report.late_ticks,
         report.frames_used,
@@ -82,7 +79,9 @@ fn a_ten_second_kinect_stream_is_served_in_real_time() {
         report.sent,
         received.len(),
         median * 1e3,
-        p99 * 1e3
+        p99 * 1e3,
+        report.tick_lateness.quantile(0.5).unwrap() * 1e3,
+        report.tick_lateness.quantile(0.99).unwrap() * 1e3
     );
     assert!(report.error.is_none(), "{:?}", report.error);
     // Every datagram is accounted for: frames accepted, frames the camera skipped counted as

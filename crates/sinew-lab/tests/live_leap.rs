@@ -37,14 +37,12 @@ fn leap_frames_drive_the_wrist_live() {
     let placement = leap_to_camera();
     let q = placement.rotation.quaternion();
     let config = ServeConfig {
-        listen: listen.to_string(),
-        send_to: outputs.local_addr().unwrap().to_string(),
         send_rate: 50.0,
         duration: Some(5.5),
         controller: Gains { kp: 50.0, ki: 0.01, kd: 100.0 / 30.0 },
-        body_id: None,
         leap_to_camera: Some(LeapPlacement { translation: placement.translation.vector.into(), rotation: [q.w, q.i, q.j, q.k] }),
         hand_max_age: 0.05,
+        ..ServeConfig::new(listen.to_string(), outputs.local_addr().unwrap().to_string())
     };
     let out = std::env::temp_dir().join(format!("sinew-live-leap-{}", std::process::id()));
     let (server_model, server_out) = (model.clone(), out.clone());
@@ -115,7 +113,7 @@ fn leap_frames_drive_the_wrist_live() {
     }
     let report = server.join().unwrap().expect("serves");
     println!(
-        "ticks {} ({} late), body frames used {} (+{} superseded, {} with a hand), hand frames used {} (+{} superseded, {} unusable); received {}, rejected {}, dropped {}; warnings {:?}",
+        "ticks {} ({} late), body frames used {} (+{} superseded, {} with a hand), hand frames used {} (+{} superseded, {} unusable); received {}, rejected {}, out of order {}, dropped {}, kernel drops {:?}, IK unfinished {}; tick lateness p99 {:.3} ms; warnings {:?}",
         report.ticks,
         report.late_ticks,
         report.frames_used,
@@ -126,7 +124,11 @@ fn leap_frames_drive_the_wrist_live() {
         report.hand_frames_unusable,
         report.received,
         report.rejected,
+        report.out_of_order,
         report.dropped,
+        report.kernel_drops,
+        report.ik_unfinished,
+        report.tick_lateness.quantile(0.99).unwrap_or(0.0) * 1e3,
         report.warnings
     );
     assert!(report.error.is_none(), "{:?}", report.error);

@@ -18,9 +18,10 @@
 //! Separately, [`UdpSource::dropped`] counts frames that never arrived: a jump in `frame_id`
 //! from the last accepted frame of a type (from 7 to 10: 2 dropped). Lost in the network or
 //! rejected here, a frame is counted once in `dropped` when a later one shows the gap; a
-//! rejected datagram is in `rejected` too, as a datagram. A jump larger than one frame per
-//! millisecond of the sender's time since the last one (no tracker runs above 1 kHz) is a
-//! renumbering ([`UdpSource::renumbered`]), not a loss. Time order and frame-id gaps are
+//! rejected datagram is in `rejected` too, as a datagram. A jump of more than
+//! [`MAX_FRAME_GAP`] frames beyond one frame per millisecond of the sender's time since the
+//! last one (no tracker runs above 1 kHz) is a renumbering ([`UdpSource::renumbered`]), not a
+//! loss. Time order and frame-id gaps are
 //! tracked per type, not per sender: one sender per type is expected.
 
 pub mod auth;
@@ -43,6 +44,16 @@ use std::io::ErrorKind;
 use std::net::{IpAddr, SocketAddr, ToSocketAddrs, UdpSocket};
 use std::time::Instant;
 use thiserror::Error;
+
+/// The longest run of missing frame ids counted as lost, beyond one frame per millisecond of
+/// the sender's time since the last frame (no tracker runs above 1 kHz); a longer jump is a
+/// renumbering ([`UdpSource::renumbered`]).
+pub const MAX_FRAME_GAP: u64 = 1000;
+
+/// The socket receive buffer asked for (bytes): 4 MiB, about a second of a Kinect and a Leap
+/// stream together, for when the reader is held up. The system may give less
+/// ([`UdpSource::receive_buffer`]).
+pub const RECEIVE_BUFFER: usize = 4 << 20;
 
 /// The largest datagram read by default (64 KiB); larger ones are rejected.
 pub const MAX_DATAGRAM: usize = 64 * 1024;
@@ -313,6 +324,9 @@ impl UdpSource {
         let name = format!("{addr:?}").trim_matches('"').to_string();
         let socket = UdpSocket::bind(&addr).map_err(|e| io(&name, e))?;
         socket.set_nonblocking(true).map_err(|e| io(&name, e))?;
+        // Room for a burst while the reader is busy (the system caps it: Linux's
+        // net.core.rmem_max); a smaller buffer than asked is no error.
+        let _ = socket2::SockRef::from(&socket).set_recv_buffer_size(RECEIVE_BUFFER);
         let limits = Limits::default();
         Ok(UdpSource {
             socket,
@@ -418,8 +432,8 @@ impl UdpSource {
         self.dropped
     }
 
-    /// Jumps in a type's `frame_id` too large to be losses (more than one frame per
-    /// millisecond of sender time): the sender renumbered.
+    /// Jumps in a type's `frame_id` too large to be losses (more than [`MAX_FRAME_GAP`] beyond
+    /// one frame per millisecond of sender time): the sender renumbered.
     pub fn renumbered(&self) -> u64 {
         self.renumbered
     }
@@ -433,6 +447,29 @@ impl UdpSource {
     /// lost.
     pub fn body_acquisitions(&self) -> u64 {
         self.follower.acquisitions()
+    }
+
+    /// The socket's receive buffer (bytes) as the system set it (Linux reports twice what it
+    /// holds for data: the rest is its bookkeeping).
+    pub fn receive_buffer(&self) -> Result<usize, StreamError> {
+        socket2::SockRef::from(&self.socket).recv_buffer_size().map_err(|e| io("(bound socket)", e))
+    }
+
+    /// Datagrams the operating system dropped before they were read, because the socket's
+    /// receive buffer was full (Linux: the `drops` column of `/proc/net/udp` for this socket;
+    /// `None` elsewhere or when it cannot be read). These never reach the other counters.
+    pub fn kernel_drops(&self) -> Option<u64> {
+        let local = self.socket.local_addr().ok()?;
+        let (table, address) = match local.ip() {
+            IpAddr::V4(ip) => ("/proc/net/udp", format!("{:08X}:{:04X}", u32::from_ne_bytes(ip.octets()), local.port())),
+            IpAddr::V6(ip) => {
+                let words: String = ip.octets().chunks(4).map(|w| format!("{:08X}", u32::from_ne_bytes([w[0], w[1], w[2], w[3]]))).collect();
+                ("/proc/net/udp6", format!("{words}:{:04X}", local.port()))
+            }
+        };
+        let text = std::fs::read_to_string(table).ok()?;
+        let line = text.lines().skip(1).find(|l| l.split_whitespace().nth(1) == Some(address.as_str()))?;
+        line.split_whitespace().last()?.parse().ok()
     }
 
     /// Reads every datagram waiting, without blocking: one result per datagram. A socket error
@@ -527,7 +564,7 @@ impl UdpSource {
         if let Some(id) = data.frame_id() {
             if let Some((previous, previous_time)) = self.last_id[k].filter(|&(p, _)| id > p) {
                 let gap = id.abs_diff(previous) - 1;
-                let plausible = ((time - previous_time).max(0.0) * 1000.0).ceil() + 1.0;
+                let plausible = MAX_FRAME_GAP as f64 + ((time - previous_time).max(0.0) * 1000.0).ceil();
                 if gap as f64 <= plausible {
                     self.dropped = self.dropped.saturating_add(gap);
                 } else {
