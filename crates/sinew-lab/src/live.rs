@@ -168,9 +168,12 @@ pub struct ServeReport {
     pub ik_unfinished: u64,
     /// See `received`.
     pub out_of_order: u64,
+    /// Datagrams still waiting on the socket when the session stopped: read and discarded
+    /// unparsed, counted.
+    pub unread_at_stop: u64,
     /// Datagrams the operating system dropped before they could be read (a full receive
-    /// buffer; Linux only, `None` elsewhere): with `received`, `rejected` and `out_of_order`,
-    /// every datagram that reached the port.
+    /// buffer; Linux only, `None` elsewhere): with `received`, `rejected`, `out_of_order` and
+    /// `unread_at_stop`, every datagram that reached the port.
     pub kernel_drops: Option<u64>,
     /// See `received`.
     pub dropped: u64,
@@ -438,6 +441,7 @@ pub fn serve(model: &Model, config: &ServeConfig, out: &Path, stop: &AtomicBool)
         }
     }
     report.ik_unfinished = ik.map_or(0, IkWorker::finish);
+    report.unread_at_stop = source.discard_waiting();
     report.received = source.received();
     report.rejected = source.rejected();
     report.out_of_order = source.out_of_order();

@@ -311,6 +311,7 @@ pub struct UdpSource {
     renumbered: u64,
     refused: BTreeMap<IpAddr, u64>,
     refused_others: u64,
+    discarded: u64,
 }
 
 fn io(address: impl std::fmt::Display, e: std::io::Error) -> StreamError {
@@ -347,6 +348,7 @@ impl UdpSource {
             renumbered: 0,
             refused: BTreeMap::new(),
             refused_others: 0,
+            discarded: 0,
         })
     }
 
@@ -482,6 +484,27 @@ impl UdpSource {
     /// least), leaving the rest waiting on the socket for the next poll.
     pub fn poll_until(&mut self, deadline: Instant) -> Vec<Result<StreamFrame, StreamError>> {
         self.poll_bounded(Some(deadline))
+    }
+
+    /// Reads and discards every datagram waiting (at the end of a session, so that what was
+    /// sent but never read is counted, not lost silently), for at most 100 ms; returns how many.
+    pub fn discard_waiting(&mut self) -> u64 {
+        let start = Instant::now();
+        let mut n = 0;
+        while start.elapsed() < std::time::Duration::from_millis(100) {
+            match self.socket.recv_from(&mut self.buffer) {
+                Ok(_) => n += 1,
+                Err(e) if e.kind() == ErrorKind::Interrupted => continue,
+                Err(_) => break,
+            }
+        }
+        self.discarded += n;
+        n
+    }
+
+    /// Datagrams discarded unread by [`UdpSource::discard_waiting`].
+    pub fn discarded(&self) -> u64 {
+        self.discarded
     }
 
     fn poll_bounded(&mut self, deadline: Option<Instant>) -> Vec<Result<StreamFrame, StreamError>> {

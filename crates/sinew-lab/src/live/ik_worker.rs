@@ -18,9 +18,10 @@ use std::sync::{Arc, Condvar, Mutex, MutexGuard};
 use std::thread::JoinHandle;
 use std::time::{Duration, Instant};
 
-/// The shortest time between the starts of two solves: 1 ms (a camera frame every 33 ms, a
-/// Leap frame every 8-10 ms leave it idle; a flood is solved at 1 kHz at most).
-pub(crate) const MIN_SOLVE_INTERVAL: Duration = Duration::from_millis(1);
+/// The shortest time between the starts of two solves: 2 ms (a camera frame every 33 ms and a
+/// Leap frame every 8-10 ms leave it idle; a flood is solved at 500 Hz at most, leaving the
+/// tick loop the rest of the machine).
+pub(crate) const MIN_SOLVE_INTERVAL: Duration = Duration::from_millis(2);
 
 /// A frame for the IK.
 pub(crate) enum Job {
