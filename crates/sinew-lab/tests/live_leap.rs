@@ -136,19 +136,28 @@ fn leap_frames_drive_the_wrist_live() {
     assert_eq!(report.rejected, rejected);
     assert_eq!(report.received, kinect_sent + leap_good + leap_unusable);
     assert_eq!(report.dropped, 1, "the rejected Leap frame's id");
-    assert_eq!(report.hand_frames_unusable, leap_unusable, "{:?}", report.warnings);
-    assert_eq!(report.unusable, leap_unusable, "{:?}", report.warnings);
-    // Leap frames 10 ms apart share a tick only when the sender (which rebuilds the skeleton
-    // for every datagram) or the server falls behind and catches up in a burst: counted as
-    // superseded (a quarter of them on this 2-core machine under another build's load).
-    assert_eq!(report.hand_frames_used + report.hand_superseded, leap_good);
-    assert_eq!(report.frames_used + report.superseded, kinect_sent);
+    // Each Leap frame is used, superseded or unusable. The IK runs on its own thread, newest
+    // frame first: a frame still waiting when the next Leap frame arrives (10 ms later; only
+    // when the worker is held up, as on this 2-core machine under other builds' load) is
+    // superseded unsolved, whether or not it would have been usable; so of the frames
+    // designed to be unusable, those solved are counted unusable, each with its reason, and the
+    // rest superseded.
+    assert_eq!(report.hand_frames_used + report.hand_superseded + report.hand_frames_unusable, leap_good + leap_unusable);
+    assert!(report.hand_frames_unusable <= leap_unusable, "{:?}", report.warnings);
+    assert_eq!(report.unusable, report.hand_frames_unusable, "{:?}", report.warnings);
+    let hand_warnings = report.warnings.iter().filter(|w| w.starts_with("leap frame")).count() as u64;
+    assert_eq!(hand_warnings, report.hand_frames_unusable, "{:?}", report.warnings);
+    if report.hand_superseded == 0 {
+        // Nothing superseded (a machine with a core to spare): every one of them, with its reason.
+        assert_eq!(report.hand_frames_unusable, leap_unusable, "{:?}", report.warnings);
+        for reason in ["no body frame", "no right hand", "only 0 hand points"] {
+            assert!(report.warnings.iter().any(|w| w.contains(reason)), "{reason}: {:?}", report.warnings);
+        }
+    }
+    assert_eq!(report.frames_used + report.superseded + report.ik_unfinished, kinect_sent);
     // Nearly every body frame finds a hand within 50 ms (not the ones right after the hand
     // was lost or unusable).
-    assert!(report.body_frames_with_hand + 5 >= kinect_sent, "{} of {kinect_sent}", report.body_frames_with_hand);
-    for reason in ["no body frame", "no right hand", "only 0 hand points"] {
-        assert!(report.warnings.iter().any(|w| w.contains(reason)), "{reason}: {:?}", report.warnings);
-    }
+    assert!(report.body_frames_with_hand + 5 >= report.frames_used, "{} of {}", report.body_frames_with_hand, report.frames_used);
     // The wrist follows the Leap: the simulated coordinates in the outputs against the truth at
     // the Leap frame each was computed from, over the last 4 s. The Kinect alone sees nothing
     // of the wrist here (it would stay near its start; the truth's RMS is 21-28°). Tolerance 5°:

@@ -169,7 +169,7 @@ impl Key {
 /// Hex digits (either case) as bytes; `None` when not an even number of hex digits.
 fn decode_hex(text: &str) -> Option<Vec<u8>> {
     let digits = text.as_bytes();
-    if digits.len() % 2 != 0 {
+    if !digits.len().is_multiple_of(2) {
         return None;
     }
     let value = |c: u8| (c as char).to_digit(16).map(|d| d as u8);
