@@ -147,7 +147,9 @@ impl Drop for IkWorker {
 fn run(shared: &Shared, mut tracker: ArmTracker, start: Instant, done: &Sender<Outcome>) {
     let mut last_start: Option<Instant> = None;
     loop {
-        if let Some(wait) = last_start.map(|t| (t + MIN_SOLVE_INTERVAL).saturating_duration_since(Instant::now())) {
+        // (Never a zero sleep: that yields the CPU, and on a busy machine the worker would
+        // queue behind every other thread for each frame.)
+        if let Some(wait) = last_start.map(|t| (t + MIN_SOLVE_INTERVAL).saturating_duration_since(Instant::now())).filter(|w| !w.is_zero()) {
             std::thread::sleep(wait);
         }
         let job = {
