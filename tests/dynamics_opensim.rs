@@ -1,4 +1,4 @@
-//! Rigid-body dynamics against OpenSim 4.6 (`../shared/reference/mobl_arms_dynamics.json`): the
+//! Rigid-body dynamics against OpenSim 4.6 (`tests/data/reference/mobl_arms_dynamics.json`): the
 //! mass matrix in the 7 free coordinates (couplings included) and the gravity holding torques
 //! `+dV/dq`, at all 28 poses, through the code path of `sinew dynamics`
 //! (`RigidBodies::at_pose`).
@@ -14,8 +14,7 @@ use sinew::model::{embedded, Skeleton};
 
 #[test]
 fn mass_matrix_and_gravity_torques_match_opensim() {
-    let shared = require_shared!();
-    let reference = common::reference_json(&shared, "mobl_arms_dynamics.json");
+    let reference = common::reference_json("mobl_arms_dynamics.json");
     let model = embedded::default_model();
     let skeleton = Skeleton::new(&model).unwrap();
     let free_names: Vec<&str> = skeleton.free_coordinates().iter().map(|&i| model.coordinates[i].name.as_str()).collect();
@@ -53,8 +52,7 @@ fn mass_matrix_and_gravity_torques_match_opensim() {
 fn phantom_bodies_carry_the_shoulder_inertia() {
     // Without the phantoms OpenSim's matrix loses 1-3 kg m² on elv_angle and shoulder_elv
     // (`mass_matrix_without_phantoms`); sinew dropping them must reproduce that too.
-    let shared = require_shared!();
-    let reference = common::reference_json(&shared, "mobl_arms_dynamics.json");
+    let reference = common::reference_json("mobl_arms_dynamics.json");
     let mut model = embedded::default_model();
     let phantoms: Vec<&str> = reference["phantom_bodies"].as_array().unwrap().iter().map(|b| b["name"].as_str().unwrap()).collect();
     assert_eq!(phantoms.len(), 5);

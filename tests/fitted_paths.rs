@@ -70,17 +70,16 @@ fn the_embedded_fit_belongs_to_the_embedded_model_only() {
 
 #[test]
 fn fitted_paths_match_opensim_as_their_fit_report_says() {
-    let shared = require_shared!();
     let model = embedded::default_model();
     let paths = PathSet::new(&model).unwrap();
     let fit = PathFit::from_json(MOBL_ARMS_FIT_JSON, "embedded").unwrap();
     let fast = FittedPaths::new(&fit).unwrap();
     let mut state = fast.new_state();
-    let sweeps = common::reference_json(&shared, "mobl_arms_summary.json")["sweeps"].clone();
+    let sweeps = common::reference_json("mobl_arms_summary.json")["sweeps"].clone();
     let free_names: Vec<String> = paths.skeleton().free_coordinates().iter().map(|&i| model.coordinates[i].name.clone()).collect();
     let n = free_names.len();
     let smooth = |m: usize| fit.muscles[m].report.length_max <= LENGTH_TOLERANCE_M && fit.muscles[m].report.moment_arm_max <= MOMENT_ARM_TOLERANCE_M;
-    let mut reader = csv::Reader::from_path(shared.join("reference/mobl_arms_moment_arms.csv")).unwrap();
+    let mut reader = csv::Reader::from_path(common::reference_file("mobl_arms_moment_arms.csv")).unwrap();
     let (mut failures, mut off_branch, mut rows) = (Vec::new(), Vec::new(), 0);
     let mut by_sweep: BTreeMap<String, (Vec<f64>, Vec<f64>)> = BTreeMap::new();
     let mut by_class: BTreeMap<&str, (Vec<f64>, Vec<f64>)> = BTreeMap::new();

@@ -1,5 +1,5 @@
 //! Forward kinematics against OpenSim 4.6: every body's pose at every pose of
-//! `../shared/reference/mobl_arms_poses.json`, computed from the 7 free coordinates alone (the 13
+//! `tests/data/reference/mobl_arms_poses.json`, computed from the 7 free coordinates alone (the 13
 //! coupled ones follow their constraints).
 
 mod common;
@@ -16,8 +16,7 @@ const COUPLING_TOLERANCE_RAD: f64 = 1e-9;
 
 #[test]
 fn body_poses_match_opensim_at_every_reference_pose() {
-    let shared = require_shared!();
-    let poses = common::reference_json(&shared, "mobl_arms_poses.json");
+    let poses = common::reference_json("mobl_arms_poses.json");
     let model = embedded::default_model();
     let skeleton = Skeleton::new(&model).unwrap();
     let names = skeleton.coordinate_names().to_vec();

@@ -1,6 +1,10 @@
 //! The OpenSim importer against what OpenSim 4.6 itself reports of MoBL-ARMS
-//! (`../shared/reference/mobl_arms_summary.json`), field by field, and the committed default
+//! (`tests/data/reference/mobl_arms_summary.json`), field by field, and the committed default
 //! models against a fresh import.
+//!
+//! The comparisons run on the embedded model (`assets/models/mobl_arms.json`, the importer's
+//! committed output) always, and on a fresh import of the `.osim` where `../shared/models` is
+//! beside the repository; `committed_default_models_are_current` checks that the two are equal.
 //!
 //! Numbers are compared exactly: OpenSim and sinew parse the same decimal text of the `.osim`
 //! into the same f64, and the reference was written with round-trip precision.
@@ -11,8 +15,14 @@ use serde_json::Value;
 use sinew::model::{embedded, Function, Model, MuscleModel, PathPointKind, Quadrant, WrapMethod, WrapShape};
 use sinew::osim::import_file;
 
-fn mobl(shared: &std::path::Path) -> Model {
-    import_file(common::mobl_osim(shared)).expect("MoBL-ARMS imports").model
+/// The MoBL-ARMS models `test` compares: the embedded one, and a fresh import of the `.osim`
+/// when `../shared/models` is there (else `SKIPPED` is printed for that half).
+fn mobl_models(test: &str) -> Vec<(&'static str, Model)> {
+    let mut models = vec![("the embedded model", embedded::default_model())];
+    if let Some(dir) = common::shared_models(&format!("{test} on a fresh import of the .osim (the embedded model is compared)")) {
+        models.push(("a fresh import of the .osim", import_file(common::mobl_osim(&dir)).expect("MoBL-ARMS imports").model));
+    }
+    models
 }
 
 fn assert_knots(function: &Function, reference: &Value, what: &str) {
@@ -29,10 +39,16 @@ fn assert_knots(function: &Function, reference: &Value, what: &str) {
 
 #[test]
 fn mobl_arms_counts_match_opensim() {
-    let shared = require_shared!();
-    let reference = common::reference_json(&shared, "mobl_arms_summary.json");
+    let reference = common::reference_json("mobl_arms_summary.json");
+    for (which, model) in mobl_models("mobl_arms_counts_match_opensim") {
+        eprintln!("mobl_arms_counts_match_opensim: {which}");
+        counts_match(&reference, &model);
+    }
+}
+
+fn counts_match(reference: &Value, model: &Model) {
     let counts = &reference["counts"];
-    let summary = mobl(&shared).summary();
+    let summary = model.summary();
     assert_eq!(summary.bodies as u64, counts["bodies"].as_u64().unwrap());
     assert_eq!(summary.joints as u64, counts["joints"].as_u64().unwrap());
     assert_eq!(summary.coordinates as u64, counts["coordinates"].as_u64().unwrap());
@@ -59,9 +75,14 @@ fn mobl_arms_counts_match_opensim() {
 
 #[test]
 fn mobl_arms_muscle_parameters_match_opensim_field_by_field() {
-    let shared = require_shared!();
-    let reference = common::reference_json(&shared, "mobl_arms_summary.json");
-    let model = mobl(&shared);
+    let reference = common::reference_json("mobl_arms_summary.json");
+    for (which, model) in mobl_models("mobl_arms_muscle_parameters_match_opensim_field_by_field") {
+        eprintln!("mobl_arms_muscle_parameters_match_opensim_field_by_field: {which}");
+        muscle_parameters_match(&reference, &model);
+    }
+}
+
+fn muscle_parameters_match(reference: &Value, model: &Model) {
     let muscles = reference["muscles"].as_array().unwrap();
     assert_eq!(model.muscles.len(), muscles.len());
     let mut fields = 0;
@@ -161,9 +182,14 @@ fn mobl_arms_muscle_parameters_match_opensim_field_by_field() {
 
 #[test]
 fn mobl_arms_bodies_joints_couplings_and_wraps_match_opensim() {
-    let shared = require_shared!();
-    let reference = common::reference_json(&shared, "mobl_arms_summary.json");
-    let model = mobl(&shared);
+    let reference = common::reference_json("mobl_arms_summary.json");
+    for (which, model) in mobl_models("mobl_arms_bodies_joints_couplings_and_wraps_match_opensim") {
+        eprintln!("mobl_arms_bodies_joints_couplings_and_wraps_match_opensim: {which}");
+        bodies_joints_couplings_and_wraps_match(&reference, &model);
+    }
+}
+
+fn bodies_joints_couplings_and_wraps_match(reference: &Value, model: &Model) {
     for (body, expected) in model.bodies.iter().zip(reference["bodies"].as_array().unwrap()) {
         assert_eq!(body.name, expected["name"].as_str().unwrap());
         assert_eq!(body.mass, expected["mass"].as_f64().unwrap(), "{}", body.name);
@@ -179,7 +205,7 @@ fn mobl_arms_bodies_joints_couplings_and_wraps_match_opensim() {
             assert_eq!(coordinate.default_value, expected["default"].as_f64().unwrap(), "{}", coordinate.name);
         }
     }
-    assert_eq!(model.free_coordinates(), common_free(&reference));
+    assert_eq!(model.free_coordinates(), common_free(reference));
     for (coupling, expected) in model.couplings.iter().zip(reference["constraints"].as_array().unwrap()) {
         assert_eq!(coupling.name, expected["name"].as_str().unwrap());
         assert_eq!(coupling.dependent, expected["dependent_coordinate"].as_str().unwrap());
@@ -235,8 +261,8 @@ fn common_free(reference: &Value) -> Vec<&str> {
 
 #[test]
 fn arm26_imports_with_its_six_thelen_muscles() {
-    let shared = require_shared!();
-    let path = common::arm26_osim(&shared);
+    let models = require_models!("arm26_imports_with_its_six_thelen_muscles");
+    let path = common::arm26_osim(&models);
     let text = std::fs::read_to_string(&path).unwrap();
     let import = import_file(&path).unwrap();
     let summary = import.model.summary();
@@ -256,10 +282,10 @@ fn committed_default_models_are_current() {
     // assets/models/*.json must be exactly what `sinew import` writes today; regenerate with
     //   cargo run --release -p sinew-cli -- import ../shared/models/mobl_arms/MOBL_ARMS_fixed_41.osim -o assets/models/mobl_arms.json
     //   cargo run --release -p sinew-cli -- import ../shared/models/arm26/opensim/arm26.osim -o assets/models/arm26.json
-    let shared = require_shared!();
+    let models = require_models!("committed_default_models_are_current");
     for (osim, committed, name) in [
-        (common::mobl_osim(&shared), embedded::MOBL_ARMS_JSON, "mobl_arms"),
-        (common::arm26_osim(&shared), embedded::ARM26_JSON, "arm26"),
+        (common::mobl_osim(&models), embedded::MOBL_ARMS_JSON, "mobl_arms"),
+        (common::arm26_osim(&models), embedded::ARM26_JSON, "arm26"),
     ] {
         let fresh = import_file(&osim).unwrap().model.to_json();
         assert!(fresh == committed, "assets/models/{name}.json is stale: re-import it (see this test's comment)");

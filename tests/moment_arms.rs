@@ -1,5 +1,5 @@
 //! Muscle lengths and moment arms against OpenSim 4.6 on MoBL-ARMS: every muscle at every
-//! sweep point of `../shared/reference/mobl_arms_moment_arms.csv` (one coordinate swept, the
+//! sweep point of `tests/data/reference/mobl_arms_moment_arms.csv` (one coordinate swept, the
 //! others at the model defaults) and of `mobl_arms_moment_arm_matrix.csv` (all 7 free
 //! coordinates at each sweep point).
 //!
@@ -22,8 +22,8 @@ struct Sweep {
     overrides_deg: Vec<(String, f64)>,
 }
 
-fn sweeps(shared: &std::path::Path) -> BTreeMap<String, Sweep> {
-    let summary = common::reference_json(shared, "mobl_arms_summary.json");
+fn sweeps() -> BTreeMap<String, Sweep> {
+    let summary = common::reference_json("mobl_arms_summary.json");
     summary["sweeps"]
         .as_array()
         .unwrap()
@@ -71,13 +71,13 @@ struct Fixture {
 }
 
 impl Fixture {
-    fn new(shared: &std::path::Path) -> Fixture {
+    fn new() -> Fixture {
         let model = embedded::default_model();
         let paths = PathSet::new(&model).unwrap();
         let free_names = paths.skeleton().free_coordinates().iter().map(|&i| model.coordinates[i].name.clone()).collect();
         let state = paths.skeleton().new_state();
         let results = paths.new_results();
-        Fixture { sweeps: sweeps(shared), model, paths, free_names, state, results }
+        Fixture { sweeps: sweeps(), model, paths, free_names, state, results }
     }
 
     /// Free-coordinate values at a sweep point.
@@ -101,9 +101,8 @@ impl Fixture {
 
 #[test]
 fn lengths_and_moment_arms_match_opensim_over_the_sweeps() {
-    let shared = require_shared!();
-    let mut fixture = Fixture::new(&shared);
-    let mut reader = csv::Reader::from_path(shared.join("reference/mobl_arms_moment_arms.csv")).unwrap();
+    let mut fixture = Fixture::new();
+    let mut reader = csv::Reader::from_path(common::reference_file("mobl_arms_moment_arms.csv")).unwrap();
     let mut failures = Vec::new();
     let mut kinks = Vec::new();
     let mut worst_length: BTreeMap<String, (f64, String)> = BTreeMap::new();
@@ -170,9 +169,8 @@ fn moment_arm_matrix_matches_opensim_for_every_free_coordinate() {
     // It has no kink column: a row whose −dL/dq OpenSim took across a path discontinuity is
     // recognised the same way the sweep file marks its kinks, by the length jumping within
     // ±h (h = 1e-5 rad): sinew's own one-sided differences then disagree by more than 1 mm.
-    let shared = require_shared!();
-    let mut fixture = Fixture::new(&shared);
-    let mut reader = csv::Reader::from_path(shared.join("reference/mobl_arms_moment_arm_matrix.csv")).unwrap();
+    let mut fixture = Fixture::new();
+    let mut reader = csv::Reader::from_path(common::reference_file("mobl_arms_moment_arm_matrix.csv")).unwrap();
     let (mut failures, mut kinks, mut rows) = (Vec::new(), Vec::new(), 0);
     let mut worst: BTreeMap<String, (f64, String)> = BTreeMap::new();
     for record in reader.records() {

@@ -17,21 +17,23 @@ fn scratch(name: &str) -> PathBuf {
     dir
 }
 
-fn shared() -> Option<PathBuf> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared");
-    if dir.join("models").is_dir() {
+/// `../shared/models` beside the repository (OpenSim's own `.osim` files, not copied into it),
+/// or `None` after printing `SKIPPED: <reason>`; in CI (`CI` set) a missing folder fails.
+fn shared_models(test: &str) -> Option<PathBuf> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/models");
+    if dir.is_dir() {
         return Some(dir);
     }
-    assert!(std::env::var_os("CI").is_none(), "../shared is missing in CI");
-    eprintln!("SKIPPED: ../shared not found");
+    assert!(std::env::var_os("CI").is_none(), "{test}: {} is missing in CI", dir.display());
+    eprintln!("SKIPPED: {test}: {} not found (it imports OpenSim's own .osim from ../shared/models)", dir.display());
     None
 }
 
 #[test]
 fn import_prints_the_counts_as_its_last_line() {
-    let Some(shared) = shared() else { return };
+    let Some(models) = shared_models("import_prints_the_counts_as_its_last_line") else { return };
     let out = scratch("import").join("mobl.json");
-    let run = sinew(&["import", shared.join("models/mobl_arms/MOBL_ARMS_fixed_41.osim").to_str().unwrap(), "-o", out.to_str().unwrap()]);
+    let run = sinew(&["import", models.join("mobl_arms/MOBL_ARMS_fixed_41.osim").to_str().unwrap(), "-o", out.to_str().unwrap()]);
     assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
     let stdout = String::from_utf8(run.stdout).unwrap();
     let counts: serde_json::Value = serde_json::from_str(stdout.lines().last().unwrap()).unwrap();
@@ -116,9 +118,9 @@ fn bad_poses_are_refused_with_the_reason() {
 fn track_follows_an_opensim_motion_of_another_model_within_five_degrees() {
     // Arm26's reach, written by OpenSim (degrees, its own coordinate names), renamed onto
     // MoBL-ARMS: shoulder elevation and elbow flexion.
-    let Some(shared) = shared() else { return };
     let out = std::env::temp_dir().join(format!("sinew-track-{}", std::process::id()));
-    let motion = shared.join("reference/arm26_reach.mot");
+    // Written by OpenSim's own Storage writer; committed with sinew-input's tests.
+    let motion = Path::new(env!("CARGO_MANIFEST_DIR")).join("../sinew-input/tests/data/arm26_reach.mot");
     let run = sinew(&[
         "track",
         "--motion",

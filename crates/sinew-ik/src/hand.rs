@@ -49,7 +49,7 @@ pub struct LeapMarker {
 ///
 /// The locations (hand frame: y towards the wrist, x to the radial/index side, z dorsal) come
 /// from the model's own bone meshes (`sdfast_1seg_hand_fr_c_{2,3,4,5}mc`, the same vertices in
-/// OpenSim's `.vtp` and in `../shared/models/mujoco/uitb_mobl_arms/assets/*.stl`, which sit in
+/// OpenSim's `.vtp` and in the STL copies in `assets/meshes/mobl_arms/`, which sit in
 /// the hand frame): each metacarpal's long axis by principal components, the base at the
 /// proximal extreme of the bone along it, the knuckle half the head's width (9.5-10.6 mm)
 /// short of the distal extreme. They are one subject's bones (the model's): a person's hand

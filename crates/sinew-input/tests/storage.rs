@@ -4,19 +4,16 @@ use sinew_input::{CoordinateMotion, Storage};
 use sinew_model::embedded;
 use std::path::Path;
 
-fn reach() -> Option<Storage> {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/reference/arm26_reach.mot");
-    if !path.is_file() {
-        assert!(std::env::var_os("CI").is_none(), "{} is missing in CI", path.display());
-        eprintln!("SKIPPED: {} not found", path.display());
-        return None;
-    }
-    Some(Storage::read(path).unwrap())
+/// `tests/data/arm26_reach.mot`, written by OpenSim's own Storage writer (committed with the
+/// crate; provenance, licence and the script that regenerates it in `tests/data/README.md`).
+fn reach() -> Storage {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/arm26_reach.mot");
+    Storage::read(&path).unwrap_or_else(|e| panic!("{}: {e} (the motion is committed with the crate)", path.display()))
 }
 
 #[test]
 fn reads_a_motion_written_by_opensim() {
-    let Some(motion) = reach() else { return };
+    let motion = reach();
     assert_eq!(motion.labels, ["r_shoulder_elev", "r_elbow_flex"]);
     assert!(motion.in_degrees);
     assert_eq!(motion.times.len(), 601);
@@ -31,7 +28,7 @@ fn reads_a_motion_written_by_opensim() {
 
 #[test]
 fn maps_onto_another_model_with_renames_and_radians() {
-    let Some(motion) = reach() else { return };
+    let motion = reach();
     let model = embedded::default_model();
     let renames = [("r_shoulder_elev".to_string(), "shoulder_elv".to_string()), ("r_elbow_flex".to_string(), "elbow_flexion".to_string())];
     let mapped = CoordinateMotion::from_storage(&motion, &model, &renames).unwrap();
@@ -49,7 +46,7 @@ fn maps_onto_another_model_with_renames_and_radians() {
 
 #[test]
 fn unmatched_and_renamed_columns_are_reported() {
-    let Some(motion) = reach() else { return };
+    let motion = reach();
     let model = embedded::default_model();
     let e = CoordinateMotion::from_storage(&motion, &model, &[]).unwrap_err().to_string();
     assert!(e.contains("no column matches a coordinate") && e.contains("r_elbow_flex"), "{e}");
@@ -82,7 +79,7 @@ fn malformed_files_name_the_line() {
 
 #[test]
 fn writes_what_it_reads() {
-    let Some(motion) = reach() else { return };
+    let motion = reach();
     let again = Storage::parse(&motion.to_text(), "again.mot").unwrap();
     assert_eq!(again.labels, motion.labels);
     assert_eq!(again.times.len(), motion.times.len());

@@ -1,4 +1,4 @@
-//! sinew's muscle functions against MuJoCo 4.0's own (`../shared/reference/mujoco_muscle_*.csv`,
+//! sinew's muscle functions against MuJoCo 4.0's own (`tests/data/mujoco_muscle_*.csv`,
 //! written by `mju_muscleGain`, `mju_muscleBias` and `mju_muscleDynamics`). The same formulas in
 //! the same floating-point order: the tolerance is the 1e-9 relative (with a floor of
 //! 1e-12 for values that are exactly zero).
@@ -13,14 +13,11 @@
 use sinew_muscle::{activation_rate, bias, gain, ActivationDynamics, MuscleParameters};
 use std::path::Path;
 
-fn reference(name: &str) -> Option<csv::Reader<std::fs::File>> {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/reference").join(name);
-    if !path.is_file() {
-        assert!(std::env::var_os("CI").is_none(), "{} is missing in CI", path.display());
-        eprintln!("SKIPPED: {} not found", path.display());
-        return None;
-    }
-    Some(csv::Reader::from_path(path).unwrap())
+/// A table of `tests/data/` (committed with the crate: provenance, licence and the script that
+/// regenerates it in its README.md), so a missing one fails the test.
+fn reference(name: &str) -> csv::Reader<std::fs::File> {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data").join(name);
+    csv::Reader::from_path(&path).unwrap_or_else(|e| panic!("{}: {e} (the table is committed with the crate)", path.display()))
 }
 
 fn close(a: f64, b: f64) -> bool {
@@ -45,7 +42,7 @@ fn printed_uncertainty(text: &str) -> f64 {
 
 #[test]
 fn gain_and_bias_equal_mujoco() {
-    let Some(mut reader) = reference("mujoco_muscle_functions.csv") else { return };
+    let mut reader = reference("mujoco_muscle_functions.csv");
     let (mut rows, mut rounded) = (0, 0);
     for record in reader.records() {
         let r = record.unwrap();
@@ -84,7 +81,7 @@ fn gain_and_bias_equal_mujoco() {
 
 #[test]
 fn activation_dynamics_equal_mujoco() {
-    let Some(mut reader) = reference("mujoco_muscle_dynamics.csv") else { return };
+    let mut reader = reference("mujoco_muscle_dynamics.csv");
     let mut rows = 0;
     for record in reader.records() {
         let r = record.unwrap();

@@ -1,5 +1,5 @@
-//! Building a [`Layout`]: the bones from the model (its mesh files where they can be found,
-//! capsules between joint centres otherwise) and the room from the rapier scene's colliders.
+//! Building a [`Layout`]: the bones from the model (its meshes, from the given folders or the
+//! embedded MoBL-ARMS copies, where they can be found; capsules between joint centres otherwise) and the room from the rapier scene's colliders.
 
 use crate::snapshot::{BoneShape, Layout, ObjectKind, ObjectShape, Pose, RoomObject, TriangleMesh};
 use crate::stl;
@@ -13,30 +13,28 @@ use std::path::{Path, PathBuf};
 /// the viewer shows them from, and a fraction of their vertices.
 pub const WELD_CELL: f32 = 0.0015;
 
-/// The folders searched for bone meshes by default: the STL copies of MoBL-ARMS's meshes
-/// beside the repository (`../shared/models/mujoco/uitb_mobl_arms/assets`), from the working
-/// directory and from this crate's folder.
-pub fn default_mesh_dirs() -> Vec<PathBuf> {
-    let relative = Path::new("shared/models/mujoco/uitb_mobl_arms/assets");
-    vec![Path::new("..").join(relative), Path::new(env!("CARGO_MANIFEST_DIR")).join("../../..").join(relative)]
-}
-
 /// The model's name for a mesh (`humerus.vtp`) as an STL file in one of `dirs`.
 fn find_mesh(name: &str, dirs: &[PathBuf]) -> Option<PathBuf> {
     let stem = Path::new(name).file_stem()?;
     dirs.iter().map(|d| d.join(stem).with_extension("stl")).find(|p| p.is_file())
 }
 
-/// Reads meshes `names` from `dirs`; `None` if any is missing or unreadable (the reason is
-/// added to `warnings`).
+/// Reads meshes `names`: each from the first of `dirs` (the viewer's `--meshes`) holding it as
+/// `.stl`, else from the copies embedded in the viewer ([`crate::meshes`]); `None` if any is
+/// missing or unreadable (the reason is added to `warnings`).
 fn read_meshes(names: &[String], dirs: &[PathBuf], warnings: &mut Vec<String>) -> Option<Vec<TriangleMesh>> {
     let mut meshes = Vec::new();
     for name in names {
-        let Some(path) = find_mesh(name, dirs) else {
-            warnings.push(format!("mesh `{name}` not found as .stl in {}: capsules drawn instead", dirs.iter().map(|d| d.display().to_string()).collect::<Vec<_>>().join(", ")));
-            return None;
+        let read = match (find_mesh(name, dirs), crate::meshes::find(name)) {
+            (Some(path), _) => stl::read(&path),
+            (None, Some(bytes)) => stl::parse(bytes).map_err(|reason| stl::StlError::Malformed { file: format!("embedded {name}"), reason }),
+            (None, None) => {
+                let searched: Vec<String> = dirs.iter().map(|d| d.display().to_string()).collect();
+                warnings.push(format!("mesh `{name}` neither embedded nor found as .stl in [{}]: capsules drawn instead", searched.join(", ")));
+                return None;
+            }
         };
-        match stl::read(&path) {
+        match read {
             Ok(mesh) => meshes.push(mesh),
             Err(e) => {
                 warnings.push(format!("{e}: capsules drawn instead"));

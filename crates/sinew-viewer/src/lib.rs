@@ -18,6 +18,7 @@ pub mod capture;
 pub mod colour;
 pub mod error;
 pub mod layout;
+pub mod meshes;
 pub mod probe;
 pub mod snapshot;
 pub mod source;

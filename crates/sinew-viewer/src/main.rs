@@ -26,7 +26,8 @@ struct Args {
     /// Where a live run records (default `runs/<scenario name>-live/`).
     #[arg(long)]
     out: Option<PathBuf>,
-    /// Folders with the bone meshes as .stl (default: the MoBL-ARMS copies in ../shared).
+    /// Folders searched first for the bone meshes as .stl (default: none; the MoBL-ARMS meshes
+    /// are embedded from assets/meshes/mobl_arms).
     #[arg(long)]
     meshes: Vec<PathBuf>,
     /// Start a replay at this time (s).
@@ -100,7 +101,7 @@ fn run(args: Args) -> anyhow::Result<()> {
     } else {
         sinew_model::Model::load(loaded.resolve(&spec)).with_context(|| format!("{}: model `{spec}`", loaded.file))?
     };
-    let mesh_dirs = if args.meshes.is_empty() { sinew_viewer::layout::default_mesh_dirs() } else { args.meshes.clone() };
+    let mesh_dirs = args.meshes.clone();
     let source = match &args.replay {
         Some(dir) => Source::Replay(Replay::open(loaded, &model, dir, &mesh_dirs)?),
         None => {

@@ -53,7 +53,7 @@ fn scene(sim: &mut Simulation, model: &sinew_model::Model, a: f64) -> Source {
     let n = sim.muscle_names().len();
     sim.set_activations(&vec![a; n]).expect("activations in range");
     sim.compute_muscle_forces().expect("muscle forces at the default pose");
-    let mut s = Still::of(sim, model, [0.0, 1.3, 0.0], &sinew_viewer::layout::default_mesh_dirs());
+    let mut s = Still::of(sim, model, [0.0, 1.3, 0.0], &[]);
     s.snapshot = still::snapshot(sim, model, [0.0, 1.3, 0.0]);
     Source::Still(s)
 }
