@@ -1,5 +1,6 @@
 //! Building a [`Layout`]: the bones from the model (its meshes, from the given folders or the
-//! embedded MoBL-ARMS copies, where they can be found; capsules between joint centres otherwise) and the room from the rapier scene's colliders.
+//! embedded MoBL-ARMS copies, where they can be found; capsules between joint centres
+//! otherwise) and the room from the rapier scene's colliders.
 
 use crate::snapshot::{BoneShape, Layout, ObjectKind, ObjectShape, Pose, RoomObject, TriangleMesh};
 use crate::stl;
