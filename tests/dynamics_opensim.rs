@@ -30,18 +30,20 @@ fn mass_matrix_and_gravity_torques_match_opensim() {
         let ours = bodies.at_pose("reference", &state);
         let m_ref: Vec<Vec<f64>> = pose["mass_matrix"].as_array().unwrap().iter().map(common::floats).collect();
         let largest = m_ref.iter().flatten().fold(0.0f64, |a, v| a.max(v.abs()));
-        for i in 0..7 {
-            for j in 0..7 {
-                let error = (ours.mass_matrix[i][j] - m_ref[i][j]).abs() / largest;
+        assert!(m_ref.len() == 7 && m_ref.iter().all(|row| row.len() == 7), "a 7x7 mass matrix");
+        for (i, row) in m_ref.iter().enumerate() {
+            for (j, &expected) in row.iter().enumerate() {
+                let error = (ours.mass_matrix[i][j] - expected).abs() / largest;
                 worst_m = worst_m.max(error);
-                assert!(error < 1e-3, "{} {}: M[{i}][{j}] {} vs {}", pose["sweep"], pose["index"], ours.mass_matrix[i][j], m_ref[i][j]);
+                assert!(error < 1e-3, "{} {}: M[{i}][{j}] {} vs {expected}", pose["sweep"], pose["index"], ours.mass_matrix[i][j]);
             }
         }
         let g_ref = common::floats(&pose["gravity_torque"]);
-        for j in 0..7 {
-            let error = (ours.gravity_torque[j] - g_ref[j]).abs();
+        assert_eq!(g_ref.len(), 7, "7 gravity torques");
+        for (j, &expected) in g_ref.iter().enumerate() {
+            let error = (ours.gravity_torque[j] - expected).abs();
             worst_g = worst_g.max(error);
-            assert!(error < 1e-3, "{} {}: gravity[{j}] {} vs {} N m", pose["sweep"], pose["index"], ours.gravity_torque[j], g_ref[j]);
+            assert!(error < 1e-3, "{} {}: gravity[{j}] {} vs {expected} N m", pose["sweep"], pose["index"], ours.gravity_torque[j]);
         }
     }
     assert_eq!(poses.len(), 28);

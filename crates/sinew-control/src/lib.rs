@@ -68,7 +68,7 @@ impl Controller for LengthPid {
         let PidGains { kp, ki, kd } = self.gains;
         for m in 0..self.integral.len() {
             let error = lengths[m] - targets[m];
-            if !error.is_finite() || !(dt > 0.0) {
+            if !error.is_finite() || dt.is_nan() || dt <= 0.0 {
                 self.rejected += 1;
                 excitations[m] = self.last[m];
                 continue;

@@ -65,7 +65,8 @@ impl MuscleCalibration {
             let (range, length_range) = match &ranges {
                 Some(ranges) => {
                     let [low, high] = ranges[index];
-                    if !(high - low > 1e-6) {
+                    let spread = high - low;
+                    if spread.is_nan() || spread <= 1e-6 {
                         return Err(SimulationError::Model(format!(
                             "muscle `{}` keeps its length ({low:.4} m) over the whole range of motion; it cannot be calibrated by motion",
                             muscle.name

@@ -20,9 +20,9 @@ fn elbow_flexor_torque_matches_inverse_dynamics() {
     // Upper arm hanging by the side, forearm neutral, elbow straight.
     let start = [0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
     sim.set_state(&start, &[0.0; 7]).unwrap();
-    for i in 0..7 {
+    for (i, &value) in start.iter().enumerate() {
         if i != elbow {
-            sim.lock(i, Some(start[i])).unwrap();
+            sim.lock(i, Some(value)).unwrap();
         }
     }
     let hand = sim.body_index("hand").unwrap();

@@ -148,8 +148,8 @@ fn recover(poses: usize, seed: u64) -> Vec<Recovery> {
             solvers[k].reset(&scene.defaults);
             let s = solvers[k].solve_with_hand(&frame, setup.leap.then_some(&hand)).unwrap();
             assert_eq!(s.hand_points_used, if setup.leap { 9 } else { 0 });
-            for j in 0..n {
-                let e = (s.free[j] - truth[j]).to_degrees().powi(2);
+            for (j, &t) in truth.iter().enumerate().take(n) {
+                let e = (s.free[j] - t).to_degrees().powi(2);
                 sums[k].0[j] += e;
                 if is_regular {
                     sums[k].1[j] += e;
@@ -240,10 +240,10 @@ fn a_hand_alone_refits_the_wrist_and_holds_the_arm() {
         let hand = scene.leap_hand(&state, &body.camera_from_thorax, 0.0025, &mut random);
         let alone = solver.solve_hand(&hand).unwrap();
         assert_eq!((alone.joints_used, alone.hand_points_used), (0, 9));
-        for j in 0..truth.len() {
+        for (j, &t) in truth.iter().enumerate() {
             if hand_only.contains(&j) {
                 let k = hand_only.iter().position(|&h| h == j).unwrap();
-                squared[k] += (alone.free[j] - truth[j]).to_degrees().powi(2);
+                squared[k] += (alone.free[j] - t).to_degrees().powi(2);
             } else {
                 assert_eq!(alone.free[j], body.free[j], "{} moved", scene.names[j]);
             }

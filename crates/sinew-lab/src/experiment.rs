@@ -57,9 +57,9 @@ pub fn run_case(model: &Model, gains: (f64, f64, f64), speed: f64) -> Result<Ste
     let mut pose = sim.coordinates().to_vec();
     pose[elbow] = 0.0;
     sim.set_state(&pose, &vec![0.0; pose.len()])?;
-    for i in 0..pose.len() {
+    for (i, &value) in pose.iter().enumerate() {
         if i != elbow {
-            sim.lock(i, Some(pose[i]))?;
+            sim.lock(i, Some(value))?;
         }
     }
     let step = 90f64.to_radians();
@@ -102,7 +102,7 @@ fn figures(case: &mut StepCase, ramp_end: f64) {
     let (low, high) = (first_crossing(times, angle, 9.0), first_crossing(times, angle, 81.0));
     case.rise = low.zip(high).map(|(a, b)| b - a);
     case.overshoot = (angle.iter().fold(f64::NEG_INFINITY, |m, a| m.max(*a)) - 90.0).max(0.0) / 90.0 * 100.0;
-    let outside_last = times.iter().zip(angle).filter(|(t, a)| **t >= ramp_end && (**a - 90.0).abs() > 4.5).map(|(t, _)| *t).last();
+    let outside_last = times.iter().zip(angle).rfind(|(t, a)| **t >= ramp_end && (**a - 90.0).abs() > 4.5).map(|(t, _)| *t);
     let end = times.last().copied().unwrap_or(0.0);
     case.settling = match outside_last {
         None => Some(0.0),

@@ -603,14 +603,14 @@ fn validate(loaded: &LoadedScenario) -> Result<(), ScenarioError> {
                 positive(loaded, &at("mass"), d.mass)?;
                 positive(loaded, &at("travel"), d.travel)?;
                 positive(loaded, &at("width"), d.width)?;
-                if !(d.friction >= 0.0) {
+                if d.friction.is_nan() || d.friction < 0.0 {
                     return Err(loaded.invalid(at("friction"), format!("must be zero or more, got {}", d.friction)));
                 }
-                if !(d.latch >= 0.0) {
+                if d.latch.is_nan() || d.latch < 0.0 {
                     return Err(loaded.invalid(at("latch"), format!("must be zero or more, got {}", d.latch)));
                 }
                 let norm = d.axis.iter().map(|a| a * a).sum::<f64>().sqrt();
-                if !(norm > 1e-9) {
+                if norm.is_nan() || norm <= 1e-9 {
                     return Err(loaded.invalid(at("axis"), "must not be zero"));
                 }
             }
@@ -648,7 +648,7 @@ fn validate(loaded: &LoadedScenario) -> Result<(), ScenarioError> {
         positive(loaded, &format!("grasps[{i}].break_force"), g.break_force)?;
         positive(loaded, &format!("grasps[{i}].stiffness"), g.stiffness)?;
         positive(loaded, &format!("grasps[{i}].reach"), g.reach)?;
-        if !(g.damping >= 0.0) {
+        if g.damping.is_nan() || g.damping < 0.0 {
             return Err(loaded.invalid(format!("grasps[{i}].damping"), format!("must be zero or more, got {}", g.damping)));
         }
     }
@@ -663,7 +663,7 @@ fn validate(loaded: &LoadedScenario) -> Result<(), ScenarioError> {
                 return Err(loaded.invalid(field, format!("no object named `{name}`")));
             }
         }
-        if !(support.end > support.start) {
+        if support.end.is_nan() || support.start.is_nan() || support.end <= support.start {
             return Err(loaded.invalid("support.end", "must come after support.start"));
         }
     }

@@ -48,8 +48,8 @@ pub enum PathPointKind {
     /// Always active; each component of the location in the body frame is a function of a
     /// coordinate; OpenSim's `MovingPathPoint`.
     Moving {
-        /// x, y and z components (m).
-        location: [CoordinateFunction; 3],
+        /// x, y and z components (m); boxed, as they are 432 bytes and the other kinds 64 at most.
+        location: Box<[CoordinateFunction; 3]>,
     },
 }
 

@@ -253,7 +253,7 @@ fn validate_path(
                 }
             }
             PathPointKind::Moving { location } => {
-                for component in location {
+                for component in location.iter() {
                     component.function.check().map_err(|e| ModelError::invalid(&what, e))?;
                     match &component.coordinate {
                         Some(c) if !coordinate_known(c) => {

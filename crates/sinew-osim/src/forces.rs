@@ -180,7 +180,7 @@ fn read_path_point(r: &mut Reader, node: Node, model: &Model) -> Result<PathPoin
                 };
                 Ok(CoordinateFunction { coordinate, function })
             };
-            PathPointKind::Moving { location: [component("x")?, component("y")?, component("z")?] }
+            PathPointKind::Moving { location: Box::new([component("x")?, component("y")?, component("z")?]) }
         }
         other => return Err(r.error(node, format!("path point type {other} is not supported"))),
     };

@@ -43,7 +43,8 @@ pub(crate) struct CompiledPoint {
 pub(crate) enum PointKind {
     Fixed(Vector3<f64>),
     Conditional { location: Vector3<f64>, coordinate: usize, range: [f64; 2] },
-    Moving([(Option<usize>, Function); 3]),
+    /// Boxed: 408 bytes against the other kinds' few dozen.
+    Moving(Box<[(Option<usize>, Function); 3]>),
 }
 
 #[derive(Clone, Debug)]
@@ -82,9 +83,9 @@ impl PathSet {
                             coordinate: coordinate(c),
                             range: *range,
                         },
-                        PathPointKind::Moving { location } => PointKind::Moving(
-                            location.clone().map(|c| (c.coordinate.as_deref().map(coordinate), c.function)),
-                        ),
+                        PathPointKind::Moving { location } => PointKind::Moving(Box::new(
+                            (**location).clone().map(|c| (c.coordinate.as_deref().map(coordinate), c.function)),
+                        )),
                     },
                 })
                 .collect();

@@ -87,7 +87,7 @@ fn sphere_and_cylinder_paths_match_opensim() {
         let length = work.apply(&PointInput { positions: &points, jacobians: &[], free: 0 }, &inputs, &mut []);
         let expected = case["expected_length"].as_f64().unwrap();
         let error = (length - expected).abs();
-        if !(error <= TOLERANCE_M) {
+        if error.is_nan() || error > TOLERANCE_M {
             failures.push(format!("case {n} ({}): {length} vs {expected}", case["scenario"]));
         }
         // The path's elements, in order, must be OpenSim's too.
@@ -127,7 +127,7 @@ fn torus_segments_match_opensim() {
         };
         let expected = c["length"].as_f64().unwrap();
         let error = (length - expected).abs();
-        if !(error <= TOLERANCE_M) {
+        if error.is_nan() || error > TOLERANCE_M {
             failures.push(format!("case {n}: {length} vs {expected}"));
         }
         if c["wrapped"].as_bool().unwrap() != matches!(outcome, torus::TorusOutcome::Wrapped(_)) {

@@ -96,7 +96,7 @@ fn scaled_slerp(radii: &Vector3<f64>, a: &Vector3<f64>, b: &Vector3<f64>, t: f64
     }
     let (da, db) = (ua / na, ub / nb);
     let angle = da.dot(&db).clamp(-1.0, 1.0).acos();
-    if angle < 1e-6 || angle > std::f64::consts::PI - 1e-6 {
+    if !(1e-6..=std::f64::consts::PI - 1e-6).contains(&angle) {
         return None;
     }
     let direction = (da * ((1.0 - t) * angle).sin() + db * (t * angle).sin()) / angle.sin();

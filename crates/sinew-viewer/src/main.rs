@@ -103,7 +103,7 @@ fn run(args: Args) -> anyhow::Result<()> {
     };
     let mesh_dirs = args.meshes.clone();
     let source = match &args.replay {
-        Some(dir) => Source::Replay(Replay::open(loaded, &model, dir, &mesh_dirs)?),
+        Some(dir) => Source::Replay(Box::new(Replay::open(loaded, &model, dir, &mesh_dirs)?)),
         None => {
             let out = args.out.clone().unwrap_or_else(|| PathBuf::from("runs").join(format!("{}-live", loaded.scenario.name)));
             Source::Live(Live::start(loaded, model, out, &mesh_dirs, args.paused)?)

@@ -28,8 +28,8 @@ pub fn weld(mesh: &TriangleMesh, cell: f32) -> TriangleMesh {
             (sums.len() - 1) as u32
         });
         let sum = &mut sums[slot as usize];
-        for k in 0..3 {
-            sum.0[k] += p[k] as f64;
+        for (k, &c) in p.iter().enumerate() {
+            sum.0[k] += c as f64;
         }
         sum.1 += 1;
         remap.push(slot);

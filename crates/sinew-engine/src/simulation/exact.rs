@@ -23,7 +23,7 @@ impl Simulation {
                         None => true,
                         Some((q0, _)) => {
                             refresh.every <= 1
-                                || (tick + m) % refresh.every == 0
+                                || (tick + m).is_multiple_of(refresh.every)
                                 || (0..q0.len()).any(|j| self.applied_arms[m][j].abs() > SPANNED && (q0[j] - self.q[j]).abs() > refresh.max_drift)
                         }
                     }
@@ -35,7 +35,7 @@ impl Simulation {
         let threads = if due.iter().all(|&d| d) { self.options.path_threads } else { 1 };
         self.paths.evaluate_geometry_where(&self.kinematics, &mut self.results, threads, |m| due[m]);
         let mut arms = vec![0.0; self.q.len()];
-        for m in 0..self.results.len() {
+        for (m, &is_due) in due.iter().enumerate() {
             if !self.enabled[m] || self.is_fitted(m) {
                 continue;
             }
@@ -49,12 +49,13 @@ impl Simulation {
             });
             let range = self.calibration.parameters[m].length_range;
             let plausible = self.results[m].length > 0.5 * range[0] && self.results[m].length < 1.5 * range[1];
-            let jumped = due[m]
+            let jumped = is_due
                 && match carried {
                     // A jump is refused unless it persists on a plausible length for a while:
                     // then the path has really moved (a conditional point, a wrap lifting off).
                     Some(carried) => {
-                        !((self.results[m].length - carried).abs() <= self.options.max_length_jump) && !(plausible && self.refusals[m] >= PERSISTENT_JUMP)
+                        let step = (self.results[m].length - carried).abs();
+                        (step.is_nan() || step > self.options.max_length_jump) && !(plausible && self.refusals[m] >= PERSISTENT_JUMP)
                     }
                     None => !self.results[m].length.is_finite(),
                 };
@@ -65,10 +66,10 @@ impl Simulation {
                     // Carry on from here, so the refused branch is not re-tried every tick.
                     self.exact_at[m] = Some((self.q.clone(), carried));
                 }
-            } else if due[m] {
+            } else if is_due {
                 self.refusals[m] = 0;
             }
-            if due[m] && !jumped {
+            if is_due && !jumped {
                 self.exact_evaluations += 1;
                 let geometry = &self.results[m];
                 // Moment arms as OpenSim applies a tension: the generalized force of 1 N.
@@ -78,18 +79,18 @@ impl Simulation {
                 let speed = geometry.lengthening_speed(&self.kinematics, &self.qdot);
                 if plausible && speed.is_finite() {
                     self.applied_arms[m].copy_from_slice(&arms);
-                    self.speeds[m] = speed;
+                    self.muscle_speeds[m] = speed;
                 } else {
                     self.path_glitches[m] += 1;
-                    self.speeds[m] = -self.applied_arms[m].iter().zip(&self.qdot).map(|(r, v)| r * v).sum::<f64>();
+                    self.muscle_speeds[m] = -self.applied_arms[m].iter().zip(&self.qdot).map(|(r, v)| r * v).sum::<f64>();
                 }
                 self.lengths[m] = geometry.length;
                 self.exact_at[m] = Some((self.q.clone(), geometry.length));
             } else if let Some(carried) = carried {
                 self.lengths[m] = carried;
-                self.speeds[m] = -self.applied_arms[m].iter().zip(&self.qdot).map(|(r, v)| r * v).sum::<f64>();
+                self.muscle_speeds[m] = -self.applied_arms[m].iter().zip(&self.qdot).map(|(r, v)| r * v).sum::<f64>();
             }
-            self.tensions[m] = tension(&self.calibration.parameters[m], self.lengths[m], self.speeds[m], self.activations[m]);
+            self.tensions[m] = tension(&self.calibration.parameters[m], self.lengths[m], self.muscle_speeds[m], self.activations[m]);
             for (torque, arm) in self.muscle_torques.iter_mut().zip(&self.applied_arms[m]) {
                 *torque += arm * self.tensions[m];
             }

@@ -28,8 +28,8 @@ impl Simulation {
             let arms = &self.fitted_state.moment_arms[m * n..(m + 1) * n];
             self.applied_arms[m].copy_from_slice(arms);
             self.lengths[m] = self.fitted_state.lengths[m];
-            self.speeds[m] = -arms.iter().zip(&self.qdot).map(|(r, v)| r * v).sum::<f64>();
-            self.tensions[m] = tension(&self.calibration.parameters[m], self.lengths[m], self.speeds[m], self.activations[m]);
+            self.muscle_speeds[m] = -arms.iter().zip(&self.qdot).map(|(r, v)| r * v).sum::<f64>();
+            self.tensions[m] = tension(&self.calibration.parameters[m], self.lengths[m], self.muscle_speeds[m], self.activations[m]);
             for (torque, arm) in self.muscle_torques.iter_mut().zip(arms) {
                 *torque += arm * self.tensions[m];
             }

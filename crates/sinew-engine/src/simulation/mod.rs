@@ -150,7 +150,8 @@ pub struct Simulation {
     kinematics: KinematicState,
     results: Vec<PathGeometry>,
     lengths: Vec<f64>,
-    speeds: Vec<f64>,
+    /// The muscles' lengthening speeds (m/s); `qdot` holds the coordinates' speeds.
+    muscle_speeds: Vec<f64>,
     tensions: Vec<f64>,
     muscle_torques: Vec<f64>,
     /// `∂τ_m/∂q` and `∂τ_m/∂q̇` of the muscles at the tick's start (negative semidefinite parts).
@@ -241,7 +242,7 @@ impl Simulation {
             loads: Vec::new(),
             kinematics,
             lengths: vec![0.0; muscles],
-            speeds: vec![0.0; muscles],
+            muscle_speeds: vec![0.0; muscles],
             tensions: vec![0.0; muscles],
             muscle_torques: vec![0.0; n],
             muscle_stiffness: DMatrix::zeros(n, n),
@@ -467,7 +468,7 @@ impl Simulation {
 
     /// Lengthening speeds (m/s), as [`Simulation::muscle_lengths`].
     pub fn muscle_speeds(&self) -> &[f64] {
-        &self.speeds
+        &self.muscle_speeds
     }
 
     /// Tensions (N, pulling positive), as [`Simulation::muscle_lengths`].
@@ -589,7 +590,7 @@ impl Simulation {
             if !self.enabled[m] {
                 continue;
             }
-            let (p, l, v, a) = (&self.calibration.parameters[m], self.lengths[m], self.speeds[m], self.activations[m]);
+            let (p, l, v, a) = (&self.calibration.parameters[m], self.lengths[m], self.muscle_speeds[m], self.activations[m]);
             let (dl, dv) = (1e-7, 1e-6);
             let k_l = ((tension(p, l + dl, v, a) - tension(p, l - dl, v, a)) / (2.0 * dl)).max(0.0);
             let k_v = ((tension(p, l, v + dv, a) - tension(p, l, v - dv, a)) / (2.0 * dv)).max(0.0);
@@ -647,7 +648,7 @@ impl Simulation {
                 self.muscle_names()[m],
                 self.tensions[m],
                 self.lengths[m],
-                self.speeds[m]
+                self.muscle_speeds[m]
             )));
         }
         Ok(())

@@ -422,9 +422,9 @@ fn validate(basis: &ChebyshevBasis, c: &DVector<f64>, validation: &Samples, i: u
         compared += 1;
         length_sq += (length - exact).powi(2);
         length_max = length_max.max((length - exact).abs());
-        for k in 0..dims {
+        for (k, range) in domain.iter().enumerate().take(dims) {
             basis.derivatives(x, k, &mut row);
-            let slope: f64 = c.iter().zip(&row[..terms]).map(|(a, b)| a * b).sum::<f64>() * 2.0 / (domain[k][1] - domain[k][0]);
+            let slope: f64 = c.iter().zip(&row[..terms]).map(|(a, b)| a * b).sum::<f64>() * 2.0 / (range[1] - range[0]);
             let error = (-slope - validation.arms[s][i][k]).abs();
             arm_sq += error * error;
             arm_max = arm_max.max(error);

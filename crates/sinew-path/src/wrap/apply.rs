@@ -73,6 +73,9 @@ pub enum Element {
     },
 }
 
+/// A tangent point's ground position and its Jacobian, kept from its first use.
+type Frozen = Option<(Vector3<f64>, Vec<Vector3<f64>>)>;
+
 /// Per-assignment tangent points: locations in the surface's body frame, their ground
 /// Jacobians, the arc length and its rates, and the ground positions (with Jacobians) frozen
 /// at their first use.
@@ -85,7 +88,7 @@ pub struct TangentPoints {
     /// `d arc / dq_free`.
     pub arc_rate: Vec<f64>,
     jacobian: [Vec<Vector3<f64>>; 2],
-    frozen: [Option<(Vector3<f64>, Vec<Vector3<f64>>)>; 2],
+    frozen: [Frozen; 2],
 }
 
 /// Scratch and results of one path's wrapping.
@@ -249,7 +252,7 @@ impl WrapWork {
         codes.resize(count, Code::NoWrap);
         let mut last_length = f64::INFINITY;
         let mut unsettled = Unsettled::No;
-        'passes: for pass in 0..passes {
+        'passes: for (pass, slot) in lengths.iter_mut().enumerate().take(passes) {
             for i in 0..count {
                 let k = order[i];
                 codes[i] = Code::NoWrap;
@@ -263,7 +266,7 @@ impl WrapWork {
                 }
             }
             let length = self.length(points, wraps, None);
-            lengths[pass] = length;
+            *slot = length;
             if (length - last_length).abs() < 0.0005 {
                 break;
             }

@@ -228,8 +228,8 @@ fn tangent_point<T: Real>(a: &V3<T>, n: &V3<T>, delta: T, level_p: T, mut r: V3<
         for i in 0..4 {
             for j in 0..4 {
                 gradient[i] -= m[i][j] * e[j];
-                for k in 0..4 {
-                    h[i][j] += m[i][k] * m[j][k];
+                for (a, b) in m[i].iter().zip(&m[j]) {
+                    h[i][j] += *a * *b;
                 }
             }
         }
@@ -284,9 +284,9 @@ fn solve4<T: Real>(mut h: [[T; 4]; 4], mut b: [T; 4]) -> Option<[T; 4]> {
         b.swap(col, pivot);
         for row in col + 1..4 {
             let factor = h[row][col] / h[col][col];
-            for k in col..4 {
-                let value = h[col][k];
-                h[row][k] -= factor * value;
+            let (above, below) = h.split_at_mut(row);
+            for (target, &value) in below[0][col..].iter_mut().zip(&above[col][col..]) {
+                *target -= factor * value;
             }
             let value = b[col];
             b[row] -= factor * value;
@@ -303,12 +303,15 @@ fn solve4<T: Real>(mut h: [[T; 4]; 4], mut b: [T; 4]) -> Option<[T; 4]> {
     Some(x)
 }
 
+/// What [`surface_length`] returns: the length and the first and last interior points.
+type SurfaceLength<T> = (T, Option<(V3<T>, V3<T>)>);
+
 /// Length (normalised) of the polyline over the ellipse cut by the plane from `r1` to `r2`,
 /// the short way or (`far`) the long way, and its first and last interior points (`None`
 /// when it has none). Segments are about 1 mm in
 /// model units, at most 499: their number decides the polyline's length to ~1e-6 m, so it is
 /// computed exactly as OpenSim does.
-fn surface_length<T: Real>(a: &V3<T>, factor: f64, n: &V3<T>, delta: T, r1: &V3<T>, r2: &V3<T>, far: bool) -> (T, Option<(V3<T>, V3<T>)>) {
+fn surface_length<T: Real>(a: &V3<T>, factor: f64, n: &V3<T>, delta: T, r1: &V3<T>, r2: &V3<T>, far: bool) -> SurfaceLength<T> {
     let chord = (*r1 - *r2).norm().v() / factor;
     if chord < SEGMENT_LENGTH {
         return ((*r1 - *r2).norm(), None);

@@ -53,7 +53,7 @@ pub fn timeline(buttons: Res<ButtonInput<MouseButton>>, windows: Query<&Window, 
     let Ok(window) = windows.single() else { return };
     let Some(cursor) = window.cursor_position() else { return };
     let from_bottom = window.height() - cursor.y;
-    if from_bottom < TIMELINE_MARGIN - 4.0 || from_bottom > TIMELINE_MARGIN + TIMELINE_HEIGHT + 4.0 {
+    if !(TIMELINE_MARGIN - 4.0..=TIMELINE_MARGIN + TIMELINE_HEIGHT + 4.0).contains(&from_bottom) {
         return;
     }
     let width = window.width() - 2.0 * TIMELINE_MARGIN;

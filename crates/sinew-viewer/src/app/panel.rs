@@ -76,7 +76,15 @@ pub fn count_frames(mut rate: ResMut<FrameRate>) {
 }
 
 /// Writes the panels.
-pub fn update(shown: Res<Shown>, clock: Res<Clock>, source: Res<ViewerSource>, selection: Res<Selection>, push: Res<Push>, rate: Res<FrameRate>, mut texts: Query<(&PanelText, &mut Text)>, mut fill: Query<&mut Node, With<TimelineFill>>) {
+pub fn update(
+    shown: Res<Shown>,
+    clock: Res<Clock>,
+    source: Res<ViewerSource>,
+    (selection, push): (Res<Selection>, Res<Push>),
+    rate: Res<FrameRate>,
+    mut texts: Query<(&PanelText, &mut Text)>,
+    mut fill: Query<&mut Node, With<TimelineFill>>,
+) {
     let layout = source.0.layout();
     let Some(snapshot) = &shown.0 else { return };
     let mode = match &source.0 {

@@ -32,8 +32,7 @@ pub fn spawn(mut commands: Commands, mut images: ResMut<Assets<Image>>) {
     let image = images.add(Image::new_fill(size, TextureDimension::D2, &[20, 22, 28, 255], TextureFormat::Rgba8UnormSrgb, RenderAssetUsages::default()));
     let node = Node { position_type: PositionType::Absolute, right: Val::Px(10.0), bottom: Val::Px(40.0), width: Val::Px(WIDTH as f32), height: Val::Px(HEIGHT as f32), ..default() };
     commands.spawn((ImageNode::new(image.clone()), node));
-    for k in 0..COLOURS.len() {
-        let [r, g, b] = COLOURS[k];
+    for (k, &[r, g, b]) in COLOURS.iter().enumerate() {
         let node = Node { position_type: PositionType::Absolute, right: Val::Px(10.0 + WIDTH as f32 + 8.0), bottom: Val::Px(40.0 + HEIGHT as f32 - 16.0 * (k as f32 + 1.0)), ..default() };
         commands.spawn((Text::new(""), TextFont::from_font_size(12.0), TextColor(Color::srgb_u8(r, g, b)), node, Legend(k)));
     }

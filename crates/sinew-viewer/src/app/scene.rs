@@ -94,8 +94,15 @@ pub fn spawn(mut commands: Commands, source: Res<ViewerSource>, mut meshes: ResM
     }
 }
 
+/// The bones' transforms (neither the trunk's nor the room's).
+type BoneTransforms<'w, 's> = Query<'w, 's, (&'static Bone, &'static mut Transform), (Without<Trunk>, Without<RoomPiece>)>;
+/// The trunk's transform.
+type TrunkTransform<'w, 's> = Query<'w, 's, &'static mut Transform, (With<Trunk>, Without<Bone>, Without<RoomPiece>)>;
+/// The room pieces' transforms.
+type RoomTransforms<'w, 's> = Query<'w, 's, (&'static RoomPiece, &'static mut Transform), (Without<Bone>, Without<Trunk>)>;
+
 /// Puts bones, trunk and room objects where the snapshot has them.
-pub fn place(shown: Res<Shown>, mut bones: Query<(&Bone, &mut Transform), (Without<Trunk>, Without<RoomPiece>)>, mut trunk: Query<&mut Transform, (With<Trunk>, Without<Bone>, Without<RoomPiece>)>, mut pieces: Query<(&RoomPiece, &mut Transform), (Without<Bone>, Without<Trunk>)>) {
+pub fn place(shown: Res<Shown>, mut bones: BoneTransforms, mut trunk: TrunkTransform, mut pieces: RoomTransforms) {
     if !shown.is_changed() {
         return;
     }

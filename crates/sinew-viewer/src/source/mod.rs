@@ -16,8 +16,9 @@ use crate::snapshot::Layout;
 pub enum Source {
     /// A simulation running now.
     Live(Live),
-    /// A recording, played on the viewer's clock.
-    Replay(Replay),
+    /// A recording, played on the viewer's clock (boxed: it holds the whole recording's
+    /// columns, the other sources a handle or one snapshot).
+    Replay(Box<Replay>),
     /// One fixed scene (tests, screenshots of a pose).
     Still(Still),
 }

@@ -167,8 +167,8 @@ impl Replay {
                     Motion::Fixed => {}
                     Motion::Door { axis, column } => {
                         let opening = sensors[*column] as f32;
-                        for k in 0..3 {
-                            pose.translation[k] += axis[k] * opening;
+                        for (k, a) in axis.iter().enumerate() {
+                            pose.translation[k] += a * opening;
                         }
                     }
                     Motion::Robot { columns } => {
