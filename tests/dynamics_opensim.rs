@@ -1,4 +1,4 @@
-//! Rigid-body dynamics against OpenSim 4.6 (`../shared/reference/mobl_arms_dynamics.json`): the
+//! Rigid-body dynamics against OpenSim 4.6 (`tests/data/reference/mobl_arms_dynamics.json`): the
 //! mass matrix in the 7 free coordinates (couplings included) and the gravity holding torques
 //! `+dV/dq`, at all 28 poses, through the code path of `sinew dynamics`
 //! (`RigidBodies::at_pose`).
@@ -14,8 +14,7 @@ use sinew::model::{embedded, Skeleton};
 
 #[test]
 fn mass_matrix_and_gravity_torques_match_opensim() {
-    let shared = require_shared!();
-    let reference = common::reference_json(&shared, "mobl_arms_dynamics.json");
+    let reference = common::reference_json("mobl_arms_dynamics.json");
     let model = embedded::default_model();
     let skeleton = Skeleton::new(&model).unwrap();
     let free_names: Vec<&str> = skeleton.free_coordinates().iter().map(|&i| model.coordinates[i].name.as_str()).collect();
@@ -31,18 +30,20 @@ fn mass_matrix_and_gravity_torques_match_opensim() {
         let ours = bodies.at_pose("reference", &state);
         let m_ref: Vec<Vec<f64>> = pose["mass_matrix"].as_array().unwrap().iter().map(common::floats).collect();
         let largest = m_ref.iter().flatten().fold(0.0f64, |a, v| a.max(v.abs()));
-        for i in 0..7 {
-            for j in 0..7 {
-                let error = (ours.mass_matrix[i][j] - m_ref[i][j]).abs() / largest;
+        assert!(m_ref.len() == 7 && m_ref.iter().all(|row| row.len() == 7), "a 7x7 mass matrix");
+        for (i, row) in m_ref.iter().enumerate() {
+            for (j, &expected) in row.iter().enumerate() {
+                let error = (ours.mass_matrix[i][j] - expected).abs() / largest;
                 worst_m = worst_m.max(error);
-                assert!(error < 1e-3, "{} {}: M[{i}][{j}] {} vs {}", pose["sweep"], pose["index"], ours.mass_matrix[i][j], m_ref[i][j]);
+                assert!(error < 1e-3, "{} {}: M[{i}][{j}] {} vs {expected}", pose["sweep"], pose["index"], ours.mass_matrix[i][j]);
             }
         }
         let g_ref = common::floats(&pose["gravity_torque"]);
-        for j in 0..7 {
-            let error = (ours.gravity_torque[j] - g_ref[j]).abs();
+        assert_eq!(g_ref.len(), 7, "7 gravity torques");
+        for (j, &expected) in g_ref.iter().enumerate() {
+            let error = (ours.gravity_torque[j] - expected).abs();
             worst_g = worst_g.max(error);
-            assert!(error < 1e-3, "{} {}: gravity[{j}] {} vs {} N m", pose["sweep"], pose["index"], ours.gravity_torque[j], g_ref[j]);
+            assert!(error < 1e-3, "{} {}: gravity[{j}] {} vs {expected} N m", pose["sweep"], pose["index"], ours.gravity_torque[j]);
         }
     }
     assert_eq!(poses.len(), 28);
@@ -53,8 +54,7 @@ fn mass_matrix_and_gravity_torques_match_opensim() {
 fn phantom_bodies_carry_the_shoulder_inertia() {
     // Without the phantoms OpenSim's matrix loses 1-3 kg m² on elv_angle and shoulder_elv
     // (`mass_matrix_without_phantoms`); sinew dropping them must reproduce that too.
-    let shared = require_shared!();
-    let reference = common::reference_json(&shared, "mobl_arms_dynamics.json");
+    let reference = common::reference_json("mobl_arms_dynamics.json");
     let mut model = embedded::default_model();
     let phantoms: Vec<&str> = reference["phantom_bodies"].as_array().unwrap().iter().map(|b| b["name"].as_str().unwrap()).collect();
     assert_eq!(phantoms.len(), 5);

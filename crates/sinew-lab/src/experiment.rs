@@ -150,7 +150,7 @@ fn figures(case: &mut StepCase, ramp_end: f64) {
     let (low, high) = (first_crossing(times, angle, 9.0), first_crossing(times, angle, 81.0));
     case.rise = low.zip(high).map(|(a, b)| b - a);
     case.overshoot = (angle.iter().fold(f64::NEG_INFINITY, |m, a| m.max(*a)) - 90.0).max(0.0) / 90.0 * 100.0;
-    let outside_last = times.iter().zip(angle).filter(|(t, a)| **t >= ramp_end && (**a - 90.0).abs() > 4.5).map(|(t, _)| *t).last();
+    let outside_last = times.iter().zip(angle).rfind(|(t, a)| **t >= ramp_end && (**a - 90.0).abs() > 4.5).map(|(t, _)| *t);
     let end = times.last().copied().unwrap_or(0.0);
     case.settling = match outside_last {
         None => Some(0.0),

@@ -820,14 +820,14 @@ pub fn validate(loaded: &LoadedScenario) -> Result<(), ScenarioError> {
                 within(loaded, &at("width"), d.width, 0.0, MAX_SIZE, "m")?;
                 within(loaded, &at("friction"), d.friction, 0.0, MAX_FORCE, "N")?;
                 within(loaded, &at("latch"), d.latch, 0.0, MAX_FORCE, "N")?;
-                if !(d.friction >= 0.0) {
+                if d.friction.is_nan() || d.friction < 0.0 {
                     return Err(loaded.invalid(at("friction"), format!("must be zero or more, got {}", d.friction)));
                 }
-                if !(d.latch >= 0.0) {
+                if d.latch.is_nan() || d.latch < 0.0 {
                     return Err(loaded.invalid(at("latch"), format!("must be zero or more, got {}", d.latch)));
                 }
                 let norm = d.axis.iter().map(|a| a * a).sum::<f64>().sqrt();
-                if !(norm > 1e-9) {
+                if norm.is_nan() || norm <= 1e-9 {
                     return Err(loaded.invalid(at("axis"), "must not be zero"));
                 }
             }
@@ -872,7 +872,7 @@ pub fn validate(loaded: &LoadedScenario) -> Result<(), ScenarioError> {
         within(loaded, &format!("grasps[{i}].stiffness"), g.stiffness, 0.0, MAX_STIFFNESS, "N/m")?;
         within(loaded, &format!("grasps[{i}].damping"), g.damping, 0.0, MAX_STIFFNESS, "N s/m")?;
         within(loaded, &format!("grasps[{i}].reach"), g.reach, 0.0, MAX_SIZE, "m")?;
-        if !(g.damping >= 0.0) {
+        if g.damping.is_nan() || g.damping < 0.0 {
             return Err(loaded.invalid(format!("grasps[{i}].damping"), format!("must be zero or more, got {}", g.damping)));
         }
     }
@@ -887,7 +887,7 @@ pub fn validate(loaded: &LoadedScenario) -> Result<(), ScenarioError> {
                 return Err(loaded.invalid(field, format!("no object named `{name}`")));
             }
         }
-        if !(support.end > support.start) {
+        if support.end.is_nan() || support.start.is_nan() || support.end <= support.start {
             return Err(loaded.invalid("support.end", "must come after support.start"));
         }
     }

@@ -26,7 +26,8 @@ struct Args {
     /// Where a live run records (default `runs/<scenario name>-live/`).
     #[arg(long)]
     out: Option<PathBuf>,
-    /// Folders with the bone meshes as .stl (default: the MoBL-ARMS copies in ../shared).
+    /// Folders searched first for the bone meshes as .stl (default: none; the MoBL-ARMS meshes
+    /// are embedded from assets/meshes/mobl_arms).
     #[arg(long)]
     meshes: Vec<PathBuf>,
     /// Start a replay at this time (s).
@@ -100,9 +101,9 @@ fn run(args: Args) -> anyhow::Result<()> {
     } else {
         sinew_model::Model::load(loaded.resolve(&spec)).with_context(|| format!("{}: model `{spec}`", loaded.file))?
     };
-    let mesh_dirs = if args.meshes.is_empty() { sinew_viewer::layout::default_mesh_dirs() } else { args.meshes.clone() };
+    let mesh_dirs = args.meshes.clone();
     let source = match &args.replay {
-        Some(dir) => Source::Replay(Replay::open(loaded, &model, dir, &mesh_dirs)?),
+        Some(dir) => Source::Replay(Box::new(Replay::open(loaded, &model, dir, &mesh_dirs)?)),
         None => {
             let out = args.out.clone().unwrap_or_else(|| PathBuf::from("runs").join(format!("{}-live", loaded.scenario.name)));
             Source::Live(Live::start(loaded, model, out, &mesh_dirs, args.paused)?)
