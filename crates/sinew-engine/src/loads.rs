@@ -32,7 +32,7 @@ pub struct ExternalLoad {
     /// point's Jacobian), so a stiff grasp on a light hand stays stable at 1 ms.
     pub spring: Option<(f64, f64)>,
     /// The apparent mass (kg, a 3×3 matrix in world axes) of what the load comes from, as felt
-    /// at the point: a held barbell's `m·I`, a door on its rail's `m·e·eᵀ`. Not used by the
+    /// at the point: a held barbell's `m·I`. Not used by the
     /// integration (the load's force already carries it, a tick late); controllers use it to
     /// anticipate how the force will change when they accelerate the point.
     pub payload: nalgebra::Matrix3<f64>,

@@ -287,7 +287,7 @@ impl CoordinateMotion {
                     let factor = if storage.in_degrees && rotational { 1f64.to_radians() } else { 1.0 };
                     let (bound, unit) = if rotational { (MAX_ANGLE, "rad") } else { (MAX_TRANSLATION, "m") };
                     let samples: Vec<f64> = storage.values.iter().map(|row| row[column] * factor).collect();
-                    if let Some(row) = samples.iter().position(|v| !(v.abs() <= bound)) {
+                    if let Some(row) = samples.iter().position(|v| v.is_nan() || v.abs() > bound) {
                         let written = storage.values[row][column];
                         return Err(StorageError::Value {
                             file: storage.file.clone(),

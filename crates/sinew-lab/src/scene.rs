@@ -232,22 +232,18 @@ impl Scene {
     }
 
     /// World position and velocity of an anchor.
-    /// The apparent mass (kg, world axes) of `anchor`'s body felt at the anchor: a door's mass
-    /// along its rail (`m·e·eᵀ`), a free body's `m·I` (its rotation left out), nothing for a
-    /// fixed or kinematic body (a robot's driven links, the bed).
+    /// The apparent mass (kg, world axes) of `anchor`'s body felt at the anchor, for a
+    /// controller to anticipate: a free body's `m·I` (its rotation left out). Nothing for a
+    /// fixed or kinematic body (a robot's driven links, the bed) and nothing for a door: with
+    /// its mass along the rail anticipated (`m·e·eᵀ`), computed muscle control lost the arm in
+    /// the door scenarios (shoulder_rot 33° → 59° RMS), so a door's inertia is left to the
+    /// feedback, its force taken from the last tick.
     pub fn apparent_mass(&self, anchor: &Anchor) -> nalgebra::Matrix3<f64> {
         let body = &self.world.bodies[anchor.body];
-        if !body.is_dynamic() {
+        if !body.is_dynamic() || self.doors.iter().any(|d| d.panel == anchor.body) {
             return nalgebra::Matrix3::zeros();
         }
-        let mass = body.mass();
-        match self.doors.iter().find(|d| d.panel == anchor.body) {
-            Some(door) => {
-                let e = nalgebra::Vector3::new(door.axis.x, door.axis.y, door.axis.z);
-                mass * e * e.transpose()
-            }
-            None => nalgebra::Matrix3::identity() * mass,
-        }
+        nalgebra::Matrix3::identity() * body.mass()
     }
 
     /// Where `anchor` is and how fast it moves (m, m/s; world).

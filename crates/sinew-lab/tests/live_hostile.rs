@@ -52,13 +52,19 @@ fn moved_body(frame: &Value, id: i64, offset: [f64; 3]) -> Value {
 
 /// A server on a free loopback port, its outputs' socket, and a sender connected to it.
 struct Session {
+    /// One live session at a time in this file: the test harness runs tests on parallel
+    /// threads, and two 1 kHz servers on 2 cores make each other's ticks late.
+    _serial: std::sync::MutexGuard<'static, ()>,
     server: JoinHandle<Result<ServeReport, LabError>>,
     stop: Arc<AtomicBool>,
     outputs: UdpSocket,
     listen: SocketAddr,
 }
 
+static SERIAL: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
 fn start(model: &Model, configure: impl FnOnce(&mut ServeConfig)) -> Session {
+    let serial = SERIAL.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
     let outputs = UdpSocket::bind("127.0.0.1:0").unwrap();
     outputs.set_read_timeout(Some(Duration::from_millis(2))).unwrap();
     let listen = UdpSocket::bind("127.0.0.1:0").unwrap().local_addr().unwrap(); // a free port
@@ -75,7 +81,7 @@ fn start(model: &Model, configure: impl FnOnce(&mut ServeConfig)) -> Session {
     while outputs.recv(&mut buffer).is_err() {
         assert!(waiting.elapsed() < Duration::from_secs(60) && !server.is_finished(), "the server did not start");
     }
-    Session { server, stop, outputs, listen }
+    Session { _serial: serial, server, stop, outputs, listen }
 }
 
 fn sender_from(address: &str, to: SocketAddr) -> UdpSocket {

@@ -48,7 +48,11 @@ fn max_abs(dir: &Path, file: &str, column: &str, from: f64, to: f64) -> f64 {
 #[test]
 fn the_door_opens_under_the_hand_and_the_shoulder_flexors_work_for_it() {
     let model = embedded::default_model();
-    let loaded = load(assets().join("door.ron")).expect("door.ron loads");
+    let mut loaded = load(assets().join("door.ron")).expect("door.ron loads");
+    // The article's claim, checked in reproduction mode: its length PID (Kd per 30 Hz frame).
+    // With computed muscle control (door.ron's default) the arm is not followed during the push
+    // (the report warns), and DELT1 works 0.239 against 0.241 without the door.
+    loaded.scenario.controller = sinew_lab::scenario::ControllerSpec::article_pid();
     let dir = out("door");
     let outcome = run(&loaded, &model, &dir, RunOptions::default()).expect("runs");
     assert!(outcome.complete, "{:?}", outcome.stopped_because);

@@ -9,9 +9,9 @@
 //! 2. the generalized forces the muscles must supply, `τ* = (M + Jᵀ Λ J) q̈* + C + ∂V/∂q − Jᵀ f
 //!    − τ_limits + c q̇`, with the loads the simulation holds from the last tick (contacts,
 //!    replayed or streamed forces), the coordinate-limit springs and any extra damping `c`;
-//!    a held object (its load's `payload`, the apparent mass Λ at the hand: a barbell's `m·I`,
-//!    a door's mass along its rail) is anticipated as inertia the hand carries, and only the
-//!    rest of its force (weight, friction) is taken from the last tick, low-passed over 20 ms;
+//!    a held object (its load's `payload`, the apparent mass Λ at the hand: a barbell's `m·I`;
+//!    the room leaves a door's at zero) is anticipated as inertia the hand carries, and only the
+//!    rest of its force (its weight) is taken from the last tick, low-passed over 5 ms;
 //! 3. static optimisation ([`sinew_control::StaticOptimization`]): `min Σ aᵢ² + Σ (r_j/ρ)²`
 //!    subject to `Σᵢ r_ji (F_i^a aᵢ + F_i^p) + r_j = τ*_j` and `aᵢ` within what one tick of
 //!    activation dynamics can reach from the current activation
@@ -40,9 +40,11 @@ use serde::{Deserialize, Serialize};
 use sinew_control::{SoProblem, SoSolution, StaticOptimization};
 use sinew_dynamics::Workspace;
 
-/// Time constant (s) of the low-pass on a held object's non-inertial force (its weight,
-/// friction): long against the 1 ms tick's differencing noise, short against a door's latch.
-const PAYLOAD_FILTER: f64 = 0.02;
+/// Time constant (s) of the low-pass on a held object's non-inertial force (its weight): it
+/// smooths the 1 ms differencing noise; longer lags the held barbell's bounce on its grasp
+/// spring and throws the forearm off (validation.ron, pro_sup: 2.1° RMS at 5 ms, 10.9° at
+/// 20 ms, 42° at 100 ms).
+const PAYLOAD_FILTER: f64 = 0.005;
 
 /// Gains of computed muscle control.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
