@@ -87,7 +87,7 @@ fn frames_with_joints_no_body_has_are_left_out_with_a_warning() {
         format!("{{\"body_id\": 1, \"joint_positions\": [{}]}}", joints.join(", "))
     };
     assert!(strings != good && far != good);
-    let frames = [frame(0, &[good.clone()]), frame(33333, &[strings]), frame(66666, &[far]), frame(99999, &[zeros]), frame(133332, &[good])];
+    let frames = [frame(0, std::slice::from_ref(&good)), frame(33333, &[strings]), frame(66666, &[far]), frame(99999, &[zeros]), frame(133332, &[good])];
     let r = KinectRecording::parse(&recording(&frames.join(", ")), "take.json", None).unwrap();
     assert_eq!((r.frames.len(), r.rejected_frames, r.dropped_frames), (2, 3, 0));
     assert_eq!(r.frames.iter().map(|f| f.frame_id).collect::<Vec<_>>(), vec![0, 4]);

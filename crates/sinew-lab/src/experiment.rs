@@ -130,7 +130,7 @@ pub fn run_controller(model: &Model, choice: &ControllerChoice, speed: f64) -> R
     let ticks = (duration / dt).round() as usize;
     for tick in 0..ticks {
         pipeline.tick(&mut ramp)?;
-        if tick % 5 == 0 {
+        if tick.is_multiple_of(5) {
             let now = pipeline.lab().simulation().time();
             case.times.push(now);
             case.target.push(ramp.angle(now).to_degrees());

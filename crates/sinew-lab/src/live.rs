@@ -424,7 +424,7 @@ pub fn serve(model: &Model, config: &ServeConfig, out: &Path, stop: &AtomicBool)
         let sim = pipeline.lab().simulation();
         report.ticks += 1;
         let first_output = pending.is_some() && new_pose;
-        if first_output || report.ticks % send_every == 0 {
+        if first_output || report.ticks.is_multiple_of(send_every) {
             let coordinates: serde_json::Map<String, serde_json::Value> = names.iter().zip(sim.coordinates()).map(|(c, q)| (c.clone(), json!(q))).collect();
             let message = json!({"type": "sinew", "time": sim.time(), "frame_id": last_frame, "hand_frame_id": last_hand_frame, "coordinates": coordinates,
                 "excitations": sim.excitations(), "activations": sim.activations(), "forces": sim.muscle_forces()});
@@ -438,7 +438,7 @@ pub fn serve(model: &Model, config: &ServeConfig, out: &Path, stop: &AtomicBool)
                 }
             }
         }
-        if report.ticks % 10 == 0 {
+        if report.ticks.is_multiple_of(10) {
             let row: Vec<f64> = sim.coordinates().iter().chain(&target_pose).map(|x| x.to_degrees()).collect();
             coordinates.push(sim.time(), row)?;
             muscles.push(sim.time(), sim.activations().iter().chain(sim.muscle_forces()).copied().collect())?;

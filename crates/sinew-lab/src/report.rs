@@ -265,7 +265,7 @@ pub fn write(loaded: &LoadedScenario, outcome: &RunOutcome) -> Result<(), LabErr
         .collect();
     let tracking = tracking(coordinates);
     let rms_deg: Vec<(String, f64)> = tracking.iter().map(|t| (t.coordinate.clone(), t.rms_deg)).collect();
-    let motion_followed = tracking.iter().all(|t| !(t.rms_deg > TRACKING_WARNING_DEG));
+    let motion_followed = tracking.iter().all(|t| t.rms_deg.is_nan() || t.rms_deg <= TRACKING_WARNING_DEG);
     let mut warnings = outcome.warnings.clone();
     let residuals = outcome.residuals.as_ref().map(|summary| ResidualReport {
         ticks: summary.ticks,

@@ -167,11 +167,11 @@ pub fn run_ticks(loaded: &LoadedScenario, model: &Model, out: &Path, mut options
         // Writeback: sensors and recordings.
         let lab = pipeline.lab();
         let now = lab.simulation().time();
-        if tick % sensor_every == 0 {
+        if tick.is_multiple_of(sensor_every) {
             last_sensors = sensors.read(&lab.sensor_frame());
             sensor_log.push(now, last_sensors.clone())?;
         }
-        if tick % record_every == 0 {
+        if tick.is_multiple_of(record_every) {
             let sim = lab.simulation();
             let pose = source.frames().map_or_else(|| pipeline.frame().pose.clone(), |f| f.pose_at(now));
             let row: Vec<f64> = sim.coordinates().iter().chain(&pose).map(|x| x.to_degrees()).collect();
@@ -203,7 +203,7 @@ pub fn run_ticks(loaded: &LoadedScenario, model: &Model, out: &Path, mut options
             }
             pipeline.lab_mut().set_hand_push(push.force);
         }
-        if tick % 100 == 0 {
+        if tick.is_multiple_of(100) {
             if let Some(progress) = options.progress.as_mut() {
                 progress(now);
             }

@@ -78,7 +78,7 @@ fn values_beyond_any_person_or_lab_are_refused_with_the_field() {
         (format!(r#"(name: "x", duration: 1e9, {MOTION})"#), "bad.ron: duration: 1e9 s is outside [0, 3600] s"),
         (format!(r#"(name: "x", duration: 1.0, dt: 0.007, {MOTION})"#), "bad.ron: dt: 0.007 s is too long: the built-in scenarios diverge above 0.006 s"),
         (format!(r#"(name: "x", duration: 1.0, person: (thorax: [(time: 0.0, position: (0.0, 1e9, 0.0))]), {MOTION})"#), "person.thorax[0].position[1]: 1e9 m is outside [-100, 100] m"),
-        (format!(r#"(name: "x", duration: 1.0, motion: Scripted(keyframes: [(time: 0.0, degrees: {{"shoulder_elv": 1e300}})]))"#), "motion.keyframes[0].degrees.shoulder_elv: 1e300 deg is outside [-573, 573] deg"),
+        (r#"(name: "x", duration: 1.0, motion: Scripted(keyframes: [(time: 0.0, degrees: {"shoulder_elv": 1e300})]))"#.to_string(), "motion.keyframes[0].degrees.shoulder_elv: 1e300 deg is outside [-573, 573] deg"),
     ];
     for (text, expected) in cases {
         let error = error_of(&text);

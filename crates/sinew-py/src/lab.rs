@@ -28,7 +28,7 @@ fn lab_error(e: LabError) -> PyErr {
     match e {
         LabError::Simulation(e) => crate::error(e),
         LabError::Output(_) => PyRuntimeError::new_err(e.to_string()),
-        LabError::Scenario(_) | LabError::Model(_) | LabError::Input(_) => PyValueError::new_err(e.to_string()),
+        LabError::Scenario(_) | LabError::Model(_) | LabError::Input(_) | LabError::Config(_) => PyValueError::new_err(e.to_string()),
     }
 }
 
