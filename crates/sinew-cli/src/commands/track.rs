@@ -3,7 +3,7 @@
 use anyhow::Context;
 use serde_json::json;
 use sinew_input::storage::Storage;
-use sinew_lab::scenario::{ControllerSpec, Gains, HandRecording, LeapPlacement, LoadedScenario, Motion, Person, Scenario, Sensors};
+use sinew_lab::scenario::{ControllerSpec, Gains, HandRecording, LeapPlacement, LoadedScenario, Motion};
 use sinew_lab::RunOptions;
 use std::path::PathBuf;
 
@@ -104,28 +104,17 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         (duration, storage.times.len(), Motion::Mot { file: motion_file.display().to_string(), renames: args.rename.clone() })
     };
     anyhow::ensure!(duration > 0.0, "{}: the motion has no duration", args.motion.display());
-    let scenario = Scenario {
-        name: "track".into(),
-        description: format!("Tracking {}", args.motion.display()),
-        model: args.model.clone(),
-        duration,
-        dt: 0.001,
-        controller: match (args.gains, args.controller.as_str()) {
-            (Some(Gains { kp, ki, kd }), _) => ControllerSpec::LengthPid { kp, ki, kd },
-            (None, "pid") => ControllerSpec::article_pid(),
-            (None, _) => ControllerSpec::default(),
-        },
-        person: Person::default(),
-        motion,
-        objects: vec![],
-        grasps: vec![],
-        sensors: Sensors::default(),
-        replay: None,
-        support: None,
-        robot_targets: vec![],
-        relaxed_muscles: vec![],
+    // An empty room (LoadedScenario::bare) with the recorded motion and the chosen controller.
+    let mut loaded = LoadedScenario::bare("track", &args.model, duration);
+    loaded.file = args.motion.display().to_string();
+    let scenario = &mut loaded.scenario;
+    scenario.description = format!("Tracking {}", args.motion.display());
+    scenario.motion = motion;
+    scenario.controller = match (args.gains, args.controller.as_str()) {
+        (Some(Gains { kp, ki, kd }), _) => ControllerSpec::LengthPid { kp, ki, kd },
+        (None, "pid") => ControllerSpec::article_pid(),
+        (None, _) => ControllerSpec::default(),
     };
-    let loaded = LoadedScenario { scenario, file: args.motion.display().to_string(), base: PathBuf::from(".") };
     // The bounds a scenario file meets (duration at most an hour, gains): the motion gives the
     // duration here.
     sinew_lab::scenario::validate(&loaded)?;
