@@ -314,7 +314,9 @@ pub enum Motion {
         keyframes: Vec<Keyframe>,
     },
     /// Keyframes as a posture, and while the hand holds `object`, the pose nearest that posture
-    /// that keeps the hand on the object's grasp point ([`crate::reach`]).
+    /// that keeps the hand on the object's grasp point ([`crate::reach`]); a door's handle is
+    /// taken along its rail to where the posture's hand would put it (the hand leads, the grasp
+    /// pulls the door: the posture's motion across the rail is what the rail does not allow).
     Reach {
         /// The object the hand holds.
         object: String,

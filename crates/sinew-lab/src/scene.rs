@@ -231,6 +231,17 @@ impl Scene {
         Some(self.closest_on_body(link, hand))
     }
 
+    /// Where a hand holding `anchor` may take it: for a door's handle, the point of the handle's
+    /// rail nearest `wanted` (world), within the door's travel; `None` for objects free to move
+    /// with the hand or held still (barbells, robots), whose held point is where they are.
+    pub fn along_rail(&self, anchor: &Anchor, wanted: Vector) -> Option<Vector> {
+        let door = self.doors.iter().find(|d| d.panel == anchor.body)?;
+        let (now, _) = self.anchor_state(anchor);
+        let opening = door.opening(&self.world);
+        let slide = (wanted - now).dot(door.axis).clamp(-opening, door.travel - opening);
+        Some(now + door.axis * slide)
+    }
+
     /// World position and velocity of an anchor.
     /// The apparent mass (kg, world axes) of `anchor`'s body felt at the anchor, for a
     /// controller to anticipate: a free body's `m·I` (its rotation left out). Nothing for a

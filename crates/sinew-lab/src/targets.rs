@@ -167,19 +167,19 @@ impl ScenarioTargets {
         let posture = self.motion.at(time);
         let Some(object) = &self.reach_object else { return posture };
         let (thorax, heading) = lab.trunk(time);
+        let mut state = self.skeleton.new_state();
+        self.skeleton.update(&posture, &mut state);
+        let hand_model = (state.poses[self.hand] * Point3::from(self.hand_local)).coords;
+        let posture_hand = Vector::from(thorax + heading * hand_model);
         let point = match lab.held_anchor(object) {
-            Some(anchor) => lab.scene().anchor_state(&anchor).0,
-            None => {
-                // Not held yet: reach for where it would be held, from the posture's hand.
-                let mut state = self.skeleton.new_state();
-                self.skeleton.update(&posture, &mut state);
-                let hand_model = (state.poses[self.hand] * Point3::from(self.hand_local)).coords;
-                let hand_now = thorax + heading * hand_model;
-                match lab.scene().grasp_point(object, Vector::from(hand_now)) {
-                    Some(p) => p,
-                    None => return posture,
-                }
-            }
+            // Held: where the posture would take the handle along its rail (a door: the hand
+            // leads and the grasp pulls the door), else where the object is.
+            Some(anchor) => lab.scene().along_rail(&anchor, posture_hand).unwrap_or_else(|| lab.scene().anchor_state(&anchor).0),
+            // Not held yet: reach for where it would be held, from the posture's hand.
+            None => match lab.scene().grasp_point(object, posture_hand) {
+                Some(p) => p,
+                None => return posture,
+            },
         };
         let local = heading.inverse() * (Vector3::from(point) - thorax);
         let (pose, distance) = crate::reach::reach(&self.skeleton, self.hand, &self.hand_local, &local, &posture, &self.ranges);

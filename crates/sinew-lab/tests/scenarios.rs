@@ -48,11 +48,8 @@ fn max_abs(dir: &Path, file: &str, column: &str, from: f64, to: f64) -> f64 {
 #[test]
 fn the_door_opens_under_the_hand_and_the_shoulder_flexors_work_for_it() {
     let model = embedded::default_model();
-    let mut loaded = load(assets().join("door.ron")).expect("door.ron loads");
-    // The article's claim, checked in reproduction mode: its length PID (Kd per 30 Hz frame).
-    // With computed muscle control (door.ron's default) the arm is not followed during the push
-    // (the report warns), and DELT1 works 0.239 against 0.241 without the door.
-    loaded.scenario.controller = sinew_lab::scenario::ControllerSpec::article_pid();
+    let loaded = load(assets().join("door.ron")).expect("door.ron loads");
+    // door.ron's controller: computed muscle control, the hand led along the handle's rail.
     let dir = out("door");
     let outcome = run(&loaded, &model, &dir, RunOptions::default()).expect("runs");
     assert!(outcome.complete, "{:?}", outcome.stopped_because);
@@ -65,6 +62,15 @@ fn the_door_opens_under_the_hand_and_the_shoulder_flexors_work_for_it() {
     // friction and 10 N latch.
     assert!(opening > 0.3, "the door opened only {opening}");
     assert!(push > 15.0, "handle force {push} N while pushing");
+    // Issue 15: the shoulder and the elbow follow the motion within 2 degrees RMS (after the
+    // first 200 ms), the push included.
+    for t in r["tracking"].as_array().expect("tracking") {
+        let (name, rms) = (t["coordinate"].as_str().unwrap(), t["rms_deg"].as_f64().unwrap());
+        println!("{name}: {rms:.2} deg RMS");
+        if ["elv_angle", "shoulder_elv", "shoulder_rot", "elbow_flexion"].contains(&name) {
+            assert!(rms < 2.0, "{name}: {rms} deg RMS");
+        }
+    }
     // The same walk and arm sweep with no door to hold: what the door itself asks of the arm.
     let mut free = loaded.clone();
     free.scenario.grasps.clear();
