@@ -115,7 +115,7 @@ fn bad_poses_are_refused_with_the_reason() {
 }
 
 #[test]
-fn track_follows_an_opensim_motion_of_another_model_within_five_degrees() {
+fn track_follows_an_opensim_motion_of_another_model_within_two_degrees() {
     // Arm26's reach, written by OpenSim (degrees, its own coordinate names), renamed onto
     // MoBL-ARMS: shoulder elevation and elbow flexion.
     let out = std::env::temp_dir().join(format!("sinew-track-{}", std::process::id()));
@@ -138,8 +138,9 @@ fn track_follows_an_opensim_motion_of_another_model_within_five_degrees() {
     println!("{last}");
     assert_eq!(last["frames"], 601);
     for (coordinate, rms) in last["rms_deg"].as_object().expect("rms_deg") {
-        // Issue 6: RMS of simulated against target angle after the first 200 ms under 5 degrees.
-        assert!(rms.as_f64().unwrap() < 5.0, "{coordinate}: {rms} deg");
+        // Issue 15: RMS of simulated against target angle after the first 200 ms under 2 degrees
+        // (computed muscle control, `sinew track`'s default; measured 0.003-0.10 degrees).
+        assert!(rms.as_f64().unwrap() < 2.0, "{coordinate}: {rms} deg");
     }
     assert!(out.join("angles.svg").exists() && out.join("coordinates.sto").exists());
     // A missing column is named, not guessed.
