@@ -10,11 +10,20 @@
 //!   inside, ±5% of the step (±4.5°) for the rest of the run (`None`: it never does);
 //! - overshoot: the largest excess over 90°, in percent of the step;
 //! - lag: the time the simulated angle takes to reach half the step (45°) after the target did.
+//!
+//! How the ramp reaches the controller: the length PID reads it exactly at every tick (the
+//! article's table). Computed muscle control reads it as every tracked motion reaches it, in
+//! frames at the article's 30 Hz input rate through the spline of [`crate::targets`] (speeds
+//! and accelerations from the frames, one frame of look-ahead), [`RampInput::Frames`]; the exact
+//! ramp, [`RampInput::Exact`], is a speed that jumps to 10 rad/s and back to zero at once, an
+//! infinite acceleration no muscle follows (at 10 rad/s it overshoots by about 10% whatever the
+//! gains: the stop takes the triceps' activation time and peak torque).
 
 use crate::lab::Lab;
 use crate::motion::TargetLengths;
 use crate::pipeline::{Pipeline, TargetSource};
 use crate::scenario::LoadedScenario;
+use crate::targets::FrameTargets;
 use crate::LabError;
 use sinew_control::PidGains;
 use sinew_engine::{CmcGains, ControllerChoice, Simulation, SimulationOptions, TargetFrame};
@@ -92,14 +101,52 @@ impl TargetSource for Ramp {
     }
 }
 
-/// Runs one case of the length PID with gains `(Kp, Kd, Ki)` on `model`.
-pub fn run_case(model: &Model, gains: (f64, f64, f64), speed: f64) -> Result<StepCase, LabError> {
-    run_controller(model, &ControllerChoice::LengthPid(PidGains { kp: gains.0, kd: gains.1, ki: gains.2 }), speed)
+/// How the ramp reaches the controller.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RampInput {
+    /// The exact ramp at every tick (its speed a step, its acceleration zero).
+    Exact,
+    /// Frames at the article's 30 Hz input rate, splined as every tracked motion is.
+    Frames,
 }
 
-/// Runs the ramp at `speed` (rad/s) with the controller `choice` on `model`, through the one
-/// tick ([`Pipeline::tick`]) in a room with nothing in it.
-pub fn run_controller(model: &Model, choice: &ControllerChoice, speed: f64) -> Result<StepCase, LabError> {
+/// The input rate of [`RampInput::Frames`] (Hz), the article's camera rate.
+pub const FRAME_RATE: f64 = 30.0;
+
+/// The ramp's 30 Hz frames through [`FrameTargets`]' spline.
+struct RampFrames {
+    ramp: Ramp,
+    frames: Option<FrameTargets>,
+}
+
+impl RampFrames {
+    fn pose(ramp: &Ramp, k: usize) -> Vec<f64> {
+        let mut pose = ramp.pose.clone();
+        pose[ramp.elbow] = ramp.angle(k as f64 / FRAME_RATE);
+        pose
+    }
+}
+
+impl TargetSource for RampFrames {
+    fn targets(&mut self, lab: &Lab, _lengths: Option<&mut TargetLengths>, frame: &mut TargetFrame) -> Result<(), LabError> {
+        let t = lab.simulation().time();
+        let ramp = &self.ramp;
+        let frames = self.frames.get_or_insert_with(|| FrameTargets::new(1.0 / FRAME_RATE, true, RampFrames::pose(ramp, 0), |k| RampFrames::pose(ramp, k)));
+        frames.advance(t, |k| RampFrames::pose(ramp, k), None);
+        frames.fill(t, frame);
+        Ok(())
+    }
+}
+
+/// Runs one case of the length PID with gains `(Kp, Kd, Ki)` on `model`.
+pub fn run_case(model: &Model, gains: (f64, f64, f64), speed: f64) -> Result<StepCase, LabError> {
+    run_controller(model, &ControllerChoice::LengthPid(PidGains { kp: gains.0, kd: gains.1, ki: gains.2 }), speed, RampInput::Exact)
+}
+
+/// Runs the ramp at `speed` (rad/s) with the controller `choice` on `model`, the ramp given as
+/// `input`, through the one tick ([`Pipeline::tick`]) in a room with nothing in it. The case's
+/// `target` is the ramp itself, whichever the input.
+pub fn run_controller(model: &Model, choice: &ControllerChoice, speed: f64, input: RampInput) -> Result<StepCase, LabError> {
     let step = 90f64.to_radians();
     let ramp_end = RAMP_START + step / speed;
     let duration = ramp_end + HOLD;
@@ -119,21 +166,29 @@ pub fn run_controller(model: &Model, choice: &ControllerChoice, speed: f64) -> R
     let n = sim.muscle_names().len();
     // Only the muscles that span the elbow change their target length.
     let spanning: Vec<usize> = (0..n).filter(|&m| sim.moment_arms(m)[elbow].abs() > 1e-12).collect();
-    let mut ramp = Ramp { pose: pose.clone(), elbow, speed, step, spanning, lengths: sim.muscle_lengths().to_vec() };
-    let (name, gains) = match *choice {
-        ControllerChoice::LengthPid(g) => ("length PID", (g.kp, g.kd, g.ki)),
-        ControllerChoice::Cmc(CmcGains { kp, kv, .. }) => ("computed muscle control", (kp, kv, 0.0)),
+    let ramp = Ramp { pose: pose.clone(), elbow, speed, step, spanning, lengths: sim.muscle_lengths().to_vec() };
+    let (name, gains) = match (*choice, input) {
+        (ControllerChoice::LengthPid(g), RampInput::Exact) => ("length PID", (g.kp, g.kd, g.ki)),
+        (ControllerChoice::LengthPid(g), RampInput::Frames) => ("length PID, 30 Hz frames", (g.kp, g.kd, g.ki)),
+        (ControllerChoice::Cmc(CmcGains { kp, kv, .. }), RampInput::Frames) => ("computed muscle control, 30 Hz frames", (kp, kv, 0.0)),
+        (ControllerChoice::Cmc(CmcGains { kp, kv, .. }), RampInput::Exact) => ("computed muscle control, exact ramp", (kp, kv, 0.0)),
     };
+    let mut source = RampFrames { ramp, frames: None };
+    let exact = input == RampInput::Exact;
     let mut pipeline = Pipeline::new(lab, choice);
     let mut case = StepCase { controller: name.into(), gains, speed, times: vec![], target: vec![], angle: vec![], rise: None, settling: None, overshoot: 0.0, lag: None, final_angle: 0.0 };
     let dt = pipeline.lab().simulation().options().dt;
     let ticks = (duration / dt).round() as usize;
     for tick in 0..ticks {
-        pipeline.tick(&mut ramp)?;
+        if exact {
+            pipeline.tick(&mut source.ramp)?;
+        } else {
+            pipeline.tick(&mut source)?;
+        }
         if tick.is_multiple_of(5) {
             let now = pipeline.lab().simulation().time();
             case.times.push(now);
-            case.target.push(ramp.angle(now).to_degrees());
+            case.target.push(source.ramp.angle(now).to_degrees());
             case.angle.push(pipeline.lab().simulation().coordinates()[elbow].to_degrees());
         }
     }
@@ -162,13 +217,16 @@ fn figures(case: &mut StepCase, ramp_end: f64) {
     case.final_angle = angle.last().copied().unwrap_or(f64::NAN);
 }
 
-/// Computed muscle control at the three speeds, with `gains`.
+/// Computed muscle control at the three speeds, with `gains`: the ramp in 30 Hz frames, then
+/// the exact ramp (for comparison), per speed.
 pub fn run_cmc(model: &Model, gains: CmcGains, mut progress: impl FnMut(&StepCase)) -> Result<Vec<StepCase>, LabError> {
     let mut cases = Vec::new();
     for &speed in &SPEEDS {
-        let case = run_controller(model, &ControllerChoice::Cmc(gains), speed)?;
-        progress(&case);
-        cases.push(case);
+        for input in [RampInput::Frames, RampInput::Exact] {
+            let case = run_controller(model, &ControllerChoice::Cmc(gains), speed, input)?;
+            progress(&case);
+            cases.push(case);
+        }
     }
     Ok(cases)
 }
@@ -195,7 +253,7 @@ pub fn table(cases: &[StepCase]) -> String {
             "| {} | {} {} | {} | {} | {:.1} | {} | {:.1} |\n",
             c.speed,
             c.controller,
-            if c.controller == "length PID" { format!("{}/{}/{}", c.gains.0, c.gains.1, c.gains.2) } else { format!("{}/{}", c.gains.0, c.gains.1) },
+            if c.controller.starts_with("length PID") { format!("{}/{}/{}", c.gains.0, c.gains.1, c.gains.2) } else { format!("{}/{}", c.gains.0, c.gains.1) },
             ms(c.rise),
             ms(c.settling),
             c.overshoot,

@@ -62,7 +62,7 @@ pub struct Scenario {
     /// Dynamics tick (s); the article's is 1 ms.
     #[serde(default = "default_dt")]
     pub dt: f64,
-    /// The person's controller: `Cmc(kp: 400, kv: 40)` (computed muscle control, the default)
+    /// The person's controller: `Cmc(kp: 1600, kv: 80)` (computed muscle control, the default)
     /// or `LengthPid(kp: 50, ki: 0.01, kd: 3.333)` (the article's, reproduction mode).
     #[serde(default)]
     pub controller: ControllerSpec,

@@ -20,6 +20,12 @@ pub struct Args {
     /// table) or `cmc` (computed muscle control with its default gains).
     #[arg(long, default_value = "pid", value_parser = ["pid", "cmc"])]
     controller: String,
+    /// Position gain `Kp` (1/s²) of computed muscle control (default: `CmcGains::default()`).
+    #[arg(long)]
+    kp: Option<f64>,
+    /// Velocity gain `Kv` (1/s) of computed muscle control (default: `CmcGains::default()`).
+    #[arg(long)]
+    kv: Option<f64>,
     /// Write into `--out` even while another sinew process is writing there (its lock file).
     #[arg(long)]
     force: bool,
@@ -40,7 +46,13 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     std::fs::create_dir_all(&args.out).with_context(|| format!("creating {}", args.out.display()))?;
     let progress = |c: &StepCase| eprintln!("{} rad/s, {} {:?}: final {:.1} deg", c.speed, c.controller, c.gains, c.final_angle);
     let cases = match args.controller.as_str() {
-        "cmc" => run_cmc(&model, sinew_engine::CmcGains::default(), progress)?,
+        "cmc" => {
+            let mut gains = sinew_engine::CmcGains::default();
+            gains.kp = args.kp.unwrap_or(gains.kp);
+            gains.kv = args.kv.unwrap_or(gains.kv);
+            anyhow::ensure!(gains.kp.is_finite() && gains.kp >= 0.0 && gains.kv.is_finite() && gains.kv >= 0.0, "--kp and --kv must be finite and not negative (got {} and {})", gains.kp, gains.kv);
+            run_cmc(&model, gains, progress)?
+        }
         _ => run_all(&model, progress)?,
     };
     let text = table(&cases);

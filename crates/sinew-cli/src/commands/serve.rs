@@ -12,7 +12,7 @@ pub struct Args {
     #[arg(long, default_value = "mobl_arms")]
     model: String,
     /// Configuration (RON): `(listen: "127.0.0.1:9870", send_to: "127.0.0.1:9871", send_rate: 100.0,
-    /// duration: None, controller: Some(Cmc(kp: 400.0, kv: 40.0)), body_id: None, leap_to_camera:
+    /// duration: None, controller: Some(Cmc(kp: 1600.0, kv: 80.0)), body_id: None, leap_to_camera:
     /// None, hand_max_age: 0.05)`.
     #[arg(long)]
     config: PathBuf,

@@ -61,10 +61,11 @@ pub struct CmcGains {
 }
 
 impl Default for CmcGains {
-    /// `Kp` 400/s², `Kv` 40/s (critically damped at 20 rad/s, well inside the 10-40 ms of
-    /// activation dynamics' bandwidth at 1 kHz), ρ = 0.01 N m, flagged above 1 N m.
+    /// `Kp` 1600/s², `Kv` 80/s (critically damped at 40 rad/s: a 10 rad/s elbow ramp in 30 Hz
+    /// frames settles at once with 0.3% overshoot, where 400/40 lagged 59 ms; the validation,
+    /// door and walker scenarios track as well or better), ρ = 0.01 N m, flagged above 1 N m.
     fn default() -> Self {
-        CmcGains { kp: 400.0, kv: 40.0, residual_scale: 0.01, residual_flag: 1.0 }
+        CmcGains { kp: 1600.0, kv: 80.0, residual_scale: 0.01, residual_flag: 1.0 }
     }
 }
 
