@@ -40,6 +40,6 @@ pub use integrator::Integrator;
 pub use inverse::inverse_dynamics;
 pub use limits::{LimitForces, LimitLinearization};
 pub use loads::{ExternalLoad, LoadFrame};
-pub use control::{CmcGains, ComputedMuscleControl, ControllerChoice, MuscleController, ResidualSummary, TargetFrame};
+pub use control::{ClampCount, CmcGains, ComputedMuscleControl, ControllerChoice, MuscleController, ResidualSummary, TargetFrame, TargetGuard};
 pub use simulation::{ActivationModel, PathModel, PathRefresh, Simulation, SimulationOptions};
 pub use stage::Stage;

@@ -29,6 +29,7 @@
 
 mod ik_worker;
 mod lateness;
+mod priority;
 mod setup;
 
 pub use lateness::TickLateness;
@@ -140,6 +141,8 @@ pub struct ServeReport {
     pub ticks: u64,
     /// Ticks that started later than their 1 ms slot.
     pub late_ticks: u64,
+    /// Whether the 1 kHz loop ran at real-time priority (`SCHED_FIFO`; see `live/priority.rs`).
+    pub realtime_priority: bool,
     /// How late each tick started after its slot (quantiles: [`TickLateness::quantile`]).
     pub tick_lateness: TickLateness,
     /// Input frames turned into targets.
@@ -209,6 +212,12 @@ pub struct ServeReport {
 }
 
 impl ServeReport {
+    /// Counts body and hand frames superseded before the IK worker took them up.
+    fn superseded_by_kind(&mut self, [body, hand]: [u64; 2]) {
+        self.superseded += body;
+        self.hand_superseded += hand;
+    }
+
     /// The `q`-quantile of the latencies (s).
     pub fn latency_quantile(&self, q: f64) -> Option<f64> {
         let mut sorted = self.latencies.clone();
@@ -284,7 +293,7 @@ pub fn serve(model: &Model, config: &ServeConfig, out: &Path, stop: &AtomicBool)
     let names = names.clone();
     let send_every = ((1.0 / config.send_rate.max(1e-3)) / dt).round().max(1.0) as u64;
     let start = Instant::now();
-    let ik = match tracker {
+    let mut ik = match tracker {
         Some(tracker) => Some(IkWorker::spawn(tracker, start).map_err(|e| LabError::Model(format!("cannot start the IK thread: {e}")))?),
         None => None,
     };
@@ -292,6 +301,13 @@ pub fn serve(model: &Model, config: &ServeConfig, out: &Path, stop: &AtomicBool)
     let mut last_hand_frame: Option<i64> = None;
     let mut pending: Option<Instant> = None;
     let mut frame_counter = 0i64;
+    // After the IK worker is spawned (a new thread inherits its parent's policy): only this
+    // thread runs at real-time priority.
+    let (realtime, raised) = priority::RealtimeGuard::raise();
+    report.realtime_priority = realtime.raised();
+    if let Err(why) = raised {
+        report.warn(format!("the 1 kHz loop runs at ordinary priority ({why}): ticks may start late on a loaded machine"));
+    }
     loop {
         let tick = report.ticks;
         if stop.load(Ordering::Relaxed) || config.duration.is_some_and(|d| tick as f64 * dt >= d) {
@@ -355,20 +371,23 @@ pub fn serve(model: &Model, config: &ServeConfig, out: &Path, stop: &AtomicBool)
                         None
                     }
                     StreamData::Leap(leap) => {
-                        match ik.as_ref() {
+                        match ik.as_mut() {
                             None => report.warn_hand(format!("leap frame {:?}: no IK for this model", leap.frame_id)),
                             Some(_) if !leap_placed => report.warn_hand(format!("leap frame {:?}: no leap_to_camera in the configuration: ignored", leap.frame_id)),
-                            Some(worker) => report.hand_superseded += u64::from(worker.submit(Job::Hand { leap: Box::new(leap), arrival })),
+                            Some(worker) => report.superseded_by_kind(worker.submit(Job::Hand { leap: Box::new(leap), arrival })),
                         }
                         None
                     }
                 };
                 let Some((kind, frame_id, skeleton)) = camera else { continue };
-                let (Some(worker), Some(skeleton)) = (ik.as_ref(), skeleton) else {
+                let (Some(worker), Some(skeleton)) = (ik.as_mut(), skeleton) else {
                     report.warn(format!("{kind} frame {frame_id:?}: no body or no IK for this model"));
                     continue;
                 };
-                report.superseded += u64::from(worker.submit(Job::Body { kind, frame_id, skeleton: Box::new(skeleton), arrival }));
+                report.superseded_by_kind(worker.submit(Job::Body { kind, frame_id, skeleton: Box::new(skeleton), arrival }));
+            }
+            if let Some(worker) = ik.as_mut() {
+                report.superseded_by_kind(worker.hand_over());
             }
             for outcome in ik.iter().flat_map(IkWorker::outcomes) {
                 match outcome {
@@ -459,6 +478,11 @@ pub fn serve(model: &Model, config: &ServeConfig, out: &Path, stop: &AtomicBool)
     report.clock_epochs = source.clock_epochs();
     report.renumbered = source.renumbered();
     report.body_acquisitions = source.body_acquisitions();
+    for warning in pipeline.target_warnings() {
+        if report.warnings.len() < 20 {
+            report.warnings.push(warning);
+        }
+    }
     coordinates.finish(out)?;
     muscles.finish(out)?;
     Ok(report)

@@ -4,7 +4,8 @@
 //! A tick runs [`sinew_engine::Stage::ORDER`]:
 //! 1. **Sense, Ik, Targets** — the [`TargetSource`] gives the tick's [`TargetFrame`] (a motion's
 //!    30 Hz frames, a stream's newest pose through the IK, a script's ramp), with target
-//!    musculotendon lengths when the controller reads them;
+//!    musculotendon lengths when the controller reads them, checked by a [`TargetGuard`]
+//!    (non-finite frames replaced by the last good one, poses clamped to the ranges; counted);
 //! 2. **Control** — the person's [`MuscleController`] (chosen once, [`ControllerChoice`]) sets
 //!    the excitations;
 //! 3. **Activation, MuscleForce, ExternalForce, Step** — [`Lab::step`]: the engine's activation
@@ -16,7 +17,7 @@
 use crate::lab::Lab;
 use crate::motion::TargetLengths;
 use crate::LabError;
-use sinew_engine::{ControllerChoice, MuscleController, TargetFrame};
+use sinew_engine::{ControllerChoice, MuscleController, TargetFrame, TargetGuard};
 
 /// Where a tick's targets come from (the Sense, Ik and Targets stages).
 pub trait TargetSource {
@@ -32,6 +33,7 @@ pub struct Pipeline {
     controller: Box<dyn MuscleController>,
     lengths: Option<TargetLengths>,
     frame: TargetFrame,
+    guard: TargetGuard,
     excitations: Vec<f64>,
 }
 
@@ -49,13 +51,15 @@ impl Pipeline {
         let n = lab.simulation().muscle_names().len();
         let lengths = controller.needs_lengths().then(|| TargetLengths::new(lab.simulation()));
         let frame = TargetFrame::still(lab.simulation().coordinates());
-        Pipeline { lab, controller, lengths, frame, excitations: vec![0.0; n] }
+        let guard = TargetGuard::new(lab.simulation().coordinate_ranges());
+        Pipeline { lab, controller, lengths, frame, guard, excitations: vec![0.0; n] }
     }
 
     /// One tick: targets, control, and [`Lab::step`]. A diverged engine gives
     /// `LabError::Simulation(SimulationError::Diverged { .. })`, the arm at its last good state.
     pub fn tick(&mut self, source: &mut dyn TargetSource) -> Result<(), LabError> {
         source.targets(&self.lab, self.lengths.as_mut(), &mut self.frame)?;
+        self.guard.check(&mut self.frame);
         self.controller.excite(self.lab.simulation(), &self.frame, &mut self.excitations);
         self.lab.step(&self.excitations)
     }
@@ -83,5 +87,15 @@ impl Pipeline {
     /// Starts the controller over (integrals, warm start, residual statistics).
     pub fn reset_controller(&mut self) {
         self.controller.reset();
+    }
+
+    /// What the target check repaired so far (counts).
+    pub fn target_guard(&self) -> &TargetGuard {
+        &self.guard
+    }
+
+    /// The target check's warnings (non-finite targets kept out, poses clamped), for a report.
+    pub fn target_warnings(&self) -> Vec<String> {
+        self.guard.warnings(self.lab.simulation().coordinate_names())
     }
 }

@@ -215,6 +215,7 @@ pub fn run_ticks(loaded: &LoadedScenario, model: &Model, out: &Path, mut options
             }
         }
     }
+    warnings.extend(pipeline.target_warnings());
     let lab = pipeline.lab();
     warnings.extend(lab.warnings().iter().cloned());
     if source.unreached > 0.0 {

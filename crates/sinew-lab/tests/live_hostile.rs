@@ -120,26 +120,28 @@ fn stop(session: Session) -> ServeReport {
     report
 }
 
-/// The bound on the 99th percentile of tick lateness (ms). Issue 20 aims at 2 ms; that is NOT
-/// met on these 2-core machines while the flood runs: on a quiet machine (load 1.0, nothing
-/// else building) the p99 was 3.7-4.4 ms in the flood test and 9-21 ms in the combined test,
-/// with either controller (the length PID or computed muscle control), because the IK worker,
-/// the tick loop, and this test's sender and receiver threads share two cores. The bound
-/// asserted is 50 ms: it still catches the failure this test is for (the IK inside the 1 kHz
-/// loop stalled it for seconds). On a machine whose CPUs are oversubscribed by other work
-/// (Linux's CPU pressure above 50% over the last 10 s) the scheduler alone holds a thread
-/// back for hundreds of milliseconds, and the bound is 1 s.
-fn lateness_bound() -> f64 {
+/// The bound on the 99th percentile of tick lateness (ms) for a session whose report says
+/// whether its loop ran at real-time priority. Issue 20: 2 ms. With the loop's thread under
+/// `SCHED_FIFO` (root, as CI runs, or CAP_SYS_NICE) the p99 measured 0.20-0.25 ms here with the
+/// machine at load 4-5 (other builds running), the largest single tick 5.7 ms. At ordinary
+/// priority (no permission: the session warns) the scheduler lets the IK worker and this
+/// test's sender and receiver threads run first on two cores: p99 3.7-21 ms on a quiet machine,
+/// hundreds of ms when other work oversubscribes the CPUs (Linux's CPU pressure above 50%);
+/// the bound is then 50 ms (1 s under pressure), which still catches what this test is for
+/// (the IK inside the 1 kHz loop stalling it for seconds), and the test says so.
+fn lateness_bound(realtime: bool) -> f64 {
+    if realtime {
+        return 2.0;
+    }
     let pressure: Option<f64> = std::fs::read_to_string("/proc/pressure/cpu")
         .ok()
         .and_then(|t| t.lines().next()?.split_whitespace().find_map(|f| f.strip_prefix("avg10=")?.parse().ok()));
-    match pressure {
-        Some(p) if p > 50.0 => {
-            println!("CPU pressure {p}% (other work waits for the CPUs): tick lateness bound 1 s instead of 50 ms");
-            1000.0
-        }
+    let bound = match pressure {
+        Some(p) if p > 50.0 => 1000.0,
         _ => 50.0,
-    }
+    };
+    println!("NOTE: the loop ran at ordinary priority (no permission for SCHED_FIFO): tick lateness bound {bound} ms, not issue 20's 2 ms (CPU pressure {pressure:?}%)");
+    bound
 }
 
 fn ms(x: Option<f64>) -> f64 {
@@ -289,8 +291,8 @@ fn a_flood_of_two_thousand_kinect_frames_does_not_stall_the_ticks() {
     // The worker solves only the newest frame (at most one solve per millisecond): most of
     // the flood is superseded, counted.
     assert!(report.frames_used * 4 < report.received, "{} of {} solved", report.frames_used, report.received);
-    // The 1 kHz loop kept its pace (issue 20 aims at 2 ms at the 99th percentile; not met here: see lateness_bound).
-    assert!(p99 <= lateness_bound(), "99th percentile tick lateness {p99} ms");
+    // The 1 kHz loop kept its pace: issue 20's 2 ms at the 99th percentile (see lateness_bound).
+    assert!(p99 <= lateness_bound(report.realtime_priority), "99th percentile tick lateness {p99} ms");
 }
 
 #[test]
@@ -446,6 +448,6 @@ fn hostile_datagrams_interleaved_with_a_ten_second_kinect_stream() {
     // these motions, up to 36°/s, plus its steady error; tests/live_leap.rs uses the same).
     assert!(count > 300, "only {count} outputs compared");
     assert!(rms[0] < 5.0 && rms[1] < 5.0, "RMS {rms:?} deg");
-    // The 1 kHz loop kept its pace through all of it.
-    assert!(p99 <= lateness_bound(), "99th percentile tick lateness {p99} ms");
+    // The 1 kHz loop kept its pace through all of it (see lateness_bound).
+    assert!(p99 <= lateness_bound(report.realtime_priority), "99th percentile tick lateness {p99} ms");
 }

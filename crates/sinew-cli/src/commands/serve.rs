@@ -42,9 +42,15 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         eprintln!("warning: {warning}");
     }
     let ms = |q: f64| report.latency_quantile(q).map_or("—".to_string(), |v| format!("{:.3}", v * 1e3));
+    let lateness = |q: f64| report.tick_lateness.quantile(q).map_or("—".to_string(), |v| format!("{:.3}", v * 1e3));
     let summary = format!(
-        "{} ticks ({} late), {} input frames used, {} superseded by a newer one within a tick; Leap hands used {} (+{} superseded, {} unusable), body frames with a hand {}; datagrams received {}, rejected {}, out of order {}, frames dropped {}, inputs unusable {}; {} outputs sent, {} refused (no listener); latency median {} ms, 99th percentile {} ms",
-        report.ticks, report.late_ticks, report.frames_used, report.superseded, report.hand_frames_used, report.hand_superseded, report.hand_frames_unusable, report.body_frames_with_hand, report.received, report.rejected, report.out_of_order, report.dropped, report.unusable, report.sent, report.undelivered, ms(0.5), ms(0.99)
+        "{} ticks ({} late; tick start lateness median {} ms, 99th percentile {} ms; the loop at {} priority), {} input frames used, {} superseded by a newer one within a tick; Leap hands used {} (+{} superseded, {} unusable), body frames with a hand {}; datagrams received {}, rejected {}, out of order {}, frames dropped {}, inputs unusable {}; {} outputs sent, {} refused (no listener); latency median {} ms, 99th percentile {} ms",
+        report.ticks,
+        report.late_ticks,
+        lateness(0.5),
+        lateness(0.99),
+        if report.realtime_priority { "real-time (SCHED_FIFO)" } else { "ordinary" },
+        report.frames_used, report.superseded, report.hand_frames_used, report.hand_superseded, report.hand_frames_unusable, report.body_frames_with_hand, report.received, report.rejected, report.out_of_order, report.dropped, report.unusable, report.sent, report.undelivered, ms(0.5), ms(0.99)
     );
     println!("{summary}");
     // report.md: the summary, marked INCOMPLETE when a signal came before the configured

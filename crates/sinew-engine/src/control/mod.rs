@@ -8,8 +8,10 @@
 //! the inverse of activation dynamics).
 
 mod cmc;
+mod guard;
 
 pub use cmc::{CmcGains, ComputedMuscleControl, ResidualSummary};
+pub use guard::{ClampCount, TargetGuard};
 
 use crate::Simulation;
 use serde::{Deserialize, Serialize};

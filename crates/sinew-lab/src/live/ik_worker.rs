@@ -84,6 +84,11 @@ impl Shared {
 /// The IK worker thread and its two slots.
 pub(crate) struct IkWorker {
     shared: Arc<Shared>,
+    /// Jobs not yet in the shared slots because the worker held the lock (body, hand): the
+    /// 1 kHz loop never waits for the lock. A worker preempted while holding it would otherwise
+    /// hold back the loop's real-time thread for as long as the scheduler keeps the worker
+    /// off the CPU (a priority inversion: 20 ms stalls seen under a flood on a busy machine).
+    pending: [Option<Job>; 2],
     done: Receiver<Outcome>,
     thread: Option<JoinHandle<()>>,
 }
@@ -95,18 +100,42 @@ impl IkWorker {
         let (send, done) = channel();
         let worker = shared.clone();
         let thread = std::thread::Builder::new().name("sinew-ik".into()).spawn(move || run(&worker, tracker, start, &send))?;
-        Ok(IkWorker { shared, done, thread: Some(thread) })
+        Ok(IkWorker { shared, pending: [None, None], done, thread: Some(thread) })
     }
 
-    /// Hands `job` over; `true` when it replaced a job of its kind not yet taken up (that one
-    /// is superseded).
-    pub(crate) fn submit(&self, job: Job) -> bool {
-        let mut slots = self.shared.lock();
-        let slot = match job {
-            Job::Body { .. } => &mut slots.body,
-            Job::Hand { .. } => &mut slots.hand,
+    /// Hands `job` over without waiting for the lock (see `pending`). Returns the jobs
+    /// replaced before the worker took them up (superseded), `[body, hand]`: a pending job of
+    /// the same kind, and jobs in the worker's slots replaced by the hand-over.
+    pub(crate) fn submit(&mut self, job: Job) -> [u64; 2] {
+        let index = match job {
+            Job::Body { .. } => 0,
+            Job::Hand { .. } => 1,
         };
-        let replaced = slot.replace(job).is_some();
+        let mut replaced = [0; 2];
+        replaced[index] = u64::from(self.pending[index].replace(job).is_some());
+        let handed = self.hand_over();
+        [replaced[0] + handed[0], replaced[1] + handed[1]]
+    }
+
+    /// Moves the pending jobs into the worker's slots if the lock is free now; the untaken
+    /// jobs in the slots they replaced, `[body, hand]`. Called by [`IkWorker::submit`] and,
+    /// for jobs left pending by a busy lock, every time the loop polls.
+    pub(crate) fn hand_over(&mut self) -> [u64; 2] {
+        if self.pending.iter().all(Option::is_none) {
+            return [0; 2];
+        }
+        let mut slots = match self.shared.slots.try_lock() {
+            Ok(slots) => slots,
+            Err(std::sync::TryLockError::Poisoned(p)) => p.into_inner(),
+            Err(std::sync::TryLockError::WouldBlock) => return [0; 2],
+        };
+        let mut replaced = [0; 2];
+        if let Some(job) = self.pending[0].take() {
+            replaced[0] = u64::from(slots.body.replace(job).is_some());
+        }
+        if let Some(job) = self.pending[1].take() {
+            replaced[1] = u64::from(slots.hand.replace(job).is_some());
+        }
         drop(slots);
         self.shared.wake.notify_one();
         replaced
@@ -123,7 +152,7 @@ impl IkWorker {
         let waiting = {
             let mut slots = self.shared.lock();
             slots.stop = true;
-            u64::from(slots.body.take().is_some()) + u64::from(slots.hand.take().is_some())
+            u64::from(slots.body.take().is_some()) + u64::from(slots.hand.take().is_some()) + self.pending.iter_mut().filter_map(Option::take).count() as u64
         };
         self.shared.wake.notify_one();
         if let Some(thread) = self.thread.take() {
