@@ -3,7 +3,10 @@
 mod exact;
 mod fitted;
 mod reach;
+mod strength;
 mod tick;
+
+pub use strength::{isometric_forces, isometric_strength, CoordinateStrength, StrengthProbe};
 
 use crate::integrator::advance;
 use tick::{TickBuffers, TickDynamics};
