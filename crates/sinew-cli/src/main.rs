@@ -22,6 +22,9 @@ enum Command {
     Summary(commands::summary::Args),
     /// Muscle lengths and moment arms (-dL/dq) at poses or over a sweep, with SVG plots.
     MomentArms(commands::moment_arms::Args),
+    /// The largest isometric torque the muscles can produce about each free coordinate, in each
+    /// direction (full activation, zero speed), at poses or over a sweep, with SVG strength curves.
+    Strength(commands::strength::Args),
     /// Fit every muscle path with polynomials (the engine's fast path model) and write the fit.
     FitPaths(commands::fit_paths::Args),
     /// Mass matrix and gravity holding torques in the free coordinates at poses.
@@ -46,6 +49,7 @@ fn main() -> ExitCode {
         Command::Import(args) => commands::import::run(args),
         Command::Summary(args) => commands::summary::run(args),
         Command::MomentArms(args) => commands::moment_arms::run(args),
+        Command::Strength(args) => commands::strength::run(args),
         Command::Dynamics(args) => commands::dynamics::run(args),
         Command::FitPaths(args) => commands::fit_paths::run(args),
         Command::Bench(args) => commands::bench::run(args),

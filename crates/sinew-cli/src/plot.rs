@@ -66,3 +66,55 @@ pub fn moment_arm_plots(dir: &Path, coordinate: &str, names: &[String], curves: 
     }
     Ok(written)
 }
+
+/// One SVG, `strength_<swept>.svg` in `dir`: a panel per free coordinate of its isometric
+/// strength (N m) against the swept angle (deg), positive (blue), negative (red) and passive
+/// (grey) torque. `curves[j]` holds coordinate `j`'s points `(angle, [positive, negative, passive])`.
+pub fn strength_plot(dir: &Path, swept: &str, coordinates: &[String], curves: &[Vec<(f64, [f64; 3])>]) -> anyhow::Result<PathBuf> {
+    std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    let file = dir.join(format!("strength_{swept}.svg"));
+    let columns = 2;
+    let rows = coordinates.len().div_ceil(columns);
+    let target = file.clone();
+    let whole = SVGBackend::new(&target, (1100, 330 * rows as u32 + 50)).into_drawing_area();
+    whole.fill(&WHITE)?;
+    let root = whole.titled(&format!("Isometric strength against {swept} (full activation, zero speed)"), ("sans-serif", 24))?;
+    let lines = [("positive (active)", BLUE.to_rgba()), ("negative (active)", RED.to_rgba()), ("passive", RGBColor(110, 110, 110).to_rgba())];
+    for (j, panel) in root.split_evenly((rows, columns)).iter().enumerate().take(coordinates.len()) {
+        let points = &curves[j];
+        let (x0, x1) = points.iter().fold((f64::MAX, f64::MIN), |(a, b), (x, _)| (a.min(*x), b.max(*x)));
+        let (y0, y1) = points.iter().flat_map(|(_, t)| t.iter().copied()).fold((0.0f64, 0.0f64), |(a, b), y| (a.min(y), b.max(y)));
+        let pad = ((y1 - y0) * 0.08).max(0.5);
+        // Room above the curves for the legend (upper right), so it hides none of them.
+        let legend_room = (y1 - y0) * 0.4 + pad;
+        let mut chart = ChartBuilder::on(panel)
+            .caption(format!("about {}", coordinates[j]), ("sans-serif", 20))
+            .margin(10)
+            .x_label_area_size(44)
+            .y_label_area_size(64)
+            .build_cartesian_2d(x0..x1.max(x0 + 1e-9), (y0 - pad)..(y1 + legend_room))?;
+        chart
+            .configure_mesh()
+            .x_desc(format!("{swept} (deg)"))
+            .y_desc("torque (N m)")
+            .label_style(("sans-serif", 15))
+            .axis_desc_style(("sans-serif", 16))
+            .draw()?;
+        for (k, (label, color)) in lines.iter().enumerate() {
+            let color = *color;
+            chart
+                .draw_series(LineSeries::new(points.iter().map(|(x, t)| (*x, t[k])), color.stroke_width(2)))?
+                .label(*label)
+                .legend(move |(x, y)| PathElement::new([(x, y), (x + 18, y)], color.stroke_width(2)));
+        }
+        chart
+            .configure_series_labels()
+            .position(SeriesLabelPosition::UpperRight)
+            .label_font(("sans-serif", 14))
+            .background_style(WHITE.mix(0.85))
+            .border_style(BLACK)
+            .draw()?;
+    }
+    whole.present()?;
+    Ok(file)
+}

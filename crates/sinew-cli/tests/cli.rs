@@ -222,3 +222,79 @@ fn track_takes_a_leap_recording_beside_a_kinect_one() {
     assert!(!bad.status.success());
     assert!(String::from_utf8_lossy(&bad.stderr).contains("leap-to-camera"), "{}", String::from_utf8_lossy(&bad.stderr));
 }
+
+/// The rows of a `sinew strength` CSV: header and records.
+fn strength_rows(file: &Path) -> (Vec<String>, Vec<Vec<String>>) {
+    let text = std::fs::read_to_string(file).unwrap();
+    let mut lines = text.lines().map(|l| l.split(',').map(str::to_string).collect::<Vec<_>>());
+    (lines.next().expect("a header"), lines.collect())
+}
+
+#[test]
+fn strength_sweep_writes_the_table_and_the_curves() {
+    let dir = scratch("strength-sweep");
+    let out = dir.join("strength.csv");
+    let run = sinew(&["strength", "--sweep", "elbow_flexion:0:120:7", "--out", out.to_str().unwrap(), "--plot", dir.to_str().unwrap()]);
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let (header, rows) = strength_rows(&out);
+    // pose, 7 angles, 3 torques for each of the 7 free coordinates.
+    assert_eq!(header.len(), 1 + 7 + 3 * 7, "{header:?}");
+    assert_eq!(&header[..2], ["pose", "elv_angle_deg"]);
+    let column = |name: &str| header.iter().position(|h| h == name).unwrap_or_else(|| panic!("no column {name}"));
+    assert_eq!(rows.len(), 7);
+    let row = rows.iter().find(|r| r[0] == "elbow_flexion=60.000").expect("the 60 degree row");
+    let value = |name: &str| row[column(name)].parse::<f64>().unwrap();
+    assert!((value("elbow_flexion_deg") - 60.0).abs() < 1e-9);
+    // sinew-engine's strength test measures 86.90 / -47.37 N m here (elbow sweep of OpenSim's
+    // moment-arm matrix, pro_sup 0): the same numbers, as printed to 7 digits.
+    assert!((value("elbow_flexion_positive_nm") - 86.90).abs() < 0.01, "{row:?}");
+    assert!((value("elbow_flexion_negative_nm") + 47.37).abs() < 0.01, "{row:?}");
+    let svg = std::fs::read_to_string(dir.join("strength_elbow_flexion.svg")).unwrap();
+    assert!(svg.starts_with("<svg") && svg.contains("about elbow_flexion") && svg.contains("torque (N m)") && svg.contains("negative (active)"));
+}
+
+#[test]
+fn strength_at_poses_from_a_file() {
+    let dir = scratch("strength-poses");
+    let poses = dir.join("poses.csv");
+    std::fs::write(&poses, "pose,elbow_flexion,shoulder_elv\nrest,0,0.5236\nflexed,1.5708,0.5236\n").unwrap();
+    let out = dir.join("strength.csv");
+    let run = sinew(&["strength", "--poses", poses.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let (header, rows) = strength_rows(&out);
+    assert_eq!(rows.iter().map(|r| r[0].as_str()).collect::<Vec<_>>(), ["rest", "flexed"]);
+    let column = |name: &str| header.iter().position(|h| h == name).unwrap();
+    let elbow = |r: &Vec<String>| r[column("elbow_flexion_positive_nm")].parse::<f64>().unwrap();
+    // Flexors are far stronger at 90 degrees than straight (99.3 against 37.1 N m).
+    assert!(elbow(&rows[1]) > 2.0 * elbow(&rows[0]), "{rows:?}");
+    for r in &rows {
+        for (h, v) in header.iter().zip(r) {
+            if h.ends_with("_positive_nm") {
+                assert!(v.parse::<f64>().unwrap() >= 0.0, "{h} = {v}");
+            } else if h.ends_with("_negative_nm") {
+                assert!(v.parse::<f64>().unwrap() <= 0.0, "{h} = {v}");
+            }
+        }
+    }
+}
+
+#[test]
+fn strength_refuses_bad_input_by_name() {
+    let dir = scratch("strength-bad");
+    let out = dir.join("o.csv");
+    let poses = dir.join("p.csv");
+    std::fs::write(&poses, "pose,elbow_flexion\nrest,abc\n").unwrap();
+    for (args, expected) in [
+        (vec!["strength", "--poses", poses.to_str().unwrap(), "--out", out.to_str().unwrap()], "row 2, column elbow_flexion"),
+        (vec!["strength", "--sweep", "elbow:0:1:2", "--out", out.to_str().unwrap()], "not a free coordinate"),
+        (vec!["strength", "--sweep", "elbow_flexion:0:x:2", "--out", out.to_str().unwrap()], "start and stop must be numbers"),
+        (vec!["strength", "--model", "no_such_model", "--sweep", "elbow_flexion:0:1:2", "--out", out.to_str().unwrap()], "no_such_model"),
+        (vec!["strength", "--poses", poses.to_str().unwrap(), "--out", out.to_str().unwrap(), "--plot", dir.to_str().unwrap()], "--sweep"),
+        (vec!["strength", "--poses", poses.to_str().unwrap(), "--out", poses.to_str().unwrap()], "would overwrite the input"),
+    ] {
+        let run = sinew(&args);
+        assert!(!run.status.success(), "{args:?}");
+        let stderr = String::from_utf8_lossy(&run.stderr);
+        assert!(stderr.contains(expected) && !stderr.contains("panicked"), "{args:?}: {stderr}");
+    }
+}

@@ -10,6 +10,7 @@ pub mod output;
 pub mod poses;
 pub mod run;
 pub mod serve;
+pub mod strength;
 pub mod summary;
 pub mod track;
 pub mod view;
