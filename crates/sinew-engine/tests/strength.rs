@@ -15,7 +15,7 @@ fn reference(name: &str) -> String {
 }
 
 /// A CSV's rows as maps from column name to text (the reference tables hold no quoted commas).
-fn csv_rows(text: &str) -> Vec<BTreeMap<String, String>> {
+fn csv_rows(text: &str) -> Vec<Row> {
     let mut lines = text.lines();
     let header: Vec<&str> = lines.next().expect("a header").split(',').collect();
     lines.map(|line| header.iter().map(|h| h.to_string()).zip(line.split(',').map(str::to_string)).collect()).collect()
@@ -45,11 +45,14 @@ fn pose(names: &[String], overrides: &[(&str, f64)]) -> Vec<f64> {
         .collect()
 }
 
+/// A CSV row: column name to text.
+type Row = BTreeMap<String, String>;
+
 /// The 28 poses of `mobl_arms_moment_arm_matrix.csv` (4 sweeps × 7 points; the other free
 /// coordinates at the model defaults, pro_sup 0 in the elbow sweep, elbow 85° in the pro_sup
 /// one), each with its rows (every muscle about every free coordinate).
-fn matrix_poses(names: &[String]) -> Vec<(String, Vec<f64>, Vec<BTreeMap<String, String>>)> {
-    let mut by_pose: BTreeMap<(String, String), Vec<BTreeMap<String, String>>> = BTreeMap::new();
+fn matrix_poses(names: &[String]) -> Vec<(String, Vec<f64>, Vec<Row>)> {
+    let mut by_pose: BTreeMap<(String, String), Vec<Row>> = BTreeMap::new();
     for row in csv_rows(&reference("mobl_arms_moment_arm_matrix.csv")) {
         by_pose.entry((row["sweep"].clone(), row["angle_deg"].clone())).or_default().push(row);
     }

@@ -4,7 +4,7 @@ use anyhow::{bail, Context};
 use sinew_model::{Model, Skeleton};
 use std::path::{Path, PathBuf};
 
-/// The model and poses options shared by `sinew moment-arms` and `sinew dynamics`.
+/// The model and poses options shared by `sinew moment-arms`, `sinew strength` and `sinew dynamics`.
 #[derive(clap::Args)]
 pub struct PoseArgs {
     /// An embedded model name (mobl_arms, arm26), a sinew .json file or an .osim file.
