@@ -41,5 +41,5 @@ pub use inverse::inverse_dynamics;
 pub use limits::{LimitForces, LimitLinearization};
 pub use loads::{ExternalLoad, LoadFrame};
 pub use control::{CmcGains, ComputedMuscleControl, ControllerChoice, MuscleController, ResidualSummary, TargetFrame};
-pub use simulation::{ActivationModel, PathModel, PathRefresh, Simulation, SimulationOptions};
+pub use simulation::{ActivationModel, MuscleTorqueMap, PathModel, PathRefresh, Simulation, SimulationOptions, StaticOptimizationSettings};
 pub use stage::Stage;

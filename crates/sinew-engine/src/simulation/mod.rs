@@ -3,7 +3,10 @@
 mod exact;
 mod fitted;
 mod reach;
+mod static_optimization;
 mod tick;
+
+pub use static_optimization::{MuscleTorqueMap, StaticOptimizationSettings};
 
 use crate::integrator::advance;
 use tick::{TickBuffers, TickDynamics};
