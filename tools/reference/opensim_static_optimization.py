@@ -1,49 +1,54 @@
-"""OpenSim 4.6's StaticOptimization on MoBL-ARMS for two motions: the validation scenario's
+"""OpenSim 4.6's StaticOptimization for three motions: on MoBL-ARMS, the validation scenario's
 keyframes without its barbell (assets/scenarios/validation.ron) and Arm26's reach renamed onto
-MoBL-ARMS (crates/sinew-input/tests/data/arm26_reach.mot's two curves). Writes
-tests/data/reference/mobl_arms_static_optimization.json, read by
+MoBL-ARMS (crates/sinew-input/tests/data/arm26_reach.mot's two curves on shoulder_elv and
+elbow_flexion); on OpenSim's Arm26 itself, that reach. Writes
+tests/data/reference/static_optimization.json, read by
 crates/sinew-engine/tests/static_optimization_opensim.rs.
 
     python3 -m venv .venv-opensim && .venv-opensim/bin/pip install opensim==4.6 numpy
     .venv-opensim/bin/python tools/reference/opensim_static_optimization.py \
-        ../shared/models/mobl_arms/MOBL_ARMS_fixed_41.osim tests/data/reference/mobl_arms_static_optimization.json
+        ../shared/models/mobl_arms/MOBL_ARMS_fixed_41.osim ../shared/models/arm26/opensim/arm26.osim \
+        tests/data/reference/static_optimization.json
 
-What it does, per motion:
+What it does, per motion (MoBL-ARMS's names; Arm26 has 2 free coordinates, no couplers, no
+ligaments, no limit forces, and Thelen2003 muscles):
 
-1. The target q(t) of the 7 free coordinates, sampled here from the motion's own formula (not by
+1. The target q(t) of the free coordinates, sampled here from the motion's own formula (not by
    running sinew): validation.ron's keyframes eased by 3s^2 - 2s^3 between successive keyframes
    (sinew-lab's `TargetMotion::Scripted`; coordinates a keyframe leaves out keep their value),
-   or Arm26's reach, shoulder_elv = 22.5 (1 - cos(2 pi t / 3)) deg and elbow_flexion = 10 + 50 (1 -
-   cos(pi t)) deg (tools/reference/opensim_arm26_reach.py) with the other five at the model's
-   defaults. q and its exact derivative q' at 100 Hz, the 13 coupled coordinates following their
-   CoordinateCouplerConstraints (q_dep = s f(q_ind), u_dep = s f'(q_ind) u_ind), make the states
-   storage (all 20 values and speeds).
+   or Arm26's reach, shoulder_elv (r_shoulder_elev) = 22.5 (1 - cos(2 pi t / 3)) deg and
+   elbow_flexion (r_elbow_flex) = 10 + 50 (1 - cos(pi t)) deg
+   (tools/reference/opensim_arm26_reach.py), MoBL-ARMS's other five at the model's defaults.
+   q and its exact derivative q' at 100 Hz, the 13 coupled coordinates following their
+   CoordinateCouplerConstraints (q_dep = s f(q_ind), u_dep = s f'(q_ind) u_ind), make the
+   states storage (all 20 values and speeds).
 2. StaticOptimization as OpenSim's AnalyzeTool runs it (begin at the first frame, step at the
    others): activation exponent 2, use_muscle_physiology true (each muscle's force per unit
    activation is `calcInextensibleTendonActiveFiberForce(s, 1)`: rigid tendon, active
-   force-length, force-velocity, pennation), convergence 1e-10, the muscles' own control bounds
-   [0.01, 1]. Its desired accelerations are the derivatives of its own GCV splines (degree 5) of
-   the speed columns, which this script evaluates the same way (`GCVSplineSet(5, states)`) and
-   records as `qddot`.
-3. Reserve actuators: a CoordinateActuator on each free coordinate, optimal force RHO = 0.1 N m,
-   controls unbounded, so the criterion is sum a^2 + sum (r / 0.1 N m)^2: a 1 N m reserve costs as
-   much as 100 muscles at full activation.
+   force-length, force-velocity), convergence criterion 1e-8 (1e-10 made IPOPT's restoration
+   fail at two frames), the muscles' own control bounds [0.01, 1]. Its desired accelerations
+   are the derivatives of its own GCV splines (degree 5) of the speed columns, which this
+   script evaluates the same way (`GCVSplineSet(5, states)`) and records as `qddot`.
+3. Reserve actuators: a CoordinateActuator on each free (unconstrained) coordinate, optimal
+   force RHO = 0.1 N m, controls unbounded, so the criterion is sum a^2 + sum (r / 0.1 N m)^2:
+   a 1 N m reserve costs as much as 100 muscles at full activation.
 4. The four Ligaments are switched off (sinew applies none); the 14 CoordinateLimitForces act.
-5. At each recorded frame, OpenSim's generalized forces: with every actuator's force overridden,
-   udot of the free coordinates is affine in the reserve torques; solving for the torques that
-   give `qddot` with all muscles at zero force is OpenSim's inverse dynamics in the free
-   coordinates (`tau`: gravity, velocity terms, coupler-constraint forces and limit forces
-   included; what the muscles and reserves must make). Also `limit_torque` (each
-   CoordinateLimitForce's calcLimitForce on its own coordinate, summed) and, per muscle, what OpenSim's SO used and
-   ignored: `active_force` (calcInextensibleTendonActiveFiberForce at a = 1, N),
-   `passive_force` (the fibre force-length curve at the rigid-tendon fibre length, along the
-   tendon, N; OpenSim's SO overrides each muscle's force with a * active_force and so leaves it
-   out), `fiber_length` (rigid-tendon fibre length over the optimal one, Millard's constant
-   pennation height: l_f = sqrt((l - l_slack)^2 + (l_opt sin alpha_opt)^2)) and `fiber_velocity`
-   (over optimal length times max contraction velocity). The script checks how `active_force`
-   compares with F0 fal(l_f) fv(v_f): it has no pennation cosine (it is the fibre's force, not
-   the tendon's: opensim-core issue 4390), and stays within 1.5% of it (a remainder this
-   script does not explain).
+5. At each recorded frame, OpenSim's generalized forces: with every actuator's force
+   overridden, udot of the free coordinates is affine in the reserve torques; solving for the
+   torques that give `qddot` with all muscles at zero force is OpenSim's inverse dynamics in
+   the free coordinates (`tau`: gravity, velocity terms, coupler-constraint forces and limit
+   forces included; what the muscles and reserves must make). Also `limit_torque` (each
+   CoordinateLimitForce's calcLimitForce on its own coordinate, summed) and, per muscle, what
+   OpenSim's SO used and ignored: `active_force` (calcInextensibleTendonActiveFiberForce at
+   a = 1, N), `passive_force` (the fibre force-length curve at the rigid-tendon fibre length,
+   along the tendon, N; Thelen's by its formula; OpenSim's SO overrides each muscle's force
+   with a * active_force and so leaves it out), `fiber_length` (rigid-tendon fibre length over
+   the optimal one, constant pennation height: l_f = sqrt((l - l_slack)^2 + (l_opt sin
+   alpha_opt)^2)) and `fiber_velocity` (over optimal length times max contraction velocity).
+   The script checks how `active_force` compares with F0 fal(l_f) fv(v_f) for the Millard
+   muscles: it has no pennation cosine (it is the fibre's force, not the tendon's:
+   opensim-core issue 4390), and stays within 1.5% of it (a remainder this script does not
+   explain).
 """
 import argparse
 import json
@@ -52,7 +57,6 @@ import math
 import numpy as np
 import opensim as osim
 
-FREE = ["elv_angle", "shoulder_elv", "shoulder_rot", "elbow_flexion", "pro_sup", "deviation", "flexion"]
 RHO = 0.1
 RATE = 100.0
 CONVERGENCE = 1e-8
@@ -75,14 +79,14 @@ VALIDATION_KEYFRAMES = [
 ]
 
 
-def validation_motion(defaults):
+def validation_motion(free, defaults):
     """q, q', q'' (rad) at time t of the eased keyframes (sinew-lab's TargetMotion::Scripted)."""
     times = [k[0] for k in VALIDATION_KEYFRAMES]
     poses, current = [], dict(defaults)
     for _, degrees in VALIDATION_KEYFRAMES:
         for name, value in degrees.items():
             current[name] = math.radians(value)
-        poses.append(np.array([current[n] for n in FREE]))
+        poses.append(np.array([current[n] for n in free]))
 
     def at(t):
         k = max(i for i, tk in enumerate(times) if tk <= t) if t >= times[0] else 0
@@ -106,13 +110,14 @@ def validation_motion(defaults):
     return at, times[-1], frames
 
 
-def reach_motion(defaults):
-    """Arm26's reach (tools/reference/opensim_arm26_reach.py) renamed onto MoBL-ARMS."""
-    base = np.array([defaults[n] for n in FREE])
-    s, e = FREE.index("shoulder_elv"), FREE.index("elbow_flexion")
+def reach_motion(free, defaults, shoulder, elbow):
+    """Arm26's reach (tools/reference/opensim_arm26_reach.py) on coordinates `shoulder` and
+    `elbow`, the other free coordinates at their defaults."""
+    base = np.array([defaults[n] for n in free])
+    s, e = free.index(shoulder), free.index(elbow)
 
     def at(t):
-        q, u, a = base.copy(), np.zeros(7), np.zeros(7)
+        q, u, a = base.copy(), np.zeros(len(free)), np.zeros(len(free))
         w1, w2 = 2 * math.pi / 3.0, 2 * math.pi / 2.0
         q[s] = math.radians(22.5 * (1 - math.cos(w1 * t)))
         u[s] = math.radians(22.5 * w1 * math.sin(w1 * t))
@@ -126,17 +131,20 @@ def reach_motion(defaults):
 
 
 class Arm:
-    """MoBL-ARMS without its ligaments, with a reserve on each free coordinate."""
+    """A model without its ligaments, with a reserve on each free (unconstrained) coordinate."""
 
     def __init__(self, path):
         self.model = osim.Model(path)
+        state = self.model.initSystem()
+        coords = self.model.getCoordinateSet()
+        self.free = [coords.get(i).getName() for i in range(coords.getSize()) if not coords.get(i).isConstrained(state)]
         forces = self.model.getForceSet()
         self.ligaments = []
         for i in range(forces.getSize()):
             if forces.get(i).getConcreteClassName() == "Ligament":
                 forces.get(i).set_appliesForce(False)
                 self.ligaments.append(forces.get(i).getName())
-        for name in FREE:
+        for name in self.free:
             reserve = osim.CoordinateActuator(name)
             reserve.setName("reserve_" + name)
             reserve.setOptimalForce(RHO)
@@ -153,19 +161,20 @@ class Arm:
             if c is not None:
                 scale = float(c.getPropertyByName("scale_factor").toString())
                 self.couplers.append((c.getDependentCoordinateName(), c.getIndependentCoordinateNames().get(0), scale, c.getFunction()))
-        self.defaults = {n: self.coords.get(n).getDefaultValue() for n in FREE}
-        self.muscles = [osim.Millard2012EquilibriumMuscle.safeDownCast(self.model.getMuscles().get(i)) for i in range(self.model.getMuscles().getSize())]
+        self.defaults = {n: self.coords.get(n).getDefaultValue() for n in self.free}
+        self.muscles = [self.model.getMuscles().get(i) for i in range(self.model.getMuscles().getSize())]
         acts = self.model.getActuators()
         self.actuators = [osim.ScalarActuator.safeDownCast(acts.get(i)) for i in range(acts.getSize())]
         self.reserves = [a for a in self.actuators if a.getName().startswith("reserve_")]
-        # The largest |F0 fal fv - active_force| / (F0 fal fv) seen: the fibre kinematics check.
-        self.worst_active_check = 0.0
+        # The largest |F0 fal fv - active_force| / (F0 fal fv) seen over Millard muscles (the
+        # fibre kinematics check; None for a model without them).
+        self.worst_active_check = None
         self.limits = [osim.CoordinateLimitForce.safeDownCast(forces.get(i)) for i in range(forces.getSize()) if forces.get(i).getConcreteClassName() == "CoordinateLimitForce"]
 
     def all_coordinates(self, q_free, u_free):
         """All 20 values and speeds, the coupled ones from their constraint functions."""
-        q = dict(zip(FREE, q_free))
-        u = dict(zip(FREE, u_free))
+        q = dict(zip(self.free, q_free))
+        u = dict(zip(self.free, u_free))
         for dep, indep, scale, f in self.couplers:
             x = osim.Vector(1, q[indep])
             q[dep] = scale * f.calcValue(x)
@@ -207,7 +216,7 @@ class Arm:
             act.overrideActuation(self.state, True)
             act.setOverrideActuation(self.state, f)
         self.model.realizeAcceleration(self.state)
-        return np.array([self.coords.get(n).getAccelerationValue(self.state) for n in FREE])
+        return np.array([self.coords.get(n).getAccelerationValue(self.state) for n in self.free])
 
     def generalized_forces(self, qddot):
         """OpenSim's inverse dynamics in the free coordinates: the reserve torques that give
@@ -216,9 +225,9 @@ class Arm:
         zero = np.zeros(na)
         base = self.free_accelerations(zero)
         columns = []
-        for j in range(len(FREE)):
+        for j in range(len(self.free)):
             forces = zero.copy()
-            forces[na - len(FREE) + j] = 1.0
+            forces[na - len(self.free) + j] = 1.0
             columns.append(self.free_accelerations(forces) - base)
         A = np.array(columns).T
         tau = np.linalg.solve(A, qddot - base)
@@ -242,10 +251,18 @@ class Arm:
             cos_alpha = along / fiber
             velocity = speed * cos_alpha
             active = mus.calcInextensibleTendonActiveFiberForce(self.state, 1.0)
-            check = mus.getMaxIsometricForce() * mus.getActiveForceLengthCurve().calcValue(fiber / l_opt) * mus.getForceVelocityCurve().calcValue(velocity / (l_opt * mus.getMaxContractionVelocity()))
-            self.worst_active_check = max(self.worst_active_check, abs(check - active) / max(check, 1.0))
+            millard = osim.Millard2012EquilibriumMuscle.safeDownCast(mus)
+            thelen = osim.Thelen2003Muscle.safeDownCast(mus)
+            if millard is not None:
+                check = mus.getMaxIsometricForce() * millard.getActiveForceLengthCurve().calcValue(fiber / l_opt) * millard.getForceVelocityCurve().calcValue(velocity / (l_opt * mus.getMaxContractionVelocity()))
+                self.worst_active_check = max(self.worst_active_check or 0.0, abs(check - active) / max(check, 1.0))
+                passive = millard.getFiberForceLengthCurve().calcValue(fiber / l_opt)
+            else:
+                # Thelen (2003): (exp(k_PE (l - 1) / e0) - 1) / (exp(k_PE) - 1) above the optimum.
+                k, e0 = thelen.get_KshapePassive(), thelen.get_FmaxMuscleStrain()
+                passive = (math.exp(k * (fiber / l_opt - 1) / e0) - 1) / (math.exp(k) - 1) if fiber > l_opt else 0.0
             out["active_force"].append(active)
-            out["passive_force"].append(mus.getMaxIsometricForce() * mus.getFiberForceLengthCurve().calcValue(fiber / l_opt) * cos_alpha)
+            out["passive_force"].append(mus.getMaxIsometricForce() * passive * cos_alpha)
             out["fiber_length"].append(fiber / l_opt)
             out["fiber_velocity"].append(velocity / (l_opt * mus.getMaxContractionVelocity()))
         return out
@@ -255,15 +272,14 @@ def limit_torques(arm):
     """The coordinate-limit forces' generalized forces on the free coordinates (N m) at the
     arm's state: each acts on its own coordinate, all of which are free."""
     arm.model.realizeVelocity(arm.state)
-    tau = np.zeros(len(FREE))
+    tau = np.zeros(len(arm.free))
     for lim in arm.limits:
         name = lim.getPropertyByName("coordinate").toString()
-        tau[FREE.index(name)] += lim.calcLimitForce(arm.state)
+        tau[arm.free.index(name)] += lim.calcLimitForce(arm.state)
     return tau
 
 
-def run(model_path, name, motion, duration, frames):
-    arm = Arm(model_path)
+def run(arm, model_name, name, motion, duration, frames):
     storage = arm.states_storage(motion, duration)
     splines = osim.GCVSplineSet(5, storage)
     so = osim.StaticOptimization()
@@ -286,7 +302,7 @@ def run(model_path, name, motion, duration, frames):
         else:
             so.step(arm.state, k)
         qddot = []
-        for n in FREE:
+        for n in arm.free:
             index = storage.getStateIndex(arm.coords.get(n).getAbsolutePathString() + "/speed", 0)
             qddot.append(splines.get(index).calcDerivative(osim.StdVectorInt([0]), osim.Vector(1, t)))
         qddot = np.array(qddot)
@@ -304,7 +320,7 @@ def run(model_path, name, motion, duration, frames):
         frc = forces.getStateVector(r).getData()
         rows[round(vec.getTime(), 6)] = ([vec.getData().get(i) for i in range(vec.getSize())], [frc.get(i) for i in range(frc.getSize())])
     muscles = [m.getName() for m in arm.muscles]
-    reserve_names = ["reserve_" + n for n in FREE]
+    reserve_names = ["reserve_" + n for n in arm.free]
     out_frames = []
     worst_constraint, worst_force = 0.0, 0.0
     for rec in records:
@@ -328,9 +344,9 @@ def run(model_path, name, motion, duration, frames):
         for act in arm.actuators:
             act.overrideActuation(arm.state, False)
     print(f"{name}: {len(out_frames)} frames; force = a * active_force within {worst_force:.2e} N; "
-          f"active_force = F0 fal fv within {arm.worst_active_check:.2e} relative; "
+          f"active_force = F0 fal fv within {arm.worst_active_check} relative (Millard muscles); "
           f"accelerations made within {worst_constraint:.2e} rad/s^2 of the splined ones")
-    return {"name": name, "duration": duration, "frames": out_frames, "muscles": muscles,
+    return {"name": name, "model": model_name, "free_coordinates": arm.free, "duration": duration, "frames": out_frames, "muscles": muscles,
             "checks": {"force_minus_activation_times_active_force_max_N": worst_force, "active_force_over_F0_fal_fv_minus_1_max": arm.worst_active_check, "acceleration_constraint_max_rad_s2": worst_constraint},
             "ligaments_off": arm.ligaments}
 
@@ -341,20 +357,24 @@ def rnd(values, digits=7):
 
 def main():
     parser = argparse.ArgumentParser()
-    parser.add_argument("model")
+    parser.add_argument("mobl_arms", help="MOBL_ARMS_fixed_41.osim")
+    parser.add_argument("arm26", help="OpenSim's arm26.osim")
     parser.add_argument("out")
     args = parser.parse_args()
-    defaults = Arm(args.model).defaults
     motions = []
-    at, duration, frames = validation_motion(defaults)
-    motions.append(run(args.model, "validation_without_barbell", at, duration, frames))
-    at, duration, frames = reach_motion(defaults)
-    motions.append(run(args.model, "arm26_reach_on_mobl_arms", at, duration, frames))
+    arm = Arm(args.mobl_arms)
+    at, duration, frames = validation_motion(arm.free, arm.defaults)
+    motions.append(run(arm, "mobl_arms", "validation_without_barbell", at, duration, frames))
+    arm = Arm(args.mobl_arms)
+    at, duration, frames = reach_motion(arm.free, arm.defaults, "shoulder_elv", "elbow_flexion")
+    motions.append(run(arm, "mobl_arms", "arm26_reach_on_mobl_arms", at, duration, frames))
+    arm = Arm(args.arm26)
+    at, duration, frames = reach_motion(arm.free, arm.defaults, "r_shoulder_elev", "r_elbow_flex")
+    motions.append(run(arm, "arm26", "arm26_reach", at, duration, frames))
     doc = {
-        "note": "OpenSim 4.6 StaticOptimization on MoBL-ARMS (ligaments off, reserves on the 7 free coordinates); see tests/data/reference/README.md and tools/reference/opensim_static_optimization.py",
+        "note": "OpenSim 4.6 StaticOptimization on MoBL-ARMS (ligaments off, reserves on the 7 free coordinates) and Arm26 (reserves on its 2); see tests/data/reference/README.md and tools/reference/opensim_static_optimization.py",
         "opensim_version": osim.GetVersion(),
-        "model_file": "MOBL_ARMS_fixed_41.osim",
-        "free_coordinates": FREE,
+        "model_files": {"mobl_arms": "MOBL_ARMS_fixed_41.osim", "arm26": "arm26.osim"},
         "settings": {"activation_exponent": 2, "use_muscle_physiology": True, "convergence_criterion": CONVERGENCE, "muscle_control_bounds": [0.01, 1.0],
                      "reserve_optimal_force_N_m": RHO, "states_rate_hz": RATE, "spline": "GCVSplineSet degree 5 of the speeds (SO's own desired accelerations)"},
         "motions": motions,

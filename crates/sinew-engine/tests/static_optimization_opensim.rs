@@ -1,7 +1,8 @@
 //! sinew's static optimisation against OpenSim 4.6's `StaticOptimization` at the same poses of
-//! two motions on MoBL-ARMS: the validation scenario's keyframes without the barbell and Arm26's
-//! reach renamed onto MoBL-ARMS (`tests/data/reference/mobl_arms_static_optimization.json`,
-//! written by `tools/reference/opensim_static_optimization.py`; `docs/static_optimization_vs_opensim.md`
+//! three motions: on MoBL-ARMS, the validation scenario's keyframes without the barbell and
+//! Arm26's reach renamed onto MoBL-ARMS; on Arm26 itself, that reach
+//! (`tests/data/reference/static_optimization.json`, written by
+//! `tools/reference/opensim_static_optimization.py`; `docs/static_optimization_vs_opensim.md`
 //! discusses the figures).
 //!
 //! Both sides solve the same criterion, `min Σ aᵢ² + Σ (r_j/ρ)²` with ρ = 0.1 N m, activations in
@@ -46,9 +47,12 @@ struct Frame {
     fiber_length: Vec<f64>,
 }
 
-/// One motion of the reference: its name, muscles (model order) and frames.
+/// One motion of the reference: its name, the embedded model it is on, that model's free
+/// coordinates and muscles (model order), and the frames.
 struct Motion {
     name: String,
+    model: String,
+    coordinates: Vec<String>,
     muscles: Vec<String>,
     frames: Vec<Frame>,
 }
@@ -57,19 +61,21 @@ fn numbers(value: &Value, key: &str) -> Vec<f64> {
     value[key].as_array().unwrap_or_else(|| panic!("`{key}` is an array")).iter().map(|x| x.as_f64().expect("a number")).collect()
 }
 
-fn reference() -> (Vec<String>, Vec<Motion>) {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../tests/data/reference/mobl_arms_static_optimization.json");
+fn reference() -> Vec<Motion> {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/../../tests/data/reference/static_optimization.json");
     let doc: Value = serde_json::from_str(&std::fs::read_to_string(path).expect("the reference table")).expect("parses");
     assert_eq!(doc["settings"]["reserve_optimal_force_N_m"].as_f64(), Some(RHO));
     assert_eq!(numbers(&doc["settings"], "muscle_control_bounds"), BOUNDS);
-    let coordinates = doc["free_coordinates"].as_array().unwrap().iter().map(|c| c.as_str().unwrap().to_string()).collect();
-    let motions = doc["motions"]
+    let names = |value: &Value| value.as_array().unwrap().iter().map(|c| c.as_str().unwrap().to_string()).collect();
+    doc["motions"]
         .as_array()
         .unwrap()
         .iter()
         .map(|m| Motion {
             name: m["name"].as_str().unwrap().to_string(),
-            muscles: m["muscles"].as_array().unwrap().iter().map(|c| c.as_str().unwrap().to_string()).collect(),
+            model: m["model"].as_str().unwrap().to_string(),
+            coordinates: names(&m["free_coordinates"]),
+            muscles: names(&m["muscles"]),
             frames: m["frames"]
                 .as_array()
                 .unwrap()
@@ -88,15 +94,14 @@ fn reference() -> (Vec<String>, Vec<Motion>) {
                 })
                 .collect(),
         })
-        .collect();
-    (coordinates, motions)
+        .collect()
 }
 
-/// A simulation of the embedded MoBL-ARMS with exact paths at every evaluation (OpenSim's
+/// A simulation of the embedded model `name` with exact paths at every evaluation (OpenSim's
 /// wrapping, not the fit) and the given length calibration; with `opensim_vmax`, each muscle's
 /// maximum shortening velocity is OpenSim's `max_contraction_velocity` instead of MuJoCo's 1.5.
-fn simulation(lengths: LengthCalibration, opensim_vmax: bool) -> Simulation {
-    let model = embedded::default_model();
+fn simulation(name: &str, lengths: LengthCalibration, opensim_vmax: bool) -> Simulation {
+    let model = embedded::model(name).expect("an embedded model");
     let paths = PathSet::new(&model).expect("paths compile");
     let mut calibration = MuscleCalibration::derive(&model, &paths, lengths).expect("calibrates");
     if opensim_vmax {
@@ -264,37 +269,40 @@ fn print_force_factors(factors: [f64; 4]) {
     );
 }
 
-/// Both motions' reference frames with every variant solved, and the table printed once per
-/// test run (each test computes its own: 1-2 s).
-fn compare() -> (Vec<String>, Vec<f64>, Vec<(Motion, Results)>) {
-    let (coordinates, motions) = reference();
-    let mut sims = Sims {
-        fibre: simulation(LengthCalibration::FibreLength, false),
-        fibre_vmax: simulation(LengthCalibration::FibreLength, true),
-        sinew: simulation(LengthCalibration::default(), false),
-    };
-    assert_eq!(sims.sinew.coordinate_names(), &coordinates[..]);
-    let peak: Vec<f64> = sims.sinew.calibration().parameters.iter().map(|p| p.peak_force()).collect();
-    // MuJoCo's calibration spreads each muscle's length range over 0.3 of normalised length,
-    // so its L0 is not OpenSim's optimal fibre length (this scales the speeds the
-    // force-velocity curve sees).
-    let model = embedded::default_model();
-    let mut spread: Vec<(f64, &str)> =
-        sims.sinew.calibration().parameters.iter().zip(&model.muscles).map(|(p, m)| (p.optimal_length() / m.optimal_fiber_length, m.name.as_str())).collect();
-    spread.sort_by(|a, b| a.0.total_cmp(&b.0));
-    let (least, median, most) = (spread[0], spread[spread.len() / 2], &spread[spread.len() - 3..]);
-    println!("sinew's L0 over OpenSim's optimal fibre length: least {:.2} ({}), median {:.2}, most {most:.2?}", least.0, least.1, median.0);
-    let compared = motions
+/// Every motion's reference frames with every variant solved, each muscle's peak isometric
+/// force in sinew, and the tables printed (each test computes its own: a few seconds).
+fn compare() -> Vec<(Motion, Vec<f64>, Results)> {
+    reference()
         .into_iter()
         .map(|motion| {
+            let name = motion.model.as_str();
+            let mut sims = Sims {
+                fibre: simulation(name, LengthCalibration::FibreLength, false),
+                fibre_vmax: simulation(name, LengthCalibration::FibreLength, true),
+                sinew: simulation(name, LengthCalibration::default(), false),
+            };
+            assert_eq!(sims.sinew.coordinate_names(), &motion.coordinates[..]);
             assert_eq!(sims.sinew.muscle_names(), &motion.muscles[..]);
+            let peak: Vec<f64> = sims.sinew.calibration().parameters.iter().map(|p| p.peak_force()).collect();
+            print_length_spread(name, &sims.sinew);
             let results = solve(&motion, &mut sims);
             print_table(&motion, &results, &peak);
             print_force_factors(force_factors(&motion, &results, &peak));
-            (motion, results)
+            (motion, peak, results)
         })
-        .collect();
-    (coordinates, peak, compared)
+        .collect()
+}
+
+/// MuJoCo's calibration spreads each muscle's length range over 0.3 of normalised length, so
+/// its L0 is not OpenSim's optimal fibre length (this scales the speeds the force-velocity
+/// curve sees, and a corrupted range flattens the muscle's force-length dependence).
+fn print_length_spread(name: &str, sim: &Simulation) {
+    let model = embedded::model(name).expect("an embedded model");
+    let mut spread: Vec<(f64, &str)> =
+        sim.calibration().parameters.iter().zip(&model.muscles).map(|(p, m)| (p.optimal_length() / m.optimal_fiber_length, m.name.as_str())).collect();
+    spread.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let (least, median, most) = (spread[0], spread[spread.len() / 2], &spread[spread.len().saturating_sub(3)..]);
+    println!("{name}: sinew's L0 over OpenSim's optimal fibre length: least {:.2} ({}), median {:.2}, most {most:.2?}", least.0, least.1, median.0);
 }
 
 /// The largest magnitude over frames of variant `v`'s reserves (N m) and the time it happens.
@@ -317,9 +325,8 @@ fn effort_above_floor(activations: impl Iterator<Item = f64>, frames: usize) -> 
 
 #[test]
 fn inverse_dynamics_equals_opensims_at_the_motions_poses() {
-    let (coordinates, _, compared) = compare();
-    for (motion, results) in &compared {
-        for (j, name) in coordinates.iter().enumerate() {
+    for (motion, _, results) in &compare() {
+        for (j, name) in motion.coordinates.iter().enumerate() {
             let differences = results.id_difference.iter().map(|d| d[j]);
             let (largest, at) =
                 results.id_difference.iter().zip(&motion.frames).map(|(d, f)| (d[j].abs(), f.time)).fold((0.0, 0.0), |a, b| if b.0 > a.0 { b } else { a });
@@ -336,8 +343,7 @@ fn inverse_dynamics_equals_opensims_at_the_motions_poses() {
 
 #[test]
 fn with_opensims_muscle_forces_sinews_optimiser_finds_opensims_activations() {
-    let (_, _, compared) = compare();
-    for (motion, results) in &compared {
+    for (motion, _, results) in &compare() {
         // Only the moment arms differ: sinew's exact wrapping is within 1 mm of OpenSim's −dL/dq
         // (moment_arms.rs) on arms of 1-5 cm, so up to ~10% of a muscle's own torque per unit
         // activation, and a muscle's activation is proportional to it (aᵢ = Fᵢ rᵢ·y at the
@@ -355,30 +361,50 @@ fn with_opensims_muscle_forces_sinews_optimiser_finds_opensims_activations() {
         let sinew = effort_above_floor(results.solutions[0].iter().flat_map(|s| s.activations.iter().copied()), n);
         println!("{}: effort above the floor, OpenSim {opensim:.4}, sinew on OpenSim's forces {sinew:.4}", motion.name);
         assert!((sinew / opensim - 1.0).abs() < 0.1, "{}: effort {sinew:.4} against OpenSim's {opensim:.4}", motion.name);
-        let (reserve, at) = worst_reserve(motion, results, 0);
-        assert!(reserve < 0.01, "{}: reserve {reserve:.4} N m at {at} s", motion.name);
+        // The reserves are OpenSim's: within 0.01 N m plus the moment arms' 10% (OpenSim's own
+        // are below 0.005 N m on MoBL-ARMS; 1.08 N m on Arm26's shoulder at 4.5 s, where
+        // BIClong, its only shoulder flexor, is at full activation).
+        for (frame, solution) in motion.frames.iter().zip(&results.solutions[0]) {
+            for (r, o) in solution.residuals.iter().zip(&frame.reserves) {
+                assert!((r - o).abs() < 0.01 + 0.1 * o.abs(), "{} at {} s: reserve {r:.4} N m, OpenSim's {o:.4}", motion.name, frame.time);
+            }
+        }
     }
 }
 
 #[test]
 fn sinews_muscle_law_changes_the_activations_as_its_forces_explain() {
-    let (_, peak, compared) = compare();
-    for (motion, results) in &compared {
+    for (motion, peak, results) in &compare() {
         let n = motion.frames.len();
-        // sinew's muscles make the motion as OpenSim's do: the reserves stay below 0.01 N m.
-        let (reserve, at) = worst_reserve(motion, results, 3);
-        assert!(reserve < 0.01, "{}: reserve {reserve:.4} N m at {at} s", motion.name);
+        // Where OpenSim's muscles make the whole motion (its reserves below 0.01 N m at every
+        // frame: both MoBL-ARMS motions), sinew's do too. Where OpenSim's saturate (Arm26's
+        // BIClong, its only shoulder flexor, at a = 1 around 4.5 s), sinew's reserves may exceed
+        // OpenSim's by what a weaker muscle at full activation leaves: BIClong's force per unit
+        // activation is 0.90 of OpenSim's on average, and less while it shortens or lengthens
+        // fast (MuJoCo's force-velocity curve: (1 + v)² shortening, at most 1.2 lengthening;
+        // Thelen's is flatter and rises to 1.8) — within 20% of τ.
+        let saturated = motion.frames.iter().any(|f| f.reserves.iter().any(|r| r.abs() >= 0.01));
+        for (frame, solution) in motion.frames.iter().zip(&results.solutions[3]) {
+            if solution.residuals.iter().chain(&frame.reserves).any(|r| r.abs() > 0.01) {
+                println!("{} at {} s: reserves OpenSim {:.3?}, sinew {:.3?}, τ {:.3?}", motion.name, frame.time, frame.reserves, solution.residuals, frame.tau);
+            }
+            for ((r, o), tau) in solution.residuals.iter().zip(&frame.reserves).zip(&frame.tau) {
+                let bound = if saturated { 0.01 + o.abs() + 0.2 * tau.abs() } else { 0.01 };
+                assert!(r.abs() < bound, "{} at {} s: reserve {r:.4} N m (OpenSim's {o:.4}, τ {tau:.3})", motion.name, frame.time);
+            }
+        }
         // If every loaded muscle's force per unit activation changed by one factor k, the
         // optimum's activations would scale by exactly 1/k (the torque is linear in F·a, the
-        // cost quadratic; the reserves are negligible here). sinew's muscles, weighted by the
-        // force OpenSim's carry, have k = F_sinew/F_opensim of 0.92 in both motions: MuJoCo's
+        // cost quadratic; the reserves are negligible, except at Arm26's few saturated
+        // frames). sinew's muscles, weighted by the force OpenSim's carry, have k =
+        // F_sinew/F_opensim of 0.92 in both MoBL-ARMS motions and 0.89 in Arm26's: MuJoCo's
         // calibration keeps every muscle between 0.75 and 1.05 normalised lengths, on the
         // ascending limb of its curve (0.5 to 1 of F0), where OpenSim's fibres spread around
         // their optimum (neither side has the pennation cosine: OpenSim's SO uses the fibre's
         // force, opensim-core issue 4390). So the effort above the floor should be 1/k times
         // OpenSim's; the per-muscle ratios spread over 0.5-2.6, which moves load between
         // muscles, so within 10% of that.
-        let factors = force_factors(motion, results, &peak);
+        let factors = force_factors(motion, results, peak);
         let k = factors[3] / factors[0];
         let opensim = effort_above_floor(motion.frames.iter().flat_map(|f| f.activations.iter().copied()), n);
         let sinew = effort_above_floor(results.solutions[3].iter().flat_map(|s| s.activations.iter().copied()), n);
@@ -386,11 +412,16 @@ fn sinews_muscle_law_changes_the_activations_as_its_forces_explain() {
         assert!((sinew / opensim * k - 1.0).abs() < 0.1, "{}: effort ratio {:.3}, 1/k {:.3}", motion.name, sinew / opensim, 1.0 / k);
         // Per muscle: a muscle's activation is proportional to its own force per unit
         // activation at the same multipliers (aᵢ = Fᵢ rᵢ·y), and the two laws' forces differ by
-        // factors of 0.5-2.6 among the muscles that carry load, whose mean activations are up
-        // to 0.13: a factor of 1.5 on a 0.1 activation is 0.05.
+        // factors of 0.5-2.6 among MoBL-ARMS's muscles that carry load, whose mean activations
+        // are up to 0.13: a factor of 1.5 on a 0.1 activation is 0.05. Arm26's few muscles work
+        // harder (0.35-0.54 on average) and are 10-16% weaker in sinew, which alone raises their
+        // activations by about 1/k − 1 ≈ 12%, and the load moves between them as their ratios
+        // differ: 25% of the muscle's RMS activation where that is the larger bound.
         for (i, name) in motion.muscles.iter().enumerate() {
             let difference = muscle_rms(motion, results, 3, i);
-            assert!(difference < 0.05, "{}: {name} differs from OpenSim's by {difference:.4} RMS", motion.name);
+            let opensim = rms(motion.frames.iter().map(|f| f.activations[i]));
+            let bound = 0.05f64.max(0.25 * opensim);
+            assert!(difference < bound, "{}: {name} differs from OpenSim's by {difference:.4} RMS (bound {bound:.3})", motion.name);
         }
         // What OpenSim's SO leaves out: its rigid-tendon passive fibre forces (EDCM's fibre at
         // 2.2 optimal lengths pulls hundreds of newtons); sinew's passive forces are small at
