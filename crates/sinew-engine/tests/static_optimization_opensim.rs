@@ -347,15 +347,16 @@ fn with_opensims_muscle_forces_sinews_optimiser_finds_opensims_activations() {
         // Only the moment arms differ: sinew's exact wrapping is within 1 mm of OpenSim's −dL/dq
         // (moment_arms.rs) on arms of 1-5 cm, so up to ~10% of a muscle's own torque per unit
         // activation, and a muscle's activation is proportional to it (aᵢ = Fᵢ rᵢ·y at the
-        // optimum): 10% of the largest mean activations here (0.13) is 0.013 over a motion.
-        // IPOPT's tolerance (1e-8, constraints met within 2.5e-4 rad/s²) adds nothing visible.
+        // optimum): 10% of MoBL-ARMS's largest mean activations here (0.13) is 0.013 over a
+        // motion. Arm26's paths (a few points, four wrap objects) come out the same to the printed digits,
+        // so its harder-working muscles need no more. IPOPT's tolerance (1e-8, constraints met
+        // within 2.5e-4 rad/s²) adds nothing visible.
         for (i, name) in motion.muscles.iter().enumerate() {
             let difference = muscle_rms(motion, results, 0, i);
             assert!(difference < 0.013, "{}: {name} differs from OpenSim's by {difference:.4} RMS", motion.name);
         }
         // The same criterion, the same torques: the effort is OpenSim's within the moment arms'
-        // 10% (the floor of 0.01 left out), and the reserves stay as small as OpenSim's
-        // (below 0.01 N m: a reserve costs (r/0.1 N m)², 100 muscles' worth per N m).
+        // 10% (the floor of 0.01 left out).
         let n = motion.frames.len();
         let opensim = effort_above_floor(motion.frames.iter().flat_map(|f| f.activations.iter().copied()), n);
         let sinew = effort_above_floor(results.solutions[0].iter().flat_map(|s| s.activations.iter().copied()), n);
