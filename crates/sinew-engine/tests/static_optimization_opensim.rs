@@ -348,9 +348,9 @@ fn with_opensims_muscle_forces_sinews_optimiser_finds_opensims_activations() {
         // (moment_arms.rs) on arms of 1-5 cm, so up to ~10% of a muscle's own torque per unit
         // activation, and a muscle's activation is proportional to it (aᵢ = Fᵢ rᵢ·y at the
         // optimum): 10% of MoBL-ARMS's largest mean activations here (0.13) is 0.013 over a
-        // motion. Arm26's paths (a few points, four wrap objects) come out the same to the printed digits,
-        // so its harder-working muscles need no more. IPOPT's tolerance (1e-8, constraints met
-        // within 2.5e-4 rad/s²) adds nothing visible.
+        // motion. Arm26's paths (a few points, four wrap objects) come out the same to the
+        // printed digits, so its harder-working muscles need no more. IPOPT's tolerance (1e-8,
+        // constraints met within 2.5e-4 rad/s²) adds nothing visible.
         for (i, name) in motion.muscles.iter().enumerate() {
             let difference = muscle_rms(motion, results, 0, i);
             assert!(difference < 0.013, "{}: {name} differs from OpenSim's by {difference:.4} RMS", motion.name);
