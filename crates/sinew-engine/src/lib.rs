@@ -41,5 +41,5 @@ pub use inverse::inverse_dynamics;
 pub use limits::{LimitForces, LimitLinearization};
 pub use loads::{ExternalLoad, LoadFrame};
 pub use control::{ClampCount, CmcGains, ComputedMuscleControl, ControllerChoice, MuscleController, ResidualSummary, TargetFrame, TargetGuard};
-pub use simulation::{isometric_forces, isometric_strength, ActivationModel, CoordinateStrength, PathModel, PathRefresh, Simulation, SimulationOptions, StrengthProbe};
+pub use simulation::{isometric_forces, isometric_strength, ActivationModel, CoordinateStrength, MuscleTorqueMap, PathModel, PathRefresh, Simulation, SimulationOptions, StaticOptimizationSettings, StrengthProbe};
 pub use stage::Stage;

@@ -3,9 +3,11 @@
 mod exact;
 mod fitted;
 mod reach;
+mod static_optimization;
 mod strength;
 mod tick;
 
+pub use static_optimization::{MuscleTorqueMap, StaticOptimizationSettings};
 pub use strength::{isometric_forces, isometric_strength, CoordinateStrength, StrengthProbe};
 
 use crate::integrator::advance;
