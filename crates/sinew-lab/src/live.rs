@@ -323,9 +323,10 @@ pub fn serve(model: &Model, config: &ServeConfig, out: &Path, stop: &AtomicBool)
         let mut other_pose = false; // a body frame or coordinates set targets this tick
         let mut hand_pose_waiting = false;
         loop {
-            // Read until the slot (at least 0.25 ms when late, so that a flood is still read),
-            // hand body and hand frames to the IK worker, then take up what it has solved.
-            let deadline = slot.max(Instant::now() + Duration::from_micros(250));
+            // Read until the slot (at least 0.1 ms when late, so that a flood is still read
+            // while the loop catches up; what is left waits on the socket), hand body and hand
+            // frames to the IK worker, then take up what it has solved.
+            let deadline = slot.max(Instant::now() + Duration::from_micros(100));
             for result in source.poll_until(deadline) {
                 let arrival = Instant::now();
                 let frame = match result {
