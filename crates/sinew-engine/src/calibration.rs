@@ -128,17 +128,54 @@ fn length_ranges(model: &Model, paths: &PathSet, samples: usize) -> Vec<[f64; 2]
             seen.push(result.length);
         }
     }
-    lengths
-        .into_iter()
-        .map(|mut seen| {
-            seen.sort_by(f64::total_cmp);
-            let at = |fraction: f64| seen[((seen.len() - 1) as f64 * fraction).round() as usize];
-            [at(PERCENTILES[0]), at(PERCENTILES[1])]
-        })
-        .collect()
+    lengths.into_iter().map(robust_range).collect()
 }
 
 /// The length range is taken between these quantiles of the sampled lengths, not the extremes:
 /// OpenSim's wrapping has non-physiological branches at a few percent of poses (LAT1 reaches
 /// 1.48 m, ECRL 0.91 m against a typical 0.3 m) that would stretch `L0` several times over.
 const PERCENTILES: [f64; 2] = [0.01, 0.99];
+
+/// Lengths farther from the median than this many median absolute deviations are left out
+/// before the quantiles are taken: the samples on wrap branches far off the muscle's own
+/// surface. For lengths spread evenly over a range the deviation is a quarter of the range, so
+/// nothing within 2.5 ranges of the median is ever left out; the quantiles alone did not
+/// suffice where more than 1% of the poses lie on such branches (TMIN's range came out ~100 m,
+/// `L0` 4,500 optimal lengths; INFSP's and ECRL's 26-27: docs/static_optimization_vs_opensim.md).
+const OUTLIER_DEVIATIONS: f64 = 10.0;
+
+/// The `[PERCENTILES]` range of `seen` after the outliers (see [`OUTLIER_DEVIATIONS`]).
+fn robust_range(mut seen: Vec<f64>) -> [f64; 2] {
+    seen.sort_by(f64::total_cmp);
+    let median = seen[seen.len() / 2];
+    let mut deviations: Vec<f64> = seen.iter().map(|l| (l - median).abs()).collect();
+    deviations.sort_by(f64::total_cmp);
+    let deviation = deviations[deviations.len() / 2];
+    let kept: Vec<f64> = if deviation > 0.0 { seen.iter().copied().filter(|l| (l - median).abs() <= OUTLIER_DEVIATIONS * deviation).collect() } else { seen };
+    let at = |fraction: f64| kept[((kept.len() - 1) as f64 * fraction).round() as usize];
+    [at(PERCENTILES[0]), at(PERCENTILES[1])]
+}
+
+#[cfg(test)]
+mod tests {
+    use super::robust_range;
+
+    #[test]
+    fn lengths_on_far_branches_are_left_out_of_the_range() {
+        // 200 lengths evenly over 0.20-0.30 m and 20 (9%) on a branch at 1-5 m: the range is the
+        // 1st-99th percentile of the 200.
+        let mut seen: Vec<f64> = (0..200).map(|i| 0.20 + 0.10 * i as f64 / 199.0).collect();
+        seen.extend((0..20).map(|i| 1.0 + 0.2 * i as f64));
+        let [low, high] = robust_range(seen);
+        assert!((low - 0.201).abs() < 1e-3 && (high - 0.299).abs() < 1e-3, "{low} {high}");
+    }
+
+    #[test]
+    fn evenly_spread_lengths_keep_their_quantiles() {
+        let seen: Vec<f64> = (0..257).map(|i| 0.3 + 0.2 * i as f64 / 256.0).collect();
+        let mut sorted = seen.clone();
+        sorted.sort_by(f64::total_cmp);
+        let expected = [sorted[3], sorted[253]];
+        assert_eq!(robust_range(seen), expected);
+    }
+}

@@ -146,32 +146,40 @@ fn a_simulation_applies_its_own_moment_arms() {
     // is steep while the point forces are not (TMIN about shoulder_elv at 41.5°: −0.142 m in
     // sinew's −dL/dq and OpenSim's differences alike, −0.001 m applied; SUP about pro_sup at
     // 20.8-76.2°, 0.001-0.004 m against −0.011 to −0.009 m): those 4 poses, where one muscle's
-    // two moment arms differ by over 1 cm, are listed apart. Elsewhere the two strengths differ
-    // by 1.91 N m at worst (measured, shoulder_rot at 38.1°; bound 2.5 N m).
+    // two moment arms differ by over 1 cm, are listed apart. Elsewhere each strength may differ
+    // by at most Σ_i |r_i − r'_i|·F_i (the sum over muscles of the moment-arm gap times the
+    // force: max(0, r)·F moves by at most |Δr|·F), checked at every pose and direction; the
+    // gap itself is printed (3.1 N m at worst, shoulder_rot at 38.1°, since the length-range
+    // calibration stopped giving TMIN and INFSP a constant half strength; 1.9 N m before).
     let mut probe = probe();
     let mut sim = common::simulation(SimulationOptions { path_model: PathModel::Exact, path_refresh: PathRefresh::EXACT, ..SimulationOptions::default() });
     let names = free_names(&probe);
+    let muscles = probe.paths().names().len();
     let (mut worst, mut worst_at, mut apart) = (0.0f64, String::new(), Vec::new());
     for (at, q, _) in matrix_poses(&names) {
         sim.set_state(&q, &vec![0.0; q.len()]).unwrap();
         let strength = probe.at(&q).unwrap();
-        let steep = (0..probe.paths().names().len())
-            .find(|&m| probe.path(m).moment_arms.iter().zip(sim.moment_arms(m)).any(|(a, b)| (a - b).abs() > 0.01));
+        let steep = (0..muscles).find(|&m| probe.path(m).moment_arms.iter().zip(sim.moment_arms(m)).any(|(a, b)| (a - b).abs() > 0.01));
         if let Some(m) = steep {
             apart.push(format!("{at} ({})", probe.paths().names()[m]));
             continue;
         }
         for (j, (a, b)) in strength.iter().zip(sim.isometric_strength()).enumerate() {
-            for (x, y) in [(a.positive, b.positive), (a.negative, b.negative), (a.passive, b.passive)] {
+            let (active_bound, passive_bound) = (0..muscles).fold((0.0, 0.0), |(act, pas), m| {
+                let gap = (probe.path(m).moment_arms[j] - sim.moment_arms(m)[j]).abs();
+                let (active, passive) = sim.isometric_forces(m);
+                (act + gap * active, pas + gap * passive)
+            });
+            for (x, y, bound) in [(a.positive, b.positive, active_bound), (a.negative, b.negative, active_bound), (a.passive, b.passive, passive_bound)] {
+                assert!((x - y).abs() <= bound + 1e-9, "{} at {at}: {x:.4} vs {y:.4} N m, beyond Σ|Δr|F = {bound:.4}", names[j]);
                 if (x - y).abs() > worst {
-                    (worst, worst_at) = ((x - y).abs(), format!("{} at {at}: {x:.3} vs {y:.3} N m", names[j]));
+                    (worst, worst_at) = ((x - y).abs(), format!("{} at {at}: {x:.3} vs {y:.3} N m (bound {bound:.3})", names[j]));
                 }
             }
         }
     }
     println!("worst gap between the -dL/dq and the applied strengths: {worst:.3} N m ({worst_at}); apart: {}", apart.join(", "));
     assert!(apart.len() <= 4, "{apart:?}");
-    assert!(worst < 2.5, "{worst_at}");
 }
 
 #[test]

@@ -30,6 +30,7 @@
 mod ik_worker;
 mod lateness;
 mod priority;
+mod recorder;
 mod setup;
 
 pub use lateness::TickLateness;
@@ -45,6 +46,7 @@ use serde::Deserialize;
 use serde_json::json;
 use sinew_engine::{Simulation, SimulationOptions, TargetFrame};
 use ik_worker::{IkWorker, Job, Outcome};
+use recorder::Recorder;
 use sinew_input::StreamData;
 use std::collections::BTreeMap;
 use sinew_model::Model;
@@ -284,9 +286,12 @@ pub fn serve(model: &Model, config: &ServeConfig, out: &Path, stop: &AtomicBool)
     let mut pipeline = Pipeline::new(lab, &choice);
     let mut held = HeldTargets::new(&target_pose);
     let sim = pipeline.lab().simulation();
-    let mut coordinates = Recording::create(out, "coordinates", [names.clone(), names.iter().map(|c| format!("{c}_target")).collect()].concat(), true)?;
+    let coordinates = Recording::create(out, "coordinates", [names.clone(), names.iter().map(|c| format!("{c}_target")).collect()].concat(), true)?;
     let muscle_names = sim.muscle_names().to_vec();
-    let mut muscles = Recording::create(out, "muscles", [muscle_names.iter().map(|m| format!("{m}.activation")).collect::<Vec<_>>(), muscle_names.iter().map(|m| format!("{m}.force")).collect()].concat(), false)?;
+    let muscles = Recording::create(out, "muscles", [muscle_names.iter().map(|m| format!("{m}.activation")).collect::<Vec<_>>(), muscle_names.iter().map(|m| format!("{m}.force")).collect()].concat(), false)?;
+    // The recordings are written on a thread of their own: a file write can block for tens
+    // of milliseconds while the disk is busy, which the 1 kHz loop must never wait for.
+    let recorder = Recorder::spawn(coordinates, muscles).map_err(|e| LabError::Output(format!("cannot start the recording thread: {e}")))?;
 
     let mut report = ServeReport { listening: Some(listening), warnings, ..ServeReport::default() };
     let dt = sim.options().dt;
@@ -460,10 +465,10 @@ pub fn serve(model: &Model, config: &ServeConfig, out: &Path, stop: &AtomicBool)
         }
         if report.ticks.is_multiple_of(10) {
             let row: Vec<f64> = sim.coordinates().iter().chain(&target_pose).map(|x| x.to_degrees()).collect();
-            coordinates.push(sim.time(), row)?;
-            muscles.push(sim.time(), sim.activations().iter().chain(sim.muscle_forces()).copied().collect())?;
+            recorder.push(sim.time(), row, sim.activations().iter().chain(sim.muscle_forces()).copied().collect());
         }
     }
+    let (mut coordinates, mut muscles) = recorder.finish()?;
     report.ik_unfinished = ik.map_or(0, IkWorker::finish);
     report.unread_at_stop = source.discard_waiting();
     report.received = source.received();
