@@ -10,6 +10,7 @@ pub mod lab;
 pub mod live;
 pub mod motion;
 pub mod observe;
+pub mod person;
 pub mod pipeline;
 pub mod reach;
 pub mod record;
@@ -23,7 +24,8 @@ pub mod support;
 pub mod targets;
 pub mod urdf;
 
-pub use lab::{HandLoad, Lab};
+pub use lab::Lab;
+pub use person::{step_room, HandLoad, Person};
 pub use pipeline::{Pipeline, TargetSource};
 pub use runner::{run_ticks, RunOptions, RunOutcome, RunRecordings};
 pub use scenario::{load, parse, LoadedScenario, Scenario, ScenarioError};

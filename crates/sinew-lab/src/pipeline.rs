@@ -14,6 +14,9 @@
 //!    outputs, an observer.
 
 use crate::lab::Lab;
+#[allow(unused_imports)] // named in the docs
+use crate::person::{step_room, Person};
+use crate::scene::Scene;
 use crate::motion::TargetLengths;
 use crate::LabError;
 use sinew_engine::{ControllerChoice, MuscleController, TargetFrame};
@@ -55,9 +58,35 @@ impl Pipeline {
     /// One tick: targets, control, and [`Lab::step`]. A diverged engine gives
     /// `LabError::Simulation(SimulationError::Diverged { .. })`, the arm at its last good state.
     pub fn tick(&mut self, source: &mut dyn TargetSource) -> Result<(), LabError> {
+        self.targets_and_control(source)?;
+        self.lab.step(&self.excitations)
+    }
+
+    /// The person's part of a tick in a room shared with others (`room`, the ECS's): targets,
+    /// control and [`Person::act`], the room as `room` has it (lent to the person's [`Lab`]
+    /// for the call). Once every person in it has acted, [`step_room`] steps the room; with one
+    /// person the two make [`Pipeline::tick`].
+    pub fn tick_in(&mut self, room: &mut Scene, source: &mut dyn TargetSource) -> Result<(), LabError> {
+        std::mem::swap(&mut self.lab.scene, room);
+        let result = self.targets_and_control(source).and_then(|()| self.lab.person.act(&mut self.lab.scene, &self.excitations));
+        std::mem::swap(&mut self.lab.scene, room);
+        result
+    }
+
+    /// The room lent to this person's [`Lab`] for `f` (a reading of [`Lab::sensor_frame`] or of
+    /// a target source in a shared room).
+    pub fn with_room<R>(&mut self, room: &mut Scene, f: impl FnOnce(&mut Lab) -> R) -> R {
+        std::mem::swap(&mut self.lab.scene, room);
+        let result = f(&mut self.lab);
+        std::mem::swap(&mut self.lab.scene, room);
+        result
+    }
+
+    /// Sense, Ik, Targets and Control.
+    fn targets_and_control(&mut self, source: &mut dyn TargetSource) -> Result<(), LabError> {
         source.targets(&self.lab, self.lengths.as_mut(), &mut self.frame)?;
         self.controller.excite(self.lab.simulation(), &self.frame, &mut self.excitations);
-        self.lab.step(&self.excitations)
+        Ok(())
     }
 
     /// The person and the room.

@@ -53,10 +53,16 @@ pub struct SensorSet {
 impl SensorSet {
     /// The sensors of `loaded`'s objects.
     pub fn new(loaded: &LoadedScenario) -> SensorSet {
+        let start = loaded.scenario.person.thorax[0].position;
+        SensorSet::of(&loaded.scenario.objects, [start[0], start[2]])
+    }
+
+    /// The sensors of `objects`, a floor mat without a position centred at `start` (`x`, `z`:
+    /// where the person starts).
+    pub fn of(objects: &[Object], start: [f64; 2]) -> SensorSet {
         let mut channels = Vec::new();
         let mut labels = Vec::new();
-        let start = loaded.scenario.person.thorax[0].position;
-        for object in &loaded.scenario.objects {
+        for object in objects {
             match object {
                 Object::Door(d) => {
                     channels.push(Channel::Door { name: d.name.clone() });
@@ -67,7 +73,7 @@ impl SensorSet {
                     labels.extend(["F_x", "F_y", "F_z", "handle_x", "handle_y", "handle_z"].iter().map(|s| format!("{}.{s}", r.name)));
                 }
                 Object::FloorMat(m) => {
-                    channels.push(Channel::Mat { zones: m.zones, size: m.size, centre: m.position.unwrap_or([start[0], start[2]]) });
+                    channels.push(Channel::Mat { zones: m.zones, size: m.size, centre: m.position.unwrap_or(start) });
                     labels.extend((1..=m.zones[0] * m.zones[1]).map(|k| format!("{}.F_M{k}", m.name)));
                 }
                 Object::Bed(_) | Object::Barbell(_) => {}
@@ -89,7 +95,11 @@ impl SensorSet {
         for channel in &self.channels {
             match channel {
                 Channel::Door { name } => {
-                    let door = frame.scene.doors.iter().find(|d| &d.name == name).expect("a door of the scene");
+                    // A door that has left the room reads NaN.
+                    let Some(door) = frame.scene.doors.iter().find(|d| &d.name == name) else {
+                        row.extend([f64::NAN; 5]);
+                        continue;
+                    };
                     let opening = door.opening(&frame.scene.world);
                     let on_handle: Vector3<f64> = -frame.grasps.iter().filter(|(n, _)| n == name).map(|(_, f)| *f).sum::<Vector3<f64>>();
                     let x = Vector3::from(door.axis);
@@ -100,8 +110,9 @@ impl SensorSet {
                 Channel::Robot { name } => {
                     let on_handle: Vector3<f64> = -frame.grasps.iter().filter(|(n, _)| n == name).map(|(_, f)| *f).sum::<Vector3<f64>>() - frame.contact;
                     row.extend([on_handle.x, on_handle.y, on_handle.z]);
-                    let robot = frame.scene.robots.iter().find(|r| &r.name == name).expect("a robot of the scene");
-                    let handle = robot.handle_link.as_ref().and_then(|l| robot.robot.links.get(l)).map(|&b| frame.scene.world.bodies[b].translation());
+                    let robot = frame.scene.robots.iter().find(|r| &r.name == name);
+                    let link = robot.and_then(|robot| robot.handle_link.as_ref().and_then(|l| robot.robot.links.get(l)));
+                    let handle = link.and_then(|&b| frame.scene.world.bodies.get(b)).map(|b| b.translation());
                     let p = handle.unwrap_or(rapier3d_f64::prelude::Vector::splat(f64::NAN));
                     row.extend([p.x, p.y, p.z]);
                 }

@@ -6,8 +6,10 @@
 //! objects collide with it; what rapier's contacts push on it, and what the grasps pull, go back
 //! to the skeleton as external loads (see [`crate::runner`]).
 
-use crate::scenario::{LoadedScenario, Object};
-use crate::urdf::{self, LoadedRobot};
+mod objects;
+
+use crate::scenario::{LoadedScenario, Object, RobotTarget};
+use crate::urdf::LoadedRobot;
 use crate::LabError;
 use rapier3d_f64::prelude::*;
 
@@ -20,6 +22,8 @@ pub struct DoorBody {
     pub name: String,
     /// The panel.
     pub panel: RigidBodyHandle,
+    /// The fixed frame it slides in.
+    pub frame: RigidBodyHandle,
     /// Its prismatic joint to the frame.
     pub joint: ImpulseJointHandle,
     /// Opening direction (world).
@@ -79,18 +83,68 @@ pub struct RobotBody {
 pub struct Scene {
     /// rapier's world.
     pub world: PhysicsWorld,
-    /// The hand's kinematic proxy.
+    /// The first hand's kinematic proxy (more people, more proxies: [`Scene::claim_hand`]).
     pub hand: RigidBodyHandle,
     /// Its ball collider.
     pub hand_collider: ColliderHandle,
+    /// Whether a person holds the first hand's proxy.
+    hand_claimed: bool,
     /// Doors.
     pub doors: Vec<DoorBody>,
     /// Barbells.
     pub barbells: Vec<BarbellBody>,
     /// Robots.
     pub robots: Vec<RobotBody>,
+    /// Beds.
+    pub beds: Vec<BedBody>,
+    /// Every object in the room, in the order they were added.
+    pub objects: Vec<Object>,
+    /// Robot joint targets, each applied once its time comes.
+    targets: Vec<PendingTarget>,
+    /// Simulated time (s).
+    time: f64,
     /// Warnings from loading (URDF meshes skipped and the like).
     pub warnings: Vec<String>,
+}
+
+/// A bed in the scene: one static box up to the sitting height.
+pub struct BedBody {
+    /// Name.
+    pub name: String,
+    /// Its collider (no body: static).
+    pub collider: ColliderHandle,
+    /// Height of the sitting surface (m).
+    pub height: f64,
+}
+
+/// A robot joint target waiting for its time.
+struct PendingTarget {
+    target: RobotTarget,
+    /// The scenario file and the target's index in it, to name it in an error.
+    origin: (String, usize),
+    applied: bool,
+}
+
+/// A hand's kinematic proxy in the room: a ball moved to the person's hand every tick, so
+/// rapier's objects collide with it.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct HandProxy {
+    /// The kinematic body.
+    pub body: RigidBodyHandle,
+    /// Its ball collider.
+    pub collider: ColliderHandle,
+}
+
+/// The hand's collision groups: it touches robots, beds and the floor, not door panels (it
+/// holds their handles, which stand off the panel) nor barbells (held).
+fn hand_groups() -> InteractionGroups {
+    InteractionGroups::new(Group::GROUP_1, Group::ALL ^ Group::GROUP_2, InteractionTestMode::And)
+}
+
+fn insert_hand(world: &mut PhysicsWorld, hand: Vector) -> HandProxy {
+    let body = world.insert_body(RigidBodyBuilder::kinematic_position_based().translation(hand).build());
+    let collider = world.insert_collider(ColliderBuilder::ball(HAND_RADIUS).friction(1.0).collision_groups(hand_groups()).build(), Some(body));
+    HandProxy { body, collider }
 }
 
 /// A point on an object that the hand can hold: its body and the point in the body's frame.
@@ -103,82 +157,60 @@ pub struct Anchor {
 }
 
 impl Scene {
-    /// Builds the room of `loaded`, with the hand proxy at `hand` (world).
+    /// Builds the room of `loaded`, with the hand proxy at `hand` (world): [`Scene::empty`],
+    /// then [`Scene::add_object`] for each of the scenario's objects in order, and its robot
+    /// targets.
     pub fn new(loaded: &LoadedScenario, hand: Vector, dt: f64) -> Result<Scene, LabError> {
+        let mut scene = Scene::empty(hand, dt);
+        for object in &loaded.scenario.objects {
+            scene.add_object(object, loaded)?;
+        }
+        scene.add_robot_targets(&loaded.scenario.robot_targets, &loaded.file);
+        Ok(scene)
+    }
+
+    /// A room with nothing but the floor (its top face at `y = 0`) and the first hand's proxy
+    /// at `hand` (world), stepped every `dt` seconds.
+    pub fn empty(hand: Vector, dt: f64) -> Scene {
         let mut world = PhysicsWorld::new();
         world.integration_parameters.dt = dt;
         world.gravity = Vector::new(0.0, -9.81, 0.0);
-        // The floor: its top face at y = 0.
         world.insert_collider(ColliderBuilder::cuboid(20.0, 0.05, 20.0).translation(Vector::new(0.0, -0.05, 0.0)).friction(0.8).build(), None);
-        let hand_body = world.insert_body(RigidBodyBuilder::kinematic_position_based().translation(hand).build());
-        // The hand touches robots, beds and the floor, not door panels (it holds their handles,
-        // which stand off the panel) nor barbells (held).
-        let hand_groups = InteractionGroups::new(Group::GROUP_1, Group::ALL ^ Group::GROUP_2, InteractionTestMode::And);
-        let hand_collider = world.insert_collider(ColliderBuilder::ball(HAND_RADIUS).friction(1.0).collision_groups(hand_groups).build(), Some(hand_body));
-        let mut scene = Scene { world, hand: hand_body, hand_collider, doors: Vec::new(), barbells: Vec::new(), robots: Vec::new(), warnings: Vec::new() };
-        for object in &loaded.scenario.objects {
-            match object {
-                Object::Door(d) => {
-                    let axis = Vector::from(d.axis).normalize();
-                    let closed = Vector::from(d.position);
-                    let frame = scene.world.insert_body(RigidBodyBuilder::fixed().translation(closed).build());
-                    // The panel: 2 m tall, the width along the opening direction, 4 cm thick.
-                    let panel = scene.world.insert_body(RigidBodyBuilder::dynamic().translation(closed).build());
-                    let half = Vector::new(0.02, 1.0, 0.02) + axis.abs() * (d.width / 2.0 - 0.02);
-                    let panel_groups = InteractionGroups::new(Group::GROUP_2, Group::ALL ^ Group::GROUP_1, InteractionTestMode::And);
-                    let collider = ColliderBuilder::cuboid(half.x, half.y, half.z).mass(d.mass).friction(0.5).collision_groups(panel_groups);
-                    scene.world.insert_collider(collider.build(), Some(panel));
-                    let joint = PrismaticJointBuilder::new(axis)
-                        .limits([0.0, d.travel])
-                        .motor_velocity(0.0, 0.0)
-                        .motor_max_force(d.friction + d.latch)
-                        .contacts_enabled(false);
-                    let joint = scene.world.insert_impulse_joint(frame, panel, joint);
-                    let handle = d.handle.map(|h| Vector::from(h) - closed);
-                    scene.doors.push(DoorBody {
-                        name: d.name.clone(),
-                        panel,
-                        joint,
-                        axis,
-                        closed,
-                        travel: d.travel,
-                        friction: d.friction,
-                        latch: d.latch,
-                        latched: d.latch > 0.0,
-                        handle,
-                    });
-                }
-                Object::Bed(b) => {
-                    // Frame and mattress as one box up to the sitting height (a static body).
-                    let half = Vector::new(b.size[0] / 2.0, (b.height / 2.0).max(0.005), b.size[1] / 2.0);
-                    let centre = Vector::new(b.position[0], half.y, b.position[2]);
-                    scene.world.insert_collider(ColliderBuilder::cuboid(half.x, half.y, half.z).translation(centre).friction(0.9).build(), None);
-                }
-                Object::Robot(r) => {
-                    let path = loaded.resolve(&r.urdf);
-                    let description = urdf_rs::read_file(&path).map_err(|e| loaded.invalid(format!("objects ({}).urdf", r.name), format!("{}: {e}", path.display())))?;
-                    let placement = Pose::from_parts(Vector::from(r.position), Rotation::from_rotation_y(r.heading_deg.to_radians()));
-                    let robot = urdf::load(&mut scene.world, &r.name, &description, placement).map_err(|e| loaded.invalid(format!("objects ({}).urdf", r.name), e))?;
-                    if let Some(link) = &r.handle_link {
-                        if !robot.links.contains_key(link) {
-                            return Err(loaded.invalid(format!("objects ({}).handle_link", r.name), format!("the URDF has no link `{link}`")).into());
-                        }
-                    }
-                    scene.warnings.extend(robot.warnings.iter().cloned());
-                    scene.robots.push(RobotBody { name: r.name.clone(), robot, handle_link: r.handle_link.clone() });
-                }
-                Object::Barbell(b) => {
-                    // A 1.2 m bar (the plates' mass spread along it), centred in the hand, along z.
-                    let body = scene.world.insert_body(RigidBodyBuilder::dynamic().translation(hand).build());
-                    let along_z = Pose::from_rotation(Rotation::from_rotation_x(std::f64::consts::FRAC_PI_2));
-                    let collider = ColliderBuilder::cylinder(0.6, 0.014).position(along_z).mass(b.mass).collision_groups(InteractionGroups::none());
-                    scene.world.insert_collider(collider.build(), Some(body));
-                    scene.barbells.push(BarbellBody { name: b.name.clone(), body });
-                }
-                Object::FloorMat(_) => {} // a sensor of the person's weight: see crate::sensors
-            }
+        let proxy = insert_hand(&mut world, hand);
+        Scene {
+            world,
+            hand: proxy.body,
+            hand_collider: proxy.collider,
+            hand_claimed: false,
+            doors: Vec::new(),
+            barbells: Vec::new(),
+            robots: Vec::new(),
+            beds: Vec::new(),
+            objects: Vec::new(),
+            targets: Vec::new(),
+            time: 0.0,
+            warnings: Vec::new(),
         }
-        Ok(scene)
+    }
+
+    /// A hand proxy for a person entering the room with the hand at `hand` (world): the first
+    /// hand's (left where it is) for the first person, a new one for each person after.
+    pub fn claim_hand(&mut self, hand: Vector) -> HandProxy {
+        if !self.hand_claimed {
+            self.hand_claimed = true;
+            return HandProxy { body: self.hand, collider: self.hand_collider };
+        }
+        insert_hand(&mut self.world, hand)
+    }
+
+    /// The first hand's proxy.
+    pub fn first_hand(&self) -> HandProxy {
+        HandProxy { body: self.hand, collider: self.hand_collider }
+    }
+
+    /// The simulated time of the room (s): its steps times `dt`.
+    pub fn time(&self) -> f64 {
+        self.time
     }
 
     /// Where the hand can hold object `name`, with the hand at `hand` (world): a door's handle
@@ -250,7 +282,7 @@ impl Scene {
     /// the door scenarios (shoulder_rot 33° → 59° RMS), so a door's inertia is left to the
     /// feedback, its force taken from the last tick.
     pub fn apparent_mass(&self, anchor: &Anchor) -> nalgebra::Matrix3<f64> {
-        let body = &self.world.bodies[anchor.body];
+        let Some(body) = self.world.bodies.get(anchor.body) else { return nalgebra::Matrix3::zeros() };
         if !body.is_dynamic() || self.doors.iter().any(|d| d.panel == anchor.body) {
             return nalgebra::Matrix3::zeros();
         }
@@ -258,8 +290,10 @@ impl Scene {
     }
 
     /// Where `anchor` is and how fast it moves (m, m/s; world).
+    /// An anchor whose body has left the room ([`Scene::remove_object`]) stays where it was
+    /// last held, still: `(anchor.local, 0)` (a person breaks such grasps before the next tick).
     pub fn anchor_state(&self, anchor: &Anchor) -> (Vector, Vector) {
-        let body = &self.world.bodies[anchor.body];
+        let Some(body) = self.world.bodies.get(anchor.body) else { return (anchor.local, Vector::ZERO) };
         let point = body.position().transform_point(anchor.local);
         (point, body.velocity_at_point(point))
     }
@@ -280,25 +314,25 @@ impl Scene {
         }
     }
 
-    /// Lets the hand touch objects (`true`) or not (while it holds one, the grasp spring alone
+    /// Lets `hand` touch objects (`true`) or not (while it holds one, the grasp spring alone
     /// carries the forces between them).
-    pub fn set_hand_contacts(&mut self, on: bool) {
-        let groups = if on { InteractionGroups::new(Group::GROUP_1, Group::ALL ^ Group::GROUP_2, InteractionTestMode::And) } else { InteractionGroups::none() };
-        if let Some(c) = self.world.colliders.get_mut(self.hand_collider) {
+    pub fn set_hand_contacts(&mut self, hand: HandProxy, on: bool) {
+        let groups = if on { hand_groups() } else { InteractionGroups::none() };
+        if let Some(c) = self.world.colliders.get_mut(hand.collider) {
             c.set_collision_groups(groups);
         }
     }
 
-    /// Puts the hand proxy at `position` at once (before the run starts).
-    pub fn teleport_hand(&mut self, position: Vector) {
-        if let Some(b) = self.world.bodies.get_mut(self.hand) {
+    /// Puts `hand` at `position` at once (before the run starts).
+    pub fn teleport_hand(&mut self, hand: HandProxy, position: Vector) {
+        if let Some(b) = self.world.bodies.get_mut(hand.body) {
             b.set_translation(position, true);
         }
     }
 
-    /// Moves the hand proxy to `position` by the next step.
-    pub fn move_hand(&mut self, position: Vector) {
-        if let Some(b) = self.world.bodies.get_mut(self.hand) {
+    /// Moves `hand` to `position` by the next step.
+    pub fn move_hand(&mut self, hand: HandProxy, position: Vector) {
+        if let Some(b) = self.world.bodies.get_mut(hand.body) {
             b.set_next_kinematic_translation(position);
         }
     }
@@ -315,25 +349,26 @@ impl Scene {
             }
         }
         self.world.step();
+        self.time += self.world.integration_parameters.dt;
     }
 
-    /// The total contact force (N, world) that rapier's bodies push on the hand with in the
+    /// The total contact force (N, world) that rapier's bodies push on `hand` with in the
     /// last step, and on which bodies (with the reaction each felt).
-    pub fn hand_contacts(&self) -> (Vector, Vec<(RigidBodyHandle, Vector, Vector)>) {
+    pub fn hand_contacts(&self, hand: HandProxy) -> (Vector, Vec<(RigidBodyHandle, Vector, Vector)>) {
         let dt = self.world.integration_parameters.dt;
         let mut total = Vector::ZERO;
         let mut reactions = Vec::new();
-        for pair in self.world.narrow_phase.contact_pairs_with(self.hand_collider) {
+        for pair in self.world.narrow_phase.contact_pairs_with(hand.collider) {
             if !pair.has_any_active_contact() {
                 continue;
             }
             // The impulse acts on collider2 along the normal from collider1 to collider2.
             let on_second = pair.total_impulse() / dt;
-            let (on_hand, other) = if pair.collider1 == self.hand_collider { (-on_second, pair.collider2) } else { (on_second, pair.collider1) };
+            let (on_hand, other) = if pair.collider1 == hand.collider { (-on_second, pair.collider2) } else { (on_second, pair.collider1) };
             total += on_hand;
             if let Some(body) = self.world.colliders.get(other).and_then(|c| c.parent()) {
                 // Where the ball meets the body: the push on the hand points away from it.
-                let centre = self.world.bodies[self.hand].translation();
+                let centre = self.world.bodies.get(hand.body).map_or(Vector::ZERO, |b| b.translation());
                 let point = centre - on_hand.normalize_or_zero() * HAND_RADIUS;
                 reactions.push((body, -on_hand, point));
             }
