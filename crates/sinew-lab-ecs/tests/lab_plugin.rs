@@ -1,0 +1,183 @@
+//! The lab in a bevy_ecs world: the same numbers as `sinew_lab::run_ticks` on the same
+//! scenario, a second person in the same room, a door despawned while held, and a bevy app's
+//! own fixed time step and systems left as they were.
+
+use bevy_app::{App, FixedUpdate};
+use bevy_ecs::prelude::*;
+use bevy_time::{TimePlugin, TimeUpdateStrategy};
+use sinew_lab::scenario::LoadedScenario;
+use sinew_lab_ecs::{add_to_schedule, spawn_scenario, DoorState, LabPerson, LabPlugin, PersonStatus, Room, Sensors};
+
+fn door(duration: f64) -> LoadedScenario {
+    let mut loaded = sinew_lab::load(concat!(env!("CARGO_MANIFEST_DIR"), "/../../assets/scenarios/door.ron")).unwrap();
+    loaded.scenario.duration = duration;
+    loaded
+}
+
+/// A bare world and schedule with the lab in it, and `loaded` spawned; the person's entity.
+fn world_with(loaded: &LoadedScenario, model: &sinew_model::Model) -> (World, Schedule, Entity) {
+    let mut world = World::new();
+    world.insert_resource(Room::new(loaded.scenario.dt));
+    let mut schedule = Schedule::default();
+    add_to_schedule(&mut schedule);
+    let person = spawn_scenario(&mut world.commands(), loaded, model).unwrap();
+    world.flush();
+    (world, schedule, person)
+}
+
+fn bits(v: &[f64]) -> Vec<u64> {
+    v.iter().map(|x| x.to_bits()).collect()
+}
+
+#[test]
+fn the_schedule_gives_run_ticks_numbers_bit_for_bit() {
+    // door.ron for 6 s: the walk, the reach, the grasp at 4 s and the door led open from 4.5 s.
+    let loaded = door(6.0);
+    let model = sinew_model::embedded::default_model();
+    let out = std::env::temp_dir().join(format!("sinew-lab-ecs-bits-{}", std::process::id()));
+    let outcome = sinew_lab::run_ticks(&loaded, &model, &out, sinew_lab::RunOptions::default()).unwrap();
+    assert!(outcome.complete);
+    let sensors = &outcome.recordings.sensors;
+    let coordinates = &outcome.recordings.coordinates;
+
+    let (mut world, mut schedule, person) = world_with(&loaded, &model);
+    let ticks = (loaded.scenario.duration / loaded.scenario.dt).round() as usize;
+    let (mut sensor_rows, mut coordinate_rows) = (Vec::new(), Vec::new());
+    for tick in 0..ticks {
+        schedule.run(&mut world);
+        if tick % 33 == 0 {
+            sensor_rows.push(world.get::<Sensors>(person).unwrap().clone());
+        }
+        if tick % 10 == 0 {
+            let q = world.get::<LabPerson>(person).unwrap().with_pipeline(|p| p.lab().simulation().coordinates().iter().map(|x| x.to_degrees()).collect::<Vec<_>>());
+            coordinate_rows.push(q);
+        }
+    }
+    let status = world.get::<PersonStatus>(person).unwrap();
+    assert_eq!((status.ticks, status.error.clone()), (ticks as u64, None));
+    // The same channels in the same order, the same values at the same times.
+    assert_eq!(sensor_rows[0].labels, sensors.labels());
+    assert_eq!(sensor_rows.len(), sensors.times().len());
+    for (k, label) in sensors.labels().iter().enumerate() {
+        let column = sensors.column(label).unwrap();
+        let ecs: Vec<f64> = sensor_rows.iter().map(|r| r.values[k]).collect();
+        assert_eq!(bits(&ecs), bits(&column), "sensor {label}");
+    }
+    assert_eq!(bits(&sensor_rows.iter().map(|r| r.time).collect::<Vec<_>>()), bits(sensors.times()));
+    let names = &outcome.coordinate_names;
+    for (j, name) in names.iter().enumerate() {
+        let column = coordinates.column(name).unwrap();
+        let ecs: Vec<f64> = coordinate_rows.iter().map(|q| q[j]).collect();
+        assert_eq!(bits(&ecs), bits(&column), "coordinate {name}");
+    }
+    let opening = world.resource::<Room>().door_opening("door").unwrap();
+    println!("6 s of door.ron: {} sensor rows and {} coordinate rows bit-identical; door open {opening:.3} m", sensor_rows.len(), coordinate_rows.len());
+    assert!(opening > 0.1, "the door opened by 6 s: {opening} m");
+    std::fs::remove_dir_all(&out).ok();
+}
+
+#[test]
+fn a_second_person_steps_in_the_same_room() {
+    let loaded = door(1.0);
+    let model = sinew_model::embedded::default_model();
+    let (mut world, mut schedule, first) = world_with(&loaded, &model);
+    // A second person 1.5 m to the side, walking the same way.
+    let mut other = loaded.clone();
+    for w in &mut other.scenario.person.thorax {
+        w.position[2] += 1.5;
+    }
+    let second = world.spawn(LabPerson::from_scenario(&other, &model).unwrap()).id();
+    // The first person alone, for comparison.
+    let (mut alone, mut alone_schedule, alone_person) = world_with(&loaded, &model);
+    for _ in 0..300 {
+        schedule.run(&mut world);
+        alone_schedule.run(&mut alone);
+    }
+    for person in [first, second] {
+        let status = world.get::<PersonStatus>(person).unwrap();
+        assert_eq!((status.ticks, status.error.clone()), (300, None), "{person:?}");
+        assert!((status.time - 0.3).abs() < 1e-12);
+    }
+    let hand = |w: &World, p: Entity| w.get::<PersonStatus>(p).unwrap().hand;
+    let (h1, h2) = (hand(&world, first), hand(&world, second));
+    assert!((h2[2] - h1[2] - 1.5).abs() < 0.05, "the second hand 1.5 m to the side: {h1:?} {h2:?}");
+    // Each hand has its own proxy in the room, where the hand is.
+    let proxies: Vec<_> = [first, second].iter().map(|&p| world.get::<LabPerson>(p).unwrap().with_pipeline(|pl| pl.lab().person().proxy().unwrap())).collect();
+    assert_ne!(proxies[0], proxies[1]);
+    let room = world.resource::<Room>();
+    let at = room.scene.world.bodies[proxies[1].body].translation();
+    let previous = world.get::<PersonStatus>(second).unwrap().hand;
+    assert!((at.z - previous[2]).abs() < 0.01, "the second proxy follows the second hand: {at:?} vs {previous:?}");
+    // The second person's kinematic ball touches nothing the first does: their numbers are
+    // those of the first person alone.
+    let q = |w: &World, p: Entity| w.get::<LabPerson>(p).unwrap().with_pipeline(|pl| bits(pl.lab().simulation().coordinates()));
+    assert_eq!(q(&world, first), q(&alone, alone_person));
+    // Both read the door and their own mat.
+    assert_eq!(world.get::<Sensors>(second).unwrap().labels, world.get::<Sensors>(first).unwrap().labels);
+}
+
+#[test]
+fn despawning_the_held_door_removes_its_body_and_breaks_the_grasp() {
+    let loaded = door(6.0);
+    let model = sinew_model::embedded::default_model();
+    let (mut world, mut schedule, person) = world_with(&loaded, &model);
+    for _ in 0..5500 {
+        schedule.run(&mut world);
+    }
+    let holds = |w: &World| w.get::<LabPerson>(person).unwrap().with_pipeline(|p| p.lab().person().held_anchor("door"));
+    let anchor = holds(&world).expect("the hand holds the handle at 5.5 s");
+    let mut doors = world.query_filtered::<Entity, With<DoorState>>();
+    let door = doors.single(&world).unwrap();
+    let opening = world.get::<DoorState>(door).unwrap().opening;
+    world.despawn(door);
+    for _ in 0..500 {
+        schedule.run(&mut world);
+    }
+    let room = world.resource::<Room>();
+    assert!(room.scene.world.bodies.get(anchor.body).is_none(), "the panel's body left rapier's world");
+    assert!(room.scene.doors.is_empty() && room.door_opening("door").is_none());
+    assert_eq!(room.scene.world.impulse_joints.len(), 0, "the door's rail joint went with it");
+    assert!(holds(&world).is_none());
+    let status = world.get::<PersonStatus>(person).unwrap().clone();
+    assert_eq!((status.ticks, status.error.clone()), (6000, None), "the person goes on");
+    let warning = status.warnings.iter().find(|w| w.contains("left the room")).expect("a warning");
+    println!("door open {opening:.3} m when despawned; {warning}");
+    // The door's sensor channels left with it; the rest go on.
+    let sensors = world.get::<Sensors>(person).unwrap();
+    assert!(sensors.get("door.position").is_none());
+    assert!(sensors.get("mat.F_M1").unwrap().is_finite());
+    assert!(opening > 0.01, "the door was moving when it was despawned: {opening} m");
+}
+
+#[derive(Resource, Default)]
+struct UserTicks(u64);
+
+fn user_system(mut ticks: ResMut<UserTicks>) {
+    ticks.0 += 1;
+}
+
+#[test]
+fn the_plugins_leave_the_apps_fixed_time_step_and_systems_as_they_were() {
+    use bevy_time::{Fixed, Time};
+    let model = sinew_model::embedded::default_model();
+    let mut app = App::new();
+    app.add_plugins(TimePlugin);
+    // The user's own game at 64 Hz, with their own FixedUpdate system.
+    app.insert_resource(Time::<Fixed>::from_hz(64.0));
+    app.init_resource::<UserTicks>();
+    app.add_systems(FixedUpdate, user_system);
+    let sim = sinew_engine::Simulation::new(&model, sinew_engine::SimulationOptions::default()).unwrap();
+    app.add_plugins((sinew_ecs::SinewPlugin::new(sim), LabPlugin::default()));
+    let loaded = LoadedScenario::bare("standing", "mobl_arms", 1.0);
+    let person = app.world_mut().spawn(LabPerson::from_scenario(&loaded, &model).unwrap()).id();
+    app.insert_resource(TimeUpdateStrategy::FixedTimesteps(3));
+    for _ in 0..4 {
+        app.update();
+    }
+    let step = app.world().resource::<Time<Fixed>>().timestep();
+    assert_eq!(step, std::time::Duration::from_secs_f64(1.0 / 64.0), "the app's fixed time step was changed");
+    // Their system, sinew's and the lab's ran in the same fixed ticks: 3 per update after the first.
+    assert_eq!(app.world().resource::<UserTicks>().0, 9);
+    assert_eq!(app.world().resource::<sinew_ecs::SimulationStatus>().ticks, 9);
+    assert_eq!(app.world().get::<PersonStatus>(person).unwrap().ticks, 9);
+}
