@@ -104,5 +104,9 @@ fn main() -> std::process::ExitCode {
         "error": status.error,
     });
     println!("{line}");
-    if status.error.is_some() { std::process::ExitCode::FAILURE } else { std::process::ExitCode::SUCCESS }
+    if status.error.is_some() {
+        std::process::ExitCode::FAILURE
+    } else {
+        std::process::ExitCode::SUCCESS
+    }
 }

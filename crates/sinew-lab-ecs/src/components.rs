@@ -51,13 +51,18 @@ pub struct Grasp {
 pub enum PersonTargets {
     /// The scenario's motion ([`sinew_lab::targets::ScenarioTargets`]): a reaching motion
     /// starts with the hand where it reaches for.
-    Scenario(sinew_lab::targets::ScenarioTargets),
+    Scenario(Box<sinew_lab::targets::ScenarioTargets>),
     /// Any other source (a stream, a policy).
     Source(Box<dyn TargetSource + Send>),
 }
 
 impl TargetSource for PersonTargets {
-    fn targets(&mut self, lab: &sinew_lab::Lab, lengths: Option<&mut sinew_lab::motion::TargetLengths>, frame: &mut sinew_engine::TargetFrame) -> Result<(), LabError> {
+    fn targets(
+        &mut self,
+        lab: &sinew_lab::Lab,
+        lengths: Option<&mut sinew_lab::motion::TargetLengths>,
+        frame: &mut sinew_engine::TargetFrame,
+    ) -> Result<(), LabError> {
         match self {
             PersonTargets::Scenario(s) => s.targets(lab, lengths, frame),
             PersonTargets::Source(s) => s.targets(lab, lengths, frame),
@@ -100,7 +105,7 @@ impl LabPerson {
         let choice: ControllerChoice = s.controller.choice();
         let spline = matches!(choice, ControllerChoice::Cmc(_));
         let source = sinew_lab::targets::ScenarioTargets::new(loaded, motion, &lab, spline);
-        Ok(LabPerson::new(Pipeline::new(lab, &choice), PersonTargets::Scenario(source)))
+        Ok(LabPerson::new(Pipeline::new(lab, &choice), PersonTargets::Scenario(Box::new(source))))
     }
 
     /// Reads the person's pipeline (its lab's room is a placeholder: the shared room is the

@@ -33,7 +33,9 @@ impl LabSet {
 pub fn add_to_schedule(schedule: &mut Schedule) {
     schedule.configure_sets((LabSet::SyncBackend, LabSet::StepSimulation, LabSet::Writeback).chain());
     schedule.add_systems(
-        (systems::remove_objects, systems::enter_people, systems::build_objects, systems::sync_grasps, systems::place_people).chain().in_set(LabSet::SyncBackend),
+        (systems::remove_objects, systems::enter_people, systems::build_objects, systems::sync_grasps, systems::place_people)
+            .chain()
+            .in_set(LabSet::SyncBackend),
     );
     schedule.add_systems(systems::tick.in_set(LabSet::StepSimulation));
     schedule.add_systems(systems::writeback.in_set(LabSet::Writeback));

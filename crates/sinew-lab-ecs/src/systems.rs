@@ -13,6 +13,12 @@ use sinew_lab::{step_room, LabError, Person, Pipeline};
 /// Any room object's component.
 pub(crate) type AnyObject<'a> = (Option<&'a Door>, Option<&'a Bed>, Option<&'a Barbell>, Option<&'a UrdfRobot>, Option<&'a FloorMat>);
 
+/// An entity whose room object component was just added.
+type NewObject = Or<(Added<Door>, Added<Bed>, Added<Barbell>, Added<UrdfRobot>, Added<FloorMat>)>;
+
+/// A grasp just added or changed.
+type NewGrasp = Or<(Added<Grasp>, Changed<Grasp>)>;
+
 /// The scenario object an entity's component describes.
 fn object_of((door, bed, barbell, robot, mat): AnyObject) -> Option<Object> {
     door.map(|d| Object::Door(d.0.clone()))
@@ -63,8 +69,19 @@ pub(crate) fn enter_people(mut commands: Commands, mut room: ResMut<Room>, mut p
             status.error = Some(format!("the person's tick is {} s, the room's {room_dt} s", sim.options().dt));
             continue;
         }
-        let bones: Vec<_> = sim.skeleton().body_names().iter().enumerate().map(|(index, name)| (Bone { index, name: name.clone() }, BonePose(sim.body_poses()[index]), ChildOf(entity))).collect();
-        let muscles: Vec<_> = sim.muscle_names().iter().enumerate().map(|(index, name)| (Muscle { index, name: name.clone() }, MuscleState::default(), ChildOf(entity))).collect();
+        let bones: Vec<_> = sim
+            .skeleton()
+            .body_names()
+            .iter()
+            .enumerate()
+            .map(|(index, name)| (Bone { index, name: name.clone() }, BonePose(sim.body_poses()[index]), ChildOf(entity)))
+            .collect();
+        let muscles: Vec<_> = sim
+            .muscle_names()
+            .iter()
+            .enumerate()
+            .map(|(index, name)| (Muscle { index, name: name.clone() }, MuscleState::default(), ChildOf(entity)))
+            .collect();
         commands.spawn_batch(bones);
         commands.spawn_batch(muscles);
         let person = lab.person_mut();
@@ -78,7 +95,7 @@ pub(crate) fn enter_people(mut commands: Commands, mut room: ResMut<Room>, mut p
 }
 
 /// SyncBackend: new objects' rapier bodies, in the order they were spawned.
-pub(crate) fn build_objects(mut room: ResMut<Room>, added: Query<(Entity, AnyObject), Or<(Added<Door>, Added<Bed>, Added<Barbell>, Added<UrdfRobot>, Added<FloorMat>)>>) {
+pub(crate) fn build_objects(mut room: ResMut<Room>, added: Query<(Entity, AnyObject), NewObject>) {
     let mut new: Vec<(Entity, Object, Vec<sinew_lab::scenario::RobotTarget>)> =
         added.iter().filter_map(|(e, any)| object_of(any).map(|o| (e, o, any.3.map(|r| r.targets.clone()).unwrap_or_default()))).collect();
     new.sort_by_key(|(e, _, _)| e.index_u32()); // spawn order
@@ -97,7 +114,12 @@ pub(crate) fn build_objects(mut room: ResMut<Room>, added: Query<(Entity, AnyObj
 
 /// SyncBackend: each person's grasps from their [`Grasp`] child entities (in spawn order),
 /// when one is added or changed.
-pub(crate) fn sync_grasps(changed: Query<&ChildOf, Or<(Added<Grasp>, Changed<Grasp>)>>, grasps: Query<(Entity, &Grasp, &ChildOf)>, objects: Query<AnyObject>, mut people: Query<&mut LabPerson>) {
+pub(crate) fn sync_grasps(
+    changed: Query<&ChildOf, NewGrasp>,
+    grasps: Query<(Entity, &Grasp, &ChildOf)>,
+    objects: Query<AnyObject>,
+    mut people: Query<&mut LabPerson>,
+) {
     let mut persons: Vec<Entity> = changed.iter().map(|c| c.0).collect();
     persons.sort_by_key(|e| e.index_u32());
     persons.dedup();

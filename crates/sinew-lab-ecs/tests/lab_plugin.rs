@@ -49,7 +49,10 @@ fn the_schedule_gives_run_ticks_numbers_bit_for_bit() {
             sensor_rows.push(world.get::<Sensors>(person).unwrap().clone());
         }
         if tick % 10 == 0 {
-            let q = world.get::<LabPerson>(person).unwrap().with_pipeline(|p| p.lab().simulation().coordinates().iter().map(|x| x.to_degrees()).collect::<Vec<_>>());
+            let q = world
+                .get::<LabPerson>(person)
+                .unwrap()
+                .with_pipeline(|p| p.lab().simulation().coordinates().iter().map(|x| x.to_degrees()).collect::<Vec<_>>());
             coordinate_rows.push(q);
         }
     }

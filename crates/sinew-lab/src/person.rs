@@ -69,7 +69,8 @@ impl Person {
             return Err(LabError::Model(format!("the simulation's tick is {} s, the scenario's {} s", sim.options().dt, s.dt)));
         }
         let hand = sim.body_index("hand").map_err(|_| LabError::Model(format!("model `{}` has no body named `hand`", s.model)))?;
-        let hand_local = model.bodies.get(hand).map(|b| Vector3::from(b.mass_center)).ok_or_else(|| LabError::Model("the hand is not among the model's bodies".into()))?;
+        let hand_local =
+            model.bodies.get(hand).map(|b| Vector3::from(b.mass_center)).ok_or_else(|| LabError::Model("the hand is not among the model's bodies".into()))?;
         let relaxed = s
             .relaxed_muscles
             .iter()
@@ -232,7 +233,8 @@ impl Person {
         let broken: Vec<usize> = self.grasps.iter().filter(|a| a.force_on_hand.norm() > self.specs[a.index].break_force).map(|a| a.index).collect();
         for index in broken {
             let force = self.grasps.iter().find(|a| a.index == index).map_or(0.0, |a| a.force_on_hand.norm());
-            self.warnings.push(format!("t = {t:.3} s: the grasp of `{}` broke: {force:.0} N, above {} N", self.specs[index].object, self.specs[index].break_force));
+            self.warnings
+                .push(format!("t = {t:.3} s: the grasp of `{}` broke: {force:.0} N, above {} N", self.specs[index].object, self.specs[index].break_force));
             self.grasps.retain(|a| a.index != index);
         }
         let mut torque = Vector3::zeros();
@@ -266,9 +268,18 @@ impl Person {
         let (hand, point) = (self.hand, self.hand_local);
         // What the held objects weigh at the hand, for a controller to anticipate (model axes).
         let rotation = inverse.to_rotation_matrix();
-        let payload: nalgebra::Matrix3<f64> = self.grasps.iter().map(|a| rotation.matrix() * scene.apparent_mass(&a.anchor) * rotation.matrix().transpose()).sum();
+        let payload: nalgebra::Matrix3<f64> =
+            self.grasps.iter().map(|a| rotation.matrix() * scene.apparent_mass(&a.anchor) * rotation.matrix().transpose()).sum();
         let grasp_load = ExternalLoad { body: hand, point, force: inverse * held, torque: Vector3::zeros(), frame: LoadFrame::World, spring, payload };
-        let other = ExternalLoad { body: hand, point, force: inverse * (on_hand - held), torque: inverse * torque, frame: LoadFrame::World, spring: None, payload: nalgebra::Matrix3::zeros() };
+        let other = ExternalLoad {
+            body: hand,
+            point,
+            force: inverse * (on_hand - held),
+            torque: inverse * torque,
+            frame: LoadFrame::World,
+            spring: None,
+            payload: nalgebra::Matrix3::zeros(),
+        };
         self.sim.set_loads(vec![grasp_load, other])?;
 
         // Step: the skeleton (the room's follows, [`step_room`]).

@@ -25,7 +25,11 @@ impl Scene {
                 let panel_groups = InteractionGroups::new(Group::GROUP_2, Group::ALL ^ Group::GROUP_1, InteractionTestMode::And);
                 let collider = ColliderBuilder::cuboid(half.x, half.y, half.z).mass(d.mass).friction(0.5).collision_groups(panel_groups);
                 self.world.insert_collider(collider.build(), Some(panel));
-                let joint = PrismaticJointBuilder::new(axis).limits([0.0, d.travel]).motor_velocity(0.0, 0.0).motor_max_force(d.friction + d.latch).contacts_enabled(false);
+                let joint = PrismaticJointBuilder::new(axis)
+                    .limits([0.0, d.travel])
+                    .motor_velocity(0.0, 0.0)
+                    .motor_max_force(d.friction + d.latch)
+                    .contacts_enabled(false);
                 let joint = self.world.insert_impulse_joint(frame, panel, joint);
                 let handle = d.handle.map(|h| Vector::from(h) - closed);
                 self.doors.push(DoorBody {
