@@ -103,7 +103,7 @@ fn muscle_parameters_match(reference: &Value, model: &Model) {
         check(muscle.minimum_activation, &scalars["minimum_activation"], "minimum_activation");
         assert_eq!(muscle.ignore_tendon_compliance, scalars["ignore_tendon_compliance"].as_bool().unwrap());
         let curves = &expected["curves"];
-        let MuscleModel::Millard2012 { active_force_length: a, force_velocity: v, fiber_force_length: p, tendon_force_length: t } =
+        let MuscleModel::Millard2012 { active_force_length: a, force_velocity: v, fiber_force_length: p, tendon_force_length: t, .. } =
             &muscle.model
         else {
             panic!("{name} is not a Millard muscle");

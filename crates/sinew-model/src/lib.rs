@@ -31,8 +31,8 @@ pub use function::{Function, Knots, Spline};
 pub use joint::{AxisMotion, Joint, TransformAxis};
 pub use kinematics::{FrameJet, KinematicState, Skeleton, Twist};
 pub use muscle::{
-    ActiveForceLengthCurve, FiberForceLengthCurve, ForceVelocityCurve, Muscle, MuscleModel,
-    TendonForceLengthCurve, Thelen2003Parameters,
+    millard_defaults, ActiveForceLengthCurve, FiberForceLengthCurve, ForceVelocityCurve, Muscle,
+    MuscleModel, TendonForceLengthCurve, Thelen2003Parameters,
 };
 pub use nalgebra;
 pub use path::{CoordinateFunction, GeometryPath, PathPoint, PathPointKind, PathWrap, WrapMethod};

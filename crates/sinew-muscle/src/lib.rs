@@ -1,4 +1,4 @@
-//! The muscle model of the article (its Eqs. 1-10), which is MuJoCo's: a rigid tendon, an
+//! Muscle models. At the crate's root, the muscle model of the article (its Eqs. 1-10), which is MuJoCo's: a rigid tendon, an
 //! active force-length curve made of four quadratic pieces, a force-velocity curve, a passive
 //! force that is quadratic then linear, and first-order activation dynamics with
 //! activation-dependent time constants (Millard et al. 2013).
@@ -6,11 +6,15 @@
 //! Units: lengths in m, velocities in m/s, forces in N, times in s. Following MuJoCo, the
 //! actuator's force is `gain·activation + bias`, both negative when pulling; [`tension`] gives
 //! the positive pulling force.
+//!
+//! [`millard`]: OpenSim's `Millard2012EquilibriumMuscle` (the muscle of MoBL-ARMS), with a rigid
+//! or an elastic tendon, as OpenSim 4.6 computes it.
 
 #![warn(missing_docs)]
 
 mod activation;
 mod curves;
+pub mod millard;
 
 pub use activation::{activation_rate, ActivationDynamics};
 pub use curves::{active_force_length, bias, force_velocity, gain, passive_force_length, MuscleParameters};

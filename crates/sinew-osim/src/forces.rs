@@ -4,7 +4,7 @@ use crate::bodies::socket_body;
 use crate::xml::{child, last_component, Reader, Result};
 use roxmltree::Node;
 use sinew_model::{
-    ActiveForceLengthCurve, AxisMotion, CoordinateFunction, CoordinateKind, CoordinateLimitForce, FiberForceLengthCurve,
+    millard_defaults, ActiveForceLengthCurve, AxisMotion, CoordinateFunction, CoordinateKind, CoordinateLimitForce, FiberForceLengthCurve,
     ForceVelocityCurve, GeometryPath, Ligament, Model, Muscle, MuscleModel, PathPoint, PathPointKind, PathWrap,
     Function, TendonForceLengthCurve, Thelen2003Parameters, WrapMethod,
 };
@@ -41,6 +41,7 @@ fn read_muscle(r: &mut Reader, node: Node, model: &Model) -> Result<Muscle> {
     if !r.boolean_or(node, "appliesForce", true)? {
         r.warn(node, "appliesForce is false in the source; imported as an active muscle");
     }
+    let mut curve_warnings = Vec::new();
     let number = |tag: &str, default: f64| r.number_or(node, tag, default);
     let curve = |tag: &str| child(node, tag);
     let model_kind = if millard {
@@ -53,11 +54,27 @@ fn read_muscle(r: &mut Reader, node: Node, model: &Model) -> Result<Muscle> {
             Some(n) => r.number_or(n, tag, default),
             None => Ok(default),
         };
+        // FiberForceLengthCurve and TendonForceLengthCurve fill their three optional
+        // properties from a reference curve only when all three are absent; OpenSim refuses a
+        // file that gives some of them (`ensureCurveUpToDate`).
+        for (curve, tags) in [
+            (ffl, ["stiffness_at_low_force", "stiffness_at_one_norm_force", "curviness"]),
+            (tfl, ["stiffness_at_one_norm_force", "norm_force_at_toe_end", "curviness"]),
+        ] {
+            if let Some(curve) = curve {
+                let given = tags.iter().filter(|tag| child(curve, tag).is_some()).count();
+                if given != 0 && given != tags.len() {
+                    let message = format!("{given} of {} are given; OpenSim refuses this curve (all or none)", tags.join(", "));
+                    curve_warnings.push((curve, message));
+                }
+            }
+        }
         let tendon_strain = get(tfl, "strain_at_one_norm_force", 0.049)?;
+        let fiber_strain_at_zero = get(ffl, "strain_at_zero_force", 0.0)?;
         let fiber_strain = get(ffl, "strain_at_one_norm_force", 0.7)?;
         MuscleModel::Millard2012 {
             active_force_length: ActiveForceLengthCurve {
-                min_norm_active_fiber_length: get(afl, "min_norm_active_fiber_length", 0.47695)?,
+                min_norm_active_fiber_length: get(afl, "min_norm_active_fiber_length", 0.47 - 0.0259)?,
                 transition_norm_fiber_length: get(afl, "transition_norm_fiber_length", 0.73)?,
                 max_norm_active_fiber_length: get(afl, "max_norm_active_fiber_length", 1.8123)?,
                 shallow_ascending_slope: get(afl, "shallow_ascending_slope", 0.8616)?,
@@ -70,12 +87,14 @@ fn read_muscle(r: &mut Reader, node: Node, model: &Model) -> Result<Muscle> {
                 eccentric_slope_at_vmax: get(fv, "eccentric_slope_at_vmax", 0.0)?,
                 eccentric_slope_near_vmax: get(fv, "eccentric_slope_near_vmax", 0.15)?,
                 max_eccentric_velocity_force_multiplier: get(fv, "max_eccentric_velocity_force_multiplier", 1.4)?,
+                concentric_curviness: get(fv, "concentric_curviness", millard_defaults::CONCENTRIC_CURVINESS)?,
+                eccentric_curviness: get(fv, "eccentric_curviness", millard_defaults::ECCENTRIC_CURVINESS)?,
             },
             fiber_force_length: FiberForceLengthCurve {
-                strain_at_zero_force: get(ffl, "strain_at_zero_force", 0.0)?,
+                strain_at_zero_force: fiber_strain_at_zero,
                 strain_at_one_norm_force: fiber_strain,
                 stiffness_at_low_force: get(ffl, "stiffness_at_low_force", 0.2)?,
-                stiffness_at_one_norm_force: get(ffl, "stiffness_at_one_norm_force", 2.0 / fiber_strain)?,
+                stiffness_at_one_norm_force: get(ffl, "stiffness_at_one_norm_force", 2.0 / (fiber_strain - fiber_strain_at_zero))?,
                 curviness: get(ffl, "curviness", 0.75)?,
             },
             tendon_force_length: TendonForceLengthCurve {
@@ -84,6 +103,8 @@ fn read_muscle(r: &mut Reader, node: Node, model: &Model) -> Result<Muscle> {
                 norm_force_at_toe_end: get(tfl, "norm_force_at_toe_end", 2.0 / 3.0)?,
                 curviness: get(tfl, "curviness", 0.5)?,
             },
+            fiber_damping: number("fiber_damping", millard_defaults::FIBER_DAMPING)?,
+            maximum_pennation_angle: number("maximum_pennation_angle", millard_defaults::maximum_pennation_angle())?,
         }
     } else {
         MuscleModel::Thelen2003(Thelen2003Parameters {
@@ -96,7 +117,7 @@ fn read_muscle(r: &mut Reader, node: Node, model: &Model) -> Result<Muscle> {
         })
     };
     let (activation, deactivation, minimum) = if millard { (0.01, 0.04, 0.01) } else { (0.015, 0.05, 0.01) };
-    Ok(Muscle {
+    let muscle = Muscle {
         name: r.name(node)?,
         max_isometric_force: r.positive(node, "max_isometric_force", false)?,
         optimal_fiber_length: r.positive(node, "optimal_fiber_length", false)?,
@@ -110,7 +131,11 @@ fn read_muscle(r: &mut Reader, node: Node, model: &Model) -> Result<Muscle> {
         ignore_tendon_compliance: r.boolean_or(node, "ignore_tendon_compliance", false)?,
         model: model_kind,
         path: read_path(r, r.child(node, "GeometryPath")?, model)?,
-    })
+    };
+    for (curve, message) in curve_warnings {
+        r.warn(curve, message);
+    }
+    Ok(muscle)
 }
 
 fn read_path(r: &mut Reader, node: Node, model: &Model) -> Result<GeometryPath> {
