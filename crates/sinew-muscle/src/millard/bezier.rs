@@ -9,10 +9,11 @@
 
 use super::MillardError;
 
-/// Samples of `u(x)` per section, evenly spaced in `x`, for Newton's starting point.
+/// Samples of `u(x)` and `du/dx` per section, evenly spaced in `x`, for Newton's starting
+/// point (cubic Hermite interpolation between them: the start is within ~1e-8 of the root).
 const U_TABLE_SIZE: usize = 33;
 
-/// Newton's iteration cap; from the table's start it needs 2 to 4 steps.
+/// Newton's iteration cap; from the table's start it needs 1 or 2 steps.
 const MAX_NEWTON_STEPS: usize = 40;
 
 /// The six control points of a quintic Bézier corner, in `x` and in `y`.
@@ -80,6 +81,10 @@ struct Section {
     x_range: [f64; 2],
     /// `u` at `U_TABLE_SIZE` evenly spaced `x` over `x_range`.
     u_at_x: [f64; U_TABLE_SIZE],
+    /// `du/dx` there, times the spacing of the samples.
+    scaled_slope_at_x: [f64; U_TABLE_SIZE],
+    /// `(U_TABLE_SIZE − 1) / (x5 − x0)`: table cells per unit of `x`.
+    cells_per_x: f64,
 }
 
 impl Section {
@@ -87,7 +92,8 @@ impl Section {
         if !points.x.windows(2).all(|w| w[0] <= w[1]) || points.x[0] >= points.x[5] {
             return Err(MillardError::curve(format!("a section's x control points {:?} do not increase", points.x)));
         }
-        let mut section = Section { x: power_basis(&points.x), y: power_basis(&points.y), x_range: [points.x[0], points.x[5]], u_at_x: [0.0; U_TABLE_SIZE] };
+        let mut section = Section { x: power_basis(&points.x), y: power_basis(&points.y), x_range: [points.x[0], points.x[5]], u_at_x: [0.0; U_TABLE_SIZE], scaled_slope_at_x: [0.0; U_TABLE_SIZE], cells_per_x: (U_TABLE_SIZE - 1) as f64 / (points.x[5] - points.x[0]) };
+        let spacing = (points.x[5] - points.x[0]) / (U_TABLE_SIZE - 1) as f64;
         // x(u) is monotone (its control points increase), so bisection finds each table entry.
         for i in 0..U_TABLE_SIZE {
             let target = section.x_at_fraction(i as f64 / (U_TABLE_SIZE - 1) as f64);
@@ -100,7 +106,9 @@ impl Section {
                     hi = mid;
                 }
             }
-            section.u_at_x[i] = 0.5 * (lo + hi);
+            let u = 0.5 * (lo + hi);
+            section.u_at_x[i] = u;
+            section.scaled_slope_at_x[i] = spacing / quintic(&section.x, u).1;
         }
         Ok(section)
     }
@@ -109,15 +117,25 @@ impl Section {
         self.x_range[0] + fraction * (self.x_range[1] - self.x_range[0])
     }
 
-    /// The `u ∈ [0, 1]` where `x(u) = x`: the table's interpolation, then Newton kept inside a
-    /// shrinking bracket (bisecting when a step would leave it), to round-off.
+    /// The `u ∈ [0, 1]` where `x(u) = x`: the table's cubic Hermite interpolation, then Newton
+    /// kept inside a shrinking bracket (bisecting when a step would leave it), to round-off.
     fn parameter_at(&self, x: f64) -> f64 {
-        let scaled = (x - self.x_range[0]) / (self.x_range[1] - self.x_range[0]) * (U_TABLE_SIZE - 1) as f64;
-        let cell = (scaled.floor().max(0.0) as usize).min(U_TABLE_SIZE - 2);
+        // x ≥ x0 here, so truncation is the floor (and `as` saturates below at 0).
+        let scaled = (x - self.x_range[0]) * self.cells_per_x;
+        let cell = (scaled as usize).min(U_TABLE_SIZE - 2);
         let t = scaled - cell as f64;
-        let mut u = (self.u_at_x[cell] + t * (self.u_at_x[cell + 1] - self.u_at_x[cell])).clamp(0.0, 1.0);
+        let (t2, t3) = (t * t, t * t * t);
+        let guess = (2.0 * t3 - 3.0 * t2 + 1.0) * self.u_at_x[cell]
+            + (t3 - 2.0 * t2 + t) * self.scaled_slope_at_x[cell]
+            + (3.0 * t2 - 2.0 * t3) * self.u_at_x[cell + 1]
+            + (t3 - t2) * self.scaled_slope_at_x[cell + 1];
+        let mut u = guess.clamp(0.0, 1.0);
         let (mut lo, mut hi) = (0.0, 1.0);
-        let tolerance = 4.0 * f64::EPSILON * x.abs().max(self.x_range[1].abs());
+        let scale = self.x_range[0].abs().max(self.x_range[1].abs());
+        let tolerance = 4.0 * f64::EPSILON * scale;
+        // A Newton step from within this of the root lands within ~1e-17 of it (the error
+        // squares, times |x''/2x'| = O(10)): take it without checking.
+        let last_step = 1e-9 * scale;
         for _ in 0..MAX_NEWTON_STEPS {
             let (value, slope) = quintic(&self.x, u);
             let error = value - x;
@@ -130,6 +148,9 @@ impl Section {
                 hi = u;
             }
             let step = if slope > 0.0 { u - error / slope } else { f64::NAN };
+            if step > lo && step < hi && error.abs() < last_step {
+                return step;
+            }
             u = if step > lo && step < hi { step } else { 0.5 * (lo + hi) };
             if hi - lo <= f64::EPSILON {
                 break;
@@ -164,25 +185,37 @@ impl SegmentedCurve {
 
     /// The curve's value at `x`.
     pub fn value(&self, x: f64) -> f64 {
-        self.value_and_slope(x).0
+        match self.locate(x) {
+            Ok((section, u)) => quintic(&section.y, u).0,
+            Err((value, _)) => value,
+        }
     }
 
     /// The curve's value and first derivative `dy/dx` at `x`.
     pub fn value_and_slope(&self, x: f64) -> (f64, f64) {
+        match self.locate(x) {
+            Ok((section, u)) => {
+                let (y, dy_du) = quintic(&section.y, u);
+                (y, dy_du / quintic(&section.x, u).1)
+            }
+            Err(line) => line,
+        }
+    }
+
+    /// The section holding `x` and its `u` there, or, outside the sections, the extension
+    /// line's `(value, slope)`.
+    fn locate(&self, x: f64) -> Result<(&Section, f64), (f64, f64)> {
         let [x0, y0, slope0] = self.start;
         let [x1, y1, slope1] = self.end;
         if x < x0 {
-            return (y0 + slope0 * (x - x0), slope0);
+            return Err((y0 + slope0 * (x - x0), slope0));
         }
         if x > x1 {
-            return (y1 + slope1 * (x - x1), slope1);
+            return Err((y1 + slope1 * (x - x1), slope1));
         }
         // OpenSim's calcIndex: the first section with x0 ≤ x < x5, or the last at its very end.
         let section = self.sections.iter().find(|s| x >= s.x_range[0] && x < s.x_range[1]).unwrap_or(&self.sections[self.sections.len() - 1]);
-        let u = section.parameter_at(x);
-        let (y, dy_du) = quintic(&section.y, u);
-        let (_, dx_du) = quintic(&section.x, u);
-        (y, dy_du / dx_du)
+        Ok((section, section.parameter_at(x)))
     }
 
     /// The domain of the Bézier sections, `[x0, x1]`.
@@ -224,3 +257,4 @@ mod tests {
         assert!(corner([0.0, 0.0, 10.0], [1.0, 1.0, -10.0], 0.5).is_err());
     }
 }
+
