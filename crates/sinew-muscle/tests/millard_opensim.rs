@@ -50,7 +50,7 @@ impl Worst {
         if ratio > entry.0 || ratio.is_nan() {
             *entry = (ratio, relative, row.to_string());
         }
-        if !(ratio <= 1.0) {
+        if ratio.is_nan() || ratio > 1.0 {
             self.failures.push(format!("{row}: {quantity} is {actual:.12e}, OpenSim {expected:.12e}"));
         }
     }

@@ -92,7 +92,14 @@ impl Section {
         if !points.x.windows(2).all(|w| w[0] <= w[1]) || points.x[0] >= points.x[5] {
             return Err(MillardError::curve(format!("a section's x control points {:?} do not increase", points.x)));
         }
-        let mut section = Section { x: power_basis(&points.x), y: power_basis(&points.y), x_range: [points.x[0], points.x[5]], u_at_x: [0.0; U_TABLE_SIZE], scaled_slope_at_x: [0.0; U_TABLE_SIZE], cells_per_x: (U_TABLE_SIZE - 1) as f64 / (points.x[5] - points.x[0]) };
+        let mut section = Section {
+            x: power_basis(&points.x),
+            y: power_basis(&points.y),
+            x_range: [points.x[0], points.x[5]],
+            u_at_x: [0.0; U_TABLE_SIZE],
+            scaled_slope_at_x: [0.0; U_TABLE_SIZE],
+            cells_per_x: (U_TABLE_SIZE - 1) as f64 / (points.x[5] - points.x[0]),
+        };
         let spacing = (points.x[5] - points.x[0]) / (U_TABLE_SIZE - 1) as f64;
         // x(u) is monotone (its control points increase), so bisection finds each table entry.
         for i in 0..U_TABLE_SIZE {
@@ -257,4 +264,3 @@ mod tests {
         assert!(corner([0.0, 0.0, 10.0], [1.0, 1.0, -10.0], 0.5).is_err());
     }
 }
-
