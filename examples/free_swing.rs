@@ -49,7 +49,10 @@ fn main() {
                 let mut result = Some(());
                 for _ in 0..subs {
                     if scheme == "euler-sub" {
-                        let Some(a) = acceleration(&q, &v, &mut state) else { result = None; break };
+                        let Some(a) = acceleration(&q, &v, &mut state) else {
+                            result = None;
+                            break;
+                        };
                         for i in 0..n {
                             v[i] += h * a[i];
                             q[i] += h * v[i];
@@ -73,7 +76,10 @@ fn main() {
                             }
                             Some(())
                         })();
-                        if r.is_none() { result = None; break }
+                        if r.is_none() {
+                            result = None;
+                            break;
+                        }
                     }
                 }
                 result
@@ -139,6 +145,12 @@ fn main() {
         "{scheme} at dt {dt} for {duration} s: energy {start:.6} J, range [{:+.3e}, {:+.3e}] J about it{}",
         lowest - start,
         highest - start,
-        if scheme == "midpoint" { format!(", {:.1} fixed-point iterations per step", iterations as f64 / steps as f64) } else if scheme.ends_with("-sub") { format!(", {:.2} substeps per step", iterations as f64 / steps as f64) } else { String::new() }
+        if scheme == "midpoint" {
+            format!(", {:.1} fixed-point iterations per step", iterations as f64 / steps as f64)
+        } else if scheme.ends_with("-sub") {
+            format!(", {:.2} substeps per step", iterations as f64 / steps as f64)
+        } else {
+            String::new()
+        }
     );
 }

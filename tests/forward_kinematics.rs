@@ -24,11 +24,7 @@ fn body_poses_match_opensim_at_every_reference_pose() {
     let mut bodies_checked = 0;
     for pose in poses.as_array().unwrap() {
         let reference_q = &pose["coordinates_rad"];
-        let free: Vec<f64> = skeleton
-            .free_coordinates()
-            .iter()
-            .map(|&i| reference_q[&names[i]].as_f64().unwrap())
-            .collect();
+        let free: Vec<f64> = skeleton.free_coordinates().iter().map(|&i| reference_q[&names[i]].as_f64().unwrap()).collect();
         let q = skeleton.complete(&free);
         for (i, name) in names.iter().enumerate() {
             let error = (q[i] - reference_q[name].as_f64().unwrap()).abs();

@@ -193,10 +193,7 @@ fn other_bad_numbers_and_references() {
 
 #[test]
 fn skipped_parts_are_listed_as_warnings() {
-    let text = GOOD.replace(
-        "</objects>\n    </ForceSet>",
-        "  <PointActuator name=\"push\"/>\n      </objects>\n    </ForceSet>",
-    );
+    let text = GOOD.replace("</objects>\n    </ForceSet>", "  <PointActuator name=\"push\"/>\n      </objects>\n    </ForceSet>");
     let import = import_str(&text, FILE).unwrap();
     assert!(import.warnings.iter().any(|w| w.contains("PointActuator") && w.contains("skipped")), "{:?}", import.warnings);
 }
@@ -205,11 +202,18 @@ fn skipped_parts_are_listed_as_warnings() {
 /// and `sinew summary`; it is refused before parsing, naming the file, the line and the bound.
 #[test]
 fn nesting_fifteen_thousand_deep_is_refused_not_a_stack_overflow() {
-    let deep = format!("<OpenSimDocument Version=\"40000\">\n<Model name=\"m\">\n{}{}</Model></OpenSimDocument>\n", "<a>".repeat(15_000), "</a>".repeat(15_000));
+    let deep =
+        format!("<OpenSimDocument Version=\"40000\">\n<Model name=\"m\">\n{}{}</Model></OpenSimDocument>\n", "<a>".repeat(15_000), "</a>".repeat(15_000));
     assert!(deep.len() > 105_000);
     let e = import_error(&deep);
     assert_eq!(e.line, Some(3), "{e}");
-    assert_eq!(e.to_string(), format!("test-model.osim:3: elements are nested more than {} deep (an OpenSim model nests about a dozen); refused before parsing", sinew::osim::MAX_DEPTH));
+    assert_eq!(
+        e.to_string(),
+        format!(
+            "test-model.osim:3: elements are nested more than {} deep (an OpenSim model nests about a dozen); refused before parsing",
+            sinew::osim::MAX_DEPTH
+        )
+    );
     // A file on disk is named by its path.
     let path = std::env::temp_dir().join(format!("sinew-deep-{}.osim", std::process::id()));
     std::fs::write(&path, &deep).unwrap();

@@ -103,9 +103,7 @@ fn muscle_parameters_match(reference: &Value, model: &Model) {
         check(muscle.minimum_activation, &scalars["minimum_activation"], "minimum_activation");
         assert_eq!(muscle.ignore_tendon_compliance, scalars["ignore_tendon_compliance"].as_bool().unwrap());
         let curves = &expected["curves"];
-        let MuscleModel::Millard2012 { active_force_length: a, force_velocity: v, fiber_force_length: p, tendon_force_length: t, .. } =
-            &muscle.model
-        else {
+        let MuscleModel::Millard2012 { active_force_length: a, force_velocity: v, fiber_force_length: p, tendon_force_length: t, .. } = &muscle.model else {
             panic!("{name} is not a Millard muscle");
         };
         let afl = &curves["ActiveForceLengthCurve"];
@@ -153,11 +151,7 @@ fn muscle_parameters_match(reference: &Value, model: &Model) {
                 PathPointKind::Moving { location } => {
                     assert_eq!(reference["type"], "MovingPathPoint", "{what}");
                     for (component, axis) in location.iter().zip(["x", "y", "z"]) {
-                        assert_eq!(
-                            component.coordinate.as_deref(),
-                            reference[format!("{axis}_coordinate")].as_str(),
-                            "{what} {axis}"
-                        );
+                        assert_eq!(component.coordinate.as_deref(), reference[format!("{axis}_coordinate")].as_str(), "{what} {axis}");
                         assert_knots(&component.function, &reference[format!("{axis}_location")], &what);
                     }
                 }
@@ -283,10 +277,9 @@ fn committed_default_models_are_current() {
     //   cargo run --release -p sinew-cli -- import ../shared/models/mobl_arms/MOBL_ARMS_fixed_41.osim -o assets/models/mobl_arms.json
     //   cargo run --release -p sinew-cli -- import ../shared/models/arm26/opensim/arm26.osim -o assets/models/arm26.json
     let models = require_models!("committed_default_models_are_current");
-    for (osim, committed, name) in [
-        (common::mobl_osim(&models), embedded::MOBL_ARMS_JSON, "mobl_arms"),
-        (common::arm26_osim(&models), embedded::ARM26_JSON, "arm26"),
-    ] {
+    for (osim, committed, name) in
+        [(common::mobl_osim(&models), embedded::MOBL_ARMS_JSON, "mobl_arms"), (common::arm26_osim(&models), embedded::ARM26_JSON, "arm26")]
+    {
         let fresh = import_file(&osim).unwrap().model.to_json();
         assert!(fresh == committed, "assets/models/{name}.json is stale: re-import it (see this test's comment)");
         // And the committed text loads back to the same model.

@@ -229,9 +229,10 @@ fn point_forces_do_the_work_of_the_moment_arms_where_the_path_allows() {
         .filter(|&m| {
             let path = &model.muscles[m].path;
             !path.points.iter().any(|p| matches!(p.kind, sinew::model::PathPointKind::Moving { .. }))
-                && path.wraps.iter().all(|w| {
-                    matches!(model.wrap_surfaces.iter().find(|s| s.name == w.surface).unwrap().shape, sinew::model::WrapShape::Sphere { .. })
-                })
+                && path
+                    .wraps
+                    .iter()
+                    .all(|w| matches!(model.wrap_surfaces.iter().find(|s| s.name == w.surface).unwrap().shape, sinew::model::WrapShape::Sphere { .. }))
         })
         .collect();
     assert!(!simple.is_empty());

@@ -50,19 +50,19 @@ use Reason::*;
 /// (muscle, coordinate, angle in degrees to 0.1, reason).
 const ALLOWED: &[(&str, &str, f64, Reason)] = &[
     // elv_angle
-    ("TMIN", "elv_angle", -85.1, PassState), // TMIN/INFSP_and_TMIN_hum_head ellipsoids take over from TMINhum
-    ("TMIN", "elv_angle", -57.4, PassState), // TMIN ellipsoid drops out in pass 1
-    ("TMIN", "elv_angle", -20.4, PassState), // TMIN ellipsoid back in
+    ("TMIN", "elv_angle", -85.1, PassState),       // TMIN/INFSP_and_TMIN_hum_head ellipsoids take over from TMINhum
+    ("TMIN", "elv_angle", -57.4, PassState),       // TMIN ellipsoid drops out in pass 1
+    ("TMIN", "elv_angle", -20.4, PassState),       // TMIN ellipsoid back in
     ("LAT1", "elv_angle", -9.9, ConditionalPoint), // point active for elv_angle <= -10°
     ("LAT2", "elv_angle", -9.9, ConditionalPoint),
     ("CORB", "elv_angle", 121.0, WrapBranch), // CORBhum: an end point comes inside the cylinder
     // shoulder_elv
-    ("TMIN", "shoulder_elv", 41.5, QuadrantRule), // TMINhum (+x) engages with a 0.8 mm arc
+    ("TMIN", "shoulder_elv", 41.5, QuadrantRule),    // TMINhum (+x) engages with a 0.8 mm arc
     ("TRIlong", "shoulder_elv", 56.4, QuadrantRule), // TRIlongglen (+x) engages, 3.6 mm arc
-    ("LAT1", "shoulder_elv", 87.4, PassState), // LAT_TMAJhh engages in pass 0, out in pass 1
-    ("LAT1", "shoulder_elv", 89.3, PassState), // ... and stays in
-    ("TRIlong", "shoulder_elv", 95.6, PassState), // TRIlonghh/TRI passes
-    ("LAT2", "shoulder_elv", 107.2, PassState), // TMAJ_LAThum / LAT_TMAJhh exchange
+    ("LAT1", "shoulder_elv", 87.4, PassState),       // LAT_TMAJhh engages in pass 0, out in pass 1
+    ("LAT1", "shoulder_elv", 89.3, PassState),       // ... and stays in
+    ("TRIlong", "shoulder_elv", 95.6, PassState),    // TRIlonghh/TRI passes
+    ("LAT2", "shoulder_elv", 107.2, PassState),      // TMAJ_LAThum / LAT_TMAJhh exchange
     ("LAT3", "shoulder_elv", 119.4, PassState),
     ("TMAJ", "shoulder_elv", 123.9, PassState),
     ("INFSP", "shoulder_elv", 129.4, Unsettled), // the 8th pass: infsp_new (-x) off, a 289 mm torus arc (+280 mm)
@@ -81,17 +81,17 @@ const ALLOWED: &[(&str, &str, f64, Reason)] = &[
     ("PECM1", "shoulder_elv", 179.2, Unsettled), // a 3-state cycle; the 8th pass lands on another state
     // shoulder_rot
     ("TRIlong", "shoulder_rot", -73.8, QuadrantRule), // TRIlongglen (+x) lets go
-    ("SUBSC", "shoulder_rot", -70.4, WrapBranch), // SUBSCAP ellipsoid (hybrid) plane swings
-    ("DELT1", "shoulder_rot", -61.9, WrapBranch), // DELT1hh: an end leaves the ellipsoid (Inside -> Mandatory, 11 mm)
+    ("SUBSC", "shoulder_rot", -70.4, WrapBranch),     // SUBSCAP ellipsoid (hybrid) plane swings
+    ("DELT1", "shoulder_rot", -61.9, WrapBranch),     // DELT1hh: an end leaves the ellipsoid (Inside -> Mandatory, 11 mm)
     ("LAT3", "shoulder_rot", 10.0, ConditionalPoint), // active for shoulder_rot >= 10°
     ("TMAJ", "shoulder_rot", 15.0, ConditionalPoint), // >= 15°
     ("LAT2", "shoulder_rot", 20.0, ConditionalPoint), // >= 20°
     ("LAT1", "shoulder_rot", 30.0, ConditionalPoint), // >= 30°
-    ("CORB", "shoulder_rot", 73.9, WrapBranch), // CORBhum: a tangent point past the cylinder's end
-    ("CORB", "shoulder_rot", 77.8, WrapBranch), // ... back
-    ("TMIN", "shoulder_rot", 84.6, PassState), // not traced further
-    ("TMIN", "shoulder_rot", 86.1, QuadrantRule), // TMINhum (+x): both ends inactive, forced round (77 mm)
-    ("DELT3", "shoulder_rot", 99.1, WrapBranch), // delt3hum ellipsoid (+x, hybrid): c1 mirrored, plane swings
+    ("CORB", "shoulder_rot", 73.9, WrapBranch),       // CORBhum: a tangent point past the cylinder's end
+    ("CORB", "shoulder_rot", 77.8, WrapBranch),       // ... back
+    ("TMIN", "shoulder_rot", 84.6, PassState),        // not traced further
+    ("TMIN", "shoulder_rot", 86.1, QuadrantRule),     // TMINhum (+x): both ends inactive, forced round (77 mm)
+    ("DELT3", "shoulder_rot", 99.1, WrapBranch),      // delt3hum ellipsoid (+x, hybrid): c1 mirrored, plane swings
     ("DELT3", "shoulder_rot", 99.2, WrapBranch),
     ("DELT3", "shoulder_rot", 99.3, WrapBranch),
     ("DELT3", "shoulder_rot", 99.4, WrapBranch),
@@ -104,9 +104,9 @@ const ALLOWED: &[(&str, &str, f64, Reason)] = &[
     ("EDCM", "deviation", -9.4, FarTorus),
     ("EDCM", "deviation", 1.0, FarTorus),
     // flexion
-    ("ECRB", "flexion", -65.1, FarTorus), // the torus over the humerus-radius segment lets go
+    ("ECRB", "flexion", -65.1, FarTorus),  // the torus over the humerus-radius segment lets go
     ("ECRL", "flexion", -50.5, PassState), // on the far-torus branch; not traced further
-    ("ECRL", "flexion", -22.2, FarTorus), // torus moves from humerus-radius (921 mm) to the wrist segment
+    ("ECRL", "flexion", -22.2, FarTorus),  // torus moves from humerus-radius (921 mm) to the wrist segment
     ("EDCM", "flexion", -13.9, FarTorus),
     ("EDCM", "flexion", -10.7, FarTorus),
     ("EDCM", "flexion", 0.4, FarTorus),
@@ -137,9 +137,8 @@ fn exact_paths_jump_only_where_listed() {
             previous[m] = g.length;
         }
     });
-    let listed = |(muscle, coordinate, angle): (&str, &str, f64)| {
-        ALLOWED.iter().find(|(m, c, a, _)| *m == muscle && *c == coordinate && (a - angle).abs() < 0.05)
-    };
+    let listed =
+        |(muscle, coordinate, angle): (&str, &str, f64)| ALLOWED.iter().find(|(m, c, a, _)| *m == muscle && *c == coordinate && (a - angle).abs() < 0.05);
     let mut unexpected = Vec::new();
     println!("{} jumps over {} mm:", jumps.len(), JUMP_M * 1e3);
     for (muscle, coordinate, angle, size) in &jumps {
@@ -193,7 +192,11 @@ fn shortest_state_calms_unsettled_passes() {
     // room for where a 0.01° grid falls (at least 5 vs at most 2; over 0.2 m vs under 0.1 m).
     let (opensim_count, opensim_largest) = infsp_jumps(UnsettledPasses::LastPass);
     let (shortest_count, shortest_largest) = infsp_jumps(UnsettledPasses::Shortest);
-    println!("INFSP 129-131 deg in 0.01 deg steps: OpenSim's last pass {opensim_count} jumps (largest {:.1} mm), shortest state {shortest_count} (largest {:.1} mm)", opensim_largest * 1e3, shortest_largest * 1e3);
+    println!(
+        "INFSP 129-131 deg in 0.01 deg steps: OpenSim's last pass {opensim_count} jumps (largest {:.1} mm), shortest state {shortest_count} (largest {:.1} mm)",
+        opensim_largest * 1e3,
+        shortest_largest * 1e3
+    );
     assert!(opensim_count >= 5 && opensim_largest > 0.2, "OpenSim's unsettled passes at INFSP were expected to jump: {opensim_count}, {opensim_largest} m");
     assert!(shortest_count <= 2 && shortest_largest < 0.1, "shortest state: {shortest_count} jumps, largest {shortest_largest} m");
 }

@@ -14,10 +14,7 @@ pub fn muscle_group(name: &str) -> &'static str {
         ("wrist", &["ECR", "ECU", "FCR", "FCU", "PL"]),
         ("fingers_thumb", &["FDS", "FDP", "EDC", "EDM", "EIP", "EPL", "EPB", "FPL", "APL"]),
     ];
-    GROUPS
-        .iter()
-        .find(|(_, prefixes)| prefixes.iter().any(|p| name.starts_with(p)))
-        .map_or("other", |(group, _)| group)
+    GROUPS.iter().find(|(_, prefixes)| prefixes.iter().any(|p| name.starts_with(p))).map_or("other", |(group, _)| group)
 }
 
 /// One SVG per muscle group: moment arm (mm) about `coordinate` against its angle (deg).
@@ -29,18 +26,13 @@ pub fn moment_arm_plots(dir: &Path, coordinate: &str, names: &[String], curves: 
     groups.dedup();
     let mut written = Vec::new();
     for group in groups {
-        let members: Vec<usize> = (0..names.len())
-            .filter(|&m| muscle_group(&names[m]) == group && curves[m].iter().any(|(_, r)| r.abs() > 1e-4))
-            .collect();
+        let members: Vec<usize> = (0..names.len()).filter(|&m| muscle_group(&names[m]) == group && curves[m].iter().any(|(_, r)| r.abs() > 1e-4)).collect();
         if members.is_empty() {
             continue;
         }
         let file = dir.join(format!("moment_arms_{coordinate}_{group}.svg"));
         let (x0, x1) = curves[members[0]].iter().fold((f64::MAX, f64::MIN), |(a, b), (x, _)| (a.min(*x), b.max(*x)));
-        let (y0, y1) = members
-            .iter()
-            .flat_map(|&m| curves[m].iter().map(|(_, r)| r * 1e3))
-            .fold((f64::MAX, f64::MIN), |(a, b), y| (a.min(y), b.max(y)));
+        let (y0, y1) = members.iter().flat_map(|&m| curves[m].iter().map(|(_, r)| r * 1e3)).fold((f64::MAX, f64::MIN), |(a, b), y| (a.min(y), b.max(y)));
         let pad = ((y1 - y0) * 0.08).max(1.0);
         let root = SVGBackend::new(&file, (900, 560)).into_drawing_area();
         root.fill(&WHITE)?;

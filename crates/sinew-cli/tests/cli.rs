@@ -85,9 +85,7 @@ fn moment_arms_from_a_poses_file() {
 #[test]
 fn moment_arms_sweep_writes_plots() {
     let dir = scratch("sweep");
-    let run = sinew(&[
-        "moment-arms", "--sweep", "elbow_flexion:0:130:14", "--out", dir.join("s.csv").to_str().unwrap(), "--plot", dir.to_str().unwrap(),
-    ]);
+    let run = sinew(&["moment-arms", "--sweep", "elbow_flexion:0:130:14", "--out", dir.join("s.csv").to_str().unwrap(), "--plot", dir.to_str().unwrap()]);
     assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
     let svg = std::fs::read_to_string(dir.join("moment_arms_elbow_flexion_elbow_flexors.svg")).unwrap();
     assert!(svg.starts_with("<svg") && svg.contains("BIClong"));
@@ -207,7 +205,19 @@ fn track_takes_a_leap_recording_beside_a_kinect_one() {
     let leap_to_camera = format!("{},{},{},{},{},{},{}", t.x, t.y, t.z, q.w, q.i, q.j, q.k);
 
     let (with, without) = (dir.join("with"), dir.join("without"));
-    let run = sinew(&["track", "--motion", kinect.to_str().unwrap(), "--hand", leap.to_str().unwrap(), "--leap-to-camera", &leap_to_camera, "--hand-offset", "-5", "--out", with.to_str().unwrap()]);
+    let run = sinew(&[
+        "track",
+        "--motion",
+        kinect.to_str().unwrap(),
+        "--hand",
+        leap.to_str().unwrap(),
+        "--leap-to-camera",
+        &leap_to_camera,
+        "--hand-offset",
+        "-5",
+        "--out",
+        with.to_str().unwrap(),
+    ]);
     assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
     let last: serde_json::Value = serde_json::from_str(String::from_utf8_lossy(&run.stdout).lines().last().expect("a last line")).expect("JSON");
     assert_eq!(last["frames"], 61, "{last}");

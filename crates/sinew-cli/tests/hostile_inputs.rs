@@ -20,12 +20,19 @@ fn scratch(name: &str) -> PathBuf {
 #[test]
 fn summary_of_an_osim_nested_fifteen_thousand_deep_is_an_error_not_an_overflow() {
     let file = scratch("deep").join("deep.osim");
-    std::fs::write(&file, format!("<OpenSimDocument Version=\"40000\">\n<Model name=\"m\">\n{}{}</Model></OpenSimDocument>\n", "<a>".repeat(15_000), "</a>".repeat(15_000))).unwrap();
+    std::fs::write(
+        &file,
+        format!("<OpenSimDocument Version=\"40000\">\n<Model name=\"m\">\n{}{}</Model></OpenSimDocument>\n", "<a>".repeat(15_000), "</a>".repeat(15_000)),
+    )
+    .unwrap();
     for args in [vec!["summary", file.to_str().unwrap()], vec!["import", file.to_str().unwrap(), "-o", "/dev/null"]] {
         let run = sinew(&args);
         assert_eq!(run.status.code(), Some(1), "{args:?}");
         let stderr = String::from_utf8_lossy(&run.stderr);
-        assert_eq!(stderr.trim_end(), format!("error: {}:3: elements are nested more than 256 deep (an OpenSim model nests about a dozen); refused before parsing", file.display()));
+        assert_eq!(
+            stderr.trim_end(),
+            format!("error: {}:3: elements are nested more than 256 deep (an OpenSim model nests about a dozen); refused before parsing", file.display())
+        );
     }
 }
 

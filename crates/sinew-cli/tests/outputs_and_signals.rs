@@ -169,7 +169,8 @@ fn ctrl_c_ends_sinew_track_with_its_recordings_and_an_incomplete_report() {
     // Ten minutes of a slow shoulder swing at 30 Hz: far longer than the test waits.
     let rows: Vec<String> = (0..18_000).map(|k| format!("{:.6}\t{:.6}", k as f64 / 30.0, 20.0 + 10.0 * (k as f64 / 300.0).sin())).collect();
     let motion = dir.join("swing.mot");
-    std::fs::write(&motion, format!("swing\nversion=1\nnRows={}\nnColumns=2\ninDegrees=yes\nendheader\ntime\tshoulder_elv\n{}\n", rows.len(), rows.join("\n"))).unwrap();
+    std::fs::write(&motion, format!("swing\nversion=1\nnRows={}\nnColumns=2\ninDegrees=yes\nendheader\ntime\tshoulder_elv\n{}\n", rows.len(), rows.join("\n")))
+        .unwrap();
     let out = dir.join("out");
     let run = interrupt(&["track", "--motion", motion.to_str().unwrap(), "--out", out.to_str().unwrap()], &out.join("sensors.csv"), "INT");
     let stderr = String::from_utf8_lossy(&run.stderr);

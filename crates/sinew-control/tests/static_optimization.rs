@@ -3,9 +3,7 @@
 //! warm against cold, with a locked coordinate, on bad input, and for allocations.
 
 use clarabel::algebra::CscMatrix;
-use clarabel::solver::{
-    DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT::NonnegativeConeT, SupportedConeT::ZeroConeT,
-};
+use clarabel::solver::{DefaultSettingsBuilder, DefaultSolver, IPSolver, SolverStatus, SupportedConeT::NonnegativeConeT, SupportedConeT::ZeroConeT};
 use nalgebra::DMatrix;
 use sinew_control::{SoError, SoProblem, SoSolution, StaticOptimization};
 use std::alloc::{GlobalAlloc, Layout, System};
@@ -235,14 +233,7 @@ fn clarabel_solve(p: &Owned) -> (Vec<f64>, Vec<f64>) {
     }
     let constraints = CscMatrix::new_from_triplets(row, vars, rows, cols, vals);
     let cones = [ZeroConeT(m + fixed.len()), NonnegativeConeT(2 * boxed.len())];
-    let settings = DefaultSettingsBuilder::default()
-        .verbose(false)
-        .tol_gap_abs(TOL_ABS)
-        .tol_gap_rel(TOL_REL)
-        .tol_feas(TOL_ABS)
-        .max_iter(200)
-        .build()
-        .unwrap();
+    let settings = DefaultSettingsBuilder::default().verbose(false).tol_gap_abs(TOL_ABS).tol_gap_rel(TOL_REL).tol_feas(TOL_ABS).max_iter(200).build().unwrap();
     let mut solver = DefaultSolver::new(&quad, &q, &constraints, &rhs, &cones, settings).unwrap();
     solver.solve();
     assert_eq!(solver.solution.status, SolverStatus::Solved);
@@ -363,14 +354,7 @@ fn one_coordinate_without_active_bounds_is_the_closed_form() {
     // Tolerance 1e-14 relative: a 1×1 system of three terms, a few roundings.
     let arms = DMatrix::from_row_slice(1, 3, &[20.0, 10.0, 5.0]);
     let (w, rho, b) = ([1.0, 2.0, 0.5], 0.1, 3.0);
-    let problem = SoProblem {
-        arms: &arms,
-        target: &[b],
-        lower: &[0.0; 3],
-        upper: &[1.0; 3],
-        weights: &w,
-        residual_scale: &[rho],
-    };
+    let problem = SoProblem { arms: &arms, target: &[b], lower: &[0.0; 3], upper: &[1.0; 3], weights: &w, residual_scale: &[rho] };
     let mut solver = StaticOptimization::new(3, 1);
     let mut out = SoSolution::default();
     let stats = solver.solve(&problem, &mut out).unwrap();
@@ -393,14 +377,7 @@ fn one_coordinate_with_a_muscle_at_its_upper_bound_is_the_closed_form() {
     //   y' = b' / (ρ² + 100),   a_i = A_i y' / w_i.
     let arms = DMatrix::from_row_slice(1, 3, &[20.0, 10.0, 5.0]);
     let (w, rho, b, hi0) = ([1.0, 2.0, 0.5], 0.1, 3.0, 0.01);
-    let problem = SoProblem {
-        arms: &arms,
-        target: &[b],
-        lower: &[0.0; 3],
-        upper: &[hi0, 1.0, 1.0],
-        weights: &w,
-        residual_scale: &[rho],
-    };
+    let problem = SoProblem { arms: &arms, target: &[b], lower: &[0.0; 3], upper: &[hi0, 1.0, 1.0], weights: &w, residual_scale: &[rho] };
     let mut out = SoSolution::default();
     let stats = StaticOptimization::new(3, 1).solve(&problem, &mut out).unwrap();
     let y = (b - 20.0 * hi0) / (rho * rho + 100.0);
@@ -494,14 +471,8 @@ fn a_zero_row_is_a_coordinate_only_the_reserve_moves() {
     }
     // Every row zero: nothing can act, every muscle at its least effort, the bound nearest 0.
     let arms = DMatrix::zeros(2, 3);
-    let problem = SoProblem {
-        arms: &arms,
-        target: &[1.0, -2.0],
-        lower: &[0.0, 0.2, 0.0],
-        upper: &[1.0, 0.5, 0.0],
-        weights: &[1.0; 3],
-        residual_scale: &[0.1; 2],
-    };
+    let problem =
+        SoProblem { arms: &arms, target: &[1.0, -2.0], lower: &[0.0, 0.2, 0.0], upper: &[1.0, 0.5, 0.0], weights: &[1.0; 3], residual_scale: &[0.1; 2] };
     let mut out = SoSolution::default();
     let stats = StaticOptimization::new(3, 2).solve(&problem, &mut out).unwrap();
     assert_eq!(out.activations, [0.0, 0.2, 0.0]);
@@ -590,14 +561,7 @@ fn the_iteration_cap_returns_a_feasible_iterate() {
 fn extreme_magnitudes_fail_without_nan() {
     // Finite inputs whose products overflow: an error (or an answer), never a NaN or a panic.
     let arms = DMatrix::from_row_slice(1, 2, &[1e200, -1e200]);
-    let problem = SoProblem {
-        arms: &arms,
-        target: &[1e200],
-        lower: &[0.0; 2],
-        upper: &[1.0; 2],
-        weights: &[1e-200; 2],
-        residual_scale: &[1e-100],
-    };
+    let problem = SoProblem { arms: &arms, target: &[1e200], lower: &[0.0; 2], upper: &[1.0; 2], weights: &[1e-200; 2], residual_scale: &[1e-100] };
     let mut out = SoSolution::default();
     let _ = StaticOptimization::new(2, 1).solve(&problem, &mut out);
     assert!(out.activations.iter().all(|a| a.is_finite() && (0.0..=1.0).contains(a)), "{:?}", out.activations);

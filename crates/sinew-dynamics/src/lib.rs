@@ -15,12 +15,12 @@
 pub mod cholesky;
 mod workspace;
 
-pub use workspace::Workspace;
 use workspace::Assembly;
+pub use workspace::Workspace;
 
 use nalgebra::{DMatrix, DVector, Matrix3, Point3, Vector3};
-use sinew_model::{FrameJet, KinematicState, Model};
 use serde::Serialize;
+use sinew_model::{FrameJet, KinematicState, Model};
 
 /// The inertial properties of a model's bodies, compiled.
 #[derive(Clone, Debug)]
@@ -98,12 +98,7 @@ impl RigidBodies {
 
     /// Gravitational potential energy `V = −Σ m_b g·c_b` (J), zero at the ground origin.
     pub fn potential_energy(&self, state: &KinematicState) -> f64 {
-        state
-            .poses
-            .iter()
-            .enumerate()
-            .map(|(b, pose)| -self.masses[b] * self.gravity.dot(&(pose * Point3::from(self.centres[b])).coords))
-            .sum()
+        state.poses.iter().enumerate().map(|(b, pose)| -self.masses[b] * self.gravity.dot(&(pose * Point3::from(self.centres[b])).coords)).sum()
     }
 
     /// Generalized accelerations `q̈ = M⁻¹ (τ − C − ∂V/∂q)` for applied generalized forces `tau`.

@@ -1,6 +1,6 @@
 //! The systems sinew runs in its stages.
 
-use crate::components::{AppliedLoad, BonePose, Bone, Muscle, MuscleState, PidControl, SimulationStatus, SinewSimulation};
+use crate::components::{AppliedLoad, Bone, BonePose, Muscle, MuscleState, PidControl, SimulationStatus, SinewSimulation};
 use bevy_ecs::prelude::*;
 use sinew_control::Controller;
 

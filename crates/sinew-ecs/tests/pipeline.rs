@@ -4,7 +4,7 @@
 use bevy_app::{App, FixedUpdate};
 use bevy_ecs::prelude::*;
 use bevy_time::{TimePlugin, TimeUpdateStrategy};
-use sinew_ecs::{add_to_schedule, spawn_simulation, BonePose, Bone, Muscle, MuscleState, SimulationStatus, SinewPlugin, SinewSimulation, SinewStage};
+use sinew_ecs::{add_to_schedule, spawn_simulation, Bone, BonePose, Muscle, MuscleState, SimulationStatus, SinewPlugin, SinewSimulation, SinewStage};
 use sinew_engine::{LengthCalibration, MuscleCalibration, Simulation, SimulationOptions};
 use sinew_model::embedded;
 use sinew_path::PathSet;

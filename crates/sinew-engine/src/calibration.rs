@@ -96,11 +96,7 @@ impl MuscleCalibration {
         let activation = model
             .muscles
             .iter()
-            .map(|m| ActivationDynamics {
-                tau_activation: m.activation_time_constant,
-                tau_deactivation: m.deactivation_time_constant,
-                smoothing_width: 0.0,
-            })
+            .map(|m| ActivationDynamics { tau_activation: m.activation_time_constant, tau_deactivation: m.deactivation_time_constant, smoothing_width: 0.0 })
             .collect();
         Ok(MuscleCalibration { parameters, activation })
     }
@@ -117,11 +113,8 @@ fn length_ranges(model: &Model, paths: &PathSet, samples: usize) -> Vec<[f64; 2]
     let mut lengths = vec![Vec::with_capacity(samples + 1); model.muscles.len()];
     let defaults: Vec<f64> = free.iter().map(|&c| model.coordinates[c].default_value).collect();
     for sample in 0..=samples {
-        let pose: Vec<f64> = if sample == 0 {
-            defaults.clone()
-        } else {
-            ranges.iter().enumerate().map(|(d, r)| r[0] + (r[1] - r[0]) * halton(sample, d)).collect()
-        };
+        let pose: Vec<f64> =
+            if sample == 0 { defaults.clone() } else { ranges.iter().enumerate().map(|(d, r)| r[0] + (r[1] - r[0]) * halton(sample, d)).collect() };
         skeleton.update(&pose, &mut state);
         paths.evaluate_geometry_all(&state, &mut results, 1);
         for (seen, result) in lengths.iter_mut().zip(&results) {

@@ -35,11 +35,14 @@ mod simulation;
 mod stage;
 
 pub use calibration::{LengthCalibration, MuscleCalibration};
+pub use control::{ClampCount, CmcGains, ComputedMuscleControl, ControllerChoice, MuscleController, ResidualSummary, TargetFrame, TargetGuard};
 pub use error::SimulationError;
 pub use integrator::Integrator;
 pub use inverse::inverse_dynamics;
 pub use limits::{LimitForces, LimitLinearization};
 pub use loads::{ExternalLoad, LoadFrame};
-pub use control::{ClampCount, CmcGains, ComputedMuscleControl, ControllerChoice, MuscleController, ResidualSummary, TargetFrame, TargetGuard};
-pub use simulation::{isometric_forces, isometric_strength, ActivationModel, CoordinateStrength, MuscleTorqueMap, PathModel, PathRefresh, Simulation, SimulationOptions, StaticOptimizationSettings, StrengthProbe};
+pub use simulation::{
+    isometric_forces, isometric_strength, ActivationModel, CoordinateStrength, MuscleTorqueMap, PathModel, PathRefresh, Simulation, SimulationOptions,
+    StaticOptimizationSettings, StrengthProbe,
+};
 pub use stage::Stage;

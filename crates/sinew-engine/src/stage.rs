@@ -38,15 +38,6 @@ pub enum Stage {
 
 impl Stage {
     /// Every stage, in the order they run.
-    pub const ORDER: [Stage; 9] = [
-        Stage::Sense,
-        Stage::Ik,
-        Stage::Targets,
-        Stage::Control,
-        Stage::Activation,
-        Stage::MuscleForce,
-        Stage::ExternalForce,
-        Stage::Step,
-        Stage::Writeback,
-    ];
+    pub const ORDER: [Stage; 9] =
+        [Stage::Sense, Stage::Ik, Stage::Targets, Stage::Control, Stage::Activation, Stage::MuscleForce, Stage::ExternalForce, Stage::Step, Stage::Writeback];
 }

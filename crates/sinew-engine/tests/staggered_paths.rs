@@ -74,7 +74,12 @@ fn staggered_paths_stay_close_to_exact() {
         at(0.5),
         at(0.99)
     );
-    println!("moment arm error: 99th percentile {:.2e} m; length errors above 0.1 mm: {} ({:?})", arm_at(0.99), offenders.len(), &offenders[..offenders.len().min(5)]);
+    println!(
+        "moment arm error: 99th percentile {:.2e} m; length errors above 0.1 mm: {} ({:?})",
+        arm_at(0.99),
+        offenders.len(),
+        &offenders[..offenders.len().min(5)]
+    );
     assert!((across_jumps + refused) * 100 < samples, "{across_jumps} + {refused} of {samples} samples excluded");
     // Issue 3's tolerances against OpenSim are 0.1 mm in length and 1 mm in moment arm. The
     // carried paths meet them at 99% of samples; the rest sit where OpenSim's own paths are

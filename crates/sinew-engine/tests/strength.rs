@@ -211,7 +211,12 @@ fn table_muscles_against_opensims_rigid_tendon() {
         worst_length = worst_length.max((probe.path(m).length - value("mtu_length_m")).abs());
         let (active, passive) = probe.isometric_forces(m);
         let opensim = value("tendon_force_N");
-        println!("{:>24} {:>8}: sinew {active:7.1} + {passive:6.1} N, OpenSim {opensim:7.1} N ({:+.0} %)", row["pose"], row["muscle"], 100.0 * ((active + passive) / opensim - 1.0));
+        println!(
+            "{:>24} {:>8}: sinew {active:7.1} + {passive:6.1} N, OpenSim {opensim:7.1} N ({:+.0} %)",
+            row["pose"],
+            row["muscle"],
+            100.0 * ((active + passive) / opensim - 1.0)
+        );
         let entry = sums.entry(row["pose"].clone()).or_insert_with(|| vec![[[0.0; 2]; 2]; names.len()]);
         for (j, &arm) in probe.path(m).moment_arms.iter().enumerate() {
             let side = if arm > 0.0 { 0 } else { 1 };

@@ -43,7 +43,8 @@ fn frame(c: &mut Criterion) {
         .iter()
         .map(|q| {
             skeleton.update(q, &mut state);
-            hand_markers.hand_at(&state.poses, |p| Some(Landmark { position: (camera * p).coords + Vector3::new(0.001, 0.0015, -0.001), confidence: Some(0.9) }))
+            hand_markers
+                .hand_at(&state.poses, |p| Some(Landmark { position: (camera * p).coords + Vector3::new(0.001, 0.0015, -0.001), confidence: Some(0.9) }))
         })
         .collect();
     let positions_only: Vec<SkeletonFrame> = frames.iter().map(|f| SkeletonFrame { orientations: [None; 32], ..f.clone() }).collect();
@@ -58,7 +59,9 @@ fn frame(c: &mut Criterion) {
             })
         });
     }
-    for (name, frames) in [("ik frame (warm start, positions + Leap hand)", &positions_only), ("ik frame (warm start, positions + orientations + Leap hand)", &frames)] {
+    for (name, frames) in
+        [("ik frame (warm start, positions + Leap hand)", &positions_only), ("ik frame (warm start, positions + orientations + Leap hand)", &frames)]
+    {
         let mut solver = IkSolver::new(&model, markers.clone()).unwrap().with_hand_markers(hand_markers.clone());
         solver.solve_with_hand(&frames[0], Some(&hands[0])).unwrap();
         let mut k = 0;

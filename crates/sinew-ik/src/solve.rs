@@ -1,6 +1,6 @@
 //! The per-frame solve: thorax pose by a rigid fit, free coordinates by damped least squares.
 
-use crate::fit::{levenberg_marquardt, LeastSquares, rigid_fit_with_frames, CameraTargets, CoordinateFit, HandFit, JointFit, PointTarget, Targets};
+use crate::fit::{levenberg_marquardt, rigid_fit_with_frames, CameraTargets, CoordinateFit, HandFit, JointFit, LeastSquares, PointTarget, Targets};
 use crate::hand::{LeapHandMarkers, LeapPoint};
 use crate::markers::{KinectArmMarkers, OrientationMarker, VirtualMarker};
 use nalgebra::{Isometry3, Point3, UnitQuaternion, Vector3};
@@ -163,8 +163,13 @@ impl IkSolver {
                 LeapPoint::Joint(j) => hand.joints.get(j).copied().flatten(),
             }?;
             let confident = landmark.confidence.is_none_or(|c| c >= self.min_hand_confidence);
-            (confident && landmark.position.iter().all(|x| x.is_finite()))
-                .then_some(PointTarget { body: Some(m.body), location: m.location, proximal: false, measured: landmark.position, weight: self.hand_weight })
+            (confident && landmark.position.iter().all(|x| x.is_finite())).then_some(PointTarget {
+                body: Some(m.body),
+                location: m.location,
+                proximal: false,
+                measured: landmark.position,
+                weight: self.hand_weight,
+            })
         };
         Ok(markers.points.iter().filter_map(usable).collect())
     }
@@ -307,10 +312,8 @@ impl IkSolver {
         if measured.len() < 3 {
             return Err(IkError::TooFewHandPoints { found: measured.len() });
         }
-        let points: Vec<PointTarget> = measured
-            .into_iter()
-            .map(|p| PointTarget { measured: camera_from_thorax.inverse_transform_point(&Point3::from(p.measured)).coords, ..p })
-            .collect();
+        let points: Vec<PointTarget> =
+            measured.into_iter().map(|p| PointTarget { measured: camera_from_thorax.inverse_transform_point(&Point3::from(p.measured)).coords, ..p }).collect();
         let fitted = self.hand.as_ref().map(|h| h.hand_only.clone()).unwrap_or_default();
         let mut q = self.previous.clone();
         for (v, r) in q.iter_mut().zip(&self.ranges) {
@@ -414,9 +417,8 @@ impl IkSolver {
             let frames = set.frames.iter().map(|(b, target, _)| (scale * poses[*b].rotation.angle_to(target)).powi(2)).sum::<f64>();
             points + frames
         };
-        let grid = |range: [f64; 2], count: usize| -> Vec<f64> {
-            (0..count).map(|k| range[0] + (range[1] - range[0]) * (k as f64 + 0.5) / count as f64).collect()
-        };
+        let grid =
+            |range: [f64; 2], count: usize| -> Vec<f64> { (0..count).map(|k| range[0] + (range[1] - range[0]) * (k as f64 + 0.5) / count as f64).collect() };
         let mut best = (f64::INFINITY, base.to_vec());
         if n >= 4 && !proximal.points.is_empty() {
             let (g0, g1, g2, g3) = (grid(self.ranges[0], 8), grid(self.ranges[1], 8), grid(self.ranges[2], 8), grid(self.ranges[3], 6));
@@ -477,4 +479,3 @@ impl IkSolver {
         (x, (cost / targets.blocks() as f64).sqrt(), iterations)
     }
 }
-

@@ -164,11 +164,7 @@ pub fn recover(poses: usize, noise: Noise, setup: Setup, seed: u64) -> Recovery 
         humerus_squared += solved.poses[humerus].rotation.angle_to(&state.poses[humerus].rotation).to_degrees().powi(2);
     }
     let rms = squared.iter().map(|s| (s / poses as f64).sqrt()).collect();
-    let rms_regular = squared_regular
-        .iter()
-        .enumerate()
-        .map(|(j, s)| (s / if j == 0 || j == 2 { regular_count } else { poses } as f64).sqrt())
-        .collect();
+    let rms_regular = squared_regular.iter().enumerate().map(|(j, s)| (s / if j == 0 || j == 2 { regular_count } else { poses } as f64).sqrt()).collect();
     Recovery {
         names,
         rms,

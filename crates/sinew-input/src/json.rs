@@ -67,11 +67,7 @@ pub(crate) fn read_text(path: &Path) -> Result<String, LinesError> {
 
 /// Parses every non-blank line of `text` with `frame` (given the line's object and its 1-based
 /// line number); `file` names the text in errors.
-pub(crate) fn parse_lines<T>(
-    text: &str,
-    file: &str,
-    mut frame: impl FnMut(&Value, usize) -> Result<T, FieldError>,
-) -> Result<Vec<T>, LinesError> {
+pub(crate) fn parse_lines<T>(text: &str, file: &str, mut frame: impl FnMut(&Value, usize) -> Result<T, FieldError>) -> Result<Vec<T>, LinesError> {
     let mut out = Vec::new();
     for (k, line) in text.lines().enumerate() {
         if line.trim().is_empty() {
@@ -83,8 +79,7 @@ pub(crate) fn parse_lines<T>(
             column: e.column(),
             message: json_message(line, &e),
         })?;
-        let parsed = frame(&value, k + 1)
-            .map_err(|e| LinesError::Format { file: file.to_string(), line: k + 1, place: e.place, message: e.message })?;
+        let parsed = frame(&value, k + 1).map_err(|e| LinesError::Format { file: file.to_string(), line: k + 1, place: e.place, message: e.message })?;
         out.push(parsed);
     }
     Ok(out)

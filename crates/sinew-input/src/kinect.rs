@@ -23,10 +23,38 @@ use thiserror::Error;
 
 /// The 32 k4abt joints in index order (`K4ABT_JOINT_` prefix dropped).
 pub const KINECT_JOINTS: [&str; 32] = [
-    "PELVIS", "SPINE_NAVEL", "SPINE_CHEST", "NECK", "CLAVICLE_LEFT", "SHOULDER_LEFT", "ELBOW_LEFT", "WRIST_LEFT",
-    "HAND_LEFT", "HANDTIP_LEFT", "THUMB_LEFT", "CLAVICLE_RIGHT", "SHOULDER_RIGHT", "ELBOW_RIGHT", "WRIST_RIGHT",
-    "HAND_RIGHT", "HANDTIP_RIGHT", "THUMB_RIGHT", "HIP_LEFT", "KNEE_LEFT", "ANKLE_LEFT", "FOOT_LEFT", "HIP_RIGHT",
-    "KNEE_RIGHT", "ANKLE_RIGHT", "FOOT_RIGHT", "HEAD", "NOSE", "EYE_LEFT", "EAR_LEFT", "EYE_RIGHT", "EAR_RIGHT",
+    "PELVIS",
+    "SPINE_NAVEL",
+    "SPINE_CHEST",
+    "NECK",
+    "CLAVICLE_LEFT",
+    "SHOULDER_LEFT",
+    "ELBOW_LEFT",
+    "WRIST_LEFT",
+    "HAND_LEFT",
+    "HANDTIP_LEFT",
+    "THUMB_LEFT",
+    "CLAVICLE_RIGHT",
+    "SHOULDER_RIGHT",
+    "ELBOW_RIGHT",
+    "WRIST_RIGHT",
+    "HAND_RIGHT",
+    "HANDTIP_RIGHT",
+    "THUMB_RIGHT",
+    "HIP_LEFT",
+    "KNEE_LEFT",
+    "ANKLE_LEFT",
+    "FOOT_LEFT",
+    "HIP_RIGHT",
+    "KNEE_RIGHT",
+    "ANKLE_RIGHT",
+    "FOOT_RIGHT",
+    "HEAD",
+    "NOSE",
+    "EYE_LEFT",
+    "EAR_LEFT",
+    "EYE_RIGHT",
+    "EAR_RIGHT",
 ];
 
 /// Why a Kinect recording could not be read.
@@ -130,12 +158,8 @@ impl KinectRecording {
 
     /// Parses a recording's text; `file` names it in errors.
     pub fn parse(text: &str, file: &str, body_id: Option<i64>) -> Result<KinectRecording, KinectError> {
-        let root: Value = serde_json::from_str(text).map_err(|e| KinectError::Json {
-            file: file.to_string(),
-            line: e.line(),
-            column: e.column(),
-            message: e.to_string(),
-        })?;
+        let root: Value =
+            serde_json::from_str(text).map_err(|e| KinectError::Json { file: file.to_string(), line: e.line(), column: e.column(), message: e.to_string() })?;
         let format = |place: String, message: String| KinectError::Format { file: file.to_string(), place, message };
         let names = root
             .get("joint_names")
@@ -143,17 +167,20 @@ impl KinectRecording {
             .ok_or_else(|| format("joint_names".into(), "missing: not an offline_processor recording".into()))?;
         let names: Vec<String> = names.iter().map(|n| n.as_str().map(canonical).unwrap_or_default()).collect();
         if names.len() != 32 || names.iter().zip(KINECT_JOINTS).any(|(a, b)| a != b) {
-            return Err(format(
-                "joint_names".into(),
-                format!("expected the 32 k4abt joints in order (PELVIS, SPINE_NAVEL, ...), found {} names", names.len()),
-            ));
+            return Err(format("joint_names".into(), format!("expected the 32 k4abt joints in order (PELVIS, SPINE_NAVEL, ...), found {} names", names.len())));
         }
         let frames = root.get("frames").and_then(Value::as_array).ok_or_else(|| format("frames".into(), "missing or not a list".into()))?;
         let mut followed = body_id;
-        let mut recording = KinectRecording { body_id: body_id.unwrap_or(-1), frames: Vec::new(), dropped_frames: 0, invalid_joints: 0, rejected_frames: 0, warnings: Vec::new() };
+        let mut recording = KinectRecording {
+            body_id: body_id.unwrap_or(-1),
+            frames: Vec::new(),
+            dropped_frames: 0,
+            invalid_joints: 0,
+            rejected_frames: 0,
+            warnings: Vec::new(),
+        };
         for (k, value) in frames.iter().enumerate() {
-            let frame = KinectFrame::from_json(value, followed, k as i64)
-                .map_err(|e| format(format!("frames[{k}].{}", e.place), e.message))?;
+            let frame = KinectFrame::from_json(value, followed, k as i64).map_err(|e| format(format!("frames[{k}].{}", e.place), e.message))?;
             let Some(body) = frame.body else {
                 recording.dropped_frames += 1;
                 continue;
@@ -171,10 +198,7 @@ impl KinectRecording {
             }
             if let Some(last) = recording.frames.last().map(|f| f.time) {
                 if frame.time <= last {
-                    return Err(format(
-                        format!("frames[{k}].timestamp_usec"),
-                        format!("time {} s does not increase (previous {last} s)", frame.time),
-                    ));
+                    return Err(format(format!("frames[{k}].timestamp_usec"), format!("time {} s does not increase (previous {last} s)", frame.time)));
                 }
                 if frame.time - last > MAX_GAP {
                     return Err(format(
@@ -304,9 +328,9 @@ fn read_body(body: &Value, body_id: i64, time: f64, frame_id: i64) -> Result<Kin
         }
         for (j, level) in levels.iter().enumerate() {
             let parsed = JointConfidence::from_json(level);
-            confidence[j] = Some(parsed.ok_or_else(|| {
-                FieldError::new(format!("confidence_level[{j}]"), format!("not a k4abt confidence level (0-3, NONE..HIGH): {level}"))
-            })?);
+            confidence[j] = Some(
+                parsed.ok_or_else(|| FieldError::new(format!("confidence_level[{j}]"), format!("not a k4abt confidence level (0-3, NONE..HIGH): {level}")))?,
+            );
         }
     }
     let mut joints = [None; 32];
@@ -320,7 +344,11 @@ fn read_body(body: &Value, body_id: i64, time: f64, frame_id: i64) -> Result<Kin
                 let shown: String = p.to_string().chars().take(80).collect();
                 unusable = Some(format!("joint_positions[{j}] ({}) is {shown}, not numbers", KINECT_JOINTS[j]));
             } else if let Some(far) = values.iter().filter_map(Value::as_f64).find(|v| v.abs() > MAX_JOINT_DISTANCE_MM) {
-                unusable = Some(format!("joint_positions[{j}] ({}) has {} mm, beyond {MAX_JOINT_DISTANCE_MM} mm from the camera", KINECT_JOINTS[j], crate::show_number(far)));
+                unusable = Some(format!(
+                    "joint_positions[{j}] ({}) has {} mm, beyond {MAX_JOINT_DISTANCE_MM} mm from the camera",
+                    KINECT_JOINTS[j],
+                    crate::show_number(far)
+                ));
             }
             if values.len() == 3 && values.iter().all(|v| v.as_f64() == Some(0.0)) {
                 at_origin += 1;

@@ -51,11 +51,31 @@ use std::path::Path;
 
 /// The 25 points of a Leap hand, in index order (see the module docs).
 pub const LEAP_JOINTS: [&str; 25] = [
-    "THUMB_METACARPAL", "THUMB_PROXIMAL", "THUMB_INTERMEDIATE", "THUMB_DISTAL", "THUMB_TIP",
-    "INDEX_METACARPAL", "INDEX_PROXIMAL", "INDEX_INTERMEDIATE", "INDEX_DISTAL", "INDEX_TIP",
-    "MIDDLE_METACARPAL", "MIDDLE_PROXIMAL", "MIDDLE_INTERMEDIATE", "MIDDLE_DISTAL", "MIDDLE_TIP",
-    "RING_METACARPAL", "RING_PROXIMAL", "RING_INTERMEDIATE", "RING_DISTAL", "RING_TIP",
-    "PINKY_METACARPAL", "PINKY_PROXIMAL", "PINKY_INTERMEDIATE", "PINKY_DISTAL", "PINKY_TIP",
+    "THUMB_METACARPAL",
+    "THUMB_PROXIMAL",
+    "THUMB_INTERMEDIATE",
+    "THUMB_DISTAL",
+    "THUMB_TIP",
+    "INDEX_METACARPAL",
+    "INDEX_PROXIMAL",
+    "INDEX_INTERMEDIATE",
+    "INDEX_DISTAL",
+    "INDEX_TIP",
+    "MIDDLE_METACARPAL",
+    "MIDDLE_PROXIMAL",
+    "MIDDLE_INTERMEDIATE",
+    "MIDDLE_DISTAL",
+    "MIDDLE_TIP",
+    "RING_METACARPAL",
+    "RING_PROXIMAL",
+    "RING_INTERMEDIATE",
+    "RING_DISTAL",
+    "RING_TIP",
+    "PINKY_METACARPAL",
+    "PINKY_PROXIMAL",
+    "PINKY_INTERMEDIATE",
+    "PINKY_DISTAL",
+    "PINKY_TIP",
 ];
 
 /// How Leap positions are turned into sinew's.
@@ -194,4 +214,3 @@ fn read_hand(hand: &Value, options: &LeapOptions) -> Result<LeapHand, FieldError
     }
     Ok(LeapHand { id, side, palm: optional("palm")?, wrist: optional("wrist")?, joints })
 }
-

@@ -147,7 +147,11 @@ impl Storage {
         }
         labels.remove(0);
         if let Some((line, columns)) = declared_columns.filter(|&(_, c)| c != labels.len() + 1) {
-            warnings.push(format!("{file}:{line}: the header declares nColumns={columns} but line {label_line} labels {} columns (time and {}): the labels are read", labels.len() + 1, labels.len()));
+            warnings.push(format!(
+                "{file}:{line}: the header declares nColumns={columns} but line {label_line} labels {} columns (time and {}): the labels are read",
+                labels.len() + 1,
+                labels.len()
+            ));
         }
         let mut times = Vec::new();
         let mut values = Vec::new();
@@ -163,10 +167,9 @@ impl Storage {
                 .enumerate()
                 .map(|(k, token)| match token.parse::<f64>() {
                     Ok(v) if v.is_finite() => Ok(v),
-                    _ => Err(error(
-                        number,
-                        format!("column {} (`{}`): \"{token}\" is not a finite number", k + 1, if k == 0 { "time" } else { &labels[k - 1] }),
-                    )),
+                    _ => {
+                        Err(error(number, format!("column {} (`{}`): \"{token}\" is not a finite number", k + 1, if k == 0 { "time" } else { &labels[k - 1] })))
+                    }
                 })
                 .collect::<Result<_, _>>()?;
             if row.len() != labels.len() + 1 {
@@ -267,11 +270,8 @@ impl CoordinateMotion {
                 });
             }
         }
-        let renamed: Vec<&str> = storage
-            .labels
-            .iter()
-            .map(|label| renames.iter().find(|(from, _)| from == label).map_or(label.as_str(), |(_, to)| to.as_str()))
-            .collect();
+        let renamed: Vec<&str> =
+            storage.labels.iter().map(|label| renames.iter().find(|(from, _)| from == label).map_or(label.as_str(), |(_, to)| to.as_str())).collect();
         if storage.times.is_empty() {
             return Err(StorageError::Model { file: storage.file.clone(), message: "no data rows: no motion to follow".into() });
         }
@@ -309,11 +309,7 @@ impl CoordinateMotion {
         if coordinates.iter().all(Option::is_none) {
             return Err(StorageError::Model {
                 file: storage.file.clone(),
-                message: format!(
-                    "no column matches a coordinate of model {} (columns: {}; use renames to map them)",
-                    model.name,
-                    storage.labels.join(", ")
-                ),
+                message: format!("no column matches a coordinate of model {} (columns: {}; use renames to map them)", model.name, storage.labels.join(", ")),
             });
         }
         Ok(CoordinateMotion { times: storage.times.clone(), coordinates, unused_columns, warnings: storage.warnings.clone() })

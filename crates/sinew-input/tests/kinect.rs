@@ -5,7 +5,10 @@ use sinew_input::{KinectRecording, KINECT_JOINTS};
 
 fn recording(frames: &str) -> String {
     let names: Vec<String> = KINECT_JOINTS.iter().map(|n| format!("\"{n}\"")).collect();
-    format!("{{\"k4abt_sdk_version\": \"1.1.2\", \"source_file\": \"take.mkv\", \"joint_names\": [{}], \"bone_list\": [], \"frames\": [{frames}]}}", names.join(", "))
+    format!(
+        "{{\"k4abt_sdk_version\": \"1.1.2\", \"source_file\": \"take.mkv\", \"joint_names\": [{}], \"bone_list\": [], \"frames\": [{frames}]}}",
+        names.join(", ")
+    )
 }
 
 fn body(id: i64, x: f64) -> String {
@@ -41,10 +44,11 @@ fn follows_the_requested_body() {
 #[test]
 fn bad_joints_are_left_out_not_zeroed() {
     let good = body(1, 0.0);
-    let with_nan = good
-        .replacen("[14, -1400, 2000.0]", "[null, -1400, 2000.0]", 1)
-        .replacen("[15, -1500, 2000.0]", "[15, -1500]", 1)
-        .replacen("[1, 0, 0, 0]", "[2, 0, 0, 0]", 1);
+    let with_nan = good.replacen("[14, -1400, 2000.0]", "[null, -1400, 2000.0]", 1).replacen("[15, -1500, 2000.0]", "[15, -1500]", 1).replacen(
+        "[1, 0, 0, 0]",
+        "[2, 0, 0, 0]",
+        1,
+    );
     assert_ne!(good, with_nan);
     let r = KinectRecording::parse(&recording(&frame(0, &[with_nan])), "take.json", None).unwrap();
     assert_eq!(r.invalid_joints, 2);

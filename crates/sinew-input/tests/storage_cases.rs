@@ -47,7 +47,11 @@ fn header_nrows_larger_than_the_data_reads_the_rows_with_a_warning() {
     let storage = read("nrows_larger");
     assert_the_88_rows("nrows_larger", &storage);
     assert_eq!(storage.warnings.len(), 1);
-    assert!(storage.warnings[0].ends_with("nrows_larger.mot:3: the header declares nRows=250 but the file has 88 rows: the 88 rows are read"), "{:?}", storage.warnings);
+    assert!(
+        storage.warnings[0].ends_with("nrows_larger.mot:3: the header declares nRows=250 but the file has 88 rows: the 88 rows are read"),
+        "{:?}",
+        storage.warnings
+    );
 }
 
 #[test]
@@ -71,7 +75,11 @@ fn header_ncolumns_disagreeing_reads_the_labelled_columns_with_a_warning() {
         let storage = read(case);
         assert_the_88_rows(case, &storage);
         assert_eq!(storage.warnings.len(), 1, "{case}");
-        assert!(storage.warnings[0].contains(&format!(":4: the header declares nColumns={declared} but line 7 labels 3 columns (time and 2): the labels are read")), "{:?}", storage.warnings);
+        assert!(
+            storage.warnings[0].contains(&format!(":4: the header declares nColumns={declared} but line 7 labels 3 columns (time and 2): the labels are read")),
+            "{:?}",
+            storage.warnings
+        );
     }
     let missing = read("ncolumns_missing");
     assert_the_88_rows("ncolumns_missing", &missing);
@@ -142,7 +150,11 @@ fn an_angle_no_person_has_is_refused_naming_column_row_and_value() {
     let model = sinew_model::embedded::default_model();
     let e = CoordinateMotion::from_storage(&storage, &model, &[]).unwrap_err();
     assert!(matches!(&e, StorageError::Value { column, row: 41, time, .. } if column == "shoulder_elv" && *time == 0.4), "{e:?}");
-    assert!(e.to_string().ends_with("value_1e300.mot: column `shoulder_elv`, row 41 (time 0.4 s): 1e300 deg is beyond ±10 rad, more than a person's shoulder_elv can reach"), "{e}");
+    assert!(
+        e.to_string()
+            .ends_with("value_1e300.mot: column `shoulder_elv`, row 41 (time 0.4 s): 1e300 deg is beyond ±10 rad, more than a person's shoulder_elv can reach"),
+        "{e}"
+    );
     // 573 degrees (10.0007 rad) is past the bound, 572 degrees is not.
     for (degrees, ok) in [(572.0, true), (573.0, false), (-573.0, false)] {
         let mut near = storage.clone();

@@ -30,10 +30,13 @@ fn collect(source: &mut UdpSource, n: usize) -> Vec<Result<StreamFrame, StreamEr
 
 /// Sends each message and reads its result, one at a time (so arrivals are in order).
 fn exchange(source: &mut UdpSource, sender: &UdpSocket, messages: &[Value]) -> Vec<Result<StreamFrame, StreamError>> {
-    messages.iter().flat_map(|m| {
-        send_json(sender, m).unwrap();
-        collect(source, 1)
-    }).collect()
+    messages
+        .iter()
+        .flat_map(|m| {
+            send_json(sender, m).unwrap();
+            collect(source, 1)
+        })
+        .collect()
 }
 
 /// A body whose PELVIS sits at `pelvis` (mm, camera frame) and every other joint 10 mm per

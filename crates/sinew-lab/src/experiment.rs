@@ -176,7 +176,19 @@ pub fn run_controller(model: &Model, choice: &ControllerChoice, speed: f64, inpu
     let mut source = RampFrames { ramp, frames: None };
     let exact = input == RampInput::Exact;
     let mut pipeline = Pipeline::new(lab, choice);
-    let mut case = StepCase { controller: name.into(), gains, speed, times: vec![], target: vec![], angle: vec![], rise: None, settling: None, overshoot: 0.0, lag: None, final_angle: 0.0 };
+    let mut case = StepCase {
+        controller: name.into(),
+        gains,
+        speed,
+        times: vec![],
+        target: vec![],
+        angle: vec![],
+        rise: None,
+        settling: None,
+        overshoot: 0.0,
+        lag: None,
+        final_angle: 0.0,
+    };
     let dt = pipeline.lab().simulation().options().dt;
     let ticks = (duration / dt).round() as usize;
     for tick in 0..ticks {

@@ -41,15 +41,15 @@ use crate::pipeline::{Pipeline, TargetSource};
 use crate::record::Recording;
 use crate::scenario::{ControllerSpec, LeapPlacement, LoadedScenario};
 use crate::LabError;
+use ik_worker::{IkWorker, Job, Outcome};
 use nalgebra::Vector3;
+use recorder::Recorder;
 use serde::Deserialize;
 use serde_json::json;
 use sinew_engine::{Simulation, SimulationOptions, TargetFrame};
-use ik_worker::{IkWorker, Job, Outcome};
-use recorder::Recorder;
 use sinew_input::StreamData;
-use std::collections::BTreeMap;
 use sinew_model::Model;
+use std::collections::BTreeMap;
 use std::net::{SocketAddr, UdpSocket};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -259,7 +259,9 @@ pub fn serve(model: &Model, config: &ServeConfig, out: &Path, stop: &AtomicBool)
         }
         None => false,
     };
-    let sink = UdpSocket::bind("0.0.0.0:0").and_then(|s| s.connect(config.send_to.as_str()).map(|_| s)).map_err(|e| LabError::Output(format!("UDP {}: {e}", config.send_to)))?;
+    let sink = UdpSocket::bind("0.0.0.0:0")
+        .and_then(|s| s.connect(config.send_to.as_str()).map(|_| s))
+        .map_err(|e| LabError::Output(format!("UDP {}: {e}", config.send_to)))?;
     let loaded = match &config.scenario {
         Some(file) => crate::load(file)?,
         None => LoadedScenario::bare("serve", "mobl_arms", config.duration.unwrap_or(f64::INFINITY)),
@@ -288,7 +290,12 @@ pub fn serve(model: &Model, config: &ServeConfig, out: &Path, stop: &AtomicBool)
     let sim = pipeline.lab().simulation();
     let coordinates = Recording::create(out, "coordinates", [names.clone(), names.iter().map(|c| format!("{c}_target")).collect()].concat(), true)?;
     let muscle_names = sim.muscle_names().to_vec();
-    let muscles = Recording::create(out, "muscles", [muscle_names.iter().map(|m| format!("{m}.activation")).collect::<Vec<_>>(), muscle_names.iter().map(|m| format!("{m}.force")).collect()].concat(), false)?;
+    let muscles = Recording::create(
+        out,
+        "muscles",
+        [muscle_names.iter().map(|m| format!("{m}.activation")).collect::<Vec<_>>(), muscle_names.iter().map(|m| format!("{m}.force")).collect()].concat(),
+        false,
+    )?;
     // The recordings are written on a thread of their own: a file write can block for tens
     // of milliseconds while the disk is busy, which the 1 kHz loop must never wait for.
     let recorder = Recorder::spawn(coordinates, muscles).map_err(|e| LabError::Output(format!("cannot start the recording thread: {e}")))?;
@@ -362,7 +369,9 @@ pub fn serve(model: &Model, config: &ServeConfig, out: &Path, stop: &AtomicBool)
                                     other_pose = true;
                                     pending = pending.or(Some(arrival));
                                 }
-                                Some(j) => report.warn(format!("coordinate `{name}` = {value} is outside its range [{}, {}]: ignored", ranges[j][0], ranges[j][1])),
+                                Some(j) => {
+                                    report.warn(format!("coordinate `{name}` = {value} is outside its range [{}, {}]: ignored", ranges[j][0], ranges[j][1]))
+                                }
                                 None => report.warn(format!("no free coordinate `{name}`: ignored")),
                             }
                         }
@@ -379,7 +388,9 @@ pub fn serve(model: &Model, config: &ServeConfig, out: &Path, stop: &AtomicBool)
                     StreamData::Leap(leap) => {
                         match ik.as_mut() {
                             None => report.warn_hand(format!("leap frame {:?}: no IK for this model", leap.frame_id)),
-                            Some(_) if !leap_placed => report.warn_hand(format!("leap frame {:?}: no leap_to_camera in the configuration: ignored", leap.frame_id)),
+                            Some(_) if !leap_placed => {
+                                report.warn_hand(format!("leap frame {:?}: no leap_to_camera in the configuration: ignored", leap.frame_id))
+                            }
                             Some(worker) => report.superseded_by_kind(worker.submit(Job::Hand { leap: Box::new(leap), arrival })),
                         }
                         None
@@ -493,7 +504,6 @@ pub fn serve(model: &Model, config: &ServeConfig, out: &Path, stop: &AtomicBool)
     muscles.finish(out)?;
     Ok(report)
 }
-
 
 /// The live mode's targets: the newest pose from the streams, held until the next, with its
 /// speed estimated from the last two poses' arrival times (no look-ahead exists live: the

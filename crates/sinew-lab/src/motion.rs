@@ -89,9 +89,7 @@ impl TargetMotion {
                 let s = (t - times[k - 1]) / (times[k] - times[k - 1]);
                 poses[k - 1].iter().zip(&poses[k]).map(|(a, b)| a + (b - a) * s).collect()
             }
-            TargetMotion::Recorded { motion, free, defaults } => {
-                free.iter().zip(defaults).map(|(&c, &d)| motion.value_at(c, t).unwrap_or(d)).collect()
-            }
+            TargetMotion::Recorded { motion, free, defaults } => free.iter().zip(defaults).map(|(&c, &d)| motion.value_at(c, t).unwrap_or(d)).collect(),
         }
     }
 }

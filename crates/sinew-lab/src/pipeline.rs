@@ -15,10 +15,10 @@
 //!    outputs, an observer.
 
 use crate::lab::Lab;
+use crate::motion::TargetLengths;
 #[allow(unused_imports)] // named in the docs
 use crate::person::{step_room, Person};
 use crate::scene::Scene;
-use crate::motion::TargetLengths;
 use crate::LabError;
 use sinew_engine::{ControllerChoice, MuscleController, TargetFrame, TargetGuard};
 

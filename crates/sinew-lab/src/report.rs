@@ -294,11 +294,19 @@ pub fn write(loaded: &LoadedScenario, outcome: &RunOutcome) -> Result<(), LabErr
             }
         }
         if r.failures > 0 {
-            warnings.insert(0, format!("{} static optimisations failed (excitations held): {}", r.failures, outcome.residuals.as_ref().and_then(|s| s.first_failure.clone()).unwrap_or_default()));
+            warnings.insert(
+                0,
+                format!(
+                    "{} static optimisations failed (excitations held): {}",
+                    r.failures,
+                    outcome.residuals.as_ref().and_then(|s| s.first_failure.clone()).unwrap_or_default()
+                ),
+            );
         }
     }
     if !motion_followed {
-        let off: Vec<String> = tracking.iter().filter(|t| t.rms_deg > TRACKING_WARNING_DEG).map(|t| format!("{} {:.1}° RMS", t.coordinate, t.rms_deg)).collect();
+        let off: Vec<String> =
+            tracking.iter().filter(|t| t.rms_deg > TRACKING_WARNING_DEG).map(|t| format!("{} {:.1}° RMS", t.coordinate, t.rms_deg)).collect();
         warnings.insert(0, format!("THE MOTION WAS NOT FOLLOWED: {} (more than {TRACKING_WARNING_DEG}° RMS)", off.join(", ")));
     }
     let report = Report {
@@ -348,7 +356,15 @@ fn markdown(loaded: &LoadedScenario, r: &Report) -> String {
         line(&mut text, format!("\n{}", loaded.scenario.description));
     }
     line(&mut text, format!("\nController: {}.", r.controller));
-    line(&mut text, format!("\nSimulated {:.2} s in {:.2} s of wall-clock time ({:.2}x real time).", r.simulated_seconds, r.wall_seconds, r.simulated_seconds / r.wall_seconds.max(1e-9)));
+    line(
+        &mut text,
+        format!(
+            "\nSimulated {:.2} s in {:.2} s of wall-clock time ({:.2}x real time).",
+            r.simulated_seconds,
+            r.wall_seconds,
+            r.simulated_seconds / r.wall_seconds.max(1e-9)
+        ),
+    );
     if !r.warnings.is_empty() {
         line(&mut text, format!("\n## Warnings ({})\n", r.warnings.len()));
         for w in &r.warnings {
@@ -382,7 +398,13 @@ fn markdown(loaded: &LoadedScenario, r: &Report) -> String {
         line(&mut text, format!("\nWorst lag: {} ms ({}).", (worst.lag_s * 1000.0).round(), worst.coordinate));
     }
     if let Some(res) = &r.residuals {
-        line(&mut text, format!("\n## Residuals (generalized forces the muscles could not make; not applied)\n\n{} of {} ticks above {} N m; {} failed optimisations.\n", res.flagged_ticks, res.ticks, res.flag_nm, res.failures));
+        line(
+            &mut text,
+            format!(
+                "\n## Residuals (generalized forces the muscles could not make; not applied)\n\n{} of {} ticks above {} N m; {} failed optimisations.\n",
+                res.flagged_ticks, res.ticks, res.flag_nm, res.failures
+            ),
+        );
         line(&mut text, "| coordinate | RMS (N m) | largest (N m) | at (s) |\n|---|---|---|---|".into());
         for (c, rms, largest, at) in &res.per_coordinate {
             line(&mut text, format!("| {c} | {rms:.3} | {largest:.2} | {at:.2} |"));

@@ -94,7 +94,11 @@ fn motion_warnings(motion: &TargetMotion, model: &Model, warnings: &mut Vec<Stri
     }
     if let TargetMotion::Sampled { skipped, hand, .. } = motion {
         if hand.1 > 0 {
-            warnings.push(format!("{} of {} hand frames could not be used (no right hand, too few points, or no body frame to hold) and were left out", hand.1, hand.0 + hand.1));
+            warnings.push(format!(
+                "{} of {} hand frames could not be used (no right hand, too few points, or no body frame to hold) and were left out",
+                hand.1,
+                hand.0 + hand.1
+            ));
         }
         if *skipped > 0 {
             warnings.push(format!("{skipped} tracked frames could not be fitted by IK (too few joints) and were left out"));
@@ -134,7 +138,8 @@ pub fn run_ticks(loaded: &LoadedScenario, model: &Model, out: &Path, mut options
     let mut muscles = Recording::create(
         out,
         "muscles",
-        [suffixed(&muscle_names, ".excitation"), suffixed(&muscle_names, ".activation"), suffixed(&muscle_names, ".force"), suffixed(&muscle_names, ".length")].concat(),
+        [suffixed(&muscle_names, ".excitation"), suffixed(&muscle_names, ".activation"), suffixed(&muscle_names, ".force"), suffixed(&muscle_names, ".length")]
+            .concat(),
         false,
     )?;
     let mut external = Recording::create(out, "hand_load", vec!["fx".into(), "fy".into(), "fz".into(), "tx".into(), "ty".into(), "tz".into()], false)?;

@@ -123,7 +123,10 @@ impl LeapPlacement {
         if !(self.translation.iter().chain(&self.rotation).all(|v| v.is_finite()) && q.norm() > 1e-9) {
             return Err(format!("not a rigid transform: translation {:?}, rotation {:?}", self.translation, self.rotation));
         }
-        let transform = nalgebra::Isometry3::from_parts(nalgebra::Translation3::from(nalgebra::Vector3::from(self.translation)), nalgebra::UnitQuaternion::from_quaternion(q));
+        let transform = nalgebra::Isometry3::from_parts(
+            nalgebra::Translation3::from(nalgebra::Vector3::from(self.translation)),
+            nalgebra::UnitQuaternion::from_quaternion(q),
+        );
         Ok(sinew_input::LeapOptions { transform })
     }
 }
@@ -225,7 +228,9 @@ impl ControllerSpec {
     /// The engine's controller choice.
     pub fn choice(&self) -> sinew_engine::ControllerChoice {
         match *self {
-            ControllerSpec::Cmc { kp, kv, residual_scale, residual_flag } => sinew_engine::ControllerChoice::Cmc(sinew_engine::CmcGains { kp, kv, residual_scale, residual_flag }),
+            ControllerSpec::Cmc { kp, kv, residual_scale, residual_flag } => {
+                sinew_engine::ControllerChoice::Cmc(sinew_engine::CmcGains { kp, kv, residual_scale, residual_flag })
+            }
             ControllerSpec::LengthPid { kp, ki, kd } => sinew_engine::ControllerChoice::LengthPid(sinew_control::PidGains { kp, ki, kd }),
         }
     }
@@ -726,7 +731,10 @@ pub fn validate(loaded: &LoadedScenario) -> Result<(), ScenarioError> {
     let s = &loaded.scenario;
     if !plain_name(&s.name) {
         let shown: String = s.name.chars().take(100).collect();
-        return Err(loaded.invalid("name", format!("`{shown}` is not a plain folder name (1 to 100 letters, digits, `-`, `_`, `.`; no `..`, no `/`): it names the output folder runs/<name>")));
+        return Err(loaded.invalid(
+            "name",
+            format!("`{shown}` is not a plain folder name (1 to 100 letters, digits, `-`, `_`, `.`; no `..`, no `/`): it names the output folder runs/<name>"),
+        ));
     }
     use bounds::*;
     positive(loaded, "duration", s.duration)?;

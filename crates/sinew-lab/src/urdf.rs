@@ -87,11 +87,7 @@ pub fn load(world: &mut PhysicsWorld, name: &str, robot: &urdf_rs::Robot, placem
         let inertial = &link.inertial;
         let mass = if inertial.mass.value > 0.0 { inertial.mass.value } else { 1e-3 };
         let i = &inertial.inertia;
-        let tensor = Matrix::from_cols(
-            Vector::new(i.ixx, i.ixy, i.ixz),
-            Vector::new(i.ixy, i.iyy, i.iyz),
-            Vector::new(i.ixz, i.iyz, i.izz),
-        );
+        let tensor = Matrix::from_cols(Vector::new(i.ixx, i.ixy, i.ixz), Vector::new(i.ixy, i.iyy, i.iyz), Vector::new(i.ixz, i.iyz, i.izz));
         let frame = pose_of(&inertial.origin);
         let rotation = Matrix::from_quat(frame.rotation);
         let mut tensor = rotation * tensor * rotation.transpose();
@@ -152,7 +148,11 @@ impl LoadedRobot {
     /// Sets a joint's target (`Err` names an unknown joint).
     pub fn set_target(&mut self, world: &mut PhysicsWorld, joint: &str, target: JointTarget) -> Result<(), String> {
         let Some(j) = self.joints.get_mut(joint) else {
-            return Err(format!("robot `{}` has no movable joint `{joint}` (it has: {})", self.name, self.joints.keys().cloned().collect::<Vec<_>>().join(", ")));
+            return Err(format!(
+                "robot `{}` has no movable joint `{joint}` (it has: {})",
+                self.name,
+                self.joints.keys().cloned().collect::<Vec<_>>().join(", ")
+            ));
         };
         j.target = Some(target);
         let Some(data) = world.impulse_joints.get_mut(j.handle, true) else {

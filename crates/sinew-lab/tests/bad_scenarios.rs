@@ -67,18 +67,35 @@ fn values_beyond_any_person_or_lab_are_refused_with_the_field() {
     let urdf = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets/robots/rt1_walker.urdf");
     let walker = walker.replace("URDF", urdf.to_str().unwrap());
     let cases = [
-        (format!(r#"(name: "x", duration: 1.0, controller: LengthPid(kp: -50.0, ki: 0.01, kd: 100.0), {MOTION})"#), "bad.ron: controller.kp: -50 1/m is outside [0, 10000] 1/m"),
-        (format!(r#"(name: "x", duration: 1.0, {MOTION}, objects: [{}])"#, door.replace("MASS", "1e300")), "bad.ron: objects[0] (door).mass: 1e300 kg is outside [0, 1000] kg"),
-        (format!(r#"(name: "x", duration: 1.0, {MOTION}, objects: [Barbell((name: "bar", mass: 5000.0))])"#), "objects[0] (bar).mass: 5000 kg is outside [0, 1000] kg"),
         (
-            format!(r#"(name: "x", duration: 1.0, {MOTION}, objects: [{walker}], robot_targets: [(robot: "rt1", joint: "drive", time: 0.0, target: Velocity(1e300))])"#),
+            format!(r#"(name: "x", duration: 1.0, controller: LengthPid(kp: -50.0, ki: 0.01, kd: 100.0), {MOTION})"#),
+            "bad.ron: controller.kp: -50 1/m is outside [0, 10000] 1/m",
+        ),
+        (
+            format!(r#"(name: "x", duration: 1.0, {MOTION}, objects: [{}])"#, door.replace("MASS", "1e300")),
+            "bad.ron: objects[0] (door).mass: 1e300 kg is outside [0, 1000] kg",
+        ),
+        (
+            format!(r#"(name: "x", duration: 1.0, {MOTION}, objects: [Barbell((name: "bar", mass: 5000.0))])"#),
+            "objects[0] (bar).mass: 5000 kg is outside [0, 1000] kg",
+        ),
+        (
+            format!(
+                r#"(name: "x", duration: 1.0, {MOTION}, objects: [{walker}], robot_targets: [(robot: "rt1", joint: "drive", time: 0.0, target: Velocity(1e300))])"#
+            ),
             "robot_targets[0].target: 1e300 m/s or rad/s is outside [-10, 10] m/s or rad/s",
         ),
         (format!(r#"(name: "x", duration: 1.0, dt: 1e-300, {MOTION})"#), "bad.ron: dt: 1e-300 s is outside [1e-5, 0.006] s"),
         (format!(r#"(name: "x", duration: 1e9, {MOTION})"#), "bad.ron: duration: 1e9 s is outside [0, 3600] s"),
         (format!(r#"(name: "x", duration: 1.0, dt: 0.007, {MOTION})"#), "bad.ron: dt: 0.007 s is too long: the built-in scenarios diverge above 0.006 s"),
-        (format!(r#"(name: "x", duration: 1.0, person: (thorax: [(time: 0.0, position: (0.0, 1e9, 0.0))]), {MOTION})"#), "person.thorax[0].position[1]: 1e9 m is outside [-100, 100] m"),
-        (r#"(name: "x", duration: 1.0, motion: Scripted(keyframes: [(time: 0.0, degrees: {"shoulder_elv": 1e300})]))"#.to_string(), "motion.keyframes[0].degrees.shoulder_elv: 1e300 deg is outside [-573, 573] deg"),
+        (
+            format!(r#"(name: "x", duration: 1.0, person: (thorax: [(time: 0.0, position: (0.0, 1e9, 0.0))]), {MOTION})"#),
+            "person.thorax[0].position[1]: 1e9 m is outside [-100, 100] m",
+        ),
+        (
+            r#"(name: "x", duration: 1.0, motion: Scripted(keyframes: [(time: 0.0, degrees: {"shoulder_elv": 1e300})]))"#.to_string(),
+            "motion.keyframes[0].degrees.shoulder_elv: 1e300 deg is outside [-573, 573] deg",
+        ),
     ];
     for (text, expected) in cases {
         let error = error_of(&text);

@@ -142,7 +142,9 @@ fn lateness_bound(realtime: bool) -> f64 {
         _ => 50.0,
     };
     if bound > 2.0 {
-        println!("NOTE: tick lateness bound {bound} ms, not issue 20's 2 ms: real-time priority {realtime}, CPU pressure {pressure:?}% (other work on the CPUs)");
+        println!(
+            "NOTE: tick lateness bound {bound} ms, not issue 20's 2 ms: real-time priority {realtime}, CPU pressure {pressure:?}% (other work on the CPUs)"
+        );
     } else {
         println!("tick lateness bound 2 ms (real-time priority, CPU pressure {pressure:?}%)");
     }

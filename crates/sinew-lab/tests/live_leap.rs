@@ -19,7 +19,15 @@ use std::time::{Duration, Instant};
 /// the wrist swinging (periods 6-8 s: slow against the PID's lag of tens of milliseconds).
 fn truth(t: f64) -> [f64; 7] {
     let d = |x: f64| x.to_radians();
-    [d(90.0), d(35.0 + 5.0 * (0.5 * t).sin()), 0.0, d(80.0 + 10.0 * (0.6 * t).sin()), d(40.0 * (0.8 * t).sin()), d(8.0 + 8.0 * (1.0 * t).sin()), d(30.0 * (0.9 * t).sin())]
+    [
+        d(90.0),
+        d(35.0 + 5.0 * (0.5 * t).sin()),
+        0.0,
+        d(80.0 + 10.0 * (0.6 * t).sin()),
+        d(40.0 * (0.8 * t).sin()),
+        d(8.0 + 8.0 * (1.0 * t).sin()),
+        d(30.0 * (0.9 * t).sin()),
+    ]
 }
 
 use common::{leap_frame, leap_to_camera};

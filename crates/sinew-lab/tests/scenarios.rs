@@ -24,12 +24,8 @@ fn mean(dir: &Path, file: &str, column: &str, from: f64, to: f64) -> f64 {
     let mut reader = csv::Reader::from_path(dir.join(file)).expect("recording");
     let headers = reader.headers().unwrap().clone();
     let c = headers.iter().position(|h| h == column).unwrap_or_else(|| panic!("no column {column}"));
-    let values: Vec<f64> = reader
-        .records()
-        .map(|r| r.unwrap())
-        .filter(|r| (from..to).contains(&r[0].parse::<f64>().unwrap()))
-        .map(|r| r[c].parse::<f64>().unwrap())
-        .collect();
+    let values: Vec<f64> =
+        reader.records().map(|r| r.unwrap()).filter(|r| (from..to).contains(&r[0].parse::<f64>().unwrap())).map(|r| r[c].parse::<f64>().unwrap()).collect();
     values.iter().sum::<f64>() / values.len() as f64
 }
 

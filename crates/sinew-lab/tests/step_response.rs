@@ -23,7 +23,10 @@ fn the_step_response_table_has_all_fifteen_cases() {
     // The derivative read per 30 Hz input frame (Kd / 30 per second).
     for speed in [1.0, 2.5, 10.0] {
         let c = run_case(&model, (50.0, 100.0 / 30.0, 0.01), speed).expect("runs");
-        println!("50/(100 per frame = 3.33 per s)/0.01 at {speed} rad/s: settles {:?} s after the target, overshoot {:.1}%, lag {:?} s, final {:.1}", c.settling, c.overshoot, c.lag, c.final_angle);
+        println!(
+            "50/(100 per frame = 3.33 per s)/0.01 at {speed} rad/s: settles {:?} s after the target, overshoot {:.1}%, lag {:?} s, final {:.1}",
+            c.settling, c.overshoot, c.lag, c.final_angle
+        );
     }
 }
 

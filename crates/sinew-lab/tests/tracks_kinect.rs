@@ -25,10 +25,8 @@ fn a_kinect_recording_is_tracked_through_ik() {
     std::fs::create_dir_all(&dir).unwrap();
     let file = dir.join("recording.json");
     std::fs::write(&file, json!({"joint_names": sinew_input::KINECT_JOINTS, "frames": frames}).to_string()).unwrap();
-    let scenario = format!(
-        r#"(name: "kinect", duration: 3.5, controller: LengthPid(kp: 50.0, ki: 0.01, kd: 3.333), motion: Kinect(file: "{}"))"#,
-        file.display()
-    );
+    let scenario =
+        format!(r#"(name: "kinect", duration: 3.5, controller: LengthPid(kp: 50.0, ki: 0.01, kd: 3.333), motion: Kinect(file: "{}"))"#, file.display());
     let loaded = parse(&scenario, "kinect.ron", dir.clone()).expect("parses");
     // The IK's poses against the truth (no noise: the fit is exact up to its tolerance).
     let sim = sinew_engine::Simulation::new(&model, sinew_engine::SimulationOptions::default()).unwrap();

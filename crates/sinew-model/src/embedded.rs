@@ -16,10 +16,7 @@ pub fn model(name: &str) -> Result<Model, ModelError> {
     match name {
         "mobl_arms" => Model::from_json(MOBL_ARMS_JSON),
         "arm26" => Model::from_json(ARM26_JSON),
-        other => Err(ModelError::invalid(
-            format!("embedded model {other}"),
-            format!("no such model; the embedded models are {}", NAMES.join(", ")),
-        )),
+        other => Err(ModelError::invalid(format!("embedded model {other}"), format!("no such model; the embedded models are {}", NAMES.join(", ")))),
     }
 }
 

@@ -52,9 +52,7 @@ impl ModelError {
     pub fn in_file(self, path: &std::path::Path) -> Self {
         let name = Some(path.display().to_string());
         match self {
-            ModelError::Json { line, column, message, .. } => {
-                ModelError::Json { line, column, message, file: name }
-            }
+            ModelError::Json { line, column, message, .. } => ModelError::Json { line, column, message, file: name },
             ModelError::Invalid { what, reason, .. } => ModelError::Invalid { what, reason, file: name },
             other => other,
         }

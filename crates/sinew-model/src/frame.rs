@@ -21,10 +21,7 @@ pub struct Placement {
 impl Placement {
     /// The placement as the transform `x_body = T · x_frame`.
     pub fn isometry(&self) -> Isometry3<f64> {
-        Isometry3::from_parts(
-            Translation3::from(Vector3::from(self.translation)),
-            body_fixed_xyz(self.rotation_xyz),
-        )
+        Isometry3::from_parts(Translation3::from(Vector3::from(self.translation)), body_fixed_xyz(self.rotation_xyz))
     }
 
     /// True when the frame coincides with the body frame.

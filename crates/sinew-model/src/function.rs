@@ -54,9 +54,7 @@ impl Function {
             Function::Linear { slope, intercept } => slope * x + intercept,
             Function::PiecewiseLinear(knots) => piecewise_linear(knots, x).0,
             Function::SimmSpline(spline) => spline.value(x),
-            Function::Polynomial { coefficients } => {
-                coefficients.iter().fold(0.0, |acc, c| acc * x + c)
-            }
+            Function::Polynomial { coefficients } => coefficients.iter().fold(0.0, |acc, c| acc * x + c),
             Function::Multiplier { scale, function } => scale * function.value(x),
         }
     }
@@ -70,11 +68,7 @@ impl Function {
             Function::SimmSpline(spline) => spline.derivative(x),
             Function::Polynomial { coefficients } => {
                 let n = coefficients.len();
-                coefficients
-                    .iter()
-                    .take(n.saturating_sub(1))
-                    .enumerate()
-                    .fold(0.0, |acc, (i, c)| acc * x + c * (n - 1 - i) as f64)
+                coefficients.iter().take(n.saturating_sub(1)).enumerate().fold(0.0, |acc, (i, c)| acc * x + c * (n - 1 - i) as f64)
             }
             Function::Multiplier { scale, function } => scale * function.derivative(x),
         }
@@ -87,14 +81,10 @@ impl Function {
             Function::SimmSpline(spline) => spline.second_derivative(x),
             Function::Polynomial { coefficients } => {
                 let n = coefficients.len();
-                coefficients
-                    .iter()
-                    .take(n.saturating_sub(2))
-                    .enumerate()
-                    .fold(0.0, |acc, (i, c)| {
-                        let power = (n - 1 - i) as f64;
-                        acc * x + c * power * (power - 1.0)
-                    })
+                coefficients.iter().take(n.saturating_sub(2)).enumerate().fold(0.0, |acc, (i, c)| {
+                    let power = (n - 1 - i) as f64;
+                    acc * x + c * power * (power - 1.0)
+                })
             }
             Function::Multiplier { scale, function } => scale * function.second_derivative(x),
         }
@@ -119,9 +109,7 @@ impl Function {
         match self {
             Function::Constant { value } => Some((0.0, *value)),
             Function::Linear { slope, intercept } => Some((*slope, *intercept)),
-            Function::PiecewiseLinear(k) | Function::SimmSpline(Spline { knots: k, .. })
-                if k.x.len() == 2 =>
-            {
+            Function::PiecewiseLinear(k) | Function::SimmSpline(Spline { knots: k, .. }) if k.x.len() == 2 => {
                 let slope = (k.y[1] - k.y[0]) / (k.x[1] - k.x[0]);
                 Some((slope, k.y[0] - slope * k.x[0]))
             }
@@ -131,9 +119,7 @@ impl Function {
                 [a, b] => Some((*a, *b)),
                 _ => None,
             },
-            Function::Multiplier { scale, function } => {
-                function.as_affine().map(|(a, b)| (scale * a, scale * b))
-            }
+            Function::Multiplier { scale, function } => function.as_affine().map(|(a, b)| (scale * a, scale * b)),
             _ => None,
         }
     }
@@ -153,12 +139,8 @@ impl Function {
                 finite(*slope, "slope")?;
                 finite(*intercept, "intercept")
             }
-            Function::PiecewiseLinear(k) | Function::SimmSpline(Spline { knots: k, .. }) => {
-                k.check()
-            }
-            Function::Polynomial { coefficients } => {
-                coefficients.iter().try_for_each(|c| finite(*c, "a coefficient"))
-            }
+            Function::PiecewiseLinear(k) | Function::SimmSpline(Spline { knots: k, .. }) => k.check(),
+            Function::Polynomial { coefficients } => coefficients.iter().try_for_each(|c| finite(*c, "a coefficient")),
             Function::Multiplier { scale, function } => {
                 finite(*scale, "scale")?;
                 function.check()
@@ -191,13 +173,7 @@ impl Knots {
             return Err(format!("knot value {v} is not a finite number"));
         }
         if let Some(i) = (1..self.x.len()).find(|&i| self.x[i] <= self.x[i - 1]) {
-            return Err(format!(
-                "knots are not strictly increasing: x[{}] = {} follows x[{}] = {}",
-                i,
-                self.x[i],
-                i - 1,
-                self.x[i - 1]
-            ));
+            return Err(format!("knots are not strictly increasing: x[{}] = {} follows x[{}] = {}", i, self.x[i], i - 1, self.x[i - 1]));
         }
         Ok(())
     }

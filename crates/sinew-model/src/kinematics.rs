@@ -195,11 +195,7 @@ impl Skeleton {
             pending.retain(|c| {
                 let blocked = pending_sets(&model.couplings, &couplings, &c.independent);
                 if !blocked {
-                    couplings.push(CompiledCoupling {
-                        dependent: coordinate(&c.dependent),
-                        independent: coordinate(&c.independent),
-                        coupling: (*c).clone(),
-                    });
+                    couplings.push(CompiledCoupling { dependent: coordinate(&c.dependent), independent: coordinate(&c.independent), coupling: (*c).clone() });
                 }
                 blocked
             });
@@ -476,11 +472,7 @@ impl FrameJet {
         let (a, b) = (self, other);
         FrameJet {
             r: [a.r[0] * b.r[0], a.r[0] * b.r[1] + a.r[1] * b.r[0], a.r[0] * b.r[2] + a.r[1] * b.r[1] + a.r[2] * b.r[0]],
-            p: [
-                a.p[0] + a.r[0] * b.p[0],
-                a.p[1] + a.r[0] * b.p[1] + a.r[1] * b.p[0],
-                a.p[2] + a.r[0] * b.p[2] + a.r[1] * b.p[1] + a.r[2] * b.p[0],
-            ],
+            p: [a.p[0] + a.r[0] * b.p[0], a.p[1] + a.r[0] * b.p[1] + a.r[1] * b.p[0], a.p[2] + a.r[0] * b.p[2] + a.r[1] * b.p[1] + a.r[2] * b.p[0]],
         }
     }
 
@@ -541,10 +533,8 @@ impl Skeleton {
                     AxisMotion::Rotation => {
                         let k = axis.axis.into_inner().cross_matrix();
                         let r0 = *UnitQuaternion::from_axis_angle(&axis.axis, amount[0]).to_rotation_matrix().matrix();
-                        let step = FrameJet {
-                            r: [r0, r0 * k * amount[1], r0 * (k * amount[2] + k * k * (0.5 * amount[1] * amount[1]))],
-                            p: [Vector3::zeros(); 3],
-                        };
+                        let step =
+                            FrameJet { r: [r0, r0 * k * amount[1], r0 * (k * amount[2] + k * k * (0.5 * amount[1] * amount[1]))], p: [Vector3::zeros(); 3] };
                         rotation = rotation.then(&step);
                     }
                     AxisMotion::Translation => {
@@ -555,10 +545,7 @@ impl Skeleton {
                 }
             }
             let motion = FrameJet { r: rotation.r, p: translation };
-            jets[joint.child] = parent
-                .then(&FrameJet::constant(&joint.parent_frame))
-                .then(&motion)
-                .then(&FrameJet::constant(&joint.child_frame_inverse));
+            jets[joint.child] = parent.then(&FrameJet::constant(&joint.parent_frame)).then(&motion).then(&FrameJet::constant(&joint.child_frame_inverse));
         }
         jets
     }

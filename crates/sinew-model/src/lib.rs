@@ -31,8 +31,7 @@ pub use function::{Function, Knots, Spline};
 pub use joint::{AxisMotion, Joint, TransformAxis};
 pub use kinematics::{FrameJet, KinematicState, Skeleton, Twist};
 pub use muscle::{
-    millard_defaults, ActiveForceLengthCurve, FiberForceLengthCurve, ForceVelocityCurve, Muscle,
-    MuscleModel, TendonForceLengthCurve, Thelen2003Parameters,
+    millard_defaults, ActiveForceLengthCurve, FiberForceLengthCurve, ForceVelocityCurve, Muscle, MuscleModel, TendonForceLengthCurve, Thelen2003Parameters,
 };
 pub use nalgebra;
 pub use path::{CoordinateFunction, GeometryPath, PathPoint, PathPointKind, PathWrap, WrapMethod};
@@ -92,12 +91,8 @@ pub struct Provenance {
 impl Model {
     /// Parses a model from sinew's JSON format and validates it.
     pub fn from_json(text: &str) -> Result<Model, ModelError> {
-        let model: Model = serde_json::from_str(text).map_err(|e| ModelError::Json {
-            line: e.line(),
-            column: e.column(),
-            message: e.to_string(),
-            file: None,
-        })?;
+        let model: Model =
+            serde_json::from_str(text).map_err(|e| ModelError::Json { line: e.line(), column: e.column(), message: e.to_string(), file: None })?;
         if model.format_version != FORMAT_VERSION {
             return Err(ModelError::UnsupportedVersion(model.format_version));
         }
@@ -108,8 +103,7 @@ impl Model {
     /// Reads and validates a model file in sinew's JSON format.
     pub fn load(path: impl AsRef<std::path::Path>) -> Result<Model, ModelError> {
         let path = path.as_ref();
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| ModelError::Io { path: path.display().to_string(), message: e.to_string() })?;
+        let text = std::fs::read_to_string(path).map_err(|e| ModelError::Io { path: path.display().to_string(), message: e.to_string() })?;
         Model::from_json(&text).map_err(|e| e.in_file(path))
     }
 
@@ -133,11 +127,7 @@ impl Model {
 
     /// Names of the coordinates that no coupling sets, in model order.
     pub fn free_coordinates(&self) -> Vec<&str> {
-        self.coordinates
-            .iter()
-            .filter(|c| !self.couplings.iter().any(|k| k.dependent == c.name))
-            .map(|c| c.name.as_str())
-            .collect()
+        self.coordinates.iter().filter(|c| !self.couplings.iter().any(|k| k.dependent == c.name)).map(|c| c.name.as_str()).collect()
     }
 
     /// Counts of the model's parts.
@@ -154,11 +144,7 @@ fn collapse_number_arrays(pretty: &str) -> String {
     while i < lines.len() {
         let line = lines[i];
         if line.ends_with('[') {
-            let numbers: Vec<&str> = lines[i + 1..]
-                .iter()
-                .map(|l| l.trim().trim_end_matches(','))
-                .take_while(|l| l.parse::<f64>().is_ok())
-                .collect();
+            let numbers: Vec<&str> = lines[i + 1..].iter().map(|l| l.trim().trim_end_matches(',')).take_while(|l| l.parse::<f64>().is_ok()).collect();
             let close = lines.get(i + 1 + numbers.len()).map(|l| l.trim());
             if !numbers.is_empty() && close.is_some_and(|c| c == "]" || c == "],") {
                 out.push_str(line);

@@ -77,26 +77,14 @@ impl Summary {
 
 impl std::fmt::Display for Summary {
     fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
-        let list = |m: &BTreeMap<&str, usize>| {
-            m.iter().map(|(k, v)| format!("{v} {k}")).collect::<Vec<_>>().join(", ")
-        };
+        let list = |m: &BTreeMap<&str, usize>| m.iter().map(|(k, v)| format!("{v} {k}")).collect::<Vec<_>>().join(", ");
         writeln!(f, "bodies                 {}", self.bodies)?;
         writeln!(f, "joints                 {}", self.joints)?;
         writeln!(f, "coordinates            {} ({} free)", self.coordinates, self.free_coordinates)?;
         writeln!(f, "couplings              {}", self.couplings)?;
         writeln!(f, "muscles                {} ({} wrap)", self.muscles, self.muscles_with_wrapping)?;
-        writeln!(
-            f,
-            "path points            {} ({})",
-            self.path_points.values().sum::<usize>(),
-            list(&self.path_points)
-        )?;
-        writeln!(
-            f,
-            "wrap surfaces          {} ({})",
-            self.wrap_surfaces.values().sum::<usize>(),
-            list(&self.wrap_surfaces)
-        )?;
+        writeln!(f, "path points            {} ({})", self.path_points.values().sum::<usize>(), list(&self.path_points))?;
+        writeln!(f, "wrap surfaces          {} ({})", self.wrap_surfaces.values().sum::<usize>(), list(&self.wrap_surfaces))?;
         writeln!(f, "wrap assignments       {}", self.wrap_assignments)?;
         writeln!(f, "coordinate limits      {}", self.coordinate_limit_forces)?;
         writeln!(f, "ligaments              {}", self.ligaments)?;

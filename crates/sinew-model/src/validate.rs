@@ -103,10 +103,7 @@ impl Model {
             finite(&what, "activation bounds", &[muscle.minimum_activation, muscle.default_activation])?;
             let pennation = muscle.pennation_angle_at_optimal;
             if !(0.0..std::f64::consts::FRAC_PI_2).contains(&pennation) {
-                return Err(ModelError::invalid(
-                    what,
-                    format!("pennation_angle_at_optimal must be in [0, pi/2), is {pennation}"),
-                ));
+                return Err(ModelError::invalid(what, format!("pennation_angle_at_optimal must be in [0, pi/2), is {pennation}")));
             }
             validate_path(&what, &muscle.path, &body_known, &coordinate_known, &surfaces)?;
         }
@@ -166,12 +163,8 @@ impl Model {
                 }
                 axis.function.check().map_err(|e| ModelError::invalid(&what, e))?;
                 match &axis.coordinate {
-                    Some(c) if !coordinate_known(c) => {
-                        return Err(ModelError::invalid(what, format!("coordinate {c} does not exist")))
-                    }
-                    None if !axis.function.is_constant() => {
-                        return Err(ModelError::invalid(what, "a non-constant function needs a coordinate"))
-                    }
+                    Some(c) if !coordinate_known(c) => return Err(ModelError::invalid(what, format!("coordinate {c} does not exist"))),
+                    None if !axis.function.is_constant() => return Err(ModelError::invalid(what, "a non-constant function needs a coordinate")),
                     _ => {}
                 }
             }
@@ -183,12 +176,7 @@ impl Model {
                 match parent_of.get(current) {
                     Some(&parent) if parent == GROUND => break,
                     Some(&parent) => current = parent,
-                    None => {
-                        return Err(ModelError::invalid(
-                            format!("body {}", body.name),
-                            format!("no joint connects body {current} to its parent"),
-                        ))
-                    }
+                    None => return Err(ModelError::invalid(format!("body {}", body.name), format!("no joint connects body {current} to its parent"))),
                 }
                 if current == body.name {
                     return Err(ModelError::invalid(format!("body {}", body.name), "the joints form a loop"));
@@ -256,12 +244,8 @@ fn validate_path(
                 for component in location.iter() {
                     component.function.check().map_err(|e| ModelError::invalid(&what, e))?;
                     match &component.coordinate {
-                        Some(c) if !coordinate_known(c) => {
-                            return Err(ModelError::invalid(what, format!("coordinate {c} does not exist")))
-                        }
-                        None if !component.function.is_constant() => {
-                            return Err(ModelError::invalid(what, "a non-constant function needs a coordinate"))
-                        }
+                        Some(c) if !coordinate_known(c) => return Err(ModelError::invalid(what, format!("coordinate {c} does not exist"))),
+                        None if !component.function.is_constant() => return Err(ModelError::invalid(what, "a non-constant function needs a coordinate")),
                         _ => {}
                     }
                 }

@@ -32,7 +32,11 @@ pub fn activation_rate(dynamics: &ActivationDynamics, excitation: f64, activatio
     let tau_deact = dynamics.tau_deactivation / (0.5 + 1.5 * a);
     let difference = u - activation;
     let tau = if dynamics.smoothing_width < MIN_VALUE {
-        if difference > 0.0 { tau_act } else { tau_deact }
+        if difference > 0.0 {
+            tau_act
+        } else {
+            tau_deact
+        }
     } else {
         tau_deact + (tau_act - tau_deact) * smoothstep(difference / dynamics.smoothing_width + 0.5)
     };

@@ -68,14 +68,9 @@ fn read_wrap_objects(r: &mut Reader, frame: Node, body: &str, model: &mut Model)
     for node in objects.children().filter(|c| c.is_element()) {
         let shape = match node.tag_name().name() {
             "WrapSphere" => WrapShape::Sphere { radius: r.number(node, "radius")? },
-            "WrapCylinder" => {
-                WrapShape::Cylinder { radius: r.number(node, "radius")?, length: r.number(node, "length")? }
-            }
+            "WrapCylinder" => WrapShape::Cylinder { radius: r.number(node, "radius")?, length: r.number(node, "length")? },
             "WrapEllipsoid" => WrapShape::Ellipsoid { radii: r.array::<3>(node, "dimensions")? },
-            "WrapTorus" => WrapShape::Torus {
-                inner_radius: r.number(node, "inner_radius")?,
-                outer_radius: r.number(node, "outer_radius")?,
-            },
+            "WrapTorus" => WrapShape::Torus { inner_radius: r.number(node, "inner_radius")?, outer_radius: r.number(node, "outer_radius")? },
             other => return Err(r.error(node, format!("wrap object type {other} is not supported"))),
         };
         if let Some(d) = shape.dimensions().into_iter().find(|d| *d <= 0.0) {
@@ -95,10 +90,7 @@ fn read_wrap_objects(r: &mut Reader, frame: Node, body: &str, model: &mut Model)
         model.wrap_surfaces.push(WrapSurface {
             name: r.name(node)?,
             body: body.to_string(),
-            placement: Placement {
-                translation: optional_vec3(r, node, "translation")?,
-                rotation_xyz: optional_vec3(r, node, "xyz_body_rotation")?,
-            },
+            placement: Placement { translation: optional_vec3(r, node, "translation")?, rotation_xyz: optional_vec3(r, node, "xyz_body_rotation")? },
             quadrant,
             active: r.boolean_or(node, "active", true)?,
             shape,
@@ -129,11 +121,7 @@ pub(crate) fn socket_body(r: &Reader, node: Node, tag: &str, model: &Model) -> R
 
 pub(crate) fn read_markers(r: &mut Reader, model_node: Node, model: &mut Model) -> Result<()> {
     for node in set_objects(model_node, "MarkerSet") {
-        let marker = Marker {
-            name: r.name(node)?,
-            body: socket_body(r, node, "socket_parent_frame", model)?,
-            location: r.array::<3>(node, "location")?,
-        };
+        let marker = Marker { name: r.name(node)?, body: socket_body(r, node, "socket_parent_frame", model)?, location: r.array::<3>(node, "location")? };
         model.markers.push(marker);
     }
     Ok(())

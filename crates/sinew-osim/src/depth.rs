@@ -17,9 +17,7 @@ pub fn too_deep(text: &str, max: usize) -> Option<u32> {
     let mut line = 1u32;
     // Lines counted up to `i`, incrementally.
     let mut counted = 0usize;
-    let skip_to = |from: usize, end: &[u8]| -> usize {
-        bytes[from..].windows(end.len()).position(|w| w == end).map_or(bytes.len(), |p| from + p + end.len())
-    };
+    let skip_to = |from: usize, end: &[u8]| -> usize { bytes[from..].windows(end.len()).position(|w| w == end).map_or(bytes.len(), |p| from + p + end.len()) };
     while let Some(offset) = bytes[i..].iter().position(|&b| b == b'<') {
         i += offset;
         let rest = &bytes[i..];

@@ -4,9 +4,8 @@ use crate::bodies::socket_body;
 use crate::xml::{child, last_component, Reader, Result};
 use roxmltree::Node;
 use sinew_model::{
-    millard_defaults, ActiveForceLengthCurve, AxisMotion, CoordinateFunction, CoordinateKind, CoordinateLimitForce, FiberForceLengthCurve,
-    ForceVelocityCurve, GeometryPath, Ligament, Model, Muscle, MuscleModel, PathPoint, PathPointKind, PathWrap,
-    Function, TendonForceLengthCurve, Thelen2003Parameters, WrapMethod,
+    millard_defaults, ActiveForceLengthCurve, AxisMotion, CoordinateFunction, CoordinateKind, CoordinateLimitForce, FiberForceLengthCurve, ForceVelocityCurve,
+    Function, GeometryPath, Ligament, Model, Muscle, MuscleModel, PathPoint, PathPointKind, PathWrap, TendonForceLengthCurve, Thelen2003Parameters, WrapMethod,
 };
 
 pub(crate) fn read_forces(r: &mut Reader, model_node: Node, model: &mut Model) -> Result<()> {
@@ -198,11 +197,7 @@ fn read_path_point(r: &mut Reader, node: Node, model: &Model) -> Result<PathPoin
         "MovingPathPoint" => {
             let component = |axis: &str| -> Result<CoordinateFunction> {
                 let function = r.function_property(node, &format!("{axis}_location"))?;
-                let coordinate = if function.is_constant() {
-                    None
-                } else {
-                    Some(coordinate_of(&format!("socket_{axis}_coordinate"))?)
-                };
+                let coordinate = if function.is_constant() { None } else { Some(coordinate_of(&format!("socket_{axis}_coordinate"))?) };
                 Ok(CoordinateFunction { coordinate, function })
             };
             PathPointKind::Moving { location: Box::new([component("x")?, component("y")?, component("z")?]) }

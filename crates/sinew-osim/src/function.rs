@@ -54,9 +54,7 @@ impl Reader<'_, '_> {
                 let [slope, intercept] = self.array::<2>(node, "coefficients")?;
                 Ok(Function::Linear { slope, intercept })
             }
-            "SimmSpline" => {
-                Ok(Function::SimmSpline(Spline::try_from(knots()?).map_err(|e| self.error(node, e))?))
-            }
+            "SimmSpline" => Ok(Function::SimmSpline(Spline::try_from(knots()?).map_err(|e| self.error(node, e))?)),
             "PiecewiseLinearFunction" => Ok(Function::PiecewiseLinear(knots()?)),
             "PolynomialFunction" => {
                 let coefficients = self.numbers(self.child(node, "coefficients")?)?;

@@ -3,9 +3,7 @@
 use crate::bodies::socket_body;
 use crate::xml::{child, last_component, set_objects, Reader, Result};
 use roxmltree::Node;
-use sinew_model::{
-    AxisMotion, Coordinate, CoordinateKind, Coupling, Function, Joint, Model, Placement, TransformAxis, GROUND,
-};
+use sinew_model::{AxisMotion, Coordinate, CoordinateKind, Coupling, Function, Joint, Model, Placement, TransformAxis, GROUND};
 
 pub(crate) fn read_joints(r: &mut Reader, model_node: Node, model: &mut Model) -> Result<()> {
     for node in set_objects(model_node, "JointSet") {
@@ -19,19 +17,15 @@ fn read_joint(r: &mut Reader, node: Node, model: &mut Model) -> Result<Joint> {
     let name = r.name(node)?;
     let kind = node.tag_name().name();
     if !["CustomJoint", "WeldJoint", "PinJoint", "SliderJoint"].contains(&kind) {
-        return Err(r.error(
-            node,
-            format!("joint type {kind} is not supported (supported: CustomJoint, WeldJoint, PinJoint, SliderJoint)"),
-        ));
+        return Err(r.error(node, format!("joint type {kind} is not supported (supported: CustomJoint, WeldJoint, PinJoint, SliderJoint)")));
     }
     let (parent, parent_frame) = joint_frame(r, node, "socket_parent_frame", model)?;
     let (child_body, child_frame) = joint_frame(r, node, "socket_child_frame", model)?;
     if child_body == GROUND {
         return Err(r.error(node, "the child frame is on ground"));
     }
-    let coordinate_nodes: Vec<Node> = child(node, "coordinates")
-        .map(|c| c.children().filter(|n| n.tag_name().name() == "Coordinate").collect())
-        .unwrap_or_default();
+    let coordinate_nodes: Vec<Node> =
+        child(node, "coordinates").map(|c| c.children().filter(|n| n.tag_name().name() == "Coordinate").collect()).unwrap_or_default();
     let coordinate_names = coordinate_nodes.iter().map(|c| r.name(*c)).collect::<Result<Vec<_>>>()?;
     let axes = match kind {
         "CustomJoint" => read_spatial_transform(r, r.child(node, "SpatialTransform")?, &coordinate_names)?,
@@ -40,8 +34,7 @@ fn read_joint(r: &mut Reader, node: Node, model: &mut Model) -> Result<Joint> {
             let [coordinate] = coordinate_names.as_slice() else {
                 return Err(r.error(node, format!("a {kind} has exactly one coordinate")));
             };
-            let (motion, axis) =
-                if kind == "PinJoint" { (AxisMotion::Rotation, [0.0, 0.0, 1.0]) } else { (AxisMotion::Translation, [1.0, 0.0, 0.0]) };
+            let (motion, axis) = if kind == "PinJoint" { (AxisMotion::Rotation, [0.0, 0.0, 1.0]) } else { (AxisMotion::Translation, [1.0, 0.0, 0.0]) };
             vec![TransformAxis { motion, axis, coordinate: Some(coordinate.clone()), function: Function::identity() }]
         }
     };
@@ -69,15 +62,7 @@ fn read_joint(r: &mut Reader, node: Node, model: &mut Model) -> Result<Joint> {
             locked: r.boolean_or(*coordinate_node, "locked", false)?,
         });
     }
-    Ok(Joint {
-        name,
-        parent,
-        child: child_body,
-        parent_frame,
-        child_frame,
-        coordinates: coordinate_names,
-        axes,
-    })
+    Ok(Joint { name, parent, child: child_body, parent_frame, child_frame, coordinates: coordinate_names, axes })
 }
 
 /// Resolves a joint's socket to a body and the joint frame's placement on it: the socket names
@@ -86,20 +71,14 @@ fn joint_frame(r: &Reader, joint: Node, socket: &str, model: &Model) -> Result<(
     let element = r.child(joint, socket)?;
     let path = element.text().unwrap_or("").trim();
     let frame_name = last_component(path);
-    let offset = child(joint, "frames")
-        .into_iter()
-        .flat_map(|f| f.children().filter(|c| c.is_element()))
-        .find(|f| f.attribute("name") == Some(frame_name));
+    let offset = child(joint, "frames").into_iter().flat_map(|f| f.children().filter(|c| c.is_element())).find(|f| f.attribute("name") == Some(frame_name));
     match offset {
         Some(frame) => {
             if frame.tag_name().name() != "PhysicalOffsetFrame" {
                 return Err(r.error(frame, format!("frame type {} is not supported", frame.tag_name().name())));
             }
             let body = socket_body(r, frame, "socket_parent", model)?;
-            let placement = Placement {
-                translation: r.array::<3>(frame, "translation")?,
-                rotation_xyz: r.array::<3>(frame, "orientation")?,
-            };
+            let placement = Placement { translation: r.array::<3>(frame, "translation")?, rotation_xyz: r.array::<3>(frame, "orientation")? };
             Ok((body, placement))
         }
         None => Ok((socket_body(r, joint, socket, model)?, Placement::default())),
@@ -109,26 +88,18 @@ fn joint_frame(r: &Reader, joint: Node, socket: &str, model: &Model) -> Result<(
 fn read_spatial_transform(r: &mut Reader, node: Node, joint_coordinates: &[String]) -> Result<Vec<TransformAxis>> {
     let mut axes = Vec::new();
     for name in ["rotation1", "rotation2", "rotation3", "translation1", "translation2", "translation3"] {
-        let Some(axis_node) = node
-            .children()
-            .find(|c| c.tag_name().name() == "TransformAxis" && c.attribute("name") == Some(name))
-        else {
+        let Some(axis_node) = node.children().find(|c| c.tag_name().name() == "TransformAxis" && c.attribute("name") == Some(name)) else {
             continue;
         };
         let motion = if name.starts_with("rotation") { AxisMotion::Rotation } else { AxisMotion::Translation };
-        let coordinates: Vec<&str> = child(axis_node, "coordinates")
-            .and_then(|c| c.text())
-            .unwrap_or("")
-            .split_whitespace()
-            .collect();
+        let coordinates: Vec<&str> = child(axis_node, "coordinates").and_then(|c| c.text()).unwrap_or("").split_whitespace().collect();
         let coordinate = match coordinates.as_slice() {
             [] => None,
             [c] if joint_coordinates.iter().any(|j| j == c) => Some(c.to_string()),
             [c] => return Err(r.error(axis_node, format!("coordinate {c} is not one of the joint's coordinates"))),
             _ => return Err(r.error(axis_node, "a transform axis of more than one coordinate is not supported")),
         };
-        let has_function = axis_node.children().any(|c| c.is_element() && c.attribute("name") == Some("function"))
-            || child(axis_node, "function").is_some();
+        let has_function = axis_node.children().any(|c| c.is_element() && c.attribute("name") == Some("function")) || child(axis_node, "function").is_some();
         let function = if has_function {
             r.function_property(axis_node, "function")?
         } else if coordinate.is_some() {

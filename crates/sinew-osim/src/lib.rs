@@ -55,12 +55,7 @@ pub struct ImportError {
 pub fn import_file(path: impl AsRef<Path>) -> Result<Import, ImportError> {
     let path = path.as_ref();
     let file = path.display().to_string();
-    let bytes = std::fs::read(path).map_err(|e| ImportError {
-        file: file.clone(),
-        element: String::new(),
-        line: None,
-        message: e.to_string(),
-    })?;
+    let bytes = std::fs::read(path).map_err(|e| ImportError { file: file.clone(), element: String::new(), line: None, message: e.to_string() })?;
     let text = String::from_utf8(bytes).map_err(|e| ImportError {
         file: file.clone(),
         element: String::new(),
@@ -97,10 +92,7 @@ pub fn import_str(text: &str, file: &str) -> Result<Import, ImportError> {
     }
     let version: u32 = root.attribute("Version").and_then(|v| v.trim().parse().ok()).unwrap_or(0);
     if version < 40000 {
-        return Err(reader.error(
-            root,
-            format!("document version {version} is OpenSim 3.x syntax; open and save the model in OpenSim 4 first"),
-        ));
+        return Err(reader.error(root, format!("document version {version} is OpenSim 3.x syntax; open and save the model in OpenSim 4 first")));
     }
     let model_node = reader.child(root, "Model")?;
     let model = read_model(&mut reader, model_node)?;
@@ -109,9 +101,22 @@ pub fn import_str(text: &str, file: &str) -> Result<Import, ImportError> {
 }
 
 const KNOWN_MODEL_CHILDREN: [&str; 16] = [
-    "Ground", "gravity", "credits", "publications", "length_units", "force_units", "BodySet",
-    "JointSet", "ConstraintSet", "ForceSet", "MarkerSet", "ContactGeometrySet", "ControllerSet",
-    "ProbeSet", "ComponentSet", "defaults",
+    "Ground",
+    "gravity",
+    "credits",
+    "publications",
+    "length_units",
+    "force_units",
+    "BodySet",
+    "JointSet",
+    "ConstraintSet",
+    "ForceSet",
+    "MarkerSet",
+    "ContactGeometrySet",
+    "ControllerSet",
+    "ProbeSet",
+    "ComponentSet",
+    "defaults",
 ];
 
 fn read_model(r: &mut Reader, node: roxmltree::Node) -> xml::Result<Model> {
@@ -142,11 +147,7 @@ fn read_model(r: &mut Reader, node: roxmltree::Node) -> xml::Result<Model> {
     let mut model = Model {
         format_version: FORMAT_VERSION,
         name: node.attribute("name").unwrap_or("model").to_string(),
-        provenance: Provenance {
-            source_file: String::new(),
-            credits: text_of("credits"),
-            publications: text_of("publications"),
-        },
+        provenance: Provenance { source_file: String::new(), credits: text_of("credits"), publications: text_of("publications") },
         gravity,
         bodies: Vec::new(),
         joints: Vec::new(),
@@ -179,12 +180,7 @@ fn malformed(text: &str, file: &str, error: roxmltree::Error) -> ImportError {
             message: "malformed XML: the file ends before its elements are closed (truncated?)".into(),
         }
     } else {
-        ImportError {
-            file: file.to_string(),
-            element: String::new(),
-            line: Some(error.pos().row),
-            message: format!("malformed XML: {error}"),
-        }
+        ImportError { file: file.to_string(), element: String::new(), line: Some(error.pos().row), message: format!("malformed XML: {error}") }
     }
 }
 

@@ -55,10 +55,7 @@ impl<'a, 'input> Reader<'a, 'input> {
     pub fn array<const N: usize>(&self, node: Node, tag: &str) -> Result<[f64; N]> {
         let element = self.child(node, tag)?;
         let values = self.numbers(element)?;
-        values
-            .as_slice()
-            .try_into()
-            .map_err(|_| self.error(element, format!("expected {N} numbers, found {}", values.len())))
+        values.as_slice().try_into().map_err(|_| self.error(element, format!("expected {N} numbers, found {}", values.len())))
     }
 
     /// The number in the required child element `tag`.
@@ -113,10 +110,7 @@ pub(crate) fn child<'n, 'input>(node: Node<'n, 'input>, tag: &str) -> Option<Nod
 
 /// The child elements of `<tag><objects>…</objects></tag>`, or none.
 pub(crate) fn set_objects<'n, 'input>(node: Node<'n, 'input>, tag: &str) -> Vec<Node<'n, 'input>> {
-    child(node, tag)
-        .and_then(|set| child(set, "objects"))
-        .map(|objects| objects.children().filter(|c| c.is_element()).collect())
-        .unwrap_or_default()
+    child(node, tag).and_then(|set| child(set, "objects")).map(|objects| objects.children().filter(|c| c.is_element()).collect()).unwrap_or_default()
 }
 
 /// `OpenSimDocument/Model[Right]/ForceSet/objects/Millard2012EquilibriumMuscle[DELT1]/…`.

@@ -77,7 +77,11 @@ fn all_paths(c: &mut Criterion) {
             k += 1;
             fitted.evaluate(black_box(&POSES[k % 3]), &mut fitted_state);
             let n = speeds.len();
-            black_box((0..fitted.muscle_count()).map(|m| fitted_state.lengths[m] - fitted_state.moment_arms[m * n..(m + 1) * n].iter().zip(&speeds).map(|(r, v)| r * v).sum::<f64>()).sum::<f64>())
+            black_box(
+                (0..fitted.muscle_count())
+                    .map(|m| fitted_state.lengths[m] - fitted_state.moment_arms[m * n..(m + 1) * n].iter().zip(&speeds).map(|(r, v)| r * v).sum::<f64>())
+                    .sum::<f64>(),
+            )
         })
     });
     group.finish();

@@ -21,6 +21,13 @@ fn main() {
         fast.evaluate(&q, &mut state);
         skeleton.update(&q, &mut kinematics);
         paths.evaluate(&kinematics, m, &mut exact);
-        println!("{:8.2}°  fitted {:.5} m r {:+.5}   exact {:.5} m r {:+.5}", q[j].to_degrees(), state.lengths[m], state.moment_arms[m * q.len() + j], exact.length, exact.moment_arms[j]);
+        println!(
+            "{:8.2}°  fitted {:.5} m r {:+.5}   exact {:.5} m r {:+.5}",
+            q[j].to_degrees(),
+            state.lengths[m],
+            state.moment_arms[m * q.len() + j],
+            exact.length,
+            exact.moment_arms[j]
+        );
     }
 }

@@ -42,7 +42,11 @@ pub(crate) struct CompiledPoint {
 #[derive(Clone, Debug)]
 pub(crate) enum PointKind {
     Fixed(Vector3<f64>),
-    Conditional { location: Vector3<f64>, coordinate: usize, range: [f64; 2] },
+    Conditional {
+        location: Vector3<f64>,
+        coordinate: usize,
+        range: [f64; 2],
+    },
     /// Boxed: 408 bytes against the other kinds' few dozen.
     Moving(Box<[(Option<usize>, Function); 3]>),
 }
@@ -63,11 +67,7 @@ impl PathSet {
         let skeleton = Skeleton::new(model)?;
         let body = |name: &str| if name == GROUND { None } else { model.body_index(name) };
         let coordinate = |name: &str| model.coordinate_index(name).expect("validated model");
-        let surfaces: Vec<Surface> = model
-            .wrap_surfaces
-            .iter()
-            .map(|s| Surface::new(s, body(&s.body)))
-            .collect();
+        let surfaces: Vec<Surface> = model.wrap_surfaces.iter().map(|s| Surface::new(s, body(&s.body))).collect();
         let mut paths = Vec::with_capacity(model.muscles.len());
         for muscle in &model.muscles {
             let points: Vec<CompiledPoint> = muscle
@@ -78,14 +78,12 @@ impl PathSet {
                     body: body(&p.body),
                     kind: match &p.kind {
                         PathPointKind::Fixed { location } => PointKind::Fixed(Vector3::from(*location)),
-                        PathPointKind::Conditional { location, coordinate: c, range } => PointKind::Conditional {
-                            location: Vector3::from(*location),
-                            coordinate: coordinate(c),
-                            range: *range,
-                        },
-                        PathPointKind::Moving { location } => PointKind::Moving(Box::new(
-                            (**location).clone().map(|c| (c.coordinate.as_deref().map(coordinate), c.function)),
-                        )),
+                        PathPointKind::Conditional { location, coordinate: c, range } => {
+                            PointKind::Conditional { location: Vector3::from(*location), coordinate: coordinate(c), range: *range }
+                        }
+                        PathPointKind::Moving { location } => {
+                            PointKind::Moving(Box::new((**location).clone().map(|c| (c.coordinate.as_deref().map(coordinate), c.function))))
+                        }
                     },
                 })
                 .collect();

@@ -66,9 +66,7 @@ impl PathSet {
             let element = out.work.path[k];
             let position = out.work.ground(element, &points, &wraps);
             let (node, rates) = match element {
-                Element::Point(i) => {
-                    (PathNode { position, body: path.points[i].body, wraps_to_next: None, arc_length: 0.0 }, out.point_rates[i])
-                }
+                Element::Point(i) => (PathNode { position, body: path.points[i].body, wraps_to_next: None, arc_length: 0.0 }, out.point_rates[i]),
                 Element::Tangent { wrap, second } => {
                     let surface = path.wraps[wrap].surface;
                     let (wraps_to_next, arc_length) = if second { (None, 0.0) } else { (Some(surface), out.work.tangents[wrap].arc) };
@@ -154,9 +152,7 @@ impl PathGeometry {
     /// `GeometryPath::computeLengtheningSpeed` gives it: `Σ e·(v_b − v_a)` over the straight
     /// segments (module documentation). `state` must be the one the geometry was evaluated at.
     pub fn lengthening_speed(&self, state: &KinematicState, qdot: &[f64]) -> f64 {
-        self.tension_segments()
-            .map(|(a, b, e)| e.dot(&(self.node_velocity(state, b, qdot) - self.node_velocity(state, a, qdot))))
-            .sum()
+        self.tension_segments().map(|(a, b, e)| e.dot(&(self.node_velocity(state, b, qdot) - self.node_velocity(state, a, qdot)))).sum()
     }
 
     /// Adds to `tau` (one entry per free coordinate) the generalized forces of a tension

@@ -22,8 +22,8 @@
 
 mod compile;
 mod evaluate;
-mod geometry;
 pub mod fit;
+mod geometry;
 pub mod sampling;
 pub mod wrap;
 

@@ -183,7 +183,6 @@ fn geometry_matches_the_exact_evaluation_and_its_power_balances() {
     assert!(failures.is_empty(), "{} failures:\n{}", failures.len(), failures.iter().take(40).cloned().collect::<Vec<_>>().join("\n"));
 }
 
-
 #[test]
 fn two_threads_give_the_same_geometry_as_one() {
     // The same function on the same inputs: bit for bit.

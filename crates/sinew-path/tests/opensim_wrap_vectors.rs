@@ -43,19 +43,14 @@ fn sphere_and_cylinder_paths_match_opensim() {
     let cases = all["cases"].as_array().unwrap();
     let (mut worst, mut failures, mut wrapped) = (0.0f64, Vec::new(), 0);
     for (n, case) in cases.iter().enumerate() {
-        let points: Vec<Option<Vector3<f64>>> = case["points"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .map(|p| p["active"].as_bool().unwrap().then(|| v3(&p["ground"])))
-            .collect();
+        let points: Vec<Option<Vector3<f64>>> =
+            case["points"].as_array().unwrap().iter().map(|p| p["active"].as_bool().unwrap().then(|| v3(&p["ground"]))).collect();
         let specs = case["wraps"].as_array().unwrap();
         let surfaces: Vec<Surface> = specs
             .iter()
             .map(|w| Surface {
                 body: None,
-                placement: Placement { translation: v3(&w["translation"]).into(), rotation_xyz: v3(&w["xyz_body_rotation"]).into() }
-                    .isometry(),
+                placement: Placement { translation: v3(&w["translation"]).into(), rotation_xyz: v3(&w["xyz_body_rotation"]).into() }.isometry(),
                 shape: match w["kind"].as_str().unwrap() {
                     "sphere" => WrapShape::Sphere { radius: w["radius"].as_f64().unwrap() },
                     _ => WrapShape::Cylinder { radius: w["radius"].as_f64().unwrap(), length: w["length"].as_f64().unwrap() },

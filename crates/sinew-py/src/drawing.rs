@@ -22,12 +22,15 @@ pub fn bone_pairs(model: &Model, sim: &Simulation) -> Vec<(Option<usize>, usize)
 
 /// Bones as an `(k, 2, 3)` array of segment ends, each point mapped by `place` from the model
 /// frame.
-pub fn bone_segments<'py>(py: Python<'py>, sim: &Simulation, bones: &[(Option<usize>, usize)], place: impl Fn(Vector3<f64>) -> Vector3<f64>) -> Bound<'py, PyArray3<f64>> {
+pub fn bone_segments<'py>(
+    py: Python<'py>,
+    sim: &Simulation,
+    bones: &[(Option<usize>, usize)],
+    place: impl Fn(Vector3<f64>) -> Vector3<f64>,
+) -> Bound<'py, PyArray3<f64>> {
     let origin = |body: Option<usize>| body.map_or_else(Vector3::zeros, |b| (sim.body_poses()[b] * Point3::origin()).coords);
-    let segments: Vec<Vec<Vec<f64>>> = bones
-        .iter()
-        .map(|&(parent, child)| [origin(parent), origin(Some(child))].iter().map(|p| place(*p).as_slice().to_vec()).collect())
-        .collect();
+    let segments: Vec<Vec<Vec<f64>>> =
+        bones.iter().map(|&(parent, child)| [origin(parent), origin(Some(child))].iter().map(|p| place(*p).as_slice().to_vec()).collect()).collect();
     if segments.is_empty() {
         return PyArray3::zeros(py, [0, 2, 3], false);
     }

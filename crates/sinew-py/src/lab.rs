@@ -47,7 +47,10 @@ impl PyLab {
         let doors = &self.lab.scene().doors;
         doors.iter().find(|d| d.name == name).ok_or_else(|| {
             let names: Vec<&str> = doors.iter().map(|d| d.name.as_str()).collect();
-            PyValueError::new_err(format!("no door named `{name}` in the room (doors: {})", if names.is_empty() { "none".to_string() } else { names.join(", ") }))
+            PyValueError::new_err(format!(
+                "no door named `{name}` in the room (doors: {})",
+                if names.is_empty() { "none".to_string() } else { names.join(", ") }
+            ))
         })
     }
 

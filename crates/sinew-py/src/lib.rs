@@ -318,7 +318,10 @@ impl PyVectorSimulation {
         }
         let threads = threads.clamp(1, self.sims.len());
         if threads > 1 && !self.pools.contains_key(&threads) {
-            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().map_err(|e| PyRuntimeError::new_err(format!("starting {threads} threads: {e}")))?;
+            let pool = rayon::ThreadPoolBuilder::new()
+                .num_threads(threads)
+                .build()
+                .map_err(|e| PyRuntimeError::new_err(format!("starting {threads} threads: {e}")))?;
             self.pools.insert(threads, pool);
         }
         let (sims, pool) = (&mut self.sims, self.pools.get(&threads));

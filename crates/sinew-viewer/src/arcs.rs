@@ -24,11 +24,8 @@ pub struct WrapArcs {
 impl WrapArcs {
     /// The wrap surfaces of `model`.
     pub fn new(model: &Model) -> WrapArcs {
-        let surfaces = model
-            .wrap_surfaces
-            .iter()
-            .map(|s| (model.bodies.iter().position(|b| b.name == s.body), s.placement.isometry(), s.shape.clone()))
-            .collect();
+        let surfaces =
+            model.wrap_surfaces.iter().map(|s| (model.bodies.iter().position(|b| b.name == s.body), s.placement.isometry(), s.shape.clone())).collect();
         WrapArcs { surfaces }
     }
 

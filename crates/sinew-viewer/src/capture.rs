@@ -61,14 +61,25 @@ pub struct MuscleValues {
 
 /// One muscle's state for drawing.
 pub fn muscle(placement: &Placement, arcs: &WrapArcs, poses: &[Isometry3<f64>], nodes: &[PathNode], values: MuscleValues) -> MuscleState {
-    MuscleState { path: path(placement, arcs, poses, nodes), activation: values.activation, excitation: values.excitation, force: values.force, length: values.length }
+    MuscleState {
+        path: path(placement, arcs, poses, nodes),
+        activation: values.activation,
+        excitation: values.excitation,
+        force: values.force,
+        length: values.length,
+    }
 }
 
 /// The drawn muscles of `sim`.
 pub fn simulation_muscles(placement: &Placement, arcs: &WrapArcs, sim: &sinew_engine::Simulation) -> Vec<MuscleState> {
     (0..sim.muscle_names().len())
         .map(|m| {
-            let values = MuscleValues { excitation: sim.excitations()[m], activation: sim.activations()[m], force: sim.muscle_forces()[m], length: sim.muscle_lengths()[m] };
+            let values = MuscleValues {
+                excitation: sim.excitations()[m],
+                activation: sim.activations()[m],
+                force: sim.muscle_forces()[m],
+                length: sim.muscle_lengths()[m],
+            };
             muscle(placement, arcs, sim.body_poses(), &sim.exact_muscle_path(m).nodes, values)
         })
         .collect()

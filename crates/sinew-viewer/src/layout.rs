@@ -81,7 +81,8 @@ pub fn bones(model: &Model, dirs: &[PathBuf], warnings: &mut Vec<String>) -> (Ve
         shapes = (0..model.bodies.len()).map(|i| capsule(model, i, &poses, &index)).collect();
     }
     let trunk = if use_meshes {
-        read_meshes(&["thorax.vtp".to_string()], dirs, &mut Vec::new()).map_or(BoneShape::Hidden, |m| BoneShape::Meshes(vec![crate::weld::weld(&crate::weld::join(&m), WELD_CELL)]))
+        read_meshes(&["thorax.vtp".to_string()], dirs, &mut Vec::new())
+            .map_or(BoneShape::Hidden, |m| BoneShape::Meshes(vec![crate::weld::weld(&crate::weld::join(&m), WELD_CELL)]))
     } else {
         BoneShape::Hidden
     };

@@ -74,7 +74,8 @@ fn size(text: &str) -> anyhow::Result<(u32, u32)> {
 }
 
 fn view(text: &str) -> anyhow::Result<Orbit> {
-    let parts: Vec<f32> = text.split(':').map(str::parse).collect::<Result<_, _>>().with_context(|| format!("--view `{text}`: expected YAW:PITCH:DISTANCE, e.g. 100:20:2"))?;
+    let parts: Vec<f32> =
+        text.split(':').map(str::parse).collect::<Result<_, _>>().with_context(|| format!("--view `{text}`: expected YAW:PITCH:DISTANCE, e.g. 100:20:2"))?;
     let [yaw, pitch, distance] = parts[..] else { anyhow::bail!("--view `{text}`: expected three numbers YAW:PITCH:DISTANCE") };
     anyhow::ensure!(distance > 0.0 && distance.is_finite() && pitch.abs() < 89.0, "--view `{text}`: pitch within ±89°, distance positive");
     Ok(Orbit { yaw: yaw.to_radians(), pitch: pitch.to_radians(), distance, ..Orbit::default() })
@@ -129,7 +130,11 @@ fn run(args: Args) -> anyhow::Result<()> {
     if software && !args.msaa {
         eprintln!("software renderer (no GPU): MSAA off (--msaa turns it on)");
     }
-    let automation = Automation { screenshot: args.screenshot.clone().map(|p| (p, args.screenshot_after)), measure: args.measure.map(|s| (3.0, s)), quit_after: args.quit_after };
+    let automation = Automation {
+        screenshot: args.screenshot.clone().map(|p| (p, args.screenshot_after)),
+        measure: args.measure.map(|s| (3.0, s)),
+        quit_after: args.quit_after,
+    };
     let exit = App::new()
         .add_plugins(sinew_viewer::app::plugins(Some(window)))
         .insert_resource(quality)

@@ -96,7 +96,8 @@ mod tests {
 
     #[test]
     fn reads_an_ascii_triangle_with_its_normal() {
-        let mesh = parse(b"solid t\nfacet normal 0 0 0\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid t\n").expect("parses");
+        let mesh =
+            parse(b"solid t\nfacet normal 0 0 0\nouter loop\nvertex 0 0 0\nvertex 1 0 0\nvertex 0 1 0\nendloop\nendfacet\nendsolid t\n").expect("parses");
         assert_eq!(mesh.positions.len(), 3);
         assert_eq!(mesh.normals[0], [0.0, 0.0, 1.0]);
     }

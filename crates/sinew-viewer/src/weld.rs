@@ -93,7 +93,8 @@ mod tests {
 
     #[test]
     fn a_triangle_smaller_than_the_cell_disappears() {
-        let raw = TriangleMesh { positions: vec![[0.0, 0.0, 0.0], [0.0001, 0.0, 0.0], [0.0, 0.0001, 0.0]], normals: vec![[0.0, 0.0, 1.0]; 3], indices: Vec::new() };
+        let raw =
+            TriangleMesh { positions: vec![[0.0, 0.0, 0.0], [0.0001, 0.0, 0.0], [0.0, 0.0001, 0.0]], normals: vec![[0.0, 0.0, 1.0]; 3], indices: Vec::new() };
         assert!(weld(&raw, 0.002).indices.is_empty());
     }
 }

@@ -19,7 +19,6 @@ const HEIGHT: u32 = 360;
 /// The clear colour's sRGB bytes (the camera's, `srgb(0.12, 0.13, 0.16)`), give or take.
 const CLEAR: [u8; 3] = [31, 33, 41];
 
-
 /// Counts of pixels by what they show.
 #[derive(Debug, Default, Clone, Copy)]
 struct Census {

@@ -35,7 +35,10 @@ pub struct Args {
 pub fn run(args: Args) -> anyhow::Result<()> {
     anyhow::ensure!(args.name == "step-response", "unknown experiment `{}` (known: step-response)", args.name);
     let model = super::load_model(&args.model)?;
-    let written: Vec<String> = ["step_response.md".to_string(), "step_response.csv".to_string()].into_iter().chain(SPEEDS.iter().map(|speed| format!("step_response_{speed}rad_s.svg"))).collect();
+    let written: Vec<String> = ["step_response.md".to_string(), "step_response.csv".to_string()]
+        .into_iter()
+        .chain(SPEEDS.iter().map(|speed| format!("step_response_{speed}rad_s.svg")))
+        .collect();
     let names: Vec<&str> = written.iter().map(String::as_str).collect();
     let model_file = super::model_file(&args.model);
     super::output::refuse_overwriting_in(&args.out, &names, model_file.as_deref())?;
@@ -50,7 +53,12 @@ pub fn run(args: Args) -> anyhow::Result<()> {
             let mut gains = sinew_engine::CmcGains::default();
             gains.kp = args.kp.unwrap_or(gains.kp);
             gains.kv = args.kv.unwrap_or(gains.kv);
-            anyhow::ensure!(gains.kp.is_finite() && gains.kp >= 0.0 && gains.kv.is_finite() && gains.kv >= 0.0, "--kp and --kv must be finite and not negative (got {} and {})", gains.kp, gains.kv);
+            anyhow::ensure!(
+                gains.kp.is_finite() && gains.kp >= 0.0 && gains.kv.is_finite() && gains.kv >= 0.0,
+                "--kp and --kv must be finite and not negative (got {} and {})",
+                gains.kp,
+                gains.kv
+            );
             run_cmc(&model, gains, progress)?
         }
         _ => run_all(&model, progress)?,
@@ -60,7 +68,18 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let mut csv = String::from("speed,kp,kd,ki,rise_s,settling_s,overshoot_percent,lag_s,final_deg\n");
     let opt = |x: Option<f64>| x.map_or(String::new(), |v| format!("{v:.4}"));
     for c in &cases {
-        csv.push_str(&format!("{},{},{},{},{},{},{:.2},{},{:.2}\n", c.speed, c.gains.0, c.gains.1, c.gains.2, opt(c.rise), opt(c.settling), c.overshoot, opt(c.lag), c.final_angle));
+        csv.push_str(&format!(
+            "{},{},{},{},{},{},{:.2},{},{:.2}\n",
+            c.speed,
+            c.gains.0,
+            c.gains.1,
+            c.gains.2,
+            opt(c.rise),
+            opt(c.settling),
+            c.overshoot,
+            opt(c.lag),
+            c.final_angle
+        ));
     }
     std::fs::write(args.out.join("step_response.csv"), csv)?;
     for speed in SPEEDS {
@@ -97,7 +116,11 @@ fn plot(path: &std::path::Path, speed: f64, cases: Vec<&StepCase>) -> anyhow::Re
         chart
             .draw_series(LineSeries::new(c.times.iter().copied().zip(c.angle.iter().copied()), colour.stroke_width(2)))
             .map_err(|e| anyhow::anyhow!("{e}"))?
-            .label(if c.controller == "length PID" { format!("Kp/Kd/Ki {}/{}/{}", c.gains.0, c.gains.1, c.gains.2) } else { format!("CMC Kp/Kv {}/{}", c.gains.0, c.gains.1) })
+            .label(if c.controller == "length PID" {
+                format!("Kp/Kd/Ki {}/{}/{}", c.gains.0, c.gains.1, c.gains.2)
+            } else {
+                format!("CMC Kp/Kv {}/{}", c.gains.0, c.gains.1)
+            })
             .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 16, y)], colour));
     }
     chart.configure_series_labels().background_style(WHITE.mix(0.8)).border_style(BLACK).draw().map_err(|e| anyhow::anyhow!("{e}"))?;

@@ -2,8 +2,8 @@
 
 pub mod bench;
 pub mod dynamics;
-pub mod fit_paths;
 pub mod experiment;
+pub mod fit_paths;
 pub mod import;
 pub mod moment_arms;
 pub mod output;
@@ -51,7 +51,6 @@ pub fn load_model(spec: &str) -> anyhow::Result<Model> {
         }
         return Ok(import.model);
     }
-    Model::load(path).with_context(|| {
-        format!("loading model {spec} (give an embedded name: {}, a .json or an .osim file)", sinew_model::embedded::NAMES.join(", "))
-    })
+    Model::load(path)
+        .with_context(|| format!("loading model {spec} (give an embedded name: {}, a .json or an .osim file)", sinew_model::embedded::NAMES.join(", ")))
 }

@@ -25,8 +25,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     super::output::refuse_overwriting([args.out.clone()], inputs.iter().map(PathBuf::as_path))?;
     let model = super::load_model(&args.poses.model)?;
     let paths = PathSet::new(&model)?;
-    let free_names: Vec<String> =
-        paths.skeleton().free_coordinates().iter().map(|&i| model.coordinates[i].name.clone()).collect();
+    let free_names: Vec<String> = paths.skeleton().free_coordinates().iter().map(|&i| model.coordinates[i].name.clone()).collect();
     let (poses, swept) = collect(&args.poses, &model, paths.skeleton())?;
     let mut state = paths.skeleton().new_state();
     let mut results = paths.new_results();
@@ -66,4 +65,3 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     }
     Ok(())
 }
-

@@ -12,9 +12,20 @@ pub const LOCK_FILE: &str = ".sinew.lock";
 /// The files `sinew run` and `sinew track` write directly into their output folder (recordings,
 /// report, plots); `sinew serve` writes the first four pairs.
 pub const RUN_OUTPUTS: [&str; 14] = [
-    "coordinates.csv", "coordinates.sto", "muscles.csv", "muscles.sto", "sensors.csv", "sensors.sto",
-    "hand_load.csv", "hand_load.sto", "report.md", "report.json", "activation.svg", "force.svg",
-    "angles.svg", "sensors.svg",
+    "coordinates.csv",
+    "coordinates.sto",
+    "muscles.csv",
+    "muscles.sto",
+    "sensors.csv",
+    "sensors.sto",
+    "hand_load.csv",
+    "hand_load.sto",
+    "report.md",
+    "report.json",
+    "activation.svg",
+    "force.svg",
+    "angles.svg",
+    "sensors.svg",
 ];
 
 /// Why an output cannot be written.
@@ -29,7 +40,9 @@ pub enum OutputError {
         input: String,
     },
     /// Another process holds the output folder's lock.
-    #[error("{folder}: another sinew process (pid {pid}) is writing into this folder (lock file {lock}); choose another --out, or pass --force to write anyway")]
+    #[error(
+        "{folder}: another sinew process (pid {pid}) is writing into this folder (lock file {lock}); choose another --out, or pass --force to write anyway"
+    )]
     Busy {
         /// The output folder.
         folder: String,
@@ -111,7 +124,10 @@ impl OutputLock {
                     return Err(OutputError::Busy { folder: folder.display().to_string(), pid, lock: path.display().to_string() });
                 }
                 Some(pid) if alive(pid) => {
-                    warnings.push(format!("{}: process {pid} is writing into this folder too; --force: writing anyway (the two runs' files may mix)", folder.display()));
+                    warnings.push(format!(
+                        "{}: process {pid} is writing into this folder too; --force: writing anyway (the two runs' files may mix)",
+                        folder.display()
+                    ));
                     std::fs::write(&path, format!("{own}\n")).map_err(io(&path))?;
                     return Ok((OutputLock { path }, warnings));
                 }

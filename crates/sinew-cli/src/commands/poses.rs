@@ -78,7 +78,9 @@ fn parse_sweep(text: &str, free_names: &[String]) -> anyhow::Result<(usize, f64,
     };
     let count: usize = count.parse().ok().filter(|c| *c >= 1).with_context(|| format!("--sweep {text}: points must be a whole number >= 1"))?;
     if count > MAX_SWEEP_POINTS {
-        bail!("--sweep {text}: {count} points is more than {MAX_SWEEP_POINTS} (a sweep of 10^9 points wrote 5.3 GB in 20 s); sweep a narrower range or in parts");
+        bail!(
+            "--sweep {text}: {count} points is more than {MAX_SWEEP_POINTS} (a sweep of 10^9 points wrote 5.3 GB in 20 s); sweep a narrower range or in parts"
+        );
     }
     Ok((coordinate, start, stop, count))
 }

@@ -2,8 +2,8 @@
 
 use anyhow::Context;
 use indicatif::{ProgressBar, ProgressStyle};
-use sinew_lab::RunOptions;
 use sinew_lab::scenario::{LoadedScenario, Motion, Object};
+use sinew_lab::RunOptions;
 use std::path::PathBuf;
 
 /// Arguments of `sinew run`.
@@ -58,10 +58,15 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     }
     let stop = super::stop_on_signals();
     let bar = if args.quiet { ProgressBar::hidden() } else { ProgressBar::new((scenario.duration * 1000.0).round() as u64) };
-    bar.set_style(ProgressStyle::with_template("{spinner} {msg} [{bar:40}] {pos}/{len} ms simulated, {elapsed} elapsed, eta {eta}").unwrap_or_else(|_| ProgressStyle::default_bar()).progress_chars("=> "));
+    bar.set_style(
+        ProgressStyle::with_template("{spinner} {msg} [{bar:40}] {pos}/{len} ms simulated, {elapsed} elapsed, eta {eta}")
+            .unwrap_or_else(|_| ProgressStyle::default_bar())
+            .progress_chars("=> "),
+    );
     bar.set_message(scenario.name.clone());
     let mut progress = |t: f64| bar.set_position((t * 1000.0).round() as u64);
-    let outcome = sinew_lab::run(&loaded, &model, &out, RunOptions { realtime: args.realtime, progress: Some(&mut progress), stop: Some(&stop), observer: None })?;
+    let outcome =
+        sinew_lab::run(&loaded, &model, &out, RunOptions { realtime: args.realtime, progress: Some(&mut progress), stop: Some(&stop), observer: None })?;
     bar.finish_and_clear();
     for warning in &outcome.warnings {
         eprintln!("warning: {warning}");

@@ -28,7 +28,8 @@ pub struct Args {
 pub fn run(args: Args) -> anyhow::Result<()> {
     let model = super::load_model(&args.model)?;
     let text = std::fs::read_to_string(&args.config).with_context(|| format!("reading {}", args.config.display()))?;
-    let config: ServeConfig = ron::from_str(&text).map_err(|e| anyhow::anyhow!("{}:{}:{}: {}", args.config.display(), e.span.start.line, e.span.start.col, e.code))?;
+    let config: ServeConfig =
+        ron::from_str(&text).map_err(|e| anyhow::anyhow!("{}:{}:{}: {}", args.config.display(), e.span.start.line, e.span.start.col, e.code))?;
     let inputs: Vec<PathBuf> = [args.config.clone()].into_iter().chain(super::model_file(&args.model)).collect();
     super::output::refuse_overwriting_in(&args.out, &super::output::RUN_OUTPUTS, inputs.iter().map(PathBuf::as_path))?;
     let (_lock, lock_warnings) = super::output::OutputLock::acquire(&args.out, args.force)?;

@@ -34,8 +34,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     super::output::refuse_overwriting([args.out.clone()], inputs.iter().map(PathBuf::as_path))?;
     let model = super::load_model(&args.poses.model)?;
     let mut probe = StrengthProbe::new(&model)?;
-    let free_names: Vec<String> =
-        probe.paths().skeleton().free_coordinates().iter().map(|&i| model.coordinates[i].name.clone()).collect();
+    let free_names: Vec<String> = probe.paths().skeleton().free_coordinates().iter().map(|&i| model.coordinates[i].name.clone()).collect();
     let (poses, swept) = collect(&args.poses, &model, probe.paths().skeleton())?;
     if let Some(dir) = args.out.parent().filter(|d| !d.as_os_str().is_empty()) {
         std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;

@@ -24,9 +24,10 @@ fn viewer() -> PathBuf {
 /// Runs the viewer and waits for it.
 pub fn run(args: Args) -> anyhow::Result<()> {
     let viewer = viewer();
-    let status = Command::new(&viewer).args(&args.args).status().with_context(|| {
-        format!("cannot start {} (build it first: cargo build --release -p sinew-viewer)", viewer.display())
-    })?;
+    let status = Command::new(&viewer)
+        .args(&args.args)
+        .status()
+        .with_context(|| format!("cannot start {} (build it first: cargo build --release -p sinew-viewer)", viewer.display()))?;
     anyhow::ensure!(status.success(), "the viewer exited with {status}");
     Ok(())
 }

@@ -203,7 +203,8 @@ impl ComputedMuscleControl {
                         rest += self.payload_inertia[(j, k)] * (qdot[k] - last[k]) / dt;
                     }
                 }
-                self.held_filtered[j] = if self.was_holding { self.held_filtered[j] + (rest - self.held_filtered[j]) * (dt / PAYLOAD_FILTER).min(1.0) } else { rest };
+                self.held_filtered[j] =
+                    if self.was_holding { self.held_filtered[j] + (rest - self.held_filtered[j]) * (dt / PAYLOAD_FILTER).min(1.0) } else { rest };
             }
         }
         self.was_holding = holding;
@@ -264,7 +265,8 @@ impl MuscleController for ComputedMuscleControl {
                 self.demand[j] = 0.0;
             }
         }
-        let problem = SoProblem { arms: &self.arms, target: &self.target, lower: &self.lower, upper: &self.upper, weights: &self.weights, residual_scale: &self.scale };
+        let problem =
+            SoProblem { arms: &self.arms, target: &self.target, lower: &self.lower, upper: &self.upper, weights: &self.weights, residual_scale: &self.scale };
         let now = sim.time();
         self.summary.ticks += 1;
         match self.optimizer.solve(&problem, &mut self.solution) {

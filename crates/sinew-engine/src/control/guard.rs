@@ -99,7 +99,10 @@ impl TargetGuard {
             warnings.push(format!("{} ticks' targets were not finite (NaN or infinite): the last good targets were kept", self.not_finite));
         }
         if self.not_finite_before_any > 0 {
-            warnings.push(format!("{} ticks' targets were not finite before any good one: their non-finite values were replaced by the middle of the range and zero speed", self.not_finite_before_any));
+            warnings.push(format!(
+                "{} ticks' targets were not finite before any good one: their non-finite values were replaced by the middle of the range and zero speed",
+                self.not_finite_before_any
+            ));
         }
         let clamped: Vec<String> = self
             .clamped

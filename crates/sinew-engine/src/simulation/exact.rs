@@ -39,14 +39,9 @@ impl Simulation {
             if !self.enabled[m] || self.is_fitted(m) {
                 continue;
             }
-            let carried = self.exact_at[m].as_ref().map(|(q0, length)| {
-                length
-                    - self.applied_arms[m]
-                        .iter()
-                        .zip(q0.iter().zip(&self.q))
-                        .map(|(r, (a, b))| r * (b - a))
-                        .sum::<f64>()
-            });
+            let carried = self.exact_at[m]
+                .as_ref()
+                .map(|(q0, length)| length - self.applied_arms[m].iter().zip(q0.iter().zip(&self.q)).map(|(r, (a, b))| r * (b - a)).sum::<f64>());
             let range = self.calibration.parameters[m].length_range;
             let plausible = self.results[m].length > 0.5 * range[0] && self.results[m].length < 1.5 * range[1];
             let jumped = is_due

@@ -11,7 +11,6 @@ pub use static_optimization::{MuscleTorqueMap, StaticOptimizationSettings};
 pub use strength::{isometric_forces, isometric_strength, CoordinateStrength, StrengthProbe};
 
 use crate::integrator::advance;
-use tick::{TickBuffers, TickDynamics};
 use crate::{ExternalLoad, Integrator, LengthCalibration, LimitForces, MuscleCalibration, SimulationError};
 use nalgebra::{DMatrix, Isometry3};
 use sinew_dynamics::RigidBodies;
@@ -20,6 +19,7 @@ use sinew_muscle::{activation_rate, tension};
 use sinew_path::fit::{FittedPaths, FittedState};
 use sinew_path::{PathGeometry, PathSet};
 use std::sync::Arc;
+use tick::{TickBuffers, TickDynamics};
 
 /// Activation dynamics `ȧ = (u − a)/τ`.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -202,11 +202,7 @@ impl Simulation {
             return Err(SimulationError::BadInput(format!("time step {} s is not a positive number", options.dt)));
         }
         if calibration.parameters.len() != model.muscles.len() {
-            return Err(SimulationError::BadInput(format!(
-                "calibration has {} muscles, the model {}",
-                calibration.parameters.len(),
-                model.muscles.len()
-            )));
+            return Err(SimulationError::BadInput(format!("calibration has {} muscles, the model {}", calibration.parameters.len(), model.muscles.len())));
         }
         let limits = LimitForces::new(model).map_err(SimulationError::Model)?;
         let skeleton = paths.skeleton().clone();

@@ -49,10 +49,7 @@ pub fn isometric_forces(parameters: &MuscleParameters, length: f64) -> (f64, f64
 
 /// The strength about each of `coordinates` free coordinates, from every muscle's parameters,
 /// length (m) and moment arms (m, one per free coordinate); see the module documentation.
-pub fn isometric_strength<'a>(
-    coordinates: usize,
-    muscles: impl IntoIterator<Item = (&'a MuscleParameters, f64, &'a [f64])>,
-) -> Vec<CoordinateStrength> {
+pub fn isometric_strength<'a>(coordinates: usize, muscles: impl IntoIterator<Item = (&'a MuscleParameters, f64, &'a [f64])>) -> Vec<CoordinateStrength> {
     let mut strength = vec![CoordinateStrength::default(); coordinates];
     for (parameters, length, arms) in muscles {
         let (active, passive) = isometric_forces(parameters, length);
@@ -74,9 +71,8 @@ impl Simulation {
     /// the current speeds, from the lengths and moment arms the last MuscleForce stage (or
     /// [`Simulation::set_state`]) applied; disabled muscles pull nothing.
     pub fn isometric_strength(&self) -> Vec<CoordinateStrength> {
-        let muscles = (0..self.lengths.len())
-            .filter(|&m| self.enabled[m])
-            .map(|m| (&self.calibration.parameters[m], self.lengths[m], self.applied_arms[m].as_slice()));
+        let muscles =
+            (0..self.lengths.len()).filter(|&m| self.enabled[m]).map(|m| (&self.calibration.parameters[m], self.lengths[m], self.applied_arms[m].as_slice()));
         isometric_strength(self.q.len(), muscles)
     }
 
@@ -110,11 +106,7 @@ impl StrengthProbe {
     /// A probe with the paths compiled and the muscle parameters derived already.
     pub fn with_calibration(paths: PathSet, calibration: MuscleCalibration) -> Result<StrengthProbe, SimulationError> {
         if calibration.parameters.len() != paths.names().len() {
-            return Err(SimulationError::BadInput(format!(
-                "calibration of {} muscles for a model of {}",
-                calibration.parameters.len(),
-                paths.names().len()
-            )));
+            return Err(SimulationError::BadInput(format!("calibration of {} muscles for a model of {}", calibration.parameters.len(), paths.names().len())));
         }
         let state = paths.skeleton().new_state();
         let results = paths.new_results();

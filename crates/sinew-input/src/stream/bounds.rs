@@ -60,10 +60,11 @@ impl Limits {
                     .or_else(|| hand.palm.as_ref().and_then(|l| far(format!("hands[{h}].palm"), &l.position)))
             }),
             StreamData::Coordinates { .. } => None,
-            StreamData::Forces { sensors, .. } => sensors
-                .iter()
-                .find(|(_, f)| f.abs() > self.max_force)
-                .map(|(name, f)| OutOfBounds { place: format!("sensors.{name}"), value: *f, limit: self.max_force }),
+            StreamData::Forces { sensors, .. } => sensors.iter().find(|(_, f)| f.abs() > self.max_force).map(|(name, f)| OutOfBounds {
+                place: format!("sensors.{name}"),
+                value: *f,
+                limit: self.max_force,
+            }),
         };
         found.map_or(Ok(()), Err)
     }

@@ -62,13 +62,8 @@ impl BodyFollower {
         if let Some(id) = self.configured {
             return bodies.iter().position(|b| b.body_id == id);
         }
-        let nearest = |to: Vector3<f64>| {
-            bodies
-                .iter()
-                .enumerate()
-                .filter_map(|(i, b)| reference(b).map(|r| (i, r, (r - to).norm())))
-                .min_by(|a, b| a.2.total_cmp(&b.2))
-        };
+        let nearest =
+            |to: Vector3<f64>| bodies.iter().enumerate().filter_map(|(i, b)| reference(b).map(|r| (i, r, (r - to).norm()))).min_by(|a, b| a.2.total_cmp(&b.2));
         let lost = self.tracked.is_none_or(|t| arrival - t.seen > LOST_AFTER);
         let chosen = match self.tracked {
             Some(t) if !lost => nearest(t.reference).filter(|c| c.2 <= MAX_JUMP),

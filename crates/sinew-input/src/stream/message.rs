@@ -81,17 +81,20 @@ pub(crate) fn kind_of(value: &Value) -> Result<StreamKind, String> {
 /// (`body: None`) and every body it holds beside it (the source chooses); the other kinds with
 /// no bodies.
 pub(crate) fn read(kind: StreamKind, value: &Value, leap: &LeapOptions) -> Result<(StreamData, Vec<KinectBody>), FieldError> {
-    Ok((match kind {
-        StreamKind::Kinect => {
-            let frame_id = optional_int(value, "frame_id")?.ok_or_else(|| FieldError::new("frame_id", "missing"))?;
-            let (time, frame_id, bodies) = KinectFrame::all_bodies(value, frame_id)?;
-            return Ok((StreamData::Kinect(Box::new(KinectFrame { time, frame_id, body: None })), bodies));
-        }
-        StreamKind::MediaPipe => StreamData::MediaPipe(Box::new(MediaPipeFrame::from_json(value)?)),
-        StreamKind::Leap => StreamData::Leap(LeapFrame::from_json(value, leap)?),
-        StreamKind::Coordinates => StreamData::Coordinates { time: finite(value, "time")?, values: named_numbers(value, "values")? },
-        StreamKind::Forces => StreamData::Forces { time: finite(value, "time")?, sensors: named_numbers(value, "sensors")? },
-    }, Vec::new()))
+    Ok((
+        match kind {
+            StreamKind::Kinect => {
+                let frame_id = optional_int(value, "frame_id")?.ok_or_else(|| FieldError::new("frame_id", "missing"))?;
+                let (time, frame_id, bodies) = KinectFrame::all_bodies(value, frame_id)?;
+                return Ok((StreamData::Kinect(Box::new(KinectFrame { time, frame_id, body: None })), bodies));
+            }
+            StreamKind::MediaPipe => StreamData::MediaPipe(Box::new(MediaPipeFrame::from_json(value)?)),
+            StreamKind::Leap => StreamData::Leap(LeapFrame::from_json(value, leap)?),
+            StreamKind::Coordinates => StreamData::Coordinates { time: finite(value, "time")?, values: named_numbers(value, "values")? },
+            StreamKind::Forces => StreamData::Forces { time: finite(value, "time")?, sensors: named_numbers(value, "sensors")? },
+        },
+        Vec::new(),
+    ))
 }
 
 /// `object[name]` as a map of finite numbers.

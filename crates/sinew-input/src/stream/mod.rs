@@ -30,7 +30,7 @@ pub mod clock;
 pub mod follow;
 mod message;
 
-pub use auth::{AuthError, Allowed, Allowlist, Key};
+pub use auth::{Allowed, Allowlist, AuthError, Key};
 pub use bounds::Limits;
 pub use follow::BodyFollower;
 pub use message::StreamData;
@@ -564,17 +564,14 @@ impl UdpSource {
             None => &self.buffer[..n],
         };
         let text = std::str::from_utf8(bytes).map_err(|e| StreamError::NotUtf8 { sender, valid_up_to: e.valid_up_to() })?;
-        let value: Value =
-            serde_json::from_str(text).map_err(|e| StreamError::Json { sender, column: e.column(), message: json_message(text, &e) })?;
+        let value: Value = serde_json::from_str(text).map_err(|e| StreamError::Json { sender, column: e.column(), message: json_message(text, &e) })?;
         if !value.is_object() {
             return Err(StreamError::Json { sender, column: 1, message: "not a JSON object".into() });
         }
         let kind = message::kind_of(&value).map_err(|message| StreamError::Type { sender, message })?;
         let (mut data, bodies) =
             message::read(kind, &value, &self.leap).map_err(|e| StreamError::Field { sender, kind, place: e.place, message: e.message })?;
-        self.limits
-            .check(&data, &bodies)
-            .map_err(|o| StreamError::OutOfBounds { sender, kind, place: o.place, value: o.value, limit: o.limit })?;
+        self.limits.check(&data, &bodies).map_err(|o| StreamError::OutOfBounds { sender, kind, place: o.place, value: o.value, limit: o.limit })?;
         let k = kind as usize;
         let time = data.time();
         match self.clocks[k].check(time, arrival) {

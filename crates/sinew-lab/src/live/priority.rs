@@ -33,7 +33,10 @@ impl RealtimeGuard {
                 }
                 let wanted = libc::sched_param { sched_priority: LOOP_PRIORITY };
                 if libc::sched_setscheduler(0, libc::SCHED_FIFO, &wanted) != 0 {
-                    return (RealtimeGuard { previous: None }, Err(format!("SCHED_FIFO refused ({}): needs CAP_SYS_NICE or an rtprio limit", std::io::Error::last_os_error())));
+                    return (
+                        RealtimeGuard { previous: None },
+                        Err(format!("SCHED_FIFO refused ({}): needs CAP_SYS_NICE or an rtprio limit", std::io::Error::last_os_error())),
+                    );
                 }
                 (RealtimeGuard { previous: Some((policy, param)) }, Ok(()))
             }

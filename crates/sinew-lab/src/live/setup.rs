@@ -65,7 +65,11 @@ pub(crate) fn open_source(config: &ServeConfig) -> Result<(UdpSource, SocketAddr
         warnings.push(format!(
             "listening on {bound}, beyond loopback: other hosts can reach this port ({}; {})",
             if allow.is_loopback_only() { "their datagrams are refused: only loopback is in `allow`" } else { "the senders in `allow` are read" },
-            if key.is_some() { "every datagram must be signed with the key" } else { "no `key`: datagrams are not signed, any allowed address can be spoofed on the network" }
+            if key.is_some() {
+                "every datagram must be signed with the key"
+            } else {
+                "no `key`: datagrams are not signed, any allowed address can be spoofed on the network"
+            }
         ));
     }
     source.set_allowlist(allow);

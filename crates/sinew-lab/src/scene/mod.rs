@@ -56,7 +56,12 @@ impl DoorBody {
     /// The panel's centre (m, world) and its half extents along the world axes (m).
     pub fn panel_box(&self, world: &PhysicsWorld) -> (Vector, Vector) {
         let body = &world.bodies[self.panel];
-        let half = body.colliders().first().and_then(|&c| world.colliders.get(c)).and_then(|c| c.shape().as_cuboid()).map_or(Vector::ZERO, |cuboid| cuboid.half_extents);
+        let half = body
+            .colliders()
+            .first()
+            .and_then(|&c| world.colliders.get(c))
+            .and_then(|c| c.shape().as_cuboid())
+            .map_or(Vector::ZERO, |cuboid| cuboid.half_extents);
         (body.translation(), half)
     }
 }

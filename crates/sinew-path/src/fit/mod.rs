@@ -152,7 +152,10 @@ impl PathFit {
                 || muscle.domain.iter().any(|[a, b]| !a.is_finite() || !b.is_finite() || a >= b)
                 || muscle.coefficients.iter().any(|c| !c.is_finite());
             if bad {
-                return Err(FitError::Format { what: format!("{what}: muscles[{m}] ({})", muscle.name), why: "inconsistent coordinates, domain, degree or coefficients".into() });
+                return Err(FitError::Format {
+                    what: format!("{what}: muscles[{m}] ({})", muscle.name),
+                    why: "inconsistent coordinates, domain, degree or coefficients".into(),
+                });
             }
         }
         Ok(fit)

@@ -108,9 +108,7 @@ impl PathFit {
             let validation_count = ((options.validation_per_term * terms as f64).ceil() as usize).max(300);
             let names: Vec<String> = members.iter().map(|&m| paths.names()[m].clone()).collect();
             progress(FitProgress::Sampling { muscles: &names, samples: fit_count + validation_count });
-            let sample = |first: usize, count: usize| {
-                sample_exact(paths, &defaults, span, &domain, members, first, count, options.threads)
-            };
+            let sample = |first: usize, count: usize| sample_exact(paths, &defaults, span, &domain, members, first, count, options.threads);
             let fitting = sample(1, fit_count);
             // Validation points continue the same Halton sequence, so they fall between the fitted ones.
             let validation = sample(1 + fit_count, validation_count);
@@ -123,7 +121,15 @@ impl PathFit {
                 let (degree, coefficients, report) = fit;
                 progress(FitProgress::Fitted { muscle: &paths.names()[m], degree, report: &report });
                 let reliable = report.outliers as f64 <= MAX_OFF_BRANCH_SHARE * report.samples as f64;
-                fits[m] = Some(MuscleFit { name: paths.names()[m].clone(), coordinates: span.clone(), domain: domain.clone(), degree, coefficients, report, reliable });
+                fits[m] = Some(MuscleFit {
+                    name: paths.names()[m].clone(),
+                    coordinates: span.clone(),
+                    domain: domain.clone(),
+                    degree,
+                    coefficients,
+                    report,
+                    reliable,
+                });
             }
         }
         Ok(PathFit {
@@ -161,7 +167,16 @@ fn spanned_coordinates(paths: &PathSet, ranges: &[[f64; 2]], options: &FitOption
 /// Exact lengths and moment arms of `members` at Halton samples `first..first + count` of
 /// `domain` over the coordinates `span` (the others at their defaults).
 #[allow(clippy::too_many_arguments)]
-fn sample_exact(paths: &PathSet, defaults: &[f64], span: &[usize], domain: &[[f64; 2]], members: &[usize], first: usize, count: usize, threads: usize) -> Samples {
+fn sample_exact(
+    paths: &PathSet,
+    defaults: &[f64],
+    span: &[usize],
+    domain: &[[f64; 2]],
+    members: &[usize],
+    first: usize,
+    count: usize,
+    threads: usize,
+) -> Samples {
     let threads = threads.clamp(1, 16);
     let chunk = count.div_ceil(threads);
     let parts: Vec<Samples> = std::thread::scope(|scope| {
@@ -251,7 +266,17 @@ fn implausible(length: f64, arms: &[f64], median: f64, options: &FitOptions) -> 
 
 /// Fits the group's muscle `i`: (degree, coefficients, report).
 #[allow(clippy::too_many_arguments)]
-fn fit_muscle(basis: &ChebyshevBasis, design: &DMatrix<f64>, normal: &DMatrix<f64>, fitting: &Samples, validation: &Samples, i: usize, domain: &[[f64; 2]], start: &[f64], options: &FitOptions) -> (usize, Vec<f64>, FitReport) {
+fn fit_muscle(
+    basis: &ChebyshevBasis,
+    design: &DMatrix<f64>,
+    normal: &DMatrix<f64>,
+    fitting: &Samples,
+    validation: &Samples,
+    i: usize,
+    domain: &[[f64; 2]],
+    start: &[f64],
+    options: &FitOptions,
+) -> (usize, Vec<f64>, FitReport) {
     let dims = basis.dims();
     let rows_per = 1 + dims;
     let weight = options.moment_arm_weight;
@@ -267,7 +292,8 @@ fn fit_muscle(basis: &ChebyshevBasis, design: &DMatrix<f64>, normal: &DMatrix<f6
             y.rows_mut(s * rows_per, rows_per).fill(0.0);
         }
     }
-    let mut outlier: Vec<bool> = branch_followed_from(basis, design, &y, &plausible, fitting, i, start, &half_width, rows_per).into_iter().map(|on| !on).collect();
+    let mut outlier: Vec<bool> =
+        branch_followed_from(basis, design, &y, &plausible, fitting, i, start, &half_width, rows_per).into_iter().map(|on| !on).collect();
     // Normal equations of the kept samples: the group's, less the outliers' rows: all of an
     // implausible sample's, only the length row of a plausible one off the followed branch.
     // Its moment arms stay, so that beyond a branch switch the fit follows the slope of the
@@ -293,10 +319,8 @@ fn fit_muscle(basis: &ChebyshevBasis, design: &DMatrix<f64>, normal: &DMatrix<f6
         }
         coefficients = solve_prefix(basis, &kept_normal, &kept_rhs, basis.terms(top));
         // Residuals of the length rows at the kept samples.
-        let residuals: Vec<f64> = (0..outlier.len())
-            .filter(|&s| !outlier[s])
-            .map(|s| (design.row(s * rows_per).dot(&coefficients.transpose()) - y[s * rows_per]).abs())
-            .collect();
+        let residuals: Vec<f64> =
+            (0..outlier.len()).filter(|&s| !outlier[s]).map(|s| (design.row(s * rows_per).dot(&coefficients.transpose()) - y[s * rows_per]).abs()).collect();
         let rms = (residuals.iter().map(|r| r * r).sum::<f64>() / residuals.len().max(1) as f64).sqrt();
         let threshold = (8.0 * rms).clamp(1e-3, BRANCH_JUMP);
         let mut changed = false;
@@ -342,7 +366,17 @@ fn fit_muscle(basis: &ChebyshevBasis, design: &DMatrix<f64>, normal: &DMatrix<f6
 /// samples. Where OpenSim's wrapping switches branch (SUP jumps 41 mm at pro_sup 4°, ECRL and
 /// TMIN by up to metres), the samples beyond the switch are left out instead of averaged in.
 #[allow(clippy::too_many_arguments)]
-fn branch_followed_from(basis: &ChebyshevBasis, design: &DMatrix<f64>, y: &DVector<f64>, plausible: &[bool], fitting: &Samples, i: usize, start: &[f64], half_width: &[f64], rows_per: usize) -> Vec<bool> {
+fn branch_followed_from(
+    basis: &ChebyshevBasis,
+    design: &DMatrix<f64>,
+    y: &DVector<f64>,
+    plausible: &[bool],
+    fitting: &Samples,
+    i: usize,
+    start: &[f64],
+    half_width: &[f64],
+    rows_per: usize,
+) -> Vec<bool> {
     let distance: Vec<f64> = fitting.points.iter().map(|x| x.iter().zip(start).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max)).collect();
     let mut member: Vec<bool> = plausible.to_vec();
     let Some(nearest) = (0..member.len()).filter(|&s| plausible[s]).min_by(|&a, &b| distance[a].total_cmp(&distance[b])) else {
@@ -402,7 +436,16 @@ const SMOOTHNESS: f64 = 1e-8;
 
 /// Compares a fit with the exact values at the validation samples.
 #[allow(clippy::too_many_arguments)]
-fn validate(basis: &ChebyshevBasis, c: &DVector<f64>, validation: &Samples, i: usize, domain: &[[f64; 2]], median: f64, threshold: f64, options: &FitOptions) -> FitReport {
+fn validate(
+    basis: &ChebyshevBasis,
+    c: &DVector<f64>,
+    validation: &Samples,
+    i: usize,
+    domain: &[[f64; 2]],
+    median: f64,
+    threshold: f64,
+    options: &FitOptions,
+) -> FitReport {
     let dims = basis.dims();
     let terms = c.len();
     let stride = basis.degree() + 1;

@@ -127,9 +127,7 @@ impl WrapWork {
                 let t = &mut self.tangents[wrap];
                 let k = second as usize;
                 let (location, jacobian) = (t.location[k], &t.jacobian[k]);
-                t.frozen[k]
-                    .get_or_insert_with(|| ((wraps[wrap].body_pose * Point3::from(location)).coords, jacobian.clone()))
-                    .0
+                t.frozen[k].get_or_insert_with(|| ((wraps[wrap].body_pose * Point3::from(location)).coords, jacobian.clone())).0
             }
         }
     }
@@ -383,7 +381,14 @@ impl WrapWork {
 
     /// The change in length when segment `a`–`b` wraps with tangent points `t` (surface frame),
     /// measured from the elements' [`WrapWork::ground`] positions, as OpenSim compares wraps.
-    fn length_change(&mut self, (a, b): (Element, Element), t: &super::Tangents<f64>, surface_pose: &Isometry3<f64>, points: &PointInput, wraps: &[WrapInput]) -> f64 {
+    fn length_change(
+        &mut self,
+        (a, b): (Element, Element),
+        t: &super::Tangents<f64>,
+        surface_pose: &Isometry3<f64>,
+        points: &PointInput,
+        wraps: &[WrapInput],
+    ) -> f64 {
         let r1 = surface_pose * Point3::from(t.r1.value());
         let r2 = surface_pose * Point3::from(t.r2.value());
         let (ga, gb) = (self.ground(a, points, wraps), self.ground(b, points, wraps));

@@ -237,4 +237,3 @@ fn closest_on_ellipse<T: Real>(alpha: T, beta: T, u: T, v: T) -> (T, T) {
     let (pp, qq) = (t + a2, t + b2);
     (a2 * u / pp, b2 * v / qq)
 }
-

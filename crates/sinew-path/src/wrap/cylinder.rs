@@ -36,24 +36,16 @@ pub enum NoWrap {
 /// there); side 0 is unconstrained: the straight segment must cross the cylinder.
 /// `half_length` bounds the cylinder along z. With `single_wrap` false (the path has more than
 /// one wrap assignment) OpenSim runs an extra adjustment of the tangent heights, and so does this.
-pub fn wrap<T: Real>(
-    radius: f64,
-    half_length: f64,
-    constraint: (usize, f64),
-    p1: &V3<T>,
-    p2: &V3<T>,
-    single_wrap: bool,
-) -> Result<CylinderWrap<T>, NoWrap> {
+pub fn wrap<T: Real>(radius: f64, half_length: f64, constraint: (usize, f64), p1: &V3<T>, p2: &V3<T>, single_wrap: bool) -> Result<CylinderWrap<T>, NoWrap> {
     let (axis, side) = constraint;
     let radius2 = radius * radius;
     if (p1.x * p1.x + p1.y * p1.y).v() < radius2 || (p2.x * p2.x + p2.y * p2.y).v() < radius2 {
         return Err(NoWrap::Inside);
     }
-    let (near_path, t_path, near_axis) =
-        match line_line(p1, p2, &V3::c(0.0, 0.0, -half_length), &V3::c(0.0, 0.0, half_length)) {
-            Some((on_path, t, on_axis, _)) => (on_path, t.v(), on_axis),
-            None => (V3::c(f64::NAN, f64::NAN, f64::NAN), f64::NAN, V3::c(f64::NAN, f64::NAN, f64::NAN)),
-        };
+    let (near_path, t_path, near_axis) = match line_line(p1, p2, &V3::c(0.0, 0.0, -half_length), &V3::c(0.0, 0.0, half_length)) {
+        Some((on_path, t, on_axis, _)) => (on_path, t.v(), on_axis),
+        None => (V3::c(f64::NAN, f64::NAN, f64::NAN), f64::NAN, V3::c(f64::NAN, f64::NAN, f64::NAN)),
+    };
     let foot1 = V3::new(T::c(0.0), T::c(0.0), p1.z);
     let foot2 = V3::new(T::c(0.0), T::c(0.0), p2.z);
     let (r1a, r1b, d1) = tangent_candidates(p1, &foot1, radius);

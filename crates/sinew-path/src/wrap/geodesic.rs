@@ -66,12 +66,7 @@ pub fn cylinder<T: Real>(radius: f64, p1: &V3<T>, p2: &V3<T>) -> Option<Geodesic
     let z1 = p1.z + rise * (l1 / horizontal);
     let z2 = p1.z + rise * ((l1 + around) / horizontal);
     let point = |angle: T, z: T| V3::new(angle.cos() * radius, angle.sin() * radius, z);
-    Some(Geodesic {
-        r1: point(s1, z1),
-        r2: point(s2, z2),
-        arc: (around * around + (z2 - z1) * (z2 - z1)).sqrt(),
-        counter_clockwise,
-    })
+    Some(Geodesic { r1: point(s1, z1), r2: point(s2, z2), arc: (around * around + (z2 - z1) * (z2 - z1)).sqrt(), counter_clockwise })
 }
 
 /// The length of the shortest path from `p1` to `p2` around the sphere of `radius` at the

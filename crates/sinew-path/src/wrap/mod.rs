@@ -90,13 +90,7 @@ pub fn quadrant_constraint(quadrant: Quadrant) -> (usize, f64) {
 impl Surface {
     /// Compiles a surface fixed on `body`.
     pub fn new(surface: &WrapSurface, body: Option<usize>) -> Surface {
-        Surface {
-            body,
-            placement: surface.placement.isometry(),
-            shape: surface.shape.clone(),
-            quadrant: surface.quadrant,
-            active: surface.active,
-        }
+        Surface { body, placement: surface.placement.isometry(), shape: surface.shape.clone(), quadrant: surface.quadrant, active: surface.active }
     }
 
     /// Wraps the segment `p1`–`p2`, given in the surface's own frame, over this surface.
@@ -137,7 +131,11 @@ impl Surface {
                 sphere::SphereOutcome::Unusable => Outcome::Wrapped(None),
                 sphere::SphereOutcome::Wrapped(w) => {
                     let t = Tangents { r1: w.r1, r2: w.r2, arc: w.arc };
-                    if w.mandatory { Outcome::Mandatory(t) } else { Outcome::Wrapped(Some(t)) }
+                    if w.mandatory {
+                        Outcome::Mandatory(t)
+                    } else {
+                        Outcome::Wrapped(Some(t))
+                    }
                 }
             },
             WrapShape::Cylinder { radius, length } => match cylinder::wrap(*radius, length / 2.0, constraint, &p1, &p2, single_wrap) {
@@ -145,7 +143,11 @@ impl Surface {
                 Err(cylinder::NoWrap::Clear) => Outcome::NoWrap,
                 Ok(w) => {
                     let t = Tangents { r1: w.r1, r2: w.r2, arc: w.arc };
-                    if w.mandatory { Outcome::Mandatory(t) } else { Outcome::Wrapped(Some(t)) }
+                    if w.mandatory {
+                        Outcome::Mandatory(t)
+                    } else {
+                        Outcome::Wrapped(Some(t))
+                    }
                 }
             },
             WrapShape::Ellipsoid { radii } => match ellipsoid::wrap(*radii, method, self.quadrant, p1, p2) {
@@ -153,9 +155,7 @@ impl Surface {
                 ellipsoid::EllipsoidWrap::Inside => Outcome::Inside,
                 ellipsoid::EllipsoidWrap::Wrapped { r1, r2, length } => Outcome::Mandatory(Tangents { r1, r2, arc: length }),
             },
-            WrapShape::Torus { inner_radius, outer_radius } => {
-                torus_outcome(torus::wrap(*inner_radius, *outer_radius, self.quadrant, &p1, &p2, single_wrap))
-            }
+            WrapShape::Torus { inner_radius, outer_radius } => torus_outcome(torus::wrap(*inner_radius, *outer_radius, self.quadrant, &p1, &p2, single_wrap)),
         }
     }
 }
@@ -176,9 +176,7 @@ fn usable<T: Real>(outcome: Outcome<T>) -> Outcome<T> {
         Tangents { r1: v(t.r1), r2: v(t.r2), arc: t.arc.sanitized() }
     };
     match outcome {
-        Outcome::Wrapped(Some(t)) | Outcome::Mandatory(t)
-            if ![t.r1.x, t.r1.y, t.r1.z, t.r2.x, t.r2.y, t.r2.z, t.arc].iter().all(|x| x.v().is_finite()) =>
-        {
+        Outcome::Wrapped(Some(t)) | Outcome::Mandatory(t) if ![t.r1.x, t.r1.y, t.r1.z, t.r2.x, t.r2.y, t.r2.z, t.arc].iter().all(|x| x.v().is_finite()) => {
             Outcome::Wrapped(None)
         }
         // Finite values whose derivatives are not (a wrap going all the way round, where

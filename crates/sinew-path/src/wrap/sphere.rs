@@ -68,10 +68,7 @@ pub fn wrap<T: Real>(radius: f64, constraint: (usize, f64), p1: &V3<T>, p2: &V3<
         let z = n.cross(&y);
         let alpha = (T::c(radius) / p.norm()).asin();
         let tangent = p.norm() * alpha.cos();
-        (
-            *p + (y * alpha.cos() - z * alpha.sin()) * tangent,
-            *p + (y * alpha.cos() + z * alpha.sin()) * tangent,
-        )
+        (*p + (y * alpha.cos() - z * alpha.sin()) * tangent, *p + (y * alpha.cos() + z * alpha.sin()) * tangent)
     };
     let (r1a, r1b) = candidates(p1);
     let (r2a, r2b) = candidates(p2);

@@ -95,10 +95,20 @@ fn centre_circle_point<T: Real>(radius: f64, quadrant: Quadrant, p1: &V3<T>, p2:
     let (a2, d2) = search(p2, p1);
     let (axis, side) = super::quadrant_constraint(quadrant);
     let chosen = if side == 0.0 {
-        if d1 < d2 { a1 } else { a2 }
+        if d1 < d2 {
+            a1
+        } else {
+            a2
+        }
     } else {
         match (sign(a1[axis]) == side, sign(a2[axis]) == side) {
-            (true, true) => if d1 < d2 { a1 } else { a2 },
+            (true, true) => {
+                if d1 < d2 {
+                    a1
+                } else {
+                    a2
+                }
+            }
             (true, false) => a1,
             (false, true) => a2,
             (false, false) => return None,
@@ -192,10 +202,7 @@ fn lmdif_1d<T: Real>(g: impl Fn(T) -> T) -> T {
                     s = if r2.v() == 0.0 { T::c(0.0) } else { b2 / r2 };
                     let phi_old = phi;
                     phi = (scale * s).abs() - delta;
-                    if phi.v().abs() <= 0.1 * delta.v()
-                        || (low.v() == 0.0 && phi.v() <= phi_old.v() && phi_old.v() < 0.0)
-                        || iterations == 10
-                    {
+                    if phi.v().abs() <= 0.1 * delta.v() || (low.v() == 0.0 && phi.v() <= phi_old.v() && phi_old.v() < 0.0) || iterations == 10 {
                         break;
                     }
                     let ds = scale * s;

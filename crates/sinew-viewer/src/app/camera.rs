@@ -45,7 +45,13 @@ pub struct StartView(pub Orbit);
 /// Spawns the camera (into the [`RenderToImage`] target when there is one).
 pub fn spawn(mut commands: Commands, target: Option<Res<RenderToImage>>, quality: Res<Quality>, start: Option<Res<StartView>>) {
     let orbit = start.map_or_else(Orbit::default, |s| s.0);
-    let mut camera = commands.spawn((Camera3d::default(), Tonemapping::None, orbit.transform(), orbit, Camera { clear_color: ClearColorConfig::Custom(Color::srgb(0.12, 0.13, 0.16)), ..default() }));
+    let mut camera = commands.spawn((
+        Camera3d::default(),
+        Tonemapping::None,
+        orbit.transform(),
+        orbit,
+        Camera { clear_color: ClearColorConfig::Custom(Color::srgb(0.12, 0.13, 0.16)), ..default() },
+    ));
     if !quality.msaa {
         camera.insert(Msaa::Off);
     }
@@ -55,7 +61,13 @@ pub fn spawn(mut commands: Commands, target: Option<Res<RenderToImage>>, quality
 }
 
 /// Turns, pans and zooms with the mouse (not while the hand is dragged).
-pub fn orbit(buttons: Res<ButtonInput<MouseButton>>, motion: Res<AccumulatedMouseMotion>, scroll: Res<AccumulatedMouseScroll>, push: Res<Push>, mut cameras: Query<(&mut Orbit, &mut Transform)>) {
+pub fn orbit(
+    buttons: Res<ButtonInput<MouseButton>>,
+    motion: Res<AccumulatedMouseMotion>,
+    scroll: Res<AccumulatedMouseScroll>,
+    push: Res<Push>,
+    mut cameras: Query<(&mut Orbit, &mut Transform)>,
+) {
     let Ok((mut orbit, mut transform)) = cameras.single_mut() else { return };
     let delta = motion.delta;
     if buttons.pressed(MouseButton::Left) && !push.dragging && delta != Vec2::ZERO {

@@ -46,7 +46,13 @@ pub fn keys(keys: Res<ButtonInput<KeyCode>>, mut clock: ResMut<Clock>, source: R
 }
 
 /// Scrubbing with the mouse on the timeline (recordings only).
-pub fn timeline(buttons: Res<ButtonInput<MouseButton>>, windows: Query<&Window, With<PrimaryWindow>>, mut clock: ResMut<Clock>, source: Res<ViewerSource>, push: Res<Push>) {
+pub fn timeline(
+    buttons: Res<ButtonInput<MouseButton>>,
+    windows: Query<&Window, With<PrimaryWindow>>,
+    mut clock: ResMut<Clock>,
+    source: Res<ViewerSource>,
+    push: Res<Push>,
+) {
     if !source.0.can_scrub() || push.dragging || !buttons.pressed(MouseButton::Left) {
         return;
     }

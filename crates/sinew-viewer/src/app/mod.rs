@@ -129,6 +129,10 @@ impl Plugin for ViewerPlugin {
             .add_systems(Startup, (scene::spawn, camera::spawn, panel::spawn, plot::spawn, draw::configure))
             .add_systems(Update, (controls::keys, controls::timeline, pick::click, pick::drag, camera::orbit).chain().in_set(ViewerSet::Input))
             .add_systems(Update, controls::advance.in_set(ViewerSet::Advance))
-            .add_systems(Update, (scene::place, camera::follow, draw::muscles, draw::arrows, panel::update, panel::count_frames, plot::update, automation::run).in_set(ViewerSet::Draw));
+            .add_systems(
+                Update,
+                (scene::place, camera::follow, draw::muscles, draw::arrows, panel::update, panel::count_frames, plot::update, automation::run)
+                    .in_set(ViewerSet::Draw),
+            );
     }
 }

@@ -56,11 +56,28 @@ pub fn spawn(mut commands: Commands, source: Res<ViewerSource>) {
     commands.spawn((Text::new(""), text(16.0), at(Some(8.0), Some(10.0), None, None), shade, PanelText::Status));
     commands.spawn((Text::new(HELP), text(12.0), at(Some(36.0), Some(10.0), None, None), shade));
     commands.spawn((Text::new(""), text(13.0), at(Some(8.0), None, Some(10.0), None), shade, PanelText::Sensors));
-    commands.spawn((Text::new("click a muscle"), text(14.0), at(None, Some(10.0), None, Some(TIMELINE_MARGIN + TIMELINE_HEIGHT + 8.0)), shade, PanelText::Muscle));
+    commands.spawn((
+        Text::new("click a muscle"),
+        text(14.0),
+        at(None, Some(10.0), None, Some(TIMELINE_MARGIN + TIMELINE_HEIGHT + 8.0)),
+        shade,
+        PanelText::Muscle,
+    ));
     if source.0.can_scrub() {
-        let bar = Node { position_type: PositionType::Absolute, left: Val::Px(TIMELINE_MARGIN), right: Val::Px(TIMELINE_MARGIN), bottom: Val::Px(TIMELINE_MARGIN), height: Val::Px(TIMELINE_HEIGHT), ..default() };
+        let bar = Node {
+            position_type: PositionType::Absolute,
+            left: Val::Px(TIMELINE_MARGIN),
+            right: Val::Px(TIMELINE_MARGIN),
+            bottom: Val::Px(TIMELINE_MARGIN),
+            height: Val::Px(TIMELINE_HEIGHT),
+            ..default()
+        };
         commands.spawn((bar, BackgroundColor(Color::srgba(1.0, 1.0, 1.0, 0.15)))).with_children(|bar| {
-            bar.spawn((Node { width: Val::Percent(0.0), height: Val::Percent(100.0), ..default() }, BackgroundColor(Color::srgba(0.4, 0.7, 1.0, 0.7)), TimelineFill));
+            bar.spawn((
+                Node { width: Val::Percent(0.0), height: Val::Percent(100.0), ..default() },
+                BackgroundColor(Color::srgba(0.4, 0.7, 1.0, 0.7)),
+                TimelineFill,
+            ));
         });
     }
 }
@@ -97,7 +114,10 @@ pub fn update(
         let value = match kind {
             PanelText::Status => {
                 let pushing = if push.dragging { format!("  push {:.0} N", push.force.length()) } else { String::new() };
-                format!("{} ({mode})  t = {:.2} / {:.1} s  {state} x{}  {:.0} fps{pushing}", layout.name, snapshot.time, layout.duration, clock.speed, rate.recent)
+                format!(
+                    "{} ({mode})  t = {:.2} / {:.1} s  {state} x{}  {:.0} fps{pushing}",
+                    layout.name, snapshot.time, layout.duration, clock.speed, rate.recent
+                )
             }
             PanelText::Sensors => layout.sensor_labels.iter().zip(&snapshot.sensors).map(|(l, v)| format!("{l} {v:>8.2}")).collect::<Vec<_>>().join("\n"),
             PanelText::Muscle => match selection.muscle.and_then(|m| snapshot.muscles.get(m).map(|s| (m, s))) {

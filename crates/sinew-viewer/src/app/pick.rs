@@ -46,7 +46,15 @@ pub struct PressedAt(Option<Vec2>);
 
 /// Selects the muscle under a click; clicking empty space clears the selection. A selected
 /// muscle joins the plot.
-pub fn click(buttons: Res<ButtonInput<MouseButton>>, windows: Query<&Window, With<PrimaryWindow>>, cameras: Query<(&Camera, &GlobalTransform)>, shown: Res<Shown>, push: Res<Push>, mut selection: ResMut<Selection>, mut pressed: Local<PressedAt>) {
+pub fn click(
+    buttons: Res<ButtonInput<MouseButton>>,
+    windows: Query<&Window, With<PrimaryWindow>>,
+    cameras: Query<(&Camera, &GlobalTransform)>,
+    shown: Res<Shown>,
+    push: Res<Push>,
+    mut selection: ResMut<Selection>,
+    mut pressed: Local<PressedAt>,
+) {
     let Ok(window) = windows.single() else { return };
     let Some(cursor) = window.cursor_position() else { return };
     if buttons.just_pressed(MouseButton::Left) {
@@ -73,7 +81,14 @@ pub fn click(buttons: Res<ButtonInput<MouseButton>>, windows: Query<&Window, Wit
 
 /// Drags the hand: the push is a spring from the hand to the cursor's point on the plane
 /// through the hand facing the camera.
-pub fn drag(buttons: Res<ButtonInput<MouseButton>>, windows: Query<&Window, With<PrimaryWindow>>, cameras: Query<(&Camera, &GlobalTransform)>, shown: Res<Shown>, source: Res<ViewerSource>, mut push: ResMut<Push>) {
+pub fn drag(
+    buttons: Res<ButtonInput<MouseButton>>,
+    windows: Query<&Window, With<PrimaryWindow>>,
+    cameras: Query<(&Camera, &GlobalTransform)>,
+    shown: Res<Shown>,
+    source: Res<ViewerSource>,
+    mut push: ResMut<Push>,
+) {
     let released = !buttons.pressed(MouseButton::Left);
     if released {
         if push.dragging {

@@ -30,10 +30,22 @@ pub struct Legend(pub usize);
 pub fn spawn(mut commands: Commands, mut images: ResMut<Assets<Image>>) {
     let size = Extent3d { width: WIDTH, height: HEIGHT, depth_or_array_layers: 1 };
     let image = images.add(Image::new_fill(size, TextureDimension::D2, &[20, 22, 28, 255], TextureFormat::Rgba8UnormSrgb, RenderAssetUsages::default()));
-    let node = Node { position_type: PositionType::Absolute, right: Val::Px(10.0), bottom: Val::Px(40.0), width: Val::Px(WIDTH as f32), height: Val::Px(HEIGHT as f32), ..default() };
+    let node = Node {
+        position_type: PositionType::Absolute,
+        right: Val::Px(10.0),
+        bottom: Val::Px(40.0),
+        width: Val::Px(WIDTH as f32),
+        height: Val::Px(HEIGHT as f32),
+        ..default()
+    };
     commands.spawn((ImageNode::new(image.clone()), node));
     for (k, &[r, g, b]) in COLOURS.iter().enumerate() {
-        let node = Node { position_type: PositionType::Absolute, right: Val::Px(10.0 + WIDTH as f32 + 8.0), bottom: Val::Px(40.0 + HEIGHT as f32 - 16.0 * (k as f32 + 1.0)), ..default() };
+        let node = Node {
+            position_type: PositionType::Absolute,
+            right: Val::Px(10.0 + WIDTH as f32 + 8.0),
+            bottom: Val::Px(40.0 + HEIGHT as f32 - 16.0 * (k as f32 + 1.0)),
+            ..default()
+        };
         commands.spawn((Text::new(""), TextFont::from_font_size(12.0), TextColor(Color::srgb_u8(r, g, b)), node, Legend(k)));
     }
     commands.insert_resource(Plot { image, history: Vec::new() });
@@ -65,7 +77,14 @@ fn line(pixels: &mut [u8], (x0, y0): (i32, i32), (x1, y1): (i32, i32), colour: [
 }
 
 /// Adds the snapshot's activations to the history and redraws the plot.
-pub fn update(shown: Res<Shown>, selection: Res<Selection>, source: Res<ViewerSource>, mut plot: ResMut<Plot>, mut images: ResMut<Assets<Image>>, mut legends: Query<(&Legend, &mut Text)>) {
+pub fn update(
+    shown: Res<Shown>,
+    selection: Res<Selection>,
+    source: Res<ViewerSource>,
+    mut plot: ResMut<Plot>,
+    mut images: ResMut<Assets<Image>>,
+    mut legends: Query<(&Legend, &mut Text)>,
+) {
     if !shown.is_changed() && !selection.is_changed() {
         return;
     }

@@ -132,7 +132,14 @@ impl Drop for Live {
 }
 
 /// The run's thread.
-fn run(loaded: &LoadedScenario, model: &Model, out: PathBuf, base: Layout, shared: &Shared, first: mpsc::Sender<Layout>) -> Result<sinew_lab::RunOutcome, sinew_lab::LabError> {
+fn run(
+    loaded: &LoadedScenario,
+    model: &Model,
+    out: PathBuf,
+    base: Layout,
+    shared: &Shared,
+    first: mpsc::Sender<Layout>,
+) -> Result<sinew_lab::RunOutcome, sinew_lab::LabError> {
     let hand = model.bodies.iter().position(|b| b.name == "hand");
     let hand_local = hand.map(|h| Vector3::from(model.bodies[h].mass_center)).unwrap_or_default();
     let arcs = WrapArcs::new(model);
@@ -202,13 +209,28 @@ fn run(loaded: &LoadedScenario, model: &Model, out: PathBuf, base: Layout, share
 }
 
 /// Makes the snapshot of `view` and puts it where the viewer reads it.
-fn publish(shared: &Shared, view: &TickView, arcs: &WrapArcs, handles: &[rapier3d_f64::prelude::ColliderHandle], hand: Option<usize>, hand_local: &Vector3<f64>, push: [f32; 3]) {
+fn publish(
+    shared: &Shared,
+    view: &TickView,
+    arcs: &WrapArcs,
+    handles: &[rapier3d_f64::prelude::ColliderHandle],
+    hand: Option<usize>,
+    hand_local: &Vector3<f64>,
+    push: [f32; 3],
+) {
     let snapshot = snapshot(view, arcs, handles, hand, hand_local, push);
     *lock(&shared.latest) = Some(snapshot);
 }
 
 /// The snapshot of a tick.
-pub fn snapshot(view: &TickView, arcs: &WrapArcs, handles: &[rapier3d_f64::prelude::ColliderHandle], hand: Option<usize>, hand_local: &Vector3<f64>, push: [f32; 3]) -> Snapshot {
+pub fn snapshot(
+    view: &TickView,
+    arcs: &WrapArcs,
+    handles: &[rapier3d_f64::prelude::ColliderHandle],
+    hand: Option<usize>,
+    hand_local: &Vector3<f64>,
+    push: [f32; 3],
+) -> Snapshot {
     let sim = view.sim;
     let placement = Placement { thorax: view.thorax, heading: view.heading };
     let muscles = capture::simulation_muscles(&placement, arcs, sim);

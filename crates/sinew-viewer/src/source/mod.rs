@@ -7,8 +7,8 @@ pub mod table;
 
 pub use live::{Live, LiveControl};
 pub use replay::Replay;
-pub use still::Still;
 pub use still::snapshot as still_snapshot;
+pub use still::Still;
 
 use crate::snapshot::Layout;
 

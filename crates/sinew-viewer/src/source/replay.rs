@@ -24,9 +24,14 @@ use std::path::{Path, PathBuf};
 enum Motion {
     Fixed,
     /// Along `axis` by the sensor column's opening (m).
-    Door { axis: [f32; 3], column: usize },
+    Door {
+        axis: [f32; 3],
+        column: usize,
+    },
     /// By the handle's displacement from its first sample.
-    Robot { columns: [usize; 3] },
+    Robot {
+        columns: [usize; 3],
+    },
     /// With the hand.
     Barbell,
 }
@@ -67,7 +72,10 @@ impl Replay {
         let skeleton = Skeleton::new(model).map_err(|e| ViewerError::Model(e.to_string()))?;
         let paths = PathSet::new(model).map_err(|e| ViewerError::Model(e.to_string()))?;
         let file = |name: &str| dir.join(format!("{name}.csv")).display().to_string();
-        let missing = |name: &str, column: &str| ViewerError::Recording { file: file(name), reason: format!("no column `{column}` (is it a recording of this scenario's model?)") };
+        let missing = |name: &str, column: &str| ViewerError::Recording {
+            file: file(name),
+            reason: format!("no column `{column}` (is it a recording of this scenario's model?)"),
+        };
         let free_columns = skeleton
             .free_coordinates()
             .iter()
@@ -88,7 +96,8 @@ impl Replay {
                 Ok(columns)
             })
             .collect::<Result<Vec<_>, ViewerError>>()?;
-        let hand = model.bodies.iter().position(|b| b.name == "hand").ok_or_else(|| ViewerError::Model(format!("model `{}` has no body named `hand`", s.model)))?;
+        let hand =
+            model.bodies.iter().position(|b| b.name == "hand").ok_or_else(|| ViewerError::Model(format!("model `{}` has no body named `hand`", s.model)))?;
         let hand_local = Vector3::from(model.bodies[hand].mass_center);
         let heading = UnitQuaternion::from_axis_angle(&Vector3::y_axis(), s.person.heading_deg.to_radians());
 
@@ -129,7 +138,26 @@ impl Replay {
         layout.sensor_labels = sensors.labels.clone();
         layout.warnings.extend(scene.warnings.iter().cloned());
         let geometry = vec![PathGeometry::default(); model.muscles.len()];
-        Ok(Replay { layout, loaded, heading, coordinates, muscles, sensors, hand_load, skeleton, paths, state, geometry, free_columns, muscle_columns, base_poses, motions, hand, hand_local, arcs: WrapArcs::new(model) })
+        Ok(Replay {
+            layout,
+            loaded,
+            heading,
+            coordinates,
+            muscles,
+            sensors,
+            hand_load,
+            skeleton,
+            paths,
+            state,
+            geometry,
+            free_columns,
+            muscle_columns,
+            base_poses,
+            motions,
+            hand,
+            hand_local,
+            arcs: WrapArcs::new(model),
+        })
     }
 
     /// What is drawn.
@@ -152,7 +180,15 @@ impl Replay {
             .muscle_columns
             .iter()
             .zip(&self.geometry)
-            .map(|(c, g)| capture::muscle(&placement, &self.arcs, &self.state.poses, &g.nodes, MuscleValues { excitation: row[c[0]], activation: row[c[1]], force: row[c[2]], length: row[c[3]] }))
+            .map(|(c, g)| {
+                capture::muscle(
+                    &placement,
+                    &self.arcs,
+                    &self.state.poses,
+                    &g.nodes,
+                    MuscleValues { excitation: row[c[0]], activation: row[c[1]], force: row[c[2]], length: row[c[3]] },
+                )
+            })
             .collect();
         let hand = capture::body_point(&placement, &self.state.poses[self.hand], &self.hand_local);
         let sensors = self.sensors.row_at(t).to_vec();

@@ -31,7 +31,8 @@ impl Table {
         for (i, record) in reader.records().enumerate() {
             let line = i + 2;
             let record = record.map_err(|e| bad(format!("line {line}: {e}")))?;
-            let values: Vec<f64> = record.iter().map(|v| v.trim().parse::<f64>()).collect::<Result<_, _>>().map_err(|_| bad(format!("line {line}: not all numbers")))?;
+            let values: Vec<f64> =
+                record.iter().map(|v| v.trim().parse::<f64>()).collect::<Result<_, _>>().map_err(|_| bad(format!("line {line}: not all numbers")))?;
             if values.len() != table.labels.len() + 1 {
                 return Err(bad(format!("line {line}: {} values for {} columns", values.len(), table.labels.len() + 1)));
             }
