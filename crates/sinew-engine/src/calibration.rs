@@ -108,17 +108,37 @@ fn length_ranges(model: &Model, paths: &PathSet, samples: usize) -> Vec<[f64; 2]
     let skeleton: &Skeleton = paths.skeleton();
     let free = skeleton.free_coordinates().to_vec();
     let ranges: Vec<[f64; 2]> = free.iter().map(|&c| model.coordinates[c].range).collect();
-    let mut state = skeleton.new_state();
-    let mut results = vec![sinew_path::PathGeometry::default(); model.muscles.len()];
-    let mut lengths = vec![Vec::with_capacity(samples + 1); model.muscles.len()];
     let defaults: Vec<f64> = free.iter().map(|&c| model.coordinates[c].default_value).collect();
-    for sample in 0..=samples {
-        let pose: Vec<f64> =
-            if sample == 0 { defaults.clone() } else { ranges.iter().enumerate().map(|(d, r)| r[0] + (r[1] - r[0]) * halton(sample, d)).collect() };
-        skeleton.update(&pose, &mut state);
-        paths.evaluate_geometry_all(&state, &mut results, 1);
-        for (seen, result) in lengths.iter_mut().zip(&results) {
-            seen.push(result.length);
+    let muscles = model.muscles.len();
+    // The poses are shared out among up to four threads (every `threads`-th sample each): the
+    // exact paths over 257 poses took 0.45 s of a door run's start on one thread. Each muscle's
+    // lengths are sorted afterwards, so the ranges do not depend on the split.
+    let threads = std::thread::available_parallelism().map_or(1, |n| n.get()).clamp(1, 4);
+    let sample_lengths = |first: usize| {
+        let mut state = skeleton.new_state();
+        let mut results = vec![sinew_path::PathGeometry::default(); muscles];
+        let mut lengths = vec![Vec::with_capacity(samples / threads + 1); muscles];
+        for sample in (first..=samples).step_by(threads) {
+            let pose: Vec<f64> =
+                if sample == 0 { defaults.clone() } else { ranges.iter().enumerate().map(|(d, r)| r[0] + (r[1] - r[0]) * halton(sample, d)).collect() };
+            skeleton.update(&pose, &mut state);
+            paths.evaluate_geometry_all(&state, &mut results, 1);
+            for (seen, result) in lengths.iter_mut().zip(&results) {
+                seen.push(result.length);
+            }
+        }
+        lengths
+    };
+    let parts: Vec<Vec<Vec<f64>>> = std::thread::scope(|scope| {
+        let handles: Vec<_> = (1..threads).map(|first| scope.spawn(move || sample_lengths(first))).collect();
+        let mut parts = vec![sample_lengths(0)];
+        parts.extend(handles.into_iter().map(|h| h.join().expect("a calibration thread panicked")));
+        parts
+    });
+    let mut lengths = vec![Vec::with_capacity(samples + 1); muscles];
+    for part in parts {
+        for (all, seen) in lengths.iter_mut().zip(part) {
+            all.extend(seen);
         }
     }
     lengths.into_iter().map(robust_range).collect()
