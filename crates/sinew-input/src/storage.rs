@@ -168,7 +168,7 @@ impl Storage {
                 .map(|(k, token)| match token.parse::<f64>() {
                     Ok(v) if v.is_finite() => Ok(v),
                     _ => {
-                        Err(error(number, format!("column {} (`{}`): \"{token}\" is not a finite number", k + 1, if k == 0 { "time" } else { &labels[k - 1] })))
+                        Err(error(number, format!("column {} (`{}`): \"{token}\" is not a finite number", k + 1, if k == 0 { "time" } else { labels.get(k - 1).map_or("beyond the labelled columns", String::as_str) })))
                     }
                 })
                 .collect::<Result<_, _>>()?;

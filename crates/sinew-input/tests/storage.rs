@@ -87,3 +87,13 @@ fn writes_what_it_reads() {
         assert!((a - b).abs() < 1e-10);
     }
 }
+
+#[test]
+fn a_row_with_an_unlabelled_column_that_is_not_a_number_is_an_error_not_a_panic() {
+    // Found by the `storage_mot` fuzz target (its first run): a data row with more values than
+    // labels whose extra value is not a number indexed past the labels.
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/fuzz/extra_column_not_a_number.mot");
+    let error = Storage::read(&path).expect_err("the file is refused");
+    let text = error.to_string();
+    assert!(text.contains("column 4 (`beyond the labelled columns`)") && text.contains("is not a finite number"), "{text}");
+}
