@@ -167,9 +167,14 @@ impl Storage {
                 .enumerate()
                 .map(|(k, token)| match token.parse::<f64>() {
                     Ok(v) if v.is_finite() => Ok(v),
-                    _ => {
-                        Err(error(number, format!("column {} (`{}`): \"{token}\" is not a finite number", k + 1, if k == 0 { "time" } else { labels.get(k - 1).map_or("beyond the labelled columns", String::as_str) })))
-                    }
+                    _ => Err(error(
+                        number,
+                        format!(
+                            "column {} (`{}`): \"{token}\" is not a finite number",
+                            k + 1,
+                            if k == 0 { "time" } else { labels.get(k - 1).map_or("beyond the labelled columns", String::as_str) }
+                        ),
+                    )),
                 })
                 .collect::<Result<_, _>>()?;
             if row.len() != labels.len() + 1 {
