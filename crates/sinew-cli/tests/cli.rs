@@ -256,10 +256,12 @@ fn strength_sweep_writes_the_table_and_the_curves() {
     let value = |name: &str| row[column(name)].parse::<f64>().unwrap();
     assert!((value("elbow_flexion_deg") - 60.0).abs() < 1e-9);
     // sinew's own figures at 60° (a regression check: sinew-engine's strength test checks
-    // them against OpenSim's moment arms): 89.58 / -47.36 N m, as printed to 7 digits (86.90 /
-    // -47.37 before the length-range calibration gave ECRL its force-length curve back).
-    assert!((value("elbow_flexion_positive_nm") - 89.58).abs() < 0.01, "{row:?}");
-    assert!((value("elbow_flexion_negative_nm") + 47.36).abs() < 0.01, "{row:?}");
+    // them against OpenSim's moment arms): 89.61 / -47.06 N m, as printed to 7 digits (89.58 /
+    // -47.36 while the length ranges came from exact wrapping, whose far branches stretched
+    // TRIlong's and the extensors' `L0`; 86.90 / -47.37 before the robust ranges gave ECRL
+    // its force-length curve back).
+    assert!((value("elbow_flexion_positive_nm") - 89.61).abs() < 0.01, "{row:?}");
+    assert!((value("elbow_flexion_negative_nm") + 47.06).abs() < 0.01, "{row:?}");
     let svg = std::fs::read_to_string(dir.join("strength_elbow_flexion.svg")).unwrap();
     assert!(svg.starts_with("<svg") && svg.contains("about elbow_flexion") && svg.contains("torque (N m)") && svg.contains("negative (active)"));
 }

@@ -9,13 +9,17 @@
 
 mod common;
 
-use sinew_engine::{PathModel, SimulationOptions};
+use sinew_engine::{LengthCalibration, MuscleCalibration, PathModel, Simulation, SimulationOptions};
 use sinew_path::PathGeometry;
 
 #[test]
 fn staggered_paths_stay_close_to_exact() {
-    // The exact path model (the default runs on the embedded path fit: `tests/fitted_paths.rs`).
-    let mut sim = common::simulation(SimulationOptions { path_model: PathModel::Exact, ..SimulationOptions::default() });
+    // The exact path model (the default runs on the embedded path fit: `tests/fitted_paths.rs`),
+    // calibrated on exact lengths as `Simulation::new` calibrates it.
+    let (model, paths, _) = common::mobl();
+    let calibration = MuscleCalibration::derive_on(model, paths, LengthCalibration::default(), PathModel::Exact).unwrap();
+    let options = SimulationOptions { path_model: PathModel::Exact, ..SimulationOptions::default() };
+    let mut sim = Simulation::with_calibration(model, paths.clone(), calibration, options).unwrap();
     let paths = sim.paths().clone();
     let mut state = paths.skeleton().new_state();
     let mut geometry = PathGeometry::default();

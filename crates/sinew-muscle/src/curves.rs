@@ -104,6 +104,71 @@ pub fn passive_force_length(l: f64, lmax: f64, fpmax: f64) -> f64 {
     }
 }
 
+/// `d FL/dl` of [`active_force_length`] (zero outside `[lmin, lmax]`; at a knot, the slope
+/// of the piece the value was taken from).
+pub fn active_force_length_slope(l: f64, lmin: f64, lmax: f64) -> f64 {
+    if !(lmin <= l && l <= lmax) {
+        return 0.0;
+    }
+    let a = 0.5 * (lmin + 1.0);
+    let b = 0.5 * (1.0 + lmax);
+    if l <= a {
+        let w = (a - lmin).max(MIN_VALUE);
+        (l - lmin) / (w * w)
+    } else if l <= 1.0 {
+        let w = (1.0 - a).max(MIN_VALUE);
+        (1.0 - l) / (w * w)
+    } else if l <= b {
+        let w = (b - 1.0).max(MIN_VALUE);
+        -(l - 1.0) / (w * w)
+    } else {
+        let w = (lmax - b).max(MIN_VALUE);
+        -(lmax - l) / (w * w)
+    }
+}
+
+/// `d FV/dv` of [`force_velocity`].
+pub fn force_velocity_slope(v: f64, fvmax: f64) -> f64 {
+    let y = fvmax - 1.0;
+    if v <= -1.0 {
+        0.0
+    } else if v <= 0.0 {
+        2.0 * (v + 1.0)
+    } else if v <= y {
+        2.0 * (y - v) / y.max(MIN_VALUE)
+    } else {
+        0.0
+    }
+}
+
+/// `d FP/dl` of [`passive_force_length`].
+pub fn passive_force_length_slope(l: f64, lmax: f64, fpmax: f64) -> f64 {
+    let b = 0.5 * (1.0 + lmax);
+    let w = (b - 1.0).max(MIN_VALUE);
+    if l <= 1.0 {
+        0.0
+    } else if l <= b {
+        fpmax * (l - 1.0) / (w * w)
+    } else {
+        fpmax / w
+    }
+}
+
+/// The slopes of the pulling force [`crate::tension`] at actuator `length` (m), `velocity`
+/// (m/s) and `activation`: `(∂T/∂l` in N/m, `∂T/∂l̇` in N s/m`)`, from the curves' own
+/// derivatives.
+pub fn tension_slopes(p: &MuscleParameters, length: f64, velocity: f64, activation: f64) -> (f64, f64) {
+    let optimal = p.optimal_length().max(MIN_VALUE);
+    let l = p.normalised_length(length);
+    let speed_scale = (optimal * p.vmax).max(MIN_VALUE);
+    let v = velocity / speed_scale;
+    let force = p.peak_force();
+    let (fl, fv) = (active_force_length(l, p.lmin, p.lmax), force_velocity(v, p.fvmax));
+    let by_length = force * (active_force_length_slope(l, p.lmin, p.lmax) * fv * activation + passive_force_length_slope(l, p.lmax, p.fpmax)) / optimal;
+    let by_speed = force * fl * force_velocity_slope(v, p.fvmax) * activation / speed_scale;
+    (by_length, by_speed)
+}
+
 /// MuJoCo's muscle gain at actuator `length` (m) and `velocity` (m/s): `−F0·FL(L)·FV(V)`,
 /// negative (pulling).
 pub fn gain(p: &MuscleParameters, length: f64, velocity: f64) -> f64 {

@@ -17,7 +17,10 @@ mod curves;
 pub mod millard;
 
 pub use activation::{activation_rate, ActivationDynamics};
-pub use curves::{active_force_length, bias, force_velocity, gain, passive_force_length, MuscleParameters};
+pub use curves::{
+    active_force_length, active_force_length_slope, bias, force_velocity, force_velocity_slope, gain, passive_force_length, passive_force_length_slope,
+    tension_slopes, MuscleParameters,
+};
 
 /// MuJoCo's `mjMINVAL`: the floor of every divisor.
 pub const MIN_VALUE: f64 = 1e-15;

@@ -15,7 +15,7 @@ use crate::{ExternalLoad, Integrator, LengthCalibration, LimitForces, MuscleCali
 use nalgebra::{DMatrix, Isometry3};
 use sinew_dynamics::RigidBodies;
 use sinew_model::{KinematicState, Model, Skeleton};
-use sinew_muscle::{activation_rate, tension};
+use sinew_muscle::{activation_rate, tension_slopes};
 use sinew_path::fit::{FittedPaths, FittedState};
 use sinew_path::{PathGeometry, PathSet};
 use std::sync::Arc;
@@ -191,7 +191,7 @@ impl Simulation {
     /// length calibration.
     pub fn new(model: &Model, options: SimulationOptions) -> Result<Simulation, SimulationError> {
         let paths = PathSet::new(model).map_err(|e| SimulationError::Model(e.to_string()))?;
-        let calibration = MuscleCalibration::derive(model, &paths, LengthCalibration::default())?;
+        let calibration = MuscleCalibration::derive_on(model, &paths, LengthCalibration::default(), options.path_model)?;
         Simulation::with_calibration(model, paths, calibration, options)
     }
 
@@ -579,7 +579,7 @@ impl Simulation {
 
     /// The muscles' stiffness and damping in the free coordinates, for the implicit part of
     /// the step: with `k_l = ∂T/∂l ≥ 0` and `k_v = ∂T/∂l̇ ≥ 0` (the rising force-length and
-    /// force-velocity slopes, by central differences of the scalar curves; falling slopes are
+    /// force-velocity slopes, from the curves' derivatives; falling slopes are
     /// left explicit) and `l̇ = −rᵀq̇`, `∂τ/∂q ≈ −Σ k_l r rᵀ` and `∂τ/∂q̇ = −Σ k_v r rᵀ`.
     fn linearize_muscles(&mut self) {
         self.muscle_stiffness.fill(0.0);
@@ -593,19 +593,25 @@ impl Simulation {
                 continue;
             }
             let (p, l, v, a) = (&self.calibration.parameters[m], self.lengths[m], self.muscle_speeds[m], self.activations[m]);
-            let (dl, dv) = (1e-7, 1e-6);
-            let k_l = ((tension(p, l + dl, v, a) - tension(p, l - dl, v, a)) / (2.0 * dl)).max(0.0);
-            let k_v = ((tension(p, l, v + dv, a) - tension(p, l, v - dv, a)) / (2.0 * dv)).max(0.0);
+            let (k_l, k_v) = tension_slopes(p, l, v, a);
+            let (k_l, k_v) = (k_l.max(0.0), k_v.max(0.0));
             if !(k_l.is_finite() && k_v.is_finite()) || (k_l == 0.0 && k_v == 0.0) {
                 continue;
             }
             let r = &self.applied_arms[m];
-            for i in 0..n {
-                for j in 0..n {
+            // The upper triangle here, mirrored below once all muscles are in.
+            for j in 0..n {
+                for i in 0..=j {
                     let rr = r[i] * r[j];
                     self.muscle_stiffness[(i, j)] -= k_l * rr;
                     self.muscle_damping[(i, j)] -= k_v * rr;
                 }
+            }
+        }
+        for j in 0..n {
+            for i in j + 1..n {
+                self.muscle_stiffness[(i, j)] = self.muscle_stiffness[(j, i)];
+                self.muscle_damping[(i, j)] = self.muscle_damping[(j, i)];
             }
         }
     }
