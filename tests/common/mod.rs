@@ -1,6 +1,7 @@
 //! Helpers shared by the integration tests.
 #![allow(dead_code)]
 
+use std::io::Write as _;
 use std::path::{Path, PathBuf};
 
 /// The reference tables committed with the tests (`tests/data/reference/`: OpenSim 4.6's own
@@ -37,7 +38,9 @@ pub fn shared_models(test: &str) -> Option<PathBuf> {
     if std::env::var_os("CI").is_some() {
         panic!("{test}: {} is missing; CI must provide ../shared beside the clone", dir.display());
     }
-    eprintln!("SKIPPED: {test}: {} not found (it reads OpenSim's own .osim files from ../shared/models)", dir.display());
+    // Written to the process's stderr, not through `eprintln!`, which the test harness captures
+    // for passing tests: a skip is shown in every `cargo test` run.
+    let _ = writeln!(std::io::stderr(), "SKIPPED: {test}: {} not found (it reads OpenSim's own .osim files from ../shared/models)", dir.display());
     None
 }
 

@@ -4,6 +4,7 @@
 #[path = "../../sinew-lab/tests/common/mod.rs"]
 mod common;
 
+use std::io::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
@@ -25,7 +26,9 @@ fn shared_models(test: &str) -> Option<PathBuf> {
         return Some(dir);
     }
     assert!(std::env::var_os("CI").is_none(), "{test}: {} is missing in CI", dir.display());
-    eprintln!("SKIPPED: {test}: {} not found (it imports OpenSim's own .osim from ../shared/models)", dir.display());
+    // Written to the process's stderr, not through `eprintln!`, which the test harness captures
+    // for passing tests: a skip is shown in every `cargo test` run.
+    let _ = writeln!(std::io::stderr(), "SKIPPED: {test}: {} not found (it imports OpenSim's own .osim from ../shared/models)", dir.display());
     None
 }
 

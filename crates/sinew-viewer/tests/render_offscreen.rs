@@ -12,6 +12,7 @@ use bevy::render::view::screenshot::{Screenshot, ScreenshotCaptured};
 use sinew_engine::{Simulation, SimulationOptions};
 use sinew_viewer::app::{Orbit, Quality, RenderToImage, ViewerPlugin, ViewerSource};
 use sinew_viewer::source::{still, Source, Still};
+use std::io::Write as _;
 use std::sync::{Arc, Mutex};
 
 const WIDTH: u32 = 480;
@@ -119,7 +120,8 @@ fn renders_the_arm_and_colours_muscles_by_activation() {
         if std::env::var_os("CI").is_some() {
             panic!("{why}: CI must render");
         }
-        eprintln!("SKIPPED renders_the_arm_and_colours_muscles_by_activation: {why}");
+        // Past the harness's capture of `eprintln!`, so the skip shows in every run.
+        let _ = writeln!(std::io::stderr(), "SKIPPED renders_the_arm_and_colours_muscles_by_activation: {why}");
         return;
     }
     eprintln!("rendering on {:?}", devices[0]);
