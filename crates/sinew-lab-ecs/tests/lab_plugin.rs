@@ -29,26 +29,32 @@ fn bits(v: &[f64]) -> Vec<u64> {
     v.iter().map(|x| x.to_bits()).collect()
 }
 
-#[test]
-fn the_schedule_gives_run_ticks_numbers_bit_for_bit() {
-    // door.ron for 6 s: the walk, the reach, the grasp at 4 s and the door led open from 4.5 s.
-    let loaded = door(6.0);
+/// `scenario` (a file of `assets/scenarios/`) for `duration` seconds through `run_ticks` and
+/// through the schedule: every sensor row and every recorded coordinate row bit-identical.
+/// Returns the schedule's world (for a scenario's own checks) and the row counts.
+fn schedule_matches_run_ticks(scenario: &str, duration: f64) -> (World, usize, usize) {
+    let mut loaded = sinew_lab::load(format!("{}/../../assets/scenarios/{scenario}", env!("CARGO_MANIFEST_DIR"))).unwrap();
+    loaded.scenario.duration = duration;
     let model = sinew_model::embedded::default_model();
-    let out = std::env::temp_dir().join(format!("sinew-lab-ecs-bits-{}", std::process::id()));
+    let out = std::env::temp_dir().join(format!("sinew-lab-ecs-bits-{scenario}-{}", std::process::id()));
     let outcome = sinew_lab::run_ticks(&loaded, &model, &out, sinew_lab::RunOptions::default()).unwrap();
-    assert!(outcome.complete);
+    assert!(outcome.complete, "{scenario}: {:?}", outcome.stopped_because);
     let sensors = &outcome.recordings.sensors;
     let coordinates = &outcome.recordings.coordinates;
+    // The runner's sampling: sensors once a sensor frame, coordinates every 10 ms.
+    let dt = loaded.scenario.dt;
+    let sensor_every = ((1.0 / loaded.scenario.sensors.rate / dt).round() as usize).max(1);
+    let record_every = ((0.01 / dt).round() as usize).max(1);
 
     let (mut world, mut schedule, person) = world_with(&loaded, &model);
-    let ticks = (loaded.scenario.duration / loaded.scenario.dt).round() as usize;
+    let ticks = (duration / dt).round() as usize;
     let (mut sensor_rows, mut coordinate_rows) = (Vec::new(), Vec::new());
     for tick in 0..ticks {
         schedule.run(&mut world);
-        if tick % 33 == 0 {
+        if tick % sensor_every == 0 {
             sensor_rows.push(world.get::<Sensors>(person).unwrap().clone());
         }
-        if tick % 10 == 0 {
+        if tick % record_every == 0 {
             let q = world
                 .get::<LabPerson>(person)
                 .unwrap()
@@ -57,26 +63,45 @@ fn the_schedule_gives_run_ticks_numbers_bit_for_bit() {
         }
     }
     let status = world.get::<PersonStatus>(person).unwrap();
-    assert_eq!((status.ticks, status.error.clone()), (ticks as u64, None));
+    assert_eq!((status.ticks, status.error.clone()), (ticks as u64, None), "{scenario}");
     // The same channels in the same order, the same values at the same times.
-    assert_eq!(sensor_rows[0].labels, sensors.labels());
-    assert_eq!(sensor_rows.len(), sensors.times().len());
+    assert_eq!(sensor_rows[0].labels, sensors.labels(), "{scenario}");
+    assert_eq!(sensor_rows.len(), sensors.times().len(), "{scenario}");
     for (k, label) in sensors.labels().iter().enumerate() {
         let column = sensors.column(label).unwrap();
         let ecs: Vec<f64> = sensor_rows.iter().map(|r| r.values[k]).collect();
-        assert_eq!(bits(&ecs), bits(&column), "sensor {label}");
+        assert_eq!(bits(&ecs), bits(&column), "{scenario}: sensor {label}");
     }
-    assert_eq!(bits(&sensor_rows.iter().map(|r| r.time).collect::<Vec<_>>()), bits(sensors.times()));
+    assert_eq!(bits(&sensor_rows.iter().map(|r| r.time).collect::<Vec<_>>()), bits(sensors.times()), "{scenario}");
     let names = &outcome.coordinate_names;
+    assert_eq!(coordinate_rows.len(), coordinates.times().len(), "{scenario}");
     for (j, name) in names.iter().enumerate() {
         let column = coordinates.column(name).unwrap();
         let ecs: Vec<f64> = coordinate_rows.iter().map(|q| q[j]).collect();
-        assert_eq!(bits(&ecs), bits(&column), "coordinate {name}");
+        assert_eq!(bits(&ecs), bits(&column), "{scenario}: coordinate {name}");
     }
-    let opening = world.resource::<Room>().door_opening("door").unwrap();
-    println!("6 s of door.ron: {} sensor rows and {} coordinate rows bit-identical; door open {opening:.3} m", sensor_rows.len(), coordinate_rows.len());
-    assert!(opening > 0.1, "the door opened by 6 s: {opening} m");
     std::fs::remove_dir_all(&out).ok();
+    (world, sensor_rows.len(), coordinate_rows.len())
+}
+
+#[test]
+fn the_schedule_gives_run_ticks_numbers_bit_for_bit() {
+    // door.ron for 6 s: the walk, the reach, the grasp at 4 s and the door led open from 4.5 s.
+    let (world, sensor_rows, coordinate_rows) = schedule_matches_run_ticks("door.ron", 6.0);
+    let opening = world.resource::<Room>().door_opening("door").unwrap();
+    println!("6 s of door.ron: {sensor_rows} sensor rows and {coordinate_rows} coordinate rows bit-identical; door open {opening:.3} m");
+    assert!(opening > 0.1, "the door opened by 6 s: {opening} m");
+}
+
+#[test]
+fn the_validation_moves_and_the_bed_rise_are_bit_identical_too() {
+    // The 5 kg barbell's hammer curl and front raise (the barbell held from the start), and
+    // standing up from the 40 cm bed with the RT-1 walker's handle (its URDF joints driven).
+    for (scenario, duration) in [("validation.ron", 6.0), ("rt1_bed_40cm.ron", 5.0)] {
+        let (_, sensor_rows, coordinate_rows) = schedule_matches_run_ticks(scenario, duration);
+        println!("{duration} s of {scenario}: {sensor_rows} sensor rows and {coordinate_rows} coordinate rows bit-identical");
+        assert!(sensor_rows > 0 && coordinate_rows > 0);
+    }
 }
 
 #[test]
