@@ -27,7 +27,7 @@ pub mod urdf;
 pub use lab::Lab;
 pub use person::{step_room, HandLoad, Person};
 pub use pipeline::{Pipeline, TargetSource};
-pub use runner::{run_ticks, RunOptions, RunOutcome, RunRecordings};
+pub use runner::{run_ticks, RunOptions, RunOutcome, RunRecordings, ScenarioRun};
 pub use scenario::{load, parse, LoadedScenario, Scenario, ScenarioError};
 
 use thiserror::Error;

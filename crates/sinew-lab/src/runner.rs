@@ -83,6 +83,49 @@ pub struct RunOutcome {
     pub recordings: RunRecordings,
 }
 
+/// A scenario's person ready to follow its motion: the simulation on `model`, the lab (room,
+/// grasps) at the motion's first pose at rest (a reaching motion's hand already where it
+/// reaches for), the scenario's controller in the one tick ([`Pipeline`]), and the motion as
+/// its targets. Every driver that follows a scenario builds it here: `sinew run`
+/// ([`run_ticks`]), Python's `sinew.ScenarioRun`, and the same steps in `sinew-lab-ecs`'s
+/// `LabPerson::from_scenario` (a room of its own replaced by the shared one).
+pub struct ScenarioRun {
+    /// The one tick, with the lab it steps.
+    pub pipeline: Pipeline,
+    /// The scenario's motion as targets.
+    pub source: ScenarioTargets,
+    /// What building it found (the motion's missing columns, frames the IK could not fit).
+    pub warnings: Vec<String>,
+}
+
+impl ScenarioRun {
+    /// Builds `loaded`'s person and room on `model`.
+    pub fn new(loaded: &LoadedScenario, model: &Model) -> Result<ScenarioRun, LabError> {
+        let s = &loaded.scenario;
+        let mut warnings = Vec::new();
+        let sim = Simulation::new(model, SimulationOptions { dt: s.dt, ..SimulationOptions::default() })?;
+        let free = sim.coordinate_names().to_vec();
+        let defaults = sim.coordinates().to_vec();
+        let motion = TargetMotion::new(loaded, model, &free, &defaults)?;
+        motion_warnings(&motion, model, &mut warnings);
+        // Start at the motion's first pose, at rest.
+        let lab = Lab::new(loaded, model, sim, &motion.at(0.0))?;
+        let choice: ControllerChoice = s.controller.choice();
+        let spline = matches!(choice, ControllerChoice::Cmc(_));
+        let mut source = ScenarioTargets::new(loaded, motion, &lab, spline);
+        let mut pipeline = Pipeline::new(lab, &choice);
+        // A reaching motion starts with the hand where it reaches for.
+        let first = source.first_pose(pipeline.lab());
+        pipeline.lab_mut().place(&first)?;
+        Ok(ScenarioRun { pipeline, source, warnings })
+    }
+
+    /// One tick: the scenario's targets at this time, then every stage ([`Pipeline::tick`]).
+    pub fn tick(&mut self) -> Result<(), LabError> {
+        self.pipeline.tick(&mut self.source)
+    }
+}
+
 /// The motion's warnings: columns a recording lacks, frames the IK could not fit.
 fn motion_warnings(motion: &TargetMotion, model: &Model, warnings: &mut Vec<String>) {
     if let TargetMotion::Recorded { motion: recorded, free: indices, .. } = motion {
@@ -112,22 +155,8 @@ pub fn run_ticks(loaded: &LoadedScenario, model: &Model, out: &Path, mut options
     let s = &loaded.scenario;
     std::fs::create_dir_all(out).map_err(|e| LabError::Output(format!("{}: {e}", out.display())))?;
     let started = Instant::now();
-    let mut warnings: Vec<String> = Vec::new();
-    let sim = Simulation::new(model, SimulationOptions { dt: s.dt, ..SimulationOptions::default() })?;
-    let free = sim.coordinate_names().to_vec();
-    let defaults = sim.coordinates().to_vec();
-    let motion = TargetMotion::new(loaded, model, &free, &defaults)?;
-    motion_warnings(&motion, model, &mut warnings);
-
-    // Start at the motion's first pose, at rest.
-    let lab = Lab::new(loaded, model, sim, &motion.at(0.0))?;
-    let choice: ControllerChoice = s.controller.choice();
-    let spline = matches!(choice, ControllerChoice::Cmc(_));
-    let mut source = ScenarioTargets::new(loaded, motion, &lab, spline);
-    let mut pipeline = Pipeline::new(lab, &choice);
-    // A reaching motion starts with the hand where it reaches for.
-    let first = source.first_pose(pipeline.lab());
-    pipeline.lab_mut().place(&first)?;
+    let ScenarioRun { mut pipeline, mut source, mut warnings } = ScenarioRun::new(loaded, model)?;
+    let free = pipeline.lab().simulation().coordinate_names().to_vec();
     let sensors = SensorSet::new(loaded);
     let frame_period = 1.0 / s.sensors.rate;
 

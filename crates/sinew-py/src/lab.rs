@@ -24,7 +24,8 @@ use sinew_lab::{Lab, LabError};
 /// `sinew/Door-v0`.
 const DOOR_TASK: &str = include_str!("../../../assets/scenarios/door_task.ron");
 
-fn lab_error(e: LabError) -> PyErr {
+/// A lab error as the Python exception for its kind.
+pub(crate) fn lab_error(e: LabError) -> PyErr {
     match e {
         LabError::Simulation(e) => crate::error(e),
         LabError::Output(_) => PyRuntimeError::new_err(e.to_string()),

@@ -19,6 +19,7 @@
 
 mod drawing;
 mod lab;
+mod run;
 
 use nalgebra::Vector3;
 use numpy::{PyArray1, PyArray2, PyArray3, PyReadonlyArray1, PyUntypedArrayMethods};
@@ -374,6 +375,8 @@ fn native(module: &Bound<'_, PyModule>) -> PyResult<()> {
     module.add_class::<PySimulation>()?;
     module.add_class::<PyVectorSimulation>()?;
     module.add_class::<lab::PyLab>()?;
+    module.add_class::<run::PyScenarioRun>()?;
+    module.add_function(wrap_pyfunction!(run::run, module)?)?;
     module.add("__version__", env!("CARGO_PKG_VERSION"))?;
     module.add("models", sinew_model::embedded::NAMES.to_vec())?;
     Ok(())
