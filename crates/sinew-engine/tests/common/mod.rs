@@ -1,4 +1,5 @@
 //! Shared set-up: the default model with its paths and muscle calibration, derived once.
+#![allow(dead_code)] // each test uses part of it
 
 use sinew_engine::{LengthCalibration, MuscleCalibration, Simulation, SimulationOptions};
 use sinew_model::{embedded, Model};
