@@ -1,0 +1,54 @@
+//! One 1 ms tick of the muscle-driven simulation, stage by stage (MoBL-ARMS, 50 muscles on the
+//! fitted paths, 7 free coordinates), at a moving state: 300 ticks of `sinew bench`'s pattern
+//! (every muscle at `0.5 + 0.5 sin(2π t + 2πk/50)`) from the default pose. Each stage is timed
+//! on a fresh copy of that state (the copy is not timed), so every iteration does the same work;
+//! copying a `Simulation` before each iteration leaves the caches colder than in a running loop,
+//! so the whole tick here reads about a quarter slower than `sinew bench`'s steps.
+//!
+//! `cargo bench -p sinew-engine --bench stages`
+//!
+//! - Activation: 50 first-order activation updates;
+//! - MuscleForce: the fitted paths (lengths, moment arms), the force-length-velocity curves,
+//!   the muscles' generalized forces and their stiffness and damping for the implicit step;
+//! - Step: RK4 on the smooth forces (four evaluations of kinematics, `M`, `C`, `∂V/∂q`) and the
+//!   implicit kick of limits, muscles and damping (Newton on `M − h·D − h²·K`);
+//! - the whole tick, `Simulation::step`.
+
+use criterion::{criterion_group, criterion_main, BatchSize, Criterion};
+use sinew_engine::{Simulation, SimulationOptions};
+use sinew_model::embedded;
+use std::f64::consts::TAU;
+
+/// `sinew bench`'s excitations at time `t`.
+fn excitations(t: f64, n: usize) -> Vec<f64> {
+    (0..n).map(|k| 0.5 + 0.5 * (TAU * t + TAU * k as f64 / n as f64).sin()).collect()
+}
+
+fn stages(c: &mut Criterion) {
+    let model = embedded::default_model();
+    let mut moving = Simulation::new(&model, SimulationOptions::default()).expect("the default model simulates");
+    let n = moving.muscle_names().len();
+    for _ in 0..300 {
+        let u = excitations(moving.time(), n);
+        moving.set_excitations(&u).unwrap();
+        moving.step().expect("the driven arm stays finite");
+    }
+    let u = excitations(moving.time(), n);
+    moving.set_excitations(&u).unwrap();
+    // The state the Step stage starts from: activations advanced and muscle forces computed.
+    let mut forces_done = moving.clone();
+    forces_done.advance_activations();
+    forces_done.compute_muscle_forces().unwrap();
+
+    let mut group = c.benchmark_group("tick_stages_mobl_arms");
+    group.bench_function("Activation (50 muscles)", |b| b.iter_batched_ref(|| moving.clone(), |s| s.advance_activations(), BatchSize::SmallInput));
+    group.bench_function("MuscleForce (fitted paths, curves, slopes)", |b| {
+        b.iter_batched_ref(|| moving.clone(), |s| s.compute_muscle_forces().unwrap(), BatchSize::SmallInput)
+    });
+    group.bench_function("Step (RK4 + implicit kick)", |b| b.iter_batched_ref(|| forces_done.clone(), |s| s.integrate().unwrap(), BatchSize::SmallInput));
+    group.bench_function("whole tick (Simulation::step)", |b| b.iter_batched_ref(|| moving.clone(), |s| s.step().unwrap(), BatchSize::SmallInput));
+    group.finish();
+}
+
+criterion_group!(benches, stages);
+criterion_main!(benches);
