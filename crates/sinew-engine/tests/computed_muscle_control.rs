@@ -2,7 +2,7 @@
 //! exact, the muscles make the generalized forces static optimisation asked of them, and an arm
 //! told to hold a raised pose under gravity holds it.
 
-use sinew_engine::{CmcGains, ComputedMuscleControl, MuscleController, Simulation, SimulationOptions, TargetFrame};
+use sinew_engine::{CmcGains, ComputedMuscleControl, MuscleController, MuscleLaw, Simulation, SimulationOptions, TargetFrame};
 use sinew_model::embedded;
 
 fn simulation() -> Simulation {
@@ -30,7 +30,18 @@ fn the_excitation_found_reaches_the_activation_asked_for() {
 
 #[test]
 fn the_muscles_make_the_forces_asked_of_them_and_hold_a_raised_arm() {
-    let mut sim = simulation();
+    hold_a_raised_arm(simulation());
+}
+
+#[test]
+fn opensims_millard_muscles_hold_the_raised_arm_too() {
+    let options = SimulationOptions { muscle_law: MuscleLaw::Millard2012Rigid, ..SimulationOptions::default() };
+    hold_a_raised_arm(Simulation::new(&embedded::default_model(), options).expect("MoBL-ARMS's muscles are Millard muscles"));
+}
+
+/// Computed muscle control holds 60° elevation, 60° plane, 90° elbow under gravity, the
+/// muscles making the planned torques every tick.
+fn hold_a_raised_arm(mut sim: Simulation) {
     let names = sim.coordinate_names().to_vec();
     let mut pose = sim.coordinates().to_vec();
     let at = |name: &str| names.iter().position(|c| c == name).unwrap();

@@ -95,7 +95,7 @@ impl LabPerson {
     pub fn from_scenario(loaded: &LoadedScenario, model: &sinew_model::Model) -> Result<LabPerson, LabError> {
         use sinew_engine::{ControllerChoice, Simulation, SimulationOptions};
         let s = &loaded.scenario;
-        let sim = Simulation::new(model, SimulationOptions { dt: s.dt, ..SimulationOptions::default() })?;
+        let sim = Simulation::new(model, s.simulation_options())?;
         let free = sim.coordinate_names().to_vec();
         let defaults = sim.coordinates().to_vec();
         let motion = sinew_lab::motion::TargetMotion::new(loaded, model, &free, &defaults)?;

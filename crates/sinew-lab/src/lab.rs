@@ -12,7 +12,7 @@
 //! use sinew_engine::{Simulation, SimulationOptions};
 //! let loaded = sinew_lab::load("assets/scenarios/door.ron")?;
 //! let model = sinew_model::embedded::default_model();
-//! let sim = Simulation::new(&model, SimulationOptions { dt: loaded.scenario.dt, ..SimulationOptions::default() })?;
+//! let sim = Simulation::new(&model, loaded.scenario.simulation_options())?;
 //! let pose = sim.coordinates().to_vec();
 //! let mut lab = sinew_lab::Lab::new(&loaded, &model, sim, &pose)?;
 //! for _ in 0..100 {

@@ -46,7 +46,7 @@ use nalgebra::Vector3;
 use recorder::Recorder;
 use serde::Deserialize;
 use serde_json::json;
-use sinew_engine::{Simulation, SimulationOptions, TargetFrame};
+use sinew_engine::{Simulation, TargetFrame};
 use sinew_input::StreamData;
 use sinew_model::Model;
 use std::collections::BTreeMap;
@@ -266,7 +266,7 @@ pub fn serve(model: &Model, config: &ServeConfig, out: &Path, stop: &AtomicBool)
         Some(file) => crate::load(file)?,
         None => LoadedScenario::bare("serve", "mobl_arms", config.duration.unwrap_or(f64::INFINITY)),
     };
-    let sim = Simulation::new(model, SimulationOptions { dt: loaded.scenario.dt, ..SimulationOptions::default() })?;
+    let sim = Simulation::new(model, loaded.scenario.simulation_options())?;
     let names = sim.coordinate_names().to_vec();
     let ranges = sim.coordinate_ranges().to_vec();
     let tracker = match sinew_ik::KinectArmMarkers::mobl_arms(model) {

@@ -189,6 +189,8 @@ pub struct Report {
     pub article_ratios: Vec<ArticleRatios>,
     /// The controller.
     pub controller: String,
+    /// The muscle law (`MuJoCo`, the article's; `Millard2012Rigid`, OpenSim's).
+    pub muscle_law: String,
     /// Residual generalized forces the muscles could not make (computed muscle control).
     pub residuals: Option<ResidualReport>,
 }
@@ -321,6 +323,7 @@ pub fn write(loaded: &LoadedScenario, outcome: &RunOutcome) -> Result<(), LabErr
         tracking,
         motion_followed,
         controller: outcome.controller.clone(),
+        muscle_law: format!("{:?}", loaded.scenario.muscle_law),
         residuals,
         peak_forces,
         activations,
@@ -355,7 +358,11 @@ fn markdown(loaded: &LoadedScenario, r: &Report) -> String {
     if !loaded.scenario.description.is_empty() {
         line(&mut text, format!("\n{}", loaded.scenario.description));
     }
-    line(&mut text, format!("\nController: {}.", r.controller));
+    let law = match loaded.scenario.muscle_law {
+        sinew_engine::MuscleLaw::MuJoCo => "the article's (MuJoCo's curves on calibrated length ranges)",
+        sinew_engine::MuscleLaw::Millard2012Rigid => "OpenSim's Millard 2012 with a rigid tendon",
+    };
+    line(&mut text, format!("\nController: {}. Muscle law: {law}.", r.controller));
     line(
         &mut text,
         format!(

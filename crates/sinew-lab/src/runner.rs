@@ -15,7 +15,7 @@ use crate::scenario::LoadedScenario;
 use crate::sensors::SensorSet;
 use crate::targets::ScenarioTargets;
 use crate::LabError;
-use sinew_engine::{ControllerChoice, ResidualSummary, Simulation, SimulationError, SimulationOptions};
+use sinew_engine::{ControllerChoice, ResidualSummary, Simulation, SimulationError};
 use sinew_model::Model;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -103,7 +103,7 @@ impl ScenarioRun {
     pub fn new(loaded: &LoadedScenario, model: &Model) -> Result<ScenarioRun, LabError> {
         let s = &loaded.scenario;
         let mut warnings = Vec::new();
-        let sim = Simulation::new(model, SimulationOptions { dt: s.dt, ..SimulationOptions::default() })?;
+        let sim = Simulation::new(model, s.simulation_options())?;
         let free = sim.coordinate_names().to_vec();
         let defaults = sim.coordinates().to_vec();
         let motion = TargetMotion::new(loaded, model, &free, &defaults)?;

@@ -66,6 +66,10 @@ pub struct Scenario {
     /// or `LengthPid(kp: 50, ki: 0.01, kd: 3.333)` (the article's, reproduction mode).
     #[serde(default)]
     pub controller: ControllerSpec,
+    /// The person's muscle law: `MuJoCo` (the article's curves, the default) or
+    /// `Millard2012Rigid` (OpenSim's Millard 2012 muscle with a rigid tendon).
+    #[serde(default)]
+    pub muscle_law: sinew_engine::MuscleLaw,
     /// Where the person is and how the trunk moves.
     #[serde(default)]
     pub person: Person,
@@ -145,6 +149,14 @@ pub struct HandRecording {
     pub offset: Option<f64>,
 }
 
+impl Scenario {
+    /// The engine's options for this scenario's person: its tick and muscle law, the rest the
+    /// engine's defaults. Every driver builds the person's simulation with these.
+    pub fn simulation_options(&self) -> sinew_engine::SimulationOptions {
+        sinew_engine::SimulationOptions { dt: self.dt, muscle_law: self.muscle_law, ..sinew_engine::SimulationOptions::default() }
+    }
+}
+
 impl LoadedScenario {
     /// A scenario with no room (no objects, grasps, replay or support), the person standing
     /// still at the origin with the model's default pose as the motion and the default
@@ -158,6 +170,7 @@ impl LoadedScenario {
             duration,
             dt: default_dt(),
             controller: ControllerSpec::default(),
+            muscle_law: sinew_engine::MuscleLaw::default(),
             person: Person::default(),
             motion: Motion::Scripted { keyframes: vec![Keyframe { time: 0.0, degrees: Default::default() }] },
             objects: vec![],

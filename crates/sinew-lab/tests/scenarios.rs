@@ -83,6 +83,29 @@ fn the_door_opens_under_the_hand_and_the_shoulder_flexors_work_for_it() {
 }
 
 #[test]
+fn the_door_opens_with_opensims_millard_muscles_too() {
+    // assets/scenarios/millard/door.ron: door.ron with `muscle_law: Millard2012Rigid`.
+    let model = embedded::default_model();
+    let loaded = load(assets().join("millard/door.ron")).expect("millard/door.ron loads");
+    assert_eq!(loaded.scenario.muscle_law, sinew_engine::MuscleLaw::Millard2012Rigid);
+    let dir = out("door-millard");
+    let outcome = run(&loaded, &model, &dir, RunOptions::default()).expect("runs");
+    assert!(outcome.complete, "{:?}", outcome.stopped_because);
+    let r = report(&dir);
+    let opening = mean(&dir, "sensors.csv", "door.D_c", 9.5, 10.0);
+    println!("door with Millard muscles: final D_c {opening:.2}");
+    assert!(opening > 0.3, "the door opened only {opening}");
+    for t in r["tracking"].as_array().expect("tracking") {
+        let (name, rms) = (t["coordinate"].as_str().unwrap(), t["rms_deg"].as_f64().unwrap());
+        println!("{name}: {rms:.2} deg RMS");
+        if ["elv_angle", "shoulder_elv", "shoulder_rot", "elbow_flexion"].contains(&name) {
+            assert!(rms < 2.0, "{name}: {rms} deg RMS");
+        }
+    }
+    assert!(std::fs::read_to_string(dir.join("report.md")).unwrap().contains("Muscle law: OpenSim's Millard 2012 with a rigid tendon"));
+}
+
+#[test]
 fn a_lower_bed_asks_more_of_biceps_and_coracobrachialis() {
     let model = embedded::default_model();
     let mut activity = Vec::new();

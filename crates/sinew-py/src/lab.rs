@@ -76,7 +76,7 @@ impl PyLab {
         }
         .map_err(|e| PyValueError::new_err(e.to_string()))?;
         let model = crate::load_model(&loaded.scenario.model)?;
-        let sim = Simulation::new(&model, SimulationOptions { dt: loaded.scenario.dt, ..SimulationOptions::default() }).map_err(crate::error)?;
+        let sim = Simulation::new(&model, loaded.scenario.simulation_options()).map_err(crate::error)?;
         let (free, defaults) = (sim.coordinate_names().to_vec(), sim.coordinates().to_vec());
         let start = TargetMotion::new(&loaded, &model, &free, &defaults).map_err(lab_error)?.at(0.0);
         let bones = drawing::bone_pairs(&model, &sim);

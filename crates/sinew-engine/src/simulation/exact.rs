@@ -4,7 +4,6 @@
 //! refused.
 
 use super::Simulation;
-use sinew_muscle::tension;
 
 impl Simulation {
     /// Lengths, speeds, tensions and generalized forces of the muscles not taken from the fit.
@@ -85,7 +84,7 @@ impl Simulation {
                 self.lengths[m] = carried;
                 self.muscle_speeds[m] = -self.applied_arms[m].iter().zip(&self.qdot).map(|(r, v)| r * v).sum::<f64>();
             }
-            self.tensions[m] = tension(&self.calibration.parameters[m], self.lengths[m], self.muscle_speeds[m], self.activations[m]);
+            self.tensions[m] = self.law_tension(m, self.lengths[m], self.muscle_speeds[m], self.activations[m]);
             for (torque, arm) in self.muscle_torques.iter_mut().zip(&self.applied_arms[m]) {
                 *torque += arm * self.tensions[m];
             }

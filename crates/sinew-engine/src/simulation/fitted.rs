@@ -2,7 +2,6 @@
 //! moment arms from its polynomial at every tick, no exact wrapping in the loop.
 
 use super::Simulation;
-use sinew_muscle::tension;
 use sinew_path::PathGeometry;
 
 impl Simulation {
@@ -29,7 +28,7 @@ impl Simulation {
             self.applied_arms[m].copy_from_slice(arms);
             self.lengths[m] = self.fitted_state.lengths[m];
             self.muscle_speeds[m] = -arms.iter().zip(&self.qdot).map(|(r, v)| r * v).sum::<f64>();
-            self.tensions[m] = tension(&self.calibration.parameters[m], self.lengths[m], self.muscle_speeds[m], self.activations[m]);
+            self.tensions[m] = self.law_tension(m, self.lengths[m], self.muscle_speeds[m], self.activations[m]);
             for (torque, arm) in self.muscle_torques.iter_mut().zip(arms) {
                 *torque += arm * self.tensions[m];
             }

@@ -2,11 +2,13 @@
 
 mod exact;
 mod fitted;
+mod muscle_law;
 mod reach;
 mod static_optimization;
 mod strength;
 mod tick;
 
+pub use muscle_law::MuscleLaw;
 pub use static_optimization::{MuscleTorqueMap, StaticOptimizationSettings};
 pub use strength::{isometric_forces, isometric_strength, CoordinateStrength, StrengthProbe};
 
@@ -15,7 +17,7 @@ use crate::{ExternalLoad, Integrator, LengthCalibration, LimitForces, MuscleCali
 use nalgebra::{DMatrix, Isometry3};
 use sinew_dynamics::RigidBodies;
 use sinew_model::{KinematicState, Model, Skeleton};
-use sinew_muscle::{activation_rate, tension_slopes};
+use sinew_muscle::activation_rate;
 use sinew_path::fit::{FittedPaths, FittedState};
 use sinew_path::{PathGeometry, PathSet};
 use std::sync::Arc;
@@ -71,6 +73,8 @@ pub struct SimulationOptions {
     pub path_refresh: PathRefresh,
     /// Where muscle lengths and moment arms come from.
     pub path_model: PathModel,
+    /// The muscle law of the MuscleForce stage.
+    pub muscle_law: MuscleLaw,
 }
 
 /// Where muscle lengths and moment arms come from at each tick.
@@ -129,6 +133,7 @@ impl Default for SimulationOptions {
             path_threads: 1,
             path_refresh: PathRefresh::default(),
             path_model: PathModel::default(),
+            muscle_law: MuscleLaw::default(),
         }
     }
 }
@@ -141,6 +146,8 @@ pub struct Simulation {
     bodies: RigidBodies,
     limits: LimitForces,
     calibration: MuscleCalibration,
+    /// What the muscle law needs per muscle (built from the model).
+    law_muscles: muscle_law::LawMuscles,
     options: SimulationOptions,
     free_names: Vec<String>,
     free_ranges: Vec<[f64; 2]>,
@@ -220,6 +227,7 @@ impl Simulation {
         let n = q.len();
         let muscles = model.muscles.len();
         let kinematics = skeleton.new_state();
+        let law_muscles = muscle_law::LawMuscles::new(options.muscle_law, model)?;
         let fitted = sinew_path::fit::embedded_fit(model);
         let fitted_state = fitted.as_ref().map(|f| f.new_state()).unwrap_or_default();
         let mut simulation = Simulation {
@@ -231,6 +239,7 @@ impl Simulation {
             paths,
             limits,
             calibration,
+            law_muscles,
             options,
             free_names,
             free_ranges,
@@ -592,8 +601,8 @@ impl Simulation {
             if !self.enabled[m] {
                 continue;
             }
-            let (p, l, v, a) = (&self.calibration.parameters[m], self.lengths[m], self.muscle_speeds[m], self.activations[m]);
-            let (k_l, k_v) = tension_slopes(p, l, v, a);
+            let (l, v, a) = (self.lengths[m], self.muscle_speeds[m], self.activations[m]);
+            let (k_l, k_v) = self.law_slopes(m, l, v, a);
             let (k_l, k_v) = (k_l.max(0.0), k_v.max(0.0));
             if !(k_l.is_finite() && k_v.is_finite()) || (k_l == 0.0 && k_v == 0.0) {
                 continue;

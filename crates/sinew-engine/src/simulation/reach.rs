@@ -79,10 +79,8 @@ impl Simulation {
         if !self.enabled[m] {
             return (0.0, 0.0);
         }
-        let p = &self.calibration.parameters[m];
         let speed = -self.applied_arms[m].iter().zip(&self.qdot).map(|(r, v)| r * v).sum::<f64>();
-        let length = self.lengths[m];
-        (-sinew_muscle::gain(p, length, speed), -sinew_muscle::bias(p, length))
+        self.law_components(m, self.lengths[m], speed)
     }
 
     /// The coordinate-limit springs' generalized forces at the current state (N m), added to

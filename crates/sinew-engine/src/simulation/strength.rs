@@ -50,9 +50,14 @@ pub fn isometric_forces(parameters: &MuscleParameters, length: f64) -> (f64, f64
 /// The strength about each of `coordinates` free coordinates, from every muscle's parameters,
 /// length (m) and moment arms (m, one per free coordinate); see the module documentation.
 pub fn isometric_strength<'a>(coordinates: usize, muscles: impl IntoIterator<Item = (&'a MuscleParameters, f64, &'a [f64])>) -> Vec<CoordinateStrength> {
+    strength_of_forces(coordinates, muscles.into_iter().map(|(parameters, length, arms)| (isometric_forces(parameters, length), arms)))
+}
+
+/// [`isometric_strength`] from each muscle's `(active, passive)` isometric forces (N) and moment
+/// arms (m).
+fn strength_of_forces<'a>(coordinates: usize, muscles: impl IntoIterator<Item = ((f64, f64), &'a [f64])>) -> Vec<CoordinateStrength> {
     let mut strength = vec![CoordinateStrength::default(); coordinates];
-    for (parameters, length, arms) in muscles {
-        let (active, passive) = isometric_forces(parameters, length);
+    for ((active, passive), arms) in muscles {
         for (about, &arm) in strength.iter_mut().zip(arms) {
             let torque = arm * active;
             if arm > 0.0 {
@@ -71,9 +76,8 @@ impl Simulation {
     /// the current speeds, from the lengths and moment arms the last MuscleForce stage (or
     /// [`Simulation::set_state`]) applied; disabled muscles pull nothing.
     pub fn isometric_strength(&self) -> Vec<CoordinateStrength> {
-        let muscles =
-            (0..self.lengths.len()).filter(|&m| self.enabled[m]).map(|m| (&self.calibration.parameters[m], self.lengths[m], self.applied_arms[m].as_slice()));
-        isometric_strength(self.q.len(), muscles)
+        let muscles = (0..self.lengths.len()).filter(|&m| self.enabled[m]).map(|m| (self.isometric_forces(m), self.applied_arms[m].as_slice()));
+        strength_of_forces(self.q.len(), muscles)
     }
 
     /// Muscle `m`'s active force at full activation and zero speed and its passive force (N) at
@@ -82,7 +86,7 @@ impl Simulation {
         if !self.enabled[m] {
             return (0.0, 0.0);
         }
-        isometric_forces(&self.calibration.parameters[m], self.lengths[m])
+        self.law_components(m, self.lengths[m], 0.0)
     }
 }
 
