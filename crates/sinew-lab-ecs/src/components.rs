@@ -93,7 +93,7 @@ impl LabPerson {
     /// `loaded`'s person (placement, motion, controller, relaxed muscles) on `model`; the
     /// scenario's room is not built (spawn its objects as entities: [`crate::spawn_scenario`]).
     pub fn from_scenario(loaded: &LoadedScenario, model: &sinew_model::Model) -> Result<LabPerson, LabError> {
-        use sinew_engine::{ControllerChoice, Simulation, SimulationOptions};
+        use sinew_engine::{ControllerChoice, Simulation};
         let s = &loaded.scenario;
         let sim = Simulation::new(model, s.simulation_options())?;
         let free = sim.coordinate_names().to_vec();
