@@ -66,7 +66,7 @@ fn rigid_millard_forces_equal_opensims_isometric_table() {
 fn a_model_without_millard_muscles_is_refused_by_name() {
     let model = embedded::model("arm26").unwrap();
     let options = SimulationOptions { muscle_law: MuscleLaw::Millard2012Rigid, ..SimulationOptions::default() };
-    let error = Simulation::new(&model, options).err().expect("Arm26's muscles are Thelen 2003 muscles");
+    let Err(error) = Simulation::new(&model, options) else { panic!("Arm26's muscles are Thelen 2003 muscles: refused") };
     let text = error.to_string();
     assert!(text.contains("Millard") && text.contains("TRIlong"), "{text}");
 }

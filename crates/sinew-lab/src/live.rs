@@ -15,8 +15,10 @@
 //! `{"type": "sinew", "time": s, "frame_id": last body frame used or null, "hand_frame_id":
 //! last Leap frame used or null, "coordinates":
 //! {name: rad}, "excitations": [...], "activations": [...], "forces": [N, ...]}` (muscles in model
-//! order), at `send_rate` and, in addition, right after the first tick that used a new input
-//! frame. The latency reported is from a frame's arrival (the socket is polled every 0.1 ms
+//! order; with a `scenario` whose room has doors or grasps, also `"room": {"door_openings":
+//! {door: m}, "grasps": {object: {"held": bool, "force": [N; 3]}}}`, the force the hand applies
+//! through the grasp in world axes), at `send_rate` and, in addition, right after the first tick
+//! that used a new input frame. The latency reported is from a frame's arrival (the socket is polled every 0.1 ms
 //! between ticks) to that first output.
 //!
 //! Hostile input (issue 20; rules in `crates/sinew-input/STREAMS.md`): only the senders in
@@ -27,6 +29,7 @@
 //! hands it the newest frame and never waits for it; reading the socket stops at each tick's
 //! slot, so a flood of datagrams delays no tick by more than one datagram's parse.
 
+mod held_targets;
 mod ik_worker;
 mod lateness;
 mod priority;
@@ -36,17 +39,17 @@ mod setup;
 pub use lateness::TickLateness;
 
 use crate::lab::Lab;
-use crate::motion::TargetLengths;
-use crate::pipeline::{Pipeline, TargetSource};
+use crate::pipeline::Pipeline;
 use crate::record::Recording;
 use crate::scenario::{ControllerSpec, LeapPlacement, LoadedScenario};
 use crate::LabError;
+use held_targets::{HeldTargets, PoseSource};
 use ik_worker::{IkWorker, Job, Outcome};
 use nalgebra::Vector3;
 use recorder::Recorder;
 use serde::Deserialize;
 use serde_json::json;
-use sinew_engine::{Simulation, TargetFrame};
+use sinew_engine::Simulation;
 use sinew_input::StreamData;
 use sinew_model::Model;
 use std::collections::BTreeMap;
@@ -207,6 +210,11 @@ pub struct ServeReport {
     pub undelivered: u64,
     /// Arrival-to-first-output latencies (s), one per frame used.
     pub latencies: Vec<f64>,
+    /// The room's doors (a `scenario` with a room): how far each had opened at the end (m).
+    pub door_openings: BTreeMap<String, f64>,
+    /// The largest force the hand applied through its grasp to each object the scenario lets
+    /// it hold, over the session (N; 0 if never held): what a load cell in the handle reads.
+    pub peak_grasp_forces: BTreeMap<String, f64>,
     /// The first warnings, for the log.
     pub warnings: Vec<String>,
     /// Why it stopped, if not at the end of its duration or by Ctrl-C.
@@ -232,8 +240,14 @@ impl ServeReport {
         self.warn(message);
     }
 
+    /// Counts an unusable input and keeps its warning.
     fn warn(&mut self, message: String) {
         self.unusable += 1;
+        self.note(message);
+    }
+
+    /// Keeps a warning that is not about an input (it counts nothing).
+    fn note(&mut self, message: String) {
         if self.warnings.len() < 20 {
             self.warnings.push(message);
         }
@@ -287,6 +301,12 @@ pub fn serve(model: &Model, config: &ServeConfig, out: &Path, stop: &AtomicBool)
     let lab = Lab::new(&loaded, model, sim, &target_pose)?;
     let mut pipeline = Pipeline::new(lab, &choice);
     let mut held = HeldTargets::new(&target_pose);
+    // The free coordinates a Leap hand refits between body frames (their speeds follow the Leap's clock).
+    let hand_coordinates = sinew_ik::LeapHandMarkers::mobl_arms(model).map(|h| h.hand_only).unwrap_or_default();
+    let doors: Vec<String> = pipeline.lab().scene().doors.iter().map(|d| d.name.clone()).collect();
+    let mut graspable: Vec<String> = loaded.scenario.grasps.iter().map(|g| g.object.clone()).collect();
+    graspable.sort();
+    graspable.dedup();
     let sim = pipeline.lab().simulation();
     let coordinates = Recording::create(out, "coordinates", [names.clone(), names.iter().map(|c| format!("{c}_target")).collect()].concat(), true)?;
     let muscle_names = sim.muscle_names().to_vec();
@@ -301,6 +321,7 @@ pub fn serve(model: &Model, config: &ServeConfig, out: &Path, stop: &AtomicBool)
     let recorder = Recorder::spawn(coordinates, muscles).map_err(|e| LabError::Output(format!("cannot start the recording thread: {e}")))?;
 
     let mut report = ServeReport { listening: Some(listening), warnings, ..ServeReport::default() };
+    report.peak_grasp_forces = graspable.iter().map(|g| (g.clone(), 0.0)).collect();
     let dt = sim.options().dt;
     let names = names.clone();
     let send_every = ((1.0 / config.send_rate.max(1e-3)) / dt).round().max(1.0) as u64;
@@ -318,7 +339,7 @@ pub fn serve(model: &Model, config: &ServeConfig, out: &Path, stop: &AtomicBool)
     let (realtime, raised) = priority::RealtimeGuard::raise();
     report.realtime_priority = realtime.raised();
     if let Err(why) = raised {
-        report.warn(format!("the 1 kHz loop runs at ordinary priority ({why}): ticks may start late on a loaded machine"));
+        report.note(format!("the 1 kHz loop runs at ordinary priority ({why}): ticks may start late on a loaded machine"));
     }
     loop {
         let tick = report.ticks;
@@ -360,11 +381,12 @@ pub fn serve(model: &Model, config: &ServeConfig, out: &Path, stop: &AtomicBool)
                         frame_counter += 1;
                         Some(("mediapipe", frame.frame_id, Some(frame.to_skeleton_frame(frame.frame_id.unwrap_or(frame_counter)))))
                     }
-                    StreamData::Coordinates { values, .. } => {
+                    StreamData::Coordinates { time, values } => {
                         for (name, value) in values {
                             match names.iter().position(|c| *c == name) {
                                 Some(j) if value >= ranges[j][0] - 1e-9 && value <= ranges[j][1] + 1e-9 => {
                                     target_pose[j] = value;
+                                    held.observe(PoseSource::Coordinates, time, j, value);
                                     new_pose = true;
                                     other_pose = true;
                                     pending = pending.or(Some(arrival));
@@ -408,8 +430,11 @@ pub fn serve(model: &Model, config: &ServeConfig, out: &Path, stop: &AtomicBool)
             }
             for outcome in ik.iter().flat_map(IkWorker::outcomes) {
                 match outcome {
-                    Outcome::Body { kind, frame_id, arrival, result } => match result {
+                    Outcome::Body { kind, frame_id, time, arrival, result } => match result {
                         Ok((free, with_hand)) => {
+                            for (j, &value) in free.iter().enumerate() {
+                                held.observe(PoseSource::Body, time, j, value);
+                            }
                             if camera_pose_waiting {
                                 report.superseded += 1;
                             }
@@ -423,8 +448,11 @@ pub fn serve(model: &Model, config: &ServeConfig, out: &Path, stop: &AtomicBool)
                         }
                         Err(error) => report.warn(format!("{kind} frame {frame_id:?}: {error}")),
                     },
-                    Outcome::Hand { frame_id, arrival, result } => match result {
+                    Outcome::Hand { frame_id, time, arrival, result } => match result {
                         Ok(free) => {
+                            for &j in &hand_coordinates {
+                                held.observe(PoseSource::Hand, time, j, free[j]);
+                            }
                             if hand_pose_waiting {
                                 report.hand_superseded += 1;
                             }
@@ -457,13 +485,28 @@ pub fn serve(model: &Model, config: &ServeConfig, out: &Path, stop: &AtomicBool)
             report.error = Some(error.to_string());
             break;
         }
-        let sim = pipeline.lab().simulation();
+        let lab = pipeline.lab();
+        let sim = lab.simulation();
         report.ticks += 1;
+        for (object, peak) in report.peak_grasp_forces.iter_mut() {
+            *peak = peak.max(lab.force_on(object).norm());
+        }
         let first_output = pending.is_some() && new_pose;
         if first_output || report.ticks.is_multiple_of(send_every) {
             let coordinates: serde_json::Map<String, serde_json::Value> = names.iter().zip(sim.coordinates()).map(|(c, q)| (c.clone(), json!(q))).collect();
-            let message = json!({"type": "sinew", "time": sim.time(), "frame_id": last_frame, "hand_frame_id": last_hand_frame, "coordinates": coordinates,
+            let mut message = json!({"type": "sinew", "time": sim.time(), "frame_id": last_frame, "hand_frame_id": last_hand_frame, "coordinates": coordinates,
                 "excitations": sim.excitations(), "activations": sim.activations(), "forces": sim.muscle_forces()});
+            if !doors.is_empty() || !graspable.is_empty() {
+                let openings: serde_json::Map<String, serde_json::Value> = doors.iter().map(|d| (d.clone(), json!(lab.door_opening(d)))).collect();
+                let grasps: serde_json::Map<String, serde_json::Value> = graspable
+                    .iter()
+                    .map(|g| {
+                        let f = lab.force_on(g);
+                        (g.clone(), json!({"held": lab.holds(g), "force": [f.x, f.y, f.z]}))
+                    })
+                    .collect();
+                message["room"] = json!({"door_openings": openings, "grasps": grasps});
+            }
             match sinew_input::send_json(&sink, &message) {
                 Ok(()) => report.sent += 1,
                 Err(_) => report.undelivered += 1,
@@ -479,6 +522,7 @@ pub fn serve(model: &Model, config: &ServeConfig, out: &Path, stop: &AtomicBool)
             recorder.push(sim.time(), row, sim.activations().iter().chain(sim.muscle_forces()).copied().collect());
         }
     }
+    report.door_openings = doors.iter().filter_map(|d| Some((d.clone(), pipeline.lab().door_opening(d)?))).collect();
     let (mut coordinates, mut muscles) = recorder.finish()?;
     report.ik_unfinished = ik.map_or(0, IkWorker::finish);
     report.unread_at_stop = source.discard_waiting();
@@ -503,56 +547,4 @@ pub fn serve(model: &Model, config: &ServeConfig, out: &Path, stop: &AtomicBool)
     coordinates.finish(out)?;
     muscles.finish(out)?;
     Ok(report)
-}
-
-/// The live mode's targets: the newest pose from the streams, held until the next, with its
-/// speed estimated from the last two poses' arrival times (no look-ahead exists live: the
-/// pose is carried forward at that speed for at most [`HeldTargets::MAX_EXTRAPOLATION`] s,
-/// and the acceleration is taken as zero).
-struct HeldTargets {
-    pose: Vec<f64>,
-    velocity: Vec<f64>,
-    /// When the pose arrived (s since the start).
-    at: f64,
-    /// Wall-clock time of the tick (s since the start).
-    now: f64,
-    /// Target lengths at `pose`, recomputed when it changes (for controllers that read them).
-    lengths: Option<Vec<f64>>,
-}
-
-impl HeldTargets {
-    /// How far ahead of its last pose a live target is carried (s): one 30 Hz frame.
-    const MAX_EXTRAPOLATION: f64 = 1.0 / 30.0;
-
-    fn new(pose: &[f64]) -> HeldTargets {
-        HeldTargets { pose: pose.to_vec(), velocity: vec![0.0; pose.len()], at: 0.0, now: 0.0, lengths: None }
-    }
-
-    /// A new pose that arrived at `time` (s).
-    fn set(&mut self, pose: &[f64], time: f64) {
-        let gap = time - self.at;
-        for j in 0..pose.len() {
-            self.velocity[j] = if gap > 1e-3 && gap < 0.2 { (pose[j] - self.pose[j]) / gap } else { 0.0 };
-        }
-        self.pose.copy_from_slice(pose);
-        self.at = time;
-        self.lengths = None;
-    }
-}
-
-impl TargetSource for HeldTargets {
-    fn targets(&mut self, _lab: &Lab, lengths: Option<&mut TargetLengths>, frame: &mut TargetFrame) -> Result<(), LabError> {
-        let ahead = (self.now - self.at).clamp(0.0, Self::MAX_EXTRAPOLATION);
-        frame.pose.clear();
-        frame.pose.extend(self.pose.iter().zip(&self.velocity).map(|(q, v)| q + v * ahead));
-        frame.velocity.clone_from(&self.velocity);
-        frame.acceleration.clear();
-        frame.acceleration.resize(self.pose.len(), 0.0);
-        if let Some(lengths) = lengths {
-            // The length PID reads the held pose's lengths, as the article's live loop does.
-            let values = self.lengths.get_or_insert_with(|| lengths.at(&self.pose));
-            frame.lengths.clone_from(values);
-        }
-        Ok(())
-    }
 }

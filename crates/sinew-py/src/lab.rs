@@ -14,7 +14,7 @@ use numpy::{PyArray1, PyArray2, PyArray3, PyReadonlyArray1};
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use sinew_engine::{Simulation, SimulationOptions};
+use sinew_engine::Simulation;
 use sinew_lab::motion::TargetMotion;
 use sinew_lab::scene::DoorBody;
 use sinew_lab::sensors::SensorSet;

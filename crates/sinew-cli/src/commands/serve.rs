@@ -44,7 +44,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     }
     let ms = |q: f64| report.latency_quantile(q).map_or("—".to_string(), |v| format!("{:.3}", v * 1e3));
     let lateness = |q: f64| report.tick_lateness.quantile(q).map_or("—".to_string(), |v| format!("{:.3}", v * 1e3));
-    let summary = format!(
+    let mut summary = format!(
         "{} ticks ({} late; tick start lateness median {} ms, 99th percentile {} ms; the loop at {} priority), {} input frames used, {} superseded by a newer one within a tick; Leap hands used {} (+{} superseded, {} unusable), body frames with a hand {}; datagrams received {}, rejected {}, out of order {}, frames dropped {}, inputs unusable {}; {} outputs sent, {} refused (no listener); latency median {} ms, 99th percentile {} ms",
         report.ticks,
         report.late_ticks,
@@ -53,6 +53,12 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         if report.realtime_priority { "real-time (SCHED_FIFO)" } else { "ordinary" },
         report.frames_used, report.superseded, report.hand_frames_used, report.hand_superseded, report.hand_frames_unusable, report.body_frames_with_hand, report.received, report.rejected, report.out_of_order, report.dropped, report.unusable, report.sent, report.undelivered, ms(0.5), ms(0.99)
     );
+    for (door, opening) in &report.door_openings {
+        summary.push_str(&format!("; door `{door}` opened {opening:.3} m"));
+    }
+    for (object, peak) in &report.peak_grasp_forces {
+        summary.push_str(&format!("; peak force through the grasp on `{object}` {peak:.1} N"));
+    }
     println!("{summary}");
     // report.md: the summary, marked INCOMPLETE when a signal came before the configured
     // duration ended (with no duration a signal is the usual end), or an error stopped it.

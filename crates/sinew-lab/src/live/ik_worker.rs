@@ -55,10 +55,12 @@ impl Job {
 
 /// A solved (or failed) frame.
 pub(crate) enum Outcome {
-    /// A body frame: the free coordinates and whether a hand was solved with it, or why not.
-    Body { kind: &'static str, frame_id: Option<i64>, arrival: Instant, result: Result<(Vec<f64>, bool), String> },
-    /// A hand frame: the free coordinates with the wrist refitted, or why not.
-    Hand { frame_id: Option<i64>, arrival: Instant, result: Result<Vec<f64>, String> },
+    /// A body frame (`time`: its device time, s): the free coordinates and whether a hand was
+    /// solved with it, or why not.
+    Body { kind: &'static str, frame_id: Option<i64>, time: f64, arrival: Instant, result: Result<(Vec<f64>, bool), String> },
+    /// A hand frame (`time`: its device time, s): the free coordinates with the wrist
+    /// refitted, or why not.
+    Hand { frame_id: Option<i64>, time: f64, arrival: Instant, result: Result<Vec<f64>, String> },
 }
 
 #[derive(Default)]
@@ -204,11 +206,11 @@ fn run(shared: &Shared, mut tracker: ArmTracker, start: Instant, done: &Sender<O
             Job::Body { kind, frame_id, skeleton, arrival } => {
                 let result = tracker.body(&skeleton, arrival.duration_since(start).as_secs_f64());
                 let result = result.map(|t| (t.solution.free, t.hand_time.is_some())).map_err(|e| e.to_string());
-                Outcome::Body { kind, frame_id, arrival, result }
+                Outcome::Body { kind, frame_id, time: skeleton.time, arrival, result }
             }
             Job::Hand { leap, arrival } => {
                 let result = tracker.hand(&leap, arrival.duration_since(start).as_secs_f64());
-                Outcome::Hand { frame_id: leap.frame_id, arrival, result: result.map(|s| s.free).map_err(|e| e.to_string()) }
+                Outcome::Hand { frame_id: leap.frame_id, time: leap.time, arrival, result: result.map(|s| s.free).map_err(|e| e.to_string()) }
             }
         };
         if done.send(outcome).is_err() {
