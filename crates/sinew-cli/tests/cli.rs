@@ -77,12 +77,69 @@ fn moment_arms_from_a_poses_file() {
     assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
     let text = std::fs::read_to_string(&out).unwrap();
     let mut lines = text.lines();
-    assert_eq!(lines.next(), Some("pose,muscle,coordinate,length_m,moment_arm_m"));
+    assert_eq!(lines.next(), Some("pose,muscle,coordinate,length_m,moment_arm_m,path"));
     assert_eq!(lines.count(), 2 * 50 * 7);
     // BIClong flexes the elbow: a positive moment arm about elbow_flexion at 90 degrees.
     let row = text.lines().find(|l| l.starts_with("flexed,BIClong,elbow_flexion,")).unwrap();
-    let arm: f64 = row.rsplit(',').next().unwrap().parse().unwrap();
+    let arm: f64 = row.split(',').nth(4).unwrap().parse().unwrap();
     assert!(arm > 0.03 && arm < 0.06, "{row}");
+    assert!(row.ends_with(",exact"), "{row}");
+}
+
+/// `--path-model fitted` writes what the engine runs on: the embedded fit's lengths and moment
+/// arms (those of `sinew_path::fit::FittedPaths`, to the CSV's 10 significant digits), exact
+/// wrapping for the muscles whose fit is not reliable, as the engine does; muscles fitted within
+/// 0.1 mm of OpenSim's wrapping over their sample (their fit report) are within 0.1 mm of the
+/// exact output here too.
+#[test]
+fn moment_arms_on_the_engines_fitted_paths() {
+    use sinew_path::fit::{embedded_fit, PathFit, MOBL_ARMS_FIT_JSON};
+    let dir = scratch("fitted");
+    let poses = dir.join("poses.csv");
+    std::fs::write(&poses, "pose,elbow_flexion,shoulder_elv,elv_angle,pro_sup\nreach,0.7,1.1,1.2,0.3\nflexed,1.5,0.5,0.8,-0.4\n").unwrap();
+    let table = |model: &str| -> Vec<Vec<String>> {
+        let out = dir.join(format!("{model}.csv"));
+        let run = sinew(&["moment-arms", "--poses", poses.to_str().unwrap(), "--out", out.to_str().unwrap(), "--path-model", model]);
+        assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+        std::fs::read_to_string(&out).unwrap().lines().skip(1).map(|l| l.split(',').map(str::to_string).collect()).collect()
+    };
+    let (fitted, exact) = (table("fitted"), table("exact"));
+    assert_eq!(fitted.len(), exact.len());
+    let model = sinew_model::embedded::default_model();
+    let fit = embedded_fit(&model).unwrap();
+    let reports = PathFit::from_json(MOBL_ARMS_FIT_JSON, "embedded").unwrap();
+    let skeleton = sinew_model::Skeleton::new(&model).unwrap();
+    let free: Vec<String> = skeleton.free_coordinates().iter().map(|&i| model.coordinates[i].name.clone()).collect();
+    let mut state = fit.new_state();
+    let (mut fitted_rows, mut compared) = (0, 0);
+    for (f, e) in fitted.iter().zip(&exact) {
+        assert_eq!(f[..3], e[..3]);
+        let m = model.muscles.iter().position(|x| x.name == f[1]).unwrap();
+        let j = free.iter().position(|x| *x == f[2]).unwrap();
+        let number = |row: &[String], k: usize| row[k].parse::<f64>().unwrap();
+        if f[5] == "exact" {
+            assert!(!fit.is_reliable(m), "{}", f[1]);
+            assert_eq!(f[3..5], e[3..5], "an unreliable fit's muscle is evaluated exactly");
+            continue;
+        }
+        fitted_rows += 1;
+        let mut pose: Vec<f64> = skeleton.free_coordinates().iter().map(|&i| model.coordinates[i].default_value).collect();
+        let values = [("reach", [0.7, 1.1, 1.2, 0.3]), ("flexed", [1.5, 0.5, 0.8, -0.4])];
+        let given = values.iter().find(|(name, _)| *name == f[0]).unwrap().1;
+        for (name, value) in ["elbow_flexion", "shoulder_elv", "elv_angle", "pro_sup"].iter().zip(given) {
+            pose[free.iter().position(|x| x == name).unwrap()] = value;
+        }
+        fit.evaluate(&pose, &mut state);
+        // Printed with 10 significant digits: within 1e-9 relative of the fit's own numbers.
+        assert!((number(f, 3) - state.lengths[m]).abs() <= 1e-9 * state.lengths[m].abs(), "{f:?}");
+        let arm = state.moment_arms[m * free.len() + j];
+        assert!((number(f, 4) - arm).abs() <= 1e-9 * arm.abs() + 1e-15, "{f:?}");
+        if reports.muscles[m].report.length_max <= 1e-4 {
+            assert!((number(f, 3) - number(e, 3)).abs() <= 1e-4, "{f:?} against exact {e:?}");
+            compared += 1;
+        }
+    }
+    assert!(fitted_rows > 0 && compared > 0, "{fitted_rows} fitted rows, {compared} compared with exact");
 }
 
 #[test]
