@@ -371,3 +371,27 @@ fn strength_refuses_bad_input_by_name() {
         assert!(stderr.contains(expected) && !stderr.contains("panicked"), "{args:?}: {stderr}");
     }
 }
+
+/// `sinew bench --people 3 --threads 2`: three people stepped on two threads, beside one person
+/// measured in the same run; the figures are consistent with each other (no speed is asserted:
+/// that is the benchmark's business).
+#[test]
+fn bench_with_many_people_reports_per_person_and_total_rates() {
+    let run = sinew(&["bench", "--people", "3", "--threads", "2", "--seconds", "0.3", "--warmup-steps", "10"]);
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let stdout = String::from_utf8_lossy(&run.stdout);
+    let report: serde_json::Value = serde_json::from_str(stdout.lines().last().unwrap()).unwrap();
+    assert_eq!(report["people"], 3);
+    assert_eq!(report["threads"], 2);
+    let (per_person, total, single) = (
+        report["steps_per_second"].as_f64().unwrap(),
+        report["total_steps_per_second"].as_f64().unwrap(),
+        report["single_person_steps_per_second"].as_f64().unwrap(),
+    );
+    assert!(per_person > 0.0 && single > 0.0);
+    // Rounded to 0.1 step/s each.
+    assert!((total - 3.0 * per_person).abs() <= 0.5, "{report}");
+    assert!((report["total_over_single"].as_f64().unwrap() - total / single).abs() <= 0.01, "{report}");
+    let bad = sinew(&["bench", "--people", "0"]);
+    assert!(!bad.status.success() && String::from_utf8_lossy(&bad.stderr).contains("--people must be at least 1"));
+}

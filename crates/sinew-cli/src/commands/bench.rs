@@ -1,8 +1,11 @@
 //! `sinew bench`: steps per second of the muscle-driven simulation, measured as
-//! `../shared/tools/mujoco_baseline.py` measures MuJoCo.
+//! `../shared/tools/mujoco_baseline.py` measures MuJoCo; with `--people N`, N people of one
+//! model stepped together on `--threads` threads, beside one person on one thread measured in
+//! the same run.
 
 use serde_json::json;
 use sinew_engine::{Simulation, SimulationOptions};
+use std::f64::consts::PI;
 use std::time::Instant;
 
 /// Arguments of `sinew bench`.
@@ -11,7 +14,8 @@ pub struct Args {
     /// Model: an embedded name (`mobl_arms`, `arm26`), a sinew .json or an OpenSim .osim file.
     #[arg(long, default_value = "mobl_arms")]
     model: String,
-    /// Wall-clock seconds to measure.
+    /// Wall-clock seconds to measure (with `--people` above 1: for each of the two
+    /// measurements).
     #[arg(long, default_value_t = 5.0)]
     seconds: f64,
     /// Time step (s).
@@ -20,59 +24,127 @@ pub struct Args {
     /// Steps run before measuring.
     #[arg(long, default_value_t = 1000)]
     warmup_steps: usize,
-    /// Threads evaluating the muscle paths (1 is the like-for-like figure against MuJoCo's
-    /// single thread).
+    /// Worker threads. With one person: threads evaluating that person's exact muscle paths
+    /// (1 is the like-for-like figure against MuJoCo's single thread); with more people: threads
+    /// each stepping a share of the people, one after another.
     #[arg(long, default_value_t = 1)]
     threads: usize,
+    /// People of the same model stepped together, each with its own state and its own phase of
+    /// the excitation pattern.
+    #[arg(long, default_value_t = 1)]
+    people: usize,
 }
 
-/// Runs the command: every muscle gets `u = 0.5 + 0.5·sin(2π·1 Hz·t + 2πk/n)`, set every step,
-/// and the simulation steps at `dt` on one thread; prints one JSON line.
+/// One person of the benchmark: a simulation and the phases of its excitation pattern.
+struct Person {
+    sim: Simulation,
+    phases: Vec<f64>,
+    excitations: Vec<f64>,
+}
+
+impl Person {
+    /// Person `p` of `model`: muscle `k` excited with phase `2πk/n + 0.37 p` (so no two people
+    /// move alike).
+    fn new(model: &sinew_model::Model, options: SimulationOptions, p: usize) -> anyhow::Result<Person> {
+        let sim = Simulation::new(model, options)?;
+        let n = sim.muscle_names().len();
+        let phases = (0..n).map(|k| 2.0 * PI * k as f64 / n.max(1) as f64 + 0.37 * p as f64).collect();
+        Ok(Person { sim, phases, excitations: vec![0.0; n] })
+    }
+
+    /// One step with every muscle at `u = 0.5 + 0.5·sin(2π·1 Hz·t + phase)`.
+    fn step(&mut self) -> anyhow::Result<()> {
+        let t = self.sim.time();
+        for (u, phase) in self.excitations.iter_mut().zip(&self.phases) {
+            *u = 0.5 + 0.5 * (2.0 * PI * t + phase).sin();
+        }
+        self.sim.set_excitations(&self.excitations)?;
+        self.sim.step()?;
+        Ok(())
+    }
+}
+
+/// Steps `people` for `seconds` of wall clock after `warmup` steps each, on `threads` threads
+/// (each a contiguous share of the people, stepped in turn); returns the person-steps taken and
+/// the seconds they took.
+fn measure(people: &mut [Person], threads: usize, warmup: usize, seconds: f64) -> anyhow::Result<(u64, f64)> {
+    for person in people.iter_mut() {
+        for _ in 0..warmup {
+            person.step()?;
+        }
+    }
+    let share = people.len().div_ceil(threads.max(1));
+    let clock = Instant::now();
+    let counts = std::thread::scope(|scope| {
+        let workers: Vec<_> = people
+            .chunks_mut(share)
+            .map(|chunk| {
+                scope.spawn(move || -> anyhow::Result<u64> {
+                    let mut steps = 0u64;
+                    while clock.elapsed().as_secs_f64() < seconds {
+                        for _ in 0..100 {
+                            for person in chunk.iter_mut() {
+                                person.step()?;
+                            }
+                        }
+                        steps += 100 * chunk.len() as u64;
+                    }
+                    Ok(steps)
+                })
+            })
+            .collect();
+        workers.into_iter().map(|w| w.join().expect("a bench thread panicked")).collect::<anyhow::Result<Vec<u64>>>()
+    })?;
+    Ok((counts.iter().sum(), clock.elapsed().as_secs_f64()))
+}
+
+fn rounded(x: f64) -> f64 {
+    (x * 10.0).round() / 10.0
+}
+
+/// Runs the command: prints one JSON line.
 pub fn run(args: Args) -> anyhow::Result<()> {
     anyhow::ensure!(args.seconds > 0.0 && args.seconds.is_finite(), "--seconds must be a positive number, got {}", args.seconds);
+    anyhow::ensure!(args.people >= 1, "--people must be at least 1");
     let model = super::load_model(&args.model)?;
+    let threads = args.threads.max(1);
+    let path_threads = if args.people == 1 { threads } else { 1 };
+    let options = SimulationOptions { dt: args.dt, path_threads, ..SimulationOptions::default() };
     let started = Instant::now();
-    let mut sim = Simulation::new(&model, SimulationOptions { dt: args.dt, path_threads: args.threads.max(1), ..SimulationOptions::default() })?;
-    eprintln!("built the simulation (muscle calibration included) in {:.2} s", started.elapsed().as_secs_f64());
-    let n = sim.muscle_names().len();
-    let phases: Vec<f64> = (0..n).map(|k| 2.0 * std::f64::consts::PI * k as f64 / n.max(1) as f64).collect();
-    let mut excitations = vec![0.0; n];
-    let mut step = |sim: &mut Simulation| -> anyhow::Result<()> {
-        let t = sim.time();
-        for (u, phase) in excitations.iter_mut().zip(&phases) {
-            *u = 0.5 + 0.5 * (2.0 * std::f64::consts::PI * t + phase).sin();
-        }
-        sim.set_excitations(&excitations)?;
-        sim.step()?;
-        Ok(())
+    let mut people = (0..args.people).map(|p| Person::new(&model, options, p)).collect::<anyhow::Result<Vec<Person>>>()?;
+    eprintln!("built {} simulation(s) (muscle calibration included) in {:.2} s", args.people, started.elapsed().as_secs_f64());
+    let (steps, elapsed) = if args.people == 1 {
+        measure(&mut people, 1, args.warmup_steps, args.seconds)?
+    } else {
+        measure(&mut people, threads, args.warmup_steps, args.seconds)?
     };
-    for _ in 0..args.warmup_steps {
-        step(&mut sim)?;
-    }
-    let (mut steps, clock) = (0u64, Instant::now());
-    while clock.elapsed().as_secs_f64() < args.seconds {
-        for _ in 0..100 {
-            step(&mut sim)?;
-        }
-        steps += 100;
-    }
-    let elapsed = clock.elapsed().as_secs_f64();
+    let sim = &people[0].sim;
     let glitches: usize = sim.path_glitches().iter().sum();
-    println!(
-        "{}",
-        json!({
-            "system": "sinew",
-            "version": env!("CARGO_PKG_VERSION"),
-            "model": args.model,
-            "muscles": n,
-            "threads": args.threads.max(1),
-            "dofs": sim.coordinates().len(),
-            "steps_per_second": (steps as f64 / elapsed * 10.0).round() / 10.0,
-            "simulated_seconds": sim.time(),
-            "path_discontinuities": glitches,
-            "fitted_paths": sim.fitted_muscle_count(),
-            "exact_paths_per_step": (sim.exact_path_evaluations() as f64 / (sim.time() / args.dt).max(1.0) * 100.0).round() / 100.0,
-        })
-    );
+    let per_person = steps as f64 / elapsed / args.people as f64;
+    let mut report = json!({
+        "system": "sinew",
+        "version": env!("CARGO_PKG_VERSION"),
+        "model": args.model,
+        "muscles": sim.muscle_names().len(),
+        "threads": threads,
+        "people": args.people,
+        "dofs": sim.coordinates().len(),
+        "steps_per_second": rounded(per_person),
+        "simulated_seconds": sim.time(),
+        "path_discontinuities": glitches,
+        "fitted_paths": sim.fitted_muscle_count(),
+        "exact_paths_per_step": (sim.exact_path_evaluations() as f64 / (sim.time() / args.dt).max(1.0) * 100.0).round() / 100.0,
+    });
+    if args.people > 1 {
+        // One person on one thread, in the same run: the figure the many-people rate is set against.
+        let mut one = vec![Person::new(&model, SimulationOptions { path_threads: 1, ..options }, 0)?];
+        let (single_steps, single_elapsed) = measure(&mut one, 1, args.warmup_steps, args.seconds)?;
+        let single = single_steps as f64 / single_elapsed;
+        let total = steps as f64 / elapsed;
+        report["total_steps_per_second"] = json!(rounded(total));
+        report["single_person_steps_per_second"] = json!(rounded(single));
+        report["total_over_single"] = json!((total / single * 100.0).round() / 100.0);
+    }
+    println!("{report}");
     Ok(())
 }
