@@ -34,6 +34,24 @@ use common::{leap_frame, leap_to_camera};
 
 #[test]
 fn leap_frames_drive_the_wrist_live() {
+    // Tolerance 5°: the PID follows the 10 ms-spaced targets with a lag of a few tens of ms, at
+    // most 2-3° at these speeds, plus its steady error.
+    leap_session("pid", Some(ControllerSpec::article_pid()), 5.0);
+}
+
+/// The live mode's default controller, computed muscle control, on the same streams.
+#[test]
+fn leap_frames_drive_the_wrist_live_under_computed_muscle_control() {
+    // Tolerance 1°: computed muscle control follows a scenario's targets within 0.01-0.5° RMS
+    // (the door, `sinew run`); live, each Leap refit is held and carried forward at its speed on
+    // the Leap's clock for up to 10 ms, so the error adds at most the change of the targets over
+    // that time against the truth (40°·0.8 rad/s·10 ms ≈ 0.3° for pro_sup at its fastest).
+    leap_session("cmc", None, 1.0);
+}
+
+/// A 5 s session of the streams under `controller` (`None`: the live mode's default); asserts
+/// the accounting and each wrist coordinate's RMS against the truth below `bar` degrees.
+fn leap_session(label: &str, controller: Option<ControllerSpec>, bar: f64) {
     let model = embedded::default_model();
     let names: Vec<String> = {
         let skeleton = Skeleton::new(&model).unwrap();
@@ -47,13 +65,13 @@ fn leap_frames_drive_the_wrist_live() {
     let config = ServeConfig {
         send_rate: 50.0,
         duration: Some(5.5),
-        controller: Some(ControllerSpec::article_pid()),
+        controller,
         scenario: None,
         leap_to_camera: Some(LeapPlacement { translation: placement.translation.vector.into(), rotation: [q.w, q.i, q.j, q.k] }),
         hand_max_age: 0.05,
         ..ServeConfig::new(listen.to_string(), outputs.local_addr().unwrap().to_string())
     };
-    let out = std::env::temp_dir().join(format!("sinew-live-leap-{}", std::process::id()));
+    let out = std::env::temp_dir().join(format!("sinew-live-leap-{label}-{}", std::process::id()));
     let (server_model, server_out) = (model.clone(), out.clone());
     let server = std::thread::spawn(move || serve(&server_model, &config, &server_out, &AtomicBool::new(false)));
     std::thread::sleep(Duration::from_millis(300));
@@ -169,9 +187,7 @@ fn leap_frames_drive_the_wrist_live() {
     assert!(report.body_frames_with_hand + 5 >= report.frames_used, "{} of {}", report.body_frames_with_hand, report.frames_used);
     // The wrist follows the Leap: the simulated coordinates in the outputs against the truth at
     // the Leap frame each was computed from, over the last 4 s. The Kinect alone sees nothing
-    // of the wrist here (it would stay near its start; the truth's RMS is 21-28°). Tolerance 5°:
-    // the PID follows the 10 ms-spaced targets with a lag of a few tens of ms, at most 2-3° at
-    // these speeds, plus its steady error.
+    // of the wrist here (it would stay near its start; the truth's RMS is 21-28°).
     let column = |name: &str| names.iter().position(|n| n == name).unwrap();
     let mut squared = [0.0; 3];
     let mut count = 0;
@@ -191,7 +207,7 @@ fn leap_frames_drive_the_wrist_live() {
     assert!(count > 150, "only {count} outputs with a hand frame");
     for (k, name) in ["pro_sup", "deviation", "flexion"].iter().enumerate() {
         let rms = (squared[k] / count as f64).sqrt();
-        println!("{name}: simulated vs Leap truth RMS {rms:.2} deg over {count} outputs");
-        assert!(rms < 5.0, "{name}: {rms} deg");
+        println!("{label}: {name}: simulated vs Leap truth RMS {rms:.2} deg over {count} outputs");
+        assert!(rms < bar, "{label}: {name}: {rms} deg");
     }
 }
