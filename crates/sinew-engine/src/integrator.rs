@@ -45,14 +45,42 @@ pub(crate) trait SplitDynamics {
     fn implicit_kick(&mut self, q: &mut [f64], v: &mut [f64], h: f64) -> bool;
 }
 
-/// Advances `q`, `v` by `dt`. Returns the number of substeps taken, or `None` when the
-/// dynamics could not be evaluated.
-pub(crate) fn advance(integrator: Integrator, q: &mut [f64], v: &mut [f64], dt: f64, dynamics: &mut dyn SplitDynamics) -> Option<usize> {
+/// The stage vectors of [`advance`], sized once for `n` free coordinates and reused every tick
+/// (a tick allocates nothing).
+#[derive(Clone, Debug)]
+pub(crate) struct StageVectors {
+    /// The stages' accelerations (`k`) and speeds.
+    k: [Vec<f64>; 4],
+    stage_v: [Vec<f64>; 4],
+    /// The state at the stage being evaluated.
+    qs: Vec<f64>,
+    vs: Vec<f64>,
+}
+
+impl StageVectors {
+    /// Sized for `n` free coordinates.
+    pub(crate) fn new(n: usize) -> StageVectors {
+        let four = || [vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]];
+        StageVectors { k: four(), stage_v: four(), qs: vec![0.0; n], vs: vec![0.0; n] }
+    }
+}
+
+/// Advances `q`, `v` by `dt`, with `stages` sized for them. Returns the number of substeps
+/// taken, or `None` when the dynamics could not be evaluated.
+pub(crate) fn advance(
+    integrator: Integrator,
+    q: &mut [f64],
+    v: &mut [f64],
+    dt: f64,
+    stages: &mut StageVectors,
+    dynamics: &mut dyn SplitDynamics,
+) -> Option<usize> {
     let n = q.len();
+    let StageVectors { k, stage_v, qs, vs } = stages;
     match integrator {
         Integrator::SemiImplicitEuler => {
-            let mut a = vec![0.0; n];
-            if !dynamics.smooth_acceleration(q, v, &mut a) {
+            let a = &mut k[0];
+            if !dynamics.smooth_acceleration(q, v, a) {
                 return None;
             }
             for i in 0..n {
@@ -65,9 +93,6 @@ pub(crate) fn advance(integrator: Integrator, q: &mut [f64], v: &mut [f64], dt: 
             let fastest = v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
             let substeps = ((fastest * dt / max_angle.max(1e-9)).ceil() as usize).clamp(1, max_substeps.max(1));
             let h = dt / substeps as f64;
-            let mut k = [vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]];
-            let (mut qs, mut vs) = (vec![0.0; n], vec![0.0; n]);
-            let mut stage_v = [vec![0.0; n], vec![0.0; n], vec![0.0; n], vec![0.0; n]];
             for _ in 0..substeps {
                 for stage in 0..4 {
                     let weight = [0.0, 0.5, 0.5, 1.0][stage] * h;
@@ -76,8 +101,8 @@ pub(crate) fn advance(integrator: Integrator, q: &mut [f64], v: &mut [f64], dt: 
                         qs[i] = q[i] + weight * dq;
                         vs[i] = v[i] + weight * dv;
                     }
-                    stage_v[stage].copy_from_slice(&vs);
-                    if !dynamics.smooth_acceleration(&qs, &vs, &mut k[stage]) {
+                    stage_v[stage].copy_from_slice(vs);
+                    if !dynamics.smooth_acceleration(qs, vs, &mut k[stage]) {
                         return None;
                     }
                 }

@@ -51,6 +51,12 @@ pub struct PointForce {
     pub force: Vector3<f64>,
 }
 
+/// Wraps of one path held without a heap allocation (MoBL-ARMS's longest list has 4).
+pub(crate) const INLINE_WRAPS: usize = 6;
+
+/// The wrap assignments of one path at a state.
+pub(crate) type WrapInputs<'a> = smallvec::SmallVec<[WrapInput<'a>; INLINE_WRAPS]>;
+
 impl PathResult {
     /// Lengthening speed `dL/dt = −Σ r_j q̇_j` for free-coordinate speeds `qdot` (m/s).
     pub fn lengthening_speed(&self, qdot: &[f64]) -> f64 {
@@ -138,8 +144,8 @@ impl PathSet {
         }
     }
 
-    /// The wrap assignments of `path` at `state`.
-    pub(crate) fn wrap_inputs<'a>(&'a self, path: &CompiledPath, state: &'a KinematicState) -> Vec<WrapInput<'a>> {
+    /// The wrap assignments of `path` at `state` (on the stack up to [`INLINE_WRAPS`]).
+    pub(crate) fn wrap_inputs<'a>(&'a self, path: &CompiledPath, state: &'a KinematicState) -> WrapInputs<'a> {
         path.wraps
             .iter()
             .map(|w| {

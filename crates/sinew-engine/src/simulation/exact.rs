@@ -14,26 +14,27 @@ impl Simulation {
         if (0..self.results.len()).all(|m| !self.enabled[m] || self.is_fitted(m)) {
             return; // every muscle that pulls comes from the fit
         }
-        let due: Vec<bool> = (0..self.results.len())
-            .map(|m| {
-                self.enabled[m]
-                    && !self.is_fitted(m)
-                    && match &self.exact_at[m] {
-                        None => true,
-                        Some((q0, _)) => {
-                            refresh.every <= 1
-                                || (tick + m).is_multiple_of(refresh.every)
-                                || (0..q0.len()).any(|j| self.applied_arms[m][j].abs() > SPANNED && (q0[j] - self.q[j]).abs() > refresh.max_drift)
-                        }
+        let mut due = std::mem::take(&mut self.exact_due);
+        due.clear();
+        due.extend((0..self.results.len()).map(|m| {
+            self.enabled[m]
+                && !self.is_fitted(m)
+                && match &self.exact_at[m] {
+                    None => true,
+                    Some((q0, _)) => {
+                        refresh.every <= 1
+                            || (tick + m).is_multiple_of(refresh.every)
+                            || (0..q0.len()).any(|j| self.applied_arms[m][j].abs() > SPANNED && (q0[j] - self.q[j]).abs() > refresh.max_drift)
                     }
-            })
-            .collect();
+                }
+        }));
         // Threads pay for their start-up (tens of µs per tick) only when every path is due
         // (spawning for the ~17 paths due in a tick of `sinew bench` gave 774 instead of 2,771
         // steps/s, measured with other builds running on the 2 cores).
         let threads = if due.iter().all(|&d| d) { self.options.path_threads } else { 1 };
         self.paths.evaluate_geometry_where(&self.kinematics, &mut self.results, threads, |m| due[m]);
-        let mut arms = vec![0.0; self.q.len()];
+        let mut arms = std::mem::take(&mut self.exact_arms);
+        arms.resize(self.q.len(), 0.0);
         for (m, &is_due) in due.iter().enumerate() {
             if !self.enabled[m] || self.is_fitted(m) {
                 continue;
@@ -58,7 +59,7 @@ impl Simulation {
                 self.refusals[m] += 1;
                 if let Some(carried) = carried {
                     // Carry on from here, so the refused branch is not re-tried every tick.
-                    self.exact_at[m] = Some((self.q.clone(), carried));
+                    self.mark_exact(m, carried);
                 }
             } else if is_due {
                 self.refusals[m] = 0;
@@ -79,7 +80,8 @@ impl Simulation {
                     self.muscle_speeds[m] = -self.applied_arms[m].iter().zip(&self.qdot).map(|(r, v)| r * v).sum::<f64>();
                 }
                 self.lengths[m] = geometry.length;
-                self.exact_at[m] = Some((self.q.clone(), geometry.length));
+                let length = geometry.length;
+                self.mark_exact(m, length);
             } else if let Some(carried) = carried {
                 self.lengths[m] = carried;
                 self.muscle_speeds[m] = -self.applied_arms[m].iter().zip(&self.qdot).map(|(r, v)| r * v).sum::<f64>();
@@ -88,6 +90,20 @@ impl Simulation {
             for (torque, arm) in self.muscle_torques.iter_mut().zip(&self.applied_arms[m]) {
                 *torque += arm * self.tensions[m];
             }
+        }
+        self.exact_due = due;
+        self.exact_arms = arms;
+    }
+
+    /// Muscle `m`'s length is `length` at the current pose, carried from here (its pose buffer
+    /// reused: no allocation after the first).
+    fn mark_exact(&mut self, m: usize, length: f64) {
+        match &mut self.exact_at[m] {
+            Some((q0, l0)) => {
+                q0.clone_from(&self.q);
+                *l0 = length;
+            }
+            slot => *slot = Some((self.q.clone(), length)),
         }
     }
 }

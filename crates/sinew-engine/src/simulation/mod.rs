@@ -12,7 +12,7 @@ pub use muscle_law::MuscleLaw;
 pub use static_optimization::{MuscleTorqueMap, StaticOptimizationSettings};
 pub use strength::{isometric_forces, isometric_strength, CoordinateStrength, StrengthProbe};
 
-use crate::integrator::advance;
+use crate::integrator::{advance, StageVectors};
 use crate::{ExternalLoad, Integrator, LengthCalibration, LimitForces, MuscleCalibration, SimulationError};
 use nalgebra::{DMatrix, Isometry3};
 use sinew_dynamics::RigidBodies;
@@ -191,6 +191,15 @@ pub struct Simulation {
     kinematics_at: Vec<f64>,
     /// The Step stage's buffers, kept from tick to tick (`None` until the first tick).
     tick_buffers: Option<TickBuffers>,
+    /// Which muscles' exact paths are due this tick, and one muscle's moment arms (buffers kept
+    /// between ticks).
+    exact_due: Vec<bool>,
+    exact_arms: Vec<f64>,
+    /// The integrator's stage vectors, kept between ticks.
+    stage_vectors: Option<StageVectors>,
+    /// The state being integrated over a tick (buffers kept between ticks).
+    next_q: Vec<f64>,
+    next_qdot: Vec<f64>,
 }
 
 impl Simulation {
@@ -268,6 +277,11 @@ impl Simulation {
             refusals: vec![0; muscles],
             substeps: 0,
             tick_buffers: None,
+            stage_vectors: None,
+            exact_due: Vec::new(),
+            exact_arms: Vec::new(),
+            next_q: Vec::new(),
+            next_qdot: Vec::new(),
         };
         simulation.evaluate_muscles();
         Ok(simulation)
@@ -676,27 +690,38 @@ impl Simulation {
     pub fn integrate(&mut self) -> Result<(), SimulationError> {
         let dt = self.options.dt;
         let n = self.q.len();
-        let (mut stiffness, mut damping) = (self.muscle_stiffness.clone(), self.muscle_damping.clone());
+        // Every buffer of the tick is sized once and reused: a tick allocates nothing.
+        let mut buffers = self.tick_buffers.take().unwrap_or_else(|| TickBuffers::new(self));
+        buffers.stiffness.copy_from(&self.muscle_stiffness);
+        buffers.damping.copy_from(&self.muscle_damping);
         for load in &self.loads {
-            load.add_spring_linearization(&self.kinematics, &mut stiffness, &mut damping);
+            load.add_spring_linearization(&self.kinematics, &mut buffers.stiffness, &mut buffers.damping);
         }
-        debug_assert_eq!(stiffness.nrows(), n);
-        let (mut q, mut qdot) = (self.q.clone(), self.qdot.clone());
-        let buffers = self.tick_buffers.take().unwrap_or_else(|| TickBuffers::new(self));
-        let mut dynamics = TickDynamics { stiffness, damping, simulation: &*self, buffers, start: (self.q.clone(), self.qdot.clone()) };
-        let substeps = advance(self.options.integrator, &mut q, &mut qdot, dt, &mut dynamics);
+        debug_assert_eq!(buffers.stiffness.nrows(), n);
+        buffers.start_q.copy_from_slice(&self.q);
+        buffers.start_v.copy_from_slice(&self.qdot);
+        let (mut q, mut qdot) = (std::mem::take(&mut self.next_q), std::mem::take(&mut self.next_qdot));
+        q.clone_from(&self.q);
+        qdot.clone_from(&self.qdot);
+        let mut stages = self.stage_vectors.take().unwrap_or_else(|| StageVectors::new(n));
+        let mut dynamics = TickDynamics { simulation: &*self, buffers };
+        let substeps = advance(self.options.integrator, &mut q, &mut qdot, dt, &mut stages, &mut dynamics);
         self.tick_buffers = Some(dynamics.buffers);
+        self.stage_vectors = Some(stages);
         let culprit = match substeps {
             None => Some("the mass matrix is not positive definite (a singular pose)".to_string()),
             Some(_) => self.first_bad_coordinate(&q, &qdot),
         };
         if let Some(culprit) = culprit {
+            (self.next_q, self.next_qdot) = (q, qdot);
             self.activations.clone_from(&self.saved_activations);
             return Err(self.diverged(culprit));
         }
         self.substeps = substeps.unwrap_or(0);
-        self.q = q;
-        self.qdot = qdot;
+        // The new state in, the old one kept as next tick's buffers.
+        std::mem::swap(&mut self.q, &mut q);
+        std::mem::swap(&mut self.qdot, &mut qdot);
+        (self.next_q, self.next_qdot) = (q, qdot);
         for i in 0..self.q.len() {
             if self.locked[i] {
                 self.qdot[i] = 0.0;

@@ -10,13 +10,8 @@ use sinew_dynamics::{cholesky, Workspace};
 /// One tick's dynamics for the integrator: the tick's muscle torques held, everything else
 /// evaluated where the integrator asks.
 pub(super) struct TickDynamics<'a> {
-    /// `∂τ/∂q` and `∂τ/∂q̇` of the forces held over the tick (muscles, spring loads).
-    pub(super) stiffness: DMatrix<f64>,
-    pub(super) damping: DMatrix<f64>,
     pub(super) simulation: &'a Simulation,
     pub(super) buffers: TickBuffers,
-    /// Coordinates and speeds at the tick's start, where the muscle torques were evaluated.
-    pub(super) start: (Vec<f64>, Vec<f64>),
 }
 
 /// What [`TickDynamics`] evaluates into: sized once, reused every stage and tick.
@@ -40,6 +35,12 @@ pub(super) struct TickBuffers {
     vk: Vec<f64>,
     /// Cholesky factor scratch.
     factor: Vec<f64>,
+    /// `∂τ/∂q` and `∂τ/∂q̇` of the forces held over the tick (muscles, spring loads).
+    pub(super) stiffness: DMatrix<f64>,
+    pub(super) damping: DMatrix<f64>,
+    /// Coordinates and speeds at the tick's start, where the muscle torques were evaluated.
+    pub(super) start_q: Vec<f64>,
+    pub(super) start_v: Vec<f64>,
 }
 
 impl TickBuffers {
@@ -58,6 +59,10 @@ impl TickBuffers {
             qk: vec![0.0; n],
             vk: vec![0.0; n],
             factor: Vec::new(),
+            stiffness: DMatrix::zeros(n, n),
+            damping: DMatrix::zeros(n, n),
+            start_q: vec![0.0; n],
+            start_v: vec![0.0; n],
         }
     }
 }
@@ -96,12 +101,27 @@ impl SplitDynamics for TickDynamics<'_> {
             return true;
         }
         let skeleton = sim.paths.skeleton();
-        let TickBuffers { workspace, limits, moving, all, jacobian, rhs: residual, change, step, qk, vk, factor, .. } = &mut self.buffers;
+        let TickBuffers {
+            workspace,
+            limits,
+            moving,
+            all,
+            jacobian,
+            rhs: residual,
+            change,
+            step,
+            qk,
+            vk,
+            factor,
+            stiffness,
+            damping,
+            start_q: q0,
+            start_v: v0,
+            ..
+        } = &mut self.buffers;
         sim.moving_into(moving);
         let eom = sim.bodies.mass_matrix_at(skeleton, q, workspace);
         let (mass, dependence) = (eom.mass_matrix(), &eom.state().dependence);
-        let (q0, v0) = &self.start;
-        let (stiffness, damping) = (&self.stiffness, &self.damping);
         // Newton's method on the implicit equation; the limit springs are strongly nonlinear
         // where they ramp in, and one linearization alone overshoots from tick to tick.
         change.fill(0.0);
