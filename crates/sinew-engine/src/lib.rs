@@ -42,7 +42,7 @@ pub use inverse::inverse_dynamics;
 pub use limits::{LimitForces, LimitLinearization};
 pub use loads::{ExternalLoad, LoadFrame};
 pub use simulation::{
-    isometric_forces, isometric_strength, ActivationModel, CoordinateStrength, MuscleLaw, MuscleTorqueMap, PathModel, PathRefresh, Simulation,
+    isometric_forces, isometric_strength, ActivationModel, ArmModel, CoordinateStrength, MuscleLaw, MuscleTorqueMap, PathModel, PathRefresh, Simulation,
     SimulationOptions, StaticOptimizationSettings, StrengthProbe,
 };
 pub use stage::Stage;

@@ -292,7 +292,8 @@ impl PyVectorSimulation {
         }
         let model = load_model(model)?;
         // One simulation built, the others its copies: the calibration (which samples the paths
-        // at a few hundred poses) and the lookup of the embedded path fit are done once.
+        // at a few hundred poses) and the lookup of the embedded path fit are done once, and every
+        // copy shares the first one's arm model (`sinew_engine::ArmModel`, behind an `Arc`).
         let first = Simulation::new(&model, SimulationOptions { dt, ..SimulationOptions::default() }).map_err(error)?;
         let sims = vec![first; n];
         Ok(PyVectorSimulation { sims, pools: Default::default() })

@@ -4,8 +4,9 @@
 //! the same run.
 
 use serde_json::json;
-use sinew_engine::{Simulation, SimulationOptions};
+use sinew_engine::{ArmModel, Simulation, SimulationOptions};
 use std::f64::consts::PI;
+use std::sync::Arc;
 use std::time::Instant;
 
 /// Arguments of `sinew bench`.
@@ -43,10 +44,10 @@ struct Person {
 }
 
 impl Person {
-    /// Person `p` of `model`: muscle `k` excited with phase `2πk/n + 0.37 p` (so no two people
+    /// Person `p` on `arm`: muscle `k` excited with phase `2πk/n + 0.37 p` (so no two people
     /// move alike).
-    fn new(model: &sinew_model::Model, options: SimulationOptions, p: usize) -> anyhow::Result<Person> {
-        let sim = Simulation::new(model, options)?;
+    fn new(arm: &Arc<ArmModel>, options: SimulationOptions, p: usize) -> anyhow::Result<Person> {
+        let sim = Simulation::on(arm.clone(), options)?;
         let n = sim.muscle_names().len();
         let phases = (0..n).map(|k| 2.0 * PI * k as f64 / n.max(1) as f64 + 0.37 * p as f64).collect();
         Ok(Person { sim, phases, excitations: vec![0.0; n] })
@@ -111,8 +112,10 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let path_threads = if args.people == 1 { threads } else { 1 };
     let options = SimulationOptions { dt: args.dt, path_threads, ..SimulationOptions::default() };
     let started = Instant::now();
-    let mut people = (0..args.people).map(|p| Person::new(&model, options, p)).collect::<anyhow::Result<Vec<Person>>>()?;
-    eprintln!("built {} simulation(s) (muscle calibration included) in {:.2} s", args.people, started.elapsed().as_secs_f64());
+    // One arm model (paths, bodies, calibration), shared by every person.
+    let arm = Arc::new(ArmModel::new(&model, options.path_model, options.muscle_law)?);
+    let mut people = (0..args.people).map(|p| Person::new(&arm, options, p)).collect::<anyhow::Result<Vec<Person>>>()?;
+    eprintln!("built the arm model (muscle calibration included) and {} simulation(s) on it in {:.2} s", args.people, started.elapsed().as_secs_f64());
     let (steps, elapsed) = if args.people == 1 {
         measure(&mut people, 1, args.warmup_steps, args.seconds)?
     } else {
@@ -137,7 +140,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     });
     if args.people > 1 {
         // One person on one thread, in the same run: the figure the many-people rate is set against.
-        let mut one = vec![Person::new(&model, SimulationOptions { path_threads: 1, ..options }, 0)?];
+        let mut one = vec![Person::new(&arm, SimulationOptions { path_threads: 1, ..options }, 0)?];
         let (single_steps, single_elapsed) = measure(&mut one, 1, args.warmup_steps, args.seconds)?;
         let single = single_steps as f64 / single_elapsed;
         let total = steps as f64 / elapsed;

@@ -32,7 +32,7 @@ impl Simulation {
         // (spawning for the ~17 paths due in a tick of `sinew bench` gave 774 instead of 2,771
         // steps/s, measured with other builds running on the 2 cores).
         let threads = if due.iter().all(|&d| d) { self.options.path_threads } else { 1 };
-        self.paths.evaluate_geometry_where(&self.kinematics, &mut self.results, threads, |m| due[m]);
+        self.arm.paths.evaluate_geometry_where(&self.kinematics, &mut self.results, threads, |m| due[m]);
         let mut arms = std::mem::take(&mut self.exact_arms);
         arms.resize(self.q.len(), 0.0);
         for (m, &is_due) in due.iter().enumerate() {
@@ -42,7 +42,7 @@ impl Simulation {
             let carried = self.exact_at[m]
                 .as_ref()
                 .map(|(q0, length)| length - self.applied_arms[m].iter().zip(q0.iter().zip(&self.q)).map(|(r, (a, b))| r * (b - a)).sum::<f64>());
-            let range = self.calibration.parameters[m].length_range;
+            let range = self.arm.calibration.parameters[m].length_range;
             let plausible = self.results[m].length > 0.5 * range[0] && self.results[m].length < 1.5 * range[1];
             let jumped = is_due
                 && match carried {

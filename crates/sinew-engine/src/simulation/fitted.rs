@@ -8,12 +8,12 @@ impl Simulation {
     /// Whether muscle `m`'s length and moment arms come from the path fit (see
     /// [`super::PathModel`]); otherwise they come from exact wrapping.
     pub fn is_fitted(&self, m: usize) -> bool {
-        self.options.path_model == super::PathModel::Fitted && self.fitted.as_ref().is_some_and(|f| f.is_reliable(m))
+        self.options.path_model == super::PathModel::Fitted && self.arm.fitted.as_ref().is_some_and(|f| f.is_reliable(m))
     }
 
     /// Lengths, speeds, tensions and generalized forces of the fitted muscles at the current pose.
     pub(super) fn evaluate_fitted_muscles(&mut self) {
-        let Some(fit) = self.fitted.clone() else { return };
+        let Some(fit) = self.arm.fitted.clone() else { return };
         if self.options.path_model != super::PathModel::Fitted {
             return;
         }
@@ -44,7 +44,7 @@ impl Simulation {
     /// The path fit in use (in [`super::PathModel::Fitted`] mode, when the model has one), for
     /// computing lengths consistent with the simulation's, as target lengths must be.
     pub fn path_fit(&self) -> Option<std::sync::Arc<sinew_path::fit::FittedPaths>> {
-        (self.options.path_model == super::PathModel::Fitted).then(|| self.fitted.clone()).flatten()
+        (self.options.path_model == super::PathModel::Fitted).then(|| self.arm.fitted.clone()).flatten()
     }
 
     /// Uses `fit` for this simulation's paths (in [`super::PathModel::Fitted`] mode); it must
@@ -54,7 +54,8 @@ impl Simulation {
             return Err(crate::SimulationError::BadInput(format!("the path fit has {} muscles, the model {}", fit.muscle_count(), self.lengths.len())));
         }
         self.fitted_state = fit.new_state();
-        self.fitted = Some(fit);
+        // The model is shared: this person gets a copy of it with the new fit.
+        std::sync::Arc::make_mut(&mut self.arm).fitted = Some(fit);
         Ok(())
     }
 
@@ -62,7 +63,7 @@ impl Simulation {
     /// nodes, for drawing, whichever path model drives the dynamics.
     pub fn exact_muscle_path(&self, index: usize) -> PathGeometry {
         let mut geometry = PathGeometry::default();
-        self.paths.evaluate_geometry(&self.kinematics, index, &mut geometry);
+        self.arm.paths.evaluate_geometry(&self.kinematics, index, &mut geometry);
         geometry
     }
 }

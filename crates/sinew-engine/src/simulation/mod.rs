@@ -1,5 +1,6 @@
 //! The headless simulation of one person: state, one tick of the pipeline, and read-out.
 
+mod arm;
 mod exact;
 mod fitted;
 mod muscle_law;
@@ -13,15 +14,17 @@ pub use static_optimization::{MuscleTorqueMap, StaticOptimizationSettings};
 pub use strength::{isometric_forces, isometric_strength, CoordinateStrength, StrengthProbe};
 
 use crate::integrator::{advance, StageVectors};
-use crate::{ExternalLoad, Integrator, LengthCalibration, LimitForces, MuscleCalibration, SimulationError};
+use crate::{ExternalLoad, Integrator, MuscleCalibration, SimulationError};
 use nalgebra::{DMatrix, Isometry3};
 use sinew_dynamics::RigidBodies;
 use sinew_model::{KinematicState, Model, Skeleton};
 use sinew_muscle::activation_rate;
-use sinew_path::fit::{FittedPaths, FittedState};
+use sinew_path::fit::FittedState;
 use sinew_path::{PathGeometry, PathSet};
 use std::sync::Arc;
 use tick::{TickBuffers, TickDynamics};
+
+pub use arm::ArmModel;
 
 /// Activation dynamics `ȧ = (u − a)/τ`.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -139,20 +142,14 @@ impl Default for SimulationOptions {
 }
 
 /// One simulated person: a model's skeleton driven by its muscles, limit springs, gravity and
-/// external loads (see the crate documentation for the order of a tick).
+/// external loads (see the crate documentation for the order of a tick). It holds the person's
+/// state and shares the immutable model, an [`ArmModel`], with every other person built on it
+/// ([`Simulation::on`]; a clone shares it too).
 #[derive(Clone, Debug)]
 pub struct Simulation {
-    paths: PathSet,
-    bodies: RigidBodies,
-    limits: LimitForces,
-    calibration: MuscleCalibration,
-    /// What the muscle law needs per muscle (built from the model).
-    law_muscles: muscle_law::LawMuscles,
+    /// The model, shared with every other person of it (see [`ArmModel`]).
+    arm: Arc<ArmModel>,
     options: SimulationOptions,
-    free_names: Vec<String>,
-    free_ranges: Vec<[f64; 2]>,
-    /// For each free coordinate, the body its joint moves (for diagnoses).
-    free_bodies: Vec<String>,
     time: f64,
     q: Vec<f64>,
     qdot: Vec<f64>,
@@ -184,8 +181,6 @@ pub struct Simulation {
     /// Per muscle, exact evaluations refused in a row as jumps.
     refusals: Vec<usize>,
     substeps: usize,
-    /// The model's path fit, if it has one (used in [`PathModel::Fitted`] mode).
-    fitted: Option<Arc<FittedPaths>>,
     fitted_state: FittedState,
     /// The free coordinates `kinematics` was computed at (NaN before the first time).
     kinematics_at: Vec<f64>,
@@ -204,55 +199,35 @@ pub struct Simulation {
 
 impl Simulation {
     /// A simulation of `model` at its default pose, at rest, muscles relaxed, with MuJoCo's
-    /// length calibration.
+    /// length calibration (its [`ArmModel`] built for it alone; people who share a model:
+    /// [`Simulation::on`]).
     pub fn new(model: &Model, options: SimulationOptions) -> Result<Simulation, SimulationError> {
-        let paths = PathSet::new(model).map_err(|e| SimulationError::Model(e.to_string()))?;
-        let calibration = MuscleCalibration::derive_on(model, &paths, LengthCalibration::default(), options.path_model)?;
-        Simulation::with_calibration(model, paths, calibration, options)
+        let arm = ArmModel::new(model, options.path_model, options.muscle_law)?;
+        Simulation::from_arm(Arc::new(arm), options)
     }
 
     /// A simulation with muscle parameters already derived (deriving them samples the paths at
     /// a few hundred poses; share one calibration between simulations of one model).
     pub fn with_calibration(model: &Model, paths: PathSet, calibration: MuscleCalibration, options: SimulationOptions) -> Result<Simulation, SimulationError> {
+        let arm = ArmModel::with_calibration(model, paths, calibration, options.muscle_law)?;
+        Simulation::from_arm(Arc::new(arm), options)
+    }
+
+    /// The state of one person on `arm` (its muscle law checked by the caller).
+    fn from_arm(arm: Arc<ArmModel>, options: SimulationOptions) -> Result<Simulation, SimulationError> {
         if !(options.dt > 0.0 && options.dt.is_finite()) {
             return Err(SimulationError::BadInput(format!("time step {} s is not a positive number", options.dt)));
         }
-        if calibration.parameters.len() != model.muscles.len() {
-            return Err(SimulationError::BadInput(format!("calibration has {} muscles, the model {}", calibration.parameters.len(), model.muscles.len())));
-        }
-        let limits = LimitForces::new(model).map_err(SimulationError::Model)?;
-        let skeleton = paths.skeleton().clone();
-        let free = skeleton.free_coordinates().to_vec();
-        let free_names: Vec<String> = free.iter().map(|&c| model.coordinates[c].name.clone()).collect();
-        let free_ranges = free.iter().map(|&c| model.coordinates[c].range).collect();
-        let free_bodies = free
-            .iter()
-            .map(|&c| {
-                let joint = &model.coordinates[c].joint;
-                model.joints.iter().find(|j| &j.name == joint).map_or_else(|| joint.clone(), |j| j.child.clone())
-            })
-            .collect();
-        let q: Vec<f64> = free.iter().map(|&c| model.coordinates[c].default_value).collect();
+        let q = arm.default_pose.clone();
         let n = q.len();
-        let muscles = model.muscles.len();
-        let kinematics = skeleton.new_state();
-        let law_muscles = muscle_law::LawMuscles::new(options.muscle_law, model)?;
-        let fitted = sinew_path::fit::embedded_fit(model);
-        let fitted_state = fitted.as_ref().map(|f| f.new_state()).unwrap_or_default();
+        let muscles = arm.paths.names().len();
+        let kinematics = arm.paths.skeleton().new_state();
+        let fitted_state = arm.fitted.as_ref().map(|f| f.new_state()).unwrap_or_default();
         let mut simulation = Simulation {
-            fitted,
             fitted_state,
             kinematics_at: vec![f64::NAN; n],
-            bodies: RigidBodies::new(model),
-            results: vec![PathGeometry::default(); paths.names().len()],
-            paths,
-            limits,
-            calibration,
-            law_muscles,
+            results: vec![PathGeometry::default(); muscles],
             options,
-            free_names,
-            free_ranges,
-            free_bodies,
             time: 0.0,
             qdot: vec![0.0; n],
             locked: vec![false; n],
@@ -282,6 +257,7 @@ impl Simulation {
             exact_arms: Vec::new(),
             next_q: Vec::new(),
             next_qdot: Vec::new(),
+            arm,
         };
         simulation.evaluate_muscles();
         Ok(simulation)
@@ -299,42 +275,42 @@ impl Simulation {
 
     /// The compiled paths (and, through them, the skeleton).
     pub fn paths(&self) -> &PathSet {
-        &self.paths
+        &self.arm.paths
     }
 
     /// The skeleton.
     pub fn skeleton(&self) -> &Skeleton {
-        self.paths.skeleton()
+        self.arm.paths.skeleton()
     }
 
     /// The bodies' inertias.
     pub fn bodies(&self) -> &RigidBodies {
-        &self.bodies
+        &self.arm.bodies
     }
 
     /// The muscles' parameters.
     pub fn calibration(&self) -> &MuscleCalibration {
-        &self.calibration
+        &self.arm.calibration
     }
 
     /// Names of the free coordinates, in state order.
     pub fn coordinate_names(&self) -> &[String] {
-        &self.free_names
+        &self.arm.free_names
     }
 
     /// Ranges of the free coordinates (rad or m).
     pub fn coordinate_ranges(&self) -> &[[f64; 2]] {
-        &self.free_ranges
+        &self.arm.free_ranges
     }
 
     /// Names of the muscles, in model order.
     pub fn muscle_names(&self) -> &[String] {
-        self.paths.names()
+        self.arm.paths.names()
     }
 
     /// Index of the free coordinate `name`.
     pub fn coordinate_index(&self, name: &str) -> Result<usize, SimulationError> {
-        self.free_names.iter().position(|n| n == name).ok_or_else(|| SimulationError::UnknownName { kind: "free coordinate", name: name.to_string() })
+        self.arm.free_names.iter().position(|n| n == name).ok_or_else(|| SimulationError::UnknownName { kind: "free coordinate", name: name.to_string() })
     }
 
     /// Index of the muscle `name`.
@@ -407,7 +383,7 @@ impl Simulation {
                 self.q[index] = v;
                 self.qdot[index] = 0.0;
             }
-            Some(v) => return Err(SimulationError::BadInput(format!("cannot lock `{}` at {v}", self.free_names[index]))),
+            Some(v) => return Err(SimulationError::BadInput(format!("cannot lock `{}` at {v}", self.arm.free_names[index]))),
             None => self.locked[index] = false,
         }
         self.evaluate_muscles();
@@ -557,13 +533,13 @@ impl Simulation {
 
     /// Kinetic plus gravitational potential energy (J) at the current state.
     pub fn mechanical_energy(&self) -> f64 {
-        self.bodies.kinetic_energy(&self.kinematics, &self.qdot) + self.bodies.potential_energy(&self.kinematics)
+        self.arm.bodies.kinetic_energy(&self.kinematics, &self.qdot) + self.arm.bodies.potential_energy(&self.kinematics)
     }
 
     /// Inverse dynamics at the current pose and speeds for accelerations `qddot`, with the
     /// current loads: `M q̈ + C + ∂V/∂q − Jᵀ f` (N m).
     pub fn inverse_dynamics(&self, qddot: &[f64]) -> Vec<f64> {
-        crate::inverse_dynamics(self.skeleton(), &self.bodies, &self.q, &self.qdot, qddot, &self.loads)
+        crate::inverse_dynamics(self.skeleton(), &self.arm.bodies, &self.q, &self.qdot, qddot, &self.loads)
     }
 
     fn check_vector(&self, what: &str, values: &[f64], expected: usize) -> Result<(), SimulationError> {
@@ -579,7 +555,7 @@ impl Simulation {
     /// Paths, lengths, speeds, tensions and their generalized forces at the current state.
     fn evaluate_muscles(&mut self) {
         if self.kinematics_at != self.q {
-            self.paths.skeleton().update(&self.q, &mut self.kinematics);
+            self.arm.paths.skeleton().update(&self.q, &mut self.kinematics);
             self.kinematics_at.clone_from(&self.q);
         }
         self.muscle_torques.fill(0.0);
@@ -655,7 +631,7 @@ impl Simulation {
         let dt = self.options.dt;
         self.saved_activations.clone_from(&self.activations);
         for (m, a) in self.activations.iter_mut().enumerate() {
-            let dynamics = &self.calibration.activation[m];
+            let dynamics = &self.arm.calibration.activation[m];
             let u = self.excitations[m];
             let rate = match self.options.activation {
                 ActivationModel::MuJoCo => activation_rate(dynamics, u, *a),
@@ -728,7 +704,7 @@ impl Simulation {
             }
         }
         self.time += dt;
-        self.paths.skeleton().update(&self.q, &mut self.kinematics);
+        self.arm.paths.skeleton().update(&self.q, &mut self.kinematics);
         self.kinematics_at.clone_from(&self.q);
         self.saved_activations.clone_from(&self.activations);
         Ok(())
@@ -747,7 +723,7 @@ impl Simulation {
     }
 
     fn first_bad_coordinate(&self, q: &[f64], qdot: &[f64]) -> Option<String> {
-        let describe = |i: usize| format!("coordinate `{}` (moving body `{}`)", self.free_names[i], self.free_bodies[i]);
+        let describe = |i: usize| format!("coordinate `{}` (moving body `{}`)", self.arm.free_names[i], self.arm.free_bodies[i]);
         if let Some(i) = q.iter().position(|x| !x.is_finite()) {
             return Some(format!("{} became {}", describe(i), q[i]));
         }

@@ -57,16 +57,16 @@ impl Simulation {
     /// Muscle `m`'s pulling force (N) at musculotendon length `length` (m), lengthening at
     /// `speed` (m/s), at `activation`.
     pub(super) fn law_tension(&self, m: usize, length: f64, speed: f64, activation: f64) -> f64 {
-        match &self.law_muscles {
-            LawMuscles::MuJoCo => tension(&self.calibration.parameters[m], length, speed, activation),
+        match &self.arm.law_muscles {
+            LawMuscles::MuJoCo => tension(&self.arm.calibration.parameters[m], length, speed, activation),
             LawMuscles::Millard(muscles) => muscles[m].rigid(length, speed, activation).tendon_force,
         }
     }
 
     /// `(∂T/∂l, ∂T/∂l̇)` of [`Simulation::law_tension`] (N/m, N s/m).
     pub(super) fn law_slopes(&self, m: usize, length: f64, speed: f64, activation: f64) -> (f64, f64) {
-        match &self.law_muscles {
-            LawMuscles::MuJoCo => tension_slopes(&self.calibration.parameters[m], length, speed, activation),
+        match &self.arm.law_muscles {
+            LawMuscles::MuJoCo => tension_slopes(&self.arm.calibration.parameters[m], length, speed, activation),
             LawMuscles::Millard(muscles) => {
                 let force = |l: f64, v: f64| muscles[m].rigid(l, v, activation).tendon_force;
                 let by_length = (force(length + LENGTH_STEP, speed) - force(length - LENGTH_STEP, speed)) / (2.0 * LENGTH_STEP);
@@ -81,9 +81,9 @@ impl Simulation {
     /// linear in activation above the muscle's minimum activation, so both follow from the
     /// force at full and at minimum activation.
     pub(super) fn law_components(&self, m: usize, length: f64, speed: f64) -> (f64, f64) {
-        match &self.law_muscles {
+        match &self.arm.law_muscles {
             LawMuscles::MuJoCo => {
-                let p = &self.calibration.parameters[m];
+                let p = &self.arm.calibration.parameters[m];
                 (-sinew_muscle::gain(p, length, speed), -sinew_muscle::bias(p, length))
             }
             LawMuscles::Millard(muscles) => {

@@ -10,7 +10,7 @@ impl Simulation {
     /// (the engine's own update: `clamp(a + dt·ȧ(u, a), 0, 1)`).
     pub fn activation_after(&self, m: usize, u: f64) -> f64 {
         let (dt, a) = (self.options.dt, self.activations[m]);
-        let dynamics = &self.calibration.activation[m];
+        let dynamics = &self.arm.calibration.activation[m];
         let u = u.clamp(0.0, 1.0);
         let rate = match self.options.activation {
             ActivationModel::MuJoCo => activation_rate(dynamics, u, a),
@@ -37,7 +37,7 @@ impl Simulation {
     /// `u ↦ a(u)` when MuJoCo's smooth switch is on.
     pub fn excitation_reaching(&self, m: usize, target: f64) -> f64 {
         let (dt, a) = (self.options.dt, self.activations[m]);
-        let dynamics = &self.calibration.activation[m];
+        let dynamics = &self.arm.calibration.activation[m];
         let [low, high] = self.activation_reach(m);
         if target <= low {
             return 0.0;
@@ -87,7 +87,7 @@ impl Simulation {
     /// `tau` (nothing when limits are off).
     pub fn add_limit_torques(&self, tau: &mut [f64]) {
         if self.options.limits {
-            self.limits.add_generalized_forces(&self.kinematics, &self.qdot, tau);
+            self.arm.limits.add_generalized_forces(&self.kinematics, &self.qdot, tau);
         }
     }
 }

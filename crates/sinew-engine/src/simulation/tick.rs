@@ -47,10 +47,10 @@ impl TickBuffers {
     pub(super) fn new(sim: &Simulation) -> TickBuffers {
         let n = sim.q.len();
         TickBuffers {
-            workspace: sim.bodies.workspace(sim.paths.skeleton()),
+            workspace: sim.arm.bodies.workspace(sim.arm.paths.skeleton()),
             limits: LimitLinearization::default(),
             moving: Vec::with_capacity(n),
-            all: sim.paths.skeleton().default_coordinates(),
+            all: sim.arm.paths.skeleton().default_coordinates(),
             jacobian: DMatrix::zeros(n, n),
             tau: vec![0.0; n],
             rhs: vec![0.0; n],
@@ -75,7 +75,7 @@ impl SplitDynamics for TickDynamics<'_> {
     fn smooth_acceleration(&mut self, q: &[f64], v: &[f64], out: &mut [f64]) -> bool {
         let sim = self.simulation;
         let b = &mut self.buffers;
-        let eom = sim.bodies.equations_of_motion(sim.paths.skeleton(), q, v, &mut b.workspace);
+        let eom = sim.arm.bodies.equations_of_motion(sim.arm.paths.skeleton(), q, v, &mut b.workspace);
         b.tau.copy_from_slice(&sim.muscle_torques);
         for load in &sim.loads {
             load.add_generalized_forces(eom.state(), &mut b.tau);
@@ -100,7 +100,7 @@ impl SplitDynamics for TickDynamics<'_> {
         if !sim.options.limits && sim.options.damping == 0.0 && !sim.options.muscles {
             return true;
         }
-        let skeleton = sim.paths.skeleton();
+        let skeleton = sim.arm.paths.skeleton();
         let TickBuffers {
             workspace,
             limits,
@@ -120,7 +120,7 @@ impl SplitDynamics for TickDynamics<'_> {
             ..
         } = &mut self.buffers;
         sim.moving_into(moving);
-        let eom = sim.bodies.mass_matrix_at(skeleton, q, workspace);
+        let eom = sim.arm.bodies.mass_matrix_at(skeleton, q, workspace);
         let (mass, dependence) = (eom.mass_matrix(), &eom.state().dependence);
         // Newton's method on the implicit equation; the limit springs are strongly nonlinear
         // where they ramp in, and one linearization alone overshoots from tick to tick.
@@ -137,7 +137,7 @@ impl SplitDynamics for TickDynamics<'_> {
                     all[i] = x;
                 }
                 skeleton.apply_couplings(all);
-                sim.limits.linearize_coordinates(all, dependence, vk, limits);
+                sim.arm.limits.linearize_coordinates(all, dependence, vk, limits);
             } else {
                 for part in [&mut limits.forces, &mut limits.stiffness, &mut limits.damping] {
                     part.clear();
