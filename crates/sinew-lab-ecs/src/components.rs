@@ -93,9 +93,17 @@ impl LabPerson {
     /// `loaded`'s person (placement, motion, controller, relaxed muscles) on `model`; the
     /// scenario's room is not built (spawn its objects as entities: [`crate::spawn_scenario`]).
     pub fn from_scenario(loaded: &LoadedScenario, model: &sinew_model::Model) -> Result<LabPerson, LabError> {
+        let options = loaded.scenario.simulation_options();
+        let arm = sinew_engine::ArmModel::new(model, options.path_model, options.muscle_law)?;
+        LabPerson::from_scenario_on(loaded, model, &std::sync::Arc::new(arm))
+    }
+
+    /// As [`LabPerson::from_scenario`], the person's simulation on `arm`, an arm model of
+    /// `model` shared with other people (built for the scenario's path model and muscle law).
+    pub fn from_scenario_on(loaded: &LoadedScenario, model: &sinew_model::Model, arm: &std::sync::Arc<sinew_engine::ArmModel>) -> Result<LabPerson, LabError> {
         use sinew_engine::{ControllerChoice, Simulation};
         let s = &loaded.scenario;
-        let sim = Simulation::new(model, s.simulation_options())?;
+        let sim = Simulation::on(arm.clone(), s.simulation_options())?;
         let free = sim.coordinate_names().to_vec();
         let defaults = sim.coordinates().to_vec();
         let motion = sinew_lab::motion::TargetMotion::new(loaded, model, &free, &defaults)?;

@@ -114,7 +114,11 @@ fn a_second_person_steps_in_the_same_room() {
     for w in &mut other.scenario.person.thorax {
         w.position[2] += 1.5;
     }
-    let second = world.spawn(LabPerson::from_scenario(&other, &model).unwrap()).id();
+    // On the first person's arm model: one model, two states.
+    let arm = world.get::<LabPerson>(first).unwrap().with_pipeline(|p| p.lab().simulation().arm_model().clone());
+    let second = world.spawn(LabPerson::from_scenario_on(&other, &model, &arm).unwrap()).id();
+    let arm_of = |w: &World, p: Entity| w.get::<LabPerson>(p).unwrap().with_pipeline(|pl| pl.lab().simulation().arm_model().clone());
+    assert!(std::sync::Arc::ptr_eq(&arm_of(&world, first), &arm_of(&world, second)));
     // The first person alone, for comparison.
     let (mut alone, mut alone_schedule, alone_person) = world_with(&loaded, &model);
     for _ in 0..300 {
