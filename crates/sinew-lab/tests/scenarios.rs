@@ -29,6 +29,19 @@ fn mean(dir: &Path, file: &str, column: &str, from: f64, to: f64) -> f64 {
     values.iter().sum::<f64>() / values.len() as f64
 }
 
+/// The largest (`highest`) or smallest value of a recorded column over `[from, to)` seconds.
+fn extreme(dir: &Path, file: &str, column: &str, from: f64, to: f64, highest: bool) -> f64 {
+    let mut reader = csv::Reader::from_path(dir.join(file)).expect("recording");
+    let headers = reader.headers().unwrap().clone();
+    let c = headers.iter().position(|h| h == column).unwrap_or_else(|| panic!("no column {column}"));
+    let values = reader.records().map(|r| r.unwrap()).filter(|r| (from..to).contains(&r[0].parse::<f64>().unwrap())).map(|r| r[c].parse::<f64>().unwrap());
+    if highest {
+        values.fold(f64::NEG_INFINITY, f64::max)
+    } else {
+        values.fold(f64::INFINITY, f64::min)
+    }
+}
+
 fn max_abs(dir: &Path, file: &str, column: &str, from: f64, to: f64) -> f64 {
     let mut reader = csv::Reader::from_path(dir.join(file)).expect("recording");
     let headers = reader.headers().unwrap().clone();
@@ -146,6 +159,28 @@ fn the_validation_moves_print_the_articles_peak_force_ratios() {
     }
     let text = std::fs::read_to_string(dir.join("report.md")).unwrap();
     assert!(text.contains("(article 0.125)") && text.contains("(article 0.030)") && text.contains("(article 0.127)"));
+    // Issue 15's bars with the default controller (5 kg barbell): every reported coordinate
+    // within 3 degrees RMS of its target after the first 200 ms, and the report says the motion
+    // was followed.
+    for row in r["tracking"].as_array().expect("tracking") {
+        let rms = row["rms_deg"].as_f64().unwrap();
+        assert!(rms <= 3.0, "{}: {rms:.2} deg RMS", row["coordinate"]);
+    }
+    assert_eq!(r["motion_followed"], true);
+    // No move's peak more than 5 degrees short of its target: the simulated extreme within
+    // 0.3 s of each move's extreme keyframe (validation.ron) against the keyframe's value.
+    for (time, coordinate, target, highest) in [
+        (1.5, "elbow_flexion", 115.0, true),
+        (4.5, "shoulder_elv", 85.0, true),
+        (8.3, "shoulder_elv", 85.0, true),
+        (12.0, "shoulder_elv", 45.0, true),
+        (14.9, "elbow_flexion", 10.0, false),
+    ] {
+        let reached = extreme(&dir, "coordinates.csv", coordinate, time - 0.3, time + 0.3, highest);
+        let short = if highest { target - reached } else { reached - target };
+        println!("{coordinate} at {time} s: reached {reached:.2} deg of {target} deg");
+        assert!(short <= 5.0, "{coordinate} at {time} s reached {reached:.2} deg of its {target} deg target");
+    }
     for plot in ["activation.svg", "force.svg", "angles.svg", "sensors.svg"] {
         assert!(std::fs::metadata(dir.join(plot)).map(|m| m.len() > 1000).unwrap_or(false), "{plot}");
     }

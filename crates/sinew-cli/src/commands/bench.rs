@@ -4,7 +4,7 @@
 //! the same run.
 
 use serde_json::json;
-use sinew_engine::{ArmModel, Simulation, SimulationOptions};
+use sinew_engine::{ArmModel, Integrator, Simulation, SimulationOptions};
 use std::f64::consts::PI;
 use std::sync::Arc;
 use std::time::Instant;
@@ -34,6 +34,30 @@ pub struct Args {
     /// the excitation pattern.
     #[arg(long, default_value_t = 1)]
     people: usize,
+    /// The integrator: `rk4` (the engine's default: Runge-Kutta 4 with speed-based substeps,
+    /// four dynamics evaluations a substep) or `semi-implicit` (semi-implicit Euler, one
+    /// evaluation a tick; both end each (sub)step with the implicit kick of the limits' and
+    /// muscles' stiffness and damping).
+    #[arg(long, value_enum, default_value = "rk4")]
+    integrator: IntegratorChoice,
+}
+
+/// `--integrator`'s values.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum IntegratorChoice {
+    /// `Integrator::RungeKutta4` with its default substeps.
+    Rk4,
+    /// `Integrator::SemiImplicitEuler`.
+    SemiImplicit,
+}
+
+impl IntegratorChoice {
+    fn integrator(self) -> Integrator {
+        match self {
+            IntegratorChoice::Rk4 => Integrator::default(),
+            IntegratorChoice::SemiImplicit => Integrator::SemiImplicitEuler,
+        }
+    }
 }
 
 /// One person of the benchmark: a simulation and the phases of its excitation pattern.
@@ -110,7 +134,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let model = super::load_model(&args.model)?;
     let threads = args.threads.max(1);
     let path_threads = if args.people == 1 { threads } else { 1 };
-    let options = SimulationOptions { dt: args.dt, path_threads, ..SimulationOptions::default() };
+    let options = SimulationOptions { dt: args.dt, path_threads, integrator: args.integrator.integrator(), ..SimulationOptions::default() };
     let started = Instant::now();
     // One arm model (paths, bodies, calibration), shared by every person.
     let arm = Arc::new(ArmModel::new(&model, options.path_model, options.muscle_law)?);
@@ -131,6 +155,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         "muscles": sim.muscle_names().len(),
         "threads": threads,
         "people": args.people,
+        "integrator": format!("{:?}", args.integrator).to_lowercase(),
         "dofs": sim.coordinates().len(),
         "steps_per_second": rounded(per_person),
         "simulated_seconds": sim.time(),
