@@ -4,7 +4,7 @@
 //! the same run.
 
 use serde_json::json;
-use sinew_engine::{ArmModel, Integrator, Simulation, SimulationOptions};
+use sinew_engine::{ArmModel, Integrator, MuscleLaw, Simulation, SimulationOptions};
 use std::f64::consts::PI;
 use std::sync::Arc;
 use std::time::Instant;
@@ -40,6 +40,28 @@ pub struct Args {
     /// muscles' stiffness and damping).
     #[arg(long, value_enum, default_value = "rk4")]
     integrator: IntegratorChoice,
+    /// The muscle law of the MuscleForce stage: `mujoco` (the article's curves, the default) or
+    /// `millard-rigid` (OpenSim's Millard 2012 with a rigid tendon; every muscle must be one).
+    #[arg(long, value_enum, default_value = "mujoco")]
+    muscle_law: MuscleLawChoice,
+}
+
+/// `--muscle-law`'s values.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum MuscleLawChoice {
+    /// `MuscleLaw::MuJoCo`.
+    Mujoco,
+    /// `MuscleLaw::Millard2012Rigid`.
+    MillardRigid,
+}
+
+impl MuscleLawChoice {
+    fn law(self) -> MuscleLaw {
+        match self {
+            MuscleLawChoice::Mujoco => MuscleLaw::MuJoCo,
+            MuscleLawChoice::MillardRigid => MuscleLaw::Millard2012Rigid,
+        }
+    }
 }
 
 /// `--integrator`'s values.
@@ -134,7 +156,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let model = super::load_model(&args.model)?;
     let threads = args.threads.max(1);
     let path_threads = if args.people == 1 { threads } else { 1 };
-    let options = SimulationOptions { dt: args.dt, path_threads, integrator: args.integrator.integrator(), ..SimulationOptions::default() };
+    let options = SimulationOptions { dt: args.dt, path_threads, integrator: args.integrator.integrator(), muscle_law: args.muscle_law.law(), ..SimulationOptions::default() };
     let started = Instant::now();
     // One arm model (paths, bodies, calibration), shared by every person.
     let arm = Arc::new(ArmModel::new(&model, options.path_model, options.muscle_law)?);
@@ -156,6 +178,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         "threads": threads,
         "people": args.people,
         "integrator": format!("{:?}", args.integrator).to_lowercase(),
+        "muscle_law": format!("{:?}", options.muscle_law),
         "dofs": sim.coordinates().len(),
         "steps_per_second": rounded(per_person),
         "simulated_seconds": sim.time(),
