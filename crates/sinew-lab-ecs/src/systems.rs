@@ -4,6 +4,7 @@
 
 use crate::components::{Barbell, Bed, Door, DoorState, FloorMat, Grasp, LabPerson, PersonStatus, Room, Sensors, UrdfRobot};
 use bevy_ecs::prelude::*;
+use bevy_transform::components::Transform;
 use nalgebra::{Isometry3, Translation3, Vector3};
 use rapier3d_f64::prelude::Vector;
 use sinew_ecs::{Bone, BonePose, Muscle, MuscleState};
@@ -74,8 +75,14 @@ pub(crate) fn enter_people(mut commands: Commands, mut room: ResMut<Room>, mut p
             .body_names()
             .iter()
             .enumerate()
-            .map(|(index, name)| (Bone { index, name: name.clone() }, BonePose(sim.body_poses()[index]), ChildOf(entity)))
+            .map(|(index, name)| {
+                let pose = sim.body_poses()[index];
+                (Bone { index, name: name.clone() }, BonePose(pose), transform_of(&pose), ChildOf(entity))
+            })
             .collect();
+        // The person's own frame is the room's (bones' Transforms are world coordinates,
+        // and bevy's propagation composes a child's with its parent's).
+        commands.entity(entity).insert_if_new(Transform::IDENTITY);
         let muscles: Vec<_> = sim
             .muscle_names()
             .iter()
@@ -201,7 +208,7 @@ pub(crate) fn tick(mut room: ResMut<Room>, mut people: Query<(Entity, &mut LabPe
 pub(crate) fn writeback(
     room: Res<Room>,
     mut people: Query<(&mut LabPerson, &mut PersonStatus, &mut Sensors, Option<&Children>)>,
-    mut bones: Query<(&Bone, &mut BonePose)>,
+    mut bones: Query<(&Bone, &mut BonePose, &mut Transform)>,
     mut muscles: Query<(&Muscle, &mut MuscleState)>,
     mut doors: Query<(Entity, &mut DoorState)>,
 ) {
@@ -242,8 +249,9 @@ pub(crate) fn writeback(
         let (origin, heading) = p.trunk(now);
         let placement = Isometry3::from_parts(Translation3::from(origin), heading);
         for &child in children.into_iter().flatten() {
-            if let Ok((bone, mut pose)) = bones.get_mut(child) {
+            if let Ok((bone, mut pose, mut transform)) = bones.get_mut(child) {
                 pose.0 = placement * sim.body_poses()[bone.index];
+                *transform = transform_of(&pose.0);
             } else if let Ok((muscle, mut state)) = muscles.get_mut(child) {
                 let m = muscle.index;
                 *state = MuscleState {
@@ -261,5 +269,15 @@ pub(crate) fn writeback(
         let Some(door) = room.scene.doors.iter().find(|d| &d.name == name) else { continue };
         let force = handle_forces.iter().find(|(n, _)| n == name).map_or(Vector3::zeros(), |(_, f)| *f);
         *state = DoorState { opening: door.opening(&room.scene.world), speed: door.speed(&room.scene.world), handle_force: force.into() };
+    }
+}
+
+/// A pose (m, world axes: y up, as bevy's) as bevy's `Transform` (f32).
+pub(crate) fn transform_of(pose: &Isometry3<f64>) -> Transform {
+    let (t, r) = (pose.translation.vector, pose.rotation.quaternion());
+    Transform {
+        translation: bevy_math::Vec3::new(t.x as f32, t.y as f32, t.z as f32),
+        rotation: bevy_math::Quat::from_xyzw(r.i as f32, r.j as f32, r.k as f32, r.w as f32).normalize(),
+        scale: bevy_math::Vec3::ONE,
     }
 }

@@ -213,3 +213,45 @@ fn the_plugins_leave_the_apps_fixed_time_step_and_systems_as_they_were() {
     assert_eq!(app.world().resource::<sinew_ecs::SimulationStatus>().ticks, 9);
     assert_eq!(app.world().get::<PersonStatus>(person).unwrap().ticks, 9);
 }
+
+/// Bones carry bevy `Transform`s in world coordinates (f32), equal to their `BonePose`s within
+/// f32's rounding (2.4e-7 m at 2 m from the origin; 1e-6 allowed), under a person entity whose
+/// own `Transform` is the room's frame; bevy's `TransformPlugin` propagates them unchanged.
+#[test]
+fn bones_carry_world_transforms_that_bevy_propagates() {
+    use bevy_transform::components::{GlobalTransform, Transform};
+    let loaded = door(0.2);
+    let model = sinew_model::embedded::default_model();
+    let mut app = App::new();
+    app.add_plugins((TimePlugin, bevy_transform::TransformPlugin, LabPlugin::default()));
+    app.insert_resource(Room::new(loaded.scenario.dt));
+    let person = spawn_scenario(&mut app.world_mut().commands(), &loaded, &model).unwrap();
+    app.insert_resource(TimeUpdateStrategy::FixedTimesteps(20));
+    for _ in 0..3 {
+        app.update();
+    }
+    // The person enters and is placed in the first fixed ticks, then steps in each.
+    let ticks = app.world().get::<PersonStatus>(person).unwrap().ticks;
+    assert!(ticks >= 20, "{ticks} ticks");
+    assert_eq!(app.world().get::<Transform>(person), Some(&Transform::IDENTITY));
+    let children: Vec<Entity> = app.world().get::<Children>(person).unwrap().iter().collect();
+    let mut bones = 0;
+    for child in children {
+        let (Some(pose), Some(transform), Some(global)) =
+            (app.world().get::<sinew_ecs::BonePose>(child), app.world().get::<Transform>(child), app.world().get::<GlobalTransform>(child))
+        else {
+            continue;
+        };
+        bones += 1;
+        let t = pose.0.translation.vector;
+        let q = pose.0.rotation.quaternion();
+        let close = |a: f32, b: f64| (a as f64 - b).abs() < 1e-6;
+        assert!(close(transform.translation.x, t.x) && close(transform.translation.y, t.y) && close(transform.translation.z, t.z), "{transform:?} vs {t:?}");
+        let r = transform.rotation;
+        // q and -q are one rotation.
+        let sign = if (r.w as f64) * q.w + (r.x as f64) * q.i + (r.y as f64) * q.j + (r.z as f64) * q.k < 0.0 { -1.0 } else { 1.0 };
+        assert!(close(r.w * sign, q.w) && close(r.x * sign, q.i) && close(r.y * sign, q.j) && close(r.z * sign, q.k), "{r:?} vs {q:?}");
+        assert!((global.translation() - transform.translation).length() < 1e-6, "propagated {global:?} vs {transform:?}");
+    }
+    assert_eq!(bones, 11, "MoBL-ARMS's bodies as bone entities");
+}

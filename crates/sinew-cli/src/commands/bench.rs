@@ -156,7 +156,13 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let model = super::load_model(&args.model)?;
     let threads = args.threads.max(1);
     let path_threads = if args.people == 1 { threads } else { 1 };
-    let options = SimulationOptions { dt: args.dt, path_threads, integrator: args.integrator.integrator(), muscle_law: args.muscle_law.law(), ..SimulationOptions::default() };
+    let options = SimulationOptions {
+        dt: args.dt,
+        path_threads,
+        integrator: args.integrator.integrator(),
+        muscle_law: args.muscle_law.law(),
+        ..SimulationOptions::default()
+    };
     let started = Instant::now();
     // One arm model (paths, bodies, calibration), shared by every person.
     let arm = Arc::new(ArmModel::new(&model, options.path_model, options.muscle_law)?);
