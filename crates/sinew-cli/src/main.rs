@@ -39,6 +39,9 @@ enum Command {
     View(commands::view::Args),
     /// The article's experiments (`step-response`: the elbow tracking table and plots).
     Experiment(commands::experiment::Args),
+    /// Compare surface EMG with a run's simulated activations: the article's Eq. 17 per muscle
+    /// and action (its Table 3), plots; last line: JSON success rates.
+    Emg(commands::emg::Args),
     /// Steps per second of the muscle-driven simulation (one JSON line, like MuJoCo's baseline).
     Bench(commands::bench::Args),
 }
@@ -53,6 +56,7 @@ fn main() -> ExitCode {
         Command::Dynamics(args) => commands::dynamics::run(args),
         Command::FitPaths(args) => commands::fit_paths::run(args),
         Command::Bench(args) => commands::bench::run(args),
+        Command::Emg(args) => commands::emg::run(args),
         Command::Run(args) => commands::run::run(args),
         Command::Experiment(args) => commands::experiment::run(args),
         Command::Track(args) => commands::track::run(args),

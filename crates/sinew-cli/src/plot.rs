@@ -110,3 +110,52 @@ pub fn strength_plot(dir: &Path, swept: &str, coordinates: &[String], curves: &[
     whole.present()?;
     Ok(file)
 }
+
+/// One SVG: a muscle's normalised EMG envelope (blue) beside its simulated activation (red)
+/// against time (s), as the article's Fig. 19, with the on stretches found in each as bars under
+/// the curves and the actions' bounds as grey lines.
+#[allow(clippy::too_many_arguments)]
+pub fn emg_plot(
+    file: &Path,
+    muscle: &str,
+    channel: &str,
+    emg: &[(f64, f64)],
+    activation: &[(f64, f64)],
+    emg_on: &[(f64, f64)],
+    simulated_on: &[(f64, f64)],
+    actions: &[sinew_emg::Action],
+) -> anyhow::Result<()> {
+    let (x0, x1) = emg.iter().chain(activation).fold((f64::MAX, f64::MIN), |(a, b), (t, _)| (a.min(*t), b.max(*t)));
+    let top = emg.iter().chain(activation).map(|(_, v)| *v).fold(1.0f64, f64::max) * 1.05;
+    let bottom = emg.iter().chain(activation).map(|(_, v)| *v).fold(0.0f64, f64::min) - 0.16;
+    let root = SVGBackend::new(file, (1000, 420)).into_drawing_area();
+    root.fill(&WHITE)?;
+    let mut chart = ChartBuilder::on(&root)
+        .caption(format!("{muscle}: EMG `{channel}` (normalised) against simulated activation"), ("sans-serif", 20))
+        .margin(14)
+        .x_label_area_size(40)
+        .y_label_area_size(54)
+        .build_cartesian_2d(x0..x1.max(x0 + 1e-9), bottom..top)?;
+    chart.configure_mesh().x_desc("time (s)").y_desc("normalised EMG, activation").draw()?;
+    for action in actions {
+        for t in [action.start, action.end] {
+            chart.draw_series(LineSeries::new([(t, bottom), (t, top)], RGBColor(170, 170, 170).stroke_width(1)))?;
+        }
+    }
+    let (blue, red) = (RGBColor(30, 90, 200), RGBColor(200, 40, 40));
+    chart
+        .draw_series(LineSeries::new(emg.iter().copied(), blue.stroke_width(1)))?
+        .label("EMG envelope / its normalisation")
+        .legend(move |(x, y)| PathElement::new([(x, y), (x + 18, y)], blue.stroke_width(2)));
+    chart
+        .draw_series(LineSeries::new(activation.iter().copied(), red.stroke_width(2)))?
+        .label("simulated activation")
+        .legend(move |(x, y)| PathElement::new([(x, y), (x + 18, y)], red.stroke_width(2)));
+    // On bars: EMG's at −0.06, the simulation's at −0.12.
+    for (intervals, level, color) in [(emg_on, -0.06, blue), (simulated_on, -0.12, red)] {
+        chart.draw_series(intervals.iter().map(|&(on, off)| Rectangle::new([(on, level - 0.02), (off, level + 0.02)], color.filled())))?;
+    }
+    chart.configure_series_labels().position(SeriesLabelPosition::UpperRight).background_style(WHITE.mix(0.85)).border_style(BLACK).draw()?;
+    root.present().with_context(|| format!("writing {}", file.display()))?;
+    Ok(())
+}

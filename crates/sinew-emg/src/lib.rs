@@ -14,17 +14,21 @@
 //!    and muscle, and the per-muscle success rate of its Table 3.
 //!
 //!
+//! [`analog`] reads the recordings: analog CSV exports (plain, Delsys, Vicon Nexus).
+//!
 //! Times are in seconds, rates in hertz; EMG amplitudes keep the recording's unit until they are
 //! normalised.
 
 #![warn(missing_docs)]
 
 pub mod agreement;
+pub mod analog;
 pub mod filter;
 pub mod onoff;
 pub mod process;
 
 pub use agreement::{on_off_agreement, success_rate, Action, SuccessRate};
+pub use analog::{AnalogChannel, AnalogError, AnalogLayout, AnalogRecording};
 pub use filter::{BandPass, Butterworth, FilterKind};
 pub use onoff::{detect, Baseline, OnOff, OnOffRule};
 pub use process::{envelope, moving_average, mvc_peak, normalise, rectify, Band, Normalisation, Processing, Smoothing};

@@ -2,6 +2,7 @@
 
 pub mod bench;
 pub mod dynamics;
+pub mod emg;
 pub mod experiment;
 pub mod fit_paths;
 pub mod import;
