@@ -1,8 +1,8 @@
 //! Motion input for sinew: OpenSim's storage files (`.mot`, `.sto`), read as OpenSim and other
-//! tools write them and written as OpenSim reads them; Azure Kinect body-tracking recordings in
-//! the JSON of the Body Tracking SDK's `offline_processor` sample; MediaPipe Pose/Hands and
-//! Leap Motion hand frames in JSON lines; and a live UDP stream of all of these plus model
-//! coordinates and force-sensor readings.
+//! tools write them and written as OpenSim reads them; OpenSim's marker trajectories (`.trc`);
+//! Azure Kinect body-tracking recordings in the JSON of the Body Tracking SDK's
+//! `offline_processor` sample; MediaPipe Pose/Hands and Leap Motion hand frames in JSON lines;
+//! and a live UDP stream of all of these plus model coordinates and force-sensor readings.
 
 #![warn(missing_docs)]
 
@@ -13,6 +13,7 @@ pub mod leap;
 pub mod mediapipe;
 pub mod storage;
 pub mod stream;
+pub mod trc;
 
 pub use json::{FieldError, LinesError};
 pub use kinect::{JointConfidence, KinectBody, KinectError, KinectFrame, KinectRecording, SkeletonFrame, KINECT_JOINTS};
@@ -24,6 +25,7 @@ pub use stream::{
     send_json, send_signed, Allowed, Allowlist, AuthError, BodyFollower, Key, Limits, RejectReason, StreamData, StreamError, StreamFrame, StreamKind,
     UdpSource, MAX_DATAGRAM, MAX_FRAME_GAP,
 };
+pub use trc::{TrcError, TrcFile};
 
 /// A number for a message: as written for ordinary sizes, in exponent form from 10^6 up and
 /// below 10^-4 (1e300 prints as `1e300`, not 301 digits).
