@@ -243,4 +243,20 @@ fn bad_input_is_named_never_a_panic() {
     let good = run(&emg, &["--map", "EMG1=BIClong"]);
     assert!(good.status.success(), "{}", String::from_utf8_lossy(&good.stderr));
     assert_eq!(last_json(&good)["actions"], 1);
+    // Normalised to an MVC recording instead: the on/off rule is unchanged by scaling (its
+    // threshold is the baseline's mean plus multiples of its SD and of the range, all scaled
+    // alike), so the printed rates are the trial-maximum ones; an MVC without the
+    // channel is named.
+    let mvc = dir.join("mvc.csv");
+    // The MVC: the same signal three times as strong, so the EMG is normalised to a third.
+    let mut strong = String::from("time,EMG1\n");
+    for i in 0..4000 {
+        strong.push_str(&format!("{:.4},{}\n", i as f64 / 2000.0, 3.0 * (i % 7) as f64 * 0.01));
+    }
+    std::fs::write(&mvc, strong).unwrap();
+    let with_mvc = run(&emg, &["--map", "EMG1=BIClong", "--mvc", mvc.to_str().unwrap()]);
+    assert!(with_mvc.status.success(), "{}", String::from_utf8_lossy(&with_mvc.stderr));
+    assert_eq!(last_json(&with_mvc), last_json(&good));
+    std::fs::write(&mvc, text.replace("n/a", "0.01").replace("EMG1", "other")).unwrap();
+    fails_with(run(&emg, &["--map", "EMG1=BIClong", "--mvc", mvc.to_str().unwrap()]), &format!("{}: no channel `EMG1` (it has other)", mvc.display()));
 }
