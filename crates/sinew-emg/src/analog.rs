@@ -4,7 +4,8 @@
 //! Three layouts are recognised, each by its first line:
 //! - **Plain**: a line of labels whose first is a time label (`time`, `t`, `time (s)`,
 //!   `time[s]`, `X[s]`), then one row of numbers per sample up to the first blank line; tab-,
-//!   comma- or semicolon-separated. Lines before the labels (a header) are passed over.
+//!   comma- or semicolon-separated (semicolons with decimal commas, `0,25`, as locales with a
+//!   decimal comma export). Lines before the labels (a header) are passed over.
 //! - **Delsys** (EMGworks and Trigno Discover exports): header rows (application, date, sensor
 //!   names) before a label line in which every channel follows its own time column (`X[s]`,
 //!   `X [s]`); channels sampled slower than others end early, their cells left empty.
@@ -164,12 +165,12 @@ fn is_time_label(cell: &str) -> bool {
     matches!(squeezed.as_str(), "time" | "t" | "time(s)" | "time[s]" | "x[s]" | "x(s)" | "time_s" | "seconds")
 }
 
-/// The delimiter of a line: tab if it has one, else semicolon if it has one and no comma, else
-/// comma.
+/// The delimiter of a line: tab if it has one, else semicolon if it has one (the export of a
+/// locale writing decimal commas, as Delsys software does in Dutch or German), else comma.
 fn delimiter_of(line: &str) -> char {
     if line.contains('\t') {
         '\t'
-    } else if line.contains(';') && !line.contains(',') {
+    } else if line.contains(';') {
         ';'
     } else {
         ','
@@ -223,9 +224,12 @@ struct Parser<'a> {
     lines: &'a [(usize, &'a str)],
 }
 
-/// A cell's number, or why not.
+/// A cell's number, or why not. A decimal comma (`0,25`: one comma, no point) is read as a
+/// decimal point.
 fn number(cell: &str) -> Result<f64, String> {
-    match cell.parse::<f64>() {
+    let parsed =
+        cell.parse::<f64>().or_else(|e| if cell.matches(',').count() == 1 && !cell.contains('.') { cell.replace(',', ".").parse::<f64>() } else { Err(e) });
+    match parsed {
         Ok(v) if v.is_finite() => Ok(v),
         Ok(v) => Err(format!("{v} is not a finite number (fill or cut the gap first)")),
         Err(_) => Err(format!("\"{cell}\" is not a number")),

@@ -48,6 +48,11 @@ fn delsys_channels_each_with_its_time_column() {
     assert!((emg.rate - 2000.0).abs() < 1e-6 && emg.samples == [1.0, 2.0, 3.0, 4.0, 5.0], "{emg:?}");
     let acc = rec.channel("R BICEPS: ACC X").unwrap();
     assert!((acc.rate - 500.0).abs() < 1e-6 && acc.samples == [10.0, 11.0], "{acc:?}");
+    // The same in a decimal-comma locale: semicolons between cells, commas in the numbers.
+    let dutch = text.replace(',', ";").replace("0.00", "0,00");
+    let rec = parse(&dutch).unwrap();
+    assert_eq!(rec.channel("R BICEPS: EMG 1").unwrap().samples, emg.samples);
+    assert!((rec.channel("R BICEPS: EMG 1").unwrap().rate - 2000.0).abs() < 1e-6);
 }
 
 /// Vicon Nexus: 1000 Hz analog, 10 sub frames a frame (a 100 Hz camera), the trial's first
