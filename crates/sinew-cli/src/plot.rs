@@ -145,7 +145,7 @@ pub fn emg_plot(
     let (blue, red) = (RGBColor(30, 90, 200), RGBColor(200, 40, 40));
     chart
         .draw_series(LineSeries::new(emg.iter().copied(), blue.stroke_width(1)))?
-        .label("EMG envelope / its normalisation")
+        .label("EMG envelope, normalised")
         .legend(move |(x, y)| PathElement::new([(x, y), (x + 18, y)], blue.stroke_width(2)));
     chart
         .draw_series(LineSeries::new(activation.iter().copied(), red.stroke_width(2)))?
