@@ -15,11 +15,13 @@
 //! - [`lab`]: the living lab (the room on rapier, sensors, scenarios, the one tick's
 //!   `Pipeline`, `sinew run`'s job);
 //! - [`lab_ecs`]: the living lab in a bevy_ecs world: people and room objects as entities
-//!   ([`lab_ecs::LabPlugin`], `examples/living_lab_app.rs`).
+//!   ([`lab_ecs::LabPlugin`], `examples/living_lab_app.rs`);
+//! - [`emg`]: surface EMG processing and the article's Eq. 17 on/off agreement.
 
 pub use sinew_control as control;
 pub use sinew_dynamics as dynamics;
 pub use sinew_ecs as ecs;
+pub use sinew_emg as emg;
 pub use sinew_engine as engine;
 pub use sinew_ik as ik;
 pub use sinew_input as input;
