@@ -13,6 +13,9 @@
 //! length in `f64` only, with OpenSim's lengthening speed and the generalized forces of a
 //! tension applied as OpenSim applies it ([`PathGeometry`]).
 //!
+//! MJCF tendons wrap by MuJoCo's rules instead ([`mujoco_wrap`]: spheres and infinite
+//! cylinders, with side sites).
+//!
 //! For speed, [`fit`] fits each muscle's length with a polynomial of the coordinates it spans
 //! (moment arms its exact derivatives), validated against the exact evaluator: all 50
 //! MoBL-ARMS paths in microseconds instead of milliseconds, and smooth where OpenSim's
@@ -24,6 +27,7 @@ mod compile;
 mod evaluate;
 pub mod fit;
 mod geometry;
+pub mod mujoco_wrap;
 pub mod sampling;
 pub mod wrap;
 
