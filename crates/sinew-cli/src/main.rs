@@ -18,7 +18,8 @@ struct Cli {
 enum Command {
     /// Import an OpenSim .osim model into sinew's JSON model format.
     Import(commands::import::Args),
-    /// Print the summary of a model (a sinew .json file, an .osim file or an embedded name).
+    /// Print the summary of a model (a sinew .json file, an .osim file, an MJCF .xml file or an
+    /// embedded name).
     Summary(commands::summary::Args),
     /// Muscle lengths and moment arms (-dL/dq) at poses or over a sweep, with SVG plots.
     MomentArms(commands::moment_arms::Args),

@@ -314,3 +314,17 @@ fn strength_refuses_bad_input_by_name() {
         assert!(stderr.contains(expected) && !stderr.contains("panicked"), "{args:?}: {stderr}");
     }
 }
+
+#[test]
+fn summary_reads_an_mjcf_file() {
+    let myoarm = Path::new(env!("CARGO_MANIFEST_DIR")).join("../sinew-mjcf/tests/data/myoarm_r/myoarm_r.xml");
+    let run = sinew(&["summary", myoarm.to_str().unwrap()]);
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let stdout = String::from_utf8(run.stdout).unwrap();
+    let counts: serde_json::Value = serde_json::from_str(stdout.lines().last().unwrap()).unwrap();
+    // MuJoCo 4.0's counts of the same file: nq 38, ntendon 67, nu 63, nwrap 464 (sites + geoms).
+    assert_eq!(counts["coordinates"], 38);
+    assert_eq!(counts["spatial_tendons"], 67);
+    assert_eq!(counts["muscles"], 63);
+    assert_eq!(counts["path_sites"].as_u64().unwrap() + counts["path_geoms"].as_u64().unwrap(), 464);
+}
