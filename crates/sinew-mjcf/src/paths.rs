@@ -36,7 +36,9 @@ pub struct TendonState {
 }
 
 impl TendonPaths {
-    /// Compiles the tendons of `model`.
+    /// Compiles the tendons of `model`. Spatial paths are taken as the importer checks them
+    /// (sites at both ends and on both sides of every geom); [`TendonPaths::evaluate`] panics
+    /// on a hand-built path that is not.
     pub fn new(model: &MjcfModel) -> TendonPaths {
         TendonPaths {
             sites: model.sites.iter().map(|s| (s.body, Vector3::from(s.position))).collect(),

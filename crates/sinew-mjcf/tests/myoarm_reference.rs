@@ -151,3 +151,40 @@ fn myoarm_mass_matrix_equals_mujocos_at_200_poses() {
     println!("worst mass matrix error {:.3e} of the largest entry (pose {}, [{}, {}])", worst.0, worst.1, reference.joints[worst.2], reference.joints[worst.3]);
     assert!(worst.0 < TOLERANCE, "{worst:?}");
 }
+
+#[test]
+fn myoarm_couplings_set_mujocos_coupled_joints_and_chain_its_moments() {
+    // The script sets each coupled joint from MuJoCo's compiled `eq_data` polynomial; the
+    // importer's couplings must give the same values from the 27 free joints alone. In the free
+    // coordinates the engine works in, each tendon's Jacobian is MuJoCo's `ten_J` chained
+    // through the couplings: dL/dq_f = Σ_j ten_J[j] · dq_j/dq_f.
+    let (reference, model) = (reference(), myoarm());
+    let skeleton = Skeleton::new(&model.model).expect("the skeleton compiles");
+    let paths = TendonPaths::new(model);
+    let mut state = skeleton.new_state();
+    let (nt, nv) = (reference.tendons.len(), reference.joints.len());
+    let free = skeleton.free_coordinates().to_vec();
+    assert_eq!(free.len(), 27);
+    let (mut worst_q, mut worst_moment) = (0.0f64, 0.0f64);
+    for pose in &reference.poses {
+        let values: Vec<f64> = free.iter().map(|&i| pose.qpos[i]).collect();
+        skeleton.update(&values, &mut state);
+        for j in 0..nv {
+            worst_q = worst_q.max((state.q[j] - pose.qpos[j]).abs());
+        }
+        let tendons = paths.evaluate(&state);
+        let full = dense(&reference.moment_pattern, &pose.ten_moment, nt, nv, false);
+        let mut chained = nalgebra::DMatrix::zeros(nt, free.len());
+        for j in 0..nv {
+            let (f, slope) = state.dependence[j].expect("every joint follows a free one");
+            for t in 0..nt {
+                chained[(t, f)] += full[(t, j)] * slope;
+            }
+        }
+        worst_moment = worst_moment.max((tendons.jacobian - chained).abs().max());
+    }
+    println!("coupled joints within {worst_q:.3e} rad of MuJoCo's; chained moments within {worst_moment:.3e} m");
+    // 1e-12 rad: the polynomials evaluated in a different order, and the reference's 12 decimals.
+    assert!(worst_q < 1e-12, "{worst_q:e}");
+    assert!(worst_moment < TOLERANCE, "{worst_moment:e}");
+}
