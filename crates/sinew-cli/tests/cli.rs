@@ -28,7 +28,11 @@ fn shared_models(test: &str) -> Option<PathBuf> {
     assert!(std::env::var_os("CI").is_none(), "{test}: {} is missing in CI", dir.display());
     // Written to the process's stderr, not through `eprintln!`, which the test harness captures
     // for passing tests: a skip is shown in every `cargo test` run.
-    let _ = writeln!(std::io::stderr(), "SKIPPED: {test}: {} not found (it imports OpenSim's own .osim from ../shared/models)", dir.display());
+    let _ = writeln!(
+        std::io::stderr(),
+        "SKIPPED: {test}: {} not found (it reads models that are not copied into the repository from ../shared/models)",
+        dir.display()
+    );
     None
 }
 
@@ -327,4 +331,21 @@ fn summary_reads_an_mjcf_file() {
     assert_eq!(counts["spatial_tendons"], 67);
     assert_eq!(counts["muscles"], 63);
     assert_eq!(counts["path_sites"].as_u64().unwrap() + counts["path_geoms"].as_u64().unwrap(), 464);
+}
+
+#[test]
+fn summary_reads_the_uitb_mobl_arms_conversion() {
+    let Some(models) = shared_models("summary_reads_the_uitb_mobl_arms_conversion") else { return };
+    let run = sinew(&["summary", models.join("mujoco/uitb_mobl_arms/bm_model_mujoco4.xml").to_str().unwrap()]);
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let stdout = String::from_utf8(run.stdout).unwrap();
+    let counts: serde_json::Value = serde_json::from_str(stdout.lines().last().unwrap()).unwrap();
+    // Its SOURCE.md: 17 joints (5 independent), 26 muscles, 108 site wrap points, 13
+    // equalities: 11 polynomials of another joint (couplings), one that locks r_z_constraint
+    // (free but locked: 6 free coordinates) and an inactive weld.
+    assert_eq!(counts["coordinates"], 17);
+    assert_eq!(counts["free_coordinates"], 6);
+    assert_eq!(counts["couplings"], 11);
+    assert_eq!(counts["muscles"], 26);
+    assert_eq!(counts["path_sites"], 108);
 }

@@ -32,6 +32,7 @@ pub(crate) const JOINT: &[&str] = &[
     "solreffriction",
     "margin",
     "group",
+    "user",
 ];
 /// `<geom>`.
 pub(crate) const GEOM: &[&str] = &[
@@ -105,6 +106,8 @@ pub(crate) const GENERAL: &[&str] = &[
 pub(crate) const MESH: &[&str] = &["name", "class", "file", "scale", "content_type", "inertia"];
 /// `<joint>` equality constraints.
 pub(crate) const EQUALITY_JOINT: &[&str] = &["name", "class", "joint1", "joint2", "polycoef", "solimp", "solref", "active"];
+/// `<weld>` equality constraints (read only to skip inactive ones).
+pub(crate) const EQUALITY_WELD: &[&str] = &["name", "class", "body1", "body2", "relpose", "anchor", "torquescale", "solimp", "solref", "active"];
 /// `<compiler>`.
 pub(crate) const COMPILER: &[&str] = &["angle", "meshdir", "texturedir", "assetdir", "eulerseq", "inertiafromgeom", "inertiagrouprange", "autolimits"];
 /// `<option>`.

@@ -354,18 +354,26 @@ impl Tree {
 }
 
 /// `<equality>`'s `<joint>` elements: `joint1 = c0 + c1·joint2 + … + c4·joint2⁴` (MuJoCo's
-/// polynomial with both joints' `qpos0` zero, as the importer requires).
+/// polynomial with both joints' `qpos0` zero, as the importer requires) becomes a coupling;
+/// without `joint2`, `joint1 = c0` locks the coordinate at `c0` (its default value).
 pub(crate) fn read_equalities<'n, 'input>(
     reader: &Reader<'_, 'input>,
     defaults: &Defaults<'n, 'input>,
-    tree: &Tree,
+    tree: &mut Tree,
     sections: impl Iterator<Item = Node<'n, 'input>>,
 ) -> Result<Vec<Coupling>> {
     let mut couplings = Vec::new();
     for section in sections {
         reader.check_attributes(section, &[])?;
-        reader.check_children(section, &["joint"])?;
+        reader.check_children(section, &["joint", "weld"])?;
         for node in elements(section) {
+            if node.tag_name().name() == "weld" {
+                reader.check_attributes(node, attributes::EQUALITY_WELD)?;
+                if node.attribute("active") != Some("false") {
+                    return Err(reader.error(node, "an active <weld> is outside the supported subset"));
+                }
+                continue;
+            }
             reader.check_attributes(node, attributes::EQUALITY_JOINT)?;
             let class = node.attribute("class").unwrap_or("main").to_string();
             if !defaults.has(&class) {
@@ -381,8 +389,16 @@ pub(crate) fn read_equalities<'n, 'input>(
                     .ok_or_else(|| reader.error(node, format!("a joint equality without {attribute} is outside the supported subset")))?;
                 tree.coordinate(name).map(|_| name.to_string()).ok_or_else(|| reader.error(node, format!("{attribute} {name} is not a joint")))
             };
-            let (dependent, independent) = (joint("joint1")?, joint("joint2")?);
+            let dependent = joint("joint1")?;
             let c = element.prefix("polycoef", [0.0, 1.0, 0.0, 0.0, 0.0])?;
+            if node.attribute("joint2").is_none() {
+                let index = tree.coordinate(&dependent).expect("joint1 was found above");
+                let coordinate = &mut tree.coordinates[index];
+                coordinate.locked = true;
+                coordinate.default_value = c[0];
+                continue;
+            }
+            let independent = joint("joint2")?;
             let name = node.attribute("name").map(str::to_string).unwrap_or_else(|| format!("{dependent}_equality"));
             couplings.push(Coupling {
                 name,

@@ -8,7 +8,8 @@
 //! of each element): default classes and `childclass`, `<frame>`, `compiler angle`,
 //! `eulerseq`, `inertiafromgeom` (primitive geoms and binary STL meshes with MuJoCo's default
 //! "legacy" mesh inertia), `<option timestep gravity integrator>`. Display-only and contact
-//! elements (`<visual>`, textures, materials, cameras, lights, `<contact>`) are skipped.
+//! elements (`<visual>`, textures, materials, cameras, lights, `<contact>`) and memory sizes
+//! (`<size>`) are skipped, as are inactive `<weld>` equalities.
 //! Anything else, and broken XML, is an [`MjcfError`] naming the element and its line.
 //!
 //! Bodies welded to the world (no joint between them and it) never move: they become part of
@@ -66,8 +67,10 @@ pub fn import_str(text: &str, file: &str, base: &Path, source: &str) -> Result<M
         return Err(reader.error(root, "the root element is not <mujoco>"));
     }
     reader.check_attributes(root, &["model"])?;
-    reader
-        .check_children(root, &["compiler", "option", "statistic", "visual", "default", "asset", "worldbody", "contact", "tendon", "equality", "actuator"])?;
+    reader.check_children(
+        root,
+        &["compiler", "option", "size", "statistic", "visual", "default", "asset", "worldbody", "contact", "tendon", "equality", "actuator"],
+    )?;
     let defaults = Defaults::read(&reader, root, &attributes::for_default)?;
     let child = |tag: &'static str| elements(root).filter(move |c| c.tag_name().name() == tag);
     let compiler_node = child("compiler").next().unwrap_or(root);
@@ -82,7 +85,7 @@ pub fn import_str(text: &str, file: &str, base: &Path, source: &str) -> Result<M
     for world in &worldbodies {
         tree.read_world(&reader, &defaults, &compiler, &meshes, *world)?;
     }
-    let couplings = bodies::read_equalities(&reader, &defaults, &tree, child("equality"))?;
+    let couplings = bodies::read_equalities(&reader, &defaults, &mut tree, child("equality"))?;
     let (tendons, wrap_geoms) = tendons::read(&reader, &defaults, &tree, child("tendon"))?;
     let muscles = actuators::read(&reader, &defaults, &tendons, child("actuator"))?;
     let model = Model {

@@ -73,3 +73,10 @@ fn actuators_other_than_tendon_muscles_are_outside_the_subset() {
     let e = error(text);
     assert_eq!((e.element.as_str(), e.line), ("general[motor]", Some(9)), "{e}");
 }
+
+#[test]
+fn an_active_weld_is_outside_the_subset() {
+    let text = "<mujoco>\n  <worldbody>\n    <body name=\"b\">\n      <joint name=\"j\"/>\n      <inertial mass=\"1\" diaginertia=\"1 1 1\"/>\n    </body>\n  </worldbody>\n  <equality>\n    <weld body1=\"b\"/>\n  </equality>\n</mujoco>";
+    let e = error(text);
+    assert_eq!((e.element.as_str(), e.line), ("weld", Some(9)), "{e}");
+}

@@ -182,3 +182,27 @@ fn a_tendon_over_a_sphere_has_the_tangent_line_length_and_its_exact_derivative()
         assert!((t.jacobian[(0, 0)] - numeric).abs() < 1e-9, "q {q}: {} vs {numeric}", t.jacobian[(0, 0)]);
     }
 }
+
+#[test]
+fn a_joint_equality_without_joint2_locks_its_joint_and_sizes_and_inactive_welds_are_skipped() {
+    let model = import(
+        r#"<mujoco>
+  <size nuser_jnt="1"/>
+  <worldbody>
+    <body name="b">
+      <joint name="held" user="7"/>
+      <joint name="moving" axis="1 0 0"/>
+      <inertial mass="1" diaginertia="1 1 1"/>
+    </body>
+  </worldbody>
+  <equality>
+    <joint joint1="held" polycoef="0.25 0 0 0 0"/>
+    <weld body1="b" active="false"/>
+  </equality>
+</mujoco>"#,
+    );
+    let held = &model.model.coordinates[0];
+    assert!(held.locked && held.default_value == 0.25);
+    assert!(!model.model.coordinates[1].locked);
+    assert!(model.model.couplings.is_empty());
+}
