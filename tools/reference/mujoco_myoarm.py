@@ -1,5 +1,6 @@
-"""MuJoCo 4.0's tendon lengths, tendon moments and joint-space mass matrix of MyoArm at 200 seeded
-random poses: the reference of sinew-mjcf's tests (`crates/sinew-mjcf/tests/myoarm_reference.rs`).
+"""MuJoCo 4.0's tendon lengths, tendon moments and joint-space mass matrix of an MJCF model at 200
+seeded random poses: the reference of sinew-mjcf's tests (`crates/sinew-mjcf/tests/mujoco_reference.rs`)
+for MyoArm and MyoConverter's arm26.
 
 Poses: every joint that no `<equality><joint>` sets is drawn uniformly in its range
 (numpy's default_rng(19)); each coupled joint (`joint1` of an equality) is then set exactly to its
@@ -12,9 +13,13 @@ Usage (from the repository's root):
     pip install mujoco==4.0.0
     python3 tools/reference/mujoco_myoarm.py ../shared/models/mujoco/myoarm_r/myoarm_r.xml \
         crates/sinew-mjcf/tests/data/mujoco_myoarm.json
+    python3 tools/reference/mujoco_myoarm.py \
+        ../shared/models/mujoco/myoconverter_arm26/arm26_cvt3_mujoco4.xml \
+        crates/sinew-mjcf/tests/data/mujoco_arm26.json
 
-MuJoCo needs every mesh the file names, so the input is the full MyoArm folder (myo-sim 0.2.3);
-`crates/sinew-mjcf/tests/data/myoarm_r/myoarm_r.xml` is a byte-identical copy of its XML.
+MuJoCo needs every mesh the file names, so the inputs are the full model folders in ../shared
+(MyoArm from myo-sim 0.2.3; arm26 from MyoConverter); `crates/sinew-mjcf/tests/data/myoarm_r/`
+and `.../arm26/` hold byte-identical copies of their XML.
 
 Output (JSON): `joints`, `tendons` (MuJoCo order), `moment_pattern` ([tendon, dof], every entry
 of ten_J above 1e-12 at some pose, row by row; all others are below 1e-12 at every pose),
@@ -24,6 +29,7 @@ of ten_J above 1e-12 at some pose, row by row; all others are below 1e-12 at eve
 5e-13 m or kg m^2, far below the tests' 1e-9).
 """
 import json
+import os
 import sys
 
 import mujoco
@@ -89,7 +95,7 @@ def main(model_path, out_path):
     names = lambda kind, n: [mujoco.mj_id2name(m, kind, i) for i in range(n)]
     with open(out_path, "w") as f:
         f.write("{\n")
-        f.write(f'  "mujoco_version": "{mujoco.__version__}",\n  "model": "myoarm_r.xml",\n  "seed": {SEED},\n')
+        f.write(f'  "mujoco_version": "{mujoco.__version__}",\n  "model": "{os.path.basename(model_path)}",\n  "seed": {SEED},\n')
         f.write(f'  "joints": {json.dumps(names(mujoco.mjtObj.mjOBJ_JOINT, m.njnt))},\n')
         f.write(f'  "tendons": {json.dumps(names(mujoco.mjtObj.mjOBJ_TENDON, m.ntendon))},\n')
         f.write(f'  "moment_pattern": {json.dumps(structure)},\n')

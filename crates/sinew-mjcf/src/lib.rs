@@ -8,8 +8,9 @@
 //! of each element): default classes and `childclass`, `<frame>`, `compiler angle`,
 //! `eulerseq`, `inertiafromgeom` (primitive geoms and binary STL meshes with MuJoCo's default
 //! "legacy" mesh inertia), `<option timestep gravity integrator>`. Display-only and contact
-//! elements (`<visual>`, textures, materials, cameras, lights, `<contact>`) and memory sizes
-//! (`<size>`) are skipped, as are inactive `<weld>` equalities.
+//! elements (`<visual>`, textures, materials, cameras, lights, `<contact>`), memory sizes
+//! (`<size>`) and stored states (`<keyframe>`) are skipped, as are inactive `<weld>`
+//! equalities.
 //! Anything else, and broken XML, is an [`MjcfError`] naming the element and its line.
 //!
 //! Bodies welded to the world (no joint between them and it) never move: they become part of
@@ -69,7 +70,7 @@ pub fn import_str(text: &str, file: &str, base: &Path, source: &str) -> Result<M
     reader.check_attributes(root, &["model"])?;
     reader.check_children(
         root,
-        &["compiler", "option", "size", "statistic", "visual", "default", "asset", "worldbody", "contact", "tendon", "equality", "actuator"],
+        &["compiler", "option", "size", "statistic", "keyframe", "visual", "default", "asset", "worldbody", "contact", "tendon", "equality", "actuator"],
     )?;
     let defaults = Defaults::read(&reader, root, &attributes::for_default)?;
     let child = |tag: &'static str| elements(root).filter(move |c| c.tag_name().name() == tag);

@@ -1,5 +1,6 @@
-//! MyoArm (MyoSuite, `tests/data/myoarm_r/`) imported by sinew against MuJoCo 4.0 at the 200
-//! seeded poses of `tools/reference/mujoco_myoarm.py` (`tests/data/mujoco_myoarm.json`):
+//! MyoArm (MyoSuite, `tests/data/myoarm_r/`) and MyoConverter's arm26 (`tests/data/arm26/`)
+//! imported by sinew against MuJoCo 4.0 at the 200 seeded poses of
+//! `tools/reference/mujoco_myoarm.py` (`tests/data/mujoco_myoarm.json`, `mujoco_arm26.json`):
 //! every tendon length and every entry of `ten_J` within 1e-9 m (m per rad), and the
 //! joint-space mass matrix (`mj_fullM`) within 1e-9 of its largest entry.
 //!
@@ -38,17 +39,21 @@ struct Pose {
 /// the mass matrix. The reference is printed to 12 decimals (rounding 5e-13).
 const TOLERANCE: f64 = 1e-9;
 
-fn reference() -> &'static Reference {
-    static REFERENCE: OnceLock<Reference> = OnceLock::new();
-    REFERENCE.get_or_init(|| {
-        let text = std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/mujoco_myoarm.json")).expect("the committed reference");
-        serde_json::from_str(&text).expect("the reference parses")
-    })
+fn load(reference: &str, model: &str) -> (Reference, MjcfModel) {
+    let data = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/");
+    let text = std::fs::read_to_string(format!("{data}{reference}")).expect("the committed reference");
+    let reference = serde_json::from_str(&text).expect("the reference parses");
+    (reference, sinew_mjcf::import_file(format!("{data}{model}")).expect("the model imports"))
 }
 
-fn myoarm() -> &'static MjcfModel {
-    static MODEL: OnceLock<MjcfModel> = OnceLock::new();
-    MODEL.get_or_init(|| sinew_mjcf::import_file(concat!(env!("CARGO_MANIFEST_DIR"), "/tests/data/myoarm_r/myoarm_r.xml")).expect("MyoArm imports"))
+fn myoarm() -> &'static (Reference, MjcfModel) {
+    static MYOARM: OnceLock<(Reference, MjcfModel)> = OnceLock::new();
+    MYOARM.get_or_init(|| load("mujoco_myoarm.json", "myoarm_r/myoarm_r.xml"))
+}
+
+fn arm26() -> &'static (Reference, MjcfModel) {
+    static ARM26: OnceLock<(Reference, MjcfModel)> = OnceLock::new();
+    ARM26.get_or_init(|| load("mujoco_arm26.json", "arm26/arm26_cvt3_mujoco4.xml"))
 }
 
 /// The skeleton with every coordinate free (MuJoCo's degrees of freedom).
@@ -72,7 +77,7 @@ fn dense(pattern: &[[usize; 2]], values: &[f64], rows: usize, columns: usize, sy
 
 #[test]
 fn myoarm_imports_with_mujocos_joints_tendons_and_couplings() {
-    let (reference, model) = (reference(), myoarm());
+    let (reference, model) = myoarm();
     assert_eq!(reference.mujoco_version, "4.0.0");
     let coordinates: Vec<&str> = model.model.coordinates.iter().map(|c| c.name.as_str()).collect();
     assert_eq!(coordinates, reference.joints);
@@ -85,9 +90,8 @@ fn myoarm_imports_with_mujocos_joints_tendons_and_couplings() {
     assert_eq!(model.model.bodies.len(), 36);
 }
 
-#[test]
-fn myoarm_tendon_lengths_and_moments_equal_mujocos_at_200_poses() {
-    let (reference, model) = (reference(), myoarm());
+/// Every tendon length and `ten_J` entry against the reference.
+fn check_tendons(reference: &Reference, model: &MjcfModel) {
     let free = all_joints_free(model);
     let skeleton = Skeleton::new(&free).expect("the skeleton compiles");
     let paths = TendonPaths::new(model);
@@ -123,8 +127,19 @@ fn myoarm_tendon_lengths_and_moments_equal_mujocos_at_200_poses() {
 }
 
 #[test]
-fn myoarm_mass_matrix_equals_mujocos_at_200_poses() {
-    let (reference, model) = (reference(), myoarm());
+fn myoarm_tendon_lengths_and_moments_equal_mujocos_at_200_poses() {
+    let (reference, model) = myoarm();
+    check_tendons(reference, model);
+}
+
+#[test]
+fn arm26_tendon_lengths_and_moments_equal_mujocos_at_200_poses() {
+    let (reference, model) = arm26();
+    check_tendons(reference, model);
+}
+
+/// The mass matrix (armature added) against the reference.
+fn check_mass_matrix(reference: &Reference, model: &MjcfModel) {
     let free = all_joints_free(model);
     let skeleton = Skeleton::new(&free).expect("the skeleton compiles");
     let bodies = RigidBodies::new(&free);
@@ -153,12 +168,24 @@ fn myoarm_mass_matrix_equals_mujocos_at_200_poses() {
 }
 
 #[test]
+fn myoarm_mass_matrix_equals_mujocos_at_200_poses() {
+    let (reference, model) = myoarm();
+    check_mass_matrix(reference, model);
+}
+
+#[test]
+fn arm26_mass_matrix_equals_mujocos_at_200_poses() {
+    let (reference, model) = arm26();
+    check_mass_matrix(reference, model);
+}
+
+#[test]
 fn myoarm_couplings_set_mujocos_coupled_joints_and_chain_its_moments() {
     // The script sets each coupled joint from MuJoCo's compiled `eq_data` polynomial; the
     // importer's couplings must give the same values from the 27 free joints alone. In the free
     // coordinates the engine works in, each tendon's Jacobian is MuJoCo's `ten_J` chained
     // through the couplings: dL/dq_f = Σ_j ten_J[j] · dq_j/dq_f.
-    let (reference, model) = (reference(), myoarm());
+    let (reference, model) = myoarm();
     let skeleton = Skeleton::new(&model.model).expect("the skeleton compiles");
     let paths = TendonPaths::new(model);
     let mut state = skeleton.new_state();
