@@ -1,6 +1,6 @@
 """MuJoCo 4.0's tendon lengths, tendon moments and joint-space mass matrix of an MJCF model at 200
 seeded random poses: the reference of sinew-mjcf's tests (`crates/sinew-mjcf/tests/mujoco_reference.rs`)
-for MyoArm and MyoConverter's arm26.
+for MyoArm, MyoSuite's elbow and MyoConverter's arm26.
 
 Poses: every joint that no `<equality><joint>` sets is drawn uniformly in its range
 (numpy's default_rng(19)); each coupled joint (`joint1` of an equality) is then set exactly to its
@@ -16,10 +16,13 @@ Usage (from the repository's root):
     python3 tools/reference/mujoco_myoarm.py \
         ../shared/models/mujoco/myoconverter_arm26/arm26_cvt3_mujoco4.xml \
         crates/sinew-mjcf/tests/data/mujoco_arm26.json
+    python3 tools/reference/mujoco_myoarm.py \
+        ../shared/models/mujoco/myoelbow_1dof6muscles/myoelbow_1dof6muscles.xml \
+        crates/sinew-mjcf/tests/data/mujoco_myoelbow.json
 
 MuJoCo needs every mesh the file names, so the inputs are the full model folders in ../shared
-(MyoArm from myo-sim 0.2.3; arm26 from MyoConverter); `crates/sinew-mjcf/tests/data/myoarm_r/`
-and `.../arm26/` hold byte-identical copies of their XML.
+(MyoArm and the elbow from myo-sim 0.2.3; arm26 from MyoConverter); `crates/sinew-mjcf/tests/data/`
+`myoarm_r/`, `myoelbow/` and `arm26/` hold byte-identical copies of their XML.
 
 Output (JSON): `joints`, `tendons` (MuJoCo order), `moment_pattern` ([tendon, dof], every entry
 of ten_J above 1e-12 at some pose, row by row; all others are below 1e-12 at every pose),

@@ -109,7 +109,8 @@ pub(crate) const EQUALITY_JOINT: &[&str] = &["name", "class", "joint1", "joint2"
 /// `<weld>` equality constraints (read only to skip inactive ones).
 pub(crate) const EQUALITY_WELD: &[&str] = &["name", "class", "body1", "body2", "relpose", "anchor", "torquescale", "solimp", "solref", "active"];
 /// `<compiler>`.
-pub(crate) const COMPILER: &[&str] = &["angle", "meshdir", "texturedir", "assetdir", "eulerseq", "inertiafromgeom", "inertiagrouprange", "autolimits"];
+pub(crate) const COMPILER: &[&str] =
+    &["angle", "meshdir", "texturedir", "assetdir", "eulerseq", "inertiafromgeom", "inertiagrouprange", "autolimits", "boundmass", "boundinertia"];
 /// `<option>`.
 pub(crate) const OPTION: &[&str] = &["timestep", "gravity", "integrator"];
 

@@ -31,6 +31,9 @@ pub(crate) struct Compiler {
     pub euler_sequence: [u8; 3],
     pub inertia_from_geom: InertiaFromGeom,
     pub inertia_groups: [f64; 2],
+    /// `boundmass` and `boundinertia`: lower bounds on every moving body's mass and principal
+    /// moments (0: none).
+    pub bounds: [f64; 2],
     pub mesh_dir: PathBuf,
 }
 
@@ -65,7 +68,8 @@ impl Compiler {
         }
         let asset_dir = get("assetdir").unwrap_or("");
         let mesh_dir = base.join(get("meshdir").unwrap_or(asset_dir));
-        Ok(Compiler { degrees, euler_sequence, inertia_from_geom, inertia_groups, mesh_dir })
+        let bounds = if present { [element.number("boundmass", 0.0)?, element.number("boundinertia", 0.0)?] } else { [0.0; 2] };
+        Ok(Compiler { degrees, euler_sequence, inertia_from_geom, inertia_groups, bounds, mesh_dir })
     }
 
     /// An angle in the file's unit, in radians.
@@ -237,7 +241,8 @@ impl Tree {
         let properties = match &self.geom_masses[index] {
             Some(parts) => MassProperties::combined(parts),
             None => explicit.unwrap_or(MassProperties::zero()),
-        };
+        }
+        .bounded(walk.compiler.bounds);
         let b = &mut self.bodies[index];
         b.mass = properties.mass;
         b.mass_center = [properties.centre.x, properties.centre.y, properties.centre.z];

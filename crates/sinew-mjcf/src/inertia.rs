@@ -43,6 +43,21 @@ impl MassProperties {
         MassProperties { mass, centre, inertia }
     }
 
+    /// MuJoCo's `boundmass`/`boundinertia`: the mass raised to `bounds[0]` and each principal
+    /// moment to `bounds[1]` (the principal axes kept); unchanged when nothing is below them.
+    pub fn bounded(self, bounds: [f64; 2]) -> MassProperties {
+        let [mass_bound, inertia_bound] = bounds;
+        let mass = self.mass.max(mass_bound);
+        let eigen = self.inertia.symmetric_eigen();
+        let inertia = if eigen.eigenvalues.iter().any(|&m| m < inertia_bound) {
+            let clamped = eigen.eigenvalues.map(|m| m.max(inertia_bound));
+            eigen.eigenvectors * Matrix3::from_diagonal(&clamped) * eigen.eigenvectors.transpose()
+        } else {
+            self.inertia
+        };
+        MassProperties { mass, centre: self.centre, inertia }
+    }
+
     /// sinew's `[Ixx, Iyy, Izz, Ixy, Ixz, Iyz]` (matrix entries).
     pub fn inertia_entries(&self) -> [f64; 6] {
         let i = &self.inertia;

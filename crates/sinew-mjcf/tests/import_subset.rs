@@ -206,3 +206,31 @@ fn a_joint_equality_without_joint2_locks_its_joint_and_sizes_and_inactive_welds_
     assert!(!model.model.coordinates[1].locked);
     assert!(model.model.couplings.is_empty());
 }
+
+#[test]
+fn boundmass_and_boundinertia_raise_light_bodies_along_their_principal_axes() {
+    let model = import(
+        r#"<mujoco>
+  <compiler boundmass="0.5" boundinertia="0.02"/>
+  <worldbody>
+    <body name="light">
+      <joint name="a"/>
+      <inertial mass="0.1" diaginertia="0.01 0.03 0.04"/>
+    </body>
+    <body name="tilted">
+      <joint name="b"/>
+      <inertial mass="2" fullinertia="0.05 0.05 0.1 0.04 0 0"/>
+    </body>
+  </worldbody>
+</mujoco>"#,
+    );
+    let [light, tilted] = [&model.model.bodies[0], &model.model.bodies[1]];
+    assert_eq!(light.mass, 0.5);
+    assert_eq!(light.inertia, [0.02, 0.03, 0.04, 0.0, 0.0, 0.0]);
+    assert_eq!(tilted.mass, 2.0);
+    // Principal moments 0.01 (along x − y), 0.09 (along x + y) and 0.1 (z): 0.01 is raised to
+    // 0.02, giving Ixx = Iyy = (0.09 + 0.02)/2 and Ixy = (0.09 − 0.02)/2.
+    let i = tilted.inertia;
+    let expected = [0.055, 0.055, 0.1, 0.035, 0.0, 0.0];
+    assert!(i.iter().zip(expected).all(|(a, b)| (a - b).abs() < 1e-15), "{i:?}");
+}

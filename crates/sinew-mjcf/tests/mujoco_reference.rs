@@ -1,6 +1,6 @@
-//! MyoArm (MyoSuite, `tests/data/myoarm_r/`) and MyoConverter's arm26 (`tests/data/arm26/`)
-//! imported by sinew against MuJoCo 4.0 at the 200 seeded poses of
-//! `tools/reference/mujoco_myoarm.py` (`tests/data/mujoco_myoarm.json`, `mujoco_arm26.json`):
+//! MyoArm (MyoSuite, `tests/data/myoarm_r/`), MyoSuite's elbow (`tests/data/myoelbow/`) and
+//! MyoConverter's arm26 (`tests/data/arm26/`) imported by sinew against MuJoCo 4.0 at the 200
+//! seeded poses of `tools/reference/mujoco_myoarm.py` (`tests/data/mujoco_<model>.json`):
 //! every tendon length and every entry of `ten_J` within 1e-9 m (m per rad), and the
 //! joint-space mass matrix (`mj_fullM`) within 1e-9 of its largest entry.
 //!
@@ -49,6 +49,11 @@ fn load(reference: &str, model: &str) -> (Reference, MjcfModel) {
 fn myoarm() -> &'static (Reference, MjcfModel) {
     static MYOARM: OnceLock<(Reference, MjcfModel)> = OnceLock::new();
     MYOARM.get_or_init(|| load("mujoco_myoarm.json", "myoarm_r/myoarm_r.xml"))
+}
+
+fn myoelbow() -> &'static (Reference, MjcfModel) {
+    static MYOELBOW: OnceLock<(Reference, MjcfModel)> = OnceLock::new();
+    MYOELBOW.get_or_init(|| load("mujoco_myoelbow.json", "myoelbow/myoelbow_1dof6muscles.xml"))
 }
 
 fn arm26() -> &'static (Reference, MjcfModel) {
@@ -170,6 +175,13 @@ fn check_mass_matrix(reference: &Reference, model: &MjcfModel) {
 #[test]
 fn myoarm_mass_matrix_equals_mujocos_at_200_poses() {
     let (reference, model) = myoarm();
+    check_mass_matrix(reference, model);
+}
+
+#[test]
+fn myoelbow_tendons_and_mass_matrix_equal_mujocos_at_200_poses() {
+    let (reference, model) = myoelbow();
+    check_tendons(reference, model);
     check_mass_matrix(reference, model);
 }
 
