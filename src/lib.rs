@@ -4,6 +4,7 @@
 //! - [`model`]: the model description (bodies, joints, coordinates, muscles, wrap surfaces) and
 //!   forward kinematics;
 //! - [`osim`]: the OpenSim `.osim` importer;
+//! - [`mjcf`]: the MuJoCo MJCF importer (MyoArm and the other MuJoCo arms);
 //! - [`path`]: muscle paths, wrapping, lengths and moment arms;
 //! - [`muscle`]: the article's Hill-type muscle (MuJoCo's curves) and activation dynamics;
 //! - [`dynamics`]: rigid-body dynamics in the free coordinates (mass matrix, gravity);
@@ -27,6 +28,7 @@ pub use sinew_ik as ik;
 pub use sinew_input as input;
 pub use sinew_lab as lab;
 pub use sinew_lab_ecs as lab_ecs;
+pub use sinew_mjcf as mjcf;
 pub use sinew_model as model;
 pub use sinew_muscle as muscle;
 pub use sinew_osim as osim;
