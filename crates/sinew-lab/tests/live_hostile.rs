@@ -148,6 +148,13 @@ fn lateness_bound(realtime: bool) -> f64 {
     } else {
         println!("tick lateness bound 2 ms (real-time priority, CPU pressure {pressure:?}%)");
     }
+    // For the diagnosis of a miss: a stall of the whole process (memory reclaim, I/O) shows
+    // here, not in the CPU pressure (one run on this VM, beside a fuzzer's 0.5 GB and a bevy
+    // build, saw p99 22 ms at 4.4% CPU pressure).
+    for kind in ["memory", "io"] {
+        let line = std::fs::read_to_string(format!("/proc/pressure/{kind}")).ok().and_then(|t| t.lines().next().map(str::to_string));
+        println!("{kind} pressure: {}", line.as_deref().unwrap_or("not available"));
+    }
     bound
 }
 
