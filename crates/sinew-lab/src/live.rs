@@ -318,11 +318,18 @@ pub fn serve(model: &Model, config: &ServeConfig, out: &Path, stop: &AtomicBool)
     )?;
     // The recordings are written on a thread of their own: a file write can block for tens
     // of milliseconds while the disk is busy, which the 1 kHz loop must never wait for.
-    let recorder = Recorder::spawn(coordinates, muscles).map_err(|e| LabError::Output(format!("cannot start the recording thread: {e}")))?;
+    // With a room, its virtual sensors (door load cells, mats, ...) at the scenario's rate.
+    let sensors = (!loaded.scenario.objects.is_empty()).then(|| crate::sensors::SensorSet::new(&loaded));
+    let mut recordings = vec![coordinates, muscles];
+    if let Some(set) = &sensors {
+        recordings.push(Recording::create(out, "sensors", set.labels(), false)?);
+    }
+    let recorder = Recorder::spawn(recordings).map_err(|e| LabError::Output(format!("cannot start the recording thread: {e}")))?;
 
     let mut report = ServeReport { listening: Some(listening), warnings, ..ServeReport::default() };
     report.peak_grasp_forces = graspable.iter().map(|g| (g.clone(), 0.0)).collect();
     let dt = sim.options().dt;
+    let sensor_every = ((1.0 / loaded.scenario.sensors.rate.max(1e-3)) / dt).round().max(1.0) as u64;
     let names = names.clone();
     let send_every = ((1.0 / config.send_rate.max(1e-3)) / dt).round().max(1.0) as u64;
     let start = Instant::now();
@@ -519,11 +526,15 @@ pub fn serve(model: &Model, config: &ServeConfig, out: &Path, stop: &AtomicBool)
         }
         if report.ticks.is_multiple_of(10) {
             let row: Vec<f64> = sim.coordinates().iter().chain(&target_pose).map(|x| x.to_degrees()).collect();
-            recorder.push(sim.time(), row, sim.activations().iter().chain(sim.muscle_forces()).copied().collect());
+            recorder.push(0, sim.time(), row);
+            recorder.push(1, sim.time(), sim.activations().iter().chain(sim.muscle_forces()).copied().collect());
+        }
+        if let Some(set) = sensors.as_ref().filter(|_| report.ticks.is_multiple_of(sensor_every)) {
+            recorder.push(2, sim.time(), set.read(&lab.sensor_frame()));
         }
     }
     report.door_openings = doors.iter().filter_map(|d| Some((d.clone(), pipeline.lab().door_opening(d)?))).collect();
-    let (mut coordinates, mut muscles) = recorder.finish()?;
+    let recordings = recorder.finish()?;
     report.ik_unfinished = ik.map_or(0, IkWorker::finish);
     report.unread_at_stop = source.discard_waiting();
     report.received = source.received();
@@ -544,7 +555,8 @@ pub fn serve(model: &Model, config: &ServeConfig, out: &Path, stop: &AtomicBool)
             report.warnings.push(warning);
         }
     }
-    coordinates.finish(out)?;
-    muscles.finish(out)?;
+    for mut recording in recordings {
+        recording.finish(out)?;
+    }
     Ok(report)
 }

@@ -119,7 +119,7 @@ fn a_kinect_stream_of_a_reach_and_push_opens_the_door_live() {
     assert_eq!(report.dropped, 0);
     assert_eq!(report.unusable, 0, "{:?}", report.warnings);
     assert_eq!(report.frames_used + report.superseded + report.ik_unfinished, sent);
-    // The door opens through the grasp: `sinew run` opens it 0.64 m following these targets
+    // The door opens through the grasp: `sinew run` opens it 0.575 m following these targets
     // from their first frame; live, the frames arrive about 0.3 s after the simulation's clock
     // started and each is held until the next, and the example's bar for a door opened by a
     // reach and push is 0.3 m in 10 s.
@@ -134,6 +134,18 @@ fn a_kinect_stream_of_a_reach_and_push_opens_the_door_live() {
     assert!(openings.len() > 100, "{} outputs with the door", openings.len());
     assert!(openings.last().unwrap() >= &0.3, "last door opening sent {:?}", openings.last());
     assert!(room_outputs.iter().any(|r| r["grasps"]["door"]["held"] == true));
+    // The room's virtual sensors are recorded at the scenario's 30 Hz: the door's position
+    // sensor ends where the report says the door is (it rests after the release at 9 s: within
+    // 1 mm), and D_c is that opening over the door's 0.9 m travel.
+    let mut sensors = csv::Reader::from_path(out.join("sensors.csv")).unwrap();
+    let headers = sensors.headers().unwrap().clone();
+    let column = |name: &str| headers.iter().position(|h| h == name).unwrap_or_else(|| panic!("no {name} column"));
+    let rows: Vec<csv::StringRecord> = sensors.records().map(Result::unwrap).collect();
+    assert!(rows.len() >= 300, "{} sensor rows in 10.5 s at 30 Hz", rows.len());
+    let last = |name: &str| rows.last().unwrap()[column(name)].parse::<f64>().unwrap();
+    assert!((last("door.position") - opening).abs() < 1e-3, "sensor {} m, the report {opening} m", last("door.position"));
+    assert!((last("door.D_c") - last("door.position") / 0.9).abs() < 1e-6);
+    assert!(out.join("sensors.sto").exists());
     // The person follows the stream: each coordinate against its streamed target (the pose the
     // IK fitted to the newest frame, as recorded every 10 ms) after the first 0.5 s (the arm
     // starts at the model's default pose, the first frame far from it).

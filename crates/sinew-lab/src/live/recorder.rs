@@ -9,54 +9,57 @@ use crate::LabError;
 use std::sync::mpsc::{channel, Sender};
 use std::thread::JoinHandle;
 
-/// One row of each recording.
-struct Rows {
+/// One row of one recording.
+struct Row {
+    /// Which recording (in the order given to [`Recorder::spawn`]).
+    recording: usize,
     time: f64,
-    coordinates: Vec<f64>,
-    muscles: Vec<f64>,
+    values: Vec<f64>,
 }
 
 /// The recording thread.
 pub(crate) struct Recorder {
-    rows: Option<Sender<Rows>>,
-    thread: Option<JoinHandle<Result<(Recording, Recording), LabError>>>,
+    rows: Option<Sender<Row>>,
+    thread: Option<JoinHandle<Result<Vec<Recording>, LabError>>>,
 }
 
 impl Recorder {
-    /// Starts the thread writing into `coordinates` and `muscles`. Call it before the loop
-    /// raises its own priority (a new thread inherits its parent's).
-    pub(crate) fn spawn(mut coordinates: Recording, mut muscles: Recording) -> std::io::Result<Recorder> {
-        let (rows, received) = channel::<Rows>();
+    /// Starts the thread writing into `recordings`. Call it before the loop raises its own
+    /// priority (a new thread inherits its parent's).
+    pub(crate) fn spawn(mut recordings: Vec<Recording>) -> std::io::Result<Recorder> {
+        let (rows, received) = channel::<Row>();
         let thread = std::thread::Builder::new().name("sinew-recorder".into()).spawn(move || {
             // After an error the rows keep being read (the loop never blocks) but not written;
             // the error is what `finish` returns.
             let mut failed: Option<LabError> = None;
             for row in received {
                 if failed.is_none() {
-                    if let Err(error) = coordinates.push(row.time, row.coordinates).and_then(|()| muscles.push(row.time, row.muscles)) {
-                        failed = Some(error);
+                    if let Some(recording) = recordings.get_mut(row.recording) {
+                        if let Err(error) = recording.push(row.time, row.values) {
+                            failed = Some(error);
+                        }
                     }
                 }
             }
             match failed {
                 Some(error) => Err(error),
-                None => Ok((coordinates, muscles)),
+                None => Ok(recordings),
             }
         })?;
         Ok(Recorder { rows: Some(rows), thread: Some(thread) })
     }
 
-    /// Hands a row of each recording over (never blocks; dropped only if the thread has
-    /// ended, which `finish` then reports).
-    pub(crate) fn push(&self, time: f64, coordinates: Vec<f64>, muscles: Vec<f64>) {
+    /// Hands a row of recording `recording` over (never blocks; dropped only if the thread
+    /// has ended, which `finish` then reports).
+    pub(crate) fn push(&self, recording: usize, time: f64, values: Vec<f64>) {
         if let Some(rows) = &self.rows {
-            let _ = rows.send(Rows { time, coordinates, muscles });
+            let _ = rows.send(Row { recording, time, values });
         }
     }
 
-    /// Waits for every row handed over to be written and returns the recordings, or the first
-    /// write error.
-    pub(crate) fn finish(mut self) -> Result<(Recording, Recording), LabError> {
+    /// Waits for every row handed over to be written and returns the recordings, in the order
+    /// given, or the first write error.
+    pub(crate) fn finish(mut self) -> Result<Vec<Recording>, LabError> {
         self.rows = None;
         match self.thread.take().map(JoinHandle::join) {
             Some(Ok(result)) => result,
