@@ -125,6 +125,11 @@ impl ServeConfig {
     }
 }
 
+/// The live recordings, by their place in the recorder.
+const COORDINATES: usize = 0;
+const MUSCLES: usize = 1;
+const SENSORS: usize = 2;
+
 fn default_allow() -> Vec<String> {
     vec!["loopback".into()]
 }
@@ -283,10 +288,13 @@ pub fn serve(model: &Model, config: &ServeConfig, out: &Path, stop: &AtomicBool)
     let sim = Simulation::new(model, loaded.scenario.simulation_options())?;
     let names = sim.coordinate_names().to_vec();
     let ranges = sim.coordinate_ranges().to_vec();
+    // The free coordinates a Leap hand refits between body frames (their speeds follow the Leap's clock).
+    let mut hand_coordinates = Vec::new();
     let tracker = match sinew_ik::KinectArmMarkers::mobl_arms(model) {
         Some(markers) => {
             let mut solver = sinew_ik::IkSolver::new(model, markers).map_err(|e| LabError::Model(e.to_string()))?;
             if let Some(hand) = sinew_ik::LeapHandMarkers::mobl_arms(model) {
+                hand_coordinates.clone_from(&hand.hand_only);
                 solver = solver.with_hand_markers(hand);
             }
             let mut tracker = sinew_ik::ArmTracker::new(solver);
@@ -301,8 +309,6 @@ pub fn serve(model: &Model, config: &ServeConfig, out: &Path, stop: &AtomicBool)
     let lab = Lab::new(&loaded, model, sim, &target_pose)?;
     let mut pipeline = Pipeline::new(lab, &choice);
     let mut held = HeldTargets::new(&target_pose);
-    // The free coordinates a Leap hand refits between body frames (their speeds follow the Leap's clock).
-    let hand_coordinates = sinew_ik::LeapHandMarkers::mobl_arms(model).map(|h| h.hand_only).unwrap_or_default();
     let doors: Vec<String> = pipeline.lab().scene().doors.iter().map(|d| d.name.clone()).collect();
     let mut graspable: Vec<String> = loaded.scenario.grasps.iter().map(|g| g.object.clone()).collect();
     graspable.sort();
@@ -320,6 +326,7 @@ pub fn serve(model: &Model, config: &ServeConfig, out: &Path, stop: &AtomicBool)
     // of milliseconds while the disk is busy, which the 1 kHz loop must never wait for.
     // With a room, its virtual sensors (door load cells, mats, ...) at the scenario's rate.
     let sensors = (!loaded.scenario.objects.is_empty()).then(|| crate::sensors::SensorSet::new(&loaded));
+    // In the recorder's order: COORDINATES, MUSCLES, then SENSORS when there is a room.
     let mut recordings = vec![coordinates, muscles];
     if let Some(set) = &sensors {
         recordings.push(Recording::create(out, "sensors", set.labels(), false)?);
@@ -526,11 +533,11 @@ pub fn serve(model: &Model, config: &ServeConfig, out: &Path, stop: &AtomicBool)
         }
         if report.ticks.is_multiple_of(10) {
             let row: Vec<f64> = sim.coordinates().iter().chain(&target_pose).map(|x| x.to_degrees()).collect();
-            recorder.push(0, sim.time(), row);
-            recorder.push(1, sim.time(), sim.activations().iter().chain(sim.muscle_forces()).copied().collect());
+            recorder.push(COORDINATES, sim.time(), row);
+            recorder.push(MUSCLES, sim.time(), sim.activations().iter().chain(sim.muscle_forces()).copied().collect());
         }
         if let Some(set) = sensors.as_ref().filter(|_| report.ticks.is_multiple_of(sensor_every)) {
-            recorder.push(2, sim.time(), set.read(&lab.sensor_frame()));
+            recorder.push(SENSORS, sim.time(), set.read(&lab.sensor_frame()));
         }
     }
     report.door_openings = doors.iter().filter_map(|d| Some((d.clone(), pipeline.lab().door_opening(d)?))).collect();

@@ -19,22 +19,23 @@ fn report(dir: &Path) -> serde_json::Value {
     serde_json::from_str(&std::fs::read_to_string(dir.join("report.json")).expect("report.json written")).expect("report.json parses")
 }
 
-/// Mean of a recorded column over `[from, to)` seconds.
-fn mean(dir: &Path, file: &str, column: &str, from: f64, to: f64) -> f64 {
+/// A recorded column's values over `[from, to)` seconds.
+fn column(dir: &Path, file: &str, column: &str, from: f64, to: f64) -> Vec<f64> {
     let mut reader = csv::Reader::from_path(dir.join(file)).expect("recording");
     let headers = reader.headers().unwrap().clone();
     let c = headers.iter().position(|h| h == column).unwrap_or_else(|| panic!("no column {column}"));
-    let values: Vec<f64> =
-        reader.records().map(|r| r.unwrap()).filter(|r| (from..to).contains(&r[0].parse::<f64>().unwrap())).map(|r| r[c].parse::<f64>().unwrap()).collect();
+    reader.records().map(|r| r.unwrap()).filter(|r| (from..to).contains(&r[0].parse::<f64>().unwrap())).map(|r| r[c].parse::<f64>().unwrap()).collect()
+}
+
+/// Mean of a recorded column over `[from, to)` seconds.
+fn mean(dir: &Path, file: &str, name: &str, from: f64, to: f64) -> f64 {
+    let values = column(dir, file, name, from, to);
     values.iter().sum::<f64>() / values.len() as f64
 }
 
 /// The largest (`highest`) or smallest value of a recorded column over `[from, to)` seconds.
-fn extreme(dir: &Path, file: &str, column: &str, from: f64, to: f64, highest: bool) -> f64 {
-    let mut reader = csv::Reader::from_path(dir.join(file)).expect("recording");
-    let headers = reader.headers().unwrap().clone();
-    let c = headers.iter().position(|h| h == column).unwrap_or_else(|| panic!("no column {column}"));
-    let values = reader.records().map(|r| r.unwrap()).filter(|r| (from..to).contains(&r[0].parse::<f64>().unwrap())).map(|r| r[c].parse::<f64>().unwrap());
+fn extreme(dir: &Path, file: &str, name: &str, from: f64, to: f64, highest: bool) -> f64 {
+    let values = column(dir, file, name, from, to).into_iter();
     if highest {
         values.fold(f64::NEG_INFINITY, f64::max)
     } else {
@@ -42,16 +43,9 @@ fn extreme(dir: &Path, file: &str, column: &str, from: f64, to: f64, highest: bo
     }
 }
 
-fn max_abs(dir: &Path, file: &str, column: &str, from: f64, to: f64) -> f64 {
-    let mut reader = csv::Reader::from_path(dir.join(file)).expect("recording");
-    let headers = reader.headers().unwrap().clone();
-    let c = headers.iter().position(|h| h == column).unwrap();
-    reader
-        .records()
-        .map(|r| r.unwrap())
-        .filter(|r| (from..to).contains(&r[0].parse::<f64>().unwrap()))
-        .map(|r| r[c].parse::<f64>().unwrap().abs())
-        .fold(0.0, f64::max)
+/// The largest magnitude of a recorded column over `[from, to)` seconds.
+fn max_abs(dir: &Path, file: &str, name: &str, from: f64, to: f64) -> f64 {
+    column(dir, file, name, from, to).into_iter().map(f64::abs).fold(0.0, f64::max)
 }
 
 #[test]

@@ -168,11 +168,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let arm = Arc::new(ArmModel::new(&model, options.path_model, options.muscle_law)?);
     let mut people = (0..args.people).map(|p| Person::new(&arm, options, p)).collect::<anyhow::Result<Vec<Person>>>()?;
     eprintln!("built the arm model (muscle calibration included) and {} simulation(s) on it in {:.2} s", args.people, started.elapsed().as_secs_f64());
-    let (steps, elapsed) = if args.people == 1 {
-        measure(&mut people, 1, args.warmup_steps, args.seconds)?
-    } else {
-        measure(&mut people, threads, args.warmup_steps, args.seconds)?
-    };
+    // One person: the threads evaluate its paths (above); more: each steps a share of them.
+    let person_threads = if args.people == 1 { 1 } else { threads };
+    let (steps, elapsed) = measure(&mut people, person_threads, args.warmup_steps, args.seconds)?;
     let sim = &people[0].sim;
     let glitches: usize = sim.path_glitches().iter().sum();
     let per_person = steps as f64 / elapsed / args.people as f64;

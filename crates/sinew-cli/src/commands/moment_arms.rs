@@ -85,13 +85,19 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let mut curves: Vec<Vec<(f64, f64)>> = vec![Vec::new(); paths.names().len()];
     for pose in &poses {
         paths.skeleton().update(&pose.free, &mut state);
-        paths.evaluate_all(&state, &mut results);
         if let (Some(fit), Some(fitted_state)) = (&fitted, fitted_state.as_mut()) {
             fit.evaluate(&pose.free, fitted_state);
-            let n = free_names.len();
-            for (m, result) in results.iter_mut().enumerate().filter(|(m, _)| from_fit(*m)) {
-                result.length = fitted_state.lengths[m];
-                result.moment_arms.copy_from_slice(&fitted_state.moment_arms[m * n..(m + 1) * n]);
+        }
+        let n = free_names.len();
+        for (m, result) in results.iter_mut().enumerate() {
+            match fitted_state.as_ref().filter(|_| from_fit(m)) {
+                // The fit the engine runs on; OpenSim's wrapping only where there is no reliable fit.
+                Some(fitted_state) => {
+                    result.length = fitted_state.lengths[m];
+                    result.moment_arms.clear();
+                    result.moment_arms.extend_from_slice(&fitted_state.moment_arms[m * n..(m + 1) * n]);
+                }
+                None => paths.evaluate(&state, m, result),
             }
         }
         for (m, result) in results.iter().enumerate() {
