@@ -61,7 +61,11 @@ fn scene(sim: &mut Simulation, model: &sinew_model::Model, a: f64) -> Source {
 /// The app rendering into an image; the image's handle.
 fn app(source: Source) -> (App, Handle<Image>) {
     let mut app = App::new();
-    app.add_plugins(sinew_viewer::app::plugins(None));
+    // Pipelines compiled before the frame that needs them is drawn: with bevy's default
+    // (compiled in the background) a slow CPU renderer's first frames miss some materials (the
+    // bones were seen missing from a capture while the muscles were drawn).
+    let render = bevy::render::RenderPlugin { synchronous_pipeline_compilation: true, ..default() };
+    app.add_plugins(sinew_viewer::app::plugins(None).set(render));
     // As the viewer runs on a software renderer.
     app.insert_resource(Quality { msaa: !sinew_viewer::probe::software_only() });
     let size = Extent3d { width: WIDTH, height: HEIGHT, depth_or_array_layers: 1 };
@@ -74,8 +78,10 @@ fn app(source: Source) -> (App, Handle<Image>) {
     (app, handle)
 }
 
-/// Updates until two captures in a row agree (shaders compiled, scene settled), at most
-/// `limit` frames; returns the last capture.
+/// Updates until two rendered captures in a row agree (shaders compiled, scene settled), at
+/// most `limit` frames; returns the last capture. A capture counts as rendered when it shows
+/// both the clear colour (the camera's pass ran: until the pipelines are compiled, lavapipe's
+/// first frames leave the image as it was filled, black) and something else (the arm).
 fn settle(app: &mut App, image: &Handle<Image>, limit: usize) -> Image {
     let shot: Arc<Mutex<Option<Image>>> = Arc::default();
     let mut previous: Option<Image> = None;
@@ -89,13 +95,17 @@ fn settle(app: &mut App, image: &Handle<Image>, limit: usize) -> Image {
         app.update();
         if let Some(capture) = shot.lock().expect("capture slot").take() {
             let drawn = census(pixels(&capture)).drawn;
-            if previous.as_ref().is_some_and(|p| p.data == capture.data) && drawn > 0 {
+            let rendered = drawn > 0 && drawn < (WIDTH * HEIGHT) as usize;
+            if !rendered {
+                continue;
+            }
+            if previous.as_ref().is_some_and(|p| p.data == capture.data) {
                 return capture;
             }
             previous = Some(capture);
         }
     }
-    previous.expect("no capture arrived within the frame limit")
+    previous.expect("no rendered capture (clear colour and arm both in the frame) arrived within the frame limit")
 }
 
 /// A capture's pixels, RGBA8 sRGB, row by row.
