@@ -81,13 +81,14 @@ pub struct LabPerson {
     pub(crate) entered: bool,
     pub(crate) placed: bool,
     pub(crate) sensors: Option<(u64, sinew_lab::sensors::SensorSet)>,
+    pub(crate) build_warnings: Vec<String>,
 }
 
 impl LabPerson {
     /// A person driven by `targets` through `pipeline` (built on a room of its own that the
     /// shared room replaces: [`LabPerson::from_scenario`] does it all).
     pub fn new(pipeline: Pipeline, targets: PersonTargets) -> LabPerson {
-        LabPerson { pipeline: Mutex::new(pipeline), targets: Mutex::new(targets), entered: false, placed: false, sensors: None }
+        LabPerson { pipeline: Mutex::new(pipeline), targets: Mutex::new(targets), entered: false, placed: false, sensors: None, build_warnings: Vec::new() }
     }
 
     /// `loaded`'s person (placement, motion, controller, relaxed muscles) on `model`; the
@@ -101,19 +102,16 @@ impl LabPerson {
     /// As [`LabPerson::from_scenario`], the person's simulation on `arm`, an arm model of
     /// `model` shared with other people (built for the scenario's path model and muscle law).
     pub fn from_scenario_on(loaded: &LoadedScenario, model: &sinew_model::Model, arm: &std::sync::Arc<sinew_engine::ArmModel>) -> Result<LabPerson, LabError> {
-        use sinew_engine::{ControllerChoice, Simulation};
-        let s = &loaded.scenario;
-        let sim = Simulation::on(arm.clone(), s.simulation_options())?;
-        let free = sim.coordinate_names().to_vec();
-        let defaults = sim.coordinates().to_vec();
-        let motion = sinew_lab::motion::TargetMotion::new(loaded, model, &free, &defaults)?;
-        let person = sinew_lab::Person::new(loaded, model, sim, &motion.at(0.0))?;
-        let (hand, _) = person.hand_world(0.0);
-        let lab = sinew_lab::Lab::from_parts(person, Scene::empty(rapier3d_f64::prelude::Vector::from(hand), s.dt));
-        let choice: ControllerChoice = s.controller.choice();
-        let spline = matches!(choice, ControllerChoice::Cmc(_));
-        let source = sinew_lab::targets::ScenarioTargets::new(loaded, motion, &lab, spline);
-        Ok(LabPerson::new(Pipeline::new(lab, &choice), PersonTargets::Scenario(Box::new(source))))
+        let run = sinew_lab::ScenarioRun::without_room(loaded, model, arm)?;
+        let mut person = LabPerson::new(run.pipeline, PersonTargets::Scenario(Box::new(run.source)));
+        person.build_warnings = run.warnings;
+        Ok(person)
+    }
+
+    /// What building the person from a scenario found (a motion's missing columns, frames the
+    /// IK could not fit), as `sinew run` reports them.
+    pub fn build_warnings(&self) -> &[String] {
+        &self.build_warnings
     }
 
     /// Reads the person's pipeline (its lab's room is a placeholder: the shared room is the

@@ -16,7 +16,8 @@
 //!   rapier step once ([`sinew_lab::step_room`]): with one person exactly
 //!   [`sinew_lab::Pipeline::tick`].
 //! - **Writeback**: [`PersonStatus`], [`Sensors`], [`sinew_ecs::BonePose`] (world frame),
-//!   [`sinew_ecs::MuscleState`], [`DoorState`].
+//!   [`sinew_ecs::MuscleState`], [`DoorState`]; a [`Recorder`] on a person writes `sinew
+//!   run`'s recordings.
 //!
 //! ```no_run
 //! use bevy_app::{App, FixedUpdate};
@@ -37,9 +38,11 @@
 
 mod components;
 mod plugin;
+mod recorder;
 mod spawn;
 mod systems;
 
 pub use components::{Barbell, Bed, Door, DoorState, FloorMat, Grasp, LabPerson, PersonStatus, PersonTargets, Room, Sensors, UrdfRobot};
 pub use plugin::{add_to_schedule, LabPlugin, LabSet};
+pub use recorder::Recorder;
 pub use spawn::{spawn_object, spawn_scenario};

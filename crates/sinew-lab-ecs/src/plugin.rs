@@ -1,7 +1,7 @@
 //! The lab's sets and the plugin that puts them into a bevy `App`, shaped like bevy_rapier's.
 
 use crate::components::Room;
-use crate::systems;
+use crate::{recorder, systems};
 use bevy_app::{App, FixedUpdate, Plugin};
 use bevy_ecs::prelude::*;
 use bevy_ecs::schedule::{InternedScheduleLabel, ScheduleLabel};
@@ -19,7 +19,8 @@ pub enum LabSet {
     /// `sinew_lab::Pipeline` runs them), then the room's rapier step once.
     StepSimulation,
     /// The state back into components: [`crate::PersonStatus`], [`crate::Sensors`], bones'
-    /// [`sinew_ecs::BonePose`] (world), [`sinew_ecs::MuscleState`], [`crate::DoorState`].
+    /// [`sinew_ecs::BonePose`] (world), [`sinew_ecs::MuscleState`], [`crate::DoorState`];
+    /// then a [`crate::Recorder`]'s rows.
     Writeback,
 }
 
@@ -33,12 +34,12 @@ impl LabSet {
 pub fn add_to_schedule(schedule: &mut Schedule) {
     schedule.configure_sets((LabSet::SyncBackend, LabSet::StepSimulation, LabSet::Writeback).chain());
     schedule.add_systems(
-        (systems::remove_objects, systems::enter_people, systems::build_objects, systems::sync_grasps, systems::place_people)
+        (systems::remove_objects, systems::enter_people, systems::build_objects, systems::sync_grasps, systems::place_people, recorder::start_recorders)
             .chain()
             .in_set(LabSet::SyncBackend),
     );
     schedule.add_systems(systems::tick.in_set(LabSet::StepSimulation));
-    schedule.add_systems(systems::writeback.in_set(LabSet::Writeback));
+    schedule.add_systems((systems::writeback, recorder::record).chain().in_set(LabSet::Writeback));
 }
 
 /// The living lab as a bevy plugin: the [`Room`] resource (an empty room stepped every `dt`)

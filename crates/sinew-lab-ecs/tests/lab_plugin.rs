@@ -1,12 +1,12 @@
 //! The lab in a bevy_ecs world: the same numbers as `sinew_lab::run_ticks` on the same
-//! scenario, a second person in the same room, a door despawned while held, and a bevy app's
+//! scenario and, through a `Recorder`, the same recording files byte for byte, a second person in the same room, a door despawned while held, and a bevy app's
 //! own fixed time step and systems left as they were.
 
 use bevy_app::{App, FixedUpdate};
 use bevy_ecs::prelude::*;
 use bevy_time::{TimePlugin, TimeUpdateStrategy};
 use sinew_lab::scenario::LoadedScenario;
-use sinew_lab_ecs::{add_to_schedule, spawn_scenario, DoorState, LabPerson, LabPlugin, PersonStatus, Room, Sensors};
+use sinew_lab_ecs::{add_to_schedule, spawn_scenario, DoorState, LabPerson, LabPlugin, PersonStatus, Recorder, Room, Sensors};
 
 fn door(duration: f64) -> LoadedScenario {
     let mut loaded = sinew_lab::load(concat!(env!("CARGO_MANIFEST_DIR"), "/../../assets/scenarios/door.ron")).unwrap();
@@ -47,6 +47,8 @@ fn schedule_matches_run_ticks(scenario: &str, duration: f64) -> (World, usize, u
     let record_every = ((0.01 / dt).round() as usize).max(1);
 
     let (mut world, mut schedule, person) = world_with(&loaded, &model);
+    let recorded = std::env::temp_dir().join(format!("sinew-lab-ecs-recorder-{scenario}-{}", std::process::id()));
+    world.entity_mut(person).insert(Recorder::new(&recorded));
     let ticks = (duration / dt).round() as usize;
     let (mut sensor_rows, mut coordinate_rows) = (Vec::new(), Vec::new());
     for tick in 0..ticks {
@@ -80,7 +82,30 @@ fn schedule_matches_run_ticks(scenario: &str, duration: f64) -> (World, usize, u
         let ecs: Vec<f64> = coordinate_rows.iter().map(|q| q[j]).collect();
         assert_eq!(bits(&ecs), bits(&column), "{scenario}: coordinate {name}");
     }
+    // The Recorder's files: byte for byte those of `sinew run`'s recorder.
+    let ecs_outcome = world.resource_scope(|world, room: Mut<Room>| {
+        let mut entity = world.entity_mut(person);
+        let status = entity.get::<PersonStatus>().unwrap().clone();
+        let mut recorder = entity.take::<Recorder>().unwrap();
+        recorder.finish(entity.get::<LabPerson>().unwrap(), &status, &room).unwrap()
+    });
+    assert!(ecs_outcome.complete, "{scenario}: {:?}", ecs_outcome.stopped_because);
+    assert_eq!(ecs_outcome.warnings, outcome.warnings, "{scenario}: the same warnings");
+    let mut files: Vec<_> = std::fs::read_dir(&out).unwrap().map(|e| e.unwrap().file_name()).collect();
+    files.sort();
+    let ecs_files: Vec<_> = {
+        let mut f: Vec<_> = std::fs::read_dir(&recorded).unwrap().map(|e| e.unwrap().file_name()).collect();
+        f.sort();
+        f
+    };
+    assert_eq!(files, ecs_files, "{scenario}: the same files");
+    for file in &files {
+        let (a, b) = (std::fs::read(out.join(file)).unwrap(), std::fs::read(recorded.join(file)).unwrap());
+        assert!(a == b, "{scenario}: {} differs ({} against {} bytes)", file.to_string_lossy(), a.len(), b.len());
+    }
+    println!("{scenario}: {} recording files byte-identical ({})", files.len(), files.iter().map(|f| f.to_string_lossy()).collect::<Vec<_>>().join(", "));
     std::fs::remove_dir_all(&out).ok();
+    std::fs::remove_dir_all(&recorded).ok();
     (world, sensor_rows.len(), coordinate_rows.len())
 }
 

@@ -16,6 +16,7 @@ pub mod reach;
 pub mod record;
 pub mod replay;
 pub mod report;
+pub mod run_recorder;
 pub mod runner;
 pub mod scenario;
 pub mod scene;
@@ -27,6 +28,7 @@ pub mod urdf;
 pub use lab::Lab;
 pub use person::{step_room, HandLoad, Person};
 pub use pipeline::{Pipeline, TargetSource};
+pub use run_recorder::RunRecorder;
 pub use runner::{run_ticks, RunOptions, RunOutcome, RunRecordings, ScenarioRun};
 pub use scenario::{load, parse, LoadedScenario, Scenario, ScenarioError};
 

@@ -11,6 +11,7 @@ use crate::motion::TargetMotion;
 use crate::observe::{HandPush, TickView};
 use crate::pipeline::Pipeline;
 use crate::record::Recording;
+use crate::run_recorder::{recorded_target_pose, run_warnings, RunRecorder, TickRecord};
 use crate::scenario::LoadedScenario;
 use crate::sensors::SensorSet;
 use crate::targets::ScenarioTargets;
@@ -101,23 +102,46 @@ pub struct ScenarioRun {
 impl ScenarioRun {
     /// Builds `loaded`'s person and room on `model`.
     pub fn new(loaded: &LoadedScenario, model: &Model) -> Result<ScenarioRun, LabError> {
+        let sim = Simulation::new(model, loaded.scenario.simulation_options())?;
+        let mut run = ScenarioRun::build(loaded, model, sim, |sim, pose| Lab::new(loaded, model, sim, pose))?;
+        // A reaching motion starts with the hand where it reaches for.
+        let first = run.source.first_pose(run.pipeline.lab());
+        run.pipeline.lab_mut().place(&first)?;
+        Ok(run)
+    }
+
+    /// `loaded`'s person on `arm` (an arm model of `model` shared with other people) in an
+    /// empty room of its own, not yet placed: a shared room replaces it and places the person
+    /// once its objects are in (sinew-lab-ecs's `LabPerson`).
+    pub fn without_room(loaded: &LoadedScenario, model: &Model, arm: &std::sync::Arc<sinew_engine::ArmModel>) -> Result<ScenarioRun, LabError> {
+        let sim = Simulation::on(arm.clone(), loaded.scenario.simulation_options())?;
+        ScenarioRun::build(loaded, model, sim, |sim, pose| {
+            let person = crate::Person::new(loaded, model, sim, pose)?;
+            let (at, _) = person.hand_world(0.0);
+            Ok(Lab::from_parts(person, crate::scene::Scene::empty(rapier3d_f64::prelude::Vector::from(at), loaded.scenario.dt)))
+        })
+    }
+
+    /// The steps every way of building shares: the motion (its warnings kept), the lab made by
+    /// `lab` at the motion's first pose at rest, the scenario's controller, the targets.
+    fn build(
+        loaded: &LoadedScenario,
+        model: &Model,
+        sim: Simulation,
+        lab: impl FnOnce(Simulation, &[f64]) -> Result<Lab, LabError>,
+    ) -> Result<ScenarioRun, LabError> {
         let s = &loaded.scenario;
         let mut warnings = Vec::new();
-        let sim = Simulation::new(model, s.simulation_options())?;
         let free = sim.coordinate_names().to_vec();
         let defaults = sim.coordinates().to_vec();
         let motion = TargetMotion::new(loaded, model, &free, &defaults)?;
         motion_warnings(&motion, model, &mut warnings);
         // Start at the motion's first pose, at rest.
-        let lab = Lab::new(loaded, model, sim, &motion.at(0.0))?;
+        let lab = lab(sim, &motion.at(0.0))?;
         let choice: ControllerChoice = s.controller.choice();
         let spline = matches!(choice, ControllerChoice::Cmc(_));
-        let mut source = ScenarioTargets::new(loaded, motion, &lab, spline);
-        let mut pipeline = Pipeline::new(lab, &choice);
-        // A reaching motion starts with the hand where it reaches for.
-        let first = source.first_pose(pipeline.lab());
-        pipeline.lab_mut().place(&first)?;
-        Ok(ScenarioRun { pipeline, source, warnings })
+        let source = ScenarioTargets::new(loaded, motion, &lab, spline);
+        Ok(ScenarioRun { pipeline: Pipeline::new(lab, &choice), source, warnings })
     }
 
     /// One tick: the scenario's targets at this time, then every stage ([`Pipeline::tick`]).
@@ -158,33 +182,13 @@ pub fn run_ticks(loaded: &LoadedScenario, model: &Model, out: &Path, mut options
     let ScenarioRun { mut pipeline, mut source, mut warnings } = ScenarioRun::new(loaded, model)?;
     let free = pipeline.lab().simulation().coordinate_names().to_vec();
     let sensors = SensorSet::new(loaded);
-    let frame_period = 1.0 / s.sensors.rate;
-
-    // Recordings.
-    let suffixed = |names: &[String], suffix: &str| names.iter().map(|c| format!("{c}{suffix}")).collect::<Vec<_>>();
-    let mut coordinates = Recording::create(out, "coordinates", [suffixed(&free, ""), suffixed(&free, "_target")].concat(), true)?;
-    let muscle_names = pipeline.lab().simulation().muscle_names().to_vec();
-    let mut muscles = Recording::create(
-        out,
-        "muscles",
-        [suffixed(&muscle_names, ".excitation"), suffixed(&muscle_names, ".activation"), suffixed(&muscle_names, ".force"), suffixed(&muscle_names, ".length")]
-            .concat(),
-        false,
-    )?;
-    let mut external = Recording::create(out, "hand_load", vec!["fx".into(), "fy".into(), "fz".into(), "tx".into(), "ty".into(), "tz".into()], false)?;
-    let mut sensor_log = Recording::create(out, "sensors", sensors.labels(), false)?;
-    let has_residuals = pipeline.controller().residuals().is_some();
-    let mut residual_log = if has_residuals { Some(Recording::create(out, "residuals", suffixed(&free, ""), false)?) } else { None };
-
-    let ticks = (s.duration / s.dt).round() as usize;
-    let record_every = ((0.01 / s.dt).round() as usize).max(1);
-    let sensor_every = ((frame_period / s.dt).round() as usize).max(1);
-    let mut stopped_because = None;
     let sensor_labels = sensors.labels();
+    let mut recorder = RunRecorder::create(out, loaded, &pipeline, sensor_labels.clone())?;
+    let ticks = (s.duration / s.dt).round() as usize;
+    let mut stopped_because = None;
     let mut last_sensors: Vec<f64> = Vec::new();
 
     for tick in 0..ticks {
-        let t = pipeline.lab().simulation().time();
         if options.stop.is_some_and(|flag| flag.load(Ordering::Relaxed)) {
             stopped_because = Some("interrupted (SIGINT/Ctrl-C or SIGTERM)".to_string());
             break;
@@ -201,24 +205,15 @@ pub fn run_ticks(loaded: &LoadedScenario, model: &Model, out: &Path, mut options
         // Writeback: sensors and recordings.
         let lab = pipeline.lab();
         let now = lab.simulation().time();
-        if tick.is_multiple_of(sensor_every) {
-            last_sensors = sensors.read(&lab.sensor_frame());
-            sensor_log.push(now, last_sensors.clone())?;
-        }
-        if tick.is_multiple_of(record_every) {
-            let sim = lab.simulation();
-            let pose = source.frames().map_or_else(|| pipeline.frame().pose.clone(), |f| f.pose_at(now));
-            let row: Vec<f64> = sim.coordinates().iter().chain(&pose).map(|x| x.to_degrees()).collect();
-            coordinates.push(now, row)?;
-            let row: Vec<f64> = sim.excitations().iter().chain(sim.activations()).chain(sim.muscle_forces()).chain(sim.muscle_lengths()).copied().collect();
-            // Excitations, activations, forces and loads acted over the tick that began at t.
-            muscles.push(t, row)?;
-            let load = lab.hand_load();
-            external.push(t, vec![load.force.x, load.force.y, load.force.z, load.torque.x, load.torque.y, load.torque.z])?;
-            if let (Some(log), Some(residuals)) = (residual_log.as_mut(), pipeline.controller().residuals()) {
-                log.push(t, residuals.to_vec())?;
-            }
-        }
+        let record = TickRecord { sim: lab.simulation(), hand_load: lab.hand_load(), residuals: pipeline.controller().residuals() };
+        recorder.record(
+            &record,
+            || recorded_target_pose(&source, &pipeline, now),
+            || {
+                last_sensors = sensors.read(&lab.sensor_frame());
+                last_sensors.clone()
+            },
+        )?;
         if let Some(observer) = options.observer.as_mut() {
             let (thorax, heading) = lab.trunk(now);
             let view = TickView {
@@ -249,22 +244,9 @@ pub fn run_ticks(loaded: &LoadedScenario, model: &Model, out: &Path, mut options
             }
         }
     }
-    warnings.extend(pipeline.target_warnings());
+    warnings.extend(run_warnings(&pipeline, &source));
     let lab = pipeline.lab();
-    warnings.extend(lab.warnings().iter().cloned());
-    if source.unreached > 0.0 {
-        warnings.push(format!("the reaching motion could not put the hand on its target at some frames (up to {:.3} m away)", source.unreached));
-    }
-    let glitches: usize = lab.simulation().path_glitches().iter().sum();
-    if glitches > 0 {
-        warnings.push(format!("{glitches} path evaluations refused as jumps to OpenSim's non-physiological wrap branches (muscles carried past them)"));
-    }
-    for recording in [&mut coordinates, &mut muscles, &mut external, &mut sensor_log] {
-        recording.finish(out)?;
-    }
-    if let Some(log) = residual_log.as_mut() {
-        log.finish(out)?;
-    }
+    let recordings = recorder.finish()?;
     Ok(RunOutcome {
         out: out.to_path_buf(),
         simulated: lab.simulation().time(),
@@ -275,6 +257,6 @@ pub fn run_ticks(loaded: &LoadedScenario, model: &Model, out: &Path, mut options
         controller: pipeline.controller().name().to_string(),
         residuals: pipeline.controller().residual_summary(),
         coordinate_names: free,
-        recordings: RunRecordings { coordinates, muscles, hand_load: external, sensors: sensor_log, residuals: residual_log, muscle_names },
+        recordings,
     })
 }
