@@ -25,12 +25,14 @@ pub struct Recorder {
     started: Instant,
     /// Why the recording stopped early (it cannot be written).
     failed: Option<String>,
+    /// Why the run is being ended early ([`Recorder::stopping`]).
+    stopping: Option<String>,
 }
 
 impl Recorder {
     /// Records into `out` (made if missing) from the person's first tick.
     pub fn new(out: impl Into<PathBuf>) -> Recorder {
-        Recorder { out: out.into(), recorder: Mutex::new(None), recorded: 0, started: Instant::now(), failed: None }
+        Recorder { out: out.into(), recorder: Mutex::new(None), recorded: 0, started: Instant::now(), failed: None, stopping: None }
     }
 
     /// The output folder.
@@ -41,6 +43,12 @@ impl Recorder {
     /// Why the recording stopped early, if it did (an output that cannot be written).
     pub fn failed(&self) -> Option<&str> {
         self.failed.as_deref()
+    }
+
+    /// Notes why the run is ended before its duration (the app quits, the user stops it): the
+    /// report's reason. Rows are still taken until [`Recorder::finish`].
+    pub fn stopping(&mut self, why: impl Into<String>) {
+        self.stopping = Some(why.into());
     }
 
     /// Writes the CSVs' rows out now (on a signal, before a risky step).
@@ -77,14 +85,14 @@ impl Recorder {
             }
             let sim = pipeline.lab().simulation();
             let duration_ticks = (loaded.scenario.duration / loaded.scenario.dt).round() as u64;
-            let stopped_because = status.error.clone().or_else(|| self.failed.clone());
+            let stopped_because = status.error.clone().or_else(|| self.failed.clone()).or_else(|| self.stopping.clone());
             Ok(RunOutcome {
                 out: self.out.clone(),
                 simulated: sim.time(),
                 wall: self.started.elapsed().as_secs_f64(),
                 complete: stopped_because.is_none() && status.ticks >= duration_ticks,
                 stopped_because: stopped_because
-                    .or_else(|| (status.ticks < duration_ticks).then(|| format!("stopped at {:.3} s of {} s", sim.time(), loaded.scenario.duration))),
+                    .or_else(|| (status.ticks < duration_ticks).then(|| format!("ended before the scenario's {} s", loaded.scenario.duration))),
                 warnings,
                 controller: pipeline.controller().name().to_string(),
                 residuals: pipeline.controller().residual_summary(),

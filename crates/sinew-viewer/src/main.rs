@@ -103,11 +103,19 @@ fn run(args: Args) -> anyhow::Result<()> {
         sinew_model::Model::load(loaded.resolve(&spec)).with_context(|| format!("{}: model `{spec}`", loaded.file))?
     };
     let mesh_dirs = args.meshes.clone();
+    let window = Window {
+        title: format!("sinew: {}", loaded.scenario.name),
+        resolution: WindowResolution::new(width, height),
+        present_mode: PresentMode::AutoNoVsync,
+        ..default()
+    };
+    let mut app = App::new();
+    app.add_plugins(sinew_viewer::app::plugins(Some(window)));
     let source = match &args.replay {
         Some(dir) => Source::Replay(Box::new(Replay::open(loaded, &model, dir, &mesh_dirs)?)),
         None => {
             let out = args.out.clone().unwrap_or_else(|| PathBuf::from("runs").join(format!("{}-live", loaded.scenario.name)));
-            Source::Live(Live::start(loaded, model, out, &mesh_dirs, args.paused)?)
+            Source::Live(Live::start(&mut app, loaded, &model, out, &mesh_dirs)?)
         }
     };
     for warning in &source.layout().warnings {
@@ -119,12 +127,6 @@ fn run(args: Args) -> anyhow::Result<()> {
         selection.muscle = Some(m);
         selection.plotted.push(m);
     }
-    let window = Window {
-        title: format!("sinew: {}", source.layout().name),
-        resolution: WindowResolution::new(width, height),
-        present_mode: PresentMode::AutoNoVsync,
-        ..default()
-    };
     let software = sinew_viewer::probe::software_only();
     let quality = Quality { msaa: args.msaa || !software };
     if software && !args.msaa {
@@ -135,8 +137,7 @@ fn run(args: Args) -> anyhow::Result<()> {
         measure: args.measure.map(|s| (3.0, s)),
         quit_after: args.quit_after,
     };
-    let exit = App::new()
-        .add_plugins(sinew_viewer::app::plugins(Some(window)))
+    let exit = app
         .insert_resource(quality)
         .insert_resource(ViewerSource(source))
         .insert_resource(Clock { time: args.start, playing: !args.paused, speed: args.speed, step: false })

@@ -67,8 +67,38 @@ pub fn timeline(
     clock.time = fraction * source.0.layout().duration;
 }
 
+/// A live run's ticks for this frame, as the clock asks (an exclusive system: it runs the
+/// lab's [`LiveTick`](crate::source::live::LiveTick) schedule in this world).
+pub fn advance_live(world: &mut World) {
+    let wall = world.resource::<Time>().delta_secs_f64();
+    let push = world.resource::<Push>().force.to_array();
+    let mut clock = *world.resource::<Clock>();
+    let mut stepped = false;
+    world.resource_scope(|world, mut source: Mut<ViewerSource>| {
+        let Source::Live(live) = &mut source.bypass_change_detection().0 else { return };
+        stepped = std::mem::take(&mut clock.step);
+        live.advance(world, wall, clock.speed, clock.playing, stepped, push);
+    });
+    if stepped {
+        world.resource_mut::<Clock>().step = false;
+    }
+}
+
+/// Last: when the app is quitting (window closed, Ctrl-C, an unattended run done), a live
+/// run's recordings and report are written.
+pub fn end_live_on_exit(world: &mut World) {
+    if world.get_resource::<Messages<AppExit>>().is_none_or(|m| m.len() == 0) {
+        return;
+    }
+    world.resource_scope(|world, mut source: Mut<ViewerSource>| {
+        if let Source::Live(live) = &mut source.0 {
+            live.end(world, "the viewer was closed");
+        }
+    });
+}
+
 /// Advances the clock and takes the source's snapshot for it.
-pub fn advance(time: Res<Time>, mut clock: ResMut<Clock>, mut source: ResMut<ViewerSource>, mut shown: ResMut<Shown>, push: Res<Push>) {
+pub fn advance(time: Res<Time>, mut clock: ResMut<Clock>, mut source: ResMut<ViewerSource>, mut shown: ResMut<Shown>) {
     let source_changed = source.is_changed();
     let duration = source.0.layout().duration;
     match &mut source.bypass_change_detection().0 {
@@ -91,20 +121,11 @@ pub fn advance(time: Res<Time>, mut clock: ResMut<Clock>, mut source: ResMut<Vie
             }
         }
         Source::Live(live) => {
-            let step = std::mem::take(&mut clock.step);
-            let (playing, speed, force) = (clock.playing, clock.speed, push.force);
-            live.control(|c| {
-                c.paused = !playing;
-                c.speed = speed;
-                if step {
-                    c.step_ticks += (STEP / 0.001).round() as usize;
-                }
-                c.push = force.to_array();
-            });
+            // The ticks ran in `advance_live`; here the newest state is shown.
             if let Some(snapshot) = live.latest() {
                 if shown.0.as_ref().is_none_or(|s| s.time != snapshot.time || s.push != snapshot.push) {
                     clock.time = snapshot.time;
-                    shown.0 = Some(snapshot);
+                    shown.0 = Some(snapshot.clone());
                 }
             }
         }

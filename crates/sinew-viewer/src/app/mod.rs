@@ -128,7 +128,8 @@ impl Plugin for ViewerPlugin {
             .configure_sets(Update, (ViewerSet::Input, ViewerSet::Advance, ViewerSet::Draw).chain())
             .add_systems(Startup, (scene::spawn, camera::spawn, panel::spawn, plot::spawn, draw::configure))
             .add_systems(Update, (controls::keys, controls::timeline, pick::click, pick::drag, camera::orbit).chain().in_set(ViewerSet::Input))
-            .add_systems(Update, controls::advance.in_set(ViewerSet::Advance))
+            .add_systems(Update, (controls::advance_live, controls::advance).chain().in_set(ViewerSet::Advance))
+            .add_systems(Last, controls::end_live_on_exit)
             .add_systems(
                 Update,
                 (scene::place, camera::follow, draw::muscles, draw::arrows, panel::update, panel::count_frames, plot::update, automation::run)

@@ -5,7 +5,7 @@ pub mod replay;
 pub mod still;
 pub mod table;
 
-pub use live::{Live, LiveControl};
+pub use live::{Live, LiveTick};
 pub use replay::Replay;
 pub use still::snapshot as still_snapshot;
 pub use still::Still;
