@@ -27,7 +27,7 @@ def follow(scenario, seconds):
     return run, sensors, np.array(coordinates)
 
 
-@pytest.mark.parametrize("scenario,seconds", [("door.ron", 6.0), ("rt1_bed_40cm.ron", 2.0)])
+@pytest.mark.parametrize("scenario,seconds", [("door.ron", 6.0), ("validation.ron", 3.0), ("rt1_bed_40cm.ron", 2.0)])
 def test_a_scenario_followed_tick_by_tick_equals_the_whole_run(tmp_path, scenario, seconds):
     whole = sinew.run(str(SCENARIOS / scenario), str(tmp_path / "out"), duration=seconds)
     assert whole["complete"], whole["stopped_because"]
