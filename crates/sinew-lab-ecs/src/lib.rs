@@ -45,4 +45,4 @@ mod systems;
 pub use components::{Barbell, Bed, Door, DoorState, FloorMat, Grasp, LabPerson, PersonStatus, PersonTargets, Room, Sensors, UrdfRobot};
 pub use plugin::{add_to_schedule, LabPlugin, LabSet};
 pub use recorder::Recorder;
-pub use spawn::{spawn_object, spawn_scenario};
+pub use spawn::{spawn_object, spawn_scenario, spawn_scenario_on};

@@ -2,9 +2,11 @@
 
 use crate::components::{Barbell, Bed, Door, FloorMat, Grasp, LabPerson, UrdfRobot};
 use bevy_ecs::prelude::*;
+use sinew_engine::ArmModel;
 use sinew_lab::scenario::{LoadedScenario, Object};
 use sinew_lab::LabError;
 use std::collections::BTreeMap;
+use std::sync::Arc;
 
 /// Spawns `object` of `loaded` (a URDF path resolved against the scenario; a robot's joint
 /// targets with it) and returns its entity.
@@ -27,7 +29,17 @@ pub fn spawn_object(commands: &mut Commands, loaded: &LoadedScenario, object: &O
 /// ([`LabPerson::from_scenario`]) and each of the scenario's grasps as a [`Grasp`] child of
 /// the person. Returns the person's entity. The room's `dt` must be the scenario's.
 pub fn spawn_scenario(commands: &mut Commands, loaded: &LoadedScenario, model: &sinew_model::Model) -> Result<Entity, LabError> {
-    let person = LabPerson::from_scenario(loaded, model)?;
+    let options = loaded.scenario.simulation_options();
+    let arm = sinew_engine::ArmModel::new(model, options.path_model, options.muscle_law)?;
+    spawn_scenario_on(commands, loaded, model, &Arc::new(arm))
+}
+
+/// As [`spawn_scenario`], the person on `arm`, an arm model of `model` shared with other people
+/// (built for the scenario's path model and muscle law: `sinew_engine::ArmModel::new`), as
+/// MuJoCo's people share one `mjModel`: many people in a room cost one model's memory and
+/// build time.
+pub fn spawn_scenario_on(commands: &mut Commands, loaded: &LoadedScenario, model: &sinew_model::Model, arm: &Arc<ArmModel>) -> Result<Entity, LabError> {
+    let person = LabPerson::from_scenario_on(loaded, model, arm)?;
     let mut objects = BTreeMap::new();
     for object in &loaded.scenario.objects {
         objects.insert(object.name().to_string(), spawn_object(commands, loaded, object));

@@ -6,7 +6,7 @@ use bevy_app::{App, FixedUpdate};
 use bevy_ecs::prelude::*;
 use bevy_time::{TimePlugin, TimeUpdateStrategy};
 use sinew_lab::scenario::LoadedScenario;
-use sinew_lab_ecs::{add_to_schedule, spawn_scenario, DoorState, LabPerson, LabPlugin, PersonStatus, Recorder, Room, Sensors};
+use sinew_lab_ecs::{add_to_schedule, spawn_scenario, spawn_scenario_on, DoorState, LabPerson, LabPlugin, PersonStatus, Recorder, Room, Sensors};
 
 fn door(duration: f64) -> LoadedScenario {
     let mut loaded = sinew_lab::load(concat!(env!("CARGO_MANIFEST_DIR"), "/../../assets/scenarios/door.ron")).unwrap();
@@ -171,6 +171,40 @@ fn a_second_person_steps_in_the_same_room() {
     assert_eq!(q(&world, first), q(&alone, alone_person));
     // Both read the door and their own mat.
     assert_eq!(world.get::<Sensors>(second).unwrap().labels, world.get::<Sensors>(first).unwrap().labels);
+}
+
+#[test]
+fn scenarios_spawned_on_one_arm_model_step_as_with_their_own() {
+    // Two rooms whose people share one arm model (`spawn_scenario_on`), against a room whose
+    // person built their own (`spawn_scenario`): the same coordinates to the bit.
+    let loaded = door(0.5);
+    let model = sinew_model::embedded::default_model();
+    let options = loaded.scenario.simulation_options();
+    let arm = std::sync::Arc::new(sinew_engine::ArmModel::new(&model, options.path_model, options.muscle_law).unwrap());
+    let (mut own, mut own_schedule, own_person) = world_with(&loaded, &model);
+    let mut shared = Vec::new();
+    for _ in 0..2 {
+        let mut world = World::new();
+        world.insert_resource(Room::new(loaded.scenario.dt));
+        let mut schedule = Schedule::default();
+        add_to_schedule(&mut schedule);
+        let person = spawn_scenario_on(&mut world.commands(), &loaded, &model, &arm).unwrap();
+        world.flush();
+        shared.push((world, schedule, person));
+    }
+    for _ in 0..500 {
+        own_schedule.run(&mut own);
+        for (world, schedule, _) in &mut shared {
+            schedule.run(world);
+        }
+    }
+    let q = |w: &World, p: Entity| w.get::<LabPerson>(p).unwrap().with_pipeline(|pl| bits(pl.lab().simulation().coordinates()));
+    let arm_of = |w: &World, p: Entity| w.get::<LabPerson>(p).unwrap().with_pipeline(|pl| pl.lab().simulation().arm_model().clone());
+    for (world, _, person) in &shared {
+        assert!(std::sync::Arc::ptr_eq(&arm_of(world, *person), &arm));
+        assert_eq!(world.get::<PersonStatus>(*person).unwrap().ticks, 500);
+        assert_eq!(q(world, *person), q(&own, own_person), "a shared model steps as one's own");
+    }
 }
 
 #[test]
