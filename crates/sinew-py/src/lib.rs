@@ -25,8 +25,8 @@ use nalgebra::Vector3;
 use numpy::{PyArray1, PyArray2, PyArray3, PyReadonlyArray1, PyUntypedArrayMethods};
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
-use sinew_control::{Controller, LengthPid, PidGains};
-use sinew_engine::{ExternalLoad, Simulation, SimulationError, SimulationOptions};
+use sinew_control::{LengthPid, PidGains};
+use sinew_engine::{ExternalLoad, Simulation, SimulationError, SimulationOptions, TargetFrame};
 use sinew_model::Model;
 
 fn error(e: SimulationError) -> PyErr {
@@ -66,8 +66,9 @@ fn vector(values: &[f64], what: &str) -> PyResult<Vector3<f64>> {
 #[pyclass(name = "Simulation", module = "sinew._native")]
 pub struct PySimulation {
     inner: Simulation,
-    /// The article's length PID and its target lengths, when attached.
-    pid: Option<(LengthPid, Vec<f64>)>,
+    /// The article's length PID and its target (the pose held still, its lengths), when
+    /// attached.
+    pid: Option<(LengthPid, TargetFrame)>,
     loads: Vec<ExternalLoad>,
     /// Jointed bodies `(parent, child)`, for drawing.
     bones: Vec<(Option<usize>, usize)>,
@@ -92,12 +93,12 @@ impl PySimulation {
         let (inner, pid) = (&mut self.inner, &mut self.pid);
         py.detach(|| match pid {
             None => inner.run(n),
-            Some((pid, targets)) => {
+            Some((pid, target)) => {
+                // The engine's tick from the Control stage on (`Simulation::tick`), as every
+                // driver runs it.
                 let mut excitations = inner.excitations().to_vec();
                 for _ in 0..n {
-                    pid.excite(inner.muscle_lengths(), targets, inner.options().dt, &mut excitations);
-                    inner.set_excitations(&excitations)?;
-                    inner.step()?;
+                    inner.tick(pid, target, &mut excitations)?;
                 }
                 Ok(())
             }
@@ -122,9 +123,10 @@ impl PySimulation {
         if let Some((name, value)) = [("kp", kp), ("ki", ki), ("kd", kd)].into_iter().find(|(_, v)| !v.is_finite() || *v < 0.0) {
             return Err(PyValueError::new_err(format!("gain {name} must be a finite number >= 0, got {value}")));
         }
-        let lengths = sinew_lab::motion::TargetLengths::new(&self.inner).at(pose);
-        let pid = LengthPid::new(lengths.len(), PidGains { kp, ki, kd });
-        self.pid = Some((pid, lengths));
+        let mut target = TargetFrame::still(pose);
+        target.lengths = sinew_lab::motion::TargetLengths::new(&self.inner).at(pose);
+        let pid = LengthPid::new(target.lengths.len(), PidGains { kp, ki, kd });
+        self.pid = Some((pid, target));
         Ok(())
     }
 

@@ -625,6 +625,17 @@ impl Simulation {
         self.integrate()
     }
 
+    /// One tick of a person without a room, from the Control stage on: `controller`'s
+    /// excitations for `target` (written into `excitations`, one per muscle), then
+    /// [`Simulation::step`] (Activation, MuscleForce, Step; the loads set with
+    /// [`Simulation::set_loads`] act as ExternalForce). A room's drivers run the same
+    /// stages through `sinew_lab::Pipeline`.
+    pub fn tick(&mut self, controller: &mut dyn crate::MuscleController, target: &crate::TargetFrame, excitations: &mut [f64]) -> Result<(), SimulationError> {
+        controller.excite(self, target, excitations);
+        self.set_excitations(excitations)?;
+        self.step()
+    }
+
     /// Activation stage: `a ← clamp(a + dt·ȧ(u, a), 0, 1)` for every muscle (remembering the
     /// activations before, for a divergence to restore).
     pub fn advance_activations(&mut self) {
