@@ -38,4 +38,13 @@ pub struct Marker {
     pub body: String,
     /// Location in the body frame (m).
     pub location: [f64; 3],
+    /// Whether the marker stays where it is when a model is fitted to a subject (OpenSim's
+    /// `fixed`: kept during the marker-placement step of scaling). IK uses every marker alike.
+    /// Written only when true, so models whose markers are all free read and write as before.
+    #[serde(default, skip_serializing_if = "is_false")]
+    pub fixed: bool,
+}
+
+fn is_false(value: &bool) -> bool {
+    !*value
 }

@@ -52,6 +52,7 @@ impl Model {
         unique("coordinate", self.coordinates.iter().map(|c| c.name.as_str()))?;
         unique("wrap surface", self.wrap_surfaces.iter().map(|w| w.name.as_str()))?;
         unique("muscle", self.muscles.iter().map(|m| m.name.as_str()))?;
+        unique("marker", self.markers.iter().map(|m| m.name.as_str()))?;
         finite("model", "gravity", &self.gravity)?;
         let body_known = |name: &str| name == GROUND || self.body_index(name).is_some();
         let coordinate_known = |name: &str| self.coordinate_index(name).is_some();

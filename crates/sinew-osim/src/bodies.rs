@@ -119,9 +119,24 @@ pub(crate) fn socket_body(r: &Reader, node: Node, tag: &str, model: &Model) -> R
     }
 }
 
+/// The `<MarkerSet>`: each `<Marker>`'s name, parent frame (a body or ground), location in it
+/// (m) and `fixed` flag (false when absent, as OpenSim's default). A name given twice, another
+/// element type or a frame that is not a body is an error at that element.
 pub(crate) fn read_markers(r: &mut Reader, model_node: Node, model: &mut Model) -> Result<()> {
     for node in set_objects(model_node, "MarkerSet") {
-        let marker = Marker { name: r.name(node)?, body: socket_body(r, node, "socket_parent_frame", model)?, location: r.array::<3>(node, "location")? };
+        if node.tag_name().name() != "Marker" {
+            return Err(r.error(node, format!("<{}> in the MarkerSet is not supported (only <Marker>)", node.tag_name().name())));
+        }
+        let name = r.name(node)?;
+        if model.markers.iter().any(|m| m.name == name) {
+            return Err(r.error(node, format!("a second marker named \"{name}\"")));
+        }
+        let marker = Marker {
+            name,
+            body: socket_body(r, node, "socket_parent_frame", model)?,
+            location: r.array::<3>(node, "location")?,
+            fixed: r.boolean_or(node, "fixed", false)?,
+        };
         model.markers.push(marker);
     }
     Ok(())
