@@ -17,7 +17,7 @@
 //! rotational coordinates converted to radians when the file is in degrees, coordinates the file
 //! lacks reported by name.
 
-use sinew_model::{CoordinateKind, Model};
+use sinew_model::{CoordinateKind, Model, MotionType};
 use std::fmt::Write as _;
 use std::path::Path;
 use thiserror::Error;
@@ -229,6 +229,23 @@ impl Storage {
     pub fn column(&self, label: &str) -> Option<usize> {
         self.labels.iter().position(|l| l == label)
     }
+    /// A motion of all of `model`'s coordinates as OpenSim's tools write one (`inDegrees=yes`,
+    /// columns in model order): `rows[k]` holds every coordinate at `times[k]` (rad, m), and
+    /// the [`MotionType::Rotational`] ones are written in degrees, the others as they are
+    /// (OpenSim's convention, which [`CoordinateMotion::from_storage`] reads back).
+    pub fn of_coordinates(model: &Model, name: &str, times: Vec<f64>, rows: &[Vec<f64>]) -> Storage {
+        let in_degrees: Vec<bool> = (0..model.coordinates.len()).map(|i| model.motion_type(i) == MotionType::Rotational).collect();
+        let values = rows.iter().map(|row| row.iter().zip(&in_degrees).map(|(v, &d)| if d { v.to_degrees() } else { *v }).collect()).collect();
+        Storage {
+            file: String::new(),
+            name: name.to_string(),
+            labels: model.coordinates.iter().map(|c| c.name.clone()).collect(),
+            times,
+            values,
+            in_degrees: true,
+            warnings: Vec::new(),
+        }
+    }
 }
 
 fn split(line: &str) -> impl Iterator<Item = &str> {
@@ -259,7 +276,9 @@ pub const MAX_TRANSLATION: f64 = 10.0;
 impl CoordinateMotion {
     /// Maps `storage` onto `model`. `renames` are `(from, to)` pairs applied to the file's
     /// labels first (`--rename r_elbow_flex=elbow_flexion`). A file in degrees is converted to
-    /// radians for rotational coordinates only.
+    /// radians for the coordinates OpenSim converts: those of [`MotionType::Rotational`]; a
+    /// coupled one (MoBL-ARMS's `deviation`, `flexion`) is read as written, in radians, as
+    /// OpenSim writes and reads it.
     pub fn from_storage(storage: &Storage, model: &Model, renames: &[(String, String)]) -> Result<CoordinateMotion, StorageError> {
         for (from, to) in renames {
             if model.coordinate_index(to).is_none() {
@@ -289,7 +308,8 @@ impl CoordinateMotion {
                 }
                 Some(i) => {
                     let rotational = model.coordinates[i].kind == CoordinateKind::Rotational;
-                    let factor = if storage.in_degrees && rotational { 1f64.to_radians() } else { 1.0 };
+                    let converted = storage.in_degrees && model.motion_type(i) == MotionType::Rotational;
+                    let factor = if converted { 1f64.to_radians() } else { 1.0 };
                     let (bound, unit) = if rotational { (MAX_ANGLE, "rad") } else { (MAX_TRANSLATION, "m") };
                     let samples: Vec<f64> = storage.values.iter().map(|row| row[column] * factor).collect();
                     if let Some(row) = samples.iter().position(|v| v.is_nan() || v.abs() > bound) {
@@ -302,7 +322,7 @@ impl CoordinateMotion {
                             message: format!(
                                 "{}{} is beyond ±{bound} {unit}, more than a person's {label} can reach",
                                 crate::show_number(written),
-                                if storage.in_degrees && rotational { " deg" } else { "" }
+                                if converted { " deg" } else { "" }
                             ),
                         });
                     }

@@ -97,3 +97,39 @@ fn a_row_with_an_unlabelled_column_that_is_not_a_number_is_an_error_not_a_panic(
     let text = error.to_string();
     assert!(text.contains("column 4 (`beyond the labelled columns`)") && text.contains("is not a finite number"), "{text}");
 }
+
+/// OpenSim writes a coupled coordinate (MoBL-ARMS's `deviation`, `flexion`: every axis they
+/// drive is a spline of them) in radians even in a file in degrees, and reads it back so
+/// (checked with OpenSim 4.6's `SimbodyEngine::convertDegreesToRadians`). OpenSim's own IK
+/// output (`sinew-ik`'s `tests/data/marker_ik/opensim_accuracy_1e-5_ik.mot`) read this way satisfies the
+/// model's wrist couplings; read as degrees it would not.
+#[test]
+fn coupled_coordinates_are_read_and_written_as_opensim_does() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../sinew-ik/tests/data/marker_ik/opensim_accuracy_1e-5_ik.mot");
+    let storage = Storage::read(&path).unwrap();
+    let model = embedded::default_model();
+    let motion = CoordinateMotion::from_storage(&storage, &model, &[]).unwrap();
+    let mut worst = 0.0f64;
+    for name in ["wrist_hand_r1", "wrist_hand_r3"] {
+        let coupling = model.couplings.iter().find(|c| c.dependent == name).unwrap();
+        let (dependent, independent) = (model.coordinate_index(name).unwrap(), model.coordinate_index(&coupling.independent).unwrap());
+        for &t in &storage.times {
+            let (q, driver) = (motion.value_at(dependent, t).unwrap(), motion.value_at(independent, t).unwrap());
+            // OpenSim's assembler meets the constraints to its accuracy (the IK tool's 1e-5; the
+            // file shows up to 3.4e-7 rad); read as degrees, deviation would miss by ~0.1 rad.
+            assert!((q - coupling.value(driver)).abs() < 1e-5, "{name} at {t}: {q} against {}", coupling.value(driver));
+            worst = worst.max((q - coupling.value(driver)).abs());
+        }
+    }
+    eprintln!("OpenSim's IK: wrist couplings met within {worst:.1e} rad");
+    // And a motion written as OpenSim writes one reads back to the same radians.
+    let q: Vec<f64> = (0..model.coordinates.len()).map(|i| 0.1 + 0.01 * i as f64).collect();
+    let written = Storage::of_coordinates(&model, "Coordinates", vec![0.0, 0.01], &[q.clone(), q.clone()]);
+    let deviation = model.coordinate_index("deviation").unwrap();
+    assert_eq!(written.values[0][deviation], q[deviation], "coupled: as it is");
+    let reread = CoordinateMotion::from_storage(&Storage::parse(&written.to_text(), "w.mot").unwrap(), &model, &[]).unwrap();
+    for (i, expected) in q.iter().enumerate() {
+        // 10 decimals written.
+        assert!((reread.value_at(i, 0.0).unwrap() - expected).abs() < 1e-10, "{}", model.coordinates[i].name);
+    }
+}

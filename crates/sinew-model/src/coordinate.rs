@@ -38,6 +38,48 @@ pub enum CoordinateKind {
     Translational,
 }
 
+/// How OpenSim classifies a coordinate (its `Coordinate::MotionType`). It decides how storage
+/// files carry it: OpenSim writes and reads only [`MotionType::Rotational`] coordinates in
+/// degrees when a file says `inDegrees=yes`; a [`MotionType::Coupled`] one (MoBL-ARMS's
+/// `deviation` and `flexion`) stays in radians (or metres) there.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum MotionType {
+    /// It turns some joint axis by exactly its value (a linear function of slope ±1).
+    Rotational,
+    /// It moves some joint axis by exactly its value (a linear function of slope ±1).
+    Translational,
+    /// Every axis it drives is a scaled or nonlinear function of it.
+    Coupled,
+}
+
+impl crate::Model {
+    /// The OpenSim motion type of coordinate `index`, by OpenSim 4's rule for a `CustomJoint`:
+    /// over the axes the coordinate drives, in order, an axis whose function is linear with
+    /// slope ±1 makes it rotational or translational (as the axis moves), any other function
+    /// makes it coupled unless an exact axis has already decided. A coordinate that drives no
+    /// axis takes its [`Coordinate::kind`].
+    pub fn motion_type(&self, index: usize) -> MotionType {
+        use crate::joint::AxisMotion;
+        let name = &self.coordinates[index].name;
+        let mut decided = None;
+        for axis in self.joints.iter().flat_map(|j| &j.axes).filter(|a| a.coordinate.as_ref() == Some(name)) {
+            let exact = matches!(axis.function, Function::Linear { slope, .. } if slope == 1.0 || slope == -1.0);
+            if exact {
+                decided = Some(match axis.motion {
+                    AxisMotion::Rotation => MotionType::Rotational,
+                    AxisMotion::Translation => MotionType::Translational,
+                });
+            } else if decided.is_none() {
+                decided = Some(MotionType::Coupled);
+            }
+        }
+        decided.unwrap_or(match self.coordinates[index].kind {
+            CoordinateKind::Rotational => MotionType::Rotational,
+            CoordinateKind::Translational => MotionType::Translational,
+        })
+    }
+}
+
 /// `dependent = scale · function(independent)`: OpenSim's `CoordinateCouplerConstraint`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]

@@ -23,7 +23,7 @@ mod validate;
 mod wrap;
 
 pub use body::{Body, Marker};
-pub use coordinate::{Coordinate, CoordinateKind, Coupling};
+pub use coordinate::{Coordinate, CoordinateKind, Coupling, MotionType};
 pub use error::ModelError;
 pub use forces::{CoordinateLimitForce, Ligament};
 pub use frame::{body_fixed_xyz, Placement, GROUND};
