@@ -43,6 +43,9 @@ enum Command {
     /// Compare surface EMG with a run's simulated activations: the article's Eq. 17 per muscle
     /// and action (its Table 3), plots; last line: JSON success rates.
     Emg(commands::emg::Args),
+    /// Marker IK of a .trc trial with the model's markers (OpenSim's weighted least squares),
+    /// written as OpenSim's .mot and marker errors; last line: JSON summary.
+    Ik(commands::ik::Args),
     /// Steps per second of the muscle-driven simulation (one JSON line, like MuJoCo's baseline).
     Bench(commands::bench::Args),
 }
@@ -57,6 +60,7 @@ fn main() -> ExitCode {
         Command::Dynamics(args) => commands::dynamics::run(args),
         Command::FitPaths(args) => commands::fit_paths::run(args),
         Command::Bench(args) => commands::bench::run(args),
+        Command::Ik(args) => commands::ik::run(args),
         Command::Emg(args) => commands::emg::run(args),
         Command::Run(args) => commands::run::run(args),
         Command::Experiment(args) => commands::experiment::run(args),

@@ -19,16 +19,23 @@
 //! joints by their noises ([`IkSolver::hand_weight`]). A hand alone, between body frames, refits
 //! only the forearm's rotation and the wrist, the rest held ([`IkSolver::solve_hand`]);
 //! [`ArmTracker`] pairs the two streams in time.
+//!
+//! Motion-capture markers (a `.trc` of the model's own marker set) go through [`MarkerIk`]:
+//! OpenSim's weighted least squares of marker distances in the model's ground frame, per frame.
 
 #![warn(missing_docs)]
 
 mod fit;
 mod hand;
+mod marker_ik;
 mod markers;
 mod solve;
 mod tracker;
+mod weights;
 
 pub use hand::{LeapHandMarkers, LeapMarker, LeapPoint};
+pub use marker_ik::{IkMarker, MarkerIk, MarkerIkError, MarkerIkFrame};
 pub use markers::{k4abt_joint_frame, KinectArmMarkers, OrientationMarker, VirtualMarker};
 pub use solve::{IkError, IkSolution, IkSolver};
 pub use tracker::{ArmTracker, TrackedBody};
+pub use weights::{MarkerWeights, WeightsError};

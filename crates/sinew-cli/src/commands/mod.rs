@@ -5,6 +5,7 @@ pub mod dynamics;
 pub mod emg;
 pub mod experiment;
 pub mod fit_paths;
+pub mod ik;
 pub mod import;
 pub mod moment_arms;
 pub mod output;

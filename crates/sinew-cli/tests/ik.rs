@@ -1,0 +1,117 @@
+//! `sinew ik` as a user runs it: the committed noisy MoBL-ARMS trial with OpenSim's weights
+//! gives OpenSim 4.6's IK (`sinew-ik`'s `tests/data/marker_ik/`, run to the optimum) in
+//! OpenSim's own `.mot` layout, the marker errors beside it and a last-line JSON summary; bad
+//! input exits 1 naming the file and the place.
+
+use sinew_input::storage::{CoordinateMotion, Storage};
+use sinew_model::embedded;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn sinew(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_sinew")).args(args).output().expect("the sinew binary runs")
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("sinew-cli-ik-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn data(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../sinew-ik/tests/data/marker_ik").join(name)
+}
+
+fn text(path: &Path) -> &str {
+    path.to_str().unwrap()
+}
+
+#[test]
+fn ik_of_a_trial_equals_opensims_in_its_own_layout() {
+    let dir = scratch("trial");
+    let out = dir.join("trial_ik.mot");
+    let run = sinew(&["ik", text(&data("trial.trc")), "--weights", text(&data("ik_tasks.xml")), "-o", text(&out), "--quiet"]);
+    let stdout = String::from_utf8_lossy(&run.stdout);
+    assert!(run.status.success(), "{stdout}{}", String::from_utf8_lossy(&run.stderr));
+    let summary: serde_json::Value = serde_json::from_str(stdout.lines().last().unwrap()).unwrap();
+    assert_eq!(summary["frames"], 151);
+    assert_eq!(summary["missing_markers"], 0);
+    assert_eq!(summary["restarts"], 1);
+    assert!(summary["ms_per_frame"].as_f64().unwrap() > 0.0);
+    // OpenSim's trial marker RMS at the optimum is 3.0601 mm (its marker_error_RMS column);
+    // the bound is 0.5 mm.
+    let errors = Storage::read(data("opensim_accuracy_1e-8_ik_marker_errors.sto")).unwrap();
+    let column = errors.column("marker_error_RMS").unwrap();
+    let opensim_rms = (errors.values.iter().map(|r| r[column].powi(2)).sum::<f64>() / errors.values.len() as f64).sqrt() * 1e3;
+    let ours_rms = summary["marker_rms_mm"].as_f64().unwrap();
+    assert!((ours_rms - opensim_rms).abs() < 0.5, "{ours_rms} mm against OpenSim's {opensim_rms} mm");
+    assert!(summary["worst_marker"]["marker"].is_string() && summary["worst_marker"]["error_mm"].as_f64().unwrap() > 0.0);
+
+    let ours = Storage::read(&out).unwrap();
+    let theirs = Storage::read(data("opensim_accuracy_1e-8_ik.mot")).unwrap();
+    // The same columns in the same order, in the same units (inDegrees=yes, the coupled
+    // deviation and flexion in radians as OpenSim writes them).
+    assert_eq!(ours.labels, theirs.labels);
+    assert_eq!(ours.times.len(), theirs.times.len());
+    let model = embedded::default_model();
+    let (ours, theirs) = (CoordinateMotion::from_storage(&ours, &model, &[]).unwrap(), CoordinateMotion::from_storage(&theirs, &model, &[]).unwrap());
+    for (i, coordinate) in model.coordinates.iter().enumerate() {
+        let rms =
+            (ours.times.iter().map(|&t| (ours.value_at(i, t).unwrap() - theirs.value_at(i, t).unwrap()).powi(2)).sum::<f64>() / ours.times.len() as f64).sqrt();
+        // The bound (1 degree RMS); measured at most 0.004 degrees.
+        assert!(rms.to_degrees() < 1.0, "{}: {} deg RMS", coordinate.name, rms.to_degrees());
+    }
+    let marker_errors = Storage::read(dir.join("trial_ik_marker_errors.sto")).unwrap();
+    assert_eq!(&marker_errors.labels[..3], ["total_squared_error", "marker_error_RMS", "marker_error_max"]);
+    assert_eq!(marker_errors.labels.len(), 3 + 10);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn bad_input_exits_with_the_file_and_the_place() {
+    let dir = scratch("bad");
+    let out = dir.join("out.mot");
+    let trial = std::fs::read_to_string(data("trial.trc")).unwrap();
+    // A trial cut inside a row.
+    let cut = dir.join("cut.trc");
+    let end = trial.char_indices().filter(|(_, c)| *c == '\n').nth(9).unwrap().0 + 30;
+    std::fs::write(&cut, &trial[..end]).unwrap();
+    // A trial whose markers are none of the model's.
+    let others = dir.join("others.trc");
+    let renamed = trial
+        .lines()
+        .enumerate()
+        .map(|(i, l)| if i == 3 { l.replace("R.", "L.").replace("C7", "T10").replace("Handle", "Cup") } else { l.to_string() })
+        .collect::<Vec<_>>()
+        .join("\n");
+    std::fs::write(&others, renamed).unwrap();
+    // Weights for a marker the model lacks, and a weight that is not a number.
+    let unknown = dir.join("unknown.txt");
+    std::fs::write(&unknown, "Handle 10\nR.Knee 2\n").unwrap();
+    let not_a_number = dir.join("nan.txt");
+    std::fs::write(&not_a_number, "Handle 10\nC7 heavy\n").unwrap();
+    let weights = text(&data("ik_tasks.xml")).to_string();
+    let (good, missing) = (data("trial.trc"), dir.join("missing.trc"));
+    let cases: [(Vec<&str>, String); 5] = [
+        (vec![text(&cut), "--weights", &weights], format!("{}:11:", cut.display())),
+        (vec![text(&others)], format!("{}: none of its markers", others.display())),
+        (vec![text(&good), "--weights", text(&unknown)], format!("{}: the weights name marker \"R.Knee\"", unknown.display())),
+        (vec![text(&good), "--weights", text(&not_a_number)], format!("{}:2: \"heavy\" is not a number", not_a_number.display())),
+        (vec![text(&missing)], format!("{}:", missing.display())),
+    ];
+    for (args, expected) in cases {
+        let mut full = vec!["ik"];
+        full.extend(args);
+        full.extend(["-o", text(&out), "--quiet"]);
+        let run = sinew(&full);
+        let stderr = String::from_utf8_lossy(&run.stderr);
+        assert_eq!(run.status.code(), Some(1), "{full:?}: {stderr}");
+        assert!(stderr.contains(&expected), "{full:?}: expected `{expected}` in: {stderr}");
+        assert!(!stderr.contains("panicked"), "{stderr}");
+    }
+    assert!(!out.exists(), "no output after an error");
+    // An output that would overwrite the input is refused.
+    let run = sinew(&["ik", text(&cut), "-o", text(&cut)]);
+    assert!(String::from_utf8_lossy(&run.stderr).contains("would overwrite the input"));
+    std::fs::remove_dir_all(&dir).ok();
+}
