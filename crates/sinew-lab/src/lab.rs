@@ -168,6 +168,12 @@ impl Lab {
         &self.person
     }
 
+    /// The person and the room, apart: a tick's two halves, [`Person::act`] and
+    /// [`step_room`], timed or driven one at a time.
+    pub fn parts_mut(&mut self) -> (&mut Person, &mut Scene) {
+        (&mut self.person, &mut self.scene)
+    }
+
     /// The person, to change between ticks (grasps, a push).
     pub fn person_mut(&mut self) -> &mut Person {
         &mut self.person
