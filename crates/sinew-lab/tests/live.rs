@@ -4,32 +4,22 @@
 
 mod common;
 
-use sinew_lab::live::{serve, ServeConfig};
+use common::LoopbackServer;
+
 use sinew_lab::scenario::ControllerSpec;
 use sinew_model::embedded;
-use std::net::UdpSocket;
-use std::sync::atomic::AtomicBool;
 use std::time::{Duration, Instant};
 
 #[test]
 fn a_ten_second_kinect_stream_is_served_in_real_time() {
     let model = embedded::default_model();
-    let outputs = UdpSocket::bind("127.0.0.1:0").unwrap();
-    outputs.set_read_timeout(Some(Duration::from_millis(200))).unwrap();
-    let listen = UdpSocket::bind("127.0.0.1:0").unwrap().local_addr().unwrap(); // a free port
-    let config = ServeConfig {
-        send_rate: 50.0,
-        duration: Some(10.5),
-        controller: Some(ControllerSpec::article_pid()),
-        scenario: None,
-        ..ServeConfig::new(listen.to_string(), outputs.local_addr().unwrap().to_string())
-    };
-    let out = std::env::temp_dir().join(format!("sinew-live-{}", std::process::id()));
-    let (server_model, server_out) = (model.clone(), out.clone());
-    let server = std::thread::spawn(move || serve(&server_model, &config, &server_out, &AtomicBool::new(false)));
-    std::thread::sleep(Duration::from_millis(300)); // the server builds its simulation
-    let sender = UdpSocket::bind("127.0.0.1:0").unwrap();
-    sender.connect(listen).unwrap();
+    let served = LoopbackServer::start(&model, "kinect", Duration::from_millis(200), |config| {
+        config.duration = Some(10.5);
+        config.controller = Some(ControllerSpec::article_pid());
+        config.scenario = None;
+    });
+    let sender = served.sender();
+    let LoopbackServer { server, outputs, out, .. } = served;
     let (mut sent_frames, mut skipped, mut garbage, mut out_of_range) = (0u64, 0u64, 0u64, 0u64);
     let start = Instant::now();
     let mut received = Vec::new();

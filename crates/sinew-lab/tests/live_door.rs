@@ -13,12 +13,11 @@
 
 mod common;
 
-use sinew_lab::live::{serve, ServeConfig};
+use common::LoopbackServer;
+
 use sinew_lab::ScenarioRun;
 use sinew_model::embedded;
-use std::net::UdpSocket;
 use std::path::Path;
-use std::sync::atomic::AtomicBool;
 use std::time::{Duration, Instant};
 
 const RATE: f64 = 30.0;
@@ -51,21 +50,15 @@ fn a_kinect_stream_of_a_reach_and_push_opens_the_door_live() {
     let seconds = 10.0;
     let poses = door_targets(&door, seconds);
     let model = embedded::default_model();
-    let outputs = UdpSocket::bind("127.0.0.1:0").unwrap();
-    outputs.set_read_timeout(Some(Duration::from_millis(50))).unwrap();
-    let listen = UdpSocket::bind("127.0.0.1:0").unwrap().local_addr().unwrap(); // a free port
-    let config = ServeConfig {
-        send_rate: 20.0,
-        duration: Some(seconds + 0.5),
-        controller: None, // the scenario's (computed muscle control)
-        scenario: Some(door.to_string_lossy().into_owned()),
-        ..ServeConfig::new(listen.to_string(), outputs.local_addr().unwrap().to_string())
-    };
-    let out = std::env::temp_dir().join(format!("sinew-live-door-{}", std::process::id()));
-    let (server_model, server_out) = (model.clone(), out.clone());
-    let server = std::thread::spawn(move || serve(&server_model, &config, &server_out, &AtomicBool::new(false)));
-    std::thread::sleep(Duration::from_millis(300)); // the server builds its simulation and room
-                                                    // The outputs are read on a thread of their own, so that the frames leave on time.
+    let served = LoopbackServer::start(&model, "door", Duration::from_millis(50), |config| {
+        config.send_rate = 20.0;
+        config.duration = Some(seconds + 0.5);
+        config.controller = None; // the scenario's (computed muscle control)
+        config.scenario = Some(door.to_string_lossy().into_owned());
+    });
+    let sender = served.sender();
+    let LoopbackServer { server, outputs, out, .. } = served;
+    // The outputs are read on a thread of their own, so that the frames leave on time.
     let reader = std::thread::spawn(move || {
         let mut room_outputs = Vec::new();
         let mut buffer = [0u8; 65536];
@@ -80,8 +73,6 @@ fn a_kinect_stream_of_a_reach_and_push_opens_the_door_live() {
         }
         room_outputs
     });
-    let sender = UdpSocket::bind("127.0.0.1:0").unwrap();
-    sender.connect(listen).unwrap();
     let (mut sent, mut garbage) = (0u64, 0u64);
     // Each frame leaves up to 25 ms after its 30 Hz slot (a fixed pseudo-random draw), as a
     // camera's frames reach a port through USB, a network and a sender's scheduler: two frames

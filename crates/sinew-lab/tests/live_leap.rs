@@ -8,11 +8,8 @@
 mod common;
 
 use serde_json::{json, Value};
-use sinew_lab::live::{serve, ServeConfig};
 use sinew_lab::scenario::{ControllerSpec, LeapPlacement};
 use sinew_model::{embedded, Skeleton};
-use std::net::UdpSocket;
-use std::sync::atomic::AtomicBool;
 use std::time::{Duration, Instant};
 
 /// The arm's true pose at `t`: the shoulder and elbow moving slowly, the forearm's rotation and
@@ -30,7 +27,7 @@ fn truth(t: f64) -> [f64; 7] {
     ]
 }
 
-use common::{leap_frame, leap_to_camera};
+use common::{leap_frame, leap_to_camera, LoopbackServer};
 
 #[test]
 fn leap_frames_drive_the_wrist_live() {
@@ -57,26 +54,17 @@ fn leap_session(label: &str, controller: Option<ControllerSpec>, bar: f64) {
         let skeleton = Skeleton::new(&model).unwrap();
         skeleton.free_coordinates().iter().map(|&i| model.coordinates[i].name.clone()).collect()
     };
-    let outputs = UdpSocket::bind("127.0.0.1:0").unwrap();
-    outputs.set_read_timeout(Some(Duration::from_millis(5))).unwrap();
-    let listen = UdpSocket::bind("127.0.0.1:0").unwrap().local_addr().unwrap();
     let placement = leap_to_camera();
     let q = placement.rotation.quaternion();
-    let config = ServeConfig {
-        send_rate: 50.0,
-        duration: Some(5.5),
-        controller,
-        scenario: None,
-        leap_to_camera: Some(LeapPlacement { translation: placement.translation.vector.into(), rotation: [q.w, q.i, q.j, q.k] }),
-        hand_max_age: 0.05,
-        ..ServeConfig::new(listen.to_string(), outputs.local_addr().unwrap().to_string())
-    };
-    let out = std::env::temp_dir().join(format!("sinew-live-leap-{label}-{}", std::process::id()));
-    let (server_model, server_out) = (model.clone(), out.clone());
-    let server = std::thread::spawn(move || serve(&server_model, &config, &server_out, &AtomicBool::new(false)));
-    std::thread::sleep(Duration::from_millis(300));
-    let sender = UdpSocket::bind("127.0.0.1:0").unwrap();
-    sender.connect(listen).unwrap();
+    let served = LoopbackServer::start(&model, &format!("leap-{label}"), Duration::from_millis(5), |config| {
+        config.duration = Some(5.5);
+        config.controller = controller;
+        config.scenario = None;
+        config.leap_to_camera = Some(LeapPlacement { translation: placement.translation.vector.into(), rotation: [q.w, q.i, q.j, q.k] });
+        config.hand_max_age = 0.05;
+    });
+    let sender = served.sender();
+    let LoopbackServer { server, outputs, .. } = served;
 
     let (mut kinect_sent, mut leap_good, mut leap_unusable, mut rejected) = (0u64, 0u64, 0u64, 0u64);
     let (mut kinect_id, mut leap_id) = (0i64, 0i64);

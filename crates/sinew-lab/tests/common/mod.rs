@@ -53,3 +53,46 @@ pub fn leap_frame(model: &Model, pose: &[f64], time: f64, frame_id: i64) -> Valu
     json!({"timestamp_usec": (time * 1e6).round() as i64, "frame_id": frame_id,
         "hands": [{"id": 1, "side": "right", "confidence": 0.95, "wrist": wrist, "joints": joints}]})
 }
+
+/// A `sinew serve` ([`sinew_lab::live::serve`]) running on a thread of its own for a test:
+/// listening on a free loopback port, its outputs sent to a socket of the test's.
+pub struct LoopbackServer {
+    /// The server's thread; joined, its report.
+    pub server: std::thread::JoinHandle<Result<sinew_lab::live::ServeReport, sinew_lab::LabError>>,
+    /// Where the server's outputs arrive (read timeout as asked).
+    pub outputs: std::net::UdpSocket,
+    /// Where the server listens.
+    pub listen: std::net::SocketAddr,
+    /// The server's recordings.
+    pub out: std::path::PathBuf,
+}
+
+impl LoopbackServer {
+    /// Serves `model` with the configuration `configure` makes of the defaults (outputs at
+    /// 50 Hz to the test's socket, whose reads time out after `read_timeout`), recording into
+    /// a temporary folder named after `name`; returns after 300 ms, the time the server takes
+    /// to build its simulation (and its room).
+    pub fn start(model: &Model, name: &str, read_timeout: std::time::Duration, configure: impl FnOnce(&mut sinew_lab::live::ServeConfig)) -> LoopbackServer {
+        use std::net::UdpSocket;
+        let outputs = UdpSocket::bind("127.0.0.1:0").unwrap();
+        outputs.set_read_timeout(Some(read_timeout)).unwrap();
+        let listen = UdpSocket::bind("127.0.0.1:0").unwrap().local_addr().unwrap(); // a free port
+        let mut config = sinew_lab::live::ServeConfig {
+            send_rate: 50.0,
+            ..sinew_lab::live::ServeConfig::new(listen.to_string(), outputs.local_addr().unwrap().to_string())
+        };
+        configure(&mut config);
+        let out = std::env::temp_dir().join(format!("sinew-live-{name}-{}", std::process::id()));
+        let (server_model, server_out) = (model.clone(), out.clone());
+        let server = std::thread::spawn(move || sinew_lab::live::serve(&server_model, &config, &server_out, &std::sync::atomic::AtomicBool::new(false)));
+        std::thread::sleep(std::time::Duration::from_millis(300));
+        LoopbackServer { server, outputs, listen, out }
+    }
+
+    /// A socket that sends to the server.
+    pub fn sender(&self) -> std::net::UdpSocket {
+        let sender = std::net::UdpSocket::bind("127.0.0.1:0").unwrap();
+        sender.connect(self.listen).unwrap();
+        sender
+    }
+}
