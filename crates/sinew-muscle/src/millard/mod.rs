@@ -2,7 +2,9 @@
 //! 135(2):021005), as OpenSim 4.6 computes it: the curves ([`curves`]), the constant-thickness
 //! pennation model ([`FixedWidthPennation`]), and the muscle's state with a rigid or an elastic
 //! tendon ([`Millard2012::rigid`], [`Millard2012::elastic`]), including OpenSim's static
-//! equilibrium of fibre and tendon ([`Millard2012::equilibrium`], `computeInitialFiberEquilibrium`).
+//! equilibrium of fibre and tendon ([`Millard2012::equilibrium`], `computeInitialFiberEquilibrium`),
+//! and the linearly implicit step of an elastic-tendon fibre at a fixed time step
+//! ([`Millard2012::step_fiber`]).
 //!
 //! Forces in N, lengths in m, velocities in m/s (lengthening positive); "normalised" lengths are
 //! in optimal fibre lengths (fibre) or tendon slack lengths (tendon), normalised fibre velocity
@@ -18,11 +20,13 @@
 pub mod bezier;
 pub mod curves;
 mod equilibrium;
+mod fiber_step;
 mod pennation;
 mod state;
 
 pub use bezier::SegmentedCurve;
 pub use equilibrium::{Equilibrium, EquilibriumSettings};
+pub use fiber_step::FiberLinearization;
 pub use pennation::FixedWidthPennation;
 pub use state::MillardState;
 

@@ -24,6 +24,9 @@ pub struct MillardState {
     pub passive_force_length_multiplier: f64,
     /// Force-velocity multiplier `fv`.
     pub force_velocity_multiplier: f64,
+    /// `dfv/dv̂`, the force-velocity curve's slope at the normalised fibre velocity (0 where
+    /// the fibre is clamped).
+    pub force_velocity_slope: f64,
     /// Fibre velocity (m/s, lengthening positive).
     pub fiber_velocity: f64,
     /// Fibre velocity / (l0·vmax).
@@ -91,10 +94,10 @@ impl Millard2012 {
     pub fn rigid(&self, mtu_length: f64, mtu_speed: f64, activation: f64) -> MillardState {
         let lengths = self.lengths(self.pennation.fiber_length(mtu_length, self.tendon_slack_length), mtu_length);
         let (velocity, fv) = if lengths.tendon < self.tendon_slack_length - SIGNIFICANT_REAL {
-            (0.0, 1.0)
+            (0.0, self.force_velocity.value_and_slope(0.0))
         } else {
             let velocity = mtu_speed * lengths.cos;
-            (velocity, self.force_velocity.value(velocity / self.velocity_unit()))
+            (velocity, self.force_velocity.value_and_slope(velocity / self.velocity_unit()))
         };
         self.finish(&lengths, velocity, fv, mtu_speed, activation, None)
     }
@@ -105,17 +108,33 @@ impl Millard2012 {
     /// Newton solve with the damper (OpenSim's `calcDampedNormFiberVelocity`), or the inverse
     /// force-velocity curve without it.
     pub fn elastic(&self, fiber_length: f64, mtu_length: f64, mtu_speed: f64, activation: f64) -> Result<MillardState, MillardError> {
+        self.elastic_from(fiber_length, mtu_length, mtu_speed, activation, None)
+    }
+
+    /// [`Self::elastic`], the damped velocity solve started from `norm_velocity_guess` (a
+    /// normalised fibre velocity, e.g. the last tick's) instead of OpenSim's undamped estimate
+    /// (`None`). The root is the same (the balance is monotone in the velocity), found to the
+    /// same tolerance, in fewer curve evaluations when the guess is close.
+    pub fn elastic_from(
+        &self,
+        fiber_length: f64,
+        mtu_length: f64,
+        mtu_speed: f64,
+        activation: f64,
+        norm_velocity_guess: Option<f64>,
+    ) -> Result<MillardState, MillardError> {
         let lengths = self.lengths(fiber_length, mtu_length);
         let fse = self.tendon_force_length.value_and_slope(lengths.tendon / self.tendon_slack_length);
         let a = self.clamp_activation(activation);
         let (norm_velocity, fv) = if self.is_damped() {
-            self.damped_norm_fiber_velocity(a, lengths.fal.0, lengths.fpe.0, fse.0, lengths.cos)?
+            self.damped_norm_fiber_velocity(a, lengths.fal.0, lengths.fpe.0, fse.0, lengths.cos, norm_velocity_guess)?
         } else {
             if lengths.cos <= SIGNIFICANT_REAL || a <= SIGNIFICANT_REAL || lengths.fal.0 <= SIGNIFICANT_REAL {
                 return Err(MillardError::NoConvergence("the undamped elastic-tendon model is singular at zero activation, fal or cos(pennation)".into()));
             }
             let fv = (fse.0 / lengths.cos - lengths.fpe.0) / (a * lengths.fal.0);
-            (self.force_velocity_inverse.value(fv), fv)
+            let norm_velocity = self.force_velocity_inverse.value(fv);
+            (norm_velocity, (fv, self.force_velocity.value_and_slope(norm_velocity).1))
         };
         Ok(self.finish(&lengths, norm_velocity * self.velocity_unit(), fv, mtu_speed, activation, Some(fse)))
     }
@@ -125,12 +144,12 @@ impl Millard2012 {
         self.optimal_fiber_length * self.max_contraction_velocity
     }
 
-    /// The velocity and force levels, from the lengths, the fibre velocity and its `fv`; `fse`
-    /// is the tendon curve's value and slope (elastic) or `None` (rigid).
-    fn finish(&self, l: &Lengths, velocity: f64, fv: f64, mtu_speed: f64, activation: f64, fse: Option<(f64, f64)>) -> MillardState {
+    /// The velocity and force levels, from the lengths, the fibre velocity and its `fv` with
+    /// `dfv/dv̂`; `fse` is the tendon curve's value and slope (elastic) or `None` (rigid).
+    fn finish(&self, l: &Lengths, velocity: f64, fv: (f64, f64), mtu_speed: f64, activation: f64, fse: Option<(f64, f64)>) -> MillardState {
         let f0 = self.max_isometric_force;
         let mut velocity = velocity;
-        let mut fv = fv;
+        let (mut fv, mut fv_slope) = fv;
         let clamped = (l.fiber <= self.minimum_fiber_length && velocity <= 0.0) || l.fiber < self.minimum_fiber_length;
         let tendon_velocity = match fse {
             _ if clamped => mtu_speed,
@@ -143,6 +162,7 @@ impl Millard2012 {
         if clamped {
             velocity = 0.0;
             fv = 1.0;
+            fv_slope = 0.0;
         }
         let norm_velocity = velocity / self.velocity_unit();
         let a = self.clamp_activation(activation);
@@ -156,6 +176,7 @@ impl Millard2012 {
             active_force_length_multiplier: l.fal.0,
             passive_force_length_multiplier: l.fpe.0,
             force_velocity_multiplier: fv,
+            force_velocity_slope: fv_slope,
             fiber_velocity: velocity,
             norm_fiber_velocity: norm_velocity,
             tendon_velocity,
@@ -197,23 +218,37 @@ impl Millard2012 {
         state
     }
 
-    /// The normalised fibre velocity, and its `fv`, at which the damped fibre's force along the
-    /// tendon equals the tendon's: Newton on `F0·(a·fal·fv(v) + fpe + β·v)·cos φ = F0·fse`,
-    /// started from the undamped solution through the inverse force-velocity curve (OpenSim's
-    /// `calcDampedNormFiberVelocity`: tolerance 1e-10·F0, at most 20 steps).
-    pub(crate) fn damped_norm_fiber_velocity(&self, a: f64, fal: f64, fpe: f64, fse: f64, cos: f64) -> Result<(f64, f64), MillardError> {
+    /// The normalised fibre velocity, and its `fv` with `dfv/dv̂`, at which the damped fibre's
+    /// force along the tendon equals the tendon's: Newton on `F0·(a·fal·fv(v) + fpe + β·v)·cos φ
+    /// = F0·fse`, started from `guess` or else from the undamped solution through the inverse
+    /// force-velocity curve (OpenSim's `calcDampedNormFiberVelocity`: tolerance 1e-10·F0, at
+    /// most 20 steps).
+    pub(crate) fn damped_norm_fiber_velocity(
+        &self,
+        a: f64,
+        fal: f64,
+        fpe: f64,
+        fse: f64,
+        cos: f64,
+        guess: Option<f64>,
+    ) -> Result<(f64, (f64, f64)), MillardError> {
         let f0 = self.max_isometric_force;
         let beta = self.fiber_damping;
         let tolerance = (1e-10 * f0).max(SIGNIFICANT_REAL * 100.0);
-        let guess = (fse / cos.max(0.01) - fpe) / (a.max(0.01) * fal.max(0.01));
-        let mut v = self.force_velocity_inverse.value(guess).clamp(-1.0, 1.0);
+        let mut v = match guess {
+            Some(v) if v.is_finite() => v.clamp(-1.0, 1.0),
+            _ => {
+                let undamped = (fse / cos.max(0.01) - fpe) / (a.max(0.01) * fal.max(0.01));
+                self.force_velocity_inverse.value(undamped).clamp(-1.0, 1.0)
+            }
+        };
         let mut fv = 1.0;
         for _ in 0..20 {
             let (value, slope) = self.force_velocity.value_and_slope(v);
             fv = value;
             let error = f0 * (a * fal * fv + fpe + beta * v) * cos - fse * f0;
             if error.abs() <= tolerance {
-                return Ok((v, fv));
+                return Ok((v, (fv, slope)));
             }
             let derivative = f0 * (a * fal * slope + beta) * cos;
             if derivative.abs() > SIGNIFICANT_REAL {
