@@ -1,8 +1,9 @@
 //! No allocation in a tick (issue 17): once its buffers are sized, a tick of the engine (computed
 //! muscle control choosing the excitations, then the step) allocates nothing, on fitted paths
-//! and on exact ones. Counted by a global allocator that counts while armed.
+//! and on exact ones, and with the elastic-tendon Millard law (its fibre states stepped in the
+//! tick). Counted by a global allocator that counts while armed.
 
-use sinew_engine::{ControllerChoice, PathModel, Simulation, SimulationOptions, TargetFrame};
+use sinew_engine::{ControllerChoice, MuscleLaw, PathModel, Simulation, SimulationOptions, TargetFrame};
 use sinew_model::embedded;
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
@@ -47,9 +48,9 @@ fn counted(f: impl FnOnce()) -> usize {
 /// moving target (period π s), after one whole period that sizes every buffer: the exact paths'
 /// work buffers grow (by doubling) to the most wrap candidates any pose of the motion asks for,
 /// so a tick allocates nothing once the motion has been through its poses.
-fn allocations_in_ticks(path_model: PathModel) -> usize {
+fn allocations_in_ticks(path_model: PathModel, muscle_law: MuscleLaw) -> usize {
     let model = embedded::default_model();
-    let mut sim = Simulation::new(&model, SimulationOptions { path_model, ..SimulationOptions::default() }).unwrap();
+    let mut sim = Simulation::new(&model, SimulationOptions { path_model, muscle_law, ..SimulationOptions::default() }).unwrap();
     let mut controller = ControllerChoice::default().build(&sim);
     let n = sim.coordinates().len();
     let mut frame = TargetFrame::still(sim.coordinates());
@@ -79,7 +80,8 @@ fn allocations_in_ticks(path_model: PathModel) -> usize {
 // One test: the counter is global, and tests of one binary run on parallel threads.
 #[test]
 fn a_tick_allocates_nothing() {
-    let fitted = allocations_in_ticks(PathModel::Fitted);
-    let exact = allocations_in_ticks(PathModel::Exact);
-    assert_eq!((fitted, exact), (0, 0), "allocations in 500 ticks on fitted, exact paths");
+    let fitted = allocations_in_ticks(PathModel::Fitted, MuscleLaw::MuJoCo);
+    let exact = allocations_in_ticks(PathModel::Exact, MuscleLaw::MuJoCo);
+    let elastic = allocations_in_ticks(PathModel::Fitted, MuscleLaw::Millard2012Elastic);
+    assert_eq!((fitted, exact, elastic), (0, 0, 0), "allocations in 500 ticks on fitted, exact paths, with elastic tendons");
 }

@@ -361,6 +361,7 @@ fn markdown(loaded: &LoadedScenario, r: &Report) -> String {
     let law = match loaded.scenario.muscle_law {
         sinew_engine::MuscleLaw::MuJoCo => "the article's (MuJoCo's curves on calibrated length ranges)",
         sinew_engine::MuscleLaw::Millard2012Rigid => "OpenSim's Millard 2012 with a rigid tendon",
+        sinew_engine::MuscleLaw::Millard2012Elastic => "OpenSim's Millard 2012 with the model's elastic tendons",
     };
     line(&mut text, format!("\nController: {}. Muscle law: {law}.", r.controller));
     line(

@@ -1,16 +1,19 @@
-//! The linearly implicit fibre step of an elastic-tendon Millard muscle
+//! The backward-Euler fibre step of an elastic-tendon Millard muscle
 //! ([`Millard2012::step_fiber`], docs/millard.md) on MoBL-ARMS's muscles, at the musculotendon
 //! lengths of `tests/data/reference/millard_equilibria.csv` (OpenSim 4.6's equilibria):
 //!
-//! - the linearisation equals central differences of the damped fibre velocity;
+//! - the step's `dl/dL` (what the skeleton's implicit step uses) equals central differences;
 //! - OpenSim's equilibrium is a fixed point of the step;
 //! - at zero activation, where the passively loaded tendon makes the fibre stiff beyond explicit
-//!   Euler's bound at 1 ms, the step still settles on OpenSim's equilibrium;
+//!   Euler's bound at 1 ms, the step settles on OpenSim's equilibrium;
 //! - the force stiffness over a step tends to the tendon's for a short step and to tendon and
-//!   fibre in series for a long one (closed forms).
+//!   fibre in series for a long one (closed forms);
+//! - a step of activation from 0 to 1 (the fibre shortening fast against a slack tendon, then
+//!   meeting it taut) stepped at 1 ms does not overshoot the same motion computed at 10 µs (its RMS difference
+//!   is printed: up to 2.8% of F0 over the 100 ms, for the shortest tendons; docs/millard.md).
 
 use sinew_model::embedded;
-use sinew_muscle::millard::{Millard2012, Tendon};
+use sinew_muscle::millard::{Millard2012, MillardState, Tendon};
 
 /// One elastic muscle of the equilibria table: (muscle, musculotendon length, activation,
 /// OpenSim's equilibrium fibre length, OpenSim's tendon force).
@@ -38,50 +41,53 @@ fn static_rows() -> Vec<(Millard2012, f64, f64, f64, f64)> {
     rows
 }
 
-#[test]
-fn linearization_equals_central_differences() {
-    let mut worst: f64 = 0.0;
-    for (muscle, length, activation, fiber, _) in static_rows() {
-        // Off equilibrium, so that the fibre moves (2% longer, as the table's moving case).
-        let l = 1.02 * fiber;
-        let velocity = |l: f64, length: f64| muscle.elastic(l, length, 0.0, activation).unwrap().fiber_velocity;
-        let state = muscle.elastic(l, length, 0.0, activation).unwrap();
-        if state.fiber_clamped {
-            continue;
-        }
-        let lin = muscle.linearize_fiber(&state);
-        // Steps of 1e-7 m: the curves are smooth quintics, the central difference's error
-        // (h²·v''' ~ 1e-14 relative) is below the velocity solve's tolerance (1e-10·F0).
-        let h = 1e-7;
-        let by_fiber = (velocity(l + h, length) - velocity(l - h, length)) / (2.0 * h);
-        let by_path = (velocity(l, length + h) - velocity(l, length - h)) / (2.0 * h);
-        for (analytic, numeric) in [(lin.by_fiber_length, by_fiber), (lin.by_path_length, by_path)] {
-            // 1e-5 relative: the velocity solve stops at 1e-10·F0 of force error, which over a
-            // 2e-7 m difference is up to ~1e-6 of the slope.
-            let error = (analytic - numeric).abs() / numeric.abs().max(1e-3);
-            worst = worst.max(error);
-            assert!(error < 1e-5, "{} at a = {activation}: analytic {analytic}, differences {numeric}", muscle_name(&muscle));
-        }
-    }
-    println!("worst relative error of the linearisation: {worst:.2e}");
+/// The fibre's own rate `λ = −c·(K_M + K_T)/r_v` at `state` (docs/millard.md's closed form).
+fn fiber_rate(muscle: &Millard2012, state: &MillardState) -> f64 {
+    let (sin, cos) = state.pennation_angle.sin_cos();
+    let along = cos - state.fiber_length * sin * muscle.pennation.angle_slope(state.fiber_length);
+    let by_velocity =
+        muscle.max_isometric_force * cos * (state.activation * state.active_force_length_multiplier * state.force_velocity_slope + muscle.fiber_damping)
+            / muscle.velocity_unit();
+    -along * (state.fiber_stiffness_along_tendon + state.tendon_stiffness) / by_velocity
 }
 
-fn muscle_name(muscle: &Millard2012) -> String {
-    format!("muscle with F0 {} N, l0 {} m", muscle.max_isometric_force, muscle.optimal_fiber_length)
+#[test]
+fn path_partial_equals_central_differences() {
+    let mut worst: f64 = 0.0;
+    for (muscle, length, activation, fiber, _) in static_rows() {
+        // From 2% off equilibrium, so that the fibre moves (as the table's moving case).
+        let start = 1.02 * fiber;
+        let step = |length: f64| muscle.step_fiber(start, length, activation, 1e-3, 0.0).unwrap();
+        let at = step(length);
+        if at.clamped {
+            continue;
+        }
+        // ΔL = 1e-8 m: in the tendon's toe region dl/dL changes by half over 0.1 mm (truncation
+        // 5e-4 relative at ΔL = 1e-6 m, so ~5e-8 here); Newton's stopping error (1e-9·F0
+        // over a balance slope of thousands of F0 per metre at 1 ms) is ~1e-13 m, ~1e-5 of
+        // the 2e-8 m difference.
+        let dl = 1e-8;
+        let numeric = (step(length + dl).fiber_length - step(length - dl).fiber_length) / (2.0 * dl);
+        let error = (at.by_path_length - numeric).abs() / numeric.abs().max(1e-3);
+        worst = worst.max(error);
+        // 1e-4 relative: ten times the stopping error above.
+        assert!(error < 1e-4, "F0 {} N at a = {activation}: dl/dL {} analytic, {numeric} by differences", muscle.max_isometric_force, at.by_path_length);
+    }
+    println!("worst relative error of dl/dL: {worst:.2e}");
 }
 
 #[test]
 fn opensims_equilibrium_is_a_fixed_point() {
     for (muscle, length, activation, fiber, _) in static_rows() {
         let state = muscle.elastic(fiber, length, 0.0, activation).unwrap();
-        let lin = muscle.linearize_fiber(&state);
-        let next = muscle.step_fiber(fiber, &lin, 1e-3, 0.0);
-        // OpenSim stops its equilibrium at 1e-8·F0 of force error. The step moves the fibre by
-        // `h·v/(1 − h·λ)`, less than `v/|λ|` = the residual over `∂r/∂l = c·(K_M + K_T)`: the
-        // length change that would remove that residual (plus the table's 12 digits).
-        let stiffness = lin.along_tendon * (state.fiber_stiffness_along_tendon + state.tendon_stiffness);
-        let bound = 1e-8 * muscle.max_isometric_force / stiffness + 1e-11 * fiber;
-        assert!((next - fiber).abs() <= bound, "moved from {fiber} to {next} m at a = {activation} (bound {bound:.2e} m)");
+        let step = muscle.step_fiber(fiber, length, activation, 1e-3, 0.0).unwrap();
+        // OpenSim stops its equilibrium at 1e-8·F0 of force error, and the step at 1e-9·F0: the
+        // fibre moves by less than that imbalance over `∂r/∂l = c·(K_M + K_T)`, the length
+        // change that would remove it (plus the table's 12 digits).
+        let stiffness = step.along_tendon * (state.fiber_stiffness_along_tendon + state.tendon_stiffness);
+        let bound = 1.1e-8 * muscle.max_isometric_force / stiffness + 1e-11 * fiber;
+        let moved = (step.fiber_length - fiber).abs();
+        assert!(moved <= bound, "moved from {fiber} to {} m at a = {activation} (bound {bound:.2e} m)", step.fiber_length);
     }
 }
 
@@ -89,28 +95,24 @@ fn opensims_equilibrium_is_a_fixed_point() {
 fn relaxed_stiff_fibres_settle_on_opensims_equilibrium_at_one_millisecond() {
     let dt = 1e-3;
     let mut stiff = 0;
-    for (muscle, length, activation, fiber, tendon_force) in static_rows() {
+    for (muscle, length, activation, fiber, _) in static_rows() {
         if activation != 0.0 {
             continue;
         }
-        let _ = tendon_force;
         // Start 2% off equilibrium, then 100 ticks at the same musculotendon length.
         let mut l = 1.02 * fiber;
-        let first = muscle.linearize_fiber(&muscle.elastic(l, length, 0.0, 0.0).unwrap());
         // Slow fibres (a tendon in its toe region, a slack fibre) relax over many ticks, as
         // they physically do: only contraction is checked for them.
-        let is_stiff = first.by_fiber_length * dt < -2.0;
+        let is_stiff = fiber_rate(&muscle, &muscle.elastic(l, length, 0.0, 0.0).unwrap()) * dt < -2.0;
         stiff += usize::from(is_stiff);
+        let mut velocity = 0.0;
         for _ in 0..100 {
-            let state = muscle.elastic(l, length, 0.0, 0.0).unwrap();
-            let next = muscle.step_fiber(l, &muscle.linearize_fiber(&state), dt, 0.0);
-            // Contractive: every step brings the fibre closer to equilibrium (a step is a damped
-            // Newton step on the balance; it may pass the equilibrium, by less than it started).
-            // (Checked down to 1e-8 of the length: OpenSim's equilibrium is only that close to
-            // the balance's root, see the final bound.)
+            let step = muscle.step_fiber(l, length, 0.0, dt, velocity).unwrap();
+            // Contractive: every step brings the fibre closer to equilibrium (checked down to
+            // 1e-8 of the length: OpenSim's equilibrium is only that close to the root).
             let far = (l - fiber).abs() > 1e-8 * fiber;
-            assert!(!far || (next - fiber).abs() <= (l - fiber).abs(), "away from equilibrium {fiber}: {l} to {next}");
-            l = next;
+            assert!(!far || (step.fiber_length - fiber).abs() <= (l - fiber).abs(), "away from equilibrium {fiber}: {l} to {}", step.fiber_length);
+            (l, velocity) = (step.fiber_length, step.fiber_velocity);
         }
         // OpenSim's equilibrium holds to 1e-8·F0 of force, i.e. ~1e-8·F0/K of length; 1e-7
         // relative to the fibre length covers it for every muscle.
@@ -128,16 +130,61 @@ fn stiffness_over_a_step_spans_tendon_to_series() {
             continue;
         }
         let state = muscle.elastic(fiber, length, 0.0, activation).unwrap();
-        let lin = muscle.linearize_fiber(&state);
         let (k_t, k_m) = (state.tendon_stiffness, state.fiber_stiffness_along_tendon);
-        let short = muscle.tendon_stiffness_over_step(&lin, 1e-12);
+        // A step of 1e-12 s: the fibre cannot move, the tendon's stiffness alone.
+        let short = muscle.tendon_stiffness_over_step(&muscle.step_fiber(fiber, length, activation, 1e-12, 0.0).unwrap());
         assert!((short - k_t).abs() < 1e-6 * k_t, "short step: {short}, K_T {k_t}");
         if k_m > 0.0 {
+            // A step of 1e12 s: the fibre at equilibrium, tendon and fibre in series. The
+            // limit's error is 1/(h·|λ|) relative to 1 − K_T/(K_T + K_M), which is small when
+            // the tendon is far stiffer than the fibre; cancellation costs ε·K_T/K_M.
             let series = k_t * k_m / (k_t + k_m);
-            // h = 1e12 s: the error of the limit is 1/(h·|λ|) relative to 1 − K_T/(K_T + K_M),
-            // which is small (1e-4) when the tendon is far stiffer than the fibre.
-            let long = muscle.tendon_stiffness_over_step(&lin, 1e12);
+            let long = muscle.tendon_stiffness_over_step(&muscle.step_fiber(fiber, length, activation, 1e12, 0.0).unwrap());
             assert!((long - series).abs() < 1e-4 * series, "long step: {long}, series {series}");
         }
     }
+}
+
+/// Tendon forces (N) every millisecond over `ticks` ms of a fibre starting at rest at `fiber`,
+/// at activation 1 from t = 0, stepped at `h`.
+fn activation_step(muscle: &Millard2012, length: f64, fiber: f64, h: f64, ticks: usize) -> Vec<f64> {
+    let per_tick = (1e-3 / h).round() as usize;
+    let (mut l, mut velocity) = (fiber, 0.0);
+    let mut forces = Vec::with_capacity(ticks);
+    for _ in 0..ticks {
+        for _ in 0..per_tick {
+            let step = muscle.step_fiber(l, length, 1.0, h, velocity).unwrap();
+            (l, velocity) = (step.fiber_length, step.fiber_velocity);
+        }
+        forces.push(muscle.tendon_force(l, length).0);
+    }
+    forces
+}
+
+#[test]
+fn an_activation_step_at_one_millisecond_does_not_overshoot_the_fine_step() {
+    let mut worst = (0.0, String::new());
+    for (muscle, length, activation, fiber, _) in static_rows() {
+        if activation != 0.0 {
+            continue;
+        }
+        // Relaxed at equilibrium (OpenSim's), then fully activated for 100 ms.
+        let coarse = activation_step(&muscle, length, fiber, 1e-3, 100);
+        let fine = activation_step(&muscle, length, fiber, 1e-5, 100);
+        let f0 = muscle.max_isometric_force;
+        let rms = (coarse.iter().zip(&fine).map(|(c, f)| (c - f).powi(2)).sum::<f64>() / coarse.len() as f64).sqrt() / f0;
+        let peak_coarse = coarse.iter().fold(0.0f64, |m, &x| m.max(x));
+        let peak_fine = fine.iter().fold(0.0f64, |m, &x| m.max(x));
+        if rms > worst.0 {
+            worst = (rms, format!("F0 {f0} N, l_Ts {} m", muscle.tendon_slack_length));
+        }
+        // The RMS difference is not asserted: a first-order step resolves the instant the
+        // shortening fibre takes its slack tendon up (K_T rising 10,000-fold) only to a tick,
+        // and for the shortest tendons (l_Ts/l0 = 0.12 to 0.18) that alone is 2.4 to 2.8% of
+        // F0 RMS over the 100 ms (a BDF2 step does no better). It is reported.
+        // No overshoot: where the fibre meets its tendon taut, the coarse step's force stays
+        // within 2% of F0 of the fine one's peak.
+        assert!(peak_coarse <= peak_fine + 0.02 * f0, "F0 {f0} N: peak {peak_coarse} N, fine {peak_fine} N");
+    }
+    println!("worst RMS difference from the 10 µs step: {:.3}% of F0 ({})", 100.0 * worst.0, worst.1);
 }

@@ -40,8 +40,9 @@ pub struct Args {
     /// muscles' stiffness and damping).
     #[arg(long, value_enum, default_value = "rk4")]
     integrator: IntegratorChoice,
-    /// The muscle law of the MuscleForce stage: `mujoco` (the article's curves, the default) or
-    /// `millard-rigid` (OpenSim's Millard 2012 with a rigid tendon; every muscle must be one).
+    /// The muscle law of the MuscleForce stage: `mujoco` (the article's curves, the default),
+    /// `millard-rigid` (OpenSim's Millard 2012 with a rigid tendon; every muscle must be one) or
+    /// `millard-elastic` (Millard 2012 with the model's tendons, elastic fibres as states).
     #[arg(long, value_enum, default_value = "mujoco")]
     muscle_law: MuscleLawChoice,
 }
@@ -53,6 +54,8 @@ pub enum MuscleLawChoice {
     Mujoco,
     /// `MuscleLaw::Millard2012Rigid`.
     MillardRigid,
+    /// `MuscleLaw::Millard2012Elastic`.
+    MillardElastic,
 }
 
 impl MuscleLawChoice {
@@ -60,6 +63,7 @@ impl MuscleLawChoice {
         match self {
             MuscleLawChoice::Mujoco => MuscleLaw::MuJoCo,
             MuscleLawChoice::MillardRigid => MuscleLaw::Millard2012Rigid,
+            MuscleLawChoice::MillardElastic => MuscleLaw::Millard2012Elastic,
         }
     }
 }

@@ -86,7 +86,7 @@ impl Simulation {
                 self.lengths[m] = carried;
                 self.muscle_speeds[m] = -self.applied_arms[m].iter().zip(&self.qdot).map(|(r, v)| r * v).sum::<f64>();
             }
-            self.tensions[m] = self.law_tension(m, self.lengths[m], self.muscle_speeds[m], self.activations[m]);
+            self.update_tension(m);
             for (torque, arm) in self.muscle_torques.iter_mut().zip(&self.applied_arms[m]) {
                 *torque += arm * self.tensions[m];
             }

@@ -28,8 +28,8 @@ impl Simulation {
             self.applied_arms[m].copy_from_slice(arms);
             self.lengths[m] = self.fitted_state.lengths[m];
             self.muscle_speeds[m] = -arms.iter().zip(&self.qdot).map(|(r, v)| r * v).sum::<f64>();
-            self.tensions[m] = self.law_tension(m, self.lengths[m], self.muscle_speeds[m], self.activations[m]);
-            for (torque, arm) in self.muscle_torques.iter_mut().zip(arms) {
+            self.update_tension(m);
+            for (torque, arm) in self.muscle_torques.iter_mut().zip(&self.applied_arms[m]) {
                 *torque += arm * self.tensions[m];
             }
         }

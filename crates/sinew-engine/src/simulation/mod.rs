@@ -2,6 +2,7 @@
 
 mod arm;
 mod exact;
+mod fibers;
 mod fitted;
 mod muscle_law;
 mod reach;
@@ -195,6 +196,8 @@ pub struct Simulation {
     /// The state being integrated over a tick (buffers kept between ticks).
     next_q: Vec<f64>,
     next_qdot: Vec<f64>,
+    /// The Millard muscles' fibres (elastic tendons: a state, see [`fibers`]).
+    fibers: fibers::Fibers,
 }
 
 impl Simulation {
@@ -257,9 +260,11 @@ impl Simulation {
             exact_arms: Vec::new(),
             next_q: Vec::new(),
             next_qdot: Vec::new(),
+            fibers: fibers::Fibers::new(arm.muscle_law, muscles),
             arm,
         };
         simulation.evaluate_muscles();
+        simulation.equilibrate_muscles()?;
         Ok(simulation)
     }
 
@@ -338,7 +343,8 @@ impl Simulation {
         &self.qdot
     }
 
-    /// Sets the pose and speeds (free coordinates) and re-evaluates the muscles there.
+    /// Sets the pose and speeds (free coordinates) and re-evaluates the muscles there (elastic
+    /// tendons' fibres at equilibrium: [`Simulation::equilibrate_muscles`]).
     pub fn set_state(&mut self, q: &[f64], qdot: &[f64]) -> Result<(), SimulationError> {
         self.check_vector("coordinates", q, self.q.len())?;
         self.check_vector("speeds", qdot, self.q.len())?;
@@ -346,7 +352,7 @@ impl Simulation {
         self.qdot.copy_from_slice(qdot);
         self.exact_at.fill(None);
         self.evaluate_muscles();
-        Ok(())
+        self.equilibrate_muscles()
     }
 
     /// Starts over: time 0, free coordinates `q` at rest, muscles relaxed (excitations and
@@ -369,7 +375,7 @@ impl Simulation {
             arms.fill(0.0);
         }
         self.evaluate_muscles();
-        Ok(())
+        self.equilibrate_muscles()
     }
 
     /// Holds free coordinate `index` at `value` (no motion) or releases it (`None`).
@@ -650,8 +656,9 @@ impl Simulation {
         self.evaluate_muscles();
         if let Some(m) = self.tensions.iter().position(|t| !t.is_finite()) {
             self.activations.clone_from(&self.saved_activations);
+            let fiber = self.fibers.lengths.get(m).map_or_else(String::new, |l| format!(", fibre length {l} m"));
             return Err(self.diverged(format!(
-                "muscle `{}` tension is {} (length {} m, speed {} m/s)",
+                "muscle `{}` tension is {} (length {} m, speed {} m/s{fiber})",
                 self.muscle_names()[m],
                 self.tensions[m],
                 self.lengths[m],
@@ -686,7 +693,7 @@ impl Simulation {
         self.stage_vectors = Some(stages);
         let culprit = match substeps {
             None => Some("the mass matrix is not positive definite (a singular pose)".to_string()),
-            Some(_) => self.first_bad_coordinate(&q, &qdot),
+            Some(_) => self.first_bad_coordinate(&q, &qdot).or_else(|| self.step_fibers(&q).err()),
         };
         if let Some(culprit) = culprit {
             (self.next_q, self.next_qdot) = (q, qdot);
@@ -697,6 +704,7 @@ impl Simulation {
         // The new state in, the old one kept as next tick's buffers.
         std::mem::swap(&mut self.q, &mut q);
         std::mem::swap(&mut self.qdot, &mut qdot);
+        self.take_stepped_fibers();
         (self.next_q, self.next_qdot) = (q, qdot);
         for i in 0..self.q.len() {
             if self.locked[i] {

@@ -1,97 +1,158 @@
-//! Integrating an elastic-tendon fibre at a fixed step: the linearly implicit (Rosenbrock-Euler)
-//! step of `docs/millard.md`, and what the skeleton's implicit step needs of it.
+//! Integrating an elastic-tendon fibre at a fixed step: backward Euler on the fibre length, and
+//! what the skeleton's implicit step needs of it.
 //!
-//! The fibre length `l` is the state; its rate `v(l; L, a)` is the root of the damped force
-//! balance `r(l, v; L) = F0·(a·fal(l)·fv(v̂) + fpe(l) + β·v̂)·cos φ(l) − F0·fse(L − l·cos φ(l))
-//! = 0` ([`Millard2012::elastic`]). Linearising `v` in `l` and in the path length `L` over a step
-//! of length `h` that changes `L` by `ΔL`:
+//! The fibre length `l` is the state; its rate is the root of the damped force balance
+//! (Millard et al. 2013's damped equilibrium, OpenSim's default formulation)
 //!
 //! ```text
-//! Δl = h·(v + v_L·ΔL) / (1 − h·λ),   λ = ∂v/∂l = −c·(K_M + K_T)/r_v,   v_L = ∂v/∂L = K_T/r_v
+//! r(l, v; L) = F0·(a·fal(l)·fv(v̂) + fpe(l) + β·v̂)·cos φ(l) − F0·fse((L − l·cos φ(l))/l_Ts) = 0
 //! ```
 //!
-//! with `c = d(l cos φ)/dl`, `K_M` the fibre's stiffness along the tendon, `K_T` the tendon's, and
-//! `r_v = ∂r/∂v = F0·cos φ·(a·fal·fv' + β)/(l0·vmax) > 0` (the damper keeps it positive at zero
-//! activation). The step is stable for every `λ < 0` (a relaxed muscle's passively loaded tendon
-//! reaches `|λ| = 30,000 s⁻¹`, 30 times explicit Euler's bound at 1 ms), and equilibrium is a
-//! fixed point.
+//! A step of `h` seconds solves `r(l₁, (l₁ − l₀)/h; L₁) = 0` for the new fibre length `l₁` at the
+//! step's end musculotendon length `L₁`: a 1-D Newton iteration with derivative
+//! `∂r/∂l + (∂r/∂v)/h = c·(K_M + K_T) + r_v/h`, where `c = d(l cos φ)/dl`, `K_M` is the fibre's
+//! stiffness along the tendon, `K_T` the tendon's, and `r_v = F0·cos φ·(a·fal·fv' + β)/(l0·vmax)`
+//! (the damper keeps it positive at zero activation). The step is L-stable: a relaxed muscle's
+//! passively loaded tendon makes the fibre's rate `λ = −c·(K_M + K_T)/r_v` reach −30,000 s⁻¹
+//! (docs/millard.md), far beyond explicit Euler's bound of −2,000 s⁻¹ at 1 ms, and the step
+//! damps such a mode to equilibrium in one tick. It is solved, not linearised, because the
+//! tendon's stiffness changes by four orders of magnitude between slack and taut: a linearly
+//! implicit step taken at a slack tendon overshoots into a tendon force several times too large
+//! when activation rises.
 
-use super::{Millard2012, MillardState};
+use super::{Millard2012, MillardError, SIGNIFICANT_REAL};
 
-/// The fibre velocity's linearisation at one state (zeros where the fibre is clamped at its
-/// minimum length, which then stays put until the balance lengthens it).
+/// One backward-Euler step of an elastic-tendon fibre, and the partials at its end.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
-pub struct FiberLinearization {
-    /// The fibre velocity `v` (m/s, lengthening positive).
-    pub velocity: f64,
-    /// `λ = ∂v/∂l` (1/s): the fibre's own rate; negative for a stable fibre.
-    pub by_fiber_length: f64,
-    /// `v_L = ∂v/∂L` (1/s): how the fibre follows the musculotendon length.
+pub struct FiberStep {
+    /// The fibre length at the step's end (m).
+    pub fiber_length: f64,
+    /// `(l₁ − l₀)/h` (m/s; 0 when the fibre is clamped at its minimum length).
+    pub fiber_velocity: f64,
+    /// `dl₁/dL₁`: how the step's fibre length follows the musculotendon length.
     pub by_path_length: f64,
-    /// `c = d(l cos φ)/dl`: how much of a fibre lengthening reaches the tendon's axis.
+    /// `c = d(l cos φ)/dl` at the end.
     pub along_tendon: f64,
-    /// `K_T`, the tendon's stiffness (N/m).
+    /// `K_T`, the tendon's stiffness at the end (N/m).
     pub tendon_stiffness: f64,
+    /// `K_M`, the fibre's stiffness along the tendon at the end (N/m).
+    pub fiber_stiffness: f64,
+    /// The fibre would be shorter than its minimum: it is held there (OpenSim's clamp).
+    pub clamped: bool,
+    /// Newton iterations taken.
+    pub iterations: usize,
 }
 
-/// A fibre whose own balance is unstable (`λ > 0`: the falling active force-length limb steeper
-/// than the tendon) is stepped at most this many times faster than explicit Euler would.
-const MAX_AMPLIFICATION: f64 = 2.0;
+/// Newton stops when the force balance is off by less than this fraction of F0 (OpenSim's
+/// fibre-velocity solve stops at 1e-10·F0, its equilibrium at 1e-8·F0)...
+const FORCE_TOLERANCE: f64 = 1e-9;
+/// ...or when its step is below this fraction of the optimal fibre length (the residual left is
+/// then of the order of the step squared).
+const LENGTH_TOLERANCE: f64 = 1e-11;
+/// Newton iterations before giving up.
+const MAX_ITERATIONS: usize = 40;
+
+/// The balance and its partials at one fibre length.
+struct Balance {
+    residual: f64,
+    slope: f64,
+    along_tendon: f64,
+    tendon_stiffness: f64,
+    fiber_stiffness: f64,
+}
 
 impl Millard2012 {
-    /// The linearisation of `state`'s fibre velocity (an elastic-tendon state from
-    /// [`Millard2012::elastic`]).
-    pub fn linearize_fiber(&self, state: &MillardState) -> FiberLinearization {
-        if state.fiber_clamped || !state.tendon_stiffness.is_finite() {
-            return FiberLinearization { along_tendon: 1.0, ..FiberLinearization::default() };
-        }
-        let cos = state.pennation_angle.cos();
-        let sin = state.pennation_angle.sin();
-        let along_tendon = cos - state.fiber_length * sin * self.pennation.angle_slope(state.fiber_length);
-        let a = state.activation;
-        let by_velocity = self.max_isometric_force * cos * (a * state.active_force_length_multiplier * state.force_velocity_slope + self.fiber_damping)
-            / self.velocity_unit();
-        if by_velocity.is_nan() || by_velocity <= 0.0 {
-            return FiberLinearization {
-                velocity: state.fiber_velocity,
-                along_tendon,
-                tendon_stiffness: state.tendon_stiffness,
-                ..FiberLinearization::default()
-            };
-        }
-        let stiffness = state.fiber_stiffness_along_tendon + state.tendon_stiffness;
-        FiberLinearization {
-            velocity: state.fiber_velocity,
-            by_fiber_length: -along_tendon * stiffness / by_velocity,
-            by_path_length: state.tendon_stiffness / by_velocity,
-            along_tendon,
-            tendon_stiffness: state.tendon_stiffness,
-        }
+    /// The tendon's force (N) and stiffness (N/m) with the fibre `fiber_length` long (raised to
+    /// the minimum) in a musculotendon `mtu_length` long: `F0·fse((L − l·cos φ)/l_Ts)`.
+    pub fn tendon_force(&self, fiber_length: f64, mtu_length: f64) -> (f64, f64) {
+        let fiber = self.clamp_fiber_length(fiber_length);
+        let tendon = mtu_length - fiber * self.pennation.angle(fiber).cos();
+        let (value, slope) = self.tendon_force_length.value_and_slope(tendon / self.tendon_slack_length);
+        (self.max_isometric_force * value, self.max_isometric_force * slope / self.tendon_slack_length)
     }
 
-    /// The fibre length after a linearly implicit step of `h` seconds from `fiber_length`, over
-    /// which the musculotendon lengthens by `path_change` (m): `l + h·(v + v_L·ΔL)/(1 − h·λ)`,
-    /// raised to the minimum fibre length.
-    pub fn step_fiber(&self, fiber_length: f64, linearization: &FiberLinearization, h: f64, path_change: f64) -> f64 {
-        let FiberLinearization { velocity, by_path_length, .. } = *linearization;
-        let change = h * (velocity + by_path_length * path_change) / step_denominator(linearization, h);
-        self.clamp_fiber_length(fiber_length + change)
+    /// The fibre after a backward-Euler step of `h` seconds from `fiber_length`, the
+    /// musculotendon `mtu_length` long at the step's end, at `activation` (see the module
+    /// documentation); Newton starts from the fibre moving at `velocity_guess` (m/s, e.g. the
+    /// last step's).
+    pub fn step_fiber(&self, fiber_length: f64, mtu_length: f64, activation: f64, h: f64, velocity_guess: f64) -> Result<FiberStep, MillardError> {
+        self.solve_step(self.clamp_fiber_length(fiber_length), mtu_length, activation, h, velocity_guess)
     }
 
-    /// `∂T/∂L` over a step of `h` seconds (N/m): the tendon force's change per unit of
-    /// musculotendon lengthening, the fibre's response within the step included, `K_T·(1 −
-    /// c·h·v_L/(1 − h·λ))`. It is the tendon's stiffness for a slow fibre (`h·|λ| ≪ 1`) and the
-    /// series stiffness of tendon and fibre, `K_T·K_M/(K_T + K_M)`, for a fast one.
-    pub fn tendon_stiffness_over_step(&self, linearization: &FiberLinearization, h: f64) -> f64 {
-        let FiberLinearization { by_path_length, along_tendon, tendon_stiffness, .. } = *linearization;
-        tendon_stiffness * (1.0 - along_tendon * h * by_path_length / step_denominator(linearization, h))
+    /// Solves `r(l, (l − anchor)/h; L) = 0` for `l` by Newton from `anchor + h·velocity_guess`.
+    fn solve_step(&self, start: f64, mtu_length: f64, activation: f64, h: f64, velocity_guess: f64) -> Result<FiberStep, MillardError> {
+        let a = self.clamp_activation(activation);
+        let tolerance = FORCE_TOLERANCE * self.max_isometric_force;
+        let mut l = self.clamp_fiber_length(start + h * if velocity_guess.is_finite() { velocity_guess } else { 0.0 });
+        let mut balance = self.balance(l, start, mtu_length, a, h);
+        for iteration in 1..=MAX_ITERATIONS {
+            if balance.residual.abs() <= tolerance {
+                return Ok(self.finished(l, start, h, &balance, iteration - 1));
+            }
+            if balance.residual > 0.0 && l <= self.minimum_fiber_length {
+                // The balance wants a fibre shorter than the shortest: held there.
+                return Ok(FiberStep {
+                    fiber_length: l,
+                    clamped: true,
+                    iterations: iteration - 1,
+                    along_tendon: balance.along_tendon,
+                    tendon_stiffness: balance.tendon_stiffness,
+                    ..FiberStep::default()
+                });
+            }
+            if balance.slope.is_nan() || balance.slope <= SIGNIFICANT_REAL {
+                return Err(MillardError::NoConvergence(format!("fibre step: the balance's slope is {} at fibre length {l} m", balance.slope)));
+            }
+            let step = -balance.residual / balance.slope;
+            // Halve the step until the imbalance shrinks (the balance is monotone where the
+            // active force-length curve's fall is not steeper than the tendon and damper).
+            let mut scale = 1.0;
+            loop {
+                let next = self.clamp_fiber_length(l + scale * step);
+                let trial = self.balance(next, start, mtu_length, a, h);
+                if trial.residual.abs() < balance.residual.abs() || scale < 1e-6 {
+                    let moved = (next - l).abs();
+                    l = next;
+                    balance = trial;
+                    if moved <= LENGTH_TOLERANCE * self.optimal_fiber_length {
+                        return Ok(self.finished(l, start, h, &balance, iteration));
+                    }
+                    break;
+                }
+                scale *= 0.5;
+            }
+        }
+        Err(MillardError::NoConvergence(format!(
+            "fibre step: force imbalance {:.3e} N after {MAX_ITERATIONS} iterations at fibre length {l} m (musculotendon {mtu_length} m, activation {a})",
+            balance.residual
+        )))
+    }
+
+    /// `∂T/∂L` over a step (N/m): the tendon force's change per unit of musculotendon
+    /// lengthening, the fibre's response within the step included, `K_T·(1 − c·dl₁/dL₁)`. It is
+    /// the tendon's stiffness for a slow fibre and the series stiffness of tendon and fibre,
+    /// `K_T·K_M/(K_T + K_M)`, for a fast one.
+    pub fn tendon_stiffness_over_step(&self, step: &FiberStep) -> f64 {
+        step.tendon_stiffness * (1.0 - step.along_tendon * step.by_path_length)
+    }
+
+    /// The fibre velocity (m/s) when the musculotendon lengthens at `mtu_speed` and the speed is
+    /// shared between tendon and fibre in proportion to their compliances in series, at the
+    /// stiffnesses of `step` (OpenSim's heuristic in `estimateMuscleFiberState`; a slack tendon
+    /// takes it all): the fibre's along the tendon is `K_T/(K_T + K_M)·mtu_speed`.
+    pub fn shared_fiber_velocity(&self, step: &FiberStep, mtu_speed: f64) -> f64 {
+        let FiberStep { tendon_stiffness, fiber_stiffness, along_tendon, .. } = *step;
+        let series = tendon_stiffness + fiber_stiffness;
+        if tendon_stiffness.is_nan() || tendon_stiffness <= 0.0 || series.is_nan() || series <= 0.0 || along_tendon <= 0.0 {
+            return 0.0;
+        }
+        (tendon_stiffness / series).min(1.0) * mtu_speed / along_tendon
     }
 
     /// The fibre's force along the tendon per unit activation and its activation-free part (N)
     /// at fibre length `fiber_length` (m) lengthening at `fiber_velocity` (m/s), the fibre
     /// held there: `F0·fal·fv·cos φ` and `F0·(fpe + β·v̂)·cos φ`. With the fibre at equilibrium
-    /// this is the tendon's force; what an elastic tendon's force would be at another
-    /// activation before the fibre moves.
+    /// this is the tendon's force.
     pub fn fiber_force_components(&self, fiber_length: f64, fiber_velocity: f64) -> (f64, f64) {
         let fiber = self.clamp_fiber_length(fiber_length);
         let norm_fiber = fiber / self.optimal_fiber_length;
@@ -102,9 +163,44 @@ impl Millard2012 {
         let passive = f0 * (self.fiber_force_length.value(norm_fiber) + self.fiber_damping * norm_velocity) * cos;
         (active, passive)
     }
-}
 
-/// `1 − h·λ`, kept at least `1/MAX_AMPLIFICATION`.
-fn step_denominator(linearization: &FiberLinearization, h: f64) -> f64 {
-    (1.0 - h * linearization.by_fiber_length).max(1.0 / MAX_AMPLIFICATION)
+    /// The step's result at fibre length `l`, from `start`, with the balance there.
+    fn finished(&self, l: f64, start: f64, h: f64, balance: &Balance, iterations: usize) -> FiberStep {
+        FiberStep {
+            fiber_length: l,
+            fiber_velocity: (l - start) / h,
+            by_path_length: balance.tendon_stiffness / balance.slope,
+            along_tendon: balance.along_tendon,
+            tendon_stiffness: balance.tendon_stiffness,
+            fiber_stiffness: balance.fiber_stiffness,
+            clamped: false,
+            iterations,
+        }
+    }
+
+    /// The backward-Euler balance `r(l, (l − l₀)/h; L)` and its derivative in `l`.
+    fn balance(&self, l: f64, start: f64, mtu_length: f64, a: f64, h: f64) -> Balance {
+        let f0 = self.max_isometric_force;
+        let norm_fiber = l / self.optimal_fiber_length;
+        let angle = self.pennation.angle(l);
+        let (sin, cos) = angle.sin_cos();
+        let angle_slope = if angle > 0.0 { self.pennation.angle_slope(l) } else { 0.0 };
+        let along_tendon = cos - l * sin * angle_slope;
+        let norm_velocity = (l - start) / h / self.velocity_unit();
+        let (fal, fal_slope) = self.active_force_length.value_and_slope(norm_fiber);
+        let (fpe, fpe_slope) = self.fiber_force_length.value_and_slope(norm_fiber);
+        let (fv, fv_slope) = self.force_velocity.value_and_slope(norm_velocity);
+        let (fse, fse_slope) = self.tendon_force_length.value_and_slope((mtu_length - l * cos) / self.tendon_slack_length);
+        let fiber_force = f0 * (a * fal * fv + fpe + self.fiber_damping * norm_velocity);
+        let tendon_stiffness = f0 * fse_slope / self.tendon_slack_length;
+        let along_slope = f0 * (a * fal_slope * fv + fpe_slope) / self.optimal_fiber_length * cos - fiber_force * sin * angle_slope;
+        let by_velocity = f0 * cos * (a * fal * fv_slope + self.fiber_damping) / self.velocity_unit();
+        Balance {
+            residual: fiber_force * cos - f0 * fse,
+            slope: along_slope + by_velocity / h + tendon_stiffness * along_tendon,
+            along_tendon,
+            tendon_stiffness,
+            fiber_stiffness: along_slope / along_tendon,
+        }
+    }
 }

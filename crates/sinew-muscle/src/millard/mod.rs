@@ -3,7 +3,7 @@
 //! pennation model ([`FixedWidthPennation`]), and the muscle's state with a rigid or an elastic
 //! tendon ([`Millard2012::rigid`], [`Millard2012::elastic`]), including OpenSim's static
 //! equilibrium of fibre and tendon ([`Millard2012::equilibrium`], `computeInitialFiberEquilibrium`),
-//! and the linearly implicit step of an elastic-tendon fibre at a fixed time step
+//! and the backward-Euler step of an elastic-tendon fibre at a fixed time step
 //! ([`Millard2012::step_fiber`]).
 //!
 //! Forces in N, lengths in m, velocities in m/s (lengthening positive); "normalised" lengths are
@@ -26,7 +26,7 @@ mod state;
 
 pub use bezier::SegmentedCurve;
 pub use equilibrium::{Equilibrium, EquilibriumSettings};
-pub use fiber_step::FiberLinearization;
+pub use fiber_step::FiberStep;
 pub use pennation::FixedWidthPennation;
 pub use state::MillardState;
 
