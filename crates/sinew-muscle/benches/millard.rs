@@ -8,7 +8,10 @@
 //!   1%-stretched tendon) and the muscle's state at the solution;
 //! - elastic-tendon state at a given fibre length: the per-tick cost of the equilibrium
 //!   formulation (lengths, curves, the damped fibre-velocity Newton solve, forces);
-//! - rigid-tendon state: lengths, curves and forces from the musculotendon length and speed.
+//! - rigid-tendon state: lengths, curves and forces from the musculotendon length and speed;
+//! - elastic-tendon tick: what `MuscleLaw::Millard2012Elastic` does per muscle per tick (the
+//!   tendon force at the fibre length, the stiffness over the step, and the backward-Euler fibre
+//!   step from a fibre 1% off equilibrium, Newton warm-started at the previous velocity).
 
 use criterion::{criterion_group, criterion_main, Criterion};
 use sinew_model::embedded;
@@ -51,6 +54,16 @@ fn millard(c: &mut Criterion) {
         b.iter(|| {
             for ((m, (_, l, v, a)), fiber) in elastic.iter().zip(&rows).zip(&fibers) {
                 black_box(m.elastic(black_box(1.01 * fiber), *l, *v, *a).unwrap());
+            }
+        })
+    });
+    group.bench_function("elastic-tendon tick (tendon force, backward-Euler fibre step)", |b| {
+        b.iter(|| {
+            for ((m, (_, l, v, a)), fiber) in elastic.iter().zip(&rows).zip(&fibers) {
+                let start = black_box(1.01 * fiber);
+                black_box(m.tendon_force(start, *l));
+                let step = m.step_fiber(start, *l + 1e-3 * v, *a, 1e-3, 0.0).unwrap();
+                black_box(m.tendon_stiffness_over_step(&step));
             }
         })
     });

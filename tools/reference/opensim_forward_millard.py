@@ -1,0 +1,132 @@
+"""OpenSim 4.6's forward simulation of MoBL-ARMS with its Millard2012EquilibriumMuscles (elastic
+tendons, PECM1 rigid), for sinew's elastic-tendon muscle law
+(crates/sinew-engine/tests/millard_forward_opensim.rs).
+
+    python3 tools/reference/opensim_forward_millard.py \
+        ../shared/models/mobl_arms/MOBL_ARMS_fixed_41.osim tests/data/reference     # minutes
+
+Writes into OUT_DIR:
+- millard_forward_activations.csv: the activation pattern, as knots of a piecewise-linear
+  function of time per muscle (steps as 10 ms ramps, ramps, holds; deterministic, below).
+- millard_forward_opensim.csv: every 10 ms over 1 s, the 7 free coordinates (rad), and per
+  muscle the tendon force (N) and fibre length (m).
+
+What OpenSim simulates:
+- Activations are fed, not integrated: every muscle's `ignore_activation_dynamics` is set, so its
+  activation is its control, which a PrescribedController gives as the pattern. sinew sets the
+  same activations every tick (its activation dynamics bypassed), so that the comparison is of
+  the muscles and the skeleton alone.
+- Start: the model's default pose with elbow_flexion at 60 degrees, at rest, fibres at
+  equilibrium at the pattern's activations at t = 0 (`Model::equilibrateMuscles`).
+- Gravity on; the 14 CoordinateLimitForces (springs and dampers) on, which sinew models as
+  OpenSim does (crates/sinew-engine/tests/limit_forces_opensim.rs); the 4 glenohumeral
+  Ligaments off (sinew's engine does not apply ligaments). No other force.
+- Only the elbow moves: every other free coordinate is locked at its start value. With the
+  whole arm free OpenSim itself fails at t = 0.012 s (DELT1's damped fibre-velocity Newton solve
+  does not converge as the shoulder drops; the Manager cannot advance past 0.0122 s).
+- Integrated by OpenSim's Manager (its default integrator, Runge-Kutta-Merson) at accuracy 1e-8.
+"""
+import csv
+import datetime
+import math
+import os
+import sys
+import time
+
+import opensim as osim
+
+FREE = ["elv_angle", "shoulder_elv", "shoulder_rot", "elbow_flexion", "pro_sup", "deviation", "flexion"]
+START_POSE_DEG = {"elbow_flexion": 60.0}
+# The whole arm fails in OpenSim itself: at t = 0.012 s DELT1's damped fibre-velocity Newton
+# solve does not converge ("Fiber velocity Newton method did not converge", the Manager unable to
+# advance past 0.0122 s) as the shoulder drops under gravity. First step: every free coordinate
+# but the elbow locked at its start value.
+MOVING = ["elbow_flexion"]
+DURATION = 1.0
+SAMPLE = 0.01
+ACCURACY = 1e-8
+
+
+def pattern(index):
+    """Knots (t, a) of muscle `index`'s activation: a low hold, a 10 ms step up to a
+    muscle-dependent level, a hold, a 300 ms ramp down, a 10 ms step up, a hold."""
+    high = 0.15 + 0.35 * ((7 * index) % 5) / 4.0
+    low = 0.03 + 0.02 * (index % 3)
+    late = 0.1 + 0.2 * ((3 * index) % 4) / 3.0
+    return [(0.0, low), (0.2, low), (0.21, high), (0.5, high), (0.8, 0.5 * low + 0.05), (0.85, 0.5 * low + 0.05), (0.86, late), (1.0, late)]
+
+
+def main(model_path, out_dir):
+    osim.Logger.setLevelString("error")
+    model = osim.Model(model_path)
+    muscles = [osim.Millard2012EquilibriumMuscle.safeDownCast(model.getMuscles().get(i)) for i in range(model.getMuscles().getSize())]
+    forces = model.getForceSet()
+    for i in range(forces.getSize()):
+        if forces.get(i).getConcreteClassName() == "Ligament":
+            forces.get(i).set_appliesForce(False)
+    controller = osim.PrescribedController()
+    knots = []
+    for index, muscle in enumerate(muscles):
+        muscle.set_ignore_activation_dynamics(True)
+        controller.addActuator(muscle)
+        function = osim.PiecewiseLinearFunction()
+        for t, a in pattern(index):
+            function.addPoint(t, a)
+            knots.append([muscle.getName(), f"{t:.6f}", f"{a:.6f}"])
+        controller.prescribeControlForActuator(muscle.getName(), function)
+    model.addController(controller)
+    state = model.initSystem()
+    coordinates = model.getCoordinateSet()
+    for name, degrees in START_POSE_DEG.items():
+        coordinates.get(name).setValue(state, math.radians(degrees))
+    for name in FREE:
+        if name not in MOVING:
+            coordinates.get(name).setLocked(state, True)
+    model.equilibrateMuscles(state)
+
+    manager = osim.Manager(model)
+    manager.setIntegratorAccuracy(ACCURACY)
+    state.setTime(0.0)
+    manager.initialize(state)
+    rows = []
+    started = time.time()
+
+    def record(s):
+        model.realizeDynamics(s)
+        row = [f"{s.getTime():.6f}"] + [f"{coordinates.get(c).getValue(s):.12g}" for c in FREE]
+        for m in muscles:
+            row += [f"{m.getTendonForce(s):.12g}", f"{m.getFiberLength(s):.12g}"]
+        rows.append(row)
+
+    record(state)
+    steps = int(round(DURATION / SAMPLE))
+    for k in range(1, steps + 1):
+        state = manager.integrate(k * SAMPLE)
+        record(state)
+    elapsed = time.time() - started
+
+    os.makedirs(out_dir, exist_ok=True)
+    provenance = [
+        f"# OpenSim {osim.GetVersionAndDate()}, {os.path.basename(model_path)} ({os.path.getsize(model_path)} bytes)",
+        f"# tools/reference/opensim_forward_millard.py, {datetime.date.today().isoformat()}; Manager accuracy {ACCURACY}, {elapsed:.0f} s of wall clock",
+        "# activations fed (ignore_activation_dynamics), gravity and CoordinateLimitForces on, Ligaments off; start: defaults, elbow_flexion 60 deg, equilibrateMuscles",
+        f"# moving: {' '.join(MOVING)}; every other free coordinate locked at its start (the whole arm fails in OpenSim at 0.012 s: DELT1's fibre-velocity Newton solve)",
+    ]
+    with open(os.path.join(out_dir, "millard_forward_activations.csv"), "w", newline="") as f:
+        f.write("\n".join(provenance) + "\n")
+        writer = csv.writer(f)
+        writer.writerow(["muscle", "time_s", "activation"])
+        writer.writerows(knots)
+    with open(os.path.join(out_dir, "millard_forward_opensim.csv"), "w", newline="") as f:
+        f.write("\n".join(provenance) + "\n")
+        writer = csv.writer(f)
+        header = ["time_s"] + [f"{c}_rad" for c in FREE]
+        for m in muscles:
+            header += [f"{m.getName()}_tendon_force_N", f"{m.getName()}_fiber_length_m"]
+        writer.writerow(header)
+        writer.writerows(rows)
+    print(f"{len(rows)} rows in {elapsed:.1f} s")
+
+
+if __name__ == "__main__":
+    main(sys.argv[1], sys.argv[2])
