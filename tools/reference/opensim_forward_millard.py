@@ -3,13 +3,23 @@ tendons, PECM1 rigid), for sinew's elastic-tendon muscle law
 (crates/sinew-engine/tests/millard_forward_opensim.rs).
 
     python3 tools/reference/opensim_forward_millard.py \
-        ../shared/models/mobl_arms/MOBL_ARMS_fixed_41.osim tests/data/reference     # minutes
+        ../shared/models/mobl_arms/MOBL_ARMS_fixed_41.osim tests/data/reference [VARIANT]   # 30 s
+
+VARIANT (default `elastic`) bisects the difference between sinew and OpenSim (docs/millard.md,
+"The elbow drift: bisection"):
+- elastic: the model's tendons (PECM1 rigid, the others elastic), the activation pattern.
+- rigid: every muscle's `ignore_tendon_compliance` set (rigid tendon), the same pattern.
+- passive: the model's tendons, every activation 0 (passive fibres and tendons only).
+- skeleton: every muscle off (`appliesForce` false): gravity and the limit forces alone.
 
 Writes into OUT_DIR:
-- millard_forward_activations.csv: the activation pattern, as knots of a piecewise-linear
+- millard_forward_activations.csv (`..._passive.csv` for the passive variant): the activation pattern, as knots of a piecewise-linear
   function of time per muscle (steps as 10 ms ramps, ramps, holds; deterministic, below).
-- millard_forward_opensim.csv: every 10 ms over 1 s, the 7 free coordinates (rad), and per
-  muscle the tendon force (N) and fibre length (m).
+- millard_forward_opensim.csv (`millard_forward_opensim_VARIANT.csv` for another variant): every
+  10 ms over 1 s, the 7 free coordinates (rad); the elbow's speed (rad/s), acceleration
+  (rad/s^2), muscle torque sum_i r_i F_i (N m; r_i from `computeMomentArm`) and limit-force
+  torque (N m, the elbow's two CoordinateLimitForces); per muscle the tendon force (N) and fibre
+  length (m).
 
 What OpenSim simulates:
 - Activations are fed, not integrated: every muscle's `ignore_activation_dynamics` is set, so its
@@ -45,6 +55,7 @@ MOVING = ["elbow_flexion"]
 DURATION = 1.0
 SAMPLE = 0.01
 ACCURACY = 1e-8
+VARIANTS = ["elastic", "rigid", "passive", "skeleton"]
 
 
 def pattern(index):
@@ -56,7 +67,9 @@ def pattern(index):
     return [(0.0, low), (0.2, low), (0.21, high), (0.5, high), (0.8, 0.5 * low + 0.05), (0.85, 0.5 * low + 0.05), (0.86, late), (1.0, late)]
 
 
-def main(model_path, out_dir):
+def main(model_path, out_dir, variant="elastic"):
+    if variant not in VARIANTS:
+        raise SystemExit(f"variant {variant!r} is not one of {VARIANTS}")
     osim.Logger.setLevelString("error")
     model = osim.Model(model_path)
     muscles = [osim.Millard2012EquilibriumMuscle.safeDownCast(model.getMuscles().get(i)) for i in range(model.getMuscles().getSize())]
@@ -64,6 +77,12 @@ def main(model_path, out_dir):
     for i in range(forces.getSize()):
         if forces.get(i).getConcreteClassName() == "Ligament":
             forces.get(i).set_appliesForce(False)
+    for muscle in muscles:
+        if variant == "rigid":
+            muscle.set_ignore_tendon_compliance(True)
+        if variant == "skeleton":
+            muscle.set_appliesForce(False)
+    elbow_limits = [osim.CoordinateLimitForce.safeDownCast(forces.get(name)) for name in ["elbow_flexion_ligaments", "elbow_flexion_damping"]]
     controller = osim.PrescribedController()
     knots = []
     for index, muscle in enumerate(muscles):
@@ -71,6 +90,7 @@ def main(model_path, out_dir):
         controller.addActuator(muscle)
         function = osim.PiecewiseLinearFunction()
         for t, a in pattern(index):
+            a = 0.0 if variant == "passive" else a
             function.addPoint(t, a)
             knots.append([muscle.getName(), f"{t:.6f}", f"{a:.6f}"])
         controller.prescribeControlForActuator(muscle.getName(), function)
@@ -91,9 +111,14 @@ def main(model_path, out_dir):
     rows = []
     started = time.time()
 
+    elbow = coordinates.get("elbow_flexion")
+
     def record(s):
-        model.realizeDynamics(s)
+        model.realizeAcceleration(s)
         row = [f"{s.getTime():.6f}"] + [f"{coordinates.get(c).getValue(s):.12g}" for c in FREE]
+        muscle_torque = 0.0 if variant == "skeleton" else sum(m.computeMomentArm(s, elbow) * m.getTendonForce(s) for m in muscles)
+        limit_torque = sum(f.calcLimitForce(s) for f in elbow_limits)
+        row += [f"{x:.12g}" for x in [elbow.getSpeedValue(s), elbow.getAccelerationValue(s), muscle_torque, limit_torque]]
         for m in muscles:
             row += [f"{m.getTendonForce(s):.12g}", f"{m.getFiberLength(s):.12g}"]
         rows.append(row)
@@ -110,17 +135,22 @@ def main(model_path, out_dir):
         f"# OpenSim {osim.GetVersionAndDate()}, {os.path.basename(model_path)} ({os.path.getsize(model_path)} bytes)",
         f"# tools/reference/opensim_forward_millard.py, {datetime.date.today().isoformat()}; Manager accuracy {ACCURACY}, {elapsed:.0f} s of wall clock",
         "# activations fed (ignore_activation_dynamics), gravity and CoordinateLimitForces on, Ligaments off; start: defaults, elbow_flexion 60 deg, equilibrateMuscles",
+        f"# variant {variant}: " + {"elastic": "the model's tendons, the activation pattern", "rigid": "every tendon rigid (ignore_tendon_compliance), the activation pattern", "passive": "the model's tendons, every activation 0", "skeleton": "every muscle off"}[variant],
         f"# moving: {' '.join(MOVING)}; every other free coordinate locked at its start (the whole arm fails in OpenSim at 0.012 s: DELT1's fibre-velocity Newton solve)",
     ]
-    with open(os.path.join(out_dir, "millard_forward_activations.csv"), "w", newline="") as f:
+    suffix = "" if variant == "elastic" else f"_{variant}"
+    # The variants but `passive` share the pattern (the skeleton's muscles take it but apply nothing).
+    pattern_suffix = "_passive" if variant == "passive" else ""
+    with open(os.path.join(out_dir, f"millard_forward_activations{pattern_suffix}.csv"), "w", newline="") as f:
         f.write("\n".join(provenance) + "\n")
         writer = csv.writer(f)
         writer.writerow(["muscle", "time_s", "activation"])
         writer.writerows(knots)
-    with open(os.path.join(out_dir, "millard_forward_opensim.csv"), "w", newline="") as f:
+    with open(os.path.join(out_dir, f"millard_forward_opensim{suffix}.csv"), "w", newline="") as f:
         f.write("\n".join(provenance) + "\n")
         writer = csv.writer(f)
         header = ["time_s"] + [f"{c}_rad" for c in FREE]
+        header += ["elbow_flexion_speed_rad_s", "elbow_flexion_acceleration_rad_s2", "elbow_flexion_muscle_torque_Nm", "elbow_flexion_limit_torque_Nm"]
         for m in muscles:
             header += [f"{m.getName()}_tendon_force_N", f"{m.getName()}_fiber_length_m"]
         writer.writerow(header)
@@ -129,4 +159,4 @@ def main(model_path, out_dir):
 
 
 if __name__ == "__main__":
-    main(sys.argv[1], sys.argv[2])
+    main(*sys.argv[1:4])

@@ -13,11 +13,14 @@
 //! force within 2% of its maximum isometric force RMS over the 101 samples, every free
 //! coordinate within 1 degree RMS.
 //!
-//! Status (2026-12-24): the bars do NOT hold yet and the cause is not found; the test is ignored
-//! so that CI stays green, and runs with `--ignored`. Measured: the elbow drifts from OpenSim's
-//! steadily (0.1° at 50 ms, 2.7° at 0.2 s, 19° at 1 s; 10.7° RMS); 48 of 50 muscles' tendon
-//! forces are within 2% of F0 RMS, ANC 5.0% and EDCM 2.6% are not; fibre lengths differ by up
-//! to 7.5% of l0 RMS (ANC, BRD, BIClong) while their forces agree within 1.5%.
+//! What broke (docs/millard.md, "The elbow drift"): the first version held each tendon force at
+//! its value at the tick's start over the whole tick, which lags every changing tendon force by
+//! half a tick; the elbow, driven by a net torque of a few N·m against the forearm's small
+//! inertia, drifted 10.7° RMS from OpenSim's (19° at 1 s), and ANC's force 5.0% of F0 RMS. The
+//! skeleton alone, the rigid tendon, and sinew at 0.01 ms (0.15° off at 0.45 s, a tenth of the
+//! 0.1 ms run's) located it: a first-order integration error of sinew's, not a model difference.
+//! The tick now predicts each fibre's step and integrates the skeleton under the trapezoidal mean
+//! of the tendon force.
 
 use sinew_engine::{MuscleLaw, PathModel, PathRefresh, Simulation, SimulationOptions};
 use sinew_model::embedded;
@@ -52,12 +55,36 @@ fn at(knots: &[(f64, f64)], t: f64) -> f64 {
     knots[knots.len() - 1].1
 }
 
-#[test]
-#[ignore = "issue 18's bars not met yet: elbow 10.7 degrees RMS, ANC 5.0% and EDCM 2.6% of F0 RMS (see the module documentation)"]
-fn one_second_of_steps_and_ramps_matches_opensims_forward_simulation() {
+/// What OpenSim's run of `tools/reference/opensim_forward_millard.py` simulated.
+#[derive(Clone, Copy, Debug, PartialEq)]
+enum Variant {
+    /// The model's tendons (`millard_forward_opensim.csv`).
+    Elastic,
+    /// Every tendon rigid (`millard_forward_opensim_rigid.csv`).
+    Rigid,
+    /// No muscle: gravity and the limit forces alone (`millard_forward_opensim_skeleton.csv`).
+    Skeleton,
+}
+
+/// sinew against OpenSim over the samples up to `until` (s).
+struct Comparison {
+    /// Per muscle: name, tendon force RMS error as a fraction of F0, fibre length RMS error as
+    /// a fraction of the optimal fibre length.
+    muscles: Vec<(String, f64, f64)>,
+    /// Per free coordinate: name, RMS error (degrees), largest error (degrees).
+    coordinates: Vec<(String, f64, f64)>,
+}
+
+fn compare(variant: Variant, until: f64) -> Comparison {
     let model = embedded::default_model();
+    let (file, muscle_law) = match variant {
+        Variant::Elastic => ("millard_forward_opensim.csv", MuscleLaw::Millard2012Elastic),
+        Variant::Rigid => ("millard_forward_opensim_rigid.csv", MuscleLaw::Millard2012Rigid),
+        Variant::Skeleton => ("millard_forward_opensim_skeleton.csv", MuscleLaw::Millard2012Elastic),
+    };
     let options = SimulationOptions {
-        muscle_law: MuscleLaw::Millard2012Elastic,
+        muscle_law,
+        muscles: variant != Variant::Skeleton,
         path_model: PathModel::Exact,
         path_refresh: PathRefresh::EXACT,
         ..SimulationOptions::default()
@@ -67,7 +94,7 @@ fn one_second_of_steps_and_ramps_matches_opensims_forward_simulation() {
     let muscles: Vec<Vec<(f64, f64)>> = sim.muscle_names().iter().map(|n| knots[n].clone()).collect();
     let activations_at = |t: f64| muscles.iter().map(|k| at(k, t)).collect::<Vec<f64>>();
 
-    let mut opensim = reference("millard_forward_opensim.csv");
+    let mut opensim = reference(file);
     let headers = opensim.headers().unwrap().clone();
     let column = |name: &str| headers.iter().position(|h| h == name).unwrap_or_else(|| panic!("no column {name}"));
     let coordinate_columns: Vec<usize> = sim.coordinate_names().iter().map(|c| column(&format!("{c}_rad"))).collect();
@@ -86,27 +113,33 @@ fn one_second_of_steps_and_ramps_matches_opensims_forward_simulation() {
     }
     let dt = sim.options().dt;
     let (m, n) = (sim.muscle_names().len(), start.len());
-    let (mut force_error, mut fiber_error, mut coordinate_error) = (vec![0.0; m], vec![0.0; m], vec![0.0; n]);
+    let (mut force_error, mut fiber_error, mut coordinate_error, mut coordinate_worst) = (vec![0.0; m], vec![0.0; m], vec![0.0; n], vec![0.0f64; n]);
     let ticks_per_row = (0.01 / dt).round() as usize;
+    let mut samples = 0.0;
     for (j, row) in rows.iter().enumerate() {
         let t = j as f64 * 0.01;
+        if t > until + 1e-9 {
+            break;
+        }
         sim.set_activations(&activations_at(t)).unwrap();
         if j == 0 {
             sim.equilibrate_muscles().unwrap();
         }
-        for i in 0..m {
-            force_error[i] += (sim.muscle_forces()[i] - row[force_columns[i]]).powi(2);
-            fiber_error[i] += (sim.fiber_lengths()[i] - row[fiber_columns[i]]).powi(2);
+        samples += 1.0;
+        if variant != Variant::Skeleton {
+            for i in 0..m {
+                force_error[i] += (sim.muscle_forces()[i] - row[force_columns[i]]).powi(2);
+                fiber_error[i] += (sim.fiber_lengths()[i] - row[fiber_columns[i]]).powi(2);
+            }
         }
         for i in 0..n {
-            coordinate_error[i] += (sim.coordinates()[i] - row[coordinate_columns[i]]).powi(2);
+            let error = sim.coordinates()[i] - row[coordinate_columns[i]];
+            coordinate_error[i] += error.powi(2);
+            coordinate_worst[i] = coordinate_worst[i].max(error.abs().to_degrees());
         }
-        if j % 5 == 0 {
+        if j % 10 == 0 {
             let e = sim.coordinate_index("elbow_flexion").unwrap();
-            println!("t {t:.2}: elbow {:.2} deg, OpenSim {:.2} deg", sim.coordinates()[e].to_degrees(), row[coordinate_columns[e]].to_degrees());
-        }
-        if j + 1 == rows.len() {
-            break;
+            println!("{variant:?} t {t:.2}: elbow {:.3} deg, OpenSim {:.3} deg", sim.coordinates()[e].to_degrees(), row[coordinate_columns[e]].to_degrees());
         }
         for k in 0..ticks_per_row {
             let tick_middle = t + (k as f64 + 0.5) * dt;
@@ -116,25 +149,63 @@ fn one_second_of_steps_and_ramps_matches_opensims_forward_simulation() {
             sim.step().unwrap_or_else(|e| panic!("{e}"));
         }
     }
-    let samples = rows.len() as f64;
+    let muscles = (0..m)
+        .map(|i| {
+            let muscle = &model.muscles[i];
+            let force = (force_error[i] / samples).sqrt() / muscle.max_isometric_force;
+            let fiber = (fiber_error[i] / samples).sqrt() / muscle.optimal_fiber_length;
+            (muscle.name.clone(), force, fiber)
+        })
+        .collect();
+    let coordinates = (0..n).map(|i| (sim.coordinate_names()[i].clone(), (coordinate_error[i] / samples).sqrt().to_degrees(), coordinate_worst[i])).collect();
+    Comparison { muscles, coordinates }
+}
+
+/// Issue 18's bars against `comparison`: the failures, after printing every figure.
+fn beyond_issue_18s_bars(comparison: &Comparison) -> Vec<String> {
     let mut failures = Vec::new();
     println!("muscle: tendon force RMS error (% of F0), fibre length RMS error (% of l0)");
-    for i in 0..m {
-        let muscle = &model.muscles[i];
-        let force = (force_error[i] / samples).sqrt() / muscle.max_isometric_force;
-        let fiber = (fiber_error[i] / samples).sqrt() / muscle.optimal_fiber_length;
-        println!("  {:8} {:7.3}% {:7.3}%", muscle.name, 100.0 * force, 100.0 * fiber);
-        if force > 0.02 {
-            failures.push(format!("{}: tendon force {:.2}% of F0 RMS", muscle.name, 100.0 * force));
+    for (name, force, fiber) in &comparison.muscles {
+        println!("  {name:8} {:7.3}% {:7.3}%", 100.0 * force, 100.0 * fiber);
+        if *force > 0.02 {
+            failures.push(format!("{name}: tendon force {:.2}% of F0 RMS", 100.0 * force));
         }
     }
-    println!("coordinate: RMS error (degrees)");
-    for i in 0..n {
-        let degrees = (coordinate_error[i] / samples).sqrt().to_degrees();
-        println!("  {:14} {degrees:.3}", sim.coordinate_names()[i]);
-        if degrees > 1.0 {
-            failures.push(format!("{}: {degrees:.2} degrees RMS", sim.coordinate_names()[i]));
+    println!("coordinate: RMS error, largest error (degrees)");
+    for (name, rms, worst) in &comparison.coordinates {
+        println!("  {name:14} {rms:.3} {worst:.3}");
+        if *rms > 1.0 {
+            failures.push(format!("{name}: {rms:.2} degrees RMS"));
         }
     }
+    failures
+}
+
+#[test]
+fn one_second_of_steps_and_ramps_matches_opensims_forward_simulation() {
+    let failures = beyond_issue_18s_bars(&compare(Variant::Elastic, 1.0));
     assert!(failures.is_empty(), "beyond issue 18's bars:\n{}", failures.join("\n"));
+}
+
+/// The bisection's rigid-tendon step (OpenSim's `ignore_tendon_compliance` on every muscle):
+/// the same bars hold; the elastic tendon's drift was not in the skeleton or the paths.
+#[test]
+fn with_rigid_tendons_the_same_second_matches_opensim() {
+    let failures = beyond_issue_18s_bars(&compare(Variant::Rigid, 1.0));
+    assert!(failures.is_empty(), "beyond issue 18's bars:\n{}", failures.join("\n"));
+}
+
+/// The bisection's skeleton step (no muscle: gravity and the 14 limit forces): the forearm
+/// falls from 60° to 18° in 0.2 s. Compared until then, before it strikes its extension limit
+/// at about 0.24 s (a stiff impact, after which the rebound amplifies any difference). The
+/// tolerance: sinew's largest error is 0.05° at 1 ms and 0.005° at 0.1 ms (first order: the
+/// limit dampers, 0.1 N m s/rad on the elbow, are applied by implicit Euler after each
+/// Runge-Kutta step); 0.1° is twice the 1 ms figure.
+#[test]
+fn the_falling_forearm_alone_matches_opensim_until_it_strikes_its_limit() {
+    let comparison = compare(Variant::Skeleton, 0.2);
+    for (name, rms, worst) in &comparison.coordinates {
+        println!("  {name:14} RMS {rms:.4}, largest {worst:.4} degrees");
+        assert!(*worst < 0.1, "{name}: {worst:.3} degrees from OpenSim's within 0.2 s");
+    }
 }

@@ -4,12 +4,24 @@
 //! equilibrium as OpenSim's `equilibrateMuscles` does.
 //!
 //! The MuscleForce stage takes each elastic muscle's tendon force at its fibre length,
-//! `F0·fse(L − l·cos φ)`, which is what the path carries. The Step stage integrates the skeleton
-//! with that force held and its stiffness over the tick
+//! `T₀ = F0·fse(L₀ − l₀·cos φ)`, which is what the path carries, and predicts the tick: the
+//! fibre stepped to the musculotendon length its current speed reaches, `L₀ + h·L̇₀`, giving
+//! `l̃₁`, `T̃₁` and the tendon force's stiffness over the step `K`
 //! ([`sinew_muscle::millard::Millard2012::tendon_stiffness_over_step`]: the tendon's for a slow
-//! fibre, tendon and fibre in series for a fast one) applied implicitly, then steps every fibre
-//! to the musculotendon length the skeleton's step reached, `L + ΔL` with `ΔL = −r·Δq`, at the
-//! tick's activation.
+//! fibre, tendon and fibre in series for a fast one). The Step stage integrates the skeleton
+//! under the trapezoidal mean of the tendon force over the tick,
+//!
+//! ```text
+//! T̄ = ½·(T₀ + T̃₁ + K·(ΔL − h·L̇₀)),   ΔL = −r·Δq,
+//! ```
+//!
+//! the part `½·(T₀ + T̃₁ − K·h·L̇₀)` held and `½·K·ΔL` applied implicitly. Holding `T₀` over the
+//! tick (backward Euler in the force), as the first version did, lags every changing tendon
+//! force by half a tick, and the elbow, which a net torque of a few N·m drives, drifted from
+//! OpenSim's by 10.7° RMS over a second (docs/millard.md, "The elbow drift"). After the
+//! skeleton's step each fibre is moved from its prediction to the length the skeleton reached,
+//! `l₁ = l̃₁ + (dl₁/dL₁)·(ΔL − h·L̇₀)` (the difference, `½·r·q̈·h²`, is micrometres, and the
+//! correction's error is its square).
 
 use super::muscle_law::LawMuscles;
 use super::{MuscleLaw, Simulation};
@@ -26,19 +38,37 @@ pub(super) struct Fibers {
     /// Per muscle, the last step of its fibre (its velocity, and the partials at its end;
     /// default for a rigid tendon).
     pub(super) steps: Vec<FiberStep>,
-    /// The next tick's fibres, computed before the skeleton's new state is taken.
+    /// The next tick's fibres: predicted by the MuscleForce stage, corrected once the
+    /// skeleton's step is known.
     next_lengths: Vec<f64>,
     next_steps: Vec<FiberStep>,
+    /// Per muscle, the musculotendon lengthening the prediction assumed, `h·L̇₀` (m).
+    predicted_change: Vec<f64>,
+    /// Per free coordinate, the generalized force the tick holds beyond `Σ r·T₀`:
+    /// `Σ r·½·(T̃₁ − T₀ − K·h·L̇₀)` (N m; empty but for the elastic law).
+    pub(super) held_torques: Vec<f64>,
+    /// The first muscle whose predicted fibre step failed, named (the tick cannot be taken).
+    prediction_error: Option<String>,
 }
 
 impl Fibers {
-    /// Sized for `muscles` muscles of `law` (nothing for the MuJoCo law).
-    pub(super) fn new(law: MuscleLaw, muscles: usize) -> Fibers {
+    /// Sized for `muscles` muscles of `law` and `coordinates` free coordinates (nothing for the
+    /// MuJoCo law).
+    pub(super) fn new(law: MuscleLaw, muscles: usize, coordinates: usize) -> Fibers {
         match law {
             MuscleLaw::MuJoCo => Fibers::default(),
             MuscleLaw::Millard2012Rigid | MuscleLaw::Millard2012Elastic => {
                 let steps = vec![FiberStep::default(); muscles];
-                Fibers { lengths: vec![0.0; muscles], next_lengths: vec![0.0; muscles], next_steps: steps.clone(), steps }
+                let held = if law == MuscleLaw::Millard2012Elastic { coordinates } else { 0 };
+                Fibers {
+                    lengths: vec![0.0; muscles],
+                    next_lengths: vec![0.0; muscles],
+                    next_steps: steps.clone(),
+                    steps,
+                    predicted_change: vec![0.0; muscles],
+                    held_torques: vec![0.0; held],
+                    prediction_error: None,
+                }
             }
         }
     }
@@ -89,12 +119,67 @@ impl Simulation {
         Ok(())
     }
 
-    /// Steps every elastic-tendon fibre over the tick being integrated, the skeleton moving from
-    /// the current coordinates to `next_q` (see the module documentation), into the next
-    /// tick's buffers; a fibre whose step does not converge is named.
+    /// Predicts every elastic-tendon fibre's step over the coming tick at its musculotendon's
+    /// current speed, and the torques the tick holds for the trapezoidal mean of the tendon
+    /// force (see the module documentation). Part of evaluating the muscles, after the
+    /// tensions; a fibre whose step does not converge is kept for the tick to report.
+    pub(super) fn predict_fibers(&mut self) {
+        if self.arm.muscle_law != MuscleLaw::Millard2012Elastic || !self.options.muscles {
+            return;
+        }
+        let LawMuscles::Millard(muscles) = &self.arm.law_muscles else { return };
+        let dt = self.options.dt;
+        let fibers = &mut self.fibers;
+        fibers.held_torques.fill(0.0);
+        fibers.prediction_error = None;
+        for (m, muscle) in muscles.iter().enumerate() {
+            if !self.enabled[m] || muscle.tendon != Tendon::Elastic {
+                (fibers.next_steps[m], fibers.predicted_change[m]) = (fibers.steps[m], 0.0);
+                continue;
+            }
+            let change = dt * self.muscle_speeds[m];
+            let end = self.lengths[m] + change;
+            match muscle.step_fiber(fibers.lengths[m], end, self.activations[m], dt, fibers.steps[m].fiber_velocity) {
+                Ok(step) => {
+                    let predicted_force = muscle.tendon_force(step.fiber_length, end).0;
+                    let held = 0.5 * (predicted_force - self.tensions[m] - muscle.tendon_stiffness_over_step(&step) * change);
+                    for (torque, arm) in fibers.held_torques.iter_mut().zip(&self.applied_arms[m]) {
+                        *torque += arm * held;
+                    }
+                    (fibers.next_steps[m], fibers.predicted_change[m]) = (step, change);
+                }
+                Err(e) => {
+                    (fibers.next_steps[m], fibers.predicted_change[m]) = (fibers.steps[m], 0.0);
+                    if fibers.prediction_error.is_none() {
+                        fibers.prediction_error = Some(format!("muscle `{}`'s fibre (length {} m): {e}", self.arm.paths.names()[m], fibers.lengths[m]));
+                    }
+                }
+            }
+        }
+    }
+
+    /// The failure of the last prediction, if a fibre's step did not converge.
+    pub(super) fn fiber_prediction_error(&self) -> Option<&str> {
+        self.fibers.prediction_error.as_deref()
+    }
+
+    /// The tendon force's stiffness over the coming tick that the skeleton's implicit step
+    /// applies (N/m): half the predicted step's, the trapezoidal mean's share of it.
+    pub(super) fn elastic_stiffness_over_tick(&self, m: usize) -> f64 {
+        let LawMuscles::Millard(muscles) = &self.arm.law_muscles else { return 0.0 };
+        0.5 * muscles[m].tendon_stiffness_over_step(&self.fibers.next_steps[m])
+    }
+
+    /// Moves every elastic-tendon fibre from its predicted step to the musculotendon length the
+    /// skeleton's step reached, the skeleton moving from the current coordinates to `next_q`
+    /// (see the module documentation), into the next tick's buffers; fails when the
+    /// prediction did.
     pub(super) fn step_fibers(&mut self, next_q: &[f64]) -> Result<(), String> {
         if self.arm.muscle_law != MuscleLaw::Millard2012Elastic || !self.options.muscles {
             return Ok(());
+        }
+        if let Some(e) = &self.fibers.prediction_error {
+            return Err(e.clone());
         }
         let LawMuscles::Millard(muscles) = &self.arm.law_muscles else { return Ok(()) };
         let dt = self.options.dt;
@@ -106,11 +191,12 @@ impl Simulation {
             }
             let arms = &self.applied_arms[m];
             let path_change = -(0..arms.len()).map(|j| arms[j] * (next_q[j] - self.q[j])).sum::<f64>();
-            let step = muscle
-                .step_fiber(fibers.lengths[m], self.lengths[m] + path_change, self.activations[m], dt, fibers.steps[m].fiber_velocity)
-                .map_err(|e| format!("muscle `{}`'s fibre (length {} m): {e}", self.arm.paths.names()[m], fibers.lengths[m]))?;
+            let step = &mut fibers.next_steps[m];
+            if !step.clamped {
+                step.fiber_length = muscle.clamp_fiber_length(step.fiber_length + step.by_path_length * (path_change - fibers.predicted_change[m]));
+                step.fiber_velocity = (step.fiber_length - fibers.lengths[m]) / dt;
+            }
             fibers.next_lengths[m] = step.fiber_length;
-            fibers.next_steps[m] = step;
         }
         Ok(())
     }

@@ -260,7 +260,7 @@ impl Simulation {
             exact_arms: Vec::new(),
             next_q: Vec::new(),
             next_qdot: Vec::new(),
-            fibers: fibers::Fibers::new(arm.muscle_law, muscles),
+            fibers: fibers::Fibers::new(arm.muscle_law, muscles, n),
             arm,
         };
         simulation.evaluate_muscles();
@@ -579,6 +579,7 @@ impl Simulation {
         // Muscles with a reliable fit first; the others (and all, without a fit) exactly.
         self.evaluate_fitted_muscles();
         self.evaluate_exact_muscles();
+        self.predict_fibers();
         self.linearize_muscles();
     }
 
@@ -664,6 +665,10 @@ impl Simulation {
                 self.lengths[m],
                 self.muscle_speeds[m]
             )));
+        }
+        if let Some(culprit) = self.fiber_prediction_error().map(str::to_string) {
+            self.activations.clone_from(&self.saved_activations);
+            return Err(self.diverged(culprit));
         }
         Ok(())
     }

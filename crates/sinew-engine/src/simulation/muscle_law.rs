@@ -95,7 +95,7 @@ impl Simulation {
     pub(super) fn law_slopes(&self, m: usize, length: f64, speed: f64, activation: f64) -> (f64, f64) {
         match &self.arm.law_muscles {
             LawMuscles::MuJoCo => tension_slopes(&self.arm.calibration.parameters[m], length, speed, activation),
-            LawMuscles::Millard(muscles) if muscles[m].tendon == Tendon::Elastic => (muscles[m].tendon_stiffness_over_step(&self.fibers.steps[m]), 0.0),
+            LawMuscles::Millard(muscles) if muscles[m].tendon == Tendon::Elastic => (self.elastic_stiffness_over_tick(m), 0.0),
             LawMuscles::Millard(muscles) => {
                 let force = |l: f64, v: f64| muscles[m].rigid(l, v, activation).tendon_force;
                 let by_length = (force(length + LENGTH_STEP, speed) - force(length - LENGTH_STEP, speed)) / (2.0 * LENGTH_STEP);
