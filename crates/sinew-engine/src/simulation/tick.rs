@@ -77,9 +77,12 @@ impl SplitDynamics for TickDynamics<'_> {
         let b = &mut self.buffers;
         let eom = sim.arm.bodies.equations_of_motion(sim.arm.paths.skeleton(), q, v, &mut b.workspace);
         b.tau.copy_from_slice(&sim.muscle_torques);
-        // An elastic tendon's force over the tick: its trapezoidal mean's held part.
-        for (tau, held) in b.tau.iter_mut().zip(&sim.fibers.held_torques) {
-            *tau += held;
+        // An elastic tendon's force over the tick: its trapezoidal mean's held part (none
+        // while the muscles are off: the prediction is not refreshed then).
+        if sim.options.muscles {
+            for (tau, held) in b.tau.iter_mut().zip(&sim.fibers.held_torques) {
+                *tau += held;
+            }
         }
         for load in &sim.loads {
             load.add_generalized_forces(eom.state(), &mut b.tau);
