@@ -1,11 +1,13 @@
 //! Motion input for sinew: OpenSim's storage files (`.mot`, `.sto`), read as OpenSim and other
 //! tools write them and written as OpenSim reads them; OpenSim's marker trajectories (`.trc`);
+//! C3D motion-capture files (points and analog channels, every processor format);
 //! Azure Kinect body-tracking recordings in the JSON of the Body Tracking SDK's
 //! `offline_processor` sample; MediaPipe Pose/Hands and Leap Motion hand frames in JSON lines;
 //! and a live UDP stream of all of these plus model coordinates and force-sensor readings.
 
 #![warn(missing_docs)]
 
+pub mod c3d;
 pub mod json;
 pub mod kinect;
 pub mod landmark;
@@ -15,6 +17,7 @@ pub mod storage;
 pub mod stream;
 pub mod trc;
 
+pub use c3d::{C3dAnalog, C3dError, C3dFile};
 pub use json::{FieldError, LinesError};
 pub use kinect::{JointConfidence, KinectBody, KinectError, KinectFrame, KinectRecording, SkeletonFrame, KINECT_JOINTS};
 pub use landmark::Landmark;
