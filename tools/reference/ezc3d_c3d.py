@@ -1,6 +1,7 @@
 """ezc3d's reading of C3D files, the reference for sinew's C3D reader (crates/sinew-input/src/c3d).
 
     python3 -m venv .venv-ezc3d && .venv-ezc3d/bin/pip install ezc3d==1.7.2 numpy
+    .venv-ezc3d/bin/python tools/reference/ezc3d_c3d.py from-trc crates/sinew-ik/tests/data/marker_ik/trial.trc crates/sinew-ik/tests/data/marker_ik/trial.c3d
     # the committed sample (an ezc3d-written file) and its table:
     .venv-ezc3d/bin/python tools/reference/ezc3d_c3d.py sample crates/sinew-input/tests/data/c3d/ezc3d_sample.c3d
     .venv-ezc3d/bin/python tools/reference/ezc3d_c3d.py tables crates/sinew-input/tests/data/c3d crates/sinew-input/tests/data/c3d/*.c3d
@@ -14,9 +15,14 @@ per frame (null where ezc3d gives NaN: an invalid point), ANALOG:RATE, the analo
 units, and every analog channel's samples as ezc3d scales them ((raw - |OFFSET|) * SCALE *
 GEN_SCALE). Numbers are written with Python's repr (they read back to the same double).
 
-`sample OUT.c3d` writes a small file with ezc3d's writer (Intel, reals): 4 markers, 30 frames at
-100 Hz, known smooth motion in mm, marker 3 invalid (NaN) in frames 10-14, and 3 analog channels
-at 1000 Hz (10 sub-frames). ezc3d writes samples as given, ANALOG:SCALE 1, OFFSET 0 (its writer
+`from-trc IN.trc OUT.c3d` writes a .trc's markers (its units, rate and labels; a missing marker
+invalid) as a C3D file with ezc3d's writer (reals, Intel): the IK trial as a lab would hand it in
+(crates/sinew-ik/tests/data/marker_ik/trial.c3d from trial.trc).
+
+`sample OUT.c3d` writes a small file with ezc3d's writer (Intel, reals): 4 markers, 200 frames at
+100 Hz, known smooth motion in mm, marker 3 invalid (NaN) in frames 10-14 (0-based), and 3 analog
+channels at 1000 Hz (10 sub-frames): an 80 Hz "EMG" burst over 0.8-1.4 s (0.05 of it elsewhere),
+a ramp and a rounded cosine. ezc3d writes samples as given, ANALOG:SCALE 1, OFFSET 0 (its writer
 divides by the scale it writes, so it cannot make a file whose raw values need scaling: the
 scales and offsets of real files are checked on those).
 """
@@ -77,7 +83,7 @@ def table(path):
 
 def sample(path):
     c3d = ezc3d.c3d()
-    frames, markers, rate, sub = 30, 4, 100.0, 10
+    frames, markers, rate, sub = 200, 4, 100.0, 10
     t = np.arange(frames) / rate
     points = np.ones((4, markers, frames))
     for m in range(markers):
@@ -91,7 +97,8 @@ def sample(path):
     c3d["data"]["points"] = points
     n = frames * sub
     ts = np.arange(n) / (rate * sub)
-    raw = np.vstack([np.sin(2 * np.pi * 7 * ts), 10.0 + 100.0 * ts, -4.0 + np.round(1000 * np.cos(2 * np.pi * 3 * ts))])
+    burst = np.where((ts > 0.8) & (ts < 1.4), 1.0, 0.05)
+    raw = np.vstack([burst * np.sin(2 * np.pi * 80 * ts), 10.0 + 100.0 * ts, -4.0 + np.round(1000 * np.cos(2 * np.pi * 3 * ts))])
     c3d["parameters"]["ANALOG"]["RATE"]["value"] = [rate * sub]
     c3d["parameters"]["ANALOG"]["LABELS"]["value"] = ("EMG1", "Force.Fz", "Voltage.3")
     c3d["parameters"]["ANALOG"]["UNITS"]["value"] = ("V", "N", "mV")
@@ -99,8 +106,30 @@ def sample(path):
     c3d.write(path)
 
 
+def from_trc(trc_path, path):
+    with open(trc_path) as f:
+        lines = [line.rstrip("\n").split("\t") for line in f]
+    keys, values = [k for k in lines[1] if k], [v for v in lines[2] if v]
+    header = dict(zip(keys, values))
+    markers = [m for m in lines[3][2:] if m]
+    rows = [r for r in lines[5:] if any(c.strip() for c in r)]
+    points = np.ones((4, len(markers), len(rows)))
+    for f, row in enumerate(rows):
+        for m in range(len(markers)):
+            cells = row[2 + 3 * m:5 + 3 * m]
+            points[:3, m, f] = [float(c) if c.strip() else np.nan for c in cells]
+    c3d = ezc3d.c3d()
+    c3d["parameters"]["POINT"]["RATE"]["value"] = [float(header["DataRate"])]
+    c3d["parameters"]["POINT"]["LABELS"]["value"] = tuple(markers)
+    c3d["parameters"]["POINT"]["UNITS"]["value"] = (header["Units"],)
+    c3d["data"]["points"] = points
+    c3d.write(path)
+
+
 def main():
-    if len(sys.argv) >= 3 and sys.argv[1] == "sample":
+    if len(sys.argv) == 4 and sys.argv[1] == "from-trc":
+        from_trc(sys.argv[2], sys.argv[3])
+    elif len(sys.argv) >= 3 and sys.argv[1] == "sample":
         sample(sys.argv[2])
     elif len(sys.argv) >= 4 and sys.argv[1] == "tables":
         out_dir = sys.argv[2]

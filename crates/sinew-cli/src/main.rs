@@ -43,7 +43,7 @@ enum Command {
     /// Compare surface EMG with a run's simulated activations: the article's Eq. 17 per muscle
     /// and action (its Table 3), plots; last line: JSON success rates.
     Emg(commands::emg::Args),
-    /// Marker IK of a .trc trial with the model's markers (OpenSim's weighted least squares),
+    /// Marker IK of a .trc or .c3d trial with the model's markers (OpenSim's weighted least squares),
     /// written as OpenSim's .mot and marker errors; last line: JSON summary.
     Ik(commands::ik::Args),
     /// Steps per second of the muscle-driven simulation (one JSON line, like MuJoCo's baseline).

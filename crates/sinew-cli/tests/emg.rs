@@ -260,3 +260,51 @@ fn bad_input_is_named_never_a_panic() {
     std::fs::write(&mvc, text.replace("n/a", "0.01").replace("EMG1", "other")).unwrap();
     fails_with(run(&emg, &["--map", "EMG1=BIClong", "--mvc", mvc.to_str().unwrap()]), &format!("{}: no channel `EMG1` (it has other)", mvc.display()));
 }
+
+/// A C3D file's analog channel (`ezc3d_sample.c3d`'s `EMG1`, 1000 Hz from its first frame) gives
+/// what the same samples give as a CSV; a C3D without analog channels is named.
+#[test]
+fn emg_from_a_c3d_equals_the_same_samples_as_csv() {
+    let dir = scratch("c3d");
+    let run_dir = dir.join("run");
+    std::fs::create_dir_all(&run_dir).unwrap();
+    let mut sto = String::from("muscles\nversion=1\ninDegrees=no\nendheader\ntime\tBIClong.activation\n");
+    for i in 0..=200 {
+        let t = i as f64 / 100.0;
+        sto.push_str(&format!("{t:.2}\t{}\n", if (0.8..1.4).contains(&t) { 0.6 } else { 0.02 }));
+    }
+    std::fs::write(run_dir.join("muscles.sto"), sto).unwrap();
+    let c3d_path = Path::new(env!("CARGO_MANIFEST_DIR")).join("../sinew-input/tests/data/c3d/ezc3d_sample.c3d");
+    let c3d = sinew_input::C3dFile::read(&c3d_path).unwrap();
+    let channel = c3d.channel("EMG1").unwrap();
+    let mut csv = String::from("time,EMG1\n");
+    for (i, v) in channel.samples.iter().enumerate() {
+        csv.push_str(&format!("{:.6},{v:?}\n", c3d.time(0) + i as f64 / c3d.analog_rate));
+    }
+    let csv_path = dir.join("emg.csv");
+    std::fs::write(&csv_path, csv).unwrap();
+    let mut results = Vec::new();
+    for (emg, out) in [(c3d_path.as_path(), "out_c3d"), (csv_path.as_path(), "out_csv")] {
+        let args = ["emg", "--emg", emg.to_str().unwrap(), "--map", "EMG1=BIClong", "--no-band-pass", "--run", run_dir.to_str().unwrap(), "--out"];
+        let run = sinew(&[&args[..], &[dir.join(out).to_str().unwrap()]].concat());
+        assert!(run.status.success(), "{}: {}", emg.display(), String::from_utf8_lossy(&run.stderr));
+        results.push(last_json(&run));
+    }
+    assert_eq!(results[0], results[1]);
+    assert_eq!(results[0]["actions"], 1);
+    let no_analog = Path::new(env!("CARGO_MANIFEST_DIR")).join("../sinew-ik/tests/data/marker_ik/trial.c3d");
+    let run = sinew(&[
+        "emg",
+        "--emg",
+        no_analog.to_str().unwrap(),
+        "--map",
+        "EMG1=BIClong",
+        "--run",
+        run_dir.to_str().unwrap(),
+        "--out",
+        dir.join("x").to_str().unwrap(),
+    ]);
+    assert_eq!(run.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&run.stderr).contains("trial.c3d: no analog channels"), "{}", String::from_utf8_lossy(&run.stderr));
+    std::fs::remove_dir_all(&dir).ok();
+}

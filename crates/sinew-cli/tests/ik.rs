@@ -115,3 +115,41 @@ fn bad_input_exits_with_the_file_and_the_place() {
     assert!(String::from_utf8_lossy(&run.stderr).contains("would overwrite the input"));
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// The same trial as a C3D file (`trial.c3d`, ezc3d's writer from `trial.trc`: reals, so the
+/// positions are the .trc's rounded to f32, within 3e-5 mm at these sizes) gives the same IK:
+/// every coordinate within 1e-3 degrees of the .trc's at every frame and the same marker RMS to
+/// 1e-3 mm. A truncated C3D is named with the frame where it ends.
+#[test]
+fn ik_of_the_trial_as_c3d_equals_the_trc() {
+    let dir = scratch("c3d");
+    let weights = text(&data("ik_tasks.xml")).to_string();
+    let mut summaries = Vec::new();
+    for trial in ["trial.trc", "trial.c3d"] {
+        let out = dir.join(format!("{trial}.mot"));
+        let run = sinew(&["ik", text(&data(trial)), "--weights", &weights, "-o", text(&out), "--quiet"]);
+        assert!(run.status.success(), "{trial}: {}", String::from_utf8_lossy(&run.stderr));
+        let stdout = String::from_utf8_lossy(&run.stdout).to_string();
+        summaries.push((serde_json::from_str::<serde_json::Value>(stdout.lines().last().unwrap()).unwrap(), Storage::read(&out).unwrap()));
+    }
+    let ((trc, trc_mot), (c3d, c3d_mot)) = (&summaries[0], &summaries[1]);
+    assert_eq!(c3d["frames"], 151);
+    assert_eq!(c3d["missing_markers"], 0);
+    assert!((c3d["marker_rms_mm"].as_f64().unwrap() - trc["marker_rms_mm"].as_f64().unwrap()).abs() < 1e-3, "{c3d} vs {trc}");
+    assert_eq!(c3d_mot.labels, trc_mot.labels);
+    assert_eq!(c3d_mot.times, trc_mot.times);
+    for (a, b) in c3d_mot.values.iter().zip(&trc_mot.values) {
+        for (x, y) in a.iter().zip(b) {
+            // Degrees (radians for the two coupled coordinates: tighter still).
+            assert!((x - y).abs() < 1e-3, "{x} vs {y}");
+        }
+    }
+    let bytes = std::fs::read(data("trial.c3d")).unwrap();
+    let cut = dir.join("cut.c3d");
+    std::fs::write(&cut, &bytes[..bytes.len() - 700]).unwrap();
+    let run = sinew(&["ik", text(&cut), "-o", text(&dir.join("cut.mot")), "--quiet"]);
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert_eq!(run.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains(&format!("{}: frame 150 (byte ", cut.display())) && stderr.contains("truncated"), "{stderr}");
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -62,6 +62,8 @@ pub enum AnalogLayout {
     Delsys,
     /// Vicon Nexus's `Devices` section: frame and sub frame, then the channels.
     ViconNexus,
+    /// A C3D file's analog channels (read by `sinew_input::C3dFile`, not from text).
+    C3d,
 }
 
 /// One uniformly sampled channel.

@@ -111,7 +111,7 @@ fn compare(c3d_path: &Path, table_path: &Path) -> String {
 fn the_ezc3d_written_sample_equals_ezc3d() {
     let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/c3d");
     let summary = compare(&dir.join("ezc3d_sample.c3d"), &dir.join("ezc3d_sample.ezc3d.json"));
-    assert!(summary.contains("4 points x 30 frames (115 valid, 5 invalid), 3 channels, 900 analog samples"), "{summary}");
+    assert!(summary.contains("4 points x 200 frames (795 valid, 5 invalid), 3 channels, 6000 analog samples"), "{summary}");
 }
 
 #[test]

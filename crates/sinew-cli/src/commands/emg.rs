@@ -4,9 +4,11 @@
 use anyhow::Context;
 use serde_json::json;
 use sinew_emg::{
-    detect, envelope, mvc_peak, normalise, success_rate, Action, AnalogChannel, AnalogRecording, Band, Normalisation, OnOff, OnOffRule, Processing, Smoothing,
+    detect, envelope, mvc_peak, normalise, success_rate, Action, AnalogChannel, AnalogLayout, AnalogRecording, Band, Normalisation, OnOff, OnOffRule,
+    Processing, Smoothing,
 };
 use sinew_input::storage::Storage;
+use sinew_input::C3dFile;
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
@@ -17,7 +19,8 @@ pub const EMG_OUTPUTS: [&str; 3] = ["success_rate.csv", "success_rate.md", "on_o
 #[derive(clap::Args)]
 pub struct Args {
     /// The EMG: an analog CSV export (a time column and channels; Delsys EMGworks/Trigno
-    /// Discover and Vicon Nexus `Devices` exports are recognised).
+    /// Discover and Vicon Nexus `Devices` exports are recognised) or a `.c3d` file's analog
+    /// channels (by their `ANALOG:LABELS`, scaled as the file says, timed from its first frame).
     #[arg(long)]
     emg: PathBuf,
     /// Compare channel `<channel>` with the simulated muscle `<muscle>` (a column
@@ -93,6 +96,29 @@ fn channel<'a>(recording: &'a AnalogRecording, label: &str) -> anyhow::Result<&'
     })
 }
 
+/// An analog recording: a `.c3d` file's analog channels, or a CSV export.
+fn read_analog(path: &Path) -> anyhow::Result<AnalogRecording> {
+    if !path.extension().is_some_and(|e| e.eq_ignore_ascii_case("c3d")) {
+        return Ok(AnalogRecording::read(path)?);
+    }
+    let c3d = C3dFile::read(path)?;
+    anyhow::ensure!(!c3d.analog.is_empty(), "{}: no analog channels (ANALOG:USED is 0)", c3d.file);
+    let start = c3d.time(0);
+    let channels = c3d
+        .analog
+        .iter()
+        .map(|a| AnalogChannel {
+            label: a.label.clone(),
+            device: None,
+            unit: (!a.unit.is_empty()).then(|| a.unit.clone()),
+            rate: c3d.analog_rate,
+            start,
+            samples: a.samples.clone(),
+        })
+        .collect();
+    Ok(AnalogRecording { file: c3d.file.clone(), layout: AnalogLayout::C3d, channels, warnings: c3d.warnings })
+}
+
 /// Runs the command; its last stdout line is one JSON object.
 pub fn run(args: Args) -> anyhow::Result<()> {
     anyhow::ensure!(args.window_ms.is_finite() && args.window_ms > 0.0, "--window-ms {}: expected a positive duration", args.window_ms);
@@ -109,9 +135,9 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let outputs = EMG_OUTPUTS.iter().map(|s| s.to_string()).chain(plots.iter().cloned()).map(|name| args.out.join(name));
     super::output::refuse_overwriting(outputs, inputs.iter().map(PathBuf::as_path))?;
 
-    let recording = AnalogRecording::read(&args.emg)?;
+    let recording = read_analog(&args.emg)?;
     let mut warnings = recording.warnings.clone();
-    let mvc = args.mvc.as_ref().map(AnalogRecording::read).transpose()?;
+    let mvc = args.mvc.as_deref().map(read_analog).transpose()?;
     if let Some(mvc) = &mvc {
         warnings.extend(mvc.warnings.iter().cloned());
     }

@@ -1,4 +1,4 @@
-//! `sinew ik`: marker IK of a `.trc` trial against the model's own markers, OpenSim's way
+//! `sinew ik`: marker IK of a `.trc` or `.c3d` trial against the model's own markers, OpenSim's way
 //! (`sinew_ik::MarkerIk`), written as OpenSim's `.mot` and its marker errors.
 
 use anyhow::Context;
@@ -6,15 +6,16 @@ use indicatif::{ProgressBar, ProgressStyle};
 use serde_json::json;
 use sinew_ik::{MarkerIk, MarkerIkError, MarkerWeights};
 use sinew_input::storage::Storage;
-use sinew_input::TrcFile;
+use sinew_input::{C3dFile, TrcFile};
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 /// Arguments of `sinew ik`.
 #[derive(clap::Args)]
 pub struct Args {
-    /// The marker trial: an OpenSim `.trc` (mm, cm or m; positions in the model's ground frame,
-    /// as OpenSim's IK reads them). Its markers are matched to the model's by name.
+    /// The marker trial: an OpenSim `.trc` (mm, cm or m) or a `.c3d` (its points, by their
+    /// `POINT:LABELS`; invalid points are gaps); positions in the model's ground frame, as
+    /// OpenSim's IK reads them. Its markers are matched to the model's by name.
     trial: PathBuf,
     /// Model: an embedded name, a sinew .json or an OpenSim .osim file; its markers are fitted.
     #[arg(long, default_value = "mobl_arms")]
@@ -51,7 +52,13 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     anyhow::ensure!(args.out != errors_file, "{}: the coordinates and the marker errors would be the same file", args.out.display());
     let model = super::load_model(&args.model)?;
     anyhow::ensure!(!model.markers.is_empty(), "model {}: it has no markers to fit", args.model);
-    let trial = TrcFile::read(&args.trial)?;
+    let trial = if args.trial.extension().is_some_and(|e| e.eq_ignore_ascii_case("c3d")) {
+        let c3d = C3dFile::read(&args.trial)?;
+        anyhow::ensure!(!c3d.markers.is_empty(), "{}: no points (POINT:USED is 0)", c3d.file);
+        c3d.to_trc()
+    } else {
+        TrcFile::read(&args.trial)?
+    };
     for warning in &trial.warnings {
         eprintln!("warning: {warning}");
     }
