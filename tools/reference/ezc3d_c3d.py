@@ -1,6 +1,6 @@
 """ezc3d's reading of C3D files, the reference for sinew's C3D reader (crates/sinew-input/src/c3d).
 
-    python3 -m venv .venv-ezc3d && .venv-ezc3d/bin/pip install ezc3d==1.7.2 numpy
+    python3 -m venv .venv-ezc3d && .venv-ezc3d/bin/pip install ezc3d==1.7.2 c3d==0.6.0 numpy
     .venv-ezc3d/bin/python tools/reference/ezc3d_c3d.py from-trc crates/sinew-ik/tests/data/marker_ik/trial.trc crates/sinew-ik/tests/data/marker_ik/trial.c3d
     # the committed sample (an ezc3d-written file) and its table:
     .venv-ezc3d/bin/python tools/reference/ezc3d_c3d.py sample crates/sinew-input/tests/data/c3d/ezc3d_sample.c3d
@@ -13,7 +13,11 @@ the header's first frame (1-based) and frame count, POINT:RATE, POINT:UNITS (fir
 POINT:SCALE, the point labels (LABELS, LABELS2, ...), every point's X, Y, Z in the file's units
 per frame (null where ezc3d gives NaN: an invalid point), ANALOG:RATE, the analog labels and
 units, and every analog channel's samples as ezc3d scales them ((raw - |OFFSET|) * SCALE *
-GEN_SCALE). Numbers are written with Python's repr (they read back to the same double).
+GEN_SCALE); and each valid point's residual in the file's units as py-c3d 0.6.0 (`c3d` on PyPI)
+reads it (`residuals_pyc3d`, null where it is invalid): ezc3d reads the fourth word's bytes
+otherwise (for reals, the float's bits as two 16-bit words; for integers, residual and camera
+bytes swapped), where py-c3d and sinew follow the C3D manual (low byte times |POINT:SCALE|; a
+real's integer part). Numbers are written with Python's repr (they read back to the same double).
 
 `from-trc IN.trc OUT.c3d` writes a .trc's markers (its units, rate and labels; a missing marker
 invalid) as a C3D file with ezc3d's writer (reals, Intel): the IK trial as a lab would hand it in
@@ -78,7 +82,22 @@ def table(path):
     out["analog_labels"] = [s.strip() for s in continued(analog, "LABELS")][:channels]
     out["analog_units"] = [s.strip() for s in continued(analog, "UNITS")][:channels]
     out["analogs"] = [[number(v) for v in analogs[0, c, :]] for c in range(channels)]
+    try:
+        out["residuals_pyc3d"] = pyc3d_residuals(path)
+    except Exception as error:  # py-c3d cannot read some files; the table says why
+        out["pyc3d_error"] = f"{type(error).__name__}: {error}"
     return out
+
+
+def pyc3d_residuals(path):
+    """Each frame's residuals as py-c3d reads them (None where it marks the point invalid)."""
+    import c3d as pyc3d
+    import warnings
+
+    with open(path, "rb") as handle, warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        reader = pyc3d.Reader(handle)
+        return [[None if r < 0 else float(r) for r in points[:, 3]] for _, points, _ in reader.read_frames()]
 
 
 def sample(path):

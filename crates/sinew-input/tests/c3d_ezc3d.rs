@@ -1,5 +1,6 @@
 //! The C3D reader against ezc3d 1.7.2 (tools/reference/ezc3d_c3d.py): labels, rates, units,
-//! frame counts, every point (invalid ones alike) and every analog sample as ezc3d reads them.
+//! frame counts, every point (invalid ones alike) and every analog sample as ezc3d reads them,
+//! and every residual as py-c3d 0.6.0 reads it.
 //!
 //! - `ezc3d_sample.c3d` (committed, written by ezc3d's writer) is checked everywhere.
 //! - Real files from lab systems (Vicon, Qualisys, BTS, NDI Optotrak, Kistler, a DEC-format
@@ -75,6 +76,23 @@ fn compare(c3d_path: &Path, table_path: &Path) -> String {
                     compared += 1;
                 }
                 (theirs, ours) => panic!("{name}: frame {f} point {} ({}): sinew {ours:?}, ezc3d {theirs:?}", p, c3d.markers[p]),
+            }
+        }
+    }
+    // Residuals against py-c3d's (the C3D manual's reading; ezc3d reads the fourth word's bytes
+    // otherwise): where py-c3d read the frames (not the truncated file), every residual equal
+    // and invalid where sinew's point is.
+    if let Some(rows) = table["residuals_pyc3d"].as_array() {
+        assert_eq!(rows.len(), frames, "{name}: py-c3d frames");
+        for (f, row) in rows.iter().enumerate() {
+            for (p, theirs) in row.as_array().unwrap().iter().enumerate() {
+                let ours = c3d.residuals[f][p].map(|r| r * scale);
+                match (ours, theirs.as_f64()) {
+                    (None, None) => {}
+                    // py-c3d keeps residuals in f32: one rounding, 2^-24 relative, apart.
+                    (Some(a), Some(b)) => assert!((a - b).abs() <= 1.2e-7 * a.abs().max(1e-9), "{name}: frame {f} point {p}: residual {a} vs py-c3d {b}"),
+                    (a, b) => panic!("{name}: frame {f} point {p}: residual {a:?}, py-c3d {b:?}"),
+                }
             }
         }
     }

@@ -157,6 +157,14 @@ fn bad_processor_element_type_and_header() {
         format!("x.c3d: byte {}: parameter USED: element type 3 (expected -1, 1, 2 or 4)", at + 8)
     );
     assert!(C3dFile::parse(&[0x02, 0x50], "x.c3d").unwrap_err().to_string().contains("shorter than a C3D header"));
+    // Group id -128 (the C3D fuzz target's first find: negating it overflowed): POINT's
+    // parameters are then of no named group, ignored with a warning, and the file still reads.
+    let mut bytes = Build::new(Processor::Intel, true).bytes();
+    assert_eq!(&bytes[518..523], b"POINT");
+    bytes[517] = 0x80;
+    let c3d = C3dFile::parse(&bytes, "x.c3d").unwrap();
+    assert!(c3d.warnings.iter().any(|w| w.contains("parameter USED of group id 1, which the file does not name")), "{:?}", c3d.warnings);
+    assert_eq!(c3d.markers, ["point_1", "point_2", "point_3"]);
 }
 
 #[test]

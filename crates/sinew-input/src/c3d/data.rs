@@ -36,19 +36,26 @@ fn header(bytes: &[u8], processor: Processor) -> Header {
 fn labels(parameters: &Parameters, group: &str, count: usize, file: &str, warnings: &mut Vec<String>) -> Vec<String> {
     let given = parameters.strings_continued(group, "LABELS");
     let mut out = Vec::with_capacity(count);
+    let mut unnamed = Vec::new();
     for k in 0..count {
         match given.get(k).filter(|l| !l.is_empty()) {
             Some(label) => out.push(label.clone()),
             None => {
-                warnings.push(format!("{file}: {group}:LABELS has no label for item {}; named {}_{}", k + 1, group.to_ascii_lowercase(), k + 1));
+                unnamed.push(k + 1);
                 out.push(format!("{}_{}", group.to_ascii_lowercase(), k + 1));
             }
         }
     }
-    for (k, label) in out.iter().enumerate() {
-        if out[..k].contains(label) {
-            warnings.push(format!("{file}: {group}:LABELS names `{label}` twice; look-ups by name find the first"));
-        }
+    if let (Some(first), Some(last)) = (unnamed.first(), unnamed.last()) {
+        warnings.push(format!(
+            "{file}: {group}:LABELS has no label for {} of its {count} items ({first}..{last}); they are named {}_<item>",
+            unnamed.len(),
+            group.to_ascii_lowercase()
+        ));
+    }
+    let mut seen = std::collections::HashSet::new();
+    if let Some(twice) = out.iter().find(|label| !seen.insert(label.as_str())) {
+        warnings.push(format!("{file}: {group}:LABELS names `{twice}` more than once; look-ups by name find the first"));
     }
     out
 }
@@ -186,13 +193,13 @@ pub fn parse(bytes: &[u8], file: &str) -> Result<C3dFile, C3dError> {
     let frames = frame_count(&parameters, &header, file, &mut warnings);
     let word = if reals { 4 } else { 2 };
     let frame_size = (4 * points + channels * analog_per_frame) * word;
-    if frame_size == 0 && frames > 1 << 24 {
+    // Frames without data are still frames (times), but not millions of them.
+    if frame_size == 0 && frames > 1 << 20 {
         return Err(parameter_error("POINT:FRAMES", format!("{frames} frames of no data")));
     }
     let data_offset = (data_start - 1) * BLOCK;
     let first_frame = header.first_frame.max(1);
-    if frame_size > 0 {
-        let room = bytes.len().saturating_sub(data_offset) / frame_size;
+    if let Some(room) = bytes.len().saturating_sub(data_offset).checked_div(frame_size) {
         if room < frames {
             return Err(C3dError::Data {
                 file: file.to_string(),

@@ -121,9 +121,9 @@ impl Parameters {
             let b = take(at, 2, what)?;
             Ok(processor.i16([b[0], b[1]]))
         };
-        let mut groups: Vec<(i8, String)> = Vec::new();
+        let mut groups: Vec<(u8, String)> = Vec::new();
         // (group id, parameter), the group's name filled in at the end.
-        let mut pending: Vec<(i8, Parameter)> = Vec::new();
+        let mut pending: Vec<(u8, Parameter)> = Vec::new();
         let mut at = start + 4;
         loop {
             let Some(&length) = bytes.get(at) else {
@@ -149,7 +149,7 @@ impl Parameters {
             };
             if id < 0 {
                 // A group's description may be cut by its offset; it is not needed.
-                groups.push((-id, name));
+                groups.push((id.unsigned_abs(), name));
             } else {
                 let kind = take(cursor, 1, "a parameter's element type")?[0] as i8;
                 let count = usize::from(take(cursor + 1, 1, "a parameter's dimension count")?[0]);
@@ -179,7 +179,7 @@ impl Parameters {
                 cursor += elements * size;
                 // Some writers cut the description short with the record's offset.
                 let description = if link > 0 && cursor >= link_at + link as usize { String::new() } else { description(cursor).unwrap_or_default() };
-                pending.push((id, Parameter { group: String::new(), name, dimensions, value, description, offset: at }));
+                pending.push((id.unsigned_abs(), Parameter { group: String::new(), name, dimensions, value, description, offset: at }));
             }
             if link == 0 {
                 break;
