@@ -70,11 +70,21 @@ pub(crate) trait LeastSquares {
     fn residuals(&mut self, x: &Self::Point, jacobian: Option<&mut DMatrix<f64>>) -> DVector<f64>;
     /// `x` moved by `step` (projected into the feasible set), and the largest change.
     fn step(&self, x: &Self::Point, step: &DVector<f64>) -> (Self::Point, f64);
+    /// The unknowns held at a bound of the feasible set that `descent` pushes outwards (the
+    /// active set): the step leaves them where they are. None by default.
+    fn pinned(&self, _x: &Self::Point, _descent: &DVector<f64>) -> Vec<bool> {
+        vec![false; self.unknowns()]
+    }
 }
 
 /// Damped least squares from `x`: `(JᵀJ + λ·diag(JᵀJ)) δ = −Jᵀe`, λ divided by 3 after a step
 /// that lowers the cost and multiplied by 4 otherwise; stops when a step moves less than 1e-9
 /// or lowers the cost by less than 1e-10 of it, when no step helps, or after `max_iterations`. Returns the point, `|e|²` and the iterations.
+///
+/// Unknowns at a bound that the gradient pushes outwards ([`LeastSquares::pinned`]) are held
+/// out of the system (their step 0): projecting a full step instead shortens every other
+/// unknown's too, and a fit with a coordinate on its limit then crawls (seen on a real trial:
+/// `deviation` at -10 deg, hundreds of iterations to OpenSim's optimum, 100 leaving its cost 1e-3 above).
 pub(crate) fn levenberg_marquardt<P: LeastSquares>(problem: &mut P, mut x: P::Point, max_iterations: usize) -> (P::Point, f64, usize) {
     let n = problem.unknowns();
     let mut jacobian = DMatrix::zeros(problem.rows(), n);
@@ -86,12 +96,19 @@ pub(crate) fn levenberg_marquardt<P: LeastSquares>(problem: &mut P, mut x: P::Po
     while iterations < max_iterations && !converged {
         iterations += 1;
         let jtj = jacobian.transpose() * &jacobian;
-        let gradient = jacobian.transpose() * &e;
+        let mut gradient = jacobian.transpose() * &e;
+        let pinned = problem.pinned(&x, &(-&gradient));
         let mut improved = false;
         for _ in 0..10 {
             let mut a = jtj.clone();
             for i in 0..n {
                 a[(i, i)] += lambda * (jtj[(i, i)] + 1e-6);
+            }
+            for (i, _) in pinned.iter().enumerate().filter(|(_, &p)| p) {
+                a.row_mut(i).fill(0.0);
+                a.column_mut(i).fill(0.0);
+                a[(i, i)] = 1.0;
+                gradient[i] = 0.0;
             }
             let Some(step) = a.cholesky().map(|c| c.solve(&(-&gradient))) else {
                 lambda *= 10.0;
@@ -191,6 +208,9 @@ impl LeastSquares for CoordinateFit<'_> {
         let trial: Vec<f64> = (0..q.len()).map(|i| (q[i] + step[i]).clamp(self.ranges[i][0], self.ranges[i][1])).collect();
         let moved = trial.iter().zip(q).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
         (trial, moved)
+    }
+    fn pinned(&self, q: &Vec<f64>, descent: &DVector<f64>) -> Vec<bool> {
+        (0..q.len()).map(|i| (q[i] <= self.ranges[i][0] && descent[i] < 0.0) || (q[i] >= self.ranges[i][1] && descent[i] > 0.0)).collect()
     }
 }
 
