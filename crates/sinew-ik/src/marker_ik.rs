@@ -3,7 +3,8 @@
 //! (OpenSim's `InverseKinematicsTool` objective, marker tasks only), inside the ranges of the
 //! clamped coordinates (a locked one held at its default), the coupled coordinates following
 //! their constraints exactly. Warm-started from the last frame; a first frame, or one whose fit
-//! stays poor, is restarted from the best poses of a seeded search over the ranges.
+//! is poor and much worse than the last frame's (lost), is restarted from the best poses of a
+//! seeded search over the ranges.
 //! Measurements are in the model's ground frame (m), as OpenSim reads a `.trc`.
 
 use crate::fit::{levenberg_marquardt, CoordinateFit, PointTarget, Targets};
@@ -92,12 +93,17 @@ pub struct MarkerIk {
     markers: Vec<IkMarker>,
     bounds: Vec<[f64; 2]>,
     previous: Option<Vec<f64>>,
+    /// The last solved frame's RMS marker error (m).
+    previous_rms: f64,
     default: Vec<f64>,
     /// Most Levenberg-Marquardt iterations per fit (100 by default).
     pub max_iterations: usize,
     /// RMS marker error (m) above which a warm-started frame is solved again from the seeded
-    /// search (20 mm by default: well above a marker set's noise and soft-tissue error, well
-    /// below a fit caught in a wrong valley).
+    /// search, when it is also 1.5 times the last frame's (a fit that lost its valley, not a
+    /// trial whose soft-tissue error is large throughout: restarting those frames made the
+    /// solution jump between valleys of equal cost, as `elv_angle` with the arm at the side,
+    /// where OpenSim's IK, warm-started, stays in one). 20 mm by default: well above a marker
+    /// set's noise, well below a fit caught in a wrong valley.
     pub restart_rms: f64,
     /// Poses drawn in the seeded search (2,000 by default) and how many of the best are
     /// refined (6 by default).
@@ -146,7 +152,7 @@ impl MarkerIk {
             .collect();
         let default = free.iter().map(|&i| model.coordinates[i].default_value).collect();
         let state = skeleton.new_state();
-        Ok(MarkerIk { skeleton, state, markers, bounds, previous: None, default, max_iterations: 100, restart_rms: 0.02, search: (2000, 6) })
+        Ok(MarkerIk { skeleton, state, markers, bounds, previous: None, previous_rms: 0.0, default, max_iterations: 100, restart_rms: 0.02, search: (2000, 6) })
     }
 
     /// The model's markers with their weights, in model order (the order of a frame's
@@ -207,7 +213,8 @@ impl MarkerIk {
         let mut restarted = self.previous.is_none();
         if let Some(start) = self.previous.clone() {
             (free, cost, iterations) = self.fit(&targets, start);
-            restarted = self.rms_of(&targets, &free) > self.restart_rms;
+            let rms = self.rms_of(&targets, &free);
+            restarted = rms > self.restart_rms && rms > 1.5 * self.previous_rms;
         }
         if restarted {
             for start in self.search_starts(&targets) {
@@ -226,6 +233,7 @@ impl MarkerIk {
         let squares: f64 = errors.iter().flatten().map(|e| e * e).sum();
         let worst = errors.iter().enumerate().filter_map(|(i, e)| e.map(|e| (i, e))).fold((0, -1.0), |a, b| if b.1 > a.1 { b } else { a });
         self.previous = Some(free.clone());
+        self.previous_rms = (squares / used.len() as f64).sqrt();
         Ok(MarkerIkFrame { free, rms: (squares / used.len() as f64).sqrt(), worst, used: used.len(), missing, iterations, restarted, errors })
     }
 
