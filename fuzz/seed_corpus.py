@@ -6,7 +6,10 @@
   ../shared/reference/*.mot;
 - kinect_json: a 3-frame offline_processor recording (the k4abt joint names, one body, the
   layout of the Azure Kinect SDK's offline_processor output; no real recording ships);
-- stream_datagram: every example datagram of crates/sinew-input/STREAMS.md.
+- stream_datagram: every example datagram of crates/sinew-input/STREAMS.md;
+- trc and c3d: the marker IK trials of crates/sinew-ik/tests/data/marker_ik/ and the ezc3d-written
+  sample of crates/sinew-input/tests/data/c3d/ (real C3D files, where there are some, can be added
+  to fuzz/corpus/c3d/ by hand).
 
     python3 fuzz/seed_corpus.py
 """
@@ -40,6 +43,9 @@ def main():
     counts = {}
     counts["import_osim"] = copy("import_osim", sorted(SHARED.glob("models/**/*.osim")))
     counts["scenario"] = copy("scenario", sorted((ROOT / "assets" / "scenarios").glob("*.ron")) + [ROOT / "assets" / "serve.ron"])
+    ik_data = ROOT / "crates" / "sinew-ik" / "tests" / "data" / "marker_ik"
+    counts["trc"] = copy("trc", sorted(ik_data.glob("*.trc")))
+    counts["c3d"] = copy("c3d", sorted((ROOT / "crates" / "sinew-input" / "tests" / "data" / "c3d").glob("*.c3d")) + sorted(ik_data.glob("*.c3d")))
     counts["storage_mot"] = copy("storage_mot", sorted((ROOT / "crates" / "sinew-input" / "tests" / "data" / "mot").glob("*.mot")) + sorted(SHARED.glob("reference/*.mot")))
     frames = []
     for k in range(3):
