@@ -64,6 +64,10 @@ fn ik_of_a_trial_equals_opensims_in_its_own_layout() {
     let marker_errors = Storage::read(dir.join("trial_ik_marker_errors.sto")).unwrap();
     assert_eq!(&marker_errors.labels[..3], ["total_squared_error", "marker_error_RMS", "marker_error_max"]);
     assert_eq!(marker_errors.labels.len(), 3 + 10);
+    // OpenSim's marker_error_RMS frame by frame (its solution 0.0016 mm from sinew's at most).
+    for (ours, theirs) in marker_errors.values.iter().zip(&errors.values) {
+        assert!((ours[1] - theirs[column]).abs() < 2e-6, "marker_error_RMS {} against OpenSim's {}", ours[1], theirs[column]);
+    }
     std::fs::remove_dir_all(&dir).ok();
 }
 
@@ -151,5 +155,48 @@ fn ik_of_the_trial_as_c3d_equals_the_trc() {
     let stderr = String::from_utf8_lossy(&run.stderr);
     assert_eq!(run.status.code(), Some(1), "{stderr}");
     assert!(stderr.contains(&format!("{}: frame 150 (byte ", cut.display())) && stderr.contains("truncated"), "{stderr}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// A marker missing in a frame: left out of that frame's fit (counted in the JSON), and
+/// `marker_error_RMS` there is OpenSim's, over all 10 markers in use with the missing one as 0.
+#[test]
+fn a_missing_marker_counts_as_opensim_counts_it() {
+    let dir = scratch("missing");
+    let trial = std::fs::read_to_string(data("trial.trc")).unwrap();
+    // Frame 5 (line 11): R.Forearm (the 6th marker, cells 2 + 15..18) left empty.
+    let cut: Vec<String> = trial
+        .lines()
+        .enumerate()
+        .map(|(i, l)| {
+            if i != 10 {
+                return l.to_string();
+            }
+            let mut cells: Vec<&str> = l.split('\t').collect();
+            for c in &mut cells[17..20] {
+                *c = "";
+            }
+            cells.join("\t")
+        })
+        .collect();
+    let file = dir.join("gap.trc");
+    std::fs::write(&file, cut.join("\n")).unwrap();
+    let out = dir.join("gap.mot");
+    let run = sinew(&["ik", text(&file), "--weights", text(&data("ik_tasks.xml")), "-o", text(&out), "--quiet"]);
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let stdout = String::from_utf8_lossy(&run.stdout);
+    let summary: serde_json::Value = serde_json::from_str(stdout.lines().last().unwrap()).unwrap();
+    assert_eq!(summary["missing_markers"], 1);
+    // Read by hand: sinew's Storage reader refuses NaN cells (a motion cannot hold them).
+    let text = std::fs::read_to_string(dir.join("gap_marker_errors.sto")).unwrap();
+    let mut lines = text.split_once("endheader\n").unwrap().1.lines();
+    let labels: Vec<&str> = lines.next().unwrap().split('\t').collect();
+    let rows: Vec<Vec<f64>> = lines.map(|l| l.split('\t').skip(1).map(|c| c.parse().unwrap()).collect()).collect();
+    let forearm = labels.iter().position(|l| *l == "R.Forearm").unwrap() - 1;
+    assert!(rows[4][forearm].is_nan());
+    let row = &rows[4];
+    // The file prints 10 decimals: total_squared_error's rounding (5e-11) moves the root by 1e-9.
+    assert!((row[1] - (row[0] / 10.0).sqrt()).abs() < 2e-9, "{} vs sqrt({} / 10)", row[1], row[0]);
+    assert!((row[1] - (row[0] / 9.0).sqrt()).abs() > 1e-4, "divided by the 9 measured");
     std::fs::remove_dir_all(&dir).ok();
 }

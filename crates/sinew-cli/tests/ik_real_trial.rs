@@ -85,6 +85,9 @@ fn a_real_trial_solves_as_opensim_does() {
             assert!(relative < 1e-3, "frame {f} (arm at the side): weighted cost {} against OpenSim's {}", a[total], b[their_total]);
         }
         better += usize::from(a[total] < b[their_total] * (1.0 - 1e-3));
+        // marker_error_RMS as OpenSim computes it.
+        let rms = column(&error_labels, "marker_error_RMS");
+        assert!((a[rms] / b[column(&their_error_labels, "marker_error_RMS")] - 1.0).abs() < 1e-4, "frame {f}: marker_error_RMS {}", a[rms]);
         ours_squares += a[total] / markers as f64;
         their_squares += b[their_total] / markers as f64;
     }

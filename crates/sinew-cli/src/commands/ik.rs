@@ -30,6 +30,9 @@ pub struct Args {
     out: PathBuf,
     /// The per-frame marker errors out (OpenSim's `total_squared_error`, `marker_error_RMS`,
     /// `marker_error_max`, then each model marker's distance, m; NaN where not measured).
+    /// `marker_error_RMS` is OpenSim's: over every marker in use (weighted and in the trial),
+    /// one missing in the frame counting as 0; the last line's `marker_rms_mm` is over the
+    /// markers measured.
     /// Default: beside `--out`, `<stem>_marker_errors.sto`.
     #[arg(long)]
     errors: Option<PathBuf>,
@@ -96,6 +99,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         trial.markers.join(", "),
         ik.markers().iter().map(|m| m.name.as_str()).collect::<Vec<_>>().join(", ")
     );
+    // OpenSim's count for marker_error_RMS: the markers in use, measured in a frame or not.
+    let in_use = ik.markers().iter().zip(&columns).filter(|(m, c)| c.is_some() && m.weight > 0.0).count();
     let bar = if args.quiet { ProgressBar::hidden() } else { ProgressBar::new(trial.times.len() as u64) };
     bar.set_style(ProgressStyle::with_template("{bar:40} {pos}/{len} frames {msg}").unwrap_or_else(|_| ProgressStyle::default_bar()));
     let mut rows = Vec::with_capacity(trial.times.len());
@@ -144,7 +149,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         rows.push(ik.skeleton().complete(&free));
         let present: Vec<f64> = errors.iter().flatten().copied().collect();
         let total: f64 = present.iter().map(|e| e * e).sum();
-        let rms = if present.is_empty() { f64::NAN } else { (total / present.len() as f64).sqrt() };
+        let rms = if present.is_empty() { f64::NAN } else { (total / in_use as f64).sqrt() };
         let max = present.iter().copied().fold(f64::NAN, f64::max);
         let mut error_row = vec![total, rms, max];
         error_row.extend(errors.iter().map(|e| e.unwrap_or(f64::NAN)));
