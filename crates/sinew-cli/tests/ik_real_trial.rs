@@ -17,6 +17,7 @@
 //! - the marker RMS as OpenSim reports it (`marker_error_RMS` = sqrt(total / markers in the
 //!   task set), missing markers counted as 0): within 0.5 mm.
 
+use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
@@ -37,7 +38,10 @@ fn column(labels: &[String], name: &str) -> usize {
 #[test]
 fn a_real_trial_solves_as_opensim_does() {
     let Some(dir) = std::env::var_os("SINEW_REAL_TRIAL_DIR").map(PathBuf::from) else {
-        eprintln!("SKIPPED: SINEW_REAL_TRIAL_DIR is not set (tools/reference/opensim_real_trial_ik.py's output on ezc3d's Vicon.c3d, not redistributable)");
+        let _ = writeln!(
+            std::io::stderr(),
+            "SKIPPED: SINEW_REAL_TRIAL_DIR is not set (tools/reference/opensim_real_trial_ik.py's output on ezc3d's Vicon.c3d, not redistributable)"
+        );
         return;
     };
     let out = std::env::temp_dir().join(format!("sinew-real-trial-{}", std::process::id()));

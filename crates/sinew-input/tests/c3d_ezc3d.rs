@@ -19,6 +19,7 @@
 
 use serde_json::Value;
 use sinew_input::{C3dError, C3dFile};
+use std::io::Write;
 use std::path::{Path, PathBuf};
 
 fn close(a: f64, b: f64) -> bool {
@@ -135,8 +136,7 @@ fn the_ezc3d_written_sample_equals_ezc3d() {
 #[test]
 fn real_lab_files_equal_ezc3d() {
     let Some(dir) = std::env::var_os("SINEW_C3D_DIR").map(PathBuf::from) else {
-        eprintln!(
-            "SKIPPED: SINEW_C3D_DIR is not set, so no real lab C3D file is compared with ezc3d (none can be committed: see crates/sinew-input/tests/data/c3d/README.md)"
+        let _ = writeln!(std::io::stderr(), "SKIPPED: SINEW_C3D_DIR is not set, so no real lab C3D file is compared with ezc3d (none can be committed: see crates/sinew-input/tests/data/c3d/README.md)"
         );
         return;
     };
@@ -150,7 +150,7 @@ fn real_lab_files_equal_ezc3d() {
     for file in files {
         let table = file.with_extension("ezc3d.json");
         if !table.is_file() {
-            eprintln!("SKIPPED {}: no {} beside it (tools/reference/ezc3d_c3d.py tables)", file.display(), table.display());
+            let _ = writeln!(std::io::stderr(), "SKIPPED {}: no {} beside it (tools/reference/ezc3d_c3d.py tables)", file.display(), table.display());
             continue;
         }
         eprintln!("{}", compare(&file, &table));
