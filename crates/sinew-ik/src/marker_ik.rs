@@ -274,20 +274,40 @@ impl MarkerIk {
         for _ in 0..draws {
             candidates.push(self.bounds.iter().map(|&b| span(b)).map(|[lo, hi]| lo + (hi - lo) * uniform()).collect());
         }
+        // Each candidate's weighted cost, summed body by body along the chain: a candidate is
+        // dropped as soon as its partial cost passes the worst of the `keep` best so far (the
+        // cost only grows), so most draws stop at the shoulder. The same `keep` best as scoring
+        // every candidate whole (up to the order of summation).
+        let keep = keep.max(1);
+        let mut on_body: Vec<Vec<&PointTarget>> = vec![Vec::new(); self.state.poses.len()];
+        let mut fixed = 0.0;
+        for t in &targets.points {
+            match t.body {
+                Some(b) => on_body[b].push(t),
+                None => fixed += ((t.location - t.measured) * t.weight).norm_squared(),
+            }
+        }
         let mut poses = vec![nalgebra::Isometry3::identity(); self.state.poses.len()];
-        let mut scored: Vec<(f64, Vec<f64>)> = candidates
-            .into_iter()
-            .map(|q| {
-                self.skeleton.body_poses_into(&self.skeleton.complete(&q), &mut poses);
-                let cost = targets
-                    .points
-                    .iter()
-                    .map(|t| ((t.body.map_or(t.location, |b| (poses[b] * Point3::from(t.location)).coords) - t.measured) * t.weight).norm_squared())
-                    .sum::<f64>();
-                (cost, q)
-            })
-            .collect();
-        scored.sort_by(|a, b| a.0.total_cmp(&b.0));
-        scored.into_iter().take(keep.max(1)).map(|(_, q)| q).collect()
+        let mut q = self.skeleton.complete(&self.default);
+        let mut best: Vec<(f64, Vec<f64>)> = Vec::with_capacity(keep + 1);
+        for candidate in candidates {
+            let threshold = if best.len() < keep { f64::INFINITY } else { best[keep - 1].0 };
+            self.skeleton.complete_into(&candidate, &mut q);
+            let mut cost = fixed;
+            let mut whole = true;
+            self.skeleton.body_poses_while(&q, &mut poses, |b, poses| {
+                for t in &on_body[b] {
+                    cost += ((poses[b] * Point3::from(t.location)).coords - t.measured).scale(t.weight).norm_squared();
+                }
+                whole = cost < threshold;
+                whole
+            });
+            if whole && cost < threshold {
+                let at = best.partition_point(|(c, _)| *c <= cost);
+                best.insert(at, (cost, candidate));
+                best.truncate(keep);
+            }
+        }
+        best.into_iter().map(|(_, q)| q).collect()
     }
 }

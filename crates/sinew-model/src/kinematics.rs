@@ -250,11 +250,17 @@ impl Skeleton {
     /// All coordinates from the free ones (in the order of [`Skeleton::free_coordinates`]).
     pub fn complete(&self, free_values: &[f64]) -> Vec<f64> {
         let mut q = self.default_values.clone();
+        self.complete_into(free_values, &mut q);
+        q
+    }
+
+    /// [`Skeleton::complete`] into a buffer of every coordinate (no allocation).
+    pub fn complete_into(&self, free_values: &[f64], q: &mut [f64]) {
+        q.copy_from_slice(&self.default_values);
         for (&i, &v) in self.free.iter().zip(free_values) {
             q[i] = v;
         }
-        self.apply_couplings(&mut q);
-        q
+        self.apply_couplings(q);
     }
 
     /// `G = dq_all / dq_free` at `q` (all coordinates), a `coordinates × free` matrix.
@@ -423,9 +429,20 @@ impl Skeleton {
 
     /// [`Skeleton::body_poses`] into a buffer of one pose per body.
     pub fn body_poses_into(&self, q: &[f64], poses: &mut [Isometry3<f64>]) {
+        self.body_poses_while(q, poses, |_, _| true);
+    }
+
+    /// [`Skeleton::body_poses_into`] body by body, parents before their children: after each
+    /// body's pose `visit(body, poses)` is called, and a `false` from it stops the walk (the
+    /// later bodies' poses are left as they were). A search that sums a cost along the chain
+    /// can so stop a candidate as soon as it is out of the running.
+    pub fn body_poses_while(&self, q: &[f64], poses: &mut [Isometry3<f64>], mut visit: impl FnMut(usize, &[Isometry3<f64>]) -> bool) {
         for joint in &self.joints {
             let parent = joint.parent.map_or_else(Isometry3::identity, |p| poses[p]);
             poses[joint.child] = parent * joint.parent_frame * joint_motion(&joint.axes, q) * joint.child_frame_inverse;
+            if !visit(joint.child, poses) {
+                return;
+            }
         }
     }
 }
