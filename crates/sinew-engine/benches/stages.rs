@@ -12,10 +12,14 @@
 //!   the muscles' generalized forces and their stiffness and damping for the implicit step;
 //! - Step: RK4 on the smooth forces (four evaluations of kinematics, `M`, `C`, `∂V/∂q`) and the
 //!   implicit kick of limits, muscles and damping (Newton on `M − h·D − h²·K`);
-//! - the whole tick, `Simulation::step`.
+//! - the whole tick, `Simulation::step`;
+//! - MuscleForce and the whole tick again under each Millard law (OpenSim's muscle,
+//!   [`MuscleLaw::Millard2012Rigid`] and [`MuscleLaw::Millard2012Elastic`]: the tendon forces,
+//!   and for elastic tendons the fibres' predicted backward-Euler steps), from the same pattern's
+//!   moving state under that law. Per muscle: divide by 50.
 
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion};
-use sinew_engine::{Simulation, SimulationOptions};
+use sinew_engine::{MuscleLaw, Simulation, SimulationOptions};
 use sinew_model::embedded;
 use std::f64::consts::TAU;
 
@@ -24,9 +28,10 @@ fn excitations(t: f64, n: usize) -> Vec<f64> {
     (0..n).map(|k| 0.5 + 0.5 * (TAU * t + TAU * k as f64 / n as f64).sin()).collect()
 }
 
-fn stages(c: &mut Criterion) {
+/// A simulation under `law` after 300 ticks of the pattern, its next excitations set.
+fn moving_under(law: MuscleLaw) -> Simulation {
     let model = embedded::default_model();
-    let mut moving = Simulation::new(&model, SimulationOptions::default()).expect("the default model simulates");
+    let mut moving = Simulation::new(&model, SimulationOptions { muscle_law: law, ..SimulationOptions::default() }).expect("the default model simulates");
     let n = moving.muscle_names().len();
     for _ in 0..300 {
         let u = excitations(moving.time(), n);
@@ -35,6 +40,11 @@ fn stages(c: &mut Criterion) {
     }
     let u = excitations(moving.time(), n);
     moving.set_excitations(&u).unwrap();
+    moving
+}
+
+fn stages(c: &mut Criterion) {
+    let moving = moving_under(MuscleLaw::MuJoCo);
     // The state the Step stage starts from: activations advanced and muscle forces computed.
     let mut forces_done = moving.clone();
     forces_done.advance_activations();
@@ -47,6 +57,13 @@ fn stages(c: &mut Criterion) {
     });
     group.bench_function("Step (RK4 + implicit kick)", |b| b.iter_batched_ref(|| forces_done.clone(), |s| s.integrate().unwrap(), BatchSize::SmallInput));
     group.bench_function("whole tick (Simulation::step)", |b| b.iter_batched_ref(|| moving.clone(), |s| s.step().unwrap(), BatchSize::SmallInput));
+    for (law, name) in [(MuscleLaw::Millard2012Rigid, "Millard rigid"), (MuscleLaw::Millard2012Elastic, "Millard elastic")] {
+        let moving = moving_under(law);
+        group.bench_function(format!("MuscleForce, {name} (fitted paths, tendon forces, fibre steps)"), |b| {
+            b.iter_batched_ref(|| moving.clone(), |s| s.compute_muscle_forces().unwrap(), BatchSize::SmallInput)
+        });
+        group.bench_function(format!("whole tick, {name}"), |b| b.iter_batched_ref(|| moving.clone(), |s| s.step().unwrap(), BatchSize::SmallInput));
+    }
     group.finish();
 }
 

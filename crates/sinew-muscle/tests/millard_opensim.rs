@@ -19,6 +19,7 @@
 //! lengths and angles none.
 
 use sinew_model::{embedded, Model, Muscle};
+use sinew_muscle::millard::curve_table::{SLOPE_TOLERANCE, VALUE_TOLERANCE};
 use sinew_muscle::millard::{Millard2012, Tendon};
 use std::collections::BTreeMap;
 
@@ -132,11 +133,18 @@ fn curves_match_opensim() {
             other => panic!("curve {other}"),
         };
         let x = get("x");
-        let (value, slope) = curve.value_and_slope(x);
         let row = format!("{} {} x={x}", &record[0], &record[1]);
         let quantity = |name: &str| -> &'static str { Box::leak(format!("{name} {}", &record[1]).into_boxed_str()) };
+        // OpenSim's evaluation (x(u) inverted): to OpenSim's digits.
+        let (value, slope) = curve.exact_value_and_slope(x);
         worst.check(quantity("value"), value, get("value"), 1e-12, &row);
         worst.check(quantity("slope"), slope, get("derivative"), 1e-12, &row);
+        // The tables the muscles evaluate: within their own stated accuracy besides, 1e-13 of
+        // a section's scale in value and 1e-9 in slope (the largest slope of these curves'
+        // sections is the tendon's 37.4: 40 bounds every section's scale).
+        let (value, slope) = curve.value_and_slope(x);
+        worst.check(quantity("table value"), value, get("value"), 1e-12 + VALUE_TOLERANCE * 40.0, &row);
+        worst.check(quantity("table slope"), slope, get("derivative"), 1e-12 + SLOPE_TOLERANCE * 40.0, &row);
     }
     assert_eq!(muscles.len(), 50);
     worst.report("millard_curves.csv");

@@ -6,8 +6,15 @@
 //! `u(x)` and runs Newton until `|x(u) − x| ≤ 100 ε`; here a table of `u` at evenly spaced `x`
 //! gives the start and a bracketed Newton iteration runs to round-off, so both evaluate the
 //! same point of the same curve (they differ by about 1e-14 in `u`).
+//!
+//! That inversion is the exact evaluation ([`SegmentedCurve::exact_value_and_slope`]). What a
+//! muscle evaluates per tick is each section's `y(x)` tabulated from it as piecewise
+//! polynomials in `x` ([`super::curve_table`]), equal to it within 1e-13 of the section's
+//! scale in value and 1e-11 in slope (checked as each table is built), at a fifth of the cost.
 
+use super::curve_table::{fit_once, SectionTable};
 use super::MillardError;
+use std::sync::Arc;
 
 /// Samples of `u(x)` and `du/dx` per section, evenly spaced in `x`, for Newton's starting
 /// point (cubic Hermite interpolation between them: the start is within ~1e-8 of the root).
@@ -85,6 +92,9 @@ struct Section {
     scaled_slope_at_x: [f64; U_TABLE_SIZE],
     /// `(U_TABLE_SIZE − 1) / (x5 − x0)`: table cells per unit of `x`.
     cells_per_x: f64,
+    /// `y(x)` tabulated from the exact evaluation (`None` if no table met the tolerances: the
+    /// section is then evaluated exactly).
+    table: Option<Arc<SectionTable>>,
 }
 
 impl Section {
@@ -99,6 +109,7 @@ impl Section {
             u_at_x: [0.0; U_TABLE_SIZE],
             scaled_slope_at_x: [0.0; U_TABLE_SIZE],
             cells_per_x: (U_TABLE_SIZE - 1) as f64 / (points.x[5] - points.x[0]),
+            table: None,
         };
         let spacing = (points.x[5] - points.x[0]) / (U_TABLE_SIZE - 1) as f64;
         // x(u) is monotone (its control points increase), so bisection finds each table entry.
@@ -117,7 +128,34 @@ impl Section {
             section.u_at_x[i] = u;
             section.scaled_slope_at_x[i] = spacing / quintic(&section.x, u).1;
         }
+        let key = std::array::from_fn(|i| if i < 6 { points.x[i] } else { points.y[i - 6] });
+        section.table = fit_once(key, section.x_range, |x| section.exact_value_and_slope(x));
         Ok(section)
+    }
+
+    /// `(y, dy/dx)` at `x` by inverting `x(u)` (OpenSim's evaluation).
+    fn exact_value_and_slope(&self, x: f64) -> (f64, f64) {
+        let u = self.parameter_at(x);
+        let (y, dy_du) = quintic(&self.y, u);
+        (y, dy_du / quintic(&self.x, u).1)
+    }
+
+    /// `(y, dy/dx)` at `x`: the table's, or the exact evaluation without one.
+    #[inline]
+    fn value_and_slope(&self, x: f64) -> (f64, f64) {
+        match &self.table {
+            Some(table) => table.value_and_slope(x),
+            None => self.exact_value_and_slope(x),
+        }
+    }
+
+    /// `y` at `x`: the table's, or the exact evaluation without one.
+    #[inline]
+    fn value(&self, x: f64) -> f64 {
+        match &self.table {
+            Some(table) => table.value(x),
+            None => quintic(&self.y, self.parameter_at(x)).0,
+        }
     }
 
     fn x_at_fraction(&self, fraction: f64) -> f64 {
@@ -190,28 +228,42 @@ impl SegmentedCurve {
         Ok(SegmentedCurve { sections, start: [start[0], start[1], slopes[0]], end: [end[0], end[1], slopes[1]] })
     }
 
-    /// The curve's value at `x`.
+    /// The curve's value at `x` (the sections' tables).
+    #[inline]
     pub fn value(&self, x: f64) -> f64 {
         match self.locate(x) {
-            Ok((section, u)) => quintic(&section.y, u).0,
+            Ok(section) => section.value(x),
             Err((value, _)) => value,
         }
     }
 
-    /// The curve's value and first derivative `dy/dx` at `x`.
+    /// The curve's value and first derivative `dy/dx` at `x` (the sections' tables).
+    #[inline]
     pub fn value_and_slope(&self, x: f64) -> (f64, f64) {
         match self.locate(x) {
-            Ok((section, u)) => {
-                let (y, dy_du) = quintic(&section.y, u);
-                (y, dy_du / quintic(&section.x, u).1)
-            }
+            Ok(section) => section.value_and_slope(x),
             Err(line) => line,
         }
     }
 
-    /// The section holding `x` and its `u` there, or, outside the sections, the extension
-    /// line's `(value, slope)`.
-    fn locate(&self, x: f64) -> Result<(&Section, f64), (f64, f64)> {
+    /// The curve's value and slope at `x` as OpenSim evaluates it: `x(u) = x` solved for `u`,
+    /// then `y(u)` (the reference the tables are checked against).
+    pub fn exact_value_and_slope(&self, x: f64) -> (f64, f64) {
+        match self.locate(x) {
+            Ok(section) => section.exact_value_and_slope(x),
+            Err(line) => line,
+        }
+    }
+
+    /// The number of table cells of each section (0 for a section evaluated exactly).
+    pub fn table_cells(&self) -> Vec<usize> {
+        self.sections.iter().map(|s| s.table.as_ref().map_or(0, |t| t.cell_count())).collect()
+    }
+
+    /// The section holding `x`, or, outside the sections, the extension line's
+    /// `(value, slope)`.
+    #[inline]
+    fn locate(&self, x: f64) -> Result<&Section, (f64, f64)> {
         let [x0, y0, slope0] = self.start;
         let [x1, y1, slope1] = self.end;
         if x < x0 {
@@ -221,8 +273,7 @@ impl SegmentedCurve {
             return Err((y1 + slope1 * (x - x1), slope1));
         }
         // OpenSim's calcIndex: the first section with x0 ≤ x < x5, or the last at its very end.
-        let section = self.sections.iter().find(|s| x >= s.x_range[0] && x < s.x_range[1]).unwrap_or(&self.sections[self.sections.len() - 1]);
-        Ok((section, section.parameter_at(x)))
+        Ok(self.sections.iter().find(|s| x >= s.x_range[0] && x < s.x_range[1]).unwrap_or(&self.sections[self.sections.len() - 1]))
     }
 
     /// The domain of the Bézier sections, `[x0, x1]`.
@@ -242,10 +293,17 @@ mod tests {
     fn corner_meets_its_end_conditions() {
         let points = corner([1.0, 0.0, 0.0], [1.5, 1.0, 4.0], 0.6).unwrap();
         let curve = SegmentedCurve::new(&[points], [1.0, 0.0], [1.5, 1.0], [0.0, 4.0]).unwrap();
-        assert!(curve.value(1.0).abs() < 1e-15);
-        assert!((curve.value(1.5) - 1.0).abs() < 1e-15);
-        assert!(curve.value_and_slope(1.0).1.abs() < 1e-12);
-        assert!((curve.value_and_slope(1.5).1 - 4.0).abs() < 1e-9);
+        let exact = |x: f64| curve.exact_value_and_slope(x);
+        assert!(exact(1.0).0.abs() < 1e-15);
+        assert!((exact(1.5).0 - 1.0).abs() < 1e-15);
+        assert!(exact(1.0).1.abs() < 1e-12);
+        assert!((exact(1.5).1 - 4.0).abs() < 1e-9);
+        // The table: within its tolerances of the exact evaluation (scale 1 in value, 4 in slope).
+        for i in 0..=1000 {
+            let x = 1.0 + 0.5 * i as f64 / 1000.0;
+            let ((v, s), (tv, ts)) = (exact(x), curve.value_and_slope(x));
+            assert!((v - tv).abs() <= 1e-13 && (s - ts).abs() <= 4e-9, "x = {x}: {v} {s} vs table {tv} {ts}");
+        }
         for i in 1..50 {
             let x = 1.0 + 0.5 * i as f64 / 50.0;
             let h = 1e-6;

@@ -66,7 +66,7 @@ impl Millard2012 {
     /// the minimum) in a musculotendon `mtu_length` long: `F0·fse((L − l·cos φ)/l_Ts)`.
     pub fn tendon_force(&self, fiber_length: f64, mtu_length: f64) -> (f64, f64) {
         let fiber = self.clamp_fiber_length(fiber_length);
-        let tendon = mtu_length - fiber * self.pennation.angle(fiber).cos();
+        let tendon = mtu_length - fiber * self.pennation.sin_cos(fiber).1;
         let (value, slope) = self.tendon_force_length.value_and_slope(tendon / self.tendon_slack_length);
         (self.max_isometric_force * value, self.max_isometric_force * slope / self.tendon_slack_length)
     }
@@ -85,6 +85,8 @@ impl Millard2012 {
         let tolerance = FORCE_TOLERANCE * self.max_isometric_force;
         let mut l = self.clamp_fiber_length(start + h * if velocity_guess.is_finite() { velocity_guess } else { 0.0 });
         let mut balance = self.balance(l, start, mtu_length, a, h);
+        // The residual before the last full Newton step, for the convergence rate.
+        let mut previous_residual: Option<f64> = None;
         for iteration in 1..=MAX_ITERATIONS {
             if balance.residual.abs() <= tolerance {
                 return Ok(self.finished(l, start, h, &balance, iteration - 1));
@@ -104,6 +106,20 @@ impl Millard2012 {
                 return Err(MillardError::NoConvergence(format!("fibre step: the balance's slope is {} at fibre length {l} m", balance.slope)));
             }
             let step = -balance.residual / balance.slope;
+            // Newton converges quadratically here, `r_next ≈ C·r²`, with `C` measured on the last
+            // full step: when the next residual it predicts is a tenth of the tolerance, the step
+            // is taken without evaluating the balance at its end (the partials are those here,
+            // a step of under 1e-4·F0/slope away).
+            if let Some(before) = previous_residual {
+                let rate = balance.residual.abs() / (before * before);
+                let next = self.clamp_fiber_length(l + step);
+                if balance.residual.abs() <= 1e-4 * self.max_isometric_force
+                    && rate * balance.residual * balance.residual <= 0.1 * tolerance
+                    && next == l + step
+                {
+                    return Ok(self.finished(next, start, h, &balance, iteration));
+                }
+            }
             // Halve the step until the imbalance shrinks (the balance is monotone where the
             // active force-length curve's fall is not steeper than the tendon and damper).
             let mut scale = 1.0;
@@ -111,6 +127,7 @@ impl Millard2012 {
                 let next = self.clamp_fiber_length(l + scale * step);
                 let trial = self.balance(next, start, mtu_length, a, h);
                 if trial.residual.abs() < balance.residual.abs() || scale < 1e-6 {
+                    previous_residual = (scale == 1.0).then_some(balance.residual);
                     let moved = (next - l).abs();
                     l = next;
                     balance = trial;
@@ -156,7 +173,7 @@ impl Millard2012 {
     pub fn fiber_force_components(&self, fiber_length: f64, fiber_velocity: f64) -> (f64, f64) {
         let fiber = self.clamp_fiber_length(fiber_length);
         let norm_fiber = fiber / self.optimal_fiber_length;
-        let cos = self.pennation.angle(fiber).cos();
+        let cos = self.pennation.sin_cos(fiber).1;
         let norm_velocity = fiber_velocity / self.velocity_unit();
         let f0 = self.max_isometric_force;
         let active = f0 * self.active_force_length.value(norm_fiber) * self.force_velocity.value(norm_velocity) * cos;
@@ -182,9 +199,8 @@ impl Millard2012 {
     fn balance(&self, l: f64, start: f64, mtu_length: f64, a: f64, h: f64) -> Balance {
         let f0 = self.max_isometric_force;
         let norm_fiber = l / self.optimal_fiber_length;
-        let angle = self.pennation.angle(l);
-        let (sin, cos) = angle.sin_cos();
-        let angle_slope = if angle > 0.0 { self.pennation.angle_slope(l) } else { 0.0 };
+        let (sin, cos) = self.pennation.sin_cos(l);
+        let angle_slope = if sin > 0.0 { self.pennation.angle_slope(l) } else { 0.0 };
         let along_tendon = cos - l * sin * angle_slope;
         let norm_velocity = (l - start) / h / self.velocity_unit();
         let (fal, fal_slope) = self.active_force_length.value_and_slope(norm_fiber);

@@ -18,6 +18,7 @@
 //! half the near-vmax ones, and a minimum activation below 0.01 is refused.
 
 pub mod bezier;
+pub mod curve_table;
 pub mod curves;
 mod equilibrium;
 mod fiber_step;

@@ -15,6 +15,8 @@ pub struct FixedWidthPennation {
     height: f64,
     /// `sin φmax`.
     maximum_sin: f64,
+    /// `cos φmax`.
+    maximum_cos: f64,
     /// `h / sin φmax`, or 1% of `l0` when φmax is zero (m).
     minimum_fiber_length: f64,
     /// `minimum_fiber_length · cos φmax` (m).
@@ -42,6 +44,7 @@ impl FixedWidthPennation {
             maximum_pennation_angle,
             height,
             maximum_sin,
+            maximum_cos: maximum_pennation_angle.cos(),
             minimum_fiber_length,
             minimum_fiber_length_along_tendon: minimum_fiber_length * maximum_pennation_angle.cos(),
         })
@@ -65,6 +68,23 @@ impl FixedWidthPennation {
             }
         }
         self.maximum_pennation_angle
+    }
+
+    /// `(sin φ, cos φ)` of a fibre of length `l` without the angle itself: `(h/l, √(1 − (h/l)²))`,
+    /// `(sin φmax, cos φmax)` where [`Self::angle`] caps it, `(0, 1)` for an unpennated muscle
+    /// (equal to `angle(l).sin_cos()` within an ulp, without its `asin`, `sin` and `cos`).
+    #[inline]
+    pub fn sin_cos(&self, fiber_length: f64) -> (f64, f64) {
+        if self.pennation_at_optimal <= f64::EPSILON {
+            return (0.0, 1.0);
+        }
+        if fiber_length > self.minimum_fiber_length {
+            let sin = self.height / fiber_length;
+            if sin < self.maximum_sin {
+                return (sin, (1.0 - sin * sin).sqrt());
+            }
+        }
+        (self.maximum_sin, self.maximum_cos)
     }
 
     /// The fibre length when the tendon is `tendon_length` long in a musculotendon of length
