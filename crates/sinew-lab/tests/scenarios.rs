@@ -113,6 +113,40 @@ fn the_door_opens_with_opensims_millard_muscles_too() {
 }
 
 #[test]
+fn the_door_opens_with_opensims_elastic_tendons() {
+    // assets/scenarios/millard/door_elastic.ron: door.ron with `muscle_law: Millard2012Elastic`
+    // (every tendon but PECM1's elastic, each fibre length a state). The door opens as with the
+    // rigid tendon; computed muscle control, which takes an elastic muscle's force as the one its
+    // fibre would settle on, follows the shoulder, and the report must say plainly where the
+    // motion was not followed (the forearm and wrist: README, Control).
+    let model = embedded::default_model();
+    let loaded = load(assets().join("millard/door_elastic.ron")).expect("millard/door_elastic.ron loads");
+    assert_eq!(loaded.scenario.muscle_law, sinew_engine::MuscleLaw::Millard2012Elastic);
+    let dir = out("door-millard-elastic");
+    let outcome = run(&loaded, &model, &dir, RunOptions::default()).expect("runs");
+    assert!(outcome.complete, "{:?}", outcome.stopped_because);
+    let r = report(&dir);
+    let opening = mean(&dir, "sensors.csv", "door.D_c", 9.5, 10.0);
+    println!("door with Millard's elastic tendons: final D_c {opening:.2}");
+    assert!(opening > 0.3, "the door opened only {opening}");
+    let text = std::fs::read_to_string(dir.join("report.md")).unwrap();
+    assert!(text.contains("Muscle law: OpenSim's Millard 2012 with the model's elastic tendons"));
+    for t in r["tracking"].as_array().expect("tracking") {
+        let (name, rms) = (t["coordinate"].as_str().unwrap(), t["rms_deg"].as_f64().unwrap());
+        println!("{name}: {rms:.2} deg RMS");
+        if ["elv_angle", "shoulder_elv", "shoulder_rot"].contains(&name) {
+            assert!(rms < 2.0, "{name}: {rms} deg RMS");
+        }
+        if rms > 5.0 {
+            assert!(
+                text.contains("THE MOTION WAS NOT FOLLOWED") && text.contains(&format!("{name} {rms:.1}° RMS")),
+                "{name} at {rms} deg RMS is not in the report's warning"
+            );
+        }
+    }
+}
+
+#[test]
 fn a_lower_bed_asks_more_of_biceps_and_coracobrachialis() {
     let model = embedded::default_model();
     let mut activity = Vec::new();

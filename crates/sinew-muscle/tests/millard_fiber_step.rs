@@ -62,11 +62,12 @@ fn path_partial_equals_central_differences() {
         if at.clamped {
             continue;
         }
-        // ΔL = 1e-8 m: in the tendon's toe region dl/dL changes by half over 0.1 mm (truncation
-        // 5e-4 relative at ΔL = 1e-6 m, so ~5e-8 here); Newton's stopping error (1e-9·F0
-        // over a balance slope of thousands of F0 per metre at 1 ms) is ~1e-13 m, ~1e-5 of
-        // the 2e-8 m difference.
-        let dl = 1e-8;
+        // ΔL = 1e-7 m: in the tendon's toe region dl/dL changes by half over 0.1 mm (truncation
+        // 5e-4 relative at ΔL = 1e-6 m, so ~5e-6 here); Newton's stopping error (1e-9·F0 over
+        // a balance slope of thousands of F0 per metre at 1 ms) is up to ~1.5e-13 m at each
+        // end, which against the fibre's own change, dl/dL·2ΔL (dl/dL is as small as 0.05 for
+        // the stiffest fibres), is up to ~3e-5 (at ΔL = 1e-8 it was 3e-4, seen).
+        let dl = 1e-7;
         let numeric = (step(length + dl).fiber_length - step(length - dl).fiber_length) / (2.0 * dl);
         let error = (at.by_path_length - numeric).abs() / numeric.abs().max(1e-3);
         worst = worst.max(error);

@@ -108,15 +108,14 @@ impl Millard2012 {
             let step = -balance.residual / balance.slope;
             // Newton converges quadratically here, `r_next ≈ C·r²`, with `C` measured on the last
             // full step: when the next residual it predicts is a tenth of the tolerance, the step
-            // is taken without evaluating the balance at its end (the partials are those here,
-            // a step of under 1e-4·F0/slope away).
+            // is taken without evaluating the balance at its end, if it is under 1e-9·l0 (the
+            // partials are then those here, that close: in the tendon's toe region `dl₁/dL₁`
+            // changes by half over 0.1 mm, so by under 1e-6 relative; a residual bound alone is
+            // not enough, since a slack tendon's balance slope can be a few F0 per metre).
             if let Some(before) = previous_residual {
                 let rate = balance.residual.abs() / (before * before);
                 let next = self.clamp_fiber_length(l + step);
-                if balance.residual.abs() <= 1e-4 * self.max_isometric_force
-                    && rate * balance.residual * balance.residual <= 0.1 * tolerance
-                    && next == l + step
-                {
+                if step.abs() <= 1e-9 * self.optimal_fiber_length && rate * balance.residual * balance.residual <= 0.1 * tolerance && next == l + step {
                     return Ok(self.finished(next, start, h, &balance, iteration));
                 }
             }
