@@ -31,6 +31,7 @@ mod integrator;
 mod inverse;
 mod limits;
 mod loads;
+pub mod mjcf;
 mod simulation;
 mod stage;
 

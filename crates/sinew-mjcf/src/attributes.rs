@@ -1,9 +1,10 @@
 //! The supported subset: the attributes read (or knowingly ignored) on each element.
 //!
 //! Attributes that only change display or contacts (`rgba`, `group` of sites, `material`,
-//! `contype`, `margin`, the constraint softness `solimp`/`solref`, ...) are accepted and
-//! ignored: contacts and soft constraints are not imported (joint couplings are exact in
-//! sinew). Anything else is an error naming the element and its line.
+//! `contype`, a geom's `margin`, the softness `solimp`/`solref` of contacts and equalities,
+//! ...) are accepted and ignored: contacts and soft equalities are not imported (joint
+//! couplings are exact in sinew). A joint's limit softness (`solreflimit`, `solimplimit`,
+//! `margin`) is read. Anything else is an error naming the element and its line.
 
 /// `<body>`.
 pub(crate) const BODY: &[&str] = &["name", "childclass", "pos", "quat", "euler", "axisangle"];

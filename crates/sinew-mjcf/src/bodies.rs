@@ -301,6 +301,9 @@ impl Tree {
             spring_reference: convert(joint.number("springref", 0.0)?),
             friction_loss: joint.number("frictionloss", 0.0)?,
             limited,
+            limit_solref: joint.prefix("solreflimit", [0.02, 1.0])?,
+            limit_solimp: joint.prefix("solimplimit", [0.9, 0.95, 0.001, 0.5, 2.0])?,
+            margin: joint.number("margin", 0.0)?,
         });
         Ok(TransformAxis {
             motion: if hinge { AxisMotion::Rotation } else { AxisMotion::Translation },

@@ -49,14 +49,25 @@ impl TendonPaths {
 
     /// Every tendon's length and Jacobian at `state`.
     pub fn evaluate(&self, state: &KinematicState) -> TendonState {
-        let mut out = TendonState { lengths: vec![0.0; self.paths.len()], jacobian: DMatrix::zeros(self.paths.len(), state.free_count()) };
+        let mut out = TendonState { lengths: Vec::new(), jacobian: DMatrix::zeros(0, 0) };
+        self.evaluate_into(state, &mut out);
+        out
+    }
+
+    /// [`TendonPaths::evaluate`] into `out`, reusing its buffers (resized as needed).
+    pub fn evaluate_into(&self, state: &KinematicState, out: &mut TendonState) {
+        out.lengths.clear();
+        out.lengths.resize(self.paths.len(), 0.0);
+        if out.jacobian.shape() != (self.paths.len(), state.free_count()) {
+            out.jacobian = DMatrix::zeros(self.paths.len(), state.free_count());
+        }
+        out.jacobian.fill(0.0);
         for (i, path) in self.paths.iter().enumerate() {
             out.lengths[i] = match path {
                 TendonPath::Fixed(terms) => fixed(terms, state, &mut out.jacobian, i),
                 TendonPath::Spatial(elements) => self.spatial(elements, state, &mut out.jacobian, i),
             };
         }
-        out
     }
 
     fn site(&self, index: usize, state: &KinematicState) -> (Option<usize>, Vector3<f64>) {

@@ -45,6 +45,13 @@ pub struct JointProperties {
     pub friction_loss: f64,
     /// Whether the range is enforced (by a soft limit in MuJoCo).
     pub limited: bool,
+    /// The limit's `solreflimit`: time constant (s) and damping ratio (or, both negative,
+    /// stiffness and damping).
+    pub limit_solref: [f64; 2],
+    /// The limit's `solimplimit`: `[d0, d_width, width, midpoint, power]`.
+    pub limit_solimp: [f64; 5],
+    /// Distance from the limit (rad or m) at which the limit becomes active.
+    pub margin: f64,
 }
 
 /// A point on a body.

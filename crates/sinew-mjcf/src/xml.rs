@@ -119,15 +119,22 @@ impl<'n, 'input> Defaults<'n, 'input> {
     /// The value of `attribute` for a `kind` element of `class`: the class's own default, or
     /// the nearest ancestor class's.
     pub fn lookup(&self, class: &str, kind: &str, attribute: &str) -> Option<Node<'n, 'input>> {
+        self.chain(class, kind, attribute).next()
+    }
+
+    /// Every default of `attribute` for a `kind` element of `class`, nearest class first.
+    pub fn chain<'s>(&'s self, class: &'s str, kind: &'s str, attribute: &'s str) -> impl Iterator<Item = Node<'n, 'input>> + 's {
         let mut current = Some(class);
-        while let Some(c) = current {
-            let (parent, nodes) = self.classes.get(c)?;
-            if let Some(node) = nodes.iter().find(|n| n.tag_name().name() == kind && n.attribute(attribute).is_some()) {
-                return Some(*node);
+        std::iter::from_fn(move || {
+            while let Some(c) = current {
+                let (parent, nodes) = self.classes.get(c)?;
+                current = parent.as_deref();
+                if let Some(node) = nodes.iter().find(|n| n.tag_name().name() == kind && n.attribute(attribute).is_some()) {
+                    return Some(*node);
+                }
             }
-            current = parent.as_deref();
-        }
-        None
+            None
+        })
     }
 }
 
@@ -173,14 +180,16 @@ impl<'r, 'a, 'n, 'input> Element<'r, 'a, 'n, 'input> {
     /// The attribute's numbers, each finite; `None` when absent.
     pub fn numbers(&self, attribute: &str) -> Result<Option<Vec<f64>>> {
         let Some((text, node)) = self.raw(attribute) else { return Ok(None) };
-        let values = text
-            .split_whitespace()
+        self.parse_numbers(attribute, text, node).map(Some)
+    }
+
+    fn parse_numbers(&self, attribute: &str, text: &str, node: Node) -> Result<Vec<f64>> {
+        text.split_whitespace()
             .map(|token| match token.parse::<f64>() {
                 Ok(v) if v.is_finite() => Ok(v),
                 _ => Err(self.reader.error(node, format!("{attribute}=\"{text}\": \"{token}\" is not a finite number"))),
             })
-            .collect::<Result<Vec<f64>>>()?;
-        Ok(Some(values))
+            .collect::<Result<Vec<f64>>>()
     }
 
     /// Exactly `N` numbers, or `default` when absent.
@@ -191,12 +200,20 @@ impl<'r, 'a, 'n, 'input> Element<'r, 'a, 'n, 'input> {
         }
     }
 
-    /// Up to `N` numbers, the rest taken from `default` (MuJoCo's rule for sizes and parameters).
+    /// Up to `N` numbers, the rest kept from the class chain's values and then from
+    /// `default` (MuJoCo's rule for sizes and parameters: a class's `gainprm` of 9 numbers
+    /// keeps its 9th where an actuator gives 8).
     pub fn prefix<const N: usize>(&self, attribute: &str, default: [f64; N]) -> Result<[f64; N]> {
         let mut out = default;
-        if let Some(values) = self.numbers(attribute)? {
+        let mut layers: Vec<(&str, Node)> =
+            self.defaults.chain(&self.class, self.kind, attribute).filter_map(|n| n.attribute(attribute).map(|v| (v, n))).collect();
+        if let Some(own) = self.node.attribute(attribute) {
+            layers.insert(0, (own, self.node));
+        }
+        for (text, node) in layers.into_iter().rev() {
+            let values = self.parse_numbers(attribute, text, node)?;
             if values.len() > N {
-                return Err(self.error(format!("{attribute} has {} numbers, at most {N} are read", values.len())));
+                return Err(self.reader.error(node, format!("{attribute} has {} numbers, at most {N} are read", values.len())));
             }
             out[..values.len()].copy_from_slice(&values);
         }

@@ -234,3 +234,35 @@ fn boundmass_and_boundinertia_raise_light_bodies_along_their_principal_axes() {
     let expected = [0.055, 0.055, 0.1, 0.035, 0.0, 0.0];
     assert!(i.iter().zip(expected).all(|(a, b)| (a - b).abs() < 1e-15), "{i:?}");
 }
+
+/// MyoSuite's elbow gives 8 of a muscle's `gainprm` on the actuator and leaves the 9th (`fvmax`)
+/// to its class: MuJoCo keeps the class's 1.4 there (the importer read 0 before, and the elbow's
+/// forward simulation left MuJoCo's by 33 degrees RMS).
+#[test]
+fn a_partial_parameter_list_keeps_the_rest_of_its_class_chain() {
+    let model = import(
+        r#"<mujoco>
+  <default>
+    <general dyntype="muscle" gaintype="muscle" biastype="muscle" gainprm="0.75 1.05 -1 200 0.5 1.6 1.5 1.3 1.2" dynprm="0.01 0.04"/>
+    <default class="fast">
+      <general gainprm="0.7 1.1 -1 200 0.5 1.6 15 1.3 1.4" biasprm="0.7 1.1 500"/>
+    </default>
+  </default>
+  <worldbody>
+    <site name="a"/>
+    <body name="b">
+      <joint name="j"/>
+      <inertial mass="1" diaginertia="1 1 1"/>
+      <site name="c" pos="0 0 -0.3"/>
+    </body>
+  </worldbody>
+  <tendon><spatial name="t"><site site="a"/><site site="c"/></spatial></tendon>
+  <actuator>
+    <general name="m" class="fast" tendon="t" lengthrange="0.2 0.4" gainprm="0.8 1.5 700 1 0.4 1.9 15 1.4"/>
+  </actuator>
+</mujoco>"#,
+    );
+    let m = &model.muscles[0];
+    assert_eq!((m.gain.range, m.gain.force, m.gain.fpmax, m.gain.fvmax), ([0.8, 1.5], 700.0, 1.4, 1.4), "the actuator's 8, the class's 9th");
+    assert_eq!((m.bias.range, m.bias.force, m.bias.scale), ([0.7, 1.1], 500.0, 0.0), "biasprm's 3 over the hard default of zeros");
+}

@@ -100,6 +100,13 @@ impl KinematicState {
     pub fn free_count(&self) -> usize {
         self.free_count
     }
+
+    /// Coordinate `c`'s rate `q̇_c` and its acceleration at `q̈_free = 0` (`f″·q̇_in²` for a
+    /// coupled one), at the speeds of the last [`Skeleton::update_with_motion`] (zero after
+    /// [`Skeleton::update`] alone has run on a new state).
+    pub fn coordinate_rate(&self, c: usize) -> [f64; 2] {
+        self.coordinate_rates[c]
+    }
 }
 
 /// How one joint axis that follows a free coordinate moves at the current configuration.

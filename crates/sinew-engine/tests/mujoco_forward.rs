@@ -1,0 +1,121 @@
+//! Forward simulation of imported MJCF models against MuJoCo 4.0 (issue 19): the same file, the
+//! same start, the same excitations for 1 s, MuJoCo's own time step and Euler integrator;
+//! sinew's joint angles within 1 degree RMS of MuJoCo's.
+//!
+//! The references are `tests/data/mujoco_forward/<model>_trajectory.csv` (every joint's qpos
+//! every 10 ms) and `<model>_controls.csv` (each muscle's sinusoidal excitation), written by
+//! `tools/reference/mujoco_forward.py` (see its documentation for the starts and what is
+//! active: arm26 and the elbow run without limits or contacts; MyoArm reaches its joint limits
+//! in 381 of its 500 steps and runs with MuJoCo's contacts disabled). The RMS is over every
+//! joint (MuJoCo's, coupled ones included) and every sample after the start.
+
+use sinew_engine::mjcf::{MjcfArm, MjcfSimulation};
+use std::sync::Arc;
+
+/// The issue's bound: 1 degree RMS.
+const RMS_BOUND: f64 = 1.0;
+
+struct Control {
+    mean: f64,
+    amplitude: f64,
+    frequency: f64,
+    phase: f64,
+}
+
+fn data(path: &str) -> String {
+    format!("{}/tests/data/mujoco_forward/{path}", env!("CARGO_MANIFEST_DIR"))
+}
+
+fn model(path: &str) -> MjcfSimulation {
+    let file = format!("{}/../sinew-mjcf/tests/data/{path}", env!("CARGO_MANIFEST_DIR"));
+    let model = sinew_mjcf::import_file(&file).expect("the model imports");
+    MjcfSimulation::new(Arc::new(MjcfArm::new(&model).expect("the model compiles")))
+}
+
+fn controls(name: &str) -> Vec<(String, Control)> {
+    let mut reader = csv::Reader::from_path(data(&format!("{name}_controls.csv"))).expect("the controls");
+    reader
+        .records()
+        .map(|r| {
+            let r = r.expect("a row");
+            let x = |i: usize| r[i].parse::<f64>().expect("a number");
+            (r[0].to_string(), Control { mean: x(1), amplitude: x(2), frequency: x(3), phase: x(4) })
+        })
+        .collect()
+}
+
+/// The joints' names and the rows (time, qpos...).
+fn trajectory(name: &str) -> (Vec<String>, Vec<Vec<f64>>) {
+    let mut reader = csv::Reader::from_path(data(&format!("{name}_trajectory.csv"))).expect("the trajectory");
+    let joints = reader.headers().expect("a header").iter().skip(1).map(str::to_string).collect();
+    let rows = reader.records().map(|r| r.expect("a row").iter().map(|x| x.parse().expect("a number")).collect()).collect();
+    (joints, rows)
+}
+
+/// Runs `name` on `path` against its reference; returns (RMS over all, worst joint's RMS and
+/// its name, largest error), in degrees.
+fn compare(name: &str, path: &str) -> (f64, f64, String, f64) {
+    let mut sim = model(path);
+    let controls = controls(name);
+    let (joints, rows) = trajectory(name);
+    let arm = sim.arm().clone();
+    assert_eq!(arm.coordinate_names(), &joints[..], "MuJoCo's joints in order");
+    assert_eq!(controls.iter().map(|(n, _)| n.as_str()).collect::<Vec<_>>(), arm.muscle_names(), "MuJoCo's actuators in order");
+    let start: Vec<f64> = arm.free_names().iter().map(|n| rows[0][1 + joints.iter().position(|j| j == n).expect("a joint")]).collect();
+    sim.set_state(&start, &vec![0.0; start.len()]).expect("the start");
+    let h = arm.timestep();
+    let every = (0.01 / h).round() as usize;
+    let mut ctrl = vec![0.0; controls.len()];
+    let (mut sum, mut count) = (0.0, 0usize);
+    let mut per_joint = vec![0.0; joints.len()];
+    let mut largest = 0.0f64;
+    for (sample, row) in rows.iter().enumerate().skip(1) {
+        for _ in 0..every {
+            let t = sim.time();
+            for (u, (_, c)) in ctrl.iter_mut().zip(&controls) {
+                *u = c.mean + c.amplitude * (2.0 * std::f64::consts::PI * c.frequency * t + c.phase).sin();
+            }
+            sim.set_controls(&ctrl).expect("controls");
+            sim.step().expect("a step");
+        }
+        assert!((sim.time() - row[0]).abs() < 1e-9, "sample {sample} at t = {}", sim.time());
+        for (j, (&mine, &theirs)) in sim.all_coordinates().iter().zip(&row[1..]).enumerate() {
+            let error = (mine - theirs).to_degrees();
+            sum += error * error;
+            per_joint[j] += error * error;
+            largest = largest.max(error.abs());
+            count += 1;
+        }
+    }
+    let samples = (rows.len() - 1) as f64;
+    let (worst, joint) = per_joint.iter().enumerate().map(|(j, s)| ((s / samples).sqrt(), j)).fold((0.0, 0), |a, b| if b.0 > a.0 { b } else { a });
+    let rms = (sum / count as f64).sqrt();
+    let free_sum: f64 = joints.iter().zip(&per_joint).filter(|(j, _)| arm.free_names().contains(j)).map(|(_, s)| s).sum();
+    let free_rms = (free_sum / (samples * arm.free_names().len() as f64)).sqrt();
+    println!(
+        "{name}: RMS {rms:.3e} deg over {count} joint samples ({free_rms:.3e} deg over the free joints); worst joint {} at {worst:.3e} deg RMS; largest error {largest:.3e} deg",
+        joints[joint]
+    );
+    (rms, worst, joints[joint].clone(), largest)
+}
+
+#[test]
+fn arm26_follows_mujocos_forward_simulation_for_one_second() {
+    let (rms, worst, joint, _) = compare("arm26", "arm26/arm26_cvt3_mujoco4.xml");
+    assert!(rms < RMS_BOUND, "RMS {rms} deg");
+    assert!(worst < RMS_BOUND, "{joint}: {worst} deg RMS");
+}
+
+#[test]
+fn myoelbow_follows_mujocos_forward_simulation_for_one_second() {
+    let (rms, worst, joint, _) = compare("myoelbow", "myoelbow/myoelbow_1dof6muscles.xml");
+    assert!(rms < RMS_BOUND, "RMS {rms} deg");
+    assert!(worst < RMS_BOUND, "{joint}: {worst} deg RMS");
+}
+
+#[test]
+fn myoarm_follows_mujocos_forward_simulation_for_one_second() {
+    let (rms, worst, joint, _) = compare("myoarm", "myoarm_r/myoarm_r.xml");
+    assert!(rms < RMS_BOUND, "RMS {rms} deg");
+    assert!(worst < RMS_BOUND, "{joint}: {worst} deg RMS");
+}
