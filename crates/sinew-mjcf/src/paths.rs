@@ -29,10 +29,63 @@ pub struct TendonPaths {
 pub struct TendonState {
     /// Lengths (m), in tendon order.
     pub lengths: Vec<f64>,
-    /// `jacobian[(tendon, j)] = ∂length/∂q_j` (m per rad, or m/m) for each free coordinate `j`
-    /// of the [`KinematicState`]: MuJoCo's `ten_J`, the tendon's moment arm with the sign of a
-    /// lengthening.
-    pub jacobian: DMatrix<f64>,
+    /// Free coordinates of the evaluation.
+    free: usize,
+    /// Per body, the free coordinates that move it at this pose (scratch of the evaluation:
+    /// a straight piece's Jacobian visits only these).
+    moving: Vec<Vec<usize>>,
+    /// The Jacobian row by row (tendon `t`'s row at `t·n..(t + 1)·n`).
+    rows: Vec<f64>,
+    /// Per body, one tendon's pull on it (see [`Pulls`]).
+    pulls: Pulls,
+}
+
+/// One tendon's straight pieces gathered per body before its Jacobian row is formed: an end
+/// `x` of a piece with unit direction `e` (away from the end, signed) on a body at `o` adds
+/// `e·(ω_k × (x − o) + v_k) = e·v_k + ((x − o) × e)·ω_k` for each coordinate `k` moving the
+/// body, so per body the sums `Σe` and `Σ(x − o) × e` are enough.
+#[derive(Clone, Debug, Default, PartialEq)]
+struct Pulls {
+    sums: Vec<(Vector3<f64>, Vector3<f64>)>,
+    touched: Vec<usize>,
+}
+
+impl Pulls {
+    fn add(&mut self, body: usize, e: Vector3<f64>, lever: Vector3<f64>) {
+        let (sum, moment) = &mut self.sums[body];
+        if !self.touched.contains(&body) {
+            self.touched.push(body);
+            (*sum, *moment) = (Vector3::zeros(), Vector3::zeros());
+        }
+        *sum += e;
+        *moment += lever;
+    }
+
+    /// Adds the gathered pulls into `row` and starts over.
+    fn drain_into(&mut self, state: &KinematicState, moving: &[Vec<usize>], row: &mut [f64]) {
+        for &body in &self.touched {
+            let (sum, moment) = self.sums[body];
+            let twists = state.twists(body);
+            for &k in &moving[body] {
+                row[k] += sum.dot(&twists[k].linear) + moment.dot(&twists[k].angular);
+            }
+        }
+        self.touched.clear();
+    }
+}
+
+impl TendonState {
+    /// Tendon `t`'s row of the Jacobian, `∂length_t/∂q_j` (m per rad, or m/m) for each free
+    /// coordinate `j` of the [`KinematicState`]: MuJoCo's `ten_J`, the tendon's moment arm with
+    /// the sign of a lengthening.
+    pub fn row(&self, t: usize) -> &[f64] {
+        &self.rows[t * self.free..(t + 1) * self.free]
+    }
+
+    /// The Jacobian as a `tendons × free coordinates` matrix (see [`TendonState::row`]).
+    pub fn jacobian(&self) -> DMatrix<f64> {
+        DMatrix::from_row_slice(self.lengths.len(), self.free, &self.rows)
+    }
 }
 
 impl TendonPaths {
@@ -49,7 +102,7 @@ impl TendonPaths {
 
     /// Every tendon's length and Jacobian at `state`.
     pub fn evaluate(&self, state: &KinematicState) -> TendonState {
-        let mut out = TendonState { lengths: Vec::new(), jacobian: DMatrix::zeros(0, 0) };
+        let mut out = TendonState { lengths: Vec::new(), free: 0, moving: Vec::new(), rows: Vec::new(), pulls: Pulls::default() };
         self.evaluate_into(state, &mut out);
         out
     }
@@ -58,14 +111,25 @@ impl TendonPaths {
     pub fn evaluate_into(&self, state: &KinematicState, out: &mut TendonState) {
         out.lengths.clear();
         out.lengths.resize(self.paths.len(), 0.0);
-        if out.jacobian.shape() != (self.paths.len(), state.free_count()) {
-            out.jacobian = DMatrix::zeros(self.paths.len(), state.free_count());
+        let n = state.free_count();
+        out.free = n;
+        out.rows.clear();
+        out.rows.resize(self.paths.len() * n, 0.0);
+        out.moving.resize_with(state.poses.len(), Vec::new);
+        out.pulls.sums.resize(state.poses.len(), (Vector3::zeros(), Vector3::zeros()));
+        for (b, columns) in out.moving.iter_mut().enumerate() {
+            columns.clear();
+            columns.extend(state.twists(b).iter().enumerate().filter(|(_, t)| t.angular != Vector3::zeros() || t.linear != Vector3::zeros()).map(|(k, _)| k));
         }
-        out.jacobian.fill(0.0);
         for (i, path) in self.paths.iter().enumerate() {
+            let row = &mut out.rows[i * n..(i + 1) * n];
             out.lengths[i] = match path {
-                TendonPath::Fixed(terms) => fixed(terms, state, &mut out.jacobian, i),
-                TendonPath::Spatial(elements) => self.spatial(elements, state, &mut out.jacobian, i),
+                TendonPath::Fixed(terms) => fixed(terms, state, row),
+                TendonPath::Spatial(elements) => {
+                    let length = self.spatial(elements, state, &mut out.pulls);
+                    out.pulls.drain_into(state, &out.moving, row);
+                    length
+                }
             };
         }
     }
@@ -75,7 +139,8 @@ impl TendonPaths {
         (body, on_body(body, &local, state))
     }
 
-    fn spatial(&self, elements: &[SpatialElement], state: &KinematicState, jacobian: &mut DMatrix<f64>, row: usize) -> f64 {
+    /// The length of a spatial path, its pulls on the bodies gathered into `pulls`.
+    fn spatial(&self, elements: &[SpatialElement], state: &KinematicState, pulls: &mut Pulls) -> f64 {
         let site_of = |e: &SpatialElement| match e {
             SpatialElement::Site(s) => *s,
             SpatialElement::Geom { .. } => unreachable!("the importer checks that sites surround every geom"),
@@ -84,7 +149,13 @@ impl TendonPaths {
         let mut j = 0;
         while j + 1 < elements.len() {
             let start = self.site(site_of(&elements[j]), state);
-            let mut points = vec![start];
+            // The segment's points: start, the tangent points of a wrap, end.
+            let mut points = [start; 4];
+            let mut count = 1;
+            let mut push = |p: (Option<usize>, Vector3<f64>)| {
+                points[count] = p;
+                count += 1;
+            };
             match elements[j + 1] {
                 SpatialElement::Geom { geom, side_site } => {
                     let end = self.site(site_of(&elements[j + 2]), state);
@@ -94,29 +165,34 @@ impl TendonPaths {
                     let side = side_site.map(|s| self.site(s, state).1);
                     if let Some(w) = wrap(&start.1, &end.1, &wrap_geom, side.as_ref()) {
                         length += (w.first - start.1).norm() + w.length + (end.1 - w.second).norm();
-                        points.extend([(body, w.first), (body, w.second)]);
+                        push((body, w.first));
+                        push((body, w.second));
                     } else {
                         length += (end.1 - start.1).norm();
                     }
-                    points.push(end);
+                    push(end);
                     j += 2;
                 }
                 SpatialElement::Site(s) => {
                     let end = self.site(s, state);
                     length += (end.1 - start.1).norm();
-                    points.push(end);
+                    push(end);
                     j += 1;
                 }
             }
-            for pair in points.windows(2) {
+            for pair in points[..count].windows(2) {
                 let [(body_a, a), (body_b, b)] = [pair[0], pair[1]];
                 if body_a == body_b {
                     continue;
                 }
+                // `e·(∂b/∂q − ∂a/∂q)`, each end over the coordinates that move its body: a
+                // point `x` on a body at `o` moves at `ω × (x − o) + v` per unit of `q_k`, and
+                // `e·(ω × r) = ω·(r × e)`.
                 let direction = (b - a).normalize();
-                for k in 0..state.free_count() {
-                    let rate = point_rate(body_b, &b, state, k) - point_rate(body_a, &a, state, k);
-                    jacobian[(row, k)] += direction.dot(&rate);
+                for (body, point, sign) in [(body_b, b, 1.0), (body_a, a, -1.0)] {
+                    let Some(body) = body else { continue };
+                    let e = sign * direction;
+                    pulls.add(body, e, (point - state.poses[body].translation.vector).cross(&e));
                 }
             }
         }
@@ -124,13 +200,13 @@ impl TendonPaths {
     }
 }
 
-/// `Σ coef · q` and its Jacobian through the couplings.
-fn fixed(terms: &[(usize, f64)], state: &KinematicState, jacobian: &mut DMatrix<f64>, row: usize) -> f64 {
+/// `Σ coef · q` and its Jacobian row through the couplings.
+fn fixed(terms: &[(usize, f64)], state: &KinematicState, row: &mut [f64]) -> f64 {
     let mut length = 0.0;
     for &(coordinate, coef) in terms {
         length += coef * state.q[coordinate];
         if let Some((free, slope)) = state.dependence[coordinate] {
-            jacobian[(row, free)] += coef * slope;
+            row[free] += coef * slope;
         }
     }
     length
@@ -141,13 +217,5 @@ fn on_body(body: Option<usize>, local: &Vector3<f64>, state: &KinematicState) ->
     match body {
         Some(b) => (state.poses[b] * nalgebra::Point3::from(*local)).coords,
         None => *local,
-    }
-}
-
-/// The rate of a point `x` (ground) fixed on `body` per unit of free coordinate `k`.
-fn point_rate(body: Option<usize>, x: &Vector3<f64>, state: &KinematicState, k: usize) -> Vector3<f64> {
-    match body {
-        Some(b) => state.twist(b, k).point_rate(x, &state.poses[b].translation.vector),
-        None => Vector3::zeros(),
     }
 }

@@ -115,8 +115,8 @@ fn fixed_and_straight_tendons_follow_their_closed_forms_through_couplings() {
     let tendons = paths.evaluate(&state);
     let twist = 0.1 + 0.5 * elbow - 0.2 * elbow * elbow;
     assert!((tendons.lengths[1] - (shoulder - 2.0 * twist)).abs() < 1e-15);
-    assert!((tendons.jacobian[(1, 0)] - 1.0).abs() < 1e-15);
-    assert!((tendons.jacobian[(1, 1)] - -2.0 * (0.5 - 0.4 * elbow)).abs() < 1e-15);
+    assert!((tendons.jacobian()[(1, 0)] - 1.0).abs() < 1e-15);
+    assert!((tendons.jacobian()[(1, 1)] - -2.0 * (0.5 - 0.4 * elbow)).abs() < 1e-15);
     // The biceps, in the upper arm's x-z plane: origin at (0.03, -0.05); the insertion 0.05 m
     // down the lower arm's (twist) axis, which starts 0.4 m down and turns by the elbow about y.
     assert!(matches!(arm.tendons[0].path, TendonPath::Spatial(_)));
@@ -130,8 +130,8 @@ fn fixed_and_straight_tendons_follow_their_closed_forms_through_couplings() {
     assert!((length([shoulder, elbow]) - expected).abs() < 1e-15, "{} vs {expected}", length([shoulder, elbow]));
     let h = 1e-6;
     let numeric = (length([shoulder, elbow + h]) - length([shoulder, elbow - h])) / (2.0 * h);
-    assert!((tendons.jacobian[(0, 1)] - numeric).abs() < 1e-9);
-    assert!(tendons.jacobian[(0, 0)].abs() < 1e-15, "both sites turn with the shoulder");
+    assert!((tendons.jacobian()[(0, 1)] - numeric).abs() < 1e-9);
+    assert!(tendons.jacobian()[(0, 0)].abs() < 1e-15, "both sites turn with the shoulder");
 }
 
 const WRAPPED: &str = r#"
@@ -179,7 +179,7 @@ fn a_tendon_over_a_sphere_has_the_tangent_line_length_and_its_exact_derivative()
         assert!((t.lengths[0] - expected).abs() < 1e-14, "q {q}: {} vs {expected}", t.lengths[0]);
         let h = 1e-6;
         let numeric = (evaluate(q + h).lengths[0] - evaluate(q - h).lengths[0]) / (2.0 * h);
-        assert!((t.jacobian[(0, 0)] - numeric).abs() < 1e-9, "q {q}: {} vs {numeric}", t.jacobian[(0, 0)]);
+        assert!((t.jacobian()[(0, 0)] - numeric).abs() < 1e-9, "q {q}: {} vs {numeric}", t.jacobian()[(0, 0)]);
     }
 }
 

@@ -115,7 +115,7 @@ fn check_tendons(reference: &Reference, model: &MjcfModel) {
         let expected = dense(&reference.moment_pattern, &pose.ten_moment, nt, nv, false);
         for t in 0..nt {
             for j in 0..nv {
-                let error = (tendons.jacobian[(t, j)] - expected[(t, j)]).abs();
+                let error = (tendons.row(t)[j] - expected[(t, j)]).abs();
                 if error > worst_moment.0 {
                     worst_moment = (error, p, t, j);
                 }
@@ -220,7 +220,7 @@ fn myoarm_couplings_set_mujocos_coupled_joints_and_chain_its_moments() {
                 chained[(t, f)] += full[(t, j)] * slope;
             }
         }
-        worst_moment = worst_moment.max((tendons.jacobian - chained).abs().max());
+        worst_moment = worst_moment.max((tendons.jacobian() - chained).abs().max());
     }
     println!("coupled joints within {worst_q:.3e} rad of MuJoCo's; chained moments within {worst_moment:.3e} m");
     // 1e-12 rad: the polynomials evaluated in a different order, and the reference's 12 decimals.

@@ -12,7 +12,8 @@ use std::time::Instant;
 /// Arguments of `sinew bench`.
 #[derive(clap::Args)]
 pub struct Args {
-    /// Model: an embedded name (`mobl_arms`, `arm26`), a sinew .json or an OpenSim .osim file.
+    /// Model: an embedded name (`mobl_arms`, `arm26`), a sinew .json, an OpenSim .osim or an
+    /// MJCF .xml file (stepped as MuJoCo steps it, see `bench_mjcf`).
     #[arg(long, default_value = "mobl_arms")]
     model: String,
     /// Wall-clock seconds to measure (with `--people` above 1: for each of the two
@@ -157,6 +158,9 @@ fn rounded(x: f64) -> f64 {
 pub fn run(args: Args) -> anyhow::Result<()> {
     anyhow::ensure!(args.seconds > 0.0 && args.seconds.is_finite(), "--seconds must be a positive number, got {}", args.seconds);
     anyhow::ensure!(args.people >= 1, "--people must be at least 1");
+    if std::path::Path::new(&args.model).extension().is_some_and(|e| e.eq_ignore_ascii_case("xml")) {
+        return super::bench_mjcf::run(&args.model, args.seconds, args.dt, args.warmup_steps, args.people);
+    }
     let model = super::load_model(&args.model)?;
     let threads = args.threads.max(1);
     let path_threads = if args.people == 1 { threads } else { 1 };

@@ -1,6 +1,7 @@
 //! One module per subcommand.
 
 pub mod bench;
+pub mod bench_mjcf;
 pub mod dynamics;
 pub mod emg;
 pub mod experiment;

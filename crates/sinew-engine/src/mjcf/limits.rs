@@ -36,6 +36,8 @@ struct Limit {
 /// One active limit row.
 #[derive(Clone, Copy, Debug, Default)]
 pub(super) struct Row {
+    /// Which limit: the coordinate, and whether it is the upper one.
+    key: (usize, bool),
     /// The free coordinate it acts on.
     free: usize,
     /// `J` on that coordinate.
@@ -50,6 +52,8 @@ pub(super) struct Row {
 pub(super) struct LimitBuffers {
     pub(super) rows: Vec<Row>,
     active: Vec<bool>,
+    /// The rows active at the last solve (its warm start, as MuJoCo's solver warm-starts).
+    previous: Vec<(usize, bool)>,
     hessian: nalgebra::DMatrix<f64>,
     rhs: Vec<f64>,
     acceleration: Vec<f64>,
@@ -85,13 +89,14 @@ impl JointLimits {
         for l in &self.limits {
             let Some((free, slope)) = state.dependence[l.coordinate] else { continue };
             let q = state.q[l.coordinate];
-            for (dist, sign) in [(q - l.range[0], 1.0), (l.range[1] - q, -1.0)] {
+            for (dist, sign, upper) in [(q - l.range[0], 1.0, false), (l.range[1] - q, -1.0, true)] {
                 if dist >= l.margin {
                     continue;
                 }
                 let jacobian = sign * slope;
                 let (k, b, imp) = softness(l, dist - l.margin, h);
                 rows.push(Row {
+                    key: (l.coordinate, upper),
                     free,
                     jacobian,
                     aref: -b * jacobian * v[free] - k * imp * (dist - l.margin),
@@ -105,21 +110,19 @@ impl JointLimits {
     /// `mass` and smooth forces `smooth` (`M q̈₀ = smooth`) on the coordinates `moving`; `false`
     /// when a solve fails.
     pub(super) fn solve(mass: &nalgebra::DMatrix<f64>, smooth: &[f64], moving: &[usize], buffers: &mut LimitBuffers, force: &mut [f64]) -> bool {
-        let LimitBuffers { rows, active, hessian, rhs, acceleration, factor } = buffers;
+        let LimitBuffers { rows, active, previous, hessian, rhs, acceleration, factor } = buffers;
         if rows.is_empty() {
+            previous.clear();
             return true;
         }
         let n = smooth.len();
         acceleration.resize(n, 0.0);
-        if !cholesky::solve_subset(mass, moving, smooth, acceleration, factor) {
-            return false;
-        }
+        // Start from the last solve's active rows (none: the unconstrained accelerations). The
+        // minimiser is unique (the problem is strictly convex), and a set whose solution has
+        // every active row pushing and every other row satisfied is it.
         active.clear();
-        active.extend(rows.iter().map(|r| r.jacobian * acceleration[r.free] < r.aref));
+        active.extend(rows.iter().map(|r| previous.contains(&r.key)));
         for _ in 0..ITERATIONS {
-            if !active.iter().any(|&a| a) {
-                return true;
-            }
             hessian.clone_from(mass);
             rhs.clear();
             rhs.extend_from_slice(smooth);
@@ -141,8 +144,10 @@ impl JointLimits {
             }
         }
         debug_assert_eq!(force.len(), n);
+        previous.clear();
         for (r, _) in rows.iter().zip(active.iter()).filter(|(_, &a)| a) {
             force[r.free] -= r.stiffness * (r.jacobian * acceleration[r.free] - r.aref) * r.jacobian;
+            previous.push(r.key);
         }
         true
     }

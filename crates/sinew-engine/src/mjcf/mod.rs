@@ -145,6 +145,16 @@ impl MjcfArm {
         })
     }
 
+    /// The same model stepped at `dt` instead of the file's time step (as setting MuJoCo's
+    /// `m.opt.timestep`); an error unless `dt` is a positive number.
+    pub fn with_timestep(mut self, dt: f64) -> Result<MjcfArm, SimulationError> {
+        if !(dt > 0.0 && dt.is_finite()) {
+            return Err(SimulationError::BadInput(format!("time step {dt} s is not a positive number")));
+        }
+        self.timestep = dt;
+        Ok(self)
+    }
+
     /// The skeleton (free and coupled coordinates).
     pub fn skeleton(&self) -> &Skeleton {
         &self.skeleton
@@ -192,7 +202,7 @@ impl MujocoRest {
         }
         let inverse = mass.try_inverse().ok_or_else(|| SimulationError::Model("the mass matrix at the reference pose is singular".to_string()))?;
         let inverse_weights = (0..inverse.nrows()).map(|j| inverse[(j, j)]).collect();
-        let tendon_jacobian = TendonPaths::new(model).evaluate(&state).jacobian;
+        let tendon_jacobian = TendonPaths::new(model).evaluate(&state).jacobian();
         Ok(MujocoRest { inverse, tendon_jacobian, inverse_weights })
     }
 

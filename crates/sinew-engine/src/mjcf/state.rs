@@ -157,7 +157,7 @@ impl MjcfSimulation {
         }
         // Actuation: muscle forces on their tendons, activation rates.
         for (m, muscle) in arm.muscles.iter().enumerate() {
-            let row = self.tendons.jacobian.row(muscle.tendon);
+            let row = self.tendons.row(muscle.tendon);
             let length = self.tendons.lengths[muscle.tendon];
             let speed = row.iter().zip(&self.v).map(|(r, v)| r * v).sum::<f64>();
             let force = sinew_muscle::gain(&muscle.gain, length, speed) * self.activations[m] + sinew_muscle::bias(&muscle.bias, length);
