@@ -430,3 +430,64 @@ fn summary_reads_the_uitb_mobl_arms_conversion() {
     assert_eq!(counts["muscles"], 26);
     assert_eq!(counts["path_sites"], 108);
 }
+
+/// `sinew moment-arms` and `sinew dynamics` on MyoConverter's arm26 (MJCF) at the first of the
+/// 200 poses of `crates/sinew-mjcf/tests/data/mujoco_arm26.json` (MuJoCo 4.0): every moment arm
+/// is MuJoCo's `ten_J` negated (sinew's `r = −∂l/∂q`), every length its `ten_length`, and the
+/// mass matrix its `mj_fullM` (armature included), within 1e-9 (the CSV's 10 significant digits).
+#[test]
+fn moment_arms_and_dynamics_read_an_mjcf_file_as_mujoco_computes_them() {
+    let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("../sinew-mjcf/tests/data");
+    let reference: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(data.join("mujoco_arm26.json")).unwrap()).unwrap();
+    let pose = &reference["poses"][0];
+    let qpos: Vec<f64> = pose["qpos"].as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect();
+    let joints: Vec<&str> = reference["joints"].as_array().unwrap().iter().map(|x| x.as_str().unwrap()).collect();
+    let dir = scratch("mjcf-arms");
+    let poses = dir.join("poses.csv");
+    std::fs::write(&poses, format!("pose,{}\nfirst,{},{}\n", joints.join(","), qpos[0], qpos[1])).unwrap();
+    let model = data.join("arm26/arm26_cvt3_mujoco4.xml");
+    let (out, dynamics) = (dir.join("arms.csv"), dir.join("dynamics.json"));
+    let run = sinew(&["moment-arms", "--model", model.to_str().unwrap(), "--poses", poses.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let text = std::fs::read_to_string(&out).unwrap();
+    assert_eq!(text.lines().count(), 1 + 6 * 2);
+    let tendons = reference["tendons"].as_array().unwrap();
+    let mut moments = vec![[0.0; 2]; tendons.len()];
+    for (entry, value) in reference["moment_pattern"].as_array().unwrap().iter().zip(pose["ten_moment"].as_array().unwrap()) {
+        moments[entry[0].as_u64().unwrap() as usize][entry[1].as_u64().unwrap() as usize] = value.as_f64().unwrap();
+    }
+    for line in text.lines().skip(1) {
+        let fields: Vec<&str> = line.split(',').collect();
+        let t = tendons.iter().position(|n| n.as_str().unwrap() == format!("{}_tendon", fields[1])).unwrap();
+        let j = joints.iter().position(|n| *n == fields[2]).unwrap();
+        let (length, arm): (f64, f64) = (fields[3].parse().unwrap(), fields[4].parse().unwrap());
+        assert!((length - pose["ten_length"][t].as_f64().unwrap()).abs() < 1e-9, "{line}");
+        assert!((arm + moments[t][j]).abs() < 1e-9, "{line}: MuJoCo's ten_J {}", moments[t][j]);
+        assert_eq!(fields[5], "mujoco");
+    }
+    let run = sinew(&["dynamics", "--model", model.to_str().unwrap(), "--poses", poses.to_str().unwrap(), "--out", dynamics.to_str().unwrap()]);
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let report: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(&dynamics).unwrap()).unwrap();
+    let mass = &report["poses"][0]["mass_matrix"];
+    for (entry, value) in reference["mass_pattern"].as_array().unwrap().iter().zip(pose["mass_matrix"].as_array().unwrap()) {
+        let (i, j) = (entry[0].as_u64().unwrap() as usize, entry[1].as_u64().unwrap() as usize);
+        assert!((mass[i][j].as_f64().unwrap() - value.as_f64().unwrap()).abs() < 1e-9, "M[{i}][{j}]");
+    }
+}
+
+/// `sinew bench --model <file.xml>` steps the MJCF model (MyoSuite's elbow) and reports in the
+/// baseline script's fields; the commands that do not take MJCF yet say which do.
+#[test]
+fn bench_runs_an_mjcf_file_and_other_commands_name_the_ones_that_read_it() {
+    let model = Path::new(env!("CARGO_MANIFEST_DIR")).join("../sinew-mjcf/tests/data/myoelbow/myoelbow_1dof6muscles.xml");
+    let run = sinew(&["bench", "--model", model.to_str().unwrap(), "--seconds", "0.2", "--warmup-steps", "200"]);
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let report: serde_json::Value = serde_json::from_str(String::from_utf8(run.stdout).unwrap().lines().last().unwrap()).unwrap();
+    assert_eq!((report["format"].as_str(), report["muscles"].as_u64(), report["dofs"].as_u64()), (Some("mjcf"), Some(6), Some(1)));
+    assert!(report["steps_per_second"].as_f64().unwrap() > 0.0 && report["simulated_seconds"].as_f64().unwrap() >= 2.2);
+    let many = sinew(&["bench", "--model", model.to_str().unwrap(), "--people", "2"]);
+    assert!(!many.status.success() && String::from_utf8_lossy(&many.stderr).contains("one person"));
+    let strength = sinew(&["strength", "--model", model.to_str().unwrap(), "--sweep", "r_elbow_flex:0:90:3", "--out", "/nonexistent/x.csv"]);
+    let stderr = String::from_utf8_lossy(&strength.stderr);
+    assert!(!strength.status.success() && stderr.contains("summary, moment-arms, dynamics and bench"), "{stderr}");
+}

@@ -38,6 +38,8 @@ pub struct TendonState {
     rows: Vec<f64>,
     /// Per body, one tendon's pull on it (see [`Pulls`]).
     pulls: Pulls,
+    /// Every site in ground at this pose.
+    sites: Vec<Vector3<f64>>,
 }
 
 /// One tendon's straight pieces gathered per body before its Jacobian row is formed: an end
@@ -102,7 +104,7 @@ impl TendonPaths {
 
     /// Every tendon's length and Jacobian at `state`.
     pub fn evaluate(&self, state: &KinematicState) -> TendonState {
-        let mut out = TendonState { lengths: Vec::new(), free: 0, moving: Vec::new(), rows: Vec::new(), pulls: Pulls::default() };
+        let mut out = TendonState { lengths: Vec::new(), free: 0, moving: Vec::new(), rows: Vec::new(), pulls: Pulls::default(), sites: Vec::new() };
         self.evaluate_into(state, &mut out);
         out
     }
@@ -117,6 +119,8 @@ impl TendonPaths {
         out.rows.resize(self.paths.len() * n, 0.0);
         out.moving.resize_with(state.poses.len(), Vec::new);
         out.pulls.sums.resize(state.poses.len(), (Vector3::zeros(), Vector3::zeros()));
+        out.sites.clear();
+        out.sites.extend(self.sites.iter().map(|(body, local)| on_body(*body, local, state)));
         for (b, columns) in out.moving.iter_mut().enumerate() {
             columns.clear();
             columns.extend(state.twists(b).iter().enumerate().filter(|(_, t)| t.angular != Vector3::zeros() || t.linear != Vector3::zeros()).map(|(k, _)| k));
@@ -126,7 +130,7 @@ impl TendonPaths {
             out.lengths[i] = match path {
                 TendonPath::Fixed(terms) => fixed(terms, state, row),
                 TendonPath::Spatial(elements) => {
-                    let length = self.spatial(elements, state, &mut out.pulls);
+                    let length = self.spatial(elements, state, &out.sites, &mut out.pulls);
                     out.pulls.drain_into(state, &out.moving, row);
                     length
                 }
@@ -134,13 +138,10 @@ impl TendonPaths {
         }
     }
 
-    fn site(&self, index: usize, state: &KinematicState) -> (Option<usize>, Vector3<f64>) {
-        let (body, local) = self.sites[index];
-        (body, on_body(body, &local, state))
-    }
-
-    /// The length of a spatial path, its pulls on the bodies gathered into `pulls`.
-    fn spatial(&self, elements: &[SpatialElement], state: &KinematicState, pulls: &mut Pulls) -> f64 {
+    /// The length of a spatial path with its sites in ground at `sites`, its pulls on the
+    /// bodies gathered into `pulls`.
+    fn spatial(&self, elements: &[SpatialElement], state: &KinematicState, sites: &[Vector3<f64>], pulls: &mut Pulls) -> f64 {
+        let site = |index: usize| (self.sites[index].0, sites[index]);
         let site_of = |e: &SpatialElement| match e {
             SpatialElement::Site(s) => *s,
             SpatialElement::Geom { .. } => unreachable!("the importer checks that sites surround every geom"),
@@ -148,7 +149,7 @@ impl TendonPaths {
         let mut length = 0.0;
         let mut j = 0;
         while j + 1 < elements.len() {
-            let start = self.site(site_of(&elements[j]), state);
+            let start = site(site_of(&elements[j]));
             // The segment's points: start, the tangent points of a wrap, end.
             let mut points = [start; 4];
             let mut count = 1;
@@ -158,11 +159,11 @@ impl TendonPaths {
             };
             match elements[j + 1] {
                 SpatialElement::Geom { geom, side_site } => {
-                    let end = self.site(site_of(&elements[j + 2]), state);
+                    let end = site(site_of(&elements[j + 2]));
                     let (body, placement, kind, radius) = self.geoms[geom];
                     let pose = body.map(|b| state.poses[b] * placement).unwrap_or(placement);
                     let wrap_geom = WrapGeom { kind, centre: pose.translation.vector, rotation: pose.rotation.to_rotation_matrix().into_inner(), radius };
-                    let side = side_site.map(|s| self.site(s, state).1);
+                    let side = side_site.map(|s| sites[s]);
                     if let Some(w) = wrap(&start.1, &end.1, &wrap_geom, side.as_ref()) {
                         length += (w.first - start.1).norm() + w.length + (end.1 - w.second).norm();
                         push((body, w.first));
@@ -174,7 +175,7 @@ impl TendonPaths {
                     j += 2;
                 }
                 SpatialElement::Site(s) => {
-                    let end = self.site(s, state);
+                    let end = site(s);
                     length += (end.1 - start.1).norm();
                     push(end);
                     j += 1;

@@ -158,7 +158,7 @@ fn rounded(x: f64) -> f64 {
 pub fn run(args: Args) -> anyhow::Result<()> {
     anyhow::ensure!(args.seconds > 0.0 && args.seconds.is_finite(), "--seconds must be a positive number, got {}", args.seconds);
     anyhow::ensure!(args.people >= 1, "--people must be at least 1");
-    if std::path::Path::new(&args.model).extension().is_some_and(|e| e.eq_ignore_ascii_case("xml")) {
+    if super::is_mjcf(&args.model) {
         return super::bench_mjcf::run(&args.model, args.seconds, args.dt, args.warmup_steps, args.people);
     }
     let model = super::load_model(&args.model)?;

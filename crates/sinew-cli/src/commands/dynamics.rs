@@ -1,4 +1,6 @@
-//! `sinew dynamics`: mass matrix and gravity holding torques at given poses.
+//! `sinew dynamics`: mass matrix and gravity holding torques at given poses (of an MJCF model:
+//! in its free coordinates, each joint's armature included through the couplings, as MuJoCo's
+//! `qM` includes it).
 
 use super::poses::{collect, PoseArgs};
 use anyhow::Context;
@@ -21,7 +23,12 @@ pub struct Args {
 pub fn run(args: Args) -> anyhow::Result<()> {
     let inputs = args.poses.inputs();
     super::output::refuse_overwriting([args.out.clone()], inputs.iter().map(PathBuf::as_path))?;
-    let model = super::load_model(&args.poses.model)?;
+    // An MJCF file: its skeleton, with each joint's armature added as MuJoCo's `qM` has it.
+    let mjcf = if super::is_mjcf(&args.poses.model) { Some(sinew_mjcf::import_file(&args.poses.model)?) } else { None };
+    let model = match &mjcf {
+        Some(mjcf) => mjcf.model.clone(),
+        None => super::load_model(&args.poses.model)?,
+    };
     let phantoms: Vec<&str> = model.bodies.iter().filter(|b| b.is_phantom()).map(|b| b.name.as_str()).collect();
     if !phantoms.is_empty() {
         eprintln!(
@@ -38,7 +45,13 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         .iter()
         .map(|pose| {
             skeleton.update(&pose.free, &mut state);
-            bodies.at_pose(&pose.name, &state)
+            let mut result = bodies.at_pose(&pose.name, &state);
+            for (c, joint) in mjcf.iter().flat_map(|m| m.joints.iter().enumerate()) {
+                if let Some((j, slope)) = state.dependence[c] {
+                    result.mass_matrix[j][j] += slope * slope * joint.armature;
+                }
+            }
+            result
         })
         .collect();
     if let Some(dir) = args.out.parent().filter(|d| !d.as_os_str().is_empty()) {

@@ -39,11 +39,23 @@ pub fn stop_on_signals() -> Arc<AtomicBool> {
     stop
 }
 
+/// Whether a model spec names an MJCF file (`.xml`).
+pub fn is_mjcf(spec: &str) -> bool {
+    Path::new(spec).extension().is_some_and(|e| e.eq_ignore_ascii_case("xml"))
+}
+
+/// The commands that take an MJCF file, for the error of the others.
+pub const MJCF_COMMANDS: &str = "summary, moment-arms, dynamics and bench";
+
 /// Loads a model given as an embedded name (`mobl_arms`, `arm26`), a sinew `.json` file or an
-/// OpenSim `.osim` file (imported on the fly; warnings go to stderr).
+/// OpenSim `.osim` file (imported on the fly; warnings go to stderr). An MJCF file is refused
+/// with the commands that read one.
 pub fn load_model(spec: &str) -> anyhow::Result<Model> {
     if sinew_model::embedded::NAMES.contains(&spec) {
         return Ok(sinew_model::embedded::model(spec)?);
+    }
+    if is_mjcf(spec) {
+        anyhow::bail!("{spec}: an MJCF model is read by {MJCF_COMMANDS} only (its muscles are MuJoCo's, which this command does not run yet)");
     }
     let path = Path::new(spec);
     if path.extension().is_some_and(|e| e.eq_ignore_ascii_case("osim")) {

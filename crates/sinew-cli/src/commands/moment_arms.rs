@@ -1,7 +1,7 @@
 //! `sinew moment-arms`: muscle lengths and moment arms at given poses, with optional plots,
 //! from OpenSim's wrapping evaluated exactly (the oracle, by default) or from the path fit the
 //! engine runs on (`--path-model fitted`), so the engine's paths can be compared with OpenSim's
-//! at any pose.
+//! at any pose; of an MJCF file, from MuJoCo's wrapping.
 
 use super::poses::{collect, PoseArgs};
 use anyhow::{bail, Context};
@@ -61,6 +61,15 @@ fn load_fit(model: &sinew_model::Model, file: Option<&Path>) -> anyhow::Result<A
 pub fn run(args: Args) -> anyhow::Result<()> {
     let inputs = args.poses.inputs();
     super::output::refuse_overwriting([args.out.clone()], inputs.iter().map(PathBuf::as_path))?;
+    if super::is_mjcf(&args.poses.model) {
+        if args.path_model != PathChoice::Exact || args.fit.is_some() {
+            bail!(
+                "{}: an MJCF model's tendons are evaluated exactly (MuJoCo's wrapping); --path-model fitted and --fit are for OpenSim models",
+                args.poses.model
+            );
+        }
+        return run_mjcf(&args);
+    }
     let model = super::load_model(&args.poses.model)?;
     let paths = PathSet::new(&model)?;
     if args.fit.is_some() && args.path_model != PathChoice::Fitted {
@@ -129,6 +138,57 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     println!("{} poses x {} muscles x {} coordinates ({source}) -> {}", poses.len(), paths.names().len(), free_names.len(), args.out.display());
     if let (Some(dir), Some(coordinate)) = (&args.plot, swept) {
         let written = crate::plot::moment_arm_plots(dir, &free_names[coordinate], paths.names(), &curves)?;
+        println!("plots: {}", written.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", "));
+    }
+    Ok(())
+}
+
+/// `sinew moment-arms` on an MJCF file: each muscle's tendon length and moment arms
+/// `r = −∂l/∂q` (the negated `ten_J`, through the couplings) from MuJoCo's wrapping
+/// ([`sinew_mjcf::TendonPaths`]); the `path` column says `mujoco`.
+fn run_mjcf(args: &Args) -> anyhow::Result<()> {
+    let mjcf = sinew_mjcf::import_file(&args.poses.model)?;
+    let model = &mjcf.model;
+    let skeleton = sinew_model::Skeleton::new(model)?;
+    let tendons = sinew_mjcf::TendonPaths::new(&mjcf);
+    let free_names: Vec<String> = skeleton.free_coordinates().iter().map(|&i| model.coordinates[i].name.clone()).collect();
+    let muscle_names: Vec<String> = mjcf.muscles.iter().map(|m| m.name.clone()).collect();
+    let (poses, swept) = collect(&args.poses, model, &skeleton)?;
+    let mut state = skeleton.new_state();
+    if let Some(dir) = args.out.parent().filter(|d| !d.as_os_str().is_empty()) {
+        std::fs::create_dir_all(dir).with_context(|| format!("creating {}", dir.display()))?;
+    }
+    let mut writer = csv::Writer::from_path(&args.out).with_context(|| format!("creating {}", args.out.display()))?;
+    writer.write_record(["pose", "muscle", "coordinate", "length_m", "moment_arm_m", "path"])?;
+    let mut curves: Vec<Vec<(f64, f64)>> = vec![Vec::new(); muscle_names.len()];
+    for pose in &poses {
+        skeleton.update(&pose.free, &mut state);
+        let evaluated = tendons.evaluate(&state);
+        for (m, muscle) in mjcf.muscles.iter().enumerate() {
+            let length = evaluated.lengths[muscle.tendon];
+            if !length.is_finite() {
+                bail!("pose {}: muscle {} has a non-finite length", pose.name, muscle.name);
+            }
+            let row = evaluated.row(muscle.tendon);
+            for (j, name) in free_names.iter().enumerate() {
+                writer.write_record([
+                    pose.name.as_str(),
+                    muscle.name.as_str(),
+                    name.as_str(),
+                    &format!("{length:.9e}"),
+                    &format!("{:.9e}", -row[j]),
+                    "mujoco",
+                ])?;
+            }
+            if let (Some(angle), Some(coordinate)) = (pose.swept_deg, swept) {
+                curves[m].push((angle, -row[coordinate]));
+            }
+        }
+    }
+    writer.flush()?;
+    println!("{} poses x {} muscles x {} coordinates (MuJoCo's wrapping, exact) -> {}", poses.len(), muscle_names.len(), free_names.len(), args.out.display());
+    if let (Some(dir), Some(coordinate)) = (&args.plot, swept) {
+        let written = crate::plot::moment_arm_plots(dir, &free_names[coordinate], &muscle_names, &curves)?;
         println!("plots: {}", written.iter().map(|p| p.display().to_string()).collect::<Vec<_>>().join(", "));
     }
     Ok(())

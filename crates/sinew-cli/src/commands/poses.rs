@@ -7,7 +7,8 @@ use std::path::{Path, PathBuf};
 /// The model and poses options shared by `sinew moment-arms`, `sinew strength` and `sinew dynamics`.
 #[derive(clap::Args)]
 pub struct PoseArgs {
-    /// An embedded model name (mobl_arms, arm26), a sinew .json file or an .osim file.
+    /// An embedded model name (mobl_arms, arm26), a sinew .json file or an .osim file (for
+    /// `moment-arms` and `dynamics`, an MJCF .xml file too).
     #[arg(long, default_value = "mobl_arms")]
     pub model: String,
     /// CSV of poses: header `pose,<coordinate>,...`, values in radians; unlisted coordinates
