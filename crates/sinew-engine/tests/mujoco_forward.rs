@@ -119,3 +119,22 @@ fn myoarm_follows_mujocos_forward_simulation_for_one_second() {
     assert!(rms < RMS_BOUND, "RMS {rms} deg");
     assert!(worst < RMS_BOUND, "{joint}: {worst} deg RMS");
 }
+
+/// What sinew's MJCF simulation does not model is refused by name, not run wrongly: an
+/// integrator other than MuJoCo's default Euler, and dry joint friction (a constraint in
+/// MuJoCo).
+#[test]
+fn other_integrators_and_joint_friction_are_refused_by_name() {
+    let model = |option: &str, joint: &str| {
+        let text = format!(
+            r#"<mujoco>{option}<worldbody><body name="b"><joint name="j" {joint}/><inertial mass="1" diaginertia="1 1 1"/></body></worldbody></mujoco>"#
+        );
+        sinew_mjcf::import_str(&text, "<test>", std::path::Path::new("."), "test.xml").expect("imports")
+    };
+    let error = MjcfArm::new(&model(r#"<option integrator="RK4"/>"#, "")).unwrap_err().to_string();
+    assert!(error.contains("integrator") && error.contains("Rk4"), "{error}");
+    let error = MjcfArm::new(&model("", r#"frictionloss="0.1""#)).unwrap_err().to_string();
+    assert!(error.contains("joint `j`") && error.contains("frictionloss"), "{error}");
+    let arm = MjcfArm::new(&model("", "")).expect("a plain hinge compiles");
+    assert!(arm.with_timestep(0.0).is_err());
+}

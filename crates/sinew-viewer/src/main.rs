@@ -115,7 +115,7 @@ fn run(args: Args) -> anyhow::Result<()> {
         Some(dir) => Source::Replay(Box::new(Replay::open(loaded, &model, dir, &mesh_dirs)?)),
         None => {
             let out = args.out.clone().unwrap_or_else(|| PathBuf::from("runs").join(format!("{}-live", loaded.scenario.name)));
-            Source::Live(Live::start(&mut app, loaded, &model, out, &mesh_dirs)?)
+            Source::Live(Box::new(Live::start(&mut app, loaded, &model, out, &mesh_dirs)?))
         }
     };
     for warning in &source.layout().warnings {

@@ -55,7 +55,7 @@ fn scene(sim: &mut Simulation, model: &sinew_model::Model, a: f64) -> Source {
     sim.compute_muscle_forces().expect("muscle forces at the default pose");
     let mut s = Still::of(sim, model, [0.0, 1.3, 0.0], &[]);
     s.snapshot = still::snapshot(sim, model, [0.0, 1.3, 0.0]);
-    Source::Still(s)
+    Source::Still(Box::new(s))
 }
 
 /// The app rendering into an image; the image's handle.

@@ -101,7 +101,7 @@ impl MjcfArm {
             .iter()
             .map(|m| {
                 let acc0 = rest.acc0(m.tendon);
-                if (m.gain.force < 0.0 || m.bias.force < 0.0) && !(acc0 > 0.0) {
+                if (m.gain.force < 0.0 || m.bias.force < 0.0) && (acc0.is_nan() || acc0 <= 0.0) {
                     return Err(SimulationError::Model(format!("muscle `{}`: its force comes from scale/acc0, and acc0 is {acc0}", m.name)));
                 }
                 let parameters = |p: &sinew_mjcf::MuscleParameters| MuscleParameters {

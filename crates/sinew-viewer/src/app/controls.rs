@@ -87,7 +87,7 @@ pub fn advance_live(world: &mut World) {
 /// Last: when the app is quitting (window closed, Ctrl-C, an unattended run done), a live
 /// run's recordings and report are written.
 pub fn end_live_on_exit(world: &mut World) {
-    if world.get_resource::<Messages<AppExit>>().is_none_or(|m| m.len() == 0) {
+    if world.get_resource::<Messages<AppExit>>().is_none_or(|m| m.is_empty()) {
         return;
     }
     world.resource_scope(|world, mut source: Mut<ViewerSource>| {

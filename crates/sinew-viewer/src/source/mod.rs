@@ -14,13 +14,14 @@ use crate::snapshot::Layout;
 
 /// A source of snapshots.
 pub enum Source {
-    /// A simulation running now.
-    Live(Live),
+    /// A simulation running now (boxed, as the others: a source is moved whole, its
+    /// contents are large).
+    Live(Box<Live>),
     /// A recording, played on the viewer's clock (boxed: it holds the whole recording's
     /// columns, the other sources a handle or one snapshot).
     Replay(Box<Replay>),
     /// One fixed scene (tests, screenshots of a pose).
-    Still(Still),
+    Still(Box<Still>),
 }
 
 impl Source {
