@@ -15,22 +15,29 @@ uniform in [0, 2 pi) from numpy's default_rng(seed), muscle by muscle.
 
 The start and the excitations are chosen so that no contact becomes active in the second (sinew
 does not simulate MuJoCo's contacts; the script checks `d.ncon` is 0 after every step and stops
-otherwise). MyoArm's arm falls onto its thorax within 0.5-0.9 s under every excitation tried
+otherwise). `arm26_limits` is arm26 under excitations (seed 19) that drive its elbow into its
+lower limit at 0.26 s (the soft limit lets it 3 degrees past and pushes it back over the next
+quarter second): MuJoCo's soft limit alone, without couplings. MyoArm's arm falls onto its thorax within 0.5-0.9 s under every excitation tried
 (seeds 19-23, means 0.2-0.5, amplitudes 0.1-0.2, shoulder elevations 1.2 and 2 rad at the
 start), where the file's humerus-thorax `<pair>` acts: its run disables MuJoCo's contacts
 (`mjDSBL_CONTACT`, as `<flag contact="disable"/>` would), the one change to the file's settings. For arm26 and the elbow no joint limit becomes active either (checked likewise), so
 those runs test the smooth dynamics alone; MyoArm's fingers and wrist reach their limits within
 a quarter of a second at any excitation, so its run has limits active (the script prints in how
 many steps) and tests sinew's MuJoCo limits too. Equality constraints (MyoArm's 11 couplings) act
-throughout: MuJoCo's are soft (solref 0.02, solimp 0.9999), sinew's exact.
+throughout: MuJoCo's are soft (solref 0.02, solimp 0.9999), sinew's exact; `myoarm_stiff_couplings`
+is MyoArm's run with MuJoCo's equalities five times stiffer (`eq_solref` 0.004 s), the one change.
 
 Usage (from the repository's root; the full model folders in ../shared, MuJoCo needs their meshes):
     pip install mujoco==4.0.0
     python3 tools/reference/mujoco_forward.py arm26 \
         ../shared/models/mujoco/myoconverter_arm26/arm26_cvt3_mujoco4.xml crates/sinew-engine/tests/data/mujoco_forward
+    python3 tools/reference/mujoco_forward.py arm26_limits \
+        ../shared/models/mujoco/myoconverter_arm26/arm26_cvt3_mujoco4.xml crates/sinew-engine/tests/data/mujoco_forward
     python3 tools/reference/mujoco_forward.py myoelbow \
         ../shared/models/mujoco/myoelbow_1dof6muscles/myoelbow_1dof6muscles.xml crates/sinew-engine/tests/data/mujoco_forward
     python3 tools/reference/mujoco_forward.py myoarm \
+        ../shared/models/mujoco/myoarm_r/myoarm_r.xml crates/sinew-engine/tests/data/mujoco_forward
+    python3 tools/reference/mujoco_forward.py myoarm_stiff_couplings \
         ../shared/models/mujoco/myoarm_r/myoarm_r.xml crates/sinew-engine/tests/data/mujoco_forward
 
 Output: `<name>_controls.csv` (muscle, mean, amplitude, frequency in Hz, phase in rad, in
@@ -54,8 +61,12 @@ DECIMALS = 9
 # and amplitude, whether joint limits may become active, and whether MuJoCo's contacts stay on.
 CONFIGS = {
     "arm26": {"start": {"r_shoulder_elev": 0.3, "r_elbow_flex": 1.2}, "seed": 20, "mean": 0.3, "amplitude": 0.3, "limits": False, "contacts": True},
+    "arm26_limits": {"start": {"r_shoulder_elev": 0.3, "r_elbow_flex": 1.2}, "seed": 19, "mean": 0.3, "amplitude": 0.3, "limits": True, "contacts": True},
     "myoelbow": {"start": {"r_elbow_flex": 1.2}, "seed": 22, "mean": 0.3, "amplitude": 0.3, "limits": False, "contacts": True},
     "myoarm": {"start": {"*": "middle", "shoulder_elv_r": 2.0}, "seed": 19, "mean": 0.1, "amplitude": 0.1, "limits": True, "contacts": False},
+    # The same with MuJoCo's equality constraints five times stiffer (solref 0.004 s, the least
+    # `refsafe` allows at 2 ms): the diagnosis of MyoArm's remaining difference from sinew.
+    "myoarm_stiff_couplings": {"start": {"*": "middle", "shoulder_elv_r": 2.0}, "seed": 19, "mean": 0.1, "amplitude": 0.1, "limits": True, "contacts": False, "eq_solref": [0.004, 1.0]},
 }
 
 
@@ -93,6 +104,8 @@ def main(name, model_path, out_dir):
     assert m.opt.integrator == mujoco.mjtIntegrator.mjINT_EULER, "sinew reproduces MuJoCo's Euler"
     if not config["contacts"]:
         m.opt.disableflags |= mujoco.mjtDisableBit.mjDSBL_CONTACT
+    if "eq_solref" in config:
+        m.eq_solref[:] = config["eq_solref"]
     rng = np.random.default_rng(config["seed"])
     controls = []
     for i in range(m.nu):

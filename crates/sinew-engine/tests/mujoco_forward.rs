@@ -5,9 +5,16 @@
 //! The references are `tests/data/mujoco_forward/<model>_trajectory.csv` (every joint's qpos
 //! every 10 ms) and `<model>_controls.csv` (each muscle's sinusoidal excitation), written by
 //! `tools/reference/mujoco_forward.py` (see its documentation for the starts and what is
-//! active: arm26 and the elbow run without limits or contacts; MyoArm reaches its joint limits
-//! in 381 of its 500 steps and runs with MuJoCo's contacts disabled). The RMS is over every
-//! joint (MuJoCo's, coupled ones included) and every sample after the start.
+//! active: arm26 and the elbow run without limits or contacts, `arm26_limits` through the
+//! elbow's lower limit; MyoArm reaches its joint limits in 381 of its 500 steps and runs with
+//! MuJoCo's contacts disabled). The RMS is over every joint (MuJoCo's, coupled ones included)
+//! and every sample after the start.
+//!
+//! Figures (2026-12-24): arm26 6.6e-8°, `arm26_limits` 1.1e-7°, the elbow 6.3e-8°, MyoArm
+//! 0.049° RMS (0.018° over its free joints, worst the coupled `acromioclavicular_r3_r` at
+//! 0.14°). MyoArm's difference is MuJoCo's soft couplings (solref 0.02) against sinew's exact
+//! ones: with MuJoCo's equalities five times stiffer (solref 0.004, the least its `refsafe`
+//! allows at 2 ms; `myoarm_stiff_couplings`) the same comparison gives 0.0039° RMS.
 
 use sinew_engine::mjcf::{MjcfArm, MjcfSimulation};
 use std::sync::Arc;
@@ -106,6 +113,15 @@ fn arm26_follows_mujocos_forward_simulation_for_one_second() {
     assert!(worst < RMS_BOUND, "{joint}: {worst} deg RMS");
 }
 
+/// arm26 driven through its elbow's lower limit: MuJoCo's soft limit constraint alone (no
+/// couplings), active in 66 of the 200 steps.
+#[test]
+fn arm26_follows_mujocos_soft_elbow_limit() {
+    let (rms, worst, joint, _) = compare("arm26_limits", "arm26/arm26_cvt3_mujoco4.xml");
+    assert!(rms < RMS_BOUND, "RMS {rms} deg");
+    assert!(worst < RMS_BOUND, "{joint}: {worst} deg RMS");
+}
+
 #[test]
 fn myoelbow_follows_mujocos_forward_simulation_for_one_second() {
     let (rms, worst, joint, _) = compare("myoelbow", "myoelbow/myoelbow_1dof6muscles.xml");
@@ -137,4 +153,14 @@ fn other_integrators_and_joint_friction_are_refused_by_name() {
     assert!(error.contains("joint `j`") && error.contains("frictionloss"), "{error}");
     let arm = MjcfArm::new(&model("", "")).expect("a plain hinge compiles");
     assert!(arm.with_timestep(0.0).is_err());
+}
+
+/// The diagnosis of MyoArm's remaining difference: MuJoCo's couplings are soft constraints
+/// (solref 0.02 s), sinew's exact; with MuJoCo's five times stiffer (solref 0.004 s) the
+/// difference falls from 0.049° to 0.0039° RMS, over ten times smaller.
+#[test]
+fn myoarms_difference_shrinks_as_mujocos_couplings_stiffen() {
+    let (soft, ..) = compare("myoarm", "myoarm_r/myoarm_r.xml");
+    let (stiff, ..) = compare("myoarm_stiff_couplings", "myoarm_r/myoarm_r.xml");
+    assert!(stiff < 0.1 * soft, "stiffer couplings {stiff} deg against {soft} deg RMS");
 }
