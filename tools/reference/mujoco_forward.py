@@ -17,7 +17,9 @@ The start and the excitations are chosen so that no contact becomes active in th
 does not simulate MuJoCo's contacts; the script checks `d.ncon` is 0 after every step and stops
 otherwise). `arm26_limits` is arm26 under excitations (seed 19) that drive its elbow into its
 lower limit at 0.26 s (the soft limit lets it 3 degrees past and pushes it back over the next
-quarter second): MuJoCo's soft limit alone, without couplings. MyoArm's arm falls onto its thorax within 0.5-0.9 s under every excitation tried
+quarter second): MuJoCo's soft limit alone, without couplings. `uitb_mobl_arms` (the uitb MoBL-ARMS conversion, GPL: read from
+../shared, never copied) starts every joint at the middle of its range and reaches limits in 71
+of its 500 steps, with no contact. MyoArm's arm falls onto its thorax within 0.5-0.9 s under every excitation tried
 (seeds 19-23, means 0.2-0.5, amplitudes 0.1-0.2, shoulder elevations 1.2 and 2 rad at the
 start), where the file's humerus-thorax `<pair>` acts: its run disables MuJoCo's contacts
 (`mjDSBL_CONTACT`, as `<flag contact="disable"/>` would), the one change to the file's settings. For arm26 and the elbow no joint limit becomes active either (checked likewise), so
@@ -33,6 +35,8 @@ Usage (from the repository's root; the full model folders in ../shared, MuJoCo n
         ../shared/models/mujoco/myoconverter_arm26/arm26_cvt3_mujoco4.xml crates/sinew-engine/tests/data/mujoco_forward
     python3 tools/reference/mujoco_forward.py arm26_limits \
         ../shared/models/mujoco/myoconverter_arm26/arm26_cvt3_mujoco4.xml crates/sinew-engine/tests/data/mujoco_forward
+    python3 tools/reference/mujoco_forward.py uitb_mobl_arms \
+        ../shared/models/mujoco/uitb_mobl_arms/bm_model_mujoco4.xml crates/sinew-engine/tests/data/mujoco_forward
     python3 tools/reference/mujoco_forward.py myoelbow \
         ../shared/models/mujoco/myoelbow_1dof6muscles/myoelbow_1dof6muscles.xml crates/sinew-engine/tests/data/mujoco_forward
     python3 tools/reference/mujoco_forward.py myoarm \
@@ -62,6 +66,7 @@ DECIMALS = 9
 CONFIGS = {
     "arm26": {"start": {"r_shoulder_elev": 0.3, "r_elbow_flex": 1.2}, "seed": 20, "mean": 0.3, "amplitude": 0.3, "limits": False, "contacts": True},
     "arm26_limits": {"start": {"r_shoulder_elev": 0.3, "r_elbow_flex": 1.2}, "seed": 19, "mean": 0.3, "amplitude": 0.3, "limits": True, "contacts": True},
+    "uitb_mobl_arms": {"start": {"*": "middle"}, "seed": 19, "mean": 0.2, "amplitude": 0.2, "limits": True, "contacts": True},
     "myoelbow": {"start": {"r_elbow_flex": 1.2}, "seed": 22, "mean": 0.3, "amplitude": 0.3, "limits": False, "contacts": True},
     "myoarm": {"start": {"*": "middle", "shoulder_elv_r": 2.0}, "seed": 19, "mean": 0.1, "amplitude": 0.1, "limits": True, "contacts": False},
     # The same with MuJoCo's equality constraints five times stiffer (solref 0.004 s, the least

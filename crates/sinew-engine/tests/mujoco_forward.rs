@@ -6,11 +6,12 @@
 //! every 10 ms) and `<model>_controls.csv` (each muscle's sinusoidal excitation), written by
 //! `tools/reference/mujoco_forward.py` (see its documentation for the starts and what is
 //! active: arm26 and the elbow run without limits or contacts, `arm26_limits` through the
-//! elbow's lower limit; MyoArm reaches its joint limits in 381 of its 500 steps and runs with
+//! elbow's lower limit, the uitb MoBL-ARMS conversion (from `../shared`) into limits; MyoArm reaches its joint limits in 381 of its 500 steps and runs with
 //! MuJoCo's contacts disabled). The RMS is over every joint (MuJoCo's, coupled ones included)
 //! and every sample after the start.
 //!
-//! Figures (2026-12-24): arm26 6.6e-8°, `arm26_limits` 1.1e-7°, the elbow 6.3e-8°, MyoArm
+//! Figures (2026-12-24): arm26 6.6e-8°, `arm26_limits` 1.1e-7°, the elbow 6.3e-8°, the uitb
+//! MoBL-ARMS conversion 0.0040° (limits in 71 of 500 steps, its 11 couplings soft), MyoArm
 //! 0.049° RMS (0.018° over its free joints, worst the coupled `acromioclavicular_r3_r` at
 //! 0.14°). MyoArm's difference is MuJoCo's soft couplings (solref 0.02) against sinew's exact
 //! ones: with MuJoCo's equalities five times stiffer (solref 0.004, the least its `refsafe`
@@ -34,7 +35,7 @@ fn data(path: &str) -> String {
 }
 
 fn model(path: &str) -> MjcfSimulation {
-    let file = format!("{}/../sinew-mjcf/tests/data/{path}", env!("CARGO_MANIFEST_DIR"));
+    let file = if path.starts_with('/') { path.to_string() } else { format!("{}/../sinew-mjcf/tests/data/{path}", env!("CARGO_MANIFEST_DIR")) };
     let model = sinew_mjcf::import_file(&file).expect("the model imports");
     MjcfSimulation::new(Arc::new(MjcfArm::new(&model).expect("the model compiles")))
 }
@@ -163,4 +164,21 @@ fn myoarms_difference_shrinks_as_mujocos_couplings_stiffen() {
     let (soft, ..) = compare("myoarm", "myoarm_r/myoarm_r.xml");
     let (stiff, ..) = compare("myoarm_stiff_couplings", "myoarm_r/myoarm_r.xml");
     assert!(stiff < 0.1 * soft, "stiffer couplings {stiff} deg against {soft} deg RMS");
+}
+
+/// The uitb MoBL-ARMS conversion (26 muscles, 17 joints, 11 couplings and a locked joint: 6 free
+/// coordinates), read from `../shared/models` (GPL: not copied into the repository); skipped
+/// with a message when that folder is missing, a failure in CI (`CI` set).
+#[test]
+fn uitb_mobl_arms_follows_mujocos_forward_simulation_for_one_second() {
+    let file = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/models/mujoco/uitb_mobl_arms/bm_model_mujoco4.xml");
+    if !file.is_file() {
+        assert!(std::env::var_os("CI").is_none(), "{} is missing in CI", file.display());
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stderr(), "SKIPPED: uitb_mobl_arms_follows_mujocos_forward_simulation_for_one_second: {} not found", file.display());
+        return;
+    }
+    let (rms, worst, joint, _) = compare("uitb_mobl_arms", &file.canonicalize().expect("the model's path").display().to_string());
+    assert!(rms < RMS_BOUND, "RMS {rms} deg");
+    assert!(worst < RMS_BOUND, "{joint}: {worst} deg RMS");
 }
