@@ -154,6 +154,51 @@ fn other_integrators_and_joint_friction_are_refused_by_name() {
     assert!(error.contains("joint `j`") && error.contains("frictionloss"), "{error}");
     let arm = MjcfArm::new(&model("", "")).expect("a plain hinge compiles");
     assert!(arm.with_timestep(0.0).is_err());
+    for (attribute, what) in [(r#"limited="true" range="0.1 0.5""#, "length limit"), (r#"stiffness="5""#, "stiffness"), (r#"frictionloss="1""#, "frictionloss")]
+    {
+        let error = MjcfArm::new(&muscle_model(attribute, "")).unwrap_err().to_string();
+        assert!(error.contains("tendon `t`") && error.contains(what), "{error}");
+    }
+}
+
+/// A hinge with one muscle on a straight tendon from a ground site; `tendon` and `actuator` are
+/// extra attributes of the tendon and the muscle.
+fn muscle_model(tendon: &str, actuator: &str) -> sinew_mjcf::MjcfModel {
+    let text = format!(
+        r#"<mujoco>
+  <worldbody>
+    <site name="a" pos="0.1 0 0.2"/>
+    <body name="b">
+      <joint name="j" axis="0 1 0"/>
+      <inertial mass="1" pos="0 0 -0.2" diaginertia="0.01 0.01 0.01"/>
+      <site name="c" pos="0.05 0 -0.2"/>
+    </body>
+  </worldbody>
+  <tendon><spatial name="t" {tendon}><site site="a"/><site site="c"/></spatial></tendon>
+  <actuator>
+    <general name="m" tendon="t" dyntype="muscle" gaintype="muscle" biastype="muscle" lengthrange="0.3 0.5"
+             gainprm="0.75 1.05 1000 200 0.5 1.6 1.5 1.3 1.2" biasprm="0.75 1.05 1000 200 0.5 1.6 1.5 1.3 1.2" dynprm="0.01 0.04" {actuator}/>
+  </actuator>
+</mujoco>"#
+    );
+    sinew_mjcf::import_str(&text, "<test>", std::path::Path::new("."), "test.xml").expect("imports")
+}
+
+/// A force-limited muscle's force is clamped to its `forcerange` (MuJoCo's `actuator_force`):
+/// at full activation on the plateau the 1000 N muscle would pull with about 1000 N; limited to
+/// [−10, 0] N it pulls with 10 N.
+#[test]
+fn a_force_limited_muscle_pulls_no_harder_than_its_forcerange() {
+    let step = |actuator: &str| {
+        let mut sim = MjcfSimulation::new(Arc::new(MjcfArm::new(&muscle_model("", actuator)).expect("compiles")));
+        sim.set_activations(&[1.0]).unwrap();
+        sim.step().expect("a step");
+        sim.muscle_forces()[0]
+    };
+    let free = step("");
+    assert!(free < -100.0, "unlimited: {free} N");
+    assert_eq!(step(r#"forcerange="-10 0""#), -10.0);
+    assert_eq!(step(r#"forcerange="-10 0" forcelimited="false""#), free);
 }
 
 /// The diagnosis of MyoArm's remaining difference: MuJoCo's couplings are soft constraints

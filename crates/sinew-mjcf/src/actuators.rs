@@ -40,6 +40,16 @@ pub(crate) fn read<'n, 'input>(
                 "true" => Some(element.array("ctrlrange", [0.0, 0.0])?),
                 _ => element.has("ctrlrange").then(|| element.array("ctrlrange", [0.0, 0.0])).transpose()?,
             };
+            let force_range = match element.keyword("forcelimited", &["true", "false", "auto"], "auto")? {
+                "false" => None,
+                "true" => Some(element.array("forcerange", [0.0, 0.0])?),
+                _ => element.has("forcerange").then(|| element.array("forcerange", [0.0, 0.0])).transpose()?,
+            };
+            if let Some([low, high]) = force_range {
+                if low > high {
+                    return Err(element.error(format!("forcerange [{low}, {high}] is empty")));
+                }
+            }
             let dynamics = element.prefix("dynprm", [1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0])?;
             let gain = element.prefix("gainprm", [1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0])?;
             let bias = element.prefix("biasprm", [0.0; 10])?;
@@ -47,6 +57,7 @@ pub(crate) fn read<'n, 'input>(
                 name,
                 tendon,
                 control_range,
+                force_range,
                 length_range: element.array("lengthrange", [0.0, 0.0])?,
                 dynamics: [dynamics[0], dynamics[1], dynamics[2]],
                 gain: MuscleParameters::from_prm(&gain),

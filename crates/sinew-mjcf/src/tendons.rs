@@ -52,6 +52,7 @@ pub(crate) fn read<'n, 'input>(
                 spring_length,
                 limited,
                 range,
+                friction_loss: element.number("frictionloss", 0.0)?,
             });
         }
     }

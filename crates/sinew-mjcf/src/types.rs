@@ -98,6 +98,8 @@ pub struct Tendon {
     pub limited: bool,
     /// Length range (m).
     pub range: [f64; 2],
+    /// Dry friction (N).
+    pub friction_loss: f64,
 }
 
 /// The path of a tendon.
@@ -133,6 +135,8 @@ pub struct MuscleActuator {
     pub tendon: usize,
     /// `ctrlrange` when `ctrllimited`.
     pub control_range: Option<[f64; 2]>,
+    /// `forcerange` (N, negative pulling) when `forcelimited`.
+    pub force_range: Option<[f64; 2]>,
     /// `lengthrange` (m): the tendon's length range, used to scale the muscle.
     pub length_range: [f64; 2],
     /// Activation time constants `dynprm`: `[tau_act, tau_deact, tausmooth]` (s).

@@ -12,7 +12,8 @@
 //! 2. velocity: Coriolis and centrifugal forces, tendon speeds `ten_J·q̇`, joint damping
 //!    `−b·q̇` and springs `−k·(q − q_spring)`;
 //! 3. actuation: each muscle's force `gain(l, l̇)·act + bias(l)` (MuJoCo's `mju_muscleGain` and
-//!    `mju_muscleBias`, [`sinew_muscle::gain`]) on its tendon, `τ = ten_Jᵀ·force`, and
+//!    `mju_muscleBias`, [`sinew_muscle::gain`]), clamped to `forcerange` where the actuator is
+//!    force-limited, on its tendon, `τ = ten_Jᵀ·force`, and
 //!    `act_dot` from the control clamped to `ctrlrange` (`mju_muscleDynamics`,
 //!    [`sinew_muscle::activation_rate`]);
 //! 4. acceleration: joint limits by MuJoCo's soft constraints ([`limits`]), then the
@@ -27,7 +28,9 @@
 //! exactly (their armature, damping and springs reach the free coordinate through the
 //! coupling's slope, their inertia through sinew's coupled Jacobians). Contacts
 //! (`<contact><pair>`, colliding geoms) are not simulated. The time step and the integrator
-//! are the file's; integrators other than Euler are refused.
+//! are the file's; integrators other than Euler are refused, as are what MuJoCo makes
+//! constraints or passive forces of and sinew does not model (joint and tendon `frictionloss`,
+//! tendon limits, tendon springs and dampers), each naming the joint or tendon.
 
 mod limits;
 mod state;
@@ -79,6 +82,7 @@ struct Muscle {
     bias: MuscleParameters,
     activation: ActivationDynamics,
     control_range: Option<[f64; 2]>,
+    force_range: Option<[f64; 2]>,
 }
 
 impl MjcfArm {
@@ -95,6 +99,15 @@ impl MjcfArm {
         let rest = MujocoRest::new(model)?;
         if let Some(j) = model.joints.iter().find(|j| j.friction_loss != 0.0) {
             return Err(SimulationError::Model(format!("joint `{}` has frictionloss, which sinew's MJCF simulation does not model", j.name)));
+        }
+        let tendon_refusal = |t: &sinew_mjcf::Tendon| match () {
+            _ if t.limited => Some("a length limit (a constraint in MuJoCo)"),
+            _ if t.friction_loss != 0.0 => Some("frictionloss"),
+            _ if t.stiffness != 0.0 || t.damping != 0.0 => Some("stiffness or damping"),
+            _ => None,
+        };
+        if let Some((t, what)) = model.tendons.iter().find_map(|t| tendon_refusal(t).map(|w| (t, w))) {
+            return Err(SimulationError::Model(format!("tendon `{}` has {what}, which sinew's MJCF simulation does not model", t.name)));
         }
         let muscles = model
             .muscles
@@ -122,6 +135,7 @@ impl MjcfArm {
                     bias: parameters(&m.bias),
                     activation: ActivationDynamics { tau_activation: m.dynamics[0], tau_deactivation: m.dynamics[1], smoothing_width: m.dynamics[2] },
                     control_range: m.control_range,
+                    force_range: m.force_range,
                 })
             })
             .collect::<Result<Vec<_>, _>>()?;

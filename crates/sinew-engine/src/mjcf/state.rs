@@ -161,6 +161,7 @@ impl MjcfSimulation {
             let length = self.tendons.lengths[muscle.tendon];
             let speed = row.iter().zip(&self.v).map(|(r, v)| r * v).sum::<f64>();
             let force = sinew_muscle::gain(&muscle.gain, length, speed) * self.activations[m] + sinew_muscle::bias(&muscle.bias, length);
+            let force = muscle.force_range.map_or(force, |[low, high]| force.clamp(low, high));
             self.forces[m] = force;
             for (tau, r) in self.tau.iter_mut().zip(row.iter()) {
                 *tau += r * force;
