@@ -45,6 +45,13 @@ pub struct JointProperties {
     pub friction_loss: f64,
     /// Whether the range is enforced (by a soft limit in MuJoCo).
     pub limited: bool,
+    /// The limit's `solreflimit`: time constant (s) and damping ratio (or, both negative,
+    /// stiffness and damping).
+    pub limit_solref: [f64; 2],
+    /// The limit's `solimplimit`: `[d0, d_width, width, midpoint, power]`.
+    pub limit_solimp: [f64; 5],
+    /// Distance from the limit (rad or m) at which the limit becomes active.
+    pub margin: f64,
 }
 
 /// A point on a body.
@@ -91,6 +98,8 @@ pub struct Tendon {
     pub limited: bool,
     /// Length range (m).
     pub range: [f64; 2],
+    /// Dry friction (N).
+    pub friction_loss: f64,
 }
 
 /// The path of a tendon.
@@ -126,6 +135,8 @@ pub struct MuscleActuator {
     pub tendon: usize,
     /// `ctrlrange` when `ctrllimited`.
     pub control_range: Option<[f64; 2]>,
+    /// `forcerange` (N, negative pulling) when `forcelimited`.
+    pub force_range: Option<[f64; 2]>,
     /// `lengthrange` (m): the tendon's length range, used to scale the muscle.
     pub length_range: [f64; 2],
     /// Activation time constants `dynprm`: `[tau_act, tau_deact, tausmooth]` (s).

@@ -115,8 +115,8 @@ fn fixed_and_straight_tendons_follow_their_closed_forms_through_couplings() {
     let tendons = paths.evaluate(&state);
     let twist = 0.1 + 0.5 * elbow - 0.2 * elbow * elbow;
     assert!((tendons.lengths[1] - (shoulder - 2.0 * twist)).abs() < 1e-15);
-    assert!((tendons.jacobian[(1, 0)] - 1.0).abs() < 1e-15);
-    assert!((tendons.jacobian[(1, 1)] - -2.0 * (0.5 - 0.4 * elbow)).abs() < 1e-15);
+    assert!((tendons.jacobian()[(1, 0)] - 1.0).abs() < 1e-15);
+    assert!((tendons.jacobian()[(1, 1)] - -2.0 * (0.5 - 0.4 * elbow)).abs() < 1e-15);
     // The biceps, in the upper arm's x-z plane: origin at (0.03, -0.05); the insertion 0.05 m
     // down the lower arm's (twist) axis, which starts 0.4 m down and turns by the elbow about y.
     assert!(matches!(arm.tendons[0].path, TendonPath::Spatial(_)));
@@ -130,8 +130,8 @@ fn fixed_and_straight_tendons_follow_their_closed_forms_through_couplings() {
     assert!((length([shoulder, elbow]) - expected).abs() < 1e-15, "{} vs {expected}", length([shoulder, elbow]));
     let h = 1e-6;
     let numeric = (length([shoulder, elbow + h]) - length([shoulder, elbow - h])) / (2.0 * h);
-    assert!((tendons.jacobian[(0, 1)] - numeric).abs() < 1e-9);
-    assert!(tendons.jacobian[(0, 0)].abs() < 1e-15, "both sites turn with the shoulder");
+    assert!((tendons.jacobian()[(0, 1)] - numeric).abs() < 1e-9);
+    assert!(tendons.jacobian()[(0, 0)].abs() < 1e-15, "both sites turn with the shoulder");
 }
 
 const WRAPPED: &str = r#"
@@ -179,7 +179,7 @@ fn a_tendon_over_a_sphere_has_the_tangent_line_length_and_its_exact_derivative()
         assert!((t.lengths[0] - expected).abs() < 1e-14, "q {q}: {} vs {expected}", t.lengths[0]);
         let h = 1e-6;
         let numeric = (evaluate(q + h).lengths[0] - evaluate(q - h).lengths[0]) / (2.0 * h);
-        assert!((t.jacobian[(0, 0)] - numeric).abs() < 1e-9, "q {q}: {} vs {numeric}", t.jacobian[(0, 0)]);
+        assert!((t.jacobian()[(0, 0)] - numeric).abs() < 1e-9, "q {q}: {} vs {numeric}", t.jacobian()[(0, 0)]);
     }
 }
 
@@ -233,4 +233,36 @@ fn boundmass_and_boundinertia_raise_light_bodies_along_their_principal_axes() {
     let i = tilted.inertia;
     let expected = [0.055, 0.055, 0.1, 0.035, 0.0, 0.0];
     assert!(i.iter().zip(expected).all(|(a, b)| (a - b).abs() < 1e-15), "{i:?}");
+}
+
+/// MyoSuite's elbow gives 8 of a muscle's `gainprm` on the actuator and leaves the 9th (`fvmax`)
+/// to its class: MuJoCo keeps the class's 1.4 there (the importer read 0 before, and the elbow's
+/// forward simulation left MuJoCo's by 33 degrees RMS).
+#[test]
+fn a_partial_parameter_list_keeps_the_rest_of_its_class_chain() {
+    let model = import(
+        r#"<mujoco>
+  <default>
+    <general dyntype="muscle" gaintype="muscle" biastype="muscle" gainprm="0.75 1.05 -1 200 0.5 1.6 1.5 1.3 1.2" dynprm="0.01 0.04"/>
+    <default class="fast">
+      <general gainprm="0.7 1.1 -1 200 0.5 1.6 15 1.3 1.4" biasprm="0.7 1.1 500"/>
+    </default>
+  </default>
+  <worldbody>
+    <site name="a"/>
+    <body name="b">
+      <joint name="j"/>
+      <inertial mass="1" diaginertia="1 1 1"/>
+      <site name="c" pos="0 0 -0.3"/>
+    </body>
+  </worldbody>
+  <tendon><spatial name="t"><site site="a"/><site site="c"/></spatial></tendon>
+  <actuator>
+    <general name="m" class="fast" tendon="t" lengthrange="0.2 0.4" gainprm="0.8 1.5 700 1 0.4 1.9 15 1.4"/>
+  </actuator>
+</mujoco>"#,
+    );
+    let m = &model.muscles[0];
+    assert_eq!((m.gain.range, m.gain.force, m.gain.fpmax, m.gain.fvmax), ([0.8, 1.5], 700.0, 1.4, 1.4), "the actuator's 8, the class's 9th");
+    assert_eq!((m.bias.range, m.bias.force, m.bias.scale), ([0.7, 1.1], 500.0, 0.0), "biasprm's 3 over the hard default of zeros");
 }

@@ -16,13 +16,14 @@ use crate::snapshot::Layout;
 // One per viewer, so its size does not matter: the live App (over a kilobyte) is not boxed.
 #[allow(clippy::large_enum_variant)]
 pub enum Source {
-    /// A simulation running now.
-    Live(Live),
+    /// A simulation running now (boxed, as the others: a source is moved whole, its
+    /// contents are large).
+    Live(Box<Live>),
     /// A recording, played on the viewer's clock (boxed: it holds the whole recording's
     /// columns, the other sources a handle or one snapshot).
     Replay(Box<Replay>),
     /// One fixed scene (tests, screenshots of a pose).
-    Still(Still),
+    Still(Box<Still>),
 }
 
 impl Source {
