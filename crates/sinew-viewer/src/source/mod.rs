@@ -13,8 +13,6 @@ pub use still::Still;
 use crate::snapshot::Layout;
 
 /// A source of snapshots.
-// One per viewer, so its size does not matter: the live App (over a kilobyte) is not boxed.
-#[allow(clippy::large_enum_variant)]
 pub enum Source {
     /// A simulation running now (boxed, as the others: a source is moved whole, its
     /// contents are large).
