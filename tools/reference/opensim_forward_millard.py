@@ -11,6 +11,8 @@ VARIANT (default `elastic`) bisects the difference between sinew and OpenSim (do
 - rigid: every muscle's `ignore_tendon_compliance` set (rigid tendon), the same pattern.
 - passive: the model's tendons, every activation 0 (passive fibres and tendons only).
 - skeleton: every muscle off (`appliesForce` false): gravity and the limit forces alone.
+- arm: the model's tendons and the pattern with every free coordinate moving but shoulder_rot
+  (locked at its start: with it free OpenSim's integration fails at 0.012 s, see below).
 
 Writes into OUT_DIR:
 - millard_forward_activations.csv (`..._passive.csv` for the passive variant): the activation pattern, as knots of a piecewise-linear
@@ -31,9 +33,13 @@ What OpenSim simulates:
 - Gravity on; the 14 CoordinateLimitForces (springs and dampers) on, which sinew models as
   OpenSim does (crates/sinew-engine/tests/limit_forces_opensim.rs); the 4 glenohumeral
   Ligaments off (sinew's engine does not apply ligaments). No other force.
-- Only the elbow moves: every other free coordinate is locked at its start value. With the
-  whole arm free OpenSim itself fails at t = 0.012 s (DELT1's damped fibre-velocity Newton solve
-  does not converge as the shoulder drops; the Manager cannot advance past 0.0122 s).
+- Only the elbow moves (but in the arm variant): every other free coordinate is locked at its
+  start value. With the whole arm free OpenSim itself fails at t = 0.012 s: shoulder_rot, whose
+  muscles are nearly relaxed at the pattern's start, spins up (7 degrees in 12 ms), DELT1's
+  tendon goes slack and its damped fibre-velocity Newton solve does not converge; the Manager
+  cannot advance past 0.0122 s (also from other start poses, with 1 ms output steps, and with
+  every activation raised by 0.2 it crawled, under 0.1 s in 9 minutes). With shoulder_rot alone
+  locked (the arm variant) it integrates the second.
 - Integrated by OpenSim's Manager (its default integrator, Runge-Kutta-Merson) at accuracy 1e-8.
 """
 import csv
@@ -52,10 +58,12 @@ START_POSE_DEG = {"elbow_flexion": 60.0}
 # advance past 0.0122 s) as the shoulder drops under gravity. First step: every free coordinate
 # but the elbow locked at its start value.
 MOVING = ["elbow_flexion"]
+# The arm variant: every free coordinate but shoulder_rot.
+MOVING_ARM = [c for c in FREE if c != "shoulder_rot"]
 DURATION = 1.0
 SAMPLE = 0.01
 ACCURACY = 1e-8
-VARIANTS = ["elastic", "rigid", "passive", "skeleton"]
+VARIANTS = ["elastic", "rigid", "passive", "skeleton", "arm"]
 
 
 def pattern(index):
@@ -99,8 +107,9 @@ def main(model_path, out_dir, variant="elastic"):
     coordinates = model.getCoordinateSet()
     for name, degrees in START_POSE_DEG.items():
         coordinates.get(name).setValue(state, math.radians(degrees))
+    moving = MOVING_ARM if variant == "arm" else MOVING
     for name in FREE:
-        if name not in MOVING:
+        if name not in moving:
             coordinates.get(name).setLocked(state, True)
     model.equilibrateMuscles(state)
 
@@ -135,17 +144,19 @@ def main(model_path, out_dir, variant="elastic"):
         f"# OpenSim {osim.GetVersionAndDate()}, {os.path.basename(model_path)} ({os.path.getsize(model_path)} bytes)",
         f"# tools/reference/opensim_forward_millard.py, {datetime.date.today().isoformat()}; Manager accuracy {ACCURACY}, {elapsed:.0f} s of wall clock",
         "# activations fed (ignore_activation_dynamics), gravity and CoordinateLimitForces on, Ligaments off; start: defaults, elbow_flexion 60 deg, equilibrateMuscles",
-        f"# variant {variant}: " + {"elastic": "the model's tendons, the activation pattern", "rigid": "every tendon rigid (ignore_tendon_compliance), the activation pattern", "passive": "the model's tendons, every activation 0", "skeleton": "every muscle off"}[variant],
-        f"# moving: {' '.join(MOVING)}; every other free coordinate locked at its start (the whole arm fails in OpenSim at 0.012 s: DELT1's fibre-velocity Newton solve)",
+        f"# variant {variant}: " + {"elastic": "the model's tendons, the activation pattern", "rigid": "every tendon rigid (ignore_tendon_compliance), the activation pattern", "passive": "the model's tendons, every activation 0", "skeleton": "every muscle off", "arm": "the model's tendons, the activation pattern"}[variant],
+        f"# moving: {' '.join(moving)}; every other free coordinate locked at its start (the whole arm fails in OpenSim at 0.012 s: DELT1's fibre-velocity Newton solve)",
     ]
     suffix = "" if variant == "elastic" else f"_{variant}"
     # The variants but `passive` share the pattern (the skeleton's muscles take it but apply nothing).
+    # The arm variant leaves the committed pattern (written by the elastic run) as it is.
     pattern_suffix = "_passive" if variant == "passive" else ""
-    with open(os.path.join(out_dir, f"millard_forward_activations{pattern_suffix}.csv"), "w", newline="") as f:
-        f.write("\n".join(provenance) + "\n")
-        writer = csv.writer(f)
-        writer.writerow(["muscle", "time_s", "activation"])
-        writer.writerows(knots)
+    if variant != "arm":
+        with open(os.path.join(out_dir, f"millard_forward_activations{pattern_suffix}.csv"), "w", newline="") as f:
+            f.write("\n".join(provenance) + "\n")
+            writer = csv.writer(f)
+            writer.writerow(["muscle", "time_s", "activation"])
+            writer.writerows(knots)
     with open(os.path.join(out_dir, f"millard_forward_opensim{suffix}.csv"), "w", newline="") as f:
         f.write("\n".join(provenance) + "\n")
         writer = csv.writer(f)

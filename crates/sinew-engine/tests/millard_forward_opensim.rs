@@ -3,9 +3,10 @@
 //! from the same start, every muscle's activation following the same pattern of steps and ramps
 //! (`tests/data/reference/millard_forward_*.csv`, written by
 //! `tools/reference/opensim_forward_millard.py`, which says what OpenSim simulates: activations
-//! fed, gravity and the coordinate-limit forces on, the ligaments off). Only the elbow moves:
-//! every other free coordinate is locked at its start, as in OpenSim's run (with the whole arm
-//! free OpenSim's own fibre-velocity solve fails for DELT1 at 0.012 s).
+//! fed, gravity and the coordinate-limit forces on, the ligaments off). In most runs only the
+//! elbow moves: every other free coordinate is locked at its start, as in OpenSim's run; in the
+//! arm run every free coordinate but shoulder_rot moves (with the whole arm free OpenSim's own
+//! fibre-velocity solve fails for DELT1 at 0.012 s, as shoulder_rot spins up).
 //!
 //! sinew runs at its fixed 1 ms tick on OpenSim's exact wrapping evaluated every tick, the
 //! activations set every tick to the pattern's mean over the tick (its value at the tick's middle:
@@ -64,6 +65,20 @@ enum Variant {
     Rigid,
     /// No muscle: gravity and the limit forces alone (`millard_forward_opensim_skeleton.csv`).
     Skeleton,
+    /// The model's tendons with six of the seven free coordinates moving, shoulder_rot locked
+    /// (`millard_forward_opensim_arm.csv`: with it free OpenSim's own integration fails at
+    /// 0.012 s, DELT1's fibre-velocity solve; the script's documentation).
+    Arm,
+}
+
+impl Variant {
+    /// Whether coordinate `name` moves in OpenSim's run (the others are locked at their start).
+    fn moves(self, name: &str) -> bool {
+        match self {
+            Variant::Arm => name != "shoulder_rot",
+            _ => name == "elbow_flexion",
+        }
+    }
 }
 
 /// sinew against OpenSim over the samples up to `until` (s).
@@ -81,6 +96,7 @@ fn compare(variant: Variant, until: f64) -> Comparison {
         Variant::Elastic => ("millard_forward_opensim.csv", MuscleLaw::Millard2012Elastic),
         Variant::Rigid => ("millard_forward_opensim_rigid.csv", MuscleLaw::Millard2012Rigid),
         Variant::Skeleton => ("millard_forward_opensim_skeleton.csv", MuscleLaw::Millard2012Elastic),
+        Variant::Arm => ("millard_forward_opensim_arm.csv", MuscleLaw::Millard2012Elastic),
     };
     let options = SimulationOptions {
         muscle_law,
@@ -107,7 +123,7 @@ fn compare(variant: Variant, until: f64) -> Comparison {
     let start: Vec<f64> = coordinate_columns.iter().map(|&c| rows[0][c]).collect();
     sim.set_state(&start, &vec![0.0; start.len()]).unwrap();
     for (i, name) in sim.coordinate_names().to_vec().iter().enumerate() {
-        if name != "elbow_flexion" {
+        if !variant.moves(name) {
             sim.lock(i, Some(start[i])).unwrap();
         }
     }
@@ -184,6 +200,23 @@ fn beyond_issue_18s_bars(comparison: &Comparison) -> Vec<String> {
 #[test]
 fn one_second_of_steps_and_ramps_matches_opensims_forward_simulation() {
     let failures = beyond_issue_18s_bars(&compare(Variant::Elastic, 1.0));
+    assert!(failures.is_empty(), "beyond issue 18's bars:\n{}", failures.join("\n"));
+}
+
+/// The same second with six of the arm's seven coordinates free (shoulder_rot locked, as
+/// OpenSim can integrate it): the shoulder falls from 30° to −7° and back, the wrist flexes to
+/// 67°. **Not met, cause not found** (2026-12-24): elbow 5.4°, flexion 5.7°, deviation 4.1°,
+/// pro_sup 2.9°, elv_angle 1.3° RMS; EDCM's force 23% of F0 RMS, ten others 2-4%. Bisected with
+/// OpenSim runs of the same setup (the script's variants with shoulder_rot alone locked, not
+/// committed): the skeleton alone agrees to first order in the step (deviation, the worst,
+/// 0.69° at 0.2 s at 1 ms, 0.066° at 0.1 ms); with rigid tendons sinew differs as much (pro_sup
+/// −2.9° at 50 ms, −17° at 0.6 s; EPB 17% and APL 14% of F0 RMS), so the difference is in the
+/// muscles' paths or forces once the forearm and wrist move, not in the elastic tendon; and the
+/// elastic run at 0.1 ms is as far off at 50 ms (wrist −9° and +12.7°), so not the tick.
+#[test]
+#[ignore = "not met: sinew differs from OpenSim once the forearm and wrist move (see the doc comment)"]
+fn the_arm_falling_and_driven_for_a_second_matches_opensim() {
+    let failures = beyond_issue_18s_bars(&compare(Variant::Arm, 1.0));
     assert!(failures.is_empty(), "beyond issue 18's bars:\n{}", failures.join("\n"));
 }
 
