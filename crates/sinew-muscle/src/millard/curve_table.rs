@@ -35,7 +35,10 @@ const FIRST_CELLS: usize = 4;
 
 /// Tables already fitted, by their section's control points (bit patterns): every muscle of
 /// MoBL-ARMS has the same curves, so a model's 50 muscles fit each section once.
-static FITTED: OnceLock<Mutex<HashMap<[u64; 12], Option<Arc<SectionTable>>>>> = OnceLock::new();
+static FITTED: OnceLock<Mutex<FittedTables>> = OnceLock::new();
+
+/// Each section's table (or `None`: no table met the tolerances) by its control points' bits.
+type FittedTables = HashMap<[u64; 12], Option<Arc<SectionTable>>>;
 
 /// [`SectionTable::fit`], remembered by the section's control points `points` (`x` then `y`,
 /// which determine `exact` and `range`).
