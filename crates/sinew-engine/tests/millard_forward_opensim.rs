@@ -213,6 +213,9 @@ fn one_second_of_steps_and_ramps_matches_opensims_forward_simulation() {
 /// −2.9° at 50 ms, −17° at 0.6 s; EPB 17% and APL 14% of F0 RMS), so the difference is in the
 /// muscles' paths or forces once the forearm and wrist move, not in the elastic tendon; and the
 /// elastic run at 0.1 ms is as far off at 50 ms (wrist −9° and +12.7°), so not the tick.
+/// The cause (docs/millard.md): OpenSim's `GeometryPath::addInEquivalentForces` skips
+/// same-body segments, also when a MovingPathPoint makes their length depend on a coordinate
+/// (BIClong, FCU, EDCR, ... on pro_sup), while sinew maps tendon forces by `−dL/dq`.
 #[test]
 #[ignore = "not met: sinew differs from OpenSim once the forearm and wrist move (see the doc comment)"]
 fn the_arm_falling_and_driven_for_a_second_matches_opensim() {
