@@ -89,19 +89,26 @@ fn the_door_opens_under_the_hand_and_the_shoulder_flexors_work_for_it() {
     }
 }
 
+/// Runs `assets/scenarios/<file>` (door.ron under another muscle law), checks its law, that it
+/// ran to the end and that the door opened; gives the run's folder and report.
+fn door_under(file: &str, law: sinew_engine::MuscleLaw, out_name: &str) -> (PathBuf, serde_json::Value) {
+    let model = embedded::default_model();
+    let loaded = load(assets().join(file)).unwrap_or_else(|e| panic!("{file} loads: {e}"));
+    assert_eq!(loaded.scenario.muscle_law, law);
+    let dir = out(out_name);
+    let outcome = run(&loaded, &model, &dir, RunOptions::default()).expect("runs");
+    assert!(outcome.complete, "{:?}", outcome.stopped_because);
+    let opening = mean(&dir, "sensors.csv", "door.D_c", 9.5, 10.0);
+    println!("{file}: final D_c {opening:.2}");
+    assert!(opening > 0.3, "the door opened only {opening}");
+    let r = report(&dir);
+    (dir, r)
+}
+
 #[test]
 fn the_door_opens_with_opensims_millard_muscles_too() {
     // assets/scenarios/millard/door.ron: door.ron with `muscle_law: Millard2012Rigid`.
-    let model = embedded::default_model();
-    let loaded = load(assets().join("millard/door.ron")).expect("millard/door.ron loads");
-    assert_eq!(loaded.scenario.muscle_law, sinew_engine::MuscleLaw::Millard2012Rigid);
-    let dir = out("door-millard");
-    let outcome = run(&loaded, &model, &dir, RunOptions::default()).expect("runs");
-    assert!(outcome.complete, "{:?}", outcome.stopped_because);
-    let r = report(&dir);
-    let opening = mean(&dir, "sensors.csv", "door.D_c", 9.5, 10.0);
-    println!("door with Millard muscles: final D_c {opening:.2}");
-    assert!(opening > 0.3, "the door opened only {opening}");
+    let (dir, r) = door_under("millard/door.ron", sinew_engine::MuscleLaw::Millard2012Rigid, "door-millard");
     for t in r["tracking"].as_array().expect("tracking") {
         let (name, rms) = (t["coordinate"].as_str().unwrap(), t["rms_deg"].as_f64().unwrap());
         println!("{name}: {rms:.2} deg RMS");
@@ -119,16 +126,7 @@ fn the_door_opens_with_opensims_elastic_tendons() {
     // rigid tendon; computed muscle control, which takes an elastic muscle's force as the one its
     // fibre would settle on, follows the shoulder, and the report must say plainly where the
     // motion was not followed (the forearm and wrist: README, Control).
-    let model = embedded::default_model();
-    let loaded = load(assets().join("millard/door_elastic.ron")).expect("millard/door_elastic.ron loads");
-    assert_eq!(loaded.scenario.muscle_law, sinew_engine::MuscleLaw::Millard2012Elastic);
-    let dir = out("door-millard-elastic");
-    let outcome = run(&loaded, &model, &dir, RunOptions::default()).expect("runs");
-    assert!(outcome.complete, "{:?}", outcome.stopped_because);
-    let r = report(&dir);
-    let opening = mean(&dir, "sensors.csv", "door.D_c", 9.5, 10.0);
-    println!("door with Millard's elastic tendons: final D_c {opening:.2}");
-    assert!(opening > 0.3, "the door opened only {opening}");
+    let (dir, r) = door_under("millard/door_elastic.ron", sinew_engine::MuscleLaw::Millard2012Elastic, "door-millard-elastic");
     let text = std::fs::read_to_string(dir.join("report.md")).unwrap();
     assert!(text.contains("Muscle law: OpenSim's Millard 2012 with the model's elastic tendons"));
     for t in r["tracking"].as_array().expect("tracking") {
