@@ -107,34 +107,34 @@ fn compare(name: &str, path: &str) -> (f64, f64, String, f64) {
     (rms, worst, joints[joint].clone(), largest)
 }
 
-#[test]
-fn arm26_follows_mujocos_forward_simulation_for_one_second() {
-    let (rms, worst, joint, _) = compare("arm26", "arm26/arm26_cvt3_mujoco4.xml");
+/// Asserts that run `name` of `path` stays within [`RMS_BOUND`] of MuJoCo's, over all joints
+/// and at its worst joint.
+fn follows_within_bound(name: &str, path: &str) {
+    let (rms, worst, joint, _) = compare(name, path);
     assert!(rms < RMS_BOUND, "RMS {rms} deg");
     assert!(worst < RMS_BOUND, "{joint}: {worst} deg RMS");
+}
+
+#[test]
+fn arm26_follows_mujocos_forward_simulation_for_one_second() {
+    follows_within_bound("arm26", "arm26/arm26_cvt3_mujoco4.xml");
 }
 
 /// arm26 driven through its elbow's lower limit: MuJoCo's soft limit constraint alone (no
 /// couplings), active in 66 of the 200 steps.
 #[test]
 fn arm26_follows_mujocos_soft_elbow_limit() {
-    let (rms, worst, joint, _) = compare("arm26_limits", "arm26/arm26_cvt3_mujoco4.xml");
-    assert!(rms < RMS_BOUND, "RMS {rms} deg");
-    assert!(worst < RMS_BOUND, "{joint}: {worst} deg RMS");
+    follows_within_bound("arm26_limits", "arm26/arm26_cvt3_mujoco4.xml");
 }
 
 #[test]
 fn myoelbow_follows_mujocos_forward_simulation_for_one_second() {
-    let (rms, worst, joint, _) = compare("myoelbow", "myoelbow/myoelbow_1dof6muscles.xml");
-    assert!(rms < RMS_BOUND, "RMS {rms} deg");
-    assert!(worst < RMS_BOUND, "{joint}: {worst} deg RMS");
+    follows_within_bound("myoelbow", "myoelbow/myoelbow_1dof6muscles.xml");
 }
 
 #[test]
 fn myoarm_follows_mujocos_forward_simulation_for_one_second() {
-    let (rms, worst, joint, _) = compare("myoarm", "myoarm_r/myoarm_r.xml");
-    assert!(rms < RMS_BOUND, "RMS {rms} deg");
-    assert!(worst < RMS_BOUND, "{joint}: {worst} deg RMS");
+    follows_within_bound("myoarm", "myoarm_r/myoarm_r.xml");
 }
 
 /// What sinew's MJCF simulation does not model is refused by name, not run wrongly: an
@@ -223,7 +223,5 @@ fn uitb_mobl_arms_follows_mujocos_forward_simulation_for_one_second() {
         let _ = writeln!(std::io::stderr(), "SKIPPED: uitb_mobl_arms_follows_mujocos_forward_simulation_for_one_second: {} not found", file.display());
         return;
     }
-    let (rms, worst, joint, _) = compare("uitb_mobl_arms", &file.canonicalize().expect("the model's path").display().to_string());
-    assert!(rms < RMS_BOUND, "RMS {rms} deg");
-    assert!(worst < RMS_BOUND, "{joint}: {worst} deg RMS");
+    follows_within_bound("uitb_mobl_arms", &file.canonicalize().expect("the model's path").display().to_string());
 }
