@@ -10,7 +10,8 @@
 //! That inversion is the exact evaluation ([`SegmentedCurve::exact_value_and_slope`]). What a
 //! muscle evaluates per tick is each section's `y(x)` tabulated from it as piecewise
 //! polynomials in `x` ([`super::curve_table`]), equal to it within 1e-13 of the section's
-//! scale in value and 1e-11 in slope (checked as each table is built), at a fifth of the cost.
+//! scale in value and 1e-9 in slope (checked as each table is built), one Horner chain instead of
+//! three to five quintic evaluations.
 
 use super::curve_table::{fit_once, SectionTable};
 use super::MillardError;

@@ -30,7 +30,7 @@ pub const SLOPE_TOLERANCE: f64 = 1e-9;
 /// The most cells a section may take before the fit is given up (the section is then
 /// evaluated exactly).
 const MAX_CELLS: usize = 1024;
-/// The cells a fit tries first (MoBL-ARMS's curves take 8 to 64).
+/// The cells a fit tries first (MoBL-ARMS's curves' sections take 8 to 128).
 const FIRST_CELLS: usize = 4;
 
 /// Tables already fitted, by their section's control points (bit patterns): every muscle of

@@ -37,16 +37,16 @@ impl FixedWidthPennation {
             return Err(MillardError::parameter(format!("maximum pennation angle {maximum_pennation_angle} is not in [0, π/2]")));
         }
         let height = optimal_fiber_length * pennation_at_optimal.sin();
-        let maximum_sin = maximum_pennation_angle.sin();
+        let (maximum_sin, maximum_cos) = maximum_pennation_angle.sin_cos();
         let minimum_fiber_length = if maximum_pennation_angle > significant { height / maximum_sin } else { 0.01 * optimal_fiber_length };
         Ok(FixedWidthPennation {
             pennation_at_optimal,
             maximum_pennation_angle,
             height,
             maximum_sin,
-            maximum_cos: maximum_pennation_angle.cos(),
+            maximum_cos,
             minimum_fiber_length,
-            minimum_fiber_length_along_tendon: minimum_fiber_length * maximum_pennation_angle.cos(),
+            minimum_fiber_length_along_tendon: minimum_fiber_length * maximum_cos,
         })
     }
 
