@@ -353,6 +353,10 @@ impl LeastSquares for HandFit<'_> {
         }
         (trial, moved)
     }
+    fn pinned(&self, q: &Vec<f64>, descent: &DVector<f64>) -> Vec<bool> {
+        let at_bound = |c: usize, i: usize| (q[i] <= self.ranges[i][0] && descent[c] < 0.0) || (q[i] >= self.ranges[i][1] && descent[c] > 0.0);
+        self.fitted.iter().enumerate().map(|(c, &i)| at_bound(c, i)).collect()
+    }
 }
 
 /// The rigid transform `T` minimising `Σ |T·a_i − b_i|²` over pairs `(a_i, b_i)` (Kabsch)

@@ -63,7 +63,27 @@ pub struct LeapHandMarkers {
     /// The free coordinates (indices into the skeleton's free coordinates) a hand alone
     /// refits, between body frames ([`crate::IkSolver::solve_hand`]): MoBL-ARMS's `pro_sup`,
     /// `deviation` and `flexion`. The hand's orientation fixes them once the forearm is placed.
+    /// A hand with moving digits ([`LeapHandMarkers::myoarm`]) adds its digits' coordinates
+    /// after these.
     pub hand_only: Vec<usize>,
+    /// The coordinates among [`LeapHandMarkers::hand_only`] that move the digits (none for
+    /// MoBL-ARMS's rigid hand). A hand alone that has lost its fit searches the wrist's
+    /// coordinates against the palm's points ([`LeapPoint::on_palm`]) with the digits held,
+    /// then fits everything from there.
+    pub fingers: Vec<usize>,
+}
+
+impl LeapPoint {
+    /// Whether the point stays fixed on the palm whatever the digits do: the wrist, the palm
+    /// position, and each digit's carpometacarpal point and knuckle (points `5·d` and
+    /// `5·d + 1`; for the thumb, whose Leap metacarpal has zero length, both are the
+    /// carpometacarpal joint).
+    pub fn on_palm(&self) -> bool {
+        match self {
+            LeapPoint::Wrist | LeapPoint::Palm => true,
+            LeapPoint::Joint(j) => j % 5 <= 1,
+        }
+    }
 }
 
 /// Carpometacarpal (base) and knuckle (head centre) points of the index..pinky metacarpals in
@@ -75,7 +95,7 @@ const METACARPALS: [(&str, [f64; 3], [f64; 3]); 4] = [
     ("PINKY", [-18.3, -7.2, -3.3], [-24.3, -56.7, -5.1]),
 ];
 
-fn leap_joint(name: &str) -> usize {
+pub(crate) fn leap_joint(name: &str) -> usize {
     LEAP_JOINTS.iter().position(|j| *j == name).expect("a Leap joint name")
 }
 
@@ -115,6 +135,6 @@ impl LeapHandMarkers {
             .iter()
             .map(|name| model.coordinate_index(name).and_then(|c| free.iter().position(|&f| f == c)))
             .collect::<Option<Vec<usize>>>()?;
-        Some(LeapHandMarkers { points, hand_only })
+        Some(LeapHandMarkers { points, hand_only, fingers: Vec::new() })
     }
 }

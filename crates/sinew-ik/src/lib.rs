@@ -18,7 +18,10 @@
 //! model's fingers do not move), already in the camera frame, weighed against the Kinect's
 //! joints by their noises ([`IkSolver::hand_weight`]). A hand alone, between body frames, refits
 //! only the forearm's rotation and the wrist, the rest held ([`IkSolver::solve_hand`]);
-//! [`ArmTracker`] pairs the two streams in time.
+//! [`ArmTracker`] pairs the two streams in time. On a model whose digits move (MyoSuite's
+//! MyoArm, [`LeapHandMarkers::myoarm`]) all 25 points are fitted and the hand alone also
+//! refits the thumb's and the fingers' coordinates; without a body tracker the body's pose is
+//! given once ([`IkSolver::for_hand`], [`IkSolver::place_body`]).
 //!
 //! Motion-capture markers (a `.trc` of the model's own marker set) go through [`MarkerIk`]:
 //! OpenSim's weighted least squares of marker distances in the model's ground frame, per frame.
@@ -27,6 +30,7 @@
 
 mod fit;
 mod hand;
+mod hand_myoarm;
 mod marker_ik;
 mod markers;
 mod solve;

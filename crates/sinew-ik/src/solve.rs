@@ -152,6 +152,11 @@ impl IkSolver {
     /// The hand's usable points as fit targets in the camera frame: right hands only; a point
     /// missing, not finite or below [`IkSolver::min_hand_confidence`] is left out.
     fn hand_points(&self, hand: &LeapHand) -> Result<Vec<PointTarget>, IkError> {
+        self.hand_points_where(hand, |_| true)
+    }
+
+    /// [`IkSolver::hand_points`] of the markers `keep` accepts.
+    fn hand_points_where(&self, hand: &LeapHand, keep: impl Fn(&LeapPoint) -> bool) -> Result<Vec<PointTarget>, IkError> {
         let markers = self.hand.as_ref().ok_or(IkError::NoHandMarkers)?;
         if hand.side != Side::Right {
             return Err(IkError::WrongHand { found: hand.side, wanted: Side::Right });
@@ -171,7 +176,7 @@ impl IkSolver {
                 weight: self.hand_weight,
             })
         };
-        Ok(markers.points.iter().filter_map(usable).collect())
+        Ok(markers.points.iter().filter(|m| keep(&m.point)).filter_map(usable).collect())
     }
 
     /// Starts the next solve from `free` (e.g. after a tracking loss).
@@ -312,9 +317,9 @@ impl IkSolver {
         if measured.len() < 3 {
             return Err(IkError::TooFewHandPoints { found: measured.len() });
         }
-        let points: Vec<PointTarget> =
-            measured.into_iter().map(|p| PointTarget { measured: camera_from_thorax.inverse_transform_point(&Point3::from(p.measured)).coords, ..p }).collect();
-        let fitted = self.hand.as_ref().map(|h| h.hand_only.clone()).unwrap_or_default();
+        let to_thorax = |p: PointTarget| PointTarget { measured: camera_from_thorax.inverse_transform_point(&Point3::from(p.measured)).coords, ..p };
+        let points: Vec<PointTarget> = measured.into_iter().map(to_thorax).collect();
+        let (fitted, fingers) = self.hand.as_ref().map(|h| (h.hand_only.clone(), h.fingers.clone())).unwrap_or_default();
         let mut q = self.previous.clone();
         for (v, r) in q.iter_mut().zip(&self.ranges) {
             *v = v.clamp(r[0], r[1]);
@@ -323,38 +328,16 @@ impl IkSolver {
         let (mut free, mut cost, mut iterations) = levenberg_marquardt(&mut problem, q.clone(), self.max_iterations);
         if (cost / points.len() as f64).sqrt() > self.restart_residual {
             // Lost (a jump, or stuck at a range's end): start again from the best point of a
-            // 12 × 4 × 7 grid over the fitted coordinates' ranges (for MoBL-ARMS: 15° of
-            // pro_sup, 9° of deviation, 20° of flexion apart).
-            let counts = [12, 4, 7];
-            let grids: Vec<Vec<f64>> = fitted
-                .iter()
-                .enumerate()
-                .map(|(k, &i)| {
-                    let (r, count) = (self.ranges[i], counts.get(k).copied().unwrap_or(3));
-                    (0..count).map(|c| r[0] + (r[1] - r[0]) * (c as f64 + 0.5) / count as f64).collect()
-                })
-                .collect();
-            let mut best = (f64::INFINITY, q.clone());
-            let mut index = vec![0usize; fitted.len()];
-            'grid: loop {
-                let mut trial = q.clone();
-                for (k, &i) in fitted.iter().enumerate() {
-                    trial[i] = grids[k][index[k]];
-                }
-                let c = problem.residuals(&trial, None).norm_squared();
-                if c < best.0 {
-                    best = (c, trial);
-                }
-                for k in 0..index.len() {
-                    index[k] += 1;
-                    if index[k] < grids[k].len() {
-                        continue 'grid;
-                    }
-                    index[k] = 0;
-                }
-                break;
-            }
-            let (q2, c2, i2) = levenberg_marquardt(&mut problem, best.1, self.max_iterations);
+            // 12 × 4 × 7 grid over the wrist's coordinates' ranges (for MoBL-ARMS: 15° of
+            // pro_sup, 9° of deviation, 20° of flexion apart) against the palm's points, the
+            // digits held, then fit everything from there.
+            let wrist: Vec<usize> = fitted.iter().copied().filter(|i| !fingers.contains(i)).collect();
+            let palm: Vec<PointTarget> = self.hand_points_where(hand, LeapPoint::on_palm)?.into_iter().map(to_thorax).collect();
+            let search = if palm.len() >= 3 { &palm } else { &points };
+            let mut grid_problem = HandFit { skeleton: &self.skeleton, state: &mut self.state, ranges: &self.ranges, points: search, fitted: &wrist };
+            let best = grid_search(&mut grid_problem, &self.ranges, &wrist, &q);
+            let mut problem = HandFit { skeleton: &self.skeleton, state: &mut self.state, ranges: &self.ranges, points: &points, fitted: &fitted };
+            let (q2, c2, i2) = levenberg_marquardt(&mut problem, best, self.max_iterations);
             iterations += i2;
             if c2 < cost {
                 (free, cost) = (q2, c2);
@@ -370,6 +353,22 @@ impl IkSolver {
             hand_points_used: points.len(),
             iterations,
         })
+    }
+
+    /// A solver for a Leap hand alone on `model` with `hand` (no body tracker: the body's pose
+    /// is given by [`IkSolver::place_body`] before the first [`IkSolver::solve_hand`]).
+    pub fn for_hand(model: &Model, hand: LeapHandMarkers) -> Result<IkSolver, IkError> {
+        let empty = KinectArmMarkers { trunk: Vec::new(), arm: Vec::new(), orientations: Vec::new() };
+        Ok(IkSolver::new(model, empty)?.with_hand_markers(hand))
+    }
+
+    /// Places the body as a solved body frame would: the thorax (the model's ground) at
+    /// `camera_from_thorax` in the hand's frame and the free coordinates at `free`, for a hand
+    /// tracked without a body tracker (a seated subject, the forearm resting, a Leap on the
+    /// table). [`IkSolver::solve_hand`] then fits the hand's coordinates from there.
+    pub fn place_body(&mut self, camera_from_thorax: Isometry3<f64>, free: &[f64]) {
+        self.previous.copy_from_slice(free);
+        self.last_thorax = Some(camera_from_thorax);
     }
 
     /// Starts at ¼, ½ and ¾ of the ranges of the first four free coordinates (the shoulder's
@@ -478,4 +477,39 @@ impl IkSolver {
         let (x, cost, iterations) = levenberg_marquardt(&mut problem, start, self.max_iterations);
         (x, (cost / targets.blocks() as f64).sqrt(), iterations)
     }
+}
+
+/// The best point of a grid over the `wrist` coordinates' ranges (12, 4, 7 cells for the first
+/// three, 3 for any more), the others as in `base`.
+fn grid_search(problem: &mut HandFit, ranges: &[[f64; 2]], wrist: &[usize], base: &[f64]) -> Vec<f64> {
+    let counts = [12, 4, 7];
+    let grids: Vec<Vec<f64>> = wrist
+        .iter()
+        .enumerate()
+        .map(|(k, &i)| {
+            let (r, count) = (ranges[i], counts.get(k).copied().unwrap_or(3));
+            (0..count).map(|c| r[0] + (r[1] - r[0]) * (c as f64 + 0.5) / count as f64).collect()
+        })
+        .collect();
+    let mut best = (f64::INFINITY, base.to_vec());
+    let mut index = vec![0usize; wrist.len()];
+    'grid: loop {
+        let mut trial = base.to_vec();
+        for (k, &i) in wrist.iter().enumerate() {
+            trial[i] = grids[k][index[k]];
+        }
+        let c = problem.residuals(&trial, None).norm_squared();
+        if c < best.0 {
+            best = (c, trial);
+        }
+        for k in 0..index.len() {
+            index[k] += 1;
+            if index[k] < grids[k].len() {
+                continue 'grid;
+            }
+            index[k] = 0;
+        }
+        break;
+    }
+    best.1
 }
