@@ -44,7 +44,8 @@ enum Command {
     /// and action (its Table 3), plots; last line: JSON success rates.
     Emg(commands::emg::Args),
     /// Marker IK of a .trc or .c3d trial with the model's markers (OpenSim's weighted least squares),
-    /// written as OpenSim's .mot and marker errors; last line: JSON summary.
+    /// or a Leap hand recording (.jsonl) onto the forearm, wrist and (MyoArm) digits, written as
+    /// OpenSim's .mot and per-frame errors; last line: JSON summary.
     Ik(commands::ik::Args),
     /// Steps per second of the muscle-driven simulation (one JSON line, like MuJoCo's baseline).
     Bench(commands::bench::Args),

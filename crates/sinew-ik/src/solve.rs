@@ -371,6 +371,26 @@ impl IkSolver {
         self.last_thorax = Some(camera_from_thorax);
     }
 
+    /// Places the body at `free` and finds the hand's frame from one Leap frame (a calibration:
+    /// the subject holds the wrist and the forearm at their values in `free` for that frame,
+    /// the digits as they like): the rigid fit of the palm's measured points
+    /// ([`LeapPoint::on_palm`]) onto the model's at `free`. Returns the thorax (the model's
+    /// ground) in the hand's frame, as [`IkSolver::place_body`] takes it, and the fit's RMS
+    /// residual (m). Needs 3 usable palm points ([`IkError::TooFewHandPoints`]).
+    pub fn place_body_from_hand(&mut self, hand: &LeapHand, free: &[f64]) -> Result<(Isometry3<f64>, f64), IkError> {
+        let palm = self.hand_points_where(hand, LeapPoint::on_palm)?;
+        if palm.len() < 3 {
+            return Err(IkError::TooFewHandPoints { found: palm.len() });
+        }
+        self.skeleton.update(free, &mut self.state);
+        let pairs: Vec<(Vector3<f64>, Vector3<f64>)> =
+            palm.iter().map(|p| (p.body.map_or(p.location, |b| (self.state.poses[b] * Point3::from(p.location)).coords), p.measured)).collect();
+        let camera_from_thorax = rigid_fit_with_frames(&pairs, &[], 0.0);
+        let squared = pairs.iter().map(|(a, b)| (camera_from_thorax * Point3::from(*a) - Point3::from(*b)).norm_squared()).sum::<f64>();
+        self.place_body(camera_from_thorax, free);
+        Ok((camera_from_thorax, (squared / pairs.len() as f64).sqrt()))
+    }
+
     /// Starts at ¼, ½ and ¾ of the ranges of the first four free coordinates (the shoulder's
     /// three and the elbow, for MoBL-ARMS), the others as in `base`.
     fn seeds(&self, base: &[f64]) -> Vec<Vec<f64>> {

@@ -17,7 +17,8 @@
 //!
 //! The IK (`sinew_ik::LeapHandMarkers`) fits the right hand's wrist and the index..pinky
 //! metacarpal bases and knuckles (points 5, 6, 10, 11, 15, 16, 20, 21) on MoBL-ARMS's rigid
-//! hand; the finger points beyond the knuckles, the thumb and the palm are read but not fitted.
+//! hand (the finger points beyond the knuckles, the thumb and the palm read but not fitted),
+//! and every point but 0 (the same as 1) on MyoSuite's MyoArm, whose thumb and fingers move.
 //!
 //! # File format
 //!

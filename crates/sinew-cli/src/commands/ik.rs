@@ -15,9 +15,14 @@ use std::time::Instant;
 pub struct Args {
     /// The marker trial: an OpenSim `.trc` (mm, cm or m) or a `.c3d` (its points, by their
     /// `POINT:LABELS`; invalid points are gaps); positions in the model's ground frame, as
-    /// OpenSim's IK reads them. Its markers are matched to the model's by name.
+    /// OpenSim's IK reads them. Its markers are matched to the model's by name. Or a Leap
+    /// Motion recording (`.jsonl`, `sinew_input::LeapRecording`'s format): its right hand
+    /// refits the forearm's rotation, the wrist and (on MyoArm) the thumb and fingers, the rest
+    /// held (`--hold`); the Leap's pose is found from the first frame with a hand, the palm
+    /// placed on the model's at the held pose.
     trial: PathBuf,
     /// Model: an embedded name, a sinew .json or an OpenSim .osim file; its markers are fitted.
+    /// For a Leap recording also an MJCF `.xml` (MyoSuite's MyoArm, whose digits move).
     #[arg(long, default_value = "mobl_arms")]
     model: String,
     /// Marker weights: OpenSim's IK task set (an `<IKTaskSet>` or IK setup XML file; `apply`
@@ -36,6 +41,11 @@ pub struct Args {
     /// Default: beside `--out`, `<stem>_marker_errors.sto`.
     #[arg(long)]
     errors: Option<PathBuf>,
+    /// For a Leap recording: a coordinate held at a value (`name=degrees`, m for a translation),
+    /// over the model's default; repeatable. The forearm's rotation and the wrist start there
+    /// (the first frame with a hand places the Leap with them there).
+    #[arg(long, value_name = "NAME=VALUE")]
+    hold: Vec<String>,
     /// No progress bar.
     #[arg(long)]
     quiet: bool,
@@ -49,6 +59,10 @@ fn errors_path(out: &Path) -> PathBuf {
 
 /// Runs the command; its last stdout line is one JSON object.
 pub fn run(args: Args) -> anyhow::Result<()> {
+    if super::ik_leap::is_leap_recording(&args.trial) {
+        return run_leap(&args);
+    }
+    anyhow::ensure!(args.hold.is_empty(), "--hold is for a Leap recording (.jsonl); a marker trial fits every free coordinate");
     let errors_file = args.errors.clone().unwrap_or_else(|| errors_path(&args.out));
     let inputs: Vec<PathBuf> = [args.trial.clone()].into_iter().chain(args.weights.clone()).chain(super::model_file(&args.model)).collect();
     super::output::refuse_overwriting([args.out.clone(), errors_file.clone()], inputs.iter().map(PathBuf::as_path))?;
@@ -200,4 +214,21 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         })
     );
     Ok(())
+}
+
+/// `sinew ik` on a Leap recording.
+fn run_leap(args: &Args) -> anyhow::Result<()> {
+    anyhow::ensure!(args.weights.is_none(), "--weights is for a marker trial; a Leap recording's points weigh alike");
+    let errors_file = args.errors.clone().unwrap_or_else(|| super::ik_leap::errors_path(&args.out));
+    let inputs: Vec<PathBuf> = [args.trial.clone()].into_iter().chain(super::model_file(&args.model)).collect();
+    super::output::refuse_overwriting([args.out.clone(), errors_file.clone()], inputs.iter().map(PathBuf::as_path))?;
+    anyhow::ensure!(args.out != errors_file, "{}: the coordinates and the residuals would be the same file", args.out.display());
+    super::ik_leap::run(super::ik_leap::LeapArgs {
+        recording: &args.trial,
+        model: &args.model,
+        hold: &args.hold,
+        out: &args.out,
+        errors: &errors_file,
+        quiet: args.quiet,
+    })
 }

@@ -7,6 +7,7 @@ pub mod emg;
 pub mod experiment;
 pub mod fit_paths;
 pub mod ik;
+pub mod ik_leap;
 pub mod import;
 pub mod moment_arms;
 pub mod output;
@@ -46,7 +47,7 @@ pub fn is_mjcf(spec: &str) -> bool {
 }
 
 /// The commands that take an MJCF file, for the error of the others.
-pub const MJCF_COMMANDS: &str = "summary, moment-arms, dynamics and bench";
+pub const MJCF_COMMANDS: &str = "summary, moment-arms, dynamics, bench and ik (a Leap recording)";
 
 /// Loads a model given as an embedded name (`mobl_arms`, `arm26`), a sinew `.json` file or an
 /// OpenSim `.osim` file (imported on the fly; warnings go to stderr). An MJCF file is refused

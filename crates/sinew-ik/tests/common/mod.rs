@@ -1,6 +1,8 @@
 //! Shared by the IK tests: a seeded random source and where the synthetic person stands.
 #![allow(dead_code)] // each test uses part of it
 
+pub mod open_close;
+
 use nalgebra::{Isometry3, Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3};
 
 /// A seeded random source (64-bit LCG; reruns give the same poses and noise).

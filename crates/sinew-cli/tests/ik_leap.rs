@@ -1,0 +1,114 @@
+//! `sinew ik` on a Leap hand recording, as a user runs it: the synthetic open-and-close
+//! recording on MyoArm (`sinew-ik`'s `tests/common/open_close.rs`, what
+//! `examples/leap_open_close.rs` writes, 1 mm noise) comes back as the coordinates that made it,
+//! the arm held where `--hold` puts it; bad input exits 1 naming what and where.
+
+#[path = "../../sinew-ik/tests/common/mod.rs"]
+mod ik_common;
+
+use sinew_input::storage::Storage;
+use sinew_model::Skeleton;
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+fn sinew(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_sinew")).args(args).output().expect("the sinew binary runs")
+}
+
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("sinew-cli-ik-leap-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+fn text(path: &Path) -> &str {
+    path.to_str().unwrap()
+}
+
+const MYOARM: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../sinew-mjcf/tests/data/myoarm_r/myoarm_r.xml");
+
+/// Writes the recording; returns its path and the poses (free coordinates) behind its frames.
+fn write_recording(dir: &Path, noise: f64) -> (PathBuf, Vec<Vec<f64>>) {
+    let (recording, poses, _) = ik_common::open_close::recording(noise, 7);
+    let file = dir.join("open_close.leap.jsonl");
+    std::fs::write(&file, recording).unwrap();
+    (file, poses)
+}
+
+#[test]
+fn a_leap_recording_moves_myoarms_fingers() {
+    let dir = scratch("fingers");
+    let (recording, poses) = write_recording(&dir, 0.001);
+    let model = ik_common::open_close::myoarm();
+    let skeleton = Skeleton::new(model).unwrap();
+    let free = skeleton.free_coordinates();
+    // Hold the arm (and start the wrist) where the recording's first frame has them.
+    let holds: Vec<String> = ["shoulder_elv_r", "elv_angle_r", "elbow_flexion_r", "pro_sup_r", "deviation_r", "flexion_r"]
+        .iter()
+        .map(|name| {
+            let k = free.iter().position(|&i| model.coordinates[i].name == *name).unwrap();
+            format!("{name}={}", poses[0][k].to_degrees())
+        })
+        .collect();
+    let out = dir.join("hand.mot");
+    let mut args = vec!["ik", text(&recording), "--model", MYOARM, "-o", text(&out), "--quiet"];
+    for hold in &holds {
+        args.extend(["--hold", hold]);
+    }
+    let run = sinew(&args);
+    let stdout = String::from_utf8_lossy(&run.stdout);
+    assert!(run.status.success(), "{stdout}{}", String::from_utf8_lossy(&run.stderr));
+    let summary: serde_json::Value = serde_json::from_str(stdout.lines().last().unwrap()).unwrap();
+    assert_eq!(summary["frames"], 180);
+    assert_eq!(summary["frames_held"], 0);
+    assert_eq!(summary["coordinates_fitted"], 23);
+    // The points' own noise, 1 mm 3-D RMS, is what the fit leaves (±30%).
+    let rms = summary["hand_rms_mm"].as_f64().unwrap();
+    assert!((0.7..1.3).contains(&rms), "hand residual {rms} mm");
+    let motion = Storage::read(&out).unwrap();
+    assert!(dir.join("hand_hand_residuals.sto").exists());
+    let hand = sinew_ik::LeapHandMarkers::myoarm(model).unwrap();
+    for &k in &hand.fingers {
+        let name = &model.coordinates[free[k]].name;
+        let column = motion.column(name).unwrap_or_else(|| panic!("{name} in the .mot"));
+        let squared: f64 = motion.values.iter().zip(&poses).map(|(row, q)| (row[column] - q[k].to_degrees()).powi(2)).sum();
+        let rms = (squared / poses.len() as f64).sqrt();
+        // Issue 19's bar: 5° RMS.
+        assert!(rms < 5.0, "{name}: {rms:.2}° RMS");
+    }
+}
+
+#[test]
+fn bad_leap_input_is_named() {
+    let dir = scratch("bad");
+    let (recording, _) = write_recording(&dir, 0.0);
+    let out = dir.join("hand.mot");
+    let cases: [(&[&str], &str); 3] = [
+        (&["--hold", "wrist_twist=10"], "no coordinate wrist_twist"),
+        (&["--hold", "elbow_flexion_r=500"], "outside elbow_flexion_r's range"),
+        (&["--hold", "shoulder1_r2_r=10"], "set by a coupling"),
+    ];
+    for (extra, expected) in cases {
+        let mut args = vec!["ik", text(&recording), "--model", MYOARM, "-o", text(&out), "--quiet"];
+        args.extend(extra);
+        let run = sinew(&args);
+        let stderr = String::from_utf8_lossy(&run.stderr);
+        assert_eq!(run.status.code(), Some(1), "{stderr}");
+        assert!(stderr.contains(expected), "{expected:?} in {stderr}");
+    }
+    // A recording whose second line is broken: the reader names the file and the line.
+    let broken = dir.join("broken.leap.jsonl");
+    let first = std::fs::read_to_string(&recording).unwrap().lines().next().unwrap().to_string();
+    std::fs::write(&broken, format!("{first}\n{{\"timestamp_usec\": 20000, \"hands\": [{{\"side\": \"right\", \"joints\": [1, 2]}}]}}\n")).unwrap();
+    let run = sinew(&["ik", text(&broken), "--model", MYOARM, "-o", text(&out), "--quiet"]);
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert_eq!(run.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("broken.leap.jsonl") && stderr.contains('2'), "{stderr}");
+    // No right hand anywhere: nothing to place the Leap with.
+    let left = dir.join("left.leap.jsonl");
+    std::fs::write(&left, first.replace("\"right\"", "\"left\"")).unwrap();
+    let run = sinew(&["ik", text(&left), "--model", MYOARM, "-o", text(&out), "--quiet"]);
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert_eq!(run.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("no frame has a right hand"), "{stderr}");
+}
