@@ -59,7 +59,7 @@ fn a_leap_recording_moves_myoarms_fingers() {
     let stdout = String::from_utf8_lossy(&run.stdout);
     assert!(run.status.success(), "{stdout}{}", String::from_utf8_lossy(&run.stderr));
     let summary: serde_json::Value = serde_json::from_str(stdout.lines().last().unwrap()).unwrap();
-    assert_eq!(summary["frames"], 180);
+    assert_eq!(summary["frames"], 240);
     assert_eq!(summary["frames_held"], 0);
     assert_eq!(summary["coordinates_fitted"], 23);
     // The points' own noise, 1 mm 3-D RMS, is what the fit leaves (±30%).
@@ -76,6 +76,40 @@ fn a_leap_recording_moves_myoarms_fingers() {
         // Issue 19's bar: 5° RMS.
         assert!(rms < 5.0, "{name}: {rms:.2}° RMS");
     }
+}
+
+#[test]
+fn leap_to_ik_to_myoarms_muscles() {
+    let dir = scratch("chain");
+    let (recording, poses) = write_recording(&dir, 0.001);
+    let model = ik_common::open_close::myoarm();
+    let free = Skeleton::new(model).unwrap().free_coordinates().to_vec();
+    let hold = |name: &str| {
+        let k = free.iter().position(|&i| model.coordinates[i].name == name).unwrap();
+        format!("{name}={}", poses[0][k].to_degrees())
+    };
+    let holds: Vec<String> = ["shoulder_elv_r", "elv_angle_r", "elbow_flexion_r", "deviation_r"].iter().map(|n| hold(n)).collect();
+    let ik = dir.join("hand.mot");
+    let mut args = vec!["ik", text(&recording), "--model", MYOARM, "-o", text(&ik), "--quiet"];
+    for h in &holds {
+        args.extend(["--hold", h]);
+    }
+    assert!(sinew(&args).status.success());
+    // The IK's 1 mm noise low-passed at 4 Hz (the hand closes at 0.5 Hz), then followed.
+    let out = dir.join("run");
+    let run = sinew(&["track", "--model", MYOARM, "--motion", text(&ik), "--lowpass-hz", "4", "--out", text(&out)]);
+    let stdout = String::from_utf8_lossy(&run.stdout);
+    assert!(run.status.success(), "{stdout}{}", String::from_utf8_lossy(&run.stderr));
+    let summary: serde_json::Value = serde_json::from_str(stdout.lines().last().unwrap()).unwrap();
+    let rms = summary["rms_deg"].as_object().unwrap();
+    for name in ["elbow_flexion_r", "pro_sup_r", "deviation_r", "flexion_r"] {
+        assert!(rms[name].as_f64().unwrap() < 1.0, "{name}: {}", rms[name]);
+    }
+    for name in ["mcp2_flexion_r", "pm2_flexion_r", "md2_flexion_r"] {
+        assert!(rms[name].as_f64().unwrap() < 3.0, "{name}: {}", rms[name]);
+    }
+    let report: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
+    assert_eq!(report["lowpass_hz"], 4.0);
 }
 
 #[test]
@@ -111,4 +145,56 @@ fn bad_leap_input_is_named() {
     let stderr = String::from_utf8_lossy(&run.stderr);
     assert_eq!(run.status.code(), Some(1), "{stderr}");
     assert!(stderr.contains("no frame has a right hand"), "{stderr}");
+}
+
+/// The recording's poses as a `.mot` of every MyoArm coordinate (degrees).
+fn write_truth(dir: &Path, poses: &[Vec<f64>]) -> PathBuf {
+    let model = ik_common::open_close::myoarm();
+    let skeleton = Skeleton::new(model).unwrap();
+    let times: Vec<f64> = (0..poses.len()).map(|k| k as f64 / ik_common::open_close::RATE).collect();
+    let rows: Vec<Vec<f64>> = poses.iter().map(|q| skeleton.complete(q)).collect();
+    let file = dir.join("truth.mot");
+    std::fs::write(&file, Storage::of_coordinates(model, "truth", times, &rows).to_text()).unwrap();
+    file
+}
+
+#[test]
+fn myoarms_muscles_follow_the_recorded_hand_where_they_can() {
+    let dir = scratch("track");
+    let (_, poses) = write_recording(&dir, 0.0);
+    let motion = write_truth(&dir, &poses);
+    let out = dir.join("run");
+    let run = sinew(&["track", "--model", MYOARM, "--motion", text(&motion), "--out", text(&out)]);
+    let stdout = String::from_utf8_lossy(&run.stdout);
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert!(run.status.success(), "{stdout}{stderr}");
+    let summary: serde_json::Value = serde_json::from_str(stdout.lines().last().unwrap()).unwrap();
+    assert_eq!(summary["frames"], 240);
+    let rms = summary["rms_deg"].as_object().unwrap();
+    assert_eq!(rms.len(), 27, "every free coordinate is in the motion");
+    // The arm and the wrist follow within 1° RMS (issue 19's forward bar); the index finger
+    // within 3° (1.3° here); coordinates over 5° are named, on stderr and in the JSON.
+    for name in ["shoulder_elv_r", "elbow_flexion_r", "pro_sup_r", "deviation_r", "flexion_r"] {
+        assert!(rms[name].as_f64().unwrap() < 1.0, "{name}: {}", rms[name]);
+    }
+    for name in ["mcp2_flexion_r", "pm2_flexion_r", "md2_flexion_r"] {
+        assert!(rms[name].as_f64().unwrap() < 3.0, "{name}: {}", rms[name]);
+    }
+    let not_followed: Vec<&str> = summary["not_followed"].as_array().unwrap().iter().map(|v| v.as_str().unwrap()).collect();
+    for (name, value) in rms {
+        assert_eq!(value.as_f64().unwrap() > 5.0, not_followed.contains(&name.as_str()), "{name}: {value}");
+    }
+    if !not_followed.is_empty() {
+        assert!(stderr.contains("not followed"), "{stderr}");
+    }
+    for file in ["coordinates.sto", "targets.sto", "muscles.sto", "report.json"] {
+        assert!(out.join(file).exists(), "{file}");
+    }
+    let muscles = Storage::read(out.join("muscles.sto")).unwrap();
+    assert_eq!(muscles.labels.len(), 63);
+    assert!(muscles.labels.iter().all(|l| l.ends_with(".activation")));
+    // A Kinect recording or a length PID on an MJCF model is refused, naming why.
+    let run = sinew(&["track", "--model", MYOARM, "--motion", text(&motion), "--out", text(&dir.join("pid")), "--controller", "pid"]);
+    assert_eq!(run.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&run.stderr).contains("computed muscle control only"));
 }

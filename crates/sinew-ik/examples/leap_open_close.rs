@@ -7,7 +7,7 @@
 //!     --model crates/sinew-mjcf/tests/data/myoarm_r/myoarm_r.xml -o out/hand/ik.mot
 //! ```
 //!
-//! `<dir>/open_close.leap.jsonl`: 3 s at 60 Hz in the Leap JSON-lines format (mm, the Leap's
+//! `<dir>/open_close.leap.jsonl`: 4 s at 60 Hz in the Leap JSON-lines format (mm, the Leap's
 //! frame), every point with 1 mm 3-D RMS of Gaussian noise (the Leap's dynamic accuracy);
 //! `<dir>/open_close_truth.mot`: MyoArm's coordinates at each frame (OpenSim's `.mot`, degrees).
 //! The motion is described in `tests/common/open_close.rs`, which the finger-IK test shares.

@@ -1,5 +1,5 @@
 //! A Leap recording of a hand opening and closing moves MyoArm's fingers: Leap frames made from
-//! MyoArm's own kinematics at known poses (`common/open_close.rs`: 3 s at 60 Hz, the fist
+//! MyoArm's own kinematics at known poses (`common/open_close.rs`: 4 s at 60 Hz, the fist
 //! closing and opening twice while the forearm and wrist turn), written in the Leap JSON-lines
 //! format, read back by `sinew_input::LeapRecording`, solved frame by frame by
 //! `IkSolver::solve_hand` from the previous frame (the first from the body placed where it is,

@@ -10,7 +10,9 @@ use std::path::PathBuf;
 /// Arguments of `sinew track`.
 #[derive(clap::Args)]
 pub struct Args {
-    /// Model: an embedded name, a sinew .json or an OpenSim .osim file.
+    /// Model: an embedded name, a sinew .json or an OpenSim .osim file; or an MJCF `.xml`
+    /// (MyoArm...), followed by its MuJoCo muscles with computed muscle control (a `.mot` motion
+    /// only; writes coordinates.sto, targets.sto, muscles.sto, report.json).
     #[arg(long, default_value = "mobl_arms")]
     model: String,
     /// The motion: an OpenSim `.mot`/`.sto` of coordinates (columns matched by name), or an
@@ -45,6 +47,12 @@ pub struct Args {
     /// 50,0.01,3.333); implies `--controller pid`.
     #[arg(long, value_parser = parse_gains)]
     gains: Option<Gains>,
+    /// Low-pass the motion's coordinates before following them (Hz): a 2nd-order Butterworth
+    /// run forward and backward (zero phase), as OpenSim's CMC filters the kinematics it is
+    /// given (`lowpass_cutoff_frequency_for_kinematics`; 6 Hz is usual for IK of noisy markers).
+    /// For an MJCF model.
+    #[arg(long)]
+    lowpass_hz: Option<f64>,
     /// Write into `--out` even while another sinew process is writing there (its lock file).
     #[arg(long)]
     force: bool,
@@ -76,6 +84,13 @@ fn parse_gains(text: &str) -> Result<Gains, String> {
 
 /// Runs the command; its last stdout line is one JSON object.
 pub fn run(args: Args) -> anyhow::Result<()> {
+    if super::is_mjcf(&args.model) {
+        return run_mjcf(&args);
+    }
+    anyhow::ensure!(
+        args.lowpass_hz.is_none(),
+        "--lowpass-hz: filtering the motion is done for MJCF models so far (a sinew model's .mot is followed as written)"
+    );
     let model = super::load_model(&args.model)?;
     let inputs: Vec<PathBuf> = [args.motion.clone()].into_iter().chain(args.hand.clone()).chain(super::model_file(&args.model)).collect();
     super::output::refuse_overwriting_in(&args.out, &super::output::RUN_OUTPUTS, inputs.iter().map(PathBuf::as_path))?;
@@ -149,4 +164,33 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     println!("{}", json!({ "rms_deg": rms, "frames": frames, "warnings": warnings }));
     anyhow::ensure!(outcome.complete, "the run did not finish");
     Ok(())
+}
+
+/// `sinew track` on an MJCF model.
+fn run_mjcf(args: &Args) -> anyhow::Result<()> {
+    anyhow::ensure!(
+        args.hand.is_none(),
+        "--hand: an MJCF model follows a .mot (make one from a Leap recording with `sinew ik <recording>.jsonl --model {}`)",
+        args.model
+    );
+    anyhow::ensure!(
+        args.controller == "cmc" && args.gains.is_none(),
+        "an MJCF model is followed by computed muscle control only (the length PID reads sinew's muscle law)"
+    );
+    anyhow::ensure!(
+        !args.motion.extension().is_some_and(|e| e.eq_ignore_ascii_case("json")),
+        "{}: an MJCF model follows a .mot or .sto of its coordinates (a Kinect recording needs the Kinect mapping, which MyoArm has not yet)",
+        args.motion.display()
+    );
+    let inputs = [args.motion.clone(), PathBuf::from(&args.model)];
+    super::output::refuse_overwriting_in(&args.out, &super::track_mjcf::OUTPUTS, inputs.iter().map(PathBuf::as_path))?;
+    let (_lock, lock_warnings) = super::output::OutputLock::acquire(&args.out, args.force)?;
+    for warning in &lock_warnings {
+        eprintln!("warning: {warning}");
+    }
+    let stop = super::stop_on_signals();
+    super::track_mjcf::run(
+        &super::track_mjcf::TrackMjcf { model: &args.model, motion: &args.motion, renames: &args.rename, lowpass_hz: args.lowpass_hz, out: &args.out },
+        &stop,
+    )
 }

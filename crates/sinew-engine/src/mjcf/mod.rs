@@ -34,8 +34,10 @@
 
 mod limits;
 mod state;
+mod tracking;
 
 pub use state::MjcfSimulation;
+pub use tracking::MjcfComputedMuscleControl;
 
 use crate::SimulationError;
 use limits::JointLimits;

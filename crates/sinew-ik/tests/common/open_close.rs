@@ -2,10 +2,11 @@
 //! kinematics at known poses: shared by the finger-IK test and the example that writes the
 //! committed recording (`examples/leap_open_close.rs`).
 //!
-//! The motion: 3 s at 60 Hz, the hand closing into a fist and opening twice (every digit
-//! coordinate from 5% to 85% of the way from its extended end to its flexed end and back, the
-//! abductions swinging across the middle 70% of their range), the forearm rotating by ±40°,
-//! the wrist flexing by ±30° and deviating by ±10° meanwhile, the shoulder and elbow held
+//! The motion: 4 s at 60 Hz, the hand closing into a loose fist and opening twice (the
+//! knuckles and proximal joints from 5% to 55% of the way from their extended end to their
+//! flexed end and back, the distal joints two thirds of that, the thumb's to 35%, the
+//! abductions swinging across the middle 40% of their range), the forearm rotating by ±30°,
+//! the wrist flexing by ±15° and deviating by ±5° meanwhile, the shoulder and elbow held
 //! (`shoulder_elv_r` 0.6, `elv_angle_r` 0.4, `elbow_flexion_r` 1.4 rad). The Leap sits 30 cm
 //! below the middle metacarpal at the start, looking up. The model is the
 //! committed `myoarm_r.xml` of `sinew-mjcf`'s tests, imported by sinew.
@@ -18,7 +19,7 @@ use std::fmt::Write;
 use std::sync::OnceLock;
 
 pub const RATE: f64 = 60.0;
-pub const SECONDS: f64 = 3.0;
+pub const SECONDS: f64 = 4.0;
 
 pub fn myoarm() -> &'static Model {
     static MODEL: OnceLock<Model> = OnceLock::new();
@@ -41,23 +42,33 @@ pub fn pose_at(model: &Model, skeleton: &Skeleton, hand: &LeapHandMarkers, t: f6
     set(&mut q, "elv_angle_r", 0.4);
     set(&mut q, "elbow_flexion_r", 1.4);
     let phase = std::f64::consts::TAU * t / (SECONDS / 2.0);
-    set(&mut q, "pro_sup_r", 40f64.to_radians() * (0.5 * phase).sin());
-    set(&mut q, "flexion_r", 30f64.to_radians() * (0.7 * phase).sin());
-    set(&mut q, "deviation_r", 0.13 + 10f64.to_radians() * (0.3 * phase).cos());
+    set(&mut q, "pro_sup_r", 30f64.to_radians() * (0.5 * phase).sin());
+    set(&mut q, "flexion_r", 15f64.to_radians() * (0.7 * phase).sin());
+    set(&mut q, "deviation_r", 0.13 + 5f64.to_radians() * (0.3 * phase).cos());
     // 0 open, 1 closed.
     let closing = 0.5 - 0.5 * phase.cos();
     for &k in &hand.fingers {
         let c = &model.coordinates[free[k]];
         let [low, high] = c.range;
+        let thumb = c.name.starts_with("cmc") || c.name.starts_with("mp_") || c.name.starts_with("ip_");
         q[k] = if c.name.contains("abduction") {
-            // Spread when open, together when closed, within the middle 70% of the range.
+            // Spread when open, together when closed, within the middle 40% of the range.
             let middle = 0.5 * (low + high);
-            middle + 0.35 * (high - low) * (1.0 - 2.0 * closing) * if c.name.starts_with("cmc") { -1.0 } else { 1.0 }
+            middle + 0.2 * (high - low) * (1.0 - 2.0 * closing) * if thumb { -1.0 } else { 1.0 }
         } else {
-            // From 5% to 85% of the way from the extended end to the flexed (the range's upper
-            // end, or the lower for the thumb's flexions, whose axes point the other way).
-            let (open, closed) = if c.name.starts_with("cmc") || c.name.starts_with("mp_") || c.name.starts_with("ip_") { (high, low) } else { (low, high) };
-            open + (closed - open) * (0.05 + 0.8 * closing)
+            // From 5% of the way from the extended end to the flexed (the range's upper end, or
+            // the lower for the thumb's flexions, whose axes point the other way) to 55% for
+            // the knuckles and the proximal joints, two thirds of that for the distal ones (a
+            // hand's oblique retinacular ligament couples them so), 35% for the thumb.
+            let (open, closed) = if thumb { (high, low) } else { (low, high) };
+            let reach = if thumb {
+                0.3
+            } else if c.name.starts_with("md") {
+                0.5 * 2.0 / 3.0
+            } else {
+                0.5
+            };
+            open + (closed - open) * (0.05 + reach * closing)
         };
     }
     q
