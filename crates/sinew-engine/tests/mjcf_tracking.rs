@@ -2,12 +2,16 @@
 //! MuJoCo muscles hold a fist and follow a motion of the elbow, the forearm and the digits.
 //!
 //! Figures (2026-12-24, the file's 2 ms step): the elbow 0.021°, pro_sup 0.19°, the wrist
-//! 0.39°/0.63° RMS; the digits 0.1-4° RMS but the distal interphalangeal joints of the middle,
-//! ring and little fingers 9.6-12.9° (they lag: MyoArm's fingers are damping-dominated, their
-//! speed set by torque, and the one distal flexor, FDP, flexes the proximal joints harder than
-//! the distal, while the one distal extensor, EDC, extends them all: closing the distal joints
-//! as fast as the proximal ones is outside what the muscles can make, and the optimiser's
-//! residuals show it); the thumb, held, drifts 2.5-3.9° as the wrist turns under its tendons.
+//! 0.39°/0.63° RMS; the digits 0.1-6.5° RMS but the distal interphalangeal joints of the
+//! middle, ring and little fingers 9.6-12.9°, the same whether the fist closes in 1, 2 or 4 s.
+//! Why: MyoArm's finger joints are damping-dominated (0.05 N m s/rad on 1e-4 kg m² of
+//! armature), so their speeds follow their torques, and a distal joint closing at two thirds of
+//! its proximal joint's speed needs a distal:proximal torque ratio of 2/3 that the muscles
+//! cannot make: FDP, the one distal flexor, gives 0.35 (its moment arms 2.7 and 7.6 mm, MuJoCo's
+//! `actuator_moment` at rest), FDS flexes the proximal joint only, EDC extends both, and the
+//! intrinsics (LU_RB, UI_UB) extend the proximal joint by 1.3 mm of moment arm against 3-4.6 mm
+//! of knuckle flexion. The optimiser's residuals show it; static fists are held exactly. The
+//! thumb, held, drifts 2.5-3.9° as the wrist turns under its tendons.
 
 use sinew_engine::mjcf::{MjcfArm, MjcfComputedMuscleControl, MjcfSimulation};
 use sinew_engine::{CmcGains, TargetFrame};
