@@ -193,6 +193,18 @@ fn myoarms_muscles_follow_the_recorded_hand_where_they_can() {
     let muscles = Storage::read(out.join("muscles.sto")).unwrap();
     assert_eq!(muscles.labels.len(), 63);
     assert!(muscles.labels.iter().all(|l| l.ends_with(".activation")));
+    // A motion of the fingers alone: the rest is held at MyoArm's reference pose, said so.
+    let mut fingers = Storage::read(&motion).unwrap();
+    let keep: Vec<usize> = (0..fingers.labels.len()).filter(|&c| ["mcp", "pm", "md"].iter().any(|p| fingers.labels[c].starts_with(p))).collect();
+    fingers.labels = keep.iter().map(|&c| fingers.labels[c].clone()).collect();
+    fingers.values = fingers.values.iter().map(|row| keep.iter().map(|&c| row[c]).collect()).collect();
+    let fingers_file = dir.join("fingers.mot");
+    std::fs::write(&fingers_file, fingers.to_text()).unwrap();
+    let run = sinew(&["track", "--model", MYOARM, "--motion", text(&fingers_file), "--out", text(&dir.join("fingers"))]);
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let report: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("fingers/report.json")).unwrap()).unwrap();
+    assert_eq!(report["held_at_reference"].as_array().unwrap().len(), 27 - 16);
+    assert_eq!(report["rms_deg"].as_object().unwrap().len(), 16);
     // A Kinect recording or a length PID on an MJCF model is refused, naming why.
     let run = sinew(&["track", "--model", MYOARM, "--motion", text(&motion), "--out", text(&dir.join("pid")), "--controller", "pid"]);
     assert_eq!(run.status.code(), Some(1));

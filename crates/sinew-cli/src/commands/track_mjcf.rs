@@ -83,7 +83,8 @@ pub fn run(args: &TrackMjcf, stop: &std::sync::atomic::AtomicBool) -> anyhow::Re
     let free = skeleton.free_coordinates().to_vec();
     let start_time = times[0];
     let mut sim = MjcfSimulation::new(arm.clone());
-    // Coordinates the motion lacks stay at the model's reference pose and are not tracked.
+    // Coordinates the motion lacks are held at the model's reference pose (followed there, and
+    // reported apart).
     let reference: Vec<f64> = sim.coordinates().to_vec();
     let tracked: Vec<bool> = free.iter().map(|&c| motion.coordinates[c].is_some()).collect();
     let (times, motion) = (&times, &motion);
@@ -112,11 +113,6 @@ pub fn run(args: &TrackMjcf, stop: &std::sync::atomic::AtomicBool) -> anyhow::Re
         let t = sim.time();
         targets.advance(t, pose_at, None);
         targets.fill(t, &mut frame);
-        for j in 0..n {
-            if !tracked[j] {
-                frame.pose[j] = f64::NAN;
-            }
-        }
         cmc.controls(&sim, &frame, &mut controls);
         sim.set_controls(&controls)?;
         if let Err(error) = sim.step() {
@@ -158,6 +154,7 @@ pub fn run(args: &TrackMjcf, stop: &std::sync::atomic::AtomicBool) -> anyhow::Re
     let names = arm.free_names();
     let rms: serde_json::Map<String, serde_json::Value> =
         (0..n).filter(|&j| tracked[j]).map(|j| (names[j].clone(), json!(((squared[j] / done).sqrt().to_degrees() * 1000.0).round() / 1000.0))).collect();
+    let held: Vec<&String> = (0..n).filter(|&j| !tracked[j]).map(|j| &names[j]).collect();
     let not_followed: Vec<&String> = (0..n).filter(|&j| tracked[j] && (squared[j] / done).sqrt().to_degrees() > FOLLOWED_DEG).map(|j| &names[j]).collect();
     let summary = cmc.residual_summary();
     let largest: serde_json::Map<String, serde_json::Value> = (0..n).map(|j| (names[j].clone(), json!(summary.largest[j].0))).collect();
@@ -173,6 +170,7 @@ pub fn run(args: &TrackMjcf, stop: &std::sync::atomic::AtomicBool) -> anyhow::Re
         "rms_deg": rms,
         "rms_against": if args.lowpass_hz.is_some() { "the motion low-passed, as followed" } else { "the motion as written" },
         "not_followed": not_followed,
+        "held_at_reference": held,
         "followed_below_deg": FOLLOWED_DEG,
         "largest_residual_nm": largest,
         "flagged_steps": summary.flagged_ticks,
