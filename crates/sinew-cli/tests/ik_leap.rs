@@ -210,3 +210,26 @@ fn myoarms_muscles_follow_the_recorded_hand_where_they_can() {
     assert_eq!(run.status.code(), Some(1));
     assert!(String::from_utf8_lossy(&run.stderr).contains("computed muscle control only"));
 }
+
+/// The embedded MyoArm (`myoarm`) serves the MJCF commands; a scenario on it is refused by
+/// `sinew run`, naming the commands that take it.
+#[test]
+fn the_embedded_myoarm_serves_the_mjcf_commands() {
+    let run = sinew(&["summary", "myoarm"]);
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let stdout = String::from_utf8_lossy(&run.stdout);
+    let counts: serde_json::Value = serde_json::from_str(stdout.lines().last().unwrap()).unwrap();
+    assert_eq!((counts["muscles"].as_u64(), counts["free_coordinates"].as_u64()), (Some(63), Some(27)));
+    let dir = scratch("embedded");
+    let (recording, _) = write_recording(&dir, 0.0);
+    let out = dir.join("hand.mot");
+    let run = sinew(&["ik", text(&recording), "--model", "myoarm", "-o", text(&out), "--quiet"]);
+    assert!(run.status.success(), "{}", String::from_utf8_lossy(&run.stderr));
+    let door = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join("../../assets/scenarios/door.ron")).unwrap();
+    let scenario = dir.join("door_myoarm.ron");
+    std::fs::write(&scenario, door.replace("model: \"mobl_arms\"", "model: \"myoarm\"")).unwrap();
+    let run = sinew(&["run", text(&scenario), "--out", text(&dir.join("run"))]);
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert_eq!(run.status.code(), Some(1), "{stderr}");
+    assert!(stderr.contains("myoarm") && stderr.contains("track (a .mot)"), "{stderr}");
+}

@@ -26,6 +26,7 @@ mod attributes;
 mod bodies;
 mod error;
 mod inertia;
+mod json;
 mod mesh;
 mod orientation;
 mod paths;
@@ -35,6 +36,7 @@ mod types;
 mod xml;
 
 pub use error::MjcfError;
+pub use json::{embedded, EMBEDDED, MYOARM_JSON};
 pub use paths::{TendonPaths, TendonState};
 pub use sinew_path::mujoco_wrap::WrapKind;
 pub use summary::MjcfSummary;

@@ -3,10 +3,11 @@
 
 use crate::xml::{Element, Result};
 use nalgebra::Isometry3;
+use serde::{Deserialize, Serialize};
 use sinew_path::mujoco_wrap::WrapKind;
 
 /// An imported MJCF model.
-#[derive(Clone, Debug)]
+#[derive(Clone, Debug, Serialize, Deserialize)]
 pub struct MjcfModel {
     /// The skeleton: bodies, joints, coordinates (one per MuJoCo joint, in MuJoCo's order) and
     /// couplings (MuJoCo's joint equalities, exact here). It has no muscles: MuJoCo's are in
@@ -29,7 +30,7 @@ pub struct MjcfModel {
 }
 
 /// MuJoCo's joint properties that sinew's coordinates do not carry.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct JointProperties {
     /// The joint's (and coordinate's) name.
     pub name: String,
@@ -55,7 +56,7 @@ pub struct JointProperties {
 }
 
 /// A point on a body.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Site {
     /// Name (MuJoCo allows none; then empty).
     pub name: String,
@@ -66,13 +67,15 @@ pub struct Site {
 }
 
 /// A sphere or cylinder a spatial tendon wraps over.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct WrapGeom {
     /// The geom's name.
     pub name: String,
     /// The body's index in [`sinew_model::Model::bodies`]; `None`: ground.
     pub body: Option<usize>,
-    /// The geom frame in the body frame (a cylinder's axis is its z).
+    /// The geom frame in the body frame (a cylinder's axis is its z); in sinew's JSON as
+    /// `[x, y, z, qw, qx, qy, qz]`.
+    #[serde(with = "placement_serde")]
     pub placement: Isometry3<f64>,
     /// Sphere or (infinite) cylinder.
     pub kind: WrapKind,
@@ -81,7 +84,7 @@ pub struct WrapGeom {
 }
 
 /// A tendon.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Tendon {
     /// Name.
     pub name: String,
@@ -103,7 +106,7 @@ pub struct Tendon {
 }
 
 /// The path of a tendon.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub enum TendonPath {
     /// Through sites, wrapping over geoms between them.
     Spatial(Vec<SpatialElement>),
@@ -112,7 +115,7 @@ pub enum TendonPath {
 }
 
 /// One element of a spatial tendon's path.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub enum SpatialElement {
     /// A site (index in [`MjcfModel::sites`]).
     Site(usize),
@@ -127,7 +130,7 @@ pub enum SpatialElement {
 
 /// A MuJoCo muscle actuator (`<general>` with `dyntype`, `gaintype` and `biastype` "muscle")
 /// on a tendon.
-#[derive(Clone, Debug, PartialEq)]
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct MuscleActuator {
     /// Name.
     pub name: String,
@@ -148,7 +151,7 @@ pub struct MuscleActuator {
 }
 
 /// MuJoCo's muscle parameters (`gainprm`/`biasprm` of a muscle, in order).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct MuscleParameters {
     /// Operating range of normalised length `[range0, range1]` (at `lengthrange`).
     pub range: [f64; 2],
@@ -176,7 +179,7 @@ impl MuscleParameters {
 }
 
 /// MuJoCo's numerical integrators.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
 pub enum Integrator {
     /// Semi-implicit Euler (MuJoCo's default).
     Euler,
@@ -204,4 +207,25 @@ pub(crate) fn read_option(option: &Element) -> Result<(f64, [f64; 3], Integrator
         _ => Integrator::Euler,
     };
     Ok((timestep, gravity, integrator))
+}
+
+/// An [`Isometry3`] as `[x, y, z, qw, qx, qy, qz]` (nalgebra's own serde support is not enabled
+/// in the workspace).
+mod placement_serde {
+    use nalgebra::{Isometry3, Quaternion, Translation3, UnitQuaternion};
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    pub fn serialize<S: Serializer>(placement: &Isometry3<f64>, serializer: S) -> Result<S::Ok, S::Error> {
+        let (t, q) = (placement.translation.vector, placement.rotation.quaternion());
+        [t.x, t.y, t.z, q.w, q.i, q.j, q.k].serialize(serializer)
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(deserializer: D) -> Result<Isometry3<f64>, D::Error> {
+        let [x, y, z, w, i, j, k] = <[f64; 7]>::deserialize(deserializer)?;
+        let norm = (w * w + i * i + j * j + k * k).sqrt();
+        if !(norm.is_finite() && (norm - 1.0).abs() < 1e-9) {
+            return Err(serde::de::Error::custom(format!("a placement's quaternion has norm {norm}, not 1")));
+        }
+        Ok(Isometry3::from_parts(Translation3::new(x, y, z), UnitQuaternion::new_unchecked(Quaternion::new(w, i, j, k))))
+    }
 }

@@ -137,7 +137,7 @@ impl Model {
 }
 
 /// Joins pretty-printed arrays whose elements are all numbers onto one line.
-fn collapse_number_arrays(pretty: &str) -> String {
+pub fn collapse_number_arrays(pretty: &str) -> String {
     let lines: Vec<&str> = pretty.lines().collect();
     let mut out = String::with_capacity(pretty.len());
     let mut i = 0;

@@ -31,7 +31,7 @@ use nalgebra::{Matrix3, Vector2, Vector3};
 const MIN_VALUE: f64 = 1e-15;
 
 /// The wrapping shape of a geom.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum WrapKind {
     /// A sphere about the geom's centre.
     Sphere,

@@ -29,7 +29,7 @@ fn run_chunks(sim: &mut MjcfSimulation, phases: &[f64], ctrl: &mut [f64], chunks
 /// Benchmarks the MJCF file `path`: prints one JSON line in the baseline script's fields.
 pub fn run(path: &str, seconds: f64, dt: f64, warmup_steps: usize, people: usize) -> anyhow::Result<()> {
     anyhow::ensure!(people == 1, "--people {people}: an MJCF model is benchmarked as one person (as MuJoCo's baseline runs one)");
-    let model = sinew_mjcf::import_file(path)?;
+    let model = super::load_mjcf(path)?;
     let arm = Arc::new(MjcfArm::new(&model)?.with_timestep(dt)?);
     let mut sim = MjcfSimulation::new(arm.clone());
     let n = arm.muscle_names().len();

@@ -24,7 +24,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let inputs = args.poses.inputs();
     super::output::refuse_overwriting([args.out.clone()], inputs.iter().map(PathBuf::as_path))?;
     // An MJCF file: its skeleton, with each joint's armature added as MuJoCo's `qM` has it.
-    let mjcf = if super::is_mjcf(&args.poses.model) { Some(sinew_mjcf::import_file(&args.poses.model)?) } else { None };
+    let mjcf = if super::is_mjcf(&args.poses.model) { Some(super::load_mjcf(&args.poses.model)?) } else { None };
     let model = match &mjcf {
         Some(mjcf) => mjcf.model.clone(),
         None => super::load_model(&args.poses.model)?,

@@ -31,7 +31,7 @@ pub struct LeapArgs<'a> {
 /// The model for a spec, MJCF files included (their skeleton: the hand IK needs no muscles).
 fn load(spec: &str) -> anyhow::Result<Model> {
     if super::is_mjcf(spec) {
-        Ok(sinew_mjcf::import_file(spec)?.model)
+        Ok(super::load_mjcf(spec)?.model)
     } else {
         super::load_model(spec)
     }

@@ -28,7 +28,7 @@ use std::sync::Arc;
 
 /// The model file behind a model spec (`None` for an embedded name).
 pub fn model_file(spec: &str) -> Option<PathBuf> {
-    (!sinew_model::embedded::NAMES.contains(&spec)).then(|| PathBuf::from(spec))
+    (!sinew_model::embedded::NAMES.contains(&spec) && !sinew_mjcf::EMBEDDED.contains(&spec)).then(|| PathBuf::from(spec))
 }
 
 /// A flag set by SIGINT (Ctrl-C) and SIGTERM alike (`ctrlc`'s `termination` feature; SIGHUP
@@ -42,9 +42,34 @@ pub fn stop_on_signals() -> Arc<AtomicBool> {
     stop
 }
 
-/// Whether a model spec names an MJCF file (`.xml`).
+/// Whether a model spec names an MJCF model: an `.xml` file, an embedded MJCF model
+/// (`myoarm`), or a `.json` that `sinew import <file>.xml` wrote (an object with `tendons` and
+/// `wrap_geoms`).
 pub fn is_mjcf(spec: &str) -> bool {
-    Path::new(spec).extension().is_some_and(|e| e.eq_ignore_ascii_case("xml"))
+    let path = Path::new(spec);
+    let extension = |e: &str| path.extension().is_some_and(|x| x.eq_ignore_ascii_case(e));
+    if sinew_mjcf::EMBEDDED.contains(&spec) || extension("xml") {
+        return true;
+    }
+    extension("json")
+        && std::fs::read_to_string(path)
+            .ok()
+            .and_then(|text| serde_json::from_str::<serde_json::Value>(&text).ok())
+            .is_some_and(|v| v.get("tendons").is_some() && v.get("wrap_geoms").is_some())
+}
+
+/// Loads an MJCF model spec ([`is_mjcf`]): the embedded one, an `.xml` imported now, or sinew's
+/// JSON of one.
+pub fn load_mjcf(spec: &str) -> anyhow::Result<sinew_mjcf::MjcfModel> {
+    if let Some(embedded) = sinew_mjcf::embedded(spec) {
+        return Ok(embedded?);
+    }
+    let path = Path::new(spec);
+    if path.extension().is_some_and(|e| e.eq_ignore_ascii_case("json")) {
+        let text = std::fs::read_to_string(path).with_context(|| format!("reading {spec}"))?;
+        return Ok(sinew_mjcf::MjcfModel::from_json(&text, spec)?);
+    }
+    Ok(sinew_mjcf::import_file(path)?)
 }
 
 /// The commands that take an MJCF file, for the error of the others.

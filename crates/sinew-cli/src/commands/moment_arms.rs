@@ -147,7 +147,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
 /// `r = −∂l/∂q` (the negated `ten_J`, through the couplings) from MuJoCo's wrapping
 /// ([`sinew_mjcf::TendonPaths`]); the `path` column says `mujoco`.
 fn run_mjcf(args: &Args) -> anyhow::Result<()> {
-    let mjcf = sinew_mjcf::import_file(&args.poses.model)?;
+    let mjcf = super::load_mjcf(&args.poses.model)?;
     let model = &mjcf.model;
     let skeleton = sinew_model::Skeleton::new(model)?;
     let tendons = sinew_mjcf::TendonPaths::new(&mjcf);

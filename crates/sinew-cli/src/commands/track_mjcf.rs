@@ -54,7 +54,7 @@ fn lowpass(motion: &mut CoordinateMotion, period: f64, cutoff: f64, file: &Path)
 /// Runs `sinew track` on an MJCF model; the last stdout line is one JSON object.
 pub fn run(args: &TrackMjcf, stop: &std::sync::atomic::AtomicBool) -> anyhow::Result<()> {
     let (model_file, motion_file, renames, out) = (args.model, args.motion, args.renames, args.out);
-    let mjcf = sinew_mjcf::import_file(model_file)?;
+    let mjcf = super::load_mjcf(model_file)?;
     let arm = Arc::new(MjcfArm::new(&mjcf)?);
     let storage = Storage::read(motion_file).with_context(|| format!("reading {}", motion_file.display()))?;
     let mut motion = CoordinateMotion::from_storage(&storage, &mjcf.model, renames)?;
