@@ -5,12 +5,12 @@ use nalgebra::Vector3;
 use sinew_model::{Model, Skeleton};
 
 /// A finger's Leap name, its four bodies, the metacarpal's base (mm) and the tip (mm).
-type Finger = (&'static str, [&'static str; 4], [f64; 3], [f64; 3]);
+pub(crate) type Finger = (&'static str, [&'static str; 4], [f64; 3], [f64; 3]);
 
 /// The index..pinky digits: Leap's name, MyoArm's metacarpal, proximal, middle and distal
 /// phalanx bodies, the metacarpal's base in its body frame (mm, from the bone's mesh) and the
 /// fingertip site in the distal phalanx's frame (mm, the file's `IFtip_r`..`LFtip_r`).
-const FINGERS: [Finger; 4] = [
+pub(crate) const FINGERS: [Finger; 4] = [
     ("INDEX", ["secondmc_r", "2proxph_r", "midph2_r", "distph2_r"], [-4.9, 31.1, -5.4], [2.0, -18.0, 0.0]),
     ("MIDDLE", ["thirdmc_r", "3proxph_r", "midph3_r", "distph3_r"], [-0.4, 32.4, -4.6], [2.0, -19.0, -1.0]),
     ("RING", ["fourthmc_r", "4proxph_r", "midph4_r", "distph4_r"], [3.0, 31.2, -1.9], [-1.0, -18.0, 1.0]),
@@ -19,7 +19,7 @@ const FINGERS: [Finger; 4] = [
 
 /// The thumb's metacarpal, proximal and distal phalanx bodies, and its tip site `THtip_r` in
 /// the distal phalanx's frame (mm).
-const THUMB: ([&str; 3], [f64; 3]) = (["firstmc_r", "proximal_thumb_r", "distal_thumb_r"], [10.0, -20.0, -8.0]);
+pub(crate) const THUMB: ([&str; 3], [f64; 3]) = (["firstmc_r", "proximal_thumb_r", "distal_thumb_r"], [10.0, -20.0, -8.0]);
 
 /// The coordinates a hand alone refits: the forearm's rotation and the wrist first (they place
 /// the palm), then the thumb's and the fingers'.
