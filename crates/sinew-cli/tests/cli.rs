@@ -489,5 +489,5 @@ fn bench_runs_an_mjcf_file_and_other_commands_name_the_ones_that_read_it() {
     assert!(!many.status.success() && String::from_utf8_lossy(&many.stderr).contains("one person"));
     let strength = sinew(&["strength", "--model", model.to_str().unwrap(), "--sweep", "r_elbow_flex:0:90:3", "--out", "/nonexistent/x.csv"]);
     let stderr = String::from_utf8_lossy(&strength.stderr);
-    assert!(!strength.status.success() && stderr.contains("summary, moment-arms, dynamics, bench, ik (a Leap recording) and track (a .mot)"), "{stderr}");
+    assert!(!strength.status.success() && stderr.contains("summary, moment-arms, dynamics, bench, ik (a Leap recording) and track"), "{stderr}");
 }

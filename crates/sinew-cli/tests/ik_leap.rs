@@ -231,5 +231,5 @@ fn the_embedded_myoarm_serves_the_mjcf_commands() {
     let run = sinew(&["run", text(&scenario), "--out", text(&dir.join("run"))]);
     let stderr = String::from_utf8_lossy(&run.stderr);
     assert_eq!(run.status.code(), Some(1), "{stderr}");
-    assert!(stderr.contains("myoarm") && stderr.contains("track (a .mot)"), "{stderr}");
+    assert!(stderr.contains("myoarm") && stderr.contains("ik (a Leap recording) and track"), "{stderr}");
 }

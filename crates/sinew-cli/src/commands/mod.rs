@@ -17,6 +17,7 @@ pub mod serve;
 pub mod strength;
 pub mod summary;
 pub mod track;
+pub mod track_kinect_mjcf;
 pub mod track_mjcf;
 pub mod view;
 
@@ -73,7 +74,7 @@ pub fn load_mjcf(spec: &str) -> anyhow::Result<sinew_mjcf::MjcfModel> {
 }
 
 /// The commands that take an MJCF file, for the error of the others.
-pub const MJCF_COMMANDS: &str = "summary, moment-arms, dynamics, bench, ik (a Leap recording) and track (a .mot)";
+pub const MJCF_COMMANDS: &str = "summary, moment-arms, dynamics, bench, ik (a Leap recording) and track";
 
 /// Loads a model given as an embedded name (`mobl_arms`, `arm26`), a sinew `.json` file or an
 /// OpenSim `.osim` file (imported on the fly; warnings go to stderr). An MJCF file is refused

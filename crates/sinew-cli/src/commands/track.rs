@@ -10,9 +10,10 @@ use std::path::PathBuf;
 /// Arguments of `sinew track`.
 #[derive(clap::Args)]
 pub struct Args {
-    /// Model: an embedded name, a sinew .json or an OpenSim .osim file; or an MJCF `.xml`
-    /// (MyoArm...), followed by its MuJoCo muscles with computed muscle control (a `.mot` motion
-    /// only; writes coordinates.sto, targets.sto, muscles.sto, report.json).
+    /// Model: an embedded name, a sinew .json or an OpenSim .osim file; or an MJCF model
+    /// (`myoarm`, an `.xml`), followed by its MuJoCo muscles with computed muscle control
+    /// (a `.mot`, or a Kinect recording with MyoArm's marker sites, `--hand` beside it; writes
+    /// coordinates.sto, targets.sto, muscles.sto, report.json).
     #[arg(long, default_value = "mobl_arms")]
     model: String,
     /// The motion: an OpenSim `.mot`/`.sto` of coordinates (columns matched by name), or an
@@ -169,28 +170,27 @@ pub fn run(args: Args) -> anyhow::Result<()> {
 /// `sinew track` on an MJCF model.
 fn run_mjcf(args: &Args) -> anyhow::Result<()> {
     anyhow::ensure!(
-        args.hand.is_none(),
-        "--hand: an MJCF model follows a .mot (make one from a Leap recording with `sinew ik <recording>.jsonl --model {}`)",
-        args.model
-    );
-    anyhow::ensure!(
         args.controller == "cmc" && args.gains.is_none(),
         "an MJCF model is followed by computed muscle control only (the length PID reads sinew's muscle law)"
     );
-    anyhow::ensure!(
-        !args.motion.extension().is_some_and(|e| e.eq_ignore_ascii_case("json")),
-        "{}: an MJCF model follows a .mot or .sto of its coordinates (a Kinect recording needs the Kinect mapping, which MyoArm has not yet)",
-        args.motion.display()
-    );
-    let inputs = [args.motion.clone(), PathBuf::from(&args.model)];
+    let kinect = args.motion.extension().is_some_and(|e| e.eq_ignore_ascii_case("json"));
+    anyhow::ensure!(kinect || args.hand.is_none(), "--hand goes with a Kinect recording (.json) as --motion");
+    let hand = match (&args.hand, args.leap_to_camera) {
+        (Some(file), Some(placement)) => Some(super::track_kinect_mjcf::HandInput {
+            file,
+            options: placement.options().map_err(|e| anyhow::anyhow!("--leap-to-camera: {e}"))?,
+            offset: args.hand_offset,
+        }),
+        _ => None,
+    };
+    let inputs: Vec<PathBuf> = [args.motion.clone()].into_iter().chain(args.hand.clone()).chain(super::model_file(&args.model)).collect();
     super::output::refuse_overwriting_in(&args.out, &super::track_mjcf::OUTPUTS, inputs.iter().map(PathBuf::as_path))?;
     let (_lock, lock_warnings) = super::output::OutputLock::acquire(&args.out, args.force)?;
     for warning in &lock_warnings {
         eprintln!("warning: {warning}");
     }
     let stop = super::stop_on_signals();
-    super::track_mjcf::run(
-        &super::track_mjcf::TrackMjcf { model: &args.model, motion: &args.motion, renames: &args.rename, lowpass_hz: args.lowpass_hz, out: &args.out },
-        &stop,
-    )
+    let track =
+        super::track_mjcf::TrackMjcf { model: &args.model, motion: &args.motion, renames: &args.rename, lowpass_hz: args.lowpass_hz, hand, out: &args.out };
+    super::track_mjcf::run(track, &stop)
 }

@@ -35,6 +35,8 @@ pub struct TrackMjcf<'a> {
     pub renames: &'a [(String, String)],
     /// The zero-phase low-pass cutoff for the motion (Hz), if any.
     pub lowpass_hz: Option<f64>,
+    /// With a Kinect recording as the motion: a Leap recording beside it.
+    pub hand: Option<super::track_kinect_mjcf::HandInput<'a>>,
     /// The output folder.
     pub out: &'a Path,
 }
@@ -52,16 +54,23 @@ fn lowpass(motion: &mut CoordinateMotion, period: f64, cutoff: f64, file: &Path)
 }
 
 /// Runs `sinew track` on an MJCF model; the last stdout line is one JSON object.
-pub fn run(args: &TrackMjcf, stop: &std::sync::atomic::AtomicBool) -> anyhow::Result<()> {
+pub fn run(args: TrackMjcf, stop: &std::sync::atomic::AtomicBool) -> anyhow::Result<()> {
     let (model_file, motion_file, renames, out) = (args.model, args.motion, args.renames, args.out);
     let mjcf = super::load_mjcf(model_file)?;
     let arm = Arc::new(MjcfArm::new(&mjcf)?);
-    let storage = Storage::read(motion_file).with_context(|| format!("reading {}", motion_file.display()))?;
-    let mut motion = CoordinateMotion::from_storage(&storage, &mjcf.model, renames)?;
-    let mut warnings: Vec<String> = motion.warnings.clone();
-    if !motion.unused_columns.is_empty() {
-        warnings.push(format!("{}: columns matching no coordinate of the model, ignored: {}", motion_file.display(), motion.unused_columns.join(", ")));
-    }
+    let mut warnings: Vec<String> = Vec::new();
+    let kinect = motion_file.extension().is_some_and(|e| e.eq_ignore_ascii_case("json"));
+    let mut motion = if kinect {
+        super::track_kinect_mjcf::kinect_motion(&mjcf, motion_file, args.hand, &mut warnings)?
+    } else {
+        let storage = Storage::read(motion_file).with_context(|| format!("reading {}", motion_file.display()))?;
+        let motion = CoordinateMotion::from_storage(&storage, &mjcf.model, renames)?;
+        warnings.extend(motion.warnings.iter().cloned());
+        if !motion.unused_columns.is_empty() {
+            warnings.push(format!("{}: columns matching no coordinate of the model, ignored: {}", motion_file.display(), motion.unused_columns.join(", ")));
+        }
+        motion
+    };
     let times = motion.times.clone();
     anyhow::ensure!(times.len() >= 2, "{}: a motion needs two rows at least", motion_file.display());
     let duration = times[times.len() - 1] - times[0];
