@@ -10,7 +10,9 @@
 //! cannot make: FDP, the one distal flexor, gives 0.35 (its moment arms 2.7 and 7.6 mm, MuJoCo's
 //! `actuator_moment` at rest), FDS flexes the proximal joint only, EDC extends both, and the
 //! intrinsics (LU_RB, UI_UB) extend the proximal joint by 1.3 mm of moment arm against 3-4.6 mm
-//! of knuckle flexion. The optimiser's residuals show it; static fists are held exactly. The
+//! of knuckle flexion (MuJoCo 4.0 agrees: FDP3 alone at 0.3 or 1.0 closes the distal joint at
+//! 0.29 of the proximal joint's speed until that reaches its limit). The optimiser's residuals
+//! show it; static fists are held exactly. The
 //! thumb, held, drifts 2.5-3.9° as the wrist turns under its tendons.
 
 use sinew_engine::mjcf::{MjcfArm, MjcfComputedMuscleControl, MjcfSimulation};
