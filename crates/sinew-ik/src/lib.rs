@@ -28,6 +28,7 @@
 mod fit;
 mod hand;
 mod marker_ik;
+pub mod marker_search;
 mod markers;
 mod solve;
 mod tracker;
@@ -35,6 +36,7 @@ mod weights;
 
 pub use hand::{LeapHandMarkers, LeapMarker, LeapPoint};
 pub use marker_ik::{IkMarker, MarkerIk, MarkerIkError, MarkerIkFrame};
+pub use marker_search::SearchSettings;
 pub use markers::{k4abt_joint_frame, KinectArmMarkers, OrientationMarker, VirtualMarker};
 pub use solve::{IkError, IkSolution, IkSolver};
 pub use tracker::{ArmTracker, TrackedBody};

@@ -4,10 +4,11 @@
 //! clamped coordinates (a locked one held at its default), the coupled coordinates following
 //! their constraints exactly. Warm-started from the last frame; a first frame, or one whose fit
 //! is poor and much worse than the last frame's (lost), is restarted from the best poses of a
-//! seeded search over the ranges.
+//! seeded beam search down the chain ([`crate::marker_search`]).
 //! Measurements are in the model's ground frame (m), as OpenSim reads a `.trc`.
 
 use crate::fit::{levenberg_marquardt, CoordinateFit, PointTarget, Targets};
+use crate::marker_search::{self, Chain, SearchSettings};
 use nalgebra::{Point3, Vector3};
 use sinew_model::{KinematicState, Model, ModelError, Skeleton, GROUND};
 use thiserror::Error;
@@ -105,9 +106,9 @@ pub struct MarkerIk {
     /// where OpenSim's IK, warm-started, stays in one). 20 mm by default: well above a marker
     /// set's noise, well below a fit caught in a wrong valley.
     pub restart_rms: f64,
-    /// Poses drawn in the seeded search (2,000 by default) and how many of the best are
-    /// refined (6 by default).
-    pub search: (usize, usize),
+    /// The seeded search of a cold or lost frame ([`SearchSettings`]).
+    pub search: SearchSettings,
+    chain: Chain,
 }
 
 impl MarkerIk {
@@ -150,9 +151,22 @@ impl MarkerIk {
                 }
             })
             .collect();
-        let default = free.iter().map(|&i| model.coordinates[i].default_value).collect();
+        let default: Vec<f64> = free.iter().map(|&i| model.coordinates[i].default_value).collect();
         let state = skeleton.new_state();
-        Ok(MarkerIk { skeleton, state, markers, bounds, previous: None, previous_rms: 0.0, default, max_iterations: 100, restart_rms: 0.02, search: (2000, 6) })
+        let chain = Chain::new(&skeleton, &default);
+        Ok(MarkerIk {
+            skeleton,
+            state,
+            markers,
+            bounds,
+            previous: None,
+            previous_rms: 0.0,
+            default,
+            max_iterations: 100,
+            restart_rms: 0.02,
+            search: SearchSettings::default(),
+            chain,
+        })
     }
 
     /// The model's markers with their weights, in model order (the order of a frame's
@@ -212,13 +226,23 @@ impl MarkerIk {
         let (mut free, mut cost, mut iterations) = (Vec::new(), f64::INFINITY, 0);
         let mut restarted = self.previous.is_none();
         if let Some(start) = self.previous.clone() {
-            (free, cost, iterations) = self.fit(&targets, start);
+            (free, cost, iterations) = self.fit(&targets, start, self.max_iterations);
             let rms = self.rms_of(&targets, &free);
             restarted = rms > self.restart_rms && rms > 1.5 * self.previous_rms;
         }
         if restarted {
+            // Every start a few iterations (most fall into their valley's floor by then), then
+            // the best few on to convergence.
+            let (race, finalists) = self.search.race;
+            let mut raced: Vec<(f64, Vec<f64>)> = Vec::new();
             for start in self.search_starts(&targets) {
-                let (q, c, i) = self.fit(&targets, start);
+                let (q, c, i) = self.fit(&targets, start, race);
+                iterations += i;
+                raced.push((c, q));
+            }
+            raced.sort_by(|a, b| a.0.total_cmp(&b.0));
+            for (_, start) in raced.into_iter().take(finalists.max(1)) {
+                let (q, c, i) = self.fit(&targets, start, self.max_iterations);
                 iterations += i;
                 if c < cost {
                     (free, cost) = (q, c);
@@ -239,12 +263,12 @@ impl MarkerIk {
 
     /// Levenberg-Marquardt from `start` (clamped into the bounds): the coordinates, the
     /// weighted cost `Σ w_i |x_i − m_i|²` and the iterations.
-    fn fit(&mut self, targets: &Targets, mut start: Vec<f64>) -> (Vec<f64>, f64, usize) {
+    fn fit(&mut self, targets: &Targets, mut start: Vec<f64>, max_iterations: usize) -> (Vec<f64>, f64, usize) {
         for (v, b) in start.iter_mut().zip(&self.bounds) {
             *v = v.clamp(b[0], b[1]);
         }
         let mut problem = CoordinateFit { skeleton: &self.skeleton, state: &mut self.state, ranges: &self.bounds, targets, scale: 0.0 };
-        levenberg_marquardt(&mut problem, start, self.max_iterations)
+        levenberg_marquardt(&mut problem, start, max_iterations)
     }
 
     /// The unweighted RMS marker error of `targets` at `free`.
@@ -258,56 +282,10 @@ impl MarkerIk {
         (squares / targets.points.len() as f64).sqrt()
     }
 
-    /// Starts for a cold or lost frame: the best [`MarkerIk::search`]`.1` of the model's
-    /// default pose, the last solution and [`MarkerIk::search`]`.0` poses drawn uniformly over
-    /// the bounds (±π where a coordinate is unbounded) from a fixed seed, by weighted cost.
+    /// Starts for a cold or lost frame: [`crate::marker_search`]'s beam search down the
+    /// chain, the model's default pose and the last solution competing with its poses.
     fn search_starts(&mut self, targets: &Targets) -> Vec<Vec<f64>> {
-        let (draws, keep) = self.search;
-        let span = |b: [f64; 2]| [b[0].max(-std::f64::consts::PI), b[1].min(std::f64::consts::PI)];
-        let mut seed: u64 = 0x5eed_1c0d;
-        let mut uniform = move || {
-            seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
-        let mut candidates: Vec<Vec<f64>> = vec![self.default.clone()];
-        candidates.extend(self.previous.clone());
-        for _ in 0..draws {
-            candidates.push(self.bounds.iter().map(|&b| span(b)).map(|[lo, hi]| lo + (hi - lo) * uniform()).collect());
-        }
-        // Each candidate's weighted cost, summed body by body along the chain: a candidate is
-        // dropped as soon as its partial cost passes the worst of the `keep` best so far (the
-        // cost only grows), so most draws stop at the shoulder. The same `keep` best as scoring
-        // every candidate whole (up to the order of summation).
-        let keep = keep.max(1);
-        let mut on_body: Vec<Vec<&PointTarget>> = vec![Vec::new(); self.state.poses.len()];
-        let mut fixed = 0.0;
-        for t in &targets.points {
-            match t.body {
-                Some(b) => on_body[b].push(t),
-                None => fixed += ((t.location - t.measured) * t.weight).norm_squared(),
-            }
-        }
-        let mut poses = vec![nalgebra::Isometry3::identity(); self.state.poses.len()];
-        let mut q = self.skeleton.complete(&self.default);
-        let mut best: Vec<(f64, Vec<f64>)> = Vec::with_capacity(keep + 1);
-        for candidate in candidates {
-            let threshold = if best.len() < keep { f64::INFINITY } else { best[keep - 1].0 };
-            self.skeleton.complete_into(&candidate, &mut q);
-            let mut cost = fixed;
-            let mut whole = true;
-            self.skeleton.body_poses_while(&q, &mut poses, |b, poses| {
-                for t in &on_body[b] {
-                    cost += ((poses[b] * Point3::from(t.location)).coords - t.measured).scale(t.weight).norm_squared();
-                }
-                whole = cost < threshold;
-                whole
-            });
-            if whole && cost < threshold {
-                let at = best.partition_point(|(c, _)| *c <= cost);
-                best.insert(at, (cost, candidate));
-                best.truncate(keep);
-            }
-        }
-        best.into_iter().map(|(_, q)| q).collect()
+        let extra: Vec<Vec<f64>> = self.previous.iter().cloned().collect();
+        marker_search::starts(&self.skeleton, &self.chain, &self.search, &self.bounds, &self.default, &extra, targets)
     }
 }

@@ -443,8 +443,21 @@ impl Skeleton {
     /// body's pose `visit(body, poses)` is called, and a `false` from it stops the walk (the
     /// later bodies' poses are left as they were). A search that sums a cost along the chain
     /// can so stop a candidate as soon as it is out of the running.
-    pub fn body_poses_while(&self, q: &[f64], poses: &mut [Isometry3<f64>], mut visit: impl FnMut(usize, &[Isometry3<f64>]) -> bool) {
-        for joint in &self.joints {
+    pub fn body_poses_while(&self, q: &[f64], poses: &mut [Isometry3<f64>], visit: impl FnMut(usize, &[Isometry3<f64>]) -> bool) {
+        self.body_poses_from_while(0, q, poses, visit);
+    }
+
+    /// The bodies in the order [`Skeleton::body_poses_while`] visits them (each joint's child,
+    /// parents before children): entry `k` is the body of the `k`-th joint.
+    pub fn body_order(&self) -> impl Iterator<Item = usize> + '_ {
+        self.joints.iter().map(|j| j.child)
+    }
+
+    /// [`Skeleton::body_poses_while`] from the `first`-th joint of [`Skeleton::body_order`] on:
+    /// the bodies before it keep the poses already in `poses`, which must be those of `q`. A
+    /// search that varies only coordinates moving later bodies so reuses the earlier poses.
+    pub fn body_poses_from_while(&self, first: usize, q: &[f64], poses: &mut [Isometry3<f64>], mut visit: impl FnMut(usize, &[Isometry3<f64>]) -> bool) {
+        for joint in self.joints.iter().skip(first) {
             let parent = joint.parent.map_or_else(Isometry3::identity, |p| poses[p]);
             poses[joint.child] = parent * joint.parent_frame * joint_motion(&joint.axes, q) * joint.child_frame_inverse;
             if !visit(joint.child, poses) {
