@@ -16,6 +16,7 @@ pub mod serve;
 pub mod strength;
 pub mod summary;
 pub mod track;
+pub mod track_prepare;
 pub mod view;
 
 use anyhow::Context;

@@ -45,10 +45,27 @@ pub struct Args {
     /// 50,0.01,3.333); implies `--controller pid`.
     #[arg(long, value_parser = parse_gains)]
     gains: Option<Gains>,
+    /// Low-pass the `.mot`/`.sto` motion at this cutoff (Hz) before tracking it, as OpenSim's
+    /// CMC and RRA filter their kinematics (6 Hz in its examples): a 2nd-order Butterworth run
+    /// forward and backward (zero phase, −6 dB at the cutoff). The filtered motion is written
+    /// as `motion_lowpassed.mot` in `--out` and tracked; the report names it.
+    #[arg(long, value_name = "HZ")]
+    lowpass_hz: Option<f64>,
+    /// Give the model's phantom bodies (under 1 g with ≥ 0.01 kg m² of inertia: MoBL-ARMS's
+    /// clavphant, scapphant, humphant, humphant1, 1 kg m² each) this principal inertia (kg m²)
+    /// instead. The model's own 1 kg m² puts 2-3 kg m² on elv_angle (its real bones about 0.02),
+    /// so swinging the plane of elevation with the arm low costs hundreds of N m. The embedded
+    /// path fit belongs to the model as given: with this option the paths are evaluated exactly
+    /// (OpenSim's wrapping), about 7x slower.
+    #[arg(long, value_name = "KG_M2")]
+    phantom_inertia: Option<f64>,
     /// Write into `--out` even while another sinew process is writing there (its lock file).
     #[arg(long)]
     force: bool,
 }
+
+/// The low-passed motion's name in `--out`.
+const LOWPASSED: &str = "motion_lowpassed.mot";
 
 fn parse_rename(text: &str) -> Result<(String, String), String> {
     let (from, to) = text.split_once('=').ok_or_else(|| format!("`{text}`: expected from=to"))?;
@@ -76,13 +93,21 @@ fn parse_gains(text: &str) -> Result<Gains, String> {
 
 /// Runs the command; its last stdout line is one JSON object.
 pub fn run(args: Args) -> anyhow::Result<()> {
-    let model = super::load_model(&args.model)?;
+    let mut model = super::load_model(&args.model)?;
     let inputs: Vec<PathBuf> = [args.motion.clone()].into_iter().chain(args.hand.clone()).chain(super::model_file(&args.model)).collect();
     super::output::refuse_overwriting_in(&args.out, &super::output::RUN_OUTPUTS, inputs.iter().map(PathBuf::as_path))?;
+    super::output::refuse_overwriting_in(&args.out, &[LOWPASSED], inputs.iter().map(PathBuf::as_path))?;
+    let mut notes = Vec::new();
+    if let Some(inertia) = args.phantom_inertia {
+        let changed = super::track_prepare::set_phantom_inertia(&mut model, inertia)?;
+        notes.push(format!("the phantom bodies {} given {inertia} kg m² of inertia instead of the model's (paths evaluated exactly)", changed.join(", ")));
+    }
     let motion_file = std::fs::canonicalize(&args.motion).with_context(|| format!("{}", args.motion.display()))?;
     let kinect = args.motion.extension().is_some_and(|e| e.eq_ignore_ascii_case("json"));
     anyhow::ensure!(kinect || args.hand.is_none(), "--hand goes with a Kinect recording (.json) as --motion");
     let mut input_warnings = 0;
+    anyhow::ensure!(!kinect || args.lowpass_hz.is_none(), "--lowpass-hz filters a .mot or .sto motion, not a Kinect recording");
+    let mut lowpassed = None;
     let (duration, frames, motion) = if kinect {
         let recording = sinew_input::KinectRecording::read(&args.motion, None)?;
         for warning in &recording.warnings {
@@ -101,7 +126,15 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     } else {
         let storage = Storage::read(&args.motion).with_context(|| format!("reading {}", args.motion.display()))?;
         let duration = storage.times.last().copied().unwrap_or(0.0);
-        (duration, storage.times.len(), Motion::Mot { file: motion_file.display().to_string(), renames: args.rename.clone() })
+        let mut file = motion_file.display().to_string();
+        if let Some(cutoff) = args.lowpass_hz {
+            let filtered = super::track_prepare::lowpass(&storage, cutoff)?;
+            let path = std::path::absolute(args.out.join(LOWPASSED))?;
+            file = path.display().to_string();
+            notes.push(format!("the motion low-passed at {cutoff} Hz ({}: 2nd-order Butterworth forward and backward)", path.display()));
+            lowpassed = Some((path, filtered));
+        }
+        (duration, storage.times.len(), Motion::Mot { file, renames: args.rename.clone() })
     };
     anyhow::ensure!(duration > 0.0, "{}: the motion has no duration", args.motion.display());
     // An empty room (LoadedScenario::bare) with the recorded motion and the chosen controller.
@@ -109,18 +142,27 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     loaded.file = args.motion.display().to_string();
     let scenario = &mut loaded.scenario;
     scenario.description = format!("Tracking {}", args.motion.display());
+    if !notes.is_empty() {
+        scenario.description += &format!("; {}", notes.join("; "));
+    }
     scenario.motion = motion;
     scenario.controller = match (args.gains, args.controller.as_str()) {
         (Some(Gains { kp, ki, kd }), _) => ControllerSpec::LengthPid { kp, ki, kd },
         (None, "pid") => ControllerSpec::article_pid(),
         (None, _) => ControllerSpec::default(),
     };
-    // The bounds a scenario file meets (duration at most an hour, gains): the motion gives the
-    // duration here.
-    sinew_lab::scenario::validate(&loaded)?;
     let (_lock, lock_warnings) = super::output::OutputLock::acquire(&args.out, args.force)?;
     for warning in &lock_warnings {
         eprintln!("warning: {warning}");
+    }
+    if let Some((path, filtered)) = &lowpassed {
+        std::fs::write(path, filtered.to_text()).with_context(|| format!("{}", path.display()))?;
+    }
+    // The bounds a scenario file meets (duration at most an hour, gains, the motion's file):
+    // the motion gives the duration here.
+    sinew_lab::scenario::validate(&loaded)?;
+    for note in &notes {
+        eprintln!("note: {note}");
     }
     let stop = super::stop_on_signals();
     let outcome = sinew_lab::run(&loaded, &model, &args.out, RunOptions { stop: Some(&stop), ..RunOptions::default() })?;
@@ -146,7 +188,13 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if let Some(reason) = &outcome.stopped_because {
         eprintln!("stopped at t = {:.3} s: {reason}", outcome.simulated);
     }
-    println!("{}", json!({ "rms_deg": rms, "frames": frames, "warnings": warnings }));
+    // The coordinates off their targets by more than the report's bound (its warning's list).
+    let bound = sinew_lab::report::TRACKING_WARNING_DEG;
+    let not_followed: Vec<&String> = rms.iter().filter(|(_, v)| v.as_f64().is_none_or(|v| v > bound)).map(|(name, _)| name).collect();
+    println!(
+        "{}",
+        json!({ "rms_deg": rms, "not_followed": not_followed, "frames": frames, "lowpass_hz": args.lowpass_hz, "phantom_inertia": args.phantom_inertia, "warnings": warnings })
+    );
     anyhow::ensure!(outcome.complete, "the run did not finish");
     Ok(())
 }
