@@ -47,10 +47,18 @@ pub struct Args {
     gains: Option<Gains>,
     /// Low-pass the `.mot`/`.sto` motion at this cutoff (Hz) before tracking it, as OpenSim's
     /// CMC and RRA filter their kinematics (6 Hz in its examples): a 2nd-order Butterworth run
-    /// forward and backward (zero phase, −6 dB at the cutoff). The filtered motion is written
-    /// as `motion_lowpassed.mot` in `--out` and tracked; the report names it.
+    /// forward and backward (zero phase, −6 dB at the cutoff). The motion as tracked is written
+    /// as `target_motion.mot` in `--out`; the report names it.
     #[arg(long, value_name = "HZ")]
     lowpass_hz: Option<f64>,
+    /// Where the motion's shoulder_elv is below this (degrees), replace its elv_angle by the
+    /// value linear in time between the frames on either side that are not (before the
+    /// filter): with the arm at the side the plane of elevation moves no bone (MoBL-ARMS's
+    /// gimbal), so an IK's elv_angle there follows marker noise (on ezc3d's Vicon.c3d it
+    /// swings from −95° to +26° in 0.4 s at shoulder_elv 0-2°) and no muscle can make it. Written into
+    /// `target_motion.mot` as `--lowpass-hz` is.
+    #[arg(long, value_name = "DEG")]
+    hold_elv_angle_below: Option<f64>,
     /// Give the model's phantom bodies (under 1 g with ≥ 0.01 kg m² of inertia: MoBL-ARMS's
     /// clavphant, scapphant, humphant, humphant1, 1 kg m² each) this principal inertia (kg m²)
     /// instead. The model's own 1 kg m² puts 2-3 kg m² on elv_angle (its real bones about 0.02),
@@ -65,7 +73,8 @@ pub struct Args {
 }
 
 /// The low-passed motion's name in `--out`.
-const LOWPASSED: &str = "motion_lowpassed.mot";
+/// The motion as tracked, in `--out`, when `--lowpass-hz` or `--hold-elv-angle-below` change it.
+const PREPARED: &str = "target_motion.mot";
 
 fn parse_rename(text: &str) -> Result<(String, String), String> {
     let (from, to) = text.split_once('=').ok_or_else(|| format!("`{text}`: expected from=to"))?;
@@ -96,7 +105,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let mut model = super::load_model(&args.model)?;
     let inputs: Vec<PathBuf> = [args.motion.clone()].into_iter().chain(args.hand.clone()).chain(super::model_file(&args.model)).collect();
     super::output::refuse_overwriting_in(&args.out, &super::output::RUN_OUTPUTS, inputs.iter().map(PathBuf::as_path))?;
-    super::output::refuse_overwriting_in(&args.out, &[LOWPASSED], inputs.iter().map(PathBuf::as_path))?;
+    super::output::refuse_overwriting_in(&args.out, &[PREPARED], inputs.iter().map(PathBuf::as_path))?;
     let mut notes = Vec::new();
     if let Some(inertia) = args.phantom_inertia {
         let changed = super::track_prepare::set_phantom_inertia(&mut model, inertia)?;
@@ -106,8 +115,11 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let kinect = args.motion.extension().is_some_and(|e| e.eq_ignore_ascii_case("json"));
     anyhow::ensure!(kinect || args.hand.is_none(), "--hand goes with a Kinect recording (.json) as --motion");
     let mut input_warnings = 0;
-    anyhow::ensure!(!kinect || args.lowpass_hz.is_none(), "--lowpass-hz filters a .mot or .sto motion, not a Kinect recording");
-    let mut lowpassed = None;
+    anyhow::ensure!(
+        !kinect || (args.lowpass_hz.is_none() && args.hold_elv_angle_below.is_none()),
+        "--lowpass-hz and --hold-elv-angle-below change a .mot or .sto motion, not a Kinect recording"
+    );
+    let mut prepared = None;
     let (duration, frames, motion) = if kinect {
         let recording = sinew_input::KinectRecording::read(&args.motion, None)?;
         for warning in &recording.warnings {
@@ -127,12 +139,20 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         let storage = Storage::read(&args.motion).with_context(|| format!("reading {}", args.motion.display()))?;
         let duration = storage.times.last().copied().unwrap_or(0.0);
         let mut file = motion_file.display().to_string();
-        if let Some(cutoff) = args.lowpass_hz {
-            let filtered = super::track_prepare::lowpass(&storage, cutoff)?;
-            let path = std::path::absolute(args.out.join(LOWPASSED))?;
+        if args.lowpass_hz.is_some() || args.hold_elv_angle_below.is_some() {
+            let mut motion = storage.clone();
+            if let Some(below) = args.hold_elv_angle_below {
+                let held = super::track_prepare::hold_elv_angle(&mut motion, &args.rename, below)?;
+                notes.push(format!("elv_angle held (linear between its neighbours) on the {held} frames with shoulder_elv below {below}°"));
+            }
+            if let Some(cutoff) = args.lowpass_hz {
+                motion = super::track_prepare::lowpass(&motion, cutoff)?;
+                notes.push(format!("the motion low-passed at {cutoff} Hz (2nd-order Butterworth forward and backward)"));
+            }
+            let path = std::path::absolute(args.out.join(PREPARED))?;
             file = path.display().to_string();
-            notes.push(format!("the motion low-passed at {cutoff} Hz ({}: 2nd-order Butterworth forward and backward)", path.display()));
-            lowpassed = Some((path, filtered));
+            notes.push(format!("tracked {}", path.display()));
+            prepared = Some((path, motion));
         }
         (duration, storage.times.len(), Motion::Mot { file, renames: args.rename.clone() })
     };
@@ -155,7 +175,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     for warning in &lock_warnings {
         eprintln!("warning: {warning}");
     }
-    if let Some((path, filtered)) = &lowpassed {
+    if let Some((path, filtered)) = &prepared {
         std::fs::write(path, filtered.to_text()).with_context(|| format!("{}", path.display()))?;
     }
     // The bounds a scenario file meets (duration at most an hour, gains, the motion's file):
@@ -193,7 +213,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     let not_followed: Vec<&String> = rms.iter().filter(|(_, v)| v.as_f64().is_none_or(|v| v > bound)).map(|(name, _)| name).collect();
     println!(
         "{}",
-        json!({ "rms_deg": rms, "not_followed": not_followed, "frames": frames, "lowpass_hz": args.lowpass_hz, "phantom_inertia": args.phantom_inertia, "warnings": warnings })
+        json!({ "rms_deg": rms, "not_followed": not_followed, "frames": frames, "lowpass_hz": args.lowpass_hz, "hold_elv_angle_below": args.hold_elv_angle_below, "phantom_inertia": args.phantom_inertia, "warnings": warnings })
     );
     anyhow::ensure!(outcome.complete, "the run did not finish");
     Ok(())

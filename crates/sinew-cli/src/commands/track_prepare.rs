@@ -1,7 +1,7 @@
 //! What `sinew track` may do to its inputs before the run, each on request and stated in the
 //! report: low-pass the recorded motion, as OpenSim's CMC and RRA filter their kinematics
-//! (`lowpass_cutoff_frequency_for_kinematics`, 6 Hz in its examples), and give the model's
-//! phantom bodies a small inertia.
+//! (`lowpass_cutoff_frequency_for_kinematics`, 6 Hz in its examples), hold MoBL-ARMS's
+//! elv_angle where it is undefined, and give the model's phantom bodies a small inertia.
 
 use sinew_emg::{Butterworth, FilterKind};
 use sinew_input::storage::Storage;
@@ -39,6 +39,44 @@ pub fn lowpass(storage: &Storage, cutoff: f64) -> anyhow::Result<Storage> {
     }
     filtered.name = format!("{} (low-passed at {cutoff} Hz)", storage.name);
     Ok(filtered)
+}
+
+/// The column of `storage` that is coordinate `name`, through the `--rename from=to` pairs.
+fn column_of(storage: &Storage, renames: &[(String, String)], name: &str) -> anyhow::Result<usize> {
+    let label = renames.iter().find(|(_, to)| to == name).map_or(name, |(from, _)| from.as_str());
+    storage.column(label).ok_or_else(|| anyhow::anyhow!("{}: --hold-elv-angle-below needs a column {label} (the coordinate {name})", storage.file))
+}
+
+/// Where `storage`'s shoulder_elv is below `below` degrees, its elv_angle replaced by the value
+/// linear in time between the nearest rows before and after that are not (the first or last
+/// such row held at the ends; all rows below: left as they are). Returns the rows changed.
+/// Only the free coordinate changes: `sinew track` reads a `.mot`'s free coordinates and
+/// computes the coupled ones.
+pub fn hold_elv_angle(storage: &mut Storage, renames: &[(String, String)], below: f64) -> anyhow::Result<usize> {
+    anyhow::ensure!(below.is_finite() && below > 0.0, "--hold-elv-angle-below {below}: expected a positive number of degrees");
+    let (plane, elevation) = (column_of(storage, renames, "elv_angle")?, column_of(storage, renames, "shoulder_elv")?);
+    let threshold = if storage.in_degrees { below } else { below.to_radians() };
+    let low: Vec<bool> = storage.values.iter().map(|row| row[elevation] < threshold).collect();
+    let kept: Vec<usize> = (0..low.len()).filter(|&k| !low[k]).collect();
+    if kept.is_empty() {
+        return Ok(0);
+    }
+    let mut changed = 0;
+    for k in (0..low.len()).filter(|&k| low[k]) {
+        let after = kept.partition_point(|&j| j < k);
+        let value = match (after.checked_sub(1).map(|i| kept[i]), kept.get(after)) {
+            (Some(a), Some(&b)) => {
+                let w = (storage.times[k] - storage.times[a]) / (storage.times[b] - storage.times[a]);
+                storage.values[a][plane] * (1.0 - w) + storage.values[b][plane] * w
+            }
+            (Some(a), None) => storage.values[a][plane],
+            (None, Some(&b)) => storage.values[b][plane],
+            (None, None) => unreachable!("kept is not empty"),
+        };
+        storage.values[k][plane] = value;
+        changed += 1;
+    }
+    Ok(changed)
 }
 
 /// Sets the principal inertia of `model`'s phantom bodies ([`sinew_model::Body::is_phantom`]:
@@ -96,6 +134,27 @@ mod tests {
         assert!(lowpass(&uneven, 6.0).unwrap_err().to_string().contains("not evenly spaced"));
         let even = storage(vec![0.0, 0.01, 0.02, 0.03], vec![0.0; 4]);
         assert!(lowpass(&even, 60.0).unwrap_err().to_string().contains("--lowpass-hz"));
+    }
+
+    #[test]
+    fn elv_angle_is_held_linear_across_the_arm_at_the_side() {
+        let mut motion = Storage {
+            file: "m.mot".into(),
+            name: "m".into(),
+            labels: vec!["plane".into(), "shoulder_elv".into()],
+            times: vec![0.0, 0.1, 0.2, 0.3, 0.4],
+            values: vec![vec![10.0, 1.0], vec![20.0, 30.0], vec![-80.0, 2.0], vec![90.0, 3.0], vec![60.0, 40.0]],
+            in_degrees: true,
+            warnings: Vec::new(),
+        };
+        let renames = [("plane".to_string(), "elv_angle".to_string())];
+        assert_eq!(hold_elv_angle(&mut motion, &renames, 5.0).unwrap(), 3);
+        let plane: Vec<f64> = motion.values.iter().map(|r| r[0]).collect();
+        // Row 0 held at row 1's value; rows 2 and 3 linear from 20 (t 0.1) to 60 (t 0.4).
+        for (got, expected) in plane.iter().zip([20.0, 20.0, 20.0 + 40.0 / 3.0, 20.0 + 80.0 / 3.0, 60.0]) {
+            assert!((got - expected).abs() < 1e-12, "{plane:?}");
+        }
+        assert!(hold_elv_angle(&mut motion, &[], 5.0).unwrap_err().to_string().contains("elv_angle"));
     }
 
     #[test]
