@@ -17,7 +17,8 @@
 //! (the earlier bodies' poses are reused). A draw is dropped as soon as its partial cost passes
 //! the worst pose kept so far. The best [`SearchSettings::refined`] whole poses (with the
 //! model's default pose and the last solution, scored the same way) are the starts that
-//! Levenberg-Marquardt refines.
+//! Levenberg-Marquardt refines: each for [`SearchSettings::race`]`.0` iterations, the best
+//! [`SearchSettings::race`]`.1` of them then on to convergence.
 //!
 //! Beside the beam, [`SearchSettings::whole`] poses are drawn over every coordinate at once
 //! and scored whole (the search this one replaced, smaller): its best few are refined too,
@@ -41,7 +42,7 @@ pub struct SearchSettings {
     /// Poses kept from one stage for the next.
     pub beam: usize,
     /// Best poses of the beam search refined by Levenberg-Marquardt (fewer when fewer lie
-    /// [`SEPARATION`] apart).
+    /// 0.4 rad apart in some coordinate).
     pub refined: usize,
     /// Poses drawn over every coordinate at once (stratified, scored whole), and how many of
     /// their best are refined too.
