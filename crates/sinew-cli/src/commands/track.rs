@@ -61,8 +61,8 @@ pub struct Args {
     hold_elv_angle_below: Option<f64>,
     /// Give the model's phantom bodies (under 1 g with ≥ 0.01 kg m² of inertia: MoBL-ARMS's
     /// clavphant, scapphant, humphant, humphant1, 1 kg m² each) this principal inertia (kg m²)
-    /// instead. The model's own 1 kg m² puts 2-3 kg m² on elv_angle (its real bones about 0.02),
-    /// so swinging the plane of elevation with the arm low costs hundreds of N m. The embedded
+    /// instead. The model's own 1 kg m² puts 1.0-3.3 kg m² on elv_angle (the bones add 0-0.45,
+    /// by pose), so swinging the plane of elevation with the arm low costs hundreds of N m. The embedded
     /// path fit belongs to the model as given: with this option the paths are evaluated exactly
     /// (OpenSim's wrapping), about 7x slower.
     #[arg(long, value_name = "KG_M2")]

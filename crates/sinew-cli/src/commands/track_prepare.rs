@@ -82,8 +82,8 @@ pub fn hold_elv_angle(storage: &mut Storage, renames: &[(String, String)], below
 /// Sets the principal inertia of `model`'s phantom bodies ([`sinew_model::Body::is_phantom`]:
 /// under 1 g with inertia of 0.01 kg m² or more) to `inertia` kg m² (products 0) and returns
 /// their names. MoBL-ARMS's four weigh 0.1 g and carry 1 kg m² about each axis, which puts
-/// 2-3 kg m² on `elv_angle` (the real bones: about 0.02) and makes a swing of the plane of
-/// elevation with the arm low cost hundreds of N m.
+/// 1.0-3.3 kg m² on `elv_angle` (the bones add 0-0.45, by pose) and makes a swing of the plane
+/// of elevation with the arm low cost hundreds of N m.
 pub fn set_phantom_inertia(model: &mut Model, inertia: f64) -> anyhow::Result<Vec<String>> {
     anyhow::ensure!(
         inertia.is_finite() && inertia > 0.0,
