@@ -32,6 +32,7 @@ mod fit;
 mod hand;
 mod hand_myoarm;
 mod marker_ik;
+pub mod marker_search;
 mod markers;
 mod markers_myoarm;
 mod solve;
@@ -40,6 +41,7 @@ mod weights;
 
 pub use hand::{LeapHandMarkers, LeapMarker, LeapPoint};
 pub use marker_ik::{IkMarker, MarkerIk, MarkerIkError, MarkerIkFrame};
+pub use marker_search::SearchSettings;
 pub use markers::{k4abt_joint_frame, KinectArmMarkers, OrientationMarker, VirtualMarker};
 pub use markers_myoarm::ModelPoint;
 pub use solve::{IkError, IkSolution, IkSolver};

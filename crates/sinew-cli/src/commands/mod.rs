@@ -19,6 +19,7 @@ pub mod summary;
 pub mod track;
 pub mod track_kinect_mjcf;
 pub mod track_mjcf;
+pub mod track_prepare;
 pub mod view;
 
 use anyhow::Context;
