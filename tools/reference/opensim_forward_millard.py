@@ -28,8 +28,11 @@ What OpenSim simulates:
   activation is its control, which a PrescribedController gives as the pattern. sinew sets the
   same activations every tick (its activation dynamics bypassed), so that the comparison is of
   the muscles and the skeleton alone.
-- Start: the model's default pose with elbow_flexion at 60 degrees, at rest, fibres at
-  equilibrium at the pattern's activations at t = 0 (`Model::equilibrateMuscles`).
+- Start: the model's default pose with elbow_flexion at 60 degrees (the arm variant: and
+  flexion at 10 degrees, out of EDCM's non-physiological wrap branch; START_POSE_DEG_ARM), at
+  rest, fibres at equilibrium at the pattern's activations at t = 0 (`Model::equilibrateMuscles`).
+- Every musculotendon length is checked between samples: a change over 2 cm in 10 ms is a wrap
+  branch switch, and the run is refused.
 - Gravity on; the 14 CoordinateLimitForces (springs and dampers) on, which sinew models as
   OpenSim does (crates/sinew-engine/tests/limit_forces_opensim.rs); the 4 glenohumeral
   Ligaments off (sinew's engine does not apply ligaments). No other force.
@@ -53,6 +56,19 @@ import opensim as osim
 
 FREE = ["elv_angle", "shoulder_elv", "shoulder_rot", "elbow_flexion", "pro_sup", "deviation", "flexion"]
 START_POSE_DEG = {"elbow_flexion": 60.0}
+# The arm variant starts with the wrist flexed 10 degrees: at the default wrist (flexion and
+# deviation 0) EDCM's path over its WrapTorus is on one of OpenSim's non-physiological
+# branches (0.5306 m against 0.4445 m on the continuous one; the branch covers flexion -10 to 0
+# and deviation -5 to 8 degrees at this elbow, and a second one 0.888 m long lies beside it), so
+# EDCM starts at 2.6 F0 of passive force at activation 0.03; 5.6 ms later OpenSim's path jumps
+# to the 0.888 m branch (3571 N, 38 F0, for 0.8 ms) and then to the continuous one, slack: the
+# wrist is thrown by a wrap artefact that sinew refuses (SimulationOptions::max_length_jump).
+# From flexion 10 degrees no muscle's length jumps in OpenSim's second (checked at 1 ms: no
+# change over 5 mm in a millisecond), and the run below checks the 10 ms samples likewise.
+START_POSE_DEG_ARM = {"elbow_flexion": 60.0, "flexion": 10.0}
+# A musculotendon length changing by more than this (m) between two 10 ms samples (2 m/s) is
+# one of OpenSim's wrap branches switching, not motion: the run is refused.
+MAX_LENGTH_STEP = 0.02
 # The whole arm fails in OpenSim itself: at t = 0.012 s DELT1's damped fibre-velocity Newton
 # solve does not converge ("Fiber velocity Newton method did not converge", the Manager unable to
 # advance past 0.0122 s) as the shoulder drops under gravity. First step: every free coordinate
@@ -105,7 +121,7 @@ def main(model_path, out_dir, variant="elastic"):
     model.addController(controller)
     state = model.initSystem()
     coordinates = model.getCoordinateSet()
-    for name, degrees in START_POSE_DEG.items():
+    for name, degrees in (START_POSE_DEG_ARM if variant == "arm" else START_POSE_DEG).items():
         coordinates.get(name).setValue(state, math.radians(degrees))
     moving = MOVING_ARM if variant == "arm" else MOVING
     for name in FREE:
@@ -132,18 +148,30 @@ def main(model_path, out_dir, variant="elastic"):
             row += [f"{m.getTendonForce(s):.12g}", f"{m.getFiberLength(s):.12g}"]
         rows.append(row)
 
+    lengths = []
+
+    def check_paths(s):
+        now = [m.getLength(s) for m in muscles]
+        if lengths:
+            for m, a, b in zip(muscles, lengths[-1], now):
+                if abs(b - a) > MAX_LENGTH_STEP:
+                    raise SystemExit(f"{m.getName()}'s length jumps from {a:.4f} to {b:.4f} m at {s.getTime():.3f} s: a wrap branch switch (see START_POSE_DEG_ARM)")
+        lengths.append(now)
+
     record(state)
+    check_paths(state)
     steps = int(round(DURATION / SAMPLE))
     for k in range(1, steps + 1):
         state = manager.integrate(k * SAMPLE)
         record(state)
+        check_paths(state)
     elapsed = time.time() - started
 
     os.makedirs(out_dir, exist_ok=True)
     provenance = [
         f"# OpenSim {osim.GetVersionAndDate()}, {os.path.basename(model_path)} ({os.path.getsize(model_path)} bytes)",
         f"# tools/reference/opensim_forward_millard.py, {datetime.date.today().isoformat()}; Manager accuracy {ACCURACY}, {elapsed:.0f} s of wall clock",
-        "# activations fed (ignore_activation_dynamics), gravity and CoordinateLimitForces on, Ligaments off; start: defaults, elbow_flexion 60 deg, equilibrateMuscles",
+        "# activations fed (ignore_activation_dynamics), gravity and CoordinateLimitForces on, Ligaments off; start: defaults, " + ", ".join(f"{c} {d:g} deg" for c, d in (START_POSE_DEG_ARM if variant == "arm" else START_POSE_DEG).items()) + ", equilibrateMuscles",
         f"# variant {variant}: " + {"elastic": "the model's tendons, the activation pattern", "rigid": "every tendon rigid (ignore_tendon_compliance), the activation pattern", "passive": "the model's tendons, every activation 0", "skeleton": "every muscle off", "arm": "the model's tendons, the activation pattern"}[variant],
         f"# moving: {' '.join(moving)}; every other free coordinate locked at its start (the whole arm fails in OpenSim at 0.012 s: DELT1's fibre-velocity Newton solve)",
     ]

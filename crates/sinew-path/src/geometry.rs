@@ -9,8 +9,15 @@
 //!
 //! - lengthening speed `L̇ = Σ e·(v_b − v_a)` (OpenSim's `GeometryPath::computeLengtheningSpeed`;
 //!   segments on one rigid body without moving points add exactly zero there),
-//! - generalized forces `τ_j = T Σ e·(J_a,j − J_b,j)` (the tension pulls `a` along `+e` and `b`
-//!   along `−e`, OpenSim's `addInEquivalentForces`), so that `τ·q̇ = −T L̇` exactly.
+//! - generalized forces `τ_j = T Σ e·(J_a,j − J_b,j)` over the segments whose nodes are on
+//!   different bodies (the tension pulls `a` along `+e` and `b` along `−e`), as OpenSim's
+//!   `GeometryPath::addInEquivalentForces` applies them: it skips every segment with both ends on
+//!   one body (`if (bo != bf)`), a moving point's work along it included. So `τ·q̇ = −T L̇`
+//!   exactly where no moving point shares a body with its neighbour, and otherwise
+//!   `τ·q̇ = −T (L̇ − L̇_same)`, `L̇_same` ([`PathGeometry::same_body_lengthening_speed`]) the
+//!   moving points' sliding along such segments: OpenSim's dynamics are not power-consistent
+//!   there, and sinew's follow OpenSim's (BIClong on pro_sup at the forward test's start: `−dL/dq`
+//!   −0.013521 m, of which the same-body segment −0.001489; applied −0.012032, OpenSim's).
 //!
 //! Where the wrap length is stationary in its tangent points (straight paths, spheres), this
 //! `L̇` equals `−Σ r_j q̇_j` from [`crate::PathResult`]'s exact moment arms; OpenSim's ellipsoid
@@ -114,7 +121,8 @@ impl PathSet {
 
 impl PathGeometry {
     /// The segments that carry the tension: `(a, b, e)` with `e` the unit direction from node
-    /// `a` to node `b = a + 1` (see the module documentation for which count).
+    /// `a` to node `b = a + 1` (see the module documentation for which count): those whose
+    /// length can change, for the lengthening speed.
     fn tension_segments(&self) -> impl Iterator<Item = (usize, usize, Vector3<f64>)> + '_ {
         let moving = |k: usize| self.node_rates[k].iter().any(Option::is_some);
         (1..self.nodes.len()).filter_map(move |b| {
@@ -155,12 +163,25 @@ impl PathGeometry {
         self.tension_segments().map(|(a, b, e)| e.dot(&(self.node_velocity(state, b, qdot) - self.node_velocity(state, a, qdot)))).sum()
     }
 
+    /// The part of [`PathGeometry::lengthening_speed`] from segments with both nodes on one
+    /// body (a moving point sliding along its own body), which OpenSim's force application,
+    /// and so [`PathGeometry::add_generalized_forces`], leaves out: `τ·q̇ = −T (L̇ − L̇_same)`.
+    pub fn same_body_lengthening_speed(&self, state: &KinematicState, qdot: &[f64]) -> f64 {
+        self.tension_segments()
+            .filter(|&(a, b, _)| self.nodes[a].body == self.nodes[b].body)
+            .map(|(a, b, e)| e.dot(&(self.node_velocity(state, b, qdot) - self.node_velocity(state, a, qdot))))
+            .sum()
+    }
+
     /// Adds to `tau` (one entry per free coordinate) the generalized forces of a tension
     /// `tension` (N) applied as OpenSim applies it: point forces `±T e` at the ends of each
-    /// straight segment, on the nodes' bodies, and moving points' location rates:
-    /// `τ_j += T Σ e·(J_a,j − J_b,j)`. Their power is `τ·q̇ = −T·`[`PathGeometry::lengthening_speed`].
+    /// straight segment between two bodies, on the nodes' bodies, and moving points' location
+    /// rates: `τ_j += T Σ e·(J_a,j − J_b,j)`. Segments on one body are skipped, as OpenSim's
+    /// `addInEquivalentForces` skips them, moving points included (module documentation).
+    /// Their power is `τ·q̇ = −T·(`[`PathGeometry::lengthening_speed`]` −
+    /// `[`PathGeometry::same_body_lengthening_speed`]`)`.
     pub fn add_generalized_forces(&self, state: &KinematicState, tension: f64, tau: &mut [f64]) {
-        for (a, b, e) in self.tension_segments() {
+        for (a, b, e) in self.tension_segments().filter(|&(a, b, _)| self.nodes[a].body != self.nodes[b].body) {
             let pull = e * tension;
             for (k, force) in [(a, pull), (b, -pull)] {
                 let node = &self.nodes[k];

@@ -2,7 +2,8 @@
 //! (`PathSet::evaluate`) on all 50 MoBL-ARMS paths at 200 seeded random poses within the
 //! coordinates' ranges: same length and nodes; OpenSim's lengthening speed equal to the
 //! moment arms' `−Σ r q̇` where the path's length is stationary in its tangent points; and the
-//! generalized forces of a tension doing exactly the work of that lengthening speed.
+//! generalized forces of a tension doing exactly the work of that lengthening speed, but for
+//! the segments on one body that OpenSim's force application skips (moving points).
 
 use nalgebra::{Isometry3, Point3};
 use sinew_model::{embedded, KinematicState, Model, PathPointKind, WrapShape};
@@ -150,17 +151,19 @@ fn geometry_matches_the_exact_evaluation_and_its_power_balances() {
             if gap > entry.0 {
                 *entry = (gap, entry.1, format!("pose {pose} {name}: {speed:.6e} vs {reference:.6e} m/s"));
             }
-            // Power: τ·q̇ = −T L̇, both sums of the same per-node terms T e·v, grouped
-            // differently; relative to T Σ|v_node| (the size of those terms: their sum can
-            // cancel to far less), rounding leaves ~1e-15. 1e-12.
+            // Power: τ·q̇ = −T (L̇ − L̇_same), OpenSim's forces leaving out the segments on one
+            // body (a moving point sliding along its own bone); both sums of the same per-node
+            // terms T e·v, grouped differently; relative to T Σ|v_node| (the size of those
+            // terms: their sum can cancel to far less), rounding leaves ~1e-15. 1e-12.
             let tension = 250.0;
             let tau = fast.generalized_forces(&state, tension);
             let power = tau.iter().zip(qdot).map(|(t, v)| t * v).sum::<f64>();
+            let applied_speed = speed - fast.same_body_lengthening_speed(&state, qdot);
             let magnitude = tension * node_speeds(&state, fast, qdot);
-            let power_error = (power + tension * speed).abs() / magnitude.max(1e-300);
+            let power_error = (power + tension * applied_speed).abs() / magnitude.max(1e-300);
             worst_power = worst_power.max(power_error);
             if power_error > 1e-12 {
-                failures.push(format!("pose {pose} {name}: τ·q̇ {power} vs −T L̇ {}", -tension * speed));
+                failures.push(format!("pose {pose} {name}: τ·q̇ {power} vs −T (L̇ − L̇_same) {}", -tension * applied_speed));
             }
         }
     }
