@@ -6,7 +6,8 @@
 //! fed, gravity and the coordinate-limit forces on, the ligaments off). In most runs only the
 //! elbow moves: every other free coordinate is locked at its start, as in OpenSim's run; in the
 //! arm run every free coordinate but shoulder_rot moves (with the whole arm free OpenSim's own
-//! fibre-velocity solve fails for DELT1 at 0.012 s, as shoulder_rot spins up).
+//! fibre-velocity solve fails for DELT1 at 0.012 s, as shoulder_rot spins up), from the wrist
+//! flexed 10°.
 //!
 //! sinew runs at its fixed 1 ms tick on OpenSim's exact wrapping evaluated every tick, the
 //! activations set every tick to the pattern's mean over the tick (its value at the tick's middle:
@@ -23,7 +24,7 @@
 //! The tick now predicts each fibre's step and integrates the skeleton under the trapezoidal mean
 //! of the tendon force.
 
-use sinew_engine::{MuscleLaw, PathModel, PathRefresh, Simulation, SimulationOptions};
+use sinew_engine::{Integrator, MuscleLaw, PathModel, PathRefresh, Simulation, SimulationOptions};
 use sinew_model::embedded;
 use std::collections::BTreeMap;
 
@@ -91,6 +92,11 @@ struct Comparison {
 }
 
 fn compare(variant: Variant, until: f64) -> Comparison {
+    compare_with(variant, until, Integrator::default())
+}
+
+/// [`compare`] with the skeleton's step taken by `integrator`.
+fn compare_with(variant: Variant, until: f64, integrator: Integrator) -> Comparison {
     let model = embedded::default_model();
     let (file, muscle_law) = match variant {
         Variant::Elastic => ("millard_forward_opensim.csv", MuscleLaw::Millard2012Elastic),
@@ -103,6 +109,7 @@ fn compare(variant: Variant, until: f64) -> Comparison {
         muscles: variant != Variant::Skeleton,
         path_model: PathModel::Exact,
         path_refresh: PathRefresh::EXACT,
+        integrator,
         ..SimulationOptions::default()
     };
     let mut sim = Simulation::new(&model, options).unwrap();
@@ -204,22 +211,39 @@ fn one_second_of_steps_and_ramps_matches_opensims_forward_simulation() {
 }
 
 /// The same second with six of the arm's seven coordinates free (shoulder_rot locked, as
-/// OpenSim can integrate it): the shoulder falls from 30° to −7° and back, the wrist flexes to
-/// 67°. **Not met, cause not found** (2026-12-24): elbow 5.4°, flexion 5.7°, deviation 4.1°,
-/// pro_sup 2.9°, elv_angle 1.3° RMS; EDCM's force 23% of F0 RMS, ten others 2-4%. Bisected with
-/// OpenSim runs of the same setup (the script's variants with shoulder_rot alone locked, not
-/// committed): the skeleton alone agrees to first order in the step (deviation, the worst,
-/// 0.69° at 0.2 s at 1 ms, 0.066° at 0.1 ms); with rigid tendons sinew differs as much (pro_sup
-/// −2.9° at 50 ms, −17° at 0.6 s; EPB 17% and APL 14% of F0 RMS), so the difference is in the
-/// muscles' paths or forces once the forearm and wrist move, not in the elastic tendon; and the
-/// elastic run at 0.1 ms is as far off at 50 ms (wrist −9° and +12.7°), so not the tick.
-/// The cause (docs/millard.md): OpenSim's `GeometryPath::addInEquivalentForces` skips
-/// same-body segments, also when a MovingPathPoint makes their length depend on a coordinate
-/// (BIClong, FCU, EDCR, ... on pro_sup), while sinew maps tendon forces by `−dL/dq`.
+/// OpenSim can integrate it), from the wrist flexed 10° (off EDCM's non-physiological wrap
+/// branch; the script's START_POSE_DEG_ARM): the shoulder falls from 30° to −7° and back, the
+/// wrist flexes to 67°. **Not met at the default integrator** (2026-12-24): elv_angle 1.39°,
+/// shoulder_elv 1.72°, elbow 4.61°, pro_sup 2.95°, deviation 0.35°, flexion 0.10° RMS; every
+/// tendon force within 2% of F0 RMS (ECU 1.75%). What is left is sinew's first-order error in
+/// the skeleton's step, not a model difference: at a 0.1 ms tick every coordinate is within
+/// 0.13° RMS of OpenSim's but shoulder_elv (0.58°); the skeleton alone (muscles off) differs
+/// between 1 ms and 0.1 ms ticks by 0.4° of deviation at 0.1 s with the limit forces on and by
+/// 0.001° with them off, so it is the limit forces' implicit kick after each Runge-Kutta step
+/// (backward Euler, Lie splitting): their dampers, 0.1 N m s/rad on every coordinate at every
+/// angle, act on the forearm and hand within milliseconds. Substeps of 1 mrad (the next test)
+/// bring every coordinate within the bar. docs/millard.md, "The arm run".
+///
+/// What broke before (docs/millard.md): from the default wrist OpenSim's own reference was
+/// thrown by EDCM's torus wrap jumping (0.53 → 0.89 → 0.44 m within 1 ms, 3,571 N), which sinew
+/// refuses; and OpenSim's `GeometryPath::addInEquivalentForces` skips same-body segments, also
+/// when a MovingPathPoint makes their length depend on a coordinate (BIClong, FCU, EDCR, ... on
+/// pro_sup), which sinew's exact paths now do as well.
 #[test]
-#[ignore = "not met: sinew differs from OpenSim once the forearm and wrist move (see the doc comment)"]
+#[ignore = "not met at the default integrator: the limit dampers' first-order kick (elbow 4.6 deg RMS; see the doc comment)"]
 fn the_arm_falling_and_driven_for_a_second_matches_opensim() {
     let failures = beyond_issue_18s_bars(&compare(Variant::Arm, 1.0));
+    assert!(failures.is_empty(), "beyond issue 18's bars:\n{}", failures.join("\n"));
+}
+
+/// The arm run with the skeleton's Runge-Kutta substeps at most 1 mrad apart (the default is
+/// 20 mrad; the muscles are still evaluated once per 1 ms tick, and the limit forces' implicit
+/// kick follows each substep): issue 18's bars hold, every coordinate within 0.67° RMS
+/// (shoulder_elv; elbow 0.39°), every tendon force within 0.5% of F0 RMS (PECM2).
+#[test]
+fn the_arm_with_substeps_of_a_milliradian_matches_opensim() {
+    let comparison = compare_with(Variant::Arm, 1.0, Integrator::RungeKutta4 { max_angle: 1e-3, max_substeps: 64 });
+    let failures = beyond_issue_18s_bars(&comparison);
     assert!(failures.is_empty(), "beyond issue 18's bars:\n{}", failures.join("\n"));
 }
 
