@@ -13,6 +13,53 @@ pub fn solve_subset(matrix: &DMatrix<f64>, moving: &[usize], rhs: &[f64], out: &
     if k == 0 {
         return true;
     }
+    let Some((l, inverse, y)) = factorize(matrix, moving, factor) else {
+        return false;
+    };
+    for r in 0..k {
+        y[r] = (rhs[moving[r]] - dot(&l[r * k..r * k + r], &y[..r])) * inverse[r];
+    }
+    for r in (0..k).rev() {
+        let mut sum = y[r];
+        for s in r + 1..k {
+            sum -= l[s * k + r] * y[s];
+        }
+        y[r] = sum * inverse[r];
+        out[moving[r]] = y[r];
+    }
+    true
+}
+
+/// The diagonal of `A[moving, moving]⁻¹` for the symmetric `matrix` (its lower triangle is
+/// read) into `out[moving]`, zero elsewhere: `(A⁻¹)ᵢᵢ = ‖L⁻¹ eᵢ‖²` with `A = L Lᵀ`, one
+/// factorization and a forward substitution per row. `factor` is scratch as for
+/// [`solve_subset`]; `false` when the submatrix is not positive definite.
+pub fn inverse_diagonal_subset(matrix: &DMatrix<f64>, moving: &[usize], out: &mut [f64], factor: &mut Vec<f64>) -> bool {
+    out.fill(0.0);
+    let k = moving.len();
+    if k == 0 {
+        return true;
+    }
+    let Some((l, inverse, y)) = factorize(matrix, moving, factor) else {
+        return false;
+    };
+    for i in 0..k {
+        // L y = e_i: y is zero above row i.
+        let mut norm = 0.0;
+        for r in i..k {
+            let e = if r == i { 1.0 } else { 0.0 };
+            y[r] = (e - dot(&l[r * k + i..r * k + r], &y[i..r])) * inverse[r];
+            norm += y[r] * y[r];
+        }
+        out[moving[i]] = norm;
+    }
+    true
+}
+
+/// `A[moving, moving] = L Lᵀ` into `factor` (resized; `L` row-major `k × k`), returning `L`,
+/// the pivots' reciprocals and a `k`-long scratch; `None` when a pivot is `≤ 0` or not finite.
+fn factorize<'f>(matrix: &DMatrix<f64>, moving: &[usize], factor: &'f mut Vec<f64>) -> Option<(&'f [f64], &'f [f64], &'f mut [f64])> {
+    let k = moving.len();
     factor.clear();
     factor.resize(k * k + 2 * k, 0.0);
     let (l, rest) = factor.split_at_mut(k * k);
@@ -29,7 +76,7 @@ pub fn solve_subset(matrix: &DMatrix<f64>, moving: &[usize], rhs: &[f64], out: &
         let row_c = &mut above[c * k..c * k + c + 1];
         let pivot = row_c[c] - dot(&row_c[..c], &row_c[..c]);
         if !(pivot > 0.0 && pivot.is_finite()) {
-            return false;
+            return None;
         }
         row_c[c] = pivot.sqrt();
         inverse[c] = 1.0 / row_c[c];
@@ -37,18 +84,7 @@ pub fn solve_subset(matrix: &DMatrix<f64>, moving: &[usize], rhs: &[f64], out: &
             row_r[c] = (row_r[c] - dot(&row_r[..c], &row_c[..c])) * inverse[c];
         }
     }
-    for r in 0..k {
-        y[r] = (rhs[moving[r]] - dot(&l[r * k..r * k + r], &y[..r])) * inverse[r];
-    }
-    for r in (0..k).rev() {
-        let mut sum = y[r];
-        for s in r + 1..k {
-            sum -= l[s * k + r] * y[s];
-        }
-        y[r] = sum * inverse[r];
-        out[moving[r]] = y[r];
-    }
-    true
+    Some((l, inverse, y))
 }
 
 /// `Σ a_i b_i` over equal-length slices.
@@ -59,7 +95,7 @@ fn dot(a: &[f64], b: &[f64]) -> f64 {
 
 #[cfg(test)]
 mod tests {
-    use super::solve_subset;
+    use super::{inverse_diagonal_subset, solve_subset};
     use nalgebra::{DMatrix, DVector};
 
     /// Against nalgebra's Cholesky on a 4×4 SPD matrix, with one coordinate held out.
@@ -79,5 +115,22 @@ mod tests {
         }
         assert_eq!(out[1], 0.0);
         assert!(!solve_subset(&(-a), &moving, &rhs, &mut out, &mut factor));
+    }
+
+    /// The inverse's diagonal against nalgebra's inverse, one coordinate held out.
+    #[test]
+    fn inverse_diagonal_agrees_with_nalgebra() {
+        let b = DMatrix::from_fn(4, 4, |r, c| ((r * 5 + c * 2) % 7) as f64 * 0.2 + if r == c { 0.5 } else { 0.0 });
+        let a = &b * b.transpose();
+        let moving = [0, 1, 3];
+        let mut out = [9.0; 4];
+        let mut factor = Vec::new();
+        assert!(inverse_diagonal_subset(&a, &moving, &mut out, &mut factor));
+        let inverse = DMatrix::from_fn(3, 3, |r, c| a[(moving[r], moving[c])]).try_inverse().unwrap();
+        for (k, &i) in moving.iter().enumerate() {
+            assert!((out[i] - inverse[(k, k)]).abs() < 1e-10 * inverse[(k, k)].abs(), "{} vs {}", out[i], inverse[(k, k)]);
+        }
+        assert_eq!(out[2], 0.0);
+        assert!(!inverse_diagonal_subset(&(-a), &moving, &mut out, &mut factor));
     }
 }

@@ -6,6 +6,13 @@
 //! limits (1.6·10⁶ N m/rad and 5.7 N m s/rad on ~10⁻⁴ kg m²: OpenSim reads the file's radians as
 //! degrees) are far too stiff for any explicit step of 1 ms; as `K → ∞` this kick puts the
 //! coordinate on its limit and stops it there, like a joint-limit constraint.
+//!
+//! That kick is first order, and applied after each step it leaves the smooth forces blind to
+//! the velocity it removes (Lie splitting). For the limit dampers, which act at every angle in
+//! MoBL-ARMS (0.1 N m s/rad on every coordinate), that error is large against the forearm's
+//! and hand's small inertias (0.48° of deviation at 0.1 s off a 0.01 ms run, muscles off). They
+//! are not stiff at 1 ms, so [`Integrator::RungeKutta4`] moves them into its smooth forces in a
+//! tick where `h·tr(M⁻¹D) ≤ 1` (1.5e-5° then); the springs, which are, stay in the kick.
 
 /// How [`crate::Simulation::step`] advances the free coordinates and speeds over a tick.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -43,6 +50,10 @@ pub(crate) trait SplitDynamics {
     /// Applies the stiff forces over `h` by linearly implicit Euler, changing `v` by `Δv` and
     /// `q` by `h·Δv`; `false` when it cannot be computed.
     fn implicit_kick(&mut self, q: &mut [f64], v: &mut [f64], h: f64) -> bool;
+    /// Moves the dampers from the kick into the smooth forces for the rest of the tick when an
+    /// explicit step of `h` is stable against them at the state of the next
+    /// [`SplitDynamics::smooth_acceleration`].
+    fn take_dampers_where_stable(&mut self, h: f64);
 }
 
 /// The stage vectors of [`advance`], sized once for `n` free coordinates and reused every tick
@@ -93,6 +104,7 @@ pub(crate) fn advance(
             let fastest = v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
             let substeps = ((fastest * dt / max_angle.max(1e-9)).ceil() as usize).clamp(1, max_substeps.max(1));
             let h = dt / substeps as f64;
+            dynamics.take_dampers_where_stable(h);
             for _ in 0..substeps {
                 for stage in 0..4 {
                     let weight = [0.0, 0.5, 0.5, 1.0][stage] * h;

@@ -127,6 +127,23 @@ impl LimitForces {
         }
     }
 
+    /// The dampers' part of [`LimitLinearization::damping`] alone, `∂τ_j/∂q̇_j ≤ 0` per free
+    /// coordinate, into `out` (cleared and resized to `free`): from all coordinates' values `q`
+    /// and `dependence` as in [`LimitForces::linearize_coordinates`], skipping the limits
+    /// without damping. The dampers' generalized force is `out[j]·q̇_j`.
+    pub fn damping_coordinates(&self, q: &[f64], dependence: &[Option<(usize, f64)>], free: usize, out: &mut Vec<f64>) {
+        out.clear();
+        out.resize(free, 0.0);
+        for l in self.limits.iter().filter(|l| l.damping != 0.0) {
+            let Some((j, slope)) = dependence[l.coordinate] else {
+                continue;
+            };
+            let q = q[l.coordinate];
+            let steps = quintic_step((q - l.upper_limit) / l.transition) + quintic_step((l.lower_limit - q) / l.transition);
+            out[j] -= slope * slope * l.damping * steps;
+        }
+    }
+
     /// Adds every limit's generalized force in the free coordinates to `tau`, at `state` with
     /// free-coordinate speeds `speeds`.
     pub fn add_generalized_forces(&self, state: &KinematicState, speeds: &[f64], tau: &mut [f64]) {

@@ -213,33 +213,34 @@ fn one_second_of_steps_and_ramps_matches_opensims_forward_simulation() {
 /// The same second with six of the arm's seven coordinates free (shoulder_rot locked, as
 /// OpenSim can integrate it), from the wrist flexed 10° (off EDCM's non-physiological wrap
 /// branch; the script's START_POSE_DEG_ARM): the shoulder falls from 30° to −7° and back, the
-/// wrist flexes to 67°. **Not met at the default integrator** (2026-12-24): elv_angle 1.39°,
-/// shoulder_elv 1.72°, elbow 4.61°, pro_sup 2.95°, deviation 0.35°, flexion 0.10° RMS; every
-/// tendon force within 2% of F0 RMS (ECU 1.75%). What is left is sinew's first-order error in
-/// the skeleton's step, not a model difference: at a 0.1 ms tick every coordinate is within
-/// 0.13° RMS of OpenSim's but shoulder_elv (0.58°); the skeleton alone (muscles off) differs
-/// between 1 ms and 0.1 ms ticks by 0.4° of deviation at 0.1 s with the limit forces on and by
-/// 0.001° with them off, so it is the limit forces' implicit kick after each Runge-Kutta step
-/// (backward Euler, Lie splitting): their dampers, 0.1 N m s/rad on every coordinate at every
-/// angle, act on the forearm and hand within milliseconds. Substeps of 1 mrad (the next test)
-/// bring every coordinate within the bar. docs/millard.md, "The arm run".
+/// wrist flexes to 67°. At the default integrator (2026-12-25): elv_angle 0.60°, shoulder_elv
+/// 0.69°, elbow 0.86°, pro_sup 0.39°, deviation 0.39°, flexion 0.09° RMS; every tendon force
+/// within 0.6% of F0 RMS (ECU 0.58%).
 ///
-/// What broke before (docs/millard.md): from the default wrist OpenSim's own reference was
-/// thrown by EDCM's torus wrap jumping (0.53 → 0.89 → 0.44 m within 1 ms, 3,571 N), which sinew
-/// refuses; and OpenSim's `GeometryPath::addInEquivalentForces` skips same-body segments, also
-/// when a MovingPathPoint makes their length depend on a coordinate (BIClong, FCU, EDCR, ... on
-/// pro_sup), which sinew's exact paths now do as well.
+/// What broke: MoBL-ARMS's always-on limit dampers (0.1 N m s/rad on every coordinate, at
+/// every angle) were applied by the implicit kick after each Runge-Kutta step, which is first
+/// order; against the forearm's and hand's small inertias that gave elbow 4.61°, pro_sup 2.95°,
+/// shoulder_elv 1.72° RMS (the skeleton alone, muscles off, 0.48° of deviation at 0.1 s off a
+/// 0.01 ms run). The dampers are not stiff at 1 ms (`h·tr(M⁻¹D)` 0.5 to 0.7), so they now act
+/// in the Runge-Kutta forces (deviation 1.5e-5° at 0.1 s). Before that (docs/millard.md, "The
+/// arm run"): from the default wrist OpenSim's own reference was thrown by EDCM's torus wrap
+/// jumping (0.53 → 0.89 → 0.44 m within 1 ms, 3,571 N), which sinew refuses; and OpenSim's
+/// `GeometryPath::addInEquivalentForces` skips same-body segments, also when a MovingPathPoint
+/// makes their length depend on a coordinate (BIClong, FCU, EDCR, ... on pro_sup), which
+/// sinew's exact paths now do as well.
 #[test]
-#[ignore = "not met at the default integrator: the limit dampers' first-order kick (elbow 4.6 deg RMS; see the doc comment)"]
 fn the_arm_falling_and_driven_for_a_second_matches_opensim() {
     let failures = beyond_issue_18s_bars(&compare(Variant::Arm, 1.0));
     assert!(failures.is_empty(), "beyond issue 18's bars:\n{}", failures.join("\n"));
 }
 
 /// The arm run with the skeleton's Runge-Kutta substeps at most 1 mrad apart (the default is
-/// 20 mrad; the muscles are still evaluated once per 1 ms tick, and the limit forces' implicit
+/// 20 mrad; the muscles are still evaluated once per 1 ms tick, and the limit springs' implicit
 /// kick follows each substep): issue 18's bars hold, every coordinate within 0.67° RMS
-/// (shoulder_elv; elbow 0.39°), every tendon force within 0.5% of F0 RMS (PECM2).
+/// (shoulder_elv; elbow 0.41°), every tendon force within 0.5% of F0 RMS (PECM2). Finer
+/// substeps no longer gain much over the default (above): what is left is the muscles'
+/// evaluation once per tick (sinew at 1 ms against sinew at 0.1 ms: elbow 0.82° RMS at the
+/// default substeps, 0.43° at 1 mrad).
 #[test]
 fn the_arm_with_substeps_of_a_milliradian_matches_opensim() {
     let comparison = compare_with(Variant::Arm, 1.0, Integrator::RungeKutta4 { max_angle: 1e-3, max_substeps: 64 });
@@ -258,14 +259,15 @@ fn with_rigid_tendons_the_same_second_matches_opensim() {
 /// The bisection's skeleton step (no muscle: gravity and the 14 limit forces): the forearm
 /// falls from 60° to 18° in 0.2 s. Compared until then, before it strikes its extension limit
 /// at about 0.24 s (a stiff impact, after which the rebound amplifies any difference). The
-/// tolerance: sinew's largest error is 0.05° at 1 ms and 0.005° at 0.1 ms (first order: the
-/// limit dampers, 0.1 N m s/rad on the elbow, are applied by implicit Euler after each
-/// Runge-Kutta step); 0.1° is twice the 1 ms figure.
+/// tolerance: sinew's largest error is 3.7e-7° at 1 ms (the limit dampers, 0.1 N m s/rad on
+/// the elbow, act in the Runge-Kutta forces; OpenSim's Manager runs at accuracy 1e-8); 1e-5°
+/// leaves room for rounding. It was 0.05° while the dampers were applied by implicit Euler
+/// after each Runge-Kutta step (first order).
 #[test]
 fn the_falling_forearm_alone_matches_opensim_until_it_strikes_its_limit() {
     let comparison = compare(Variant::Skeleton, 0.2);
     for (name, rms, worst) in &comparison.coordinates {
-        println!("  {name:14} RMS {rms:.4}, largest {worst:.4} degrees");
-        assert!(*worst < 0.1, "{name}: {worst:.3} degrees from OpenSim's within 0.2 s");
+        println!("  {name:14} RMS {rms:.3e}, largest {worst:.3e} degrees");
+        assert!(*worst < 1e-5, "{name}: {worst:.3e} degrees from OpenSim's within 0.2 s");
     }
 }

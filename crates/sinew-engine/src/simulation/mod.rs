@@ -703,7 +703,7 @@ impl Simulation {
         q.clone_from(&self.q);
         qdot.clone_from(&self.qdot);
         let mut stages = self.stage_vectors.take().unwrap_or_else(|| StageVectors::new(n));
-        let mut dynamics = TickDynamics { simulation: &*self, buffers };
+        let mut dynamics = TickDynamics { simulation: &*self, buffers, explicit_dampers: false, deciding: None };
         let substeps = advance(self.options.integrator, &mut q, &mut qdot, dt, &mut stages, &mut dynamics);
         self.tick_buffers = Some(dynamics.buffers);
         self.stage_vectors = Some(stages);

@@ -1,5 +1,7 @@
 //! One tick's dynamics for the integrator: the smooth forces evaluated where it asks, the
 //! stiff ones (limit springs, muscle and spring-load stiffness and damping) applied implicitly.
+//! The dampers join the smooth forces in a tick where an explicit step is stable against them
+//! ([`SplitDynamics::take_dampers_where_stable`]).
 
 use super::Simulation;
 use crate::integrator::SplitDynamics;
@@ -12,6 +14,12 @@ use sinew_dynamics::{cholesky, Workspace};
 pub(super) struct TickDynamics<'a> {
     pub(super) simulation: &'a Simulation,
     pub(super) buffers: TickBuffers,
+    /// Whether the dampers (the limit forces' `−c·q̇` terms and the extra damping) act in the
+    /// smooth forces this tick rather than in the kick.
+    pub(super) explicit_dampers: bool,
+    /// The substep length for which the next smooth evaluation decides `explicit_dampers`
+    /// ([`SplitDynamics::take_dampers_where_stable`]).
+    pub(super) deciding: Option<f64>,
 }
 
 /// What [`TickDynamics`] evaluates into: sized once, reused every stage and tick.
@@ -35,6 +43,8 @@ pub(super) struct TickBuffers {
     vk: Vec<f64>,
     /// Cholesky factor scratch.
     factor: Vec<f64>,
+    /// The diagonal of `M⁻¹` (the dampers' rate bound).
+    inverse_diagonal: Vec<f64>,
     /// `∂τ/∂q` and `∂τ/∂q̇` of the forces held over the tick (muscles, spring loads).
     pub(super) stiffness: DMatrix<f64>,
     pub(super) damping: DMatrix<f64>,
@@ -59,6 +69,7 @@ impl TickBuffers {
             qk: vec![0.0; n],
             vk: vec![0.0; n],
             factor: Vec::new(),
+            inverse_diagonal: vec![0.0; n],
             stiffness: DMatrix::zeros(n, n),
             damping: DMatrix::zeros(n, n),
             start_q: vec![0.0; n],
@@ -70,8 +81,14 @@ impl TickBuffers {
 /// Most Newton iterations of the implicit part of a step.
 const KICK_ITERATIONS: usize = 6;
 
+/// The largest `h·ρ` at which the dampers go into the explicit step, `ρ` a bound on their
+/// fastest rate: the classical Runge-Kutta method is stable for `h·λ` down to −2.79 on the
+/// real axis, and at `h·λ = −1` its `e^{−1}` is 2 % high.
+const EXPLICIT_DAMPING_RATE: f64 = 1.0;
+
 impl SplitDynamics for TickDynamics<'_> {
-    /// `M q̈ = τ_m + Jᵀf − C − ∂V/∂q`, locked coordinates held still.
+    /// `M q̈ = τ_m + Jᵀf − C − ∂V/∂q`, locked coordinates held still; with the dampers' forces
+    /// when they are explicit this tick.
     fn smooth_acceleration(&mut self, q: &[f64], v: &[f64], out: &mut [f64]) -> bool {
         let sim = self.simulation;
         let b = &mut self.buffers;
@@ -88,23 +105,55 @@ impl SplitDynamics for TickDynamics<'_> {
             load.add_generalized_forces(eom.state(), &mut b.tau);
         }
         let (bias, gravity) = (eom.bias_forces(), eom.gravity_torque());
-        for i in 0..b.rhs.len() {
+        let n = b.rhs.len();
+        for i in 0..n {
             b.rhs[i] = b.tau[i] - bias[i];
             if sim.options.gravity {
                 b.rhs[i] -= gravity[i];
             }
         }
         sim.moving_into(&mut b.moving);
+        if self.explicit_dampers || self.deciding.is_some() {
+            // The limits' dampers are `∂τ/∂q̇·q̇`, exactly linear in the speed.
+            let state = eom.state();
+            sim.arm.limits.damping_coordinates(&state.q, &state.dependence, n, &mut b.limits.damping);
+            if !sim.options.limits {
+                b.limits.damping.fill(0.0);
+            }
+        }
+        if let Some(h) = self.deciding.take() {
+            // h·tr(M⁻¹ D) ≤ 1 (`take_dampers_where_stable`); at a singular pose the dampers
+            // stay implicit, and the solve below fails.
+            self.explicit_dampers = (sim.options.limits || sim.options.damping != 0.0)
+                && cholesky::inverse_diagonal_subset(eom.mass_matrix(), &b.moving, &mut b.inverse_diagonal, &mut b.factor)
+                && h * (0..n).map(|i| b.inverse_diagonal[i] * (sim.options.damping - b.limits.damping[i])).sum::<f64>() <= EXPLICIT_DAMPING_RATE;
+        }
+        if self.explicit_dampers {
+            for i in 0..n {
+                b.rhs[i] += (b.limits.damping[i] - sim.options.damping) * v[i];
+            }
+        }
         b.workspace.solve(&b.moving, &b.rhs, out)
+    }
+
+    /// Decided at the next smooth evaluation, from its state and mass matrix: explicit when
+    /// `h·tr(M⁻¹ D) ≤ 1`, with `D ≥ 0` the dampers' diagonal there (the limits' damping plus
+    /// the extra damping): `tr(D^{1/2} M⁻¹ D^{1/2})` bounds the fastest rate of
+    /// `M q̈ = −D q̇`. MoBL-ARMS's always-on limit dampers (0.1 N m s/rad, 0.025 on flexion) on
+    /// the forearm and hand give 480 to 730 s⁻¹ in issue 18's arm run: explicit at 1 ms.
+    fn take_dampers_where_stable(&mut self, h: f64) {
+        self.explicit_dampers = false;
+        self.deciding = Some(h);
     }
 
     /// The limit springs and dampers, the extra damping, and the change of the muscles' held
     /// torques over the step, implicitly: `(M − h·D − h²·K) Δv = h·(τ_limits − c·v +
-    /// K_m (q − q₀) + D_m (v − v₀))`, `D`, `K` the sums of the limits' and muscles' parts.
+    /// K_m (q − q₀) + D_m (v − v₀))`, `D`, `K` the sums of the limits' and muscles' parts;
+    /// without the dampers when they act in the smooth forces this tick.
     fn implicit_kick(&mut self, q: &mut [f64], v: &mut [f64], h: f64) -> bool {
-        let sim = self.simulation;
+        let (sim, explicit_dampers) = (self.simulation, self.explicit_dampers);
         let n = q.len();
-        if !sim.options.limits && sim.options.damping == 0.0 && !sim.options.muscles {
+        if !sim.options.limits && (sim.options.damping == 0.0 || explicit_dampers) && !sim.options.muscles {
             return true;
         }
         let skeleton = sim.arm.paths.skeleton();
@@ -158,8 +207,14 @@ impl SplitDynamics for TickDynamics<'_> {
                     inertia += mass[(i, j)] * change[j];
                     jacobian[(i, j)] = mass[(i, j)] - damping[(i, j)] * h - stiffness[(i, j)] * (h * h);
                 }
-                force += limits.forces[i] - sim.options.damping * vk[i];
-                jacobian[(i, i)] -= h * (limits.damping[i] - sim.options.damping) + h * h * limits.stiffness[i];
+                force += limits.forces[i];
+                jacobian[(i, i)] -= h * h * limits.stiffness[i];
+                if explicit_dampers {
+                    force -= limits.damping[i] * vk[i];
+                } else {
+                    force -= sim.options.damping * vk[i];
+                    jacobian[(i, i)] -= h * (limits.damping[i] - sim.options.damping);
+                }
                 residual[i] = force * h - inertia;
             }
             if !cholesky::solve_subset(jacobian, moving, residual, step, factor) {
