@@ -5,6 +5,7 @@
 mod common;
 
 use sinew_engine::{PathModel, PathRefresh, SimulationOptions, StrengthProbe};
+use sinew_path::PathGeometry;
 use std::collections::BTreeMap;
 use std::path::PathBuf;
 
@@ -140,29 +141,67 @@ fn straddles_a_discontinuity(q: &[f64], m: usize, j: usize) -> bool {
 
 #[test]
 fn a_simulation_applies_its_own_moment_arms() {
-    // A simulation applies a tension as point forces along the path (as OpenSim does); where
-    // an ellipsoid or torus wrap is not stationary in its tangent points these differ from
-    // −dL/dq, and so does the strength a simulation exerts. Near a wrap's branch switch −dL/dq
-    // is steep while the point forces are not (TMIN about shoulder_elv at 41.5°: −0.142 m in
-    // sinew's −dL/dq and OpenSim's differences alike, −0.001 m applied; SUP about pro_sup at
-    // 20.8-76.2°, 0.001-0.004 m against −0.011 to −0.009 m): those 4 poses, where one muscle's
-    // two moment arms differ by over 1 cm, are listed apart. Elsewhere each strength may differ
-    // by at most Σ_i |r_i − r'_i|·F_i (the sum over muscles of the moment-arm gap times the
-    // force: max(0, r)·F moves by at most |Δr|·F), checked at every pose and direction; the
-    // gap itself is printed (3.1 N m at worst, shoulder_rot at 38.1°, since the length-range
-    // calibration stopped giving TMIN and INFSP a constant half strength; 1.9 N m before).
+    // A simulation applies a tension as OpenSim's `GeometryPath::addInEquivalentForces` does:
+    // point forces along the path's segments between two bodies, a segment with both ends on
+    // one body skipped even where a MovingPathPoint slides along it. So its moment arms are
+    // −dL/dq (the probe's) less the same-body segments' part: `r_applied,j = r_j + L̇_same(e_j)`,
+    // `L̇_same` the lengthening speed of those segments alone
+    // (`PathGeometry::same_body_lengthening_speed`, here at a unit speed of coordinate j;
+    // BIClong about pro_sup at the forward test's start: −0.013521 m less −0.001489 m;
+    // 16 muscles have such a part, PECM3 about shoulder_elv the largest, 2.1 cm). Where an
+    // ellipsoid or torus wrap is not stationary in its tangent points the point forces differ
+    // from −dL/dq too, and so does the strength a simulation exerts. Near a wrap's branch
+    // switch −dL/dq is steep while the point forces are not (TMIN about shoulder_elv at 41.5°:
+    // −0.142 m in sinew's −dL/dq and OpenSim's differences alike, −0.001 m applied; SUP about
+    // pro_sup at 20.8-76.2°, 0.001-0.004 m against −0.011 to −0.009 m): those 4 poses, where one
+    // muscle's applied arm and its rule-corrected −dL/dq differ by over 1 cm, are listed apart.
+    // Elsewhere the applied arms and the rule's differ by 9.3 mm at most (printed: EDCM about
+    // flexion at pro_sup −90°, its torus wrap). Each strength may differ from the probe's by at most Σ_i |r_i − r'_i|·F_i
+    // (the sum over muscles of the moment-arm gap times the force: max(0, r)·F moves by at most
+    // |Δr|·F), checked at every pose and direction; the gap itself is printed (20 N m at worst,
+    // shoulder_elv at 83.1°: the probe's −dL/dq carries the same-body parts, the simulation
+    // does not).
     let mut probe = probe();
     let mut sim = common::simulation(SimulationOptions { path_model: PathModel::Exact, path_refresh: PathRefresh::EXACT, ..SimulationOptions::default() });
     let names = free_names(&probe);
     let muscles = probe.paths().names().len();
-    let (mut worst, mut worst_at, mut apart) = (0.0f64, String::new(), Vec::new());
+    let mut geometry = PathGeometry::default();
+    let (mut worst, mut worst_at, mut apart, mut same_body) = (0.0f64, String::new(), Vec::new(), BTreeMap::new());
+    let (mut largest_same, mut closest) = ((0.0f64, String::new()), (0.0f64, String::new()));
     for (at, q, _) in matrix_poses(&names) {
         sim.set_state(&q, &vec![0.0; q.len()]).unwrap();
         let strength = probe.at(&q).unwrap();
-        let steep = (0..muscles).find(|&m| probe.path(m).moment_arms.iter().zip(sim.moment_arms(m)).any(|(a, b)| (a - b).abs() > 0.01));
+        // −dL/dq with the same-body segments' part taken out: the arms OpenSim's rule applies.
+        let state = sim.kinematic_state();
+        let rule_arms: Vec<Vec<f64>> = (0..muscles)
+            .map(|m| {
+                probe.paths().evaluate_geometry(state, m, &mut geometry);
+                (0..names.len())
+                    .map(|j| {
+                        let unit: Vec<f64> = (0..names.len()).map(|k| if k == j { 1.0 } else { 0.0 }).collect();
+                        let part = geometry.same_body_lengthening_speed(state, &unit);
+                        if part.abs() > largest_same.0 {
+                            largest_same = (part.abs(), format!("{} d/d{} at {at}: {part:+.5} m", probe.paths().names()[m], names[j]));
+                        }
+                        if part.abs() > 1e-9 {
+                            *same_body.entry(probe.paths().names()[m].clone()).or_insert(0usize) += 1;
+                        }
+                        probe.path(m).moment_arms[j] + part
+                    })
+                    .collect()
+            })
+            .collect();
+        let steep = (0..muscles).find(|&m| rule_arms[m].iter().zip(sim.moment_arms(m)).any(|(a, b)| (a - b).abs() > 0.01));
         if let Some(m) = steep {
             apart.push(format!("{at} ({})", probe.paths().names()[m]));
             continue;
+        }
+        for (m, arms) in rule_arms.iter().enumerate() {
+            for (j, (a, b)) in arms.iter().zip(sim.moment_arms(m)).enumerate() {
+                if (a - b).abs() > closest.0 {
+                    closest = ((a - b).abs(), format!("{} d/d{} at {at}: {a:+.5} vs {b:+.5} m", probe.paths().names()[m], names[j]));
+                }
+            }
         }
         for (j, (a, b)) in strength.iter().zip(sim.isometric_strength()).enumerate() {
             let (active_bound, passive_bound) = (0..muscles).fold((0.0, 0.0), |(act, pas), m| {
@@ -178,6 +217,8 @@ fn a_simulation_applies_its_own_moment_arms() {
             }
         }
     }
+    println!("same-body parts of -dL/dq (muscle: pose-coordinates over 1e-9 m): {same_body:?}; largest {}", largest_same.1);
+    println!("largest gap between the rule's and the applied arms away from the {} poses apart: {}", apart.len(), closest.1);
     println!("worst gap between the -dL/dq and the applied strengths: {worst:.3} N m ({worst_at}); apart: {}", apart.join(", "));
     assert!(apart.len() <= 4, "{apart:?}");
 }
