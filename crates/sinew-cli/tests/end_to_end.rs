@@ -120,13 +120,12 @@ fn the_readme_chain_runs_on_the_committed_stand_in() {
     let rms = track["rms_deg"].as_object().unwrap();
     for (coordinate, value) in rms {
         let value = value.as_f64().unwrap();
-        // Measured 0.13-4.66 deg but pro_sup 5.78: the synthetic motion turns the forearm at up to
-        // 282 deg/s from its first frame, and the run starts at rest, so the forearm is caught up
-        // only after 0.3 s (the report's RMS starts at 0.2 s). 1 deg of margin over each.
-        let bound = if coordinate == "pro_sup" { 7.0 } else { 5.7 };
-        assert!(value < bound, "{coordinate}: {value} deg RMS");
+        // Measured 0.09-1.21 deg (pro_sup 0.78; 5.78 while the limit springs were left wholly to
+        // the implicit kick, which held a coordinate resting on its limit at a false speed). 1 deg
+        // of margin over the largest.
+        assert!(value < 2.2, "{coordinate}: {value} deg RMS");
     }
-    assert_eq!(track["not_followed"], serde_json::json!(["pro_sup"]));
+    assert_eq!(track["not_followed"], serde_json::json!([]));
 
     // The committed EMG is the one this run makes (SINEW_WRITE_STAND_IN=1 rewrites it).
     let muscles = Storage::read(dir.join("track/muscles.sto")).unwrap();

@@ -13,6 +13,13 @@
 //! and hand's small inertias (0.48° of deviation at 0.1 s off a 0.01 ms run, muscles off). They
 //! are not stiff at 1 ms, so [`Integrator::RungeKutta4`] moves them into its smooth forces in a
 //! tick where `h·tr(M⁻¹D) ≤ 1` (1.5e-5° then); the springs, which are, stay in the kick.
+//!
+//! The springs' force at the tick's start, `τ_s(q₀)`, is held in the smooth forces too, and
+//! the kick applies only its change, `τ_s(q) − τ_s(q₀)` (as for the muscles' held torques):
+//! a spring left wholly to the kick is unseen by the stages, which then accelerate a coordinate
+//! resting on its limit at the `a` of the forces it holds back; the kick takes that speed
+//! back with `h²·a` of position where the stages moved `h²·a/2`, and the coordinate sits still
+//! at a speed of `h·a/2` (`tests/resting_on_a_limit.rs`).
 
 /// How [`crate::Simulation::step`] advances the free coordinates and speeds over a tick.
 #[derive(Clone, Copy, Debug, PartialEq)]

@@ -699,6 +699,17 @@ impl Simulation {
         debug_assert_eq!(buffers.stiffness.nrows(), n);
         buffers.start_q.copy_from_slice(&self.q);
         buffers.start_v.copy_from_slice(&self.qdot);
+        // The limit springs' force at the tick's start, held in the smooth forces like the
+        // muscles' (the kick applies its change over the tick).
+        if self.options.limits {
+            if self.kinematics_at != self.q {
+                self.arm.paths.skeleton().update(&self.q, &mut self.kinematics);
+                self.kinematics_at.clone_from(&self.q);
+            }
+            buffers.start_springs.linearize(&self.arm.limits, &self.kinematics);
+        } else {
+            buffers.start_springs.clear(n);
+        }
         let (mut q, mut qdot) = (std::mem::take(&mut self.next_q), std::mem::take(&mut self.next_qdot));
         q.clone_from(&self.q);
         qdot.clone_from(&self.qdot);

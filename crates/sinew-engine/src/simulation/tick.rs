@@ -1,5 +1,7 @@
 //! One tick's dynamics for the integrator: the smooth forces evaluated where it asks, the
-//! stiff ones (limit springs, muscle and spring-load stiffness and damping) applied implicitly.
+//! stiff ones (limit springs, muscle and spring-load stiffness and damping) applied implicitly;
+//! the limit springs' force at the tick's start is held in the smooth forces and the kick
+//! applies its change, as for the muscles.
 //! The dampers join the smooth forces in a tick where an explicit step is stable against them
 //! ([`SplitDynamics::take_dampers_where_stable`]).
 
@@ -51,6 +53,47 @@ pub(super) struct TickBuffers {
     /// Coordinates and speeds at the tick's start, where the muscle torques were evaluated.
     pub(super) start_q: Vec<f64>,
     pub(super) start_v: Vec<f64>,
+    /// The limit springs at the tick's start, held in the smooth forces where not stiff.
+    pub(super) start_springs: HeldSprings,
+}
+
+/// The limit springs' generalized forces `τ_s(q₀)` at the tick's start and their stiffness
+/// there: held in the RK4 stages for the coordinates where `h²·|k|·(M⁻¹)ᵢᵢ ≤ 1`, the kick
+/// applying their change; wholly in the kick elsewhere (MoBL-ARMS's 1.6·10⁶ N m/rad wrist
+/// limits deep in, whose held force would change far within a tick) and under semi-implicit
+/// Euler (whose `q += h·v` after the speed leaves no position error to the split).
+#[derive(Clone, Debug, Default)]
+pub(super) struct HeldSprings {
+    /// Forces and stiffness at the tick's start (speeds zero: the springs alone).
+    at_start: LimitLinearization,
+    zeros: Vec<f64>,
+    /// The forces held this tick (zero where not).
+    pub(super) held: Vec<f64>,
+}
+
+impl HeldSprings {
+    /// None held, sized for `n` free coordinates.
+    pub(super) fn clear(&mut self, n: usize) {
+        self.held.clear();
+        self.held.resize(n, 0.0);
+    }
+
+    /// The springs of `limits` at `state`, none held until [`HeldSprings::hold_where_stable`].
+    pub(super) fn linearize(&mut self, limits: &crate::limits::LimitForces, state: &sinew_model::KinematicState) {
+        let n = self.held.len();
+        self.zeros.clear();
+        self.zeros.resize(n, 0.0);
+        limits.linearize_coordinates(&state.q, &state.dependence, &self.zeros, &mut self.at_start);
+        self.clear(n);
+    }
+
+    /// Holds the springs where `h²·|k_i|·inverse_diagonal_i ≤ 1`.
+    fn hold_where_stable(&mut self, h: f64, inverse_diagonal: &[f64]) {
+        for i in 0..self.held.len().min(self.at_start.forces.len()) {
+            let stiff = h * h * self.at_start.stiffness[i].abs() * inverse_diagonal[i] > 1.0;
+            self.held[i] = if stiff { 0.0 } else { self.at_start.forces[i] };
+        }
+    }
 }
 
 impl TickBuffers {
@@ -74,6 +117,7 @@ impl TickBuffers {
             damping: DMatrix::zeros(n, n),
             start_q: vec![0.0; n],
             start_v: vec![0.0; n],
+            start_springs: HeldSprings { held: vec![0.0; n], ..HeldSprings::default() },
         }
     }
 }
@@ -87,8 +131,16 @@ const KICK_ITERATIONS: usize = 6;
 const EXPLICIT_DAMPING_RATE: f64 = 1.0;
 
 impl SplitDynamics for TickDynamics<'_> {
-    /// `M q̈ = τ_m + Jᵀf − C − ∂V/∂q`, locked coordinates held still; with the dampers' forces
-    /// when they are explicit this tick.
+    /// `M q̈ = τ_m + τ_s(q₀) + Jᵀf − C − ∂V/∂q`, locked coordinates held still, `τ_s(q₀)` the
+    /// limit springs held at the tick's start; with the dampers' forces when they are explicit
+    /// this tick.
+    ///
+    /// Held here, a spring pressing a coordinate onto its limit balances the forces it holds
+    /// back in the stages too. Left wholly to the kick, it did not: the stages accelerated the
+    /// coordinate at `a` into the limit, the kick took the speed back and with it `h²·a` of
+    /// position where the stages had moved `h²·a/2`, and the coordinate sat still at a speed
+    /// of `h·a/2` (the real lab trial's elbow on its limit: pro_sup held at −0.7 rad/s and 10°
+    /// off its target, the controller reading that speed as motion).
     fn smooth_acceleration(&mut self, q: &[f64], v: &[f64], out: &mut [f64]) -> bool {
         let sim = self.simulation;
         let b = &mut self.buffers;
@@ -124,14 +176,21 @@ impl SplitDynamics for TickDynamics<'_> {
         if let Some(h) = self.deciding.take() {
             // h·tr(M⁻¹ D) ≤ 1 (`take_dampers_where_stable`); at a singular pose the dampers
             // stay implicit, and the solve below fails.
-            self.explicit_dampers = (sim.options.limits || sim.options.damping != 0.0)
-                && cholesky::inverse_diagonal_subset(eom.mass_matrix(), &b.moving, &mut b.inverse_diagonal, &mut b.factor)
-                && h * (0..n).map(|i| b.inverse_diagonal[i] * (sim.options.damping - b.limits.damping[i])).sum::<f64>() <= EXPLICIT_DAMPING_RATE;
+            let factored = (sim.options.limits || sim.options.damping != 0.0)
+                && cholesky::inverse_diagonal_subset(eom.mass_matrix(), &b.moving, &mut b.inverse_diagonal, &mut b.factor);
+            self.explicit_dampers =
+                factored && h * (0..n).map(|i| b.inverse_diagonal[i] * (sim.options.damping - b.limits.damping[i])).sum::<f64>() <= EXPLICIT_DAMPING_RATE;
+            if factored && sim.options.limits {
+                b.start_springs.hold_where_stable(h, &b.inverse_diagonal);
+            }
         }
         if self.explicit_dampers {
             for i in 0..n {
                 b.rhs[i] += (b.limits.damping[i] - sim.options.damping) * v[i];
             }
+        }
+        for i in 0..n {
+            b.rhs[i] += b.start_springs.held[i];
         }
         b.workspace.solve(&b.moving, &b.rhs, out)
     }
@@ -146,10 +205,10 @@ impl SplitDynamics for TickDynamics<'_> {
         self.deciding = Some(h);
     }
 
-    /// The limit springs and dampers, the extra damping, and the change of the muscles' held
-    /// torques over the step, implicitly: `(M − h·D − h²·K) Δv = h·(τ_limits − c·v +
-    /// K_m (q − q₀) + D_m (v − v₀))`, `D`, `K` the sums of the limits' and muscles' parts;
-    /// without the dampers when they act in the smooth forces this tick.
+    /// The limit dampers, the extra damping, and the change of the limit springs' and the
+    /// muscles' held forces over the step, implicitly: `(M − h·D − h²·K) Δv = h·(τ_limits −
+    /// τ_s(q₀) − c·v + K_m (q − q₀) + D_m (v − v₀))`, `D`, `K` the sums of the limits' and
+    /// muscles' parts; without the dampers when they act in the smooth forces this tick.
     fn implicit_kick(&mut self, q: &mut [f64], v: &mut [f64], h: f64) -> bool {
         let (sim, explicit_dampers) = (self.simulation, self.explicit_dampers);
         let n = q.len();
@@ -173,6 +232,7 @@ impl SplitDynamics for TickDynamics<'_> {
             damping,
             start_q: q0,
             start_v: v0,
+            start_springs,
             ..
         } = &mut self.buffers;
         sim.moving_into(moving);
@@ -207,7 +267,7 @@ impl SplitDynamics for TickDynamics<'_> {
                     inertia += mass[(i, j)] * change[j];
                     jacobian[(i, j)] = mass[(i, j)] - damping[(i, j)] * h - stiffness[(i, j)] * (h * h);
                 }
-                force += limits.forces[i];
+                force += limits.forces[i] - start_springs.held[i];
                 jacobian[(i, i)] -= h * h * limits.stiffness[i];
                 if explicit_dampers {
                     force -= limits.damping[i] * vk[i];
