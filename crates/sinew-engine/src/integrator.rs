@@ -6,6 +6,10 @@
 //! limits (1.6·10⁶ N m/rad and 5.7 N m s/rad on ~10⁻⁴ kg m²: OpenSim reads the file's radians as
 //! degrees) are far too stiff for any explicit step of 1 ms; as `K → ∞` this kick puts the
 //! coordinate on its limit and stops it there, like a joint-limit constraint.
+//!
+//! [`Integrator::ImplicitFast`] does everything in that one solve instead: one evaluation of
+//! the dynamics and one Cholesky factorization per (sub)step, MuJoCo's `implicitfast` with the
+//! stiffness taken implicitly too.
 
 /// How [`crate::Simulation::step`] advances the free coordinates and speeds over a tick.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -26,12 +30,37 @@ pub enum Integrator {
     /// evaluation of the dynamics per tick: cheapest, and stable while the fastest segment's
     /// period is many ticks long.
     SemiImplicitEuler,
+    /// Linearly implicit Euler on everything at once, MuJoCo's `implicitfast` extended to
+    /// positions: one evaluation of kinematics, `M`, `C`, `∂V/∂q` and the generalized forces `f`
+    /// at the tick's start, with `K = ∂f/∂q`, `D = ∂f/∂q̇` (muscles, limit springs, spring
+    /// loads, extra damping; the inertial forces' own derivatives left out, as `implicitfast`
+    /// leaves them), then one solve `(M − h·D − h²·K) Δv = h·(f + h·K·v)`, `v += Δv`,
+    /// `q += h·v`. A tick in which some free coordinate would move more than `max_angle` is
+    /// taken by [`Integrator::RungeKutta4`] instead, in substeps of at most `max_angle` (at
+    /// most `max_substeps`): a first-order step gains energy where a light segment whips round
+    /// (the free-swing energy test's wrist beyond its range, hundreds of rad/s), even in
+    /// substeps of 0.001 rad (+0.13 J over 10 s, against RK4's +0.014).
+    ImplicitFast {
+        /// Largest change of a coordinate in a tick taken by one linearly implicit step, and
+        /// in one Runge-Kutta substep beyond it.
+        max_angle: f64,
+        /// Most Runge-Kutta substeps in one tick.
+        max_substeps: usize,
+    },
+}
+
+impl Integrator {
+    /// [`Integrator::RungeKutta4`] with substeps of at most 0.02 rad, at most 64 per tick.
+    pub const RUNGE_KUTTA_4: Integrator = Integrator::RungeKutta4 { max_angle: 0.02, max_substeps: 64 };
+    /// [`Integrator::ImplicitFast`] up to 0.01 rad a tick (10 rad/s at 1 ms), Runge-Kutta's
+    /// substeps of at most 0.01 rad beyond, at most 128 per tick.
+    pub const IMPLICIT_FAST: Integrator = Integrator::ImplicitFast { max_angle: 0.01, max_substeps: 128 };
 }
 
 impl Default for Integrator {
-    /// Runge-Kutta with substeps of at most 0.02 rad, at most 64 per tick.
+    /// [`Integrator::IMPLICIT_FAST`].
     fn default() -> Self {
-        Integrator::RungeKutta4 { max_angle: 0.02, max_substeps: 64 }
+        Integrator::IMPLICIT_FAST
     }
 }
 
@@ -43,6 +72,16 @@ pub(crate) trait SplitDynamics {
     /// Applies the stiff forces over `h` by linearly implicit Euler, changing `v` by `Δv` and
     /// `q` by `h·Δv`; `false` when it cannot be computed.
     fn implicit_kick(&mut self, q: &mut [f64], v: &mut [f64], h: f64) -> bool;
+    /// One step of [`Integrator::ImplicitFast`] over `h` from `q`, `v`; `false` when it cannot
+    /// be computed.
+    fn linearly_implicit_step(&mut self, q: &mut [f64], v: &mut [f64], h: f64) -> bool;
+}
+
+/// Equal substeps of `dt` so that no speed in `v` moves its coordinate more than `max_angle` in
+/// one, between 1 and `max_substeps`.
+fn substeps_for(v: &[f64], dt: f64, max_angle: f64, max_substeps: usize) -> usize {
+    let fastest = v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    ((fastest * dt / max_angle.max(1e-9)).ceil() as usize).clamp(1, max_substeps.max(1))
 }
 
 /// The stage vectors of [`advance`], sized once for `n` free coordinates and reused every tick
@@ -76,10 +115,9 @@ pub(crate) fn advance(
     dynamics: &mut dyn SplitDynamics,
 ) -> Option<usize> {
     let n = q.len();
-    let StageVectors { k, stage_v, qs, vs } = stages;
     match integrator {
         Integrator::SemiImplicitEuler => {
-            let a = &mut k[0];
+            let a = &mut stages.k[0];
             if !dynamics.smooth_acceleration(q, v, a) {
                 return None;
             }
@@ -89,32 +127,40 @@ pub(crate) fn advance(
             }
             dynamics.implicit_kick(q, v, dt).then_some(1)
         }
-        Integrator::RungeKutta4 { max_angle, max_substeps } => {
-            let fastest = v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
-            let substeps = ((fastest * dt / max_angle.max(1e-9)).ceil() as usize).clamp(1, max_substeps.max(1));
-            let h = dt / substeps as f64;
-            for _ in 0..substeps {
-                for stage in 0..4 {
-                    let weight = [0.0, 0.5, 0.5, 1.0][stage] * h;
-                    for i in 0..n {
-                        let (dq, dv) = if stage == 0 { (0.0, 0.0) } else { (stage_v[stage - 1][i], k[stage - 1][i]) };
-                        qs[i] = q[i] + weight * dq;
-                        vs[i] = v[i] + weight * dv;
-                    }
-                    stage_v[stage].copy_from_slice(vs);
-                    if !dynamics.smooth_acceleration(qs, vs, &mut k[stage]) {
-                        return None;
-                    }
-                }
-                for i in 0..n {
-                    q[i] += h / 6.0 * (stage_v[0][i] + 2.0 * stage_v[1][i] + 2.0 * stage_v[2][i] + stage_v[3][i]);
-                    v[i] += h / 6.0 * (k[0][i] + 2.0 * k[1][i] + 2.0 * k[2][i] + k[3][i]);
-                }
-                if !dynamics.implicit_kick(q, v, h) {
-                    return None;
-                }
+        Integrator::ImplicitFast { max_angle, max_substeps } => match substeps_for(v, dt, max_angle, max_substeps) {
+            1 => dynamics.linearly_implicit_step(q, v, dt).then_some(1),
+            substeps => runge_kutta_4(q, v, dt, substeps, stages, dynamics),
+        },
+        Integrator::RungeKutta4 { max_angle, max_substeps } => runge_kutta_4(q, v, dt, substeps_for(v, dt, max_angle, max_substeps), stages, dynamics),
+    }
+}
+
+/// Advances `q`, `v` by `dt` in `substeps` equal Runge-Kutta 4 substeps, each ended by the
+/// implicit kick; returns `substeps`, or `None` when the dynamics could not be evaluated.
+fn runge_kutta_4(q: &mut [f64], v: &mut [f64], dt: f64, substeps: usize, stages: &mut StageVectors, dynamics: &mut dyn SplitDynamics) -> Option<usize> {
+    let n = q.len();
+    let StageVectors { k, stage_v, qs, vs } = stages;
+    let h = dt / substeps as f64;
+    for _ in 0..substeps {
+        for stage in 0..4 {
+            let weight = [0.0, 0.5, 0.5, 1.0][stage] * h;
+            for i in 0..n {
+                let (dq, dv) = if stage == 0 { (0.0, 0.0) } else { (stage_v[stage - 1][i], k[stage - 1][i]) };
+                qs[i] = q[i] + weight * dq;
+                vs[i] = v[i] + weight * dv;
             }
-            Some(substeps)
+            stage_v[stage].copy_from_slice(vs);
+            if !dynamics.smooth_acceleration(qs, vs, &mut k[stage]) {
+                return None;
+            }
+        }
+        for i in 0..n {
+            q[i] += h / 6.0 * (stage_v[0][i] + 2.0 * stage_v[1][i] + 2.0 * stage_v[2][i] + stage_v[3][i]);
+            v[i] += h / 6.0 * (k[0][i] + 2.0 * k[1][i] + 2.0 * k[2][i] + k[3][i]);
+        }
+        if !dynamics.implicit_kick(q, v, h) {
+            return None;
         }
     }
+    Some(substeps)
 }

@@ -1,16 +1,14 @@
-//! Energy behaviour of the engine's default integrator at the article's 1 kHz.
+//! Energy behaviour of the engine's default integrator (and RK4's) at the article's 1 kHz.
 
 mod common;
 
-use sinew_engine::SimulationOptions;
+use sinew_engine::{Integrator, SimulationOptions};
 
-/// The MoBL-ARMS arm released at rest, no muscles, no damping, no limits: 10 s of free swinging
-/// at dt = 1 ms must not gain energy beyond 1% of the start's total (issue 8). Without limits
-/// the wrist leaves its range and whips round (hundreds of rad/s on 1e-5 kg m²), which is where
-/// a fixed 1 ms explicit step gains energy; the default integrator substeps there.
-#[test]
-fn a_free_arm_swinging_for_ten_seconds_does_not_gain_energy() {
-    let options = SimulationOptions { muscles: false, limits: false, damping: 0.0, ..SimulationOptions::default() };
+/// Ten seconds of the MoBL-ARMS arm released at rest, no muscles, no damping, no limits, at
+/// dt = 1 ms under `integrator`: the start's total energy, the most gained and lost (J), the
+/// kinetic energy's peak (J) and the mean substeps per tick.
+fn free_swing(integrator: Integrator) -> (f64, f64, f64, f64, f64) {
+    let options = SimulationOptions { muscles: false, limits: false, damping: 0.0, integrator, ..SimulationOptions::default() };
     let mut sim = common::simulation(options);
     sim.set_state(&[1.2, 0.7, 0.3, 1.0, 0.2, 0.15, -0.4], &[0.0; 7]).unwrap();
     let start = sim.mechanical_energy();
@@ -23,17 +21,25 @@ fn a_free_arm_swinging_for_ten_seconds_does_not_gain_energy() {
         kinetic_peak = kinetic_peak.max(e - sim.bodies().potential_energy(sim.kinematic_state()));
         substeps += sim.last_substeps();
     }
-    println!(
-        "10 s at 1 ms: start {start:.5} J, range [{:+.3e}, {:+.3e}] J, kinetic peak {kinetic_peak:.3} J, {:.2} substeps per tick",
-        lowest - start,
-        highest - start,
-        substeps as f64 / 10_000.0
-    );
-    assert!(kinetic_peak > 0.5, "the arm should swing");
-    // The criterion of issue 8: any gain stays below 1% of the starting total energy.
-    assert!(highest - start < 0.01 * start.abs(), "gained {} J of {start} J", highest - start);
-    // And what is lost is integration error, small against the motion's kinetic energy.
-    assert!(start - lowest < 0.01 * kinetic_peak, "lost {} J", start - lowest);
+    (start, highest - start, start - lowest, kinetic_peak, substeps as f64 / 10_000.0)
+}
+
+/// The free swing of [`free_swing`] must not gain energy beyond 1% of the start's total (issue
+/// 8), under the default integrator and under RK4. Without limits the wrist leaves its range and
+/// whips round (hundreds of rad/s on 1e-5 kg m²), which is where a fixed 1 ms explicit step gains
+/// energy; both integrators substep there (the default hands such ticks to RK4). The whip is
+/// chaotic: starts 0.01-0.05 rad away take either integrator past 1% in one or two of six.
+#[test]
+fn a_free_arm_swinging_for_ten_seconds_does_not_gain_energy() {
+    for (name, integrator) in [("default", Integrator::default()), ("RK4", Integrator::RUNGE_KUTTA_4)] {
+        let (start, gained, lost, kinetic_peak, substeps) = free_swing(integrator);
+        println!("{name}: 10 s at 1 ms: start {start:.5} J, gained at most {gained:.3e} J, lost at most {lost:.3e} J, kinetic peak {kinetic_peak:.3} J, {substeps:.2} substeps per tick");
+        assert!(kinetic_peak > 0.5, "the arm should swing");
+        // The criterion of issue 8: any gain stays below 1% of the starting total energy.
+        assert!(gained < 0.01 * start.abs(), "{name} gained {gained} J of {start} J");
+        // And what is lost is integration error, small against the motion's kinetic energy.
+        assert!(lost < 0.01 * kinetic_peak, "{name} lost {lost} J");
+    }
 }
 
 /// With every muscle at a constant excitation, damping and the limit springs, the motion stays

@@ -38,7 +38,8 @@ pub struct Args {
     /// The integrator: `rk4` (the engine's default: Runge-Kutta 4 with speed-based substeps,
     /// four dynamics evaluations a substep) or `semi-implicit` (semi-implicit Euler, one
     /// evaluation a tick; both end each (sub)step with the implicit kick of the limits' and
-    /// muscles' stiffness and damping).
+    /// muscles' stiffness and damping) or `implicit-fast` (linearly implicit Euler, MuJoCo's
+    /// `implicitfast` with the stiffness too: one evaluation and one solve a tick).
     #[arg(long, value_enum, default_value = "rk4")]
     integrator: IntegratorChoice,
     /// The muscle law of the MuscleForce stage: `mujoco` (the article's curves, the default),
@@ -76,13 +77,16 @@ pub enum IntegratorChoice {
     Rk4,
     /// `Integrator::SemiImplicitEuler`.
     SemiImplicit,
+    /// `Integrator::IMPLICIT_FAST`.
+    ImplicitFast,
 }
 
 impl IntegratorChoice {
     fn integrator(self) -> Integrator {
         match self {
-            IntegratorChoice::Rk4 => Integrator::default(),
+            IntegratorChoice::Rk4 => Integrator::RUNGE_KUTTA_4,
             IntegratorChoice::SemiImplicit => Integrator::SemiImplicitEuler,
+            IntegratorChoice::ImplicitFast => Integrator::IMPLICIT_FAST,
         }
     }
 }

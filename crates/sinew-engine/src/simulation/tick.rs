@@ -179,4 +179,56 @@ impl SplitDynamics for TickDynamics<'_> {
         }
         true
     }
+
+    /// Everything in one linear solve at `q`, `v`: `f = τ_m + K_m (q − q₀) + D_m (v − v₀) +
+    /// τ_loads + τ_limits − c·v − C − ∂V/∂q` (the held muscle torques carried to the substep by
+    /// their slopes), `K`, `D` the sums of the muscles', spring loads', limits' and the extra
+    /// damping's parts, and `(M − h·D − h²·K) Δv = h·(f + h·K·v)`: backward Euler's
+    /// `M Δv = h·f(q + h·(v + Δv), v + Δv)` with `f` linearized at the start.
+    fn linearly_implicit_step(&mut self, q: &mut [f64], v: &mut [f64], h: f64) -> bool {
+        let sim = self.simulation;
+        let n = q.len();
+        let TickBuffers { workspace, limits, moving, jacobian, tau, rhs, step, factor, stiffness, damping, start_q: q0, start_v: v0, .. } = &mut self.buffers;
+        sim.moving_into(moving);
+        let eom = sim.arm.bodies.equations_of_motion(sim.arm.paths.skeleton(), q, v, workspace);
+        tau.copy_from_slice(&sim.muscle_torques);
+        if sim.options.muscles {
+            for (tau, held) in tau.iter_mut().zip(&sim.fibers.held_torques) {
+                *tau += held;
+            }
+        }
+        for load in &sim.loads {
+            load.add_generalized_forces(eom.state(), tau);
+        }
+        if sim.options.limits {
+            sim.arm.limits.linearize_coordinates(&eom.state().q, &eom.state().dependence, v, limits);
+        } else {
+            for part in [&mut limits.forces, &mut limits.stiffness, &mut limits.damping] {
+                part.clear();
+                part.resize(n, 0.0);
+            }
+        }
+        let (mass, bias, gravity) = (eom.mass_matrix(), eom.bias_forces(), eom.gravity_torque());
+        let c = sim.options.damping;
+        for i in 0..n {
+            let mut force = tau[i] - bias[i] + limits.forces[i] - c * v[i] + h * limits.stiffness[i] * v[i];
+            if sim.options.gravity {
+                force -= gravity[i];
+            }
+            for j in 0..n {
+                force += stiffness[(i, j)] * (q[j] - q0[j] + h * v[j]) + damping[(i, j)] * (v[j] - v0[j]);
+                jacobian[(i, j)] = mass[(i, j)] - h * damping[(i, j)] - h * h * stiffness[(i, j)];
+            }
+            jacobian[(i, i)] -= h * (limits.damping[i] - c) + h * h * limits.stiffness[i];
+            rhs[i] = h * force;
+        }
+        if !cholesky::solve_subset(jacobian, moving, rhs, step, factor) {
+            return false;
+        }
+        for i in 0..n {
+            v[i] += step[i];
+            q[i] += h * v[i];
+        }
+        true
+    }
 }
