@@ -12,14 +12,15 @@
 //!   the muscles' generalized forces and their stiffness and damping for the implicit step;
 //! - Step: RK4 on the smooth forces (four evaluations of kinematics, `M`, `C`, `∂V/∂q`) and the
 //!   implicit kick of limits, muscles and damping (Newton on `M − h·D − h²·K`);
-//! - the whole tick, `Simulation::step`;
+//! - Step under [`Integrator::IMPLICIT_FAST`] (one evaluation, one solve of `M − h·D − h²·K`);
+//! - the whole tick, `Simulation::step`, under each integrator;
 //! - MuscleForce and the whole tick again under each Millard law (OpenSim's muscle,
 //!   [`MuscleLaw::Millard2012Rigid`] and [`MuscleLaw::Millard2012Elastic`]: the tendon forces,
 //!   and for elastic tendons the fibres' predicted backward-Euler steps), from the same pattern's
 //!   moving state under that law. Per muscle: divide by 50.
 
 use criterion::{criterion_group, criterion_main, BatchSize, Criterion};
-use sinew_engine::{MuscleLaw, Simulation, SimulationOptions};
+use sinew_engine::{Integrator, MuscleLaw, Simulation, SimulationOptions};
 use sinew_model::embedded;
 use std::f64::consts::TAU;
 
@@ -57,6 +58,17 @@ fn stages(c: &mut Criterion) {
     });
     group.bench_function("Step (RK4 + implicit kick)", |b| b.iter_batched_ref(|| forces_done.clone(), |s| s.integrate().unwrap(), BatchSize::SmallInput));
     group.bench_function("whole tick (Simulation::step)", |b| b.iter_batched_ref(|| moving.clone(), |s| s.step().unwrap(), BatchSize::SmallInput));
+    // The same states under the one-evaluation integrator.
+    let implicit_fast = |s: &Simulation| {
+        let mut s = s.clone();
+        s.set_options(SimulationOptions { integrator: Integrator::IMPLICIT_FAST, ..*s.options() });
+        s
+    };
+    let (moving_fast, forces_done_fast) = (implicit_fast(&moving), implicit_fast(&forces_done));
+    group.bench_function("Step (implicit fast: one evaluation, one solve)", |b| {
+        b.iter_batched_ref(|| forces_done_fast.clone(), |s| s.integrate().unwrap(), BatchSize::SmallInput)
+    });
+    group.bench_function("whole tick, implicit fast", |b| b.iter_batched_ref(|| moving_fast.clone(), |s| s.step().unwrap(), BatchSize::SmallInput));
     for (law, name) in [(MuscleLaw::Millard2012Rigid, "Millard rigid"), (MuscleLaw::Millard2012Elastic, "Millard elastic")] {
         let moving = moving_under(law);
         group.bench_function(format!("MuscleForce, {name} (fitted paths, tendon forces, fibre steps)"), |b| {

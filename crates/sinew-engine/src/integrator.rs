@@ -58,9 +58,11 @@ impl Integrator {
 }
 
 impl Default for Integrator {
-    /// [`Integrator::IMPLICIT_FAST`].
+    /// [`Integrator::RUNGE_KUTTA_4`]. [`Integrator::IMPLICIT_FAST`] is not the default: it is
+    /// first order, and the forearm falling under gravity alone ends 0.17° from OpenSim's after
+    /// 0.2 s (RK4: 0.05°; `millard_forward_opensim.rs` holds it to 0.1°).
     fn default() -> Self {
-        Integrator::IMPLICIT_FAST
+        Integrator::RUNGE_KUTTA_4
     }
 }
 

@@ -605,12 +605,14 @@ impl Simulation {
                 continue;
             }
             let r = &self.applied_arms[m];
-            // The upper triangle here, mirrored below once all muscles are in.
-            for j in 0..n {
-                for i in 0..=j {
+            let (stiffness, damping) = (self.muscle_stiffness.as_mut_slice(), self.muscle_damping.as_mut_slice());
+            // The upper triangle here (column-major storage), mirrored below once all muscles
+            // are in; the coordinates a muscle does not span (moment arm 0) add exact zeros.
+            for j in (0..n).filter(|&j| r[j] != 0.0) {
+                for i in (0..=j).filter(|&i| r[i] != 0.0) {
                     let rr = r[i] * r[j];
-                    self.muscle_stiffness[(i, j)] -= k_l * rr;
-                    self.muscle_damping[(i, j)] -= k_v * rr;
+                    stiffness[j * n + i] -= k_l * rr;
+                    damping[j * n + i] -= k_v * rr;
                 }
             }
         }
