@@ -730,7 +730,10 @@ impl Simulation {
             }
         }
         self.time += dt;
-        self.arm.paths.skeleton().update(&self.q, &mut self.kinematics);
+        // The equations of motion at the new state, where the next tick starts, and the
+        // kinematics read out from them.
+        let buffers = self.tick_buffers.as_mut().expect("put back above");
+        tick::copy_kinematics(buffers.equations.at(&self.arm, &self.q, &self.qdot).state(), &mut self.kinematics);
         self.kinematics_at.clone_from(&self.q);
         self.saved_activations.clone_from(&self.activations);
         Ok(())

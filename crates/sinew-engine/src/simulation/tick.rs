@@ -1,11 +1,12 @@
 //! One tick's dynamics for the integrator: the smooth forces evaluated where it asks, the
 //! stiff ones (limit springs, muscle and spring-load stiffness and damping) applied implicitly.
 
-use super::Simulation;
+use super::{ArmModel, Simulation};
 use crate::integrator::SplitDynamics;
 use crate::limits::LimitLinearization;
 use nalgebra::DMatrix;
 use sinew_dynamics::{cholesky, Workspace};
+use sinew_model::KinematicState;
 
 /// One tick's dynamics for the integrator: the tick's muscle torques held, everything else
 /// evaluated where the integrator asks.
@@ -17,8 +18,9 @@ pub(super) struct TickDynamics<'a> {
 /// What [`TickDynamics`] evaluates into: sized once, reused every stage and tick.
 #[derive(Clone, Debug)]
 pub(super) struct TickBuffers {
-    /// Kinematics, `M`, `C` and `∂V/∂q` at the stage being evaluated.
-    workspace: Workspace,
+    /// Kinematics, `M`, `C` and `∂V/∂q` at the stage being evaluated (or at the end of the
+    /// last tick, where the next one starts).
+    pub(super) equations: CachedEquations,
     limits: LimitLinearization,
     /// The free coordinates not locked.
     moving: Vec<usize>,
@@ -47,7 +49,7 @@ impl TickBuffers {
     pub(super) fn new(sim: &Simulation) -> TickBuffers {
         let n = sim.q.len();
         TickBuffers {
-            workspace: sim.arm.bodies.workspace(sim.arm.paths.skeleton()),
+            equations: CachedEquations { workspace: sim.arm.bodies.workspace(sim.arm.paths.skeleton()), q: vec![0.0; n], v: vec![0.0; n], valid: false },
             limits: LimitLinearization::default(),
             moving: Vec::with_capacity(n),
             all: sim.arm.paths.skeleton().default_coordinates(),
@@ -67,6 +69,50 @@ impl TickBuffers {
     }
 }
 
+/// The equations of motion with the state they were evaluated at, so that the end of one tick
+/// (evaluated for the kinematic read-out) serves the start of the next.
+#[derive(Clone, Debug)]
+pub(super) struct CachedEquations {
+    workspace: Workspace,
+    /// The free coordinates and speeds `workspace` holds the equations of motion at.
+    q: Vec<f64>,
+    v: Vec<f64>,
+    /// Whether it holds them (false after [`RigidBodies::mass_matrix_at`] overwrote `C`).
+    ///
+    /// [`RigidBodies::mass_matrix_at`]: sinew_dynamics::RigidBodies::mass_matrix_at
+    valid: bool,
+}
+
+impl CachedEquations {
+    /// Kinematics, `M`, `C` and `∂V/∂q` at `q`, `v`: evaluated unless already held (the same
+    /// bits of `q` and `v`).
+    pub(super) fn at(&mut self, arm: &ArmModel, q: &[f64], v: &[f64]) -> &mut Workspace {
+        let same = |a: &[f64], b: &[f64]| a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits());
+        if !(self.valid && same(&self.q, q) && same(&self.v, v)) {
+            arm.bodies.equations_of_motion(arm.paths.skeleton(), q, v, &mut self.workspace);
+            self.q.copy_from_slice(q);
+            self.v.copy_from_slice(v);
+            self.valid = true;
+        }
+        &mut self.workspace
+    }
+
+    /// The workspace for another use (its equations of motion no longer held).
+    fn overwritten(&mut self) -> &mut Workspace {
+        self.valid = false;
+        &mut self.workspace
+    }
+}
+
+/// Copies the poses, Jacobians, coordinates and their dependence of `from` into `to` (of the
+/// same skeleton), without allocating: what [`sinew_model::Skeleton::update`] would compute.
+pub(super) fn copy_kinematics(from: &KinematicState, to: &mut KinematicState) {
+    to.q.copy_from_slice(&from.q);
+    to.poses.copy_from_slice(&from.poses);
+    to.jacobians.copy_from_slice(&from.jacobians);
+    to.dependence.copy_from_slice(&from.dependence);
+}
+
 /// Most Newton iterations of the implicit part of a step.
 const KICK_ITERATIONS: usize = 6;
 
@@ -75,7 +121,7 @@ impl SplitDynamics for TickDynamics<'_> {
     fn smooth_acceleration(&mut self, q: &[f64], v: &[f64], out: &mut [f64]) -> bool {
         let sim = self.simulation;
         let b = &mut self.buffers;
-        let eom = sim.arm.bodies.equations_of_motion(sim.arm.paths.skeleton(), q, v, &mut b.workspace);
+        let eom = b.equations.at(&sim.arm, q, v);
         b.tau.copy_from_slice(&sim.muscle_torques);
         // An elastic tendon's force over the tick: its trapezoidal mean's held part (none
         // while the muscles are off: the prediction is not refreshed then).
@@ -95,7 +141,7 @@ impl SplitDynamics for TickDynamics<'_> {
             }
         }
         sim.moving_into(&mut b.moving);
-        b.workspace.solve(&b.moving, &b.rhs, out)
+        b.equations.at(&sim.arm, q, v).solve(&b.moving, &b.rhs, out)
     }
 
     /// The limit springs and dampers, the extra damping, and the change of the muscles' held
@@ -109,7 +155,7 @@ impl SplitDynamics for TickDynamics<'_> {
         }
         let skeleton = sim.arm.paths.skeleton();
         let TickBuffers {
-            workspace,
+            equations,
             limits,
             moving,
             all,
@@ -127,7 +173,7 @@ impl SplitDynamics for TickDynamics<'_> {
             ..
         } = &mut self.buffers;
         sim.moving_into(moving);
-        let eom = sim.arm.bodies.mass_matrix_at(skeleton, q, workspace);
+        let eom = sim.arm.bodies.mass_matrix_at(skeleton, q, equations.overwritten());
         let (mass, dependence) = (eom.mass_matrix(), &eom.state().dependence);
         // Newton's method on the implicit equation; the limit springs are strongly nonlinear
         // where they ramp in, and one linearization alone overshoots from tick to tick.
@@ -188,9 +234,9 @@ impl SplitDynamics for TickDynamics<'_> {
     fn linearly_implicit_step(&mut self, q: &mut [f64], v: &mut [f64], h: f64) -> bool {
         let sim = self.simulation;
         let n = q.len();
-        let TickBuffers { workspace, limits, moving, jacobian, tau, rhs, step, factor, stiffness, damping, start_q: q0, start_v: v0, .. } = &mut self.buffers;
+        let TickBuffers { equations, limits, moving, jacobian, tau, rhs, step, factor, stiffness, damping, start_q: q0, start_v: v0, .. } = &mut self.buffers;
         sim.moving_into(moving);
-        let eom = sim.arm.bodies.equations_of_motion(sim.arm.paths.skeleton(), q, v, workspace);
+        let eom = &*equations.at(&sim.arm, q, v);
         tau.copy_from_slice(&sim.muscle_torques);
         if sim.options.muscles {
             for (tau, held) in tau.iter_mut().zip(&sim.fibers.held_torques) {
