@@ -1,9 +1,10 @@
 //! No allocation in a tick (issue 17): once its buffers are sized, a tick of the engine (computed
 //! muscle control choosing the excitations, then the step) allocates nothing, on fitted paths
 //! and on exact ones, and with the elastic-tendon Millard law (its fibre states stepped in the
-//! tick). Counted by a global allocator that counts while armed.
+//! tick), and under the one-evaluation integrator ([`Integrator::IMPLICIT_FAST`]). Counted by
+//! a global allocator that counts while armed.
 
-use sinew_engine::{ControllerChoice, MuscleLaw, PathModel, Simulation, SimulationOptions, TargetFrame};
+use sinew_engine::{ControllerChoice, Integrator, MuscleLaw, PathModel, Simulation, SimulationOptions, TargetFrame};
 use sinew_model::embedded;
 use std::alloc::{GlobalAlloc, Layout, System};
 use std::sync::atomic::{AtomicBool, AtomicUsize, Ordering};
@@ -44,13 +45,13 @@ fn counted(f: impl FnOnce()) -> usize {
     ALLOCATIONS.load(Ordering::Relaxed)
 }
 
-/// Allocations in 500 ticks of MoBL-ARMS on `path_model`, computed muscle control following a
+/// Allocations in 500 ticks of MoBL-ARMS on `path_model` under `integrator`, computed muscle control following a
 /// moving target (period π s), after one whole period that sizes every buffer: the exact paths'
 /// work buffers grow (by doubling) to the most wrap candidates any pose of the motion asks for,
 /// so a tick allocates nothing once the motion has been through its poses.
-fn allocations_in_ticks(path_model: PathModel, muscle_law: MuscleLaw) -> usize {
+fn allocations_in_ticks(path_model: PathModel, muscle_law: MuscleLaw, integrator: Integrator) -> usize {
     let model = embedded::default_model();
-    let mut sim = Simulation::new(&model, SimulationOptions { path_model, muscle_law, ..SimulationOptions::default() }).unwrap();
+    let mut sim = Simulation::new(&model, SimulationOptions { path_model, muscle_law, integrator, ..SimulationOptions::default() }).unwrap();
     let mut controller = ControllerChoice::default().build(&sim);
     let n = sim.coordinates().len();
     let mut frame = TargetFrame::still(sim.coordinates());
@@ -80,8 +81,14 @@ fn allocations_in_ticks(path_model: PathModel, muscle_law: MuscleLaw) -> usize {
 // One test: the counter is global, and tests of one binary run on parallel threads.
 #[test]
 fn a_tick_allocates_nothing() {
-    let fitted = allocations_in_ticks(PathModel::Fitted, MuscleLaw::MuJoCo);
-    let exact = allocations_in_ticks(PathModel::Exact, MuscleLaw::MuJoCo);
-    let elastic = allocations_in_ticks(PathModel::Fitted, MuscleLaw::Millard2012Elastic);
-    assert_eq!((fitted, exact, elastic), (0, 0, 0), "allocations in 500 ticks on fitted, exact paths, with elastic tendons");
+    let rk4 = Integrator::RUNGE_KUTTA_4;
+    let fitted = allocations_in_ticks(PathModel::Fitted, MuscleLaw::MuJoCo, rk4);
+    let exact = allocations_in_ticks(PathModel::Exact, MuscleLaw::MuJoCo, rk4);
+    let elastic = allocations_in_ticks(PathModel::Fitted, MuscleLaw::Millard2012Elastic, rk4);
+    let implicit_fast = allocations_in_ticks(PathModel::Fitted, MuscleLaw::MuJoCo, Integrator::IMPLICIT_FAST);
+    assert_eq!(
+        (fitted, exact, elastic, implicit_fast),
+        (0, 0, 0, 0),
+        "allocations in 500 ticks on fitted, exact paths, with elastic tendons, under implicit fast"
+    );
 }
