@@ -169,6 +169,29 @@ pub fn tension_slopes(p: &MuscleParameters, length: f64, velocity: f64, activati
     (by_length, by_speed)
 }
 
+/// [`crate::tension`] and [`tension_slopes`] from one evaluation of the parameters and curves:
+/// `(T` in N, `∂T/∂l` in N/m, `∂T/∂l̇` in N s/m`)`, the same numbers as the two (every operation
+/// as they do it, in their order).
+pub fn tension_and_slopes(p: &MuscleParameters, length: f64, velocity: f64, activation: f64) -> (f64, f64, f64) {
+    let optimal_length = p.optimal_length();
+    let l = p.normalised_length(length);
+    let force = p.peak_force();
+    let fl = active_force_length(l, p.lmin, p.lmax);
+    // The gain's normalised speed, and the slopes' (equal unless the optimal length is below
+    // MIN_VALUE).
+    let gain_speed = velocity / (optimal_length * p.vmax).max(MIN_VALUE);
+    let optimal = optimal_length.max(MIN_VALUE);
+    let speed_scale = (optimal * p.vmax).max(MIN_VALUE);
+    let v = velocity / speed_scale;
+    let gain_fv = force_velocity(gain_speed, p.fvmax);
+    let fv = if v.to_bits() == gain_speed.to_bits() { gain_fv } else { force_velocity(v, p.fvmax) };
+    let gain = -force * fl * gain_fv;
+    let bias = -force * passive_force_length(l, p.lmax, p.fpmax);
+    let by_length = force * (active_force_length_slope(l, p.lmin, p.lmax) * fv * activation + passive_force_length_slope(l, p.lmax, p.fpmax)) / optimal;
+    let by_speed = force * fl * force_velocity_slope(v, p.fvmax) * activation / speed_scale;
+    (-(gain * activation + bias), by_length, by_speed)
+}
+
 /// MuJoCo's muscle gain at actuator `length` (m) and `velocity` (m/s): `−F0·FL(L)·FV(V)`,
 /// negative (pulling).
 pub fn gain(p: &MuscleParameters, length: f64, velocity: f64) -> f64 {

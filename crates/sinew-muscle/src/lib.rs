@@ -19,7 +19,7 @@ pub mod millard;
 pub use activation::{activation_rate, ActivationDynamics};
 pub use curves::{
     active_force_length, active_force_length_slope, bias, force_velocity, force_velocity_slope, gain, passive_force_length, passive_force_length_slope,
-    tension_slopes, MuscleParameters,
+    tension_and_slopes, tension_slopes, MuscleParameters,
 };
 
 /// MuJoCo's `mjMINVAL`: the floor of every divisor.

@@ -7,7 +7,7 @@
 //! relative to the slope with a floor of 1e-4 N/m (resp. N s/m). Samples within `h` of a knot
 //! (where the one-sided slopes differ) are skipped and counted.
 
-use sinew_muscle::{tension, tension_slopes, MuscleParameters};
+use sinew_muscle::{tension, tension_and_slopes, tension_slopes, MuscleParameters};
 
 /// A deltoid-like muscle on MuJoCo's default curves: 1,142 N, length range 0.10-0.16 m.
 fn parameters() -> MuscleParameters {
@@ -56,4 +56,35 @@ fn slopes_match_central_differences_of_the_tension() {
         }
     }
     assert!(compared > 6000, "{compared} samples compared ({near_knots} near knots skipped)");
+}
+
+/// [`tension_and_slopes`] (one evaluation for the engine's MuscleForce stage) gives the same
+/// bits as [`tension`] and [`tension_slopes`] apart, over the same grid extended past every
+/// knot, knots included, and with a force derived from `scale / acc0`.
+#[test]
+fn tension_and_slopes_equal_the_two_apart() {
+    let mut derived = parameters();
+    derived.force = -1.0;
+    for p in [parameters(), derived] {
+        let optimal = p.optimal_length();
+        let mut knots: Vec<f64> = vec![p.lmin, 0.5 * (p.lmin + 1.0), 1.0, 0.5 * (1.0 + p.lmax), p.lmax];
+        knots.extend((0..=80).map(|i| 0.2 + 2.0 * i as f64 / 80.0));
+        let speeds: Vec<f64> = [-1.0, 0.0, p.fvmax - 1.0].into_iter().chain((0..=40).map(|j| -1.5 + 2.2 * j as f64 / 40.0)).collect();
+        for &l_norm in &knots {
+            for &v_norm in &speeds {
+                for &a in &[0.0, 0.3, 1.0] {
+                    let length = p.length_range[0] + (l_norm - p.range[0]) * optimal;
+                    let velocity = v_norm * optimal * p.vmax;
+                    let (t, k_l, k_v) = tension_and_slopes(&p, length, velocity, a);
+                    let (apart_l, apart_v) = tension_slopes(&p, length, velocity, a);
+                    let apart_t = tension(&p, length, velocity, a);
+                    assert_eq!(
+                        (t.to_bits(), k_l.to_bits(), k_v.to_bits()),
+                        (apart_t.to_bits(), apart_l.to_bits(), apart_v.to_bits()),
+                        "L {l_norm}, V {v_norm}, a {a}"
+                    );
+                }
+            }
+        }
+    }
 }

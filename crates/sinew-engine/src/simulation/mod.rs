@@ -164,6 +164,9 @@ pub struct Simulation {
     /// The muscles' lengthening speeds (m/s); `qdot` holds the coordinates' speeds.
     muscle_speeds: Vec<f64>,
     tensions: Vec<f64>,
+    /// Under [`MuscleLaw::MuJoCo`], each muscle's `(∂T/∂l, ∂T/∂l̇)` from the evaluation of its
+    /// tension (the curves evaluated once for both).
+    tension_slopes: Vec<(f64, f64)>,
     muscle_torques: Vec<f64>,
     /// `∂τ_m/∂q` and `∂τ_m/∂q̇` of the muscles at the tick's start (negative semidefinite parts).
     muscle_stiffness: DMatrix<f64>,
@@ -242,6 +245,7 @@ impl Simulation {
             lengths: vec![0.0; muscles],
             muscle_speeds: vec![0.0; muscles],
             tensions: vec![0.0; muscles],
+            tension_slopes: vec![(0.0, 0.0); muscles],
             muscle_torques: vec![0.0; n],
             muscle_stiffness: DMatrix::zeros(n, n),
             muscle_damping: DMatrix::zeros(n, n),
@@ -599,7 +603,7 @@ impl Simulation {
                 continue;
             }
             let (l, v, a) = (self.lengths[m], self.muscle_speeds[m], self.activations[m]);
-            let (k_l, k_v) = self.law_slopes(m, l, v, a);
+            let (k_l, k_v) = self.held_law_slopes(m, l, v, a);
             let (k_l, k_v) = (k_l.max(0.0), k_v.max(0.0));
             if !(k_l.is_finite() && k_v.is_finite()) || (k_l == 0.0 && k_v == 0.0) {
                 continue;

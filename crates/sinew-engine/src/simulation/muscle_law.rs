@@ -9,7 +9,7 @@ use crate::SimulationError;
 use serde::{Deserialize, Serialize};
 use sinew_model::Model;
 use sinew_muscle::millard::{Millard2012, Tendon};
-use sinew_muscle::{tension, tension_slopes};
+use sinew_muscle::{tension_and_slopes, tension_slopes};
 
 /// Which muscle law turns length, lengthening speed and activation into force (in a scenario:
 /// `muscle_law: MuJoCo`, `muscle_law: Millard2012Rigid` or `muscle_law: Millard2012Elastic`).
@@ -72,7 +72,11 @@ impl Simulation {
     pub(super) fn update_tension(&mut self, m: usize) {
         let (length, speed, activation) = (self.lengths[m], self.muscle_speeds[m], self.activations[m]);
         self.tensions[m] = match &self.arm.law_muscles {
-            LawMuscles::MuJoCo => tension(&self.arm.calibration.parameters[m], length, speed, activation),
+            LawMuscles::MuJoCo => {
+                let (tension, by_length, by_speed) = tension_and_slopes(&self.arm.calibration.parameters[m], length, speed, activation);
+                self.tension_slopes[m] = (by_length, by_speed);
+                tension
+            }
             LawMuscles::Millard(muscles) => {
                 let muscle = &muscles[m];
                 match muscle.tendon {
@@ -85,6 +89,16 @@ impl Simulation {
                 }
             }
         };
+    }
+
+    /// [`Simulation::law_slopes`] at the length, speed and activation of muscle `m`'s last
+    /// [`Simulation::update_tension`] (which are `length`, `speed`, `activation`): under
+    /// [`MuscleLaw::MuJoCo`] those it computed with the tension.
+    pub(super) fn held_law_slopes(&self, m: usize, length: f64, speed: f64, activation: f64) -> (f64, f64) {
+        match &self.arm.law_muscles {
+            LawMuscles::MuJoCo => self.tension_slopes[m],
+            LawMuscles::Millard(_) => self.law_slopes(m, length, speed, activation),
+        }
     }
 
     /// `(∂T/∂l, ∂T/∂l̇)` of muscle `m`'s tension (N/m, N s/m) at `length`, `speed` and
