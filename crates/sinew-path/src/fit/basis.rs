@@ -16,9 +16,10 @@ pub(crate) struct ChebyshevBasis {
     dims: usize,
     degree: usize,
     exponents: Vec<[u8; MAX_DIMS]>,
-    /// `term = terms[parent] · T_exponent(x_dim)`: every term after the first is one product away
-    /// from a term of lower total degree.
-    steps: Vec<(u32, u8, u8)>,
+    /// `term = terms[parent] · table[entry]`, the table's entry `T_exponent(x_dim)` at
+    /// `dim · (degree + 1) + exponent`: every term after the first is one product away from a
+    /// term of lower total degree.
+    steps: Vec<(u32, u32)>,
     /// `prefix[d]`: how many terms have total degree at most `d`.
     prefix: Vec<usize>,
 }
@@ -38,11 +39,11 @@ impl ChebyshevBasis {
         let steps = exponents
             .iter()
             .map(|e| match (0..dims).rev().find(|&k| e[k] > 0) {
-                None => (0, 0, 0),
+                None => (0, 0),
                 Some(k) => {
                     let mut parent = *e;
                     parent[k] = 0;
-                    (index[&parent] as u32, k as u8, e[k])
+                    (index[&parent] as u32, (k * (degree + 1) + e[k] as usize) as u32)
                 }
             })
             .collect();
@@ -86,10 +87,9 @@ impl ChebyshevBasis {
 
     /// The value of every term at the scaled coordinates whose Chebyshev table is `table`.
     pub fn values(&self, table: &[f64], values: &mut [f64]) {
-        let stride = self.degree + 1;
         values[0] = 1.0;
-        for (t, &(parent, dim, exponent)) in self.steps.iter().enumerate().skip(1) {
-            values[t] = values[parent as usize] * table[dim as usize * stride + exponent as usize];
+        for (t, &(parent, entry)) in self.steps.iter().enumerate().skip(1) {
+            values[t] = values[parent as usize] * table[entry as usize];
         }
     }
 
