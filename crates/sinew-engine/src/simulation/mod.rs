@@ -167,6 +167,8 @@ pub struct Simulation {
     /// Under [`MuscleLaw::MuJoCo`], each muscle's `(∂T/∂l, ∂T/∂l̇)` from the evaluation of its
     /// tension (the curves evaluated once for both).
     tension_slopes: Vec<(f64, f64)>,
+    /// Scratch of [`Simulation::linearize_muscles`]: the coordinates one muscle spans.
+    spanned: Vec<usize>,
     muscle_torques: Vec<f64>,
     /// `∂τ_m/∂q` and `∂τ_m/∂q̇` of the muscles at the tick's start (negative semidefinite parts).
     muscle_stiffness: DMatrix<f64>,
@@ -246,6 +248,7 @@ impl Simulation {
             muscle_speeds: vec![0.0; muscles],
             tensions: vec![0.0; muscles],
             tension_slopes: vec![(0.0, 0.0); muscles],
+            spanned: Vec::with_capacity(n),
             muscle_torques: vec![0.0; n],
             muscle_stiffness: DMatrix::zeros(n, n),
             muscle_damping: DMatrix::zeros(n, n),
@@ -598,6 +601,7 @@ impl Simulation {
             return;
         }
         let n = self.q.len();
+        let mut spanned = std::mem::take(&mut self.spanned);
         for m in 0..self.results.len() {
             if !self.enabled[m] {
                 continue;
@@ -611,19 +615,30 @@ impl Simulation {
             let r = &self.applied_arms[m];
             let (stiffness, damping) = (self.muscle_stiffness.as_mut_slice(), self.muscle_damping.as_mut_slice());
             // The upper triangle here (column-major storage), mirrored below once all muscles
-            // are in; the coordinates a muscle does not span (moment arm 0) add exact zeros.
-            for j in (0..n).filter(|&j| r[j] != 0.0) {
-                for i in (0..=j).filter(|&i| r[i] != 0.0) {
+            // are in; the coordinates a muscle does not span (moment arm 0) would add exact zeros.
+            spanned.clear();
+            for (j, &arm) in r.iter().enumerate() {
+                if arm != 0.0 {
+                    spanned.push(j);
+                }
+            }
+            for (b, &j) in spanned.iter().enumerate() {
+                let column = j * n;
+                for &i in &spanned[..=b] {
                     let rr = r[i] * r[j];
-                    stiffness[j * n + i] -= k_l * rr;
-                    damping[j * n + i] -= k_v * rr;
+                    stiffness[column + i] -= k_l * rr;
+                    damping[column + i] -= k_v * rr;
                 }
             }
         }
-        for j in 0..n {
-            for i in j + 1..n {
-                self.muscle_stiffness[(i, j)] = self.muscle_stiffness[(j, i)];
-                self.muscle_damping[(i, j)] = self.muscle_damping[(j, i)];
+        self.spanned = spanned;
+        for matrix in [&mut self.muscle_stiffness, &mut self.muscle_damping] {
+            let entries = matrix.as_mut_slice();
+            for j in 0..n {
+                for i in j + 1..n {
+                    // (i, j) from (j, i), column-major.
+                    entries[j * n + i] = entries[i * n + j];
+                }
             }
         }
     }
