@@ -87,8 +87,11 @@ impl ChebyshevBasis {
 
     /// The value of every term at the scaled coordinates whose Chebyshev table is `table`.
     pub fn values(&self, table: &[f64], values: &mut [f64]) {
+        // Exactly one value per step, so that writing `values[t]` needs no bounds check.
+        let values = &mut values[..self.steps.len()];
         values[0] = 1.0;
-        for (t, &(parent, entry)) in self.steps.iter().enumerate().skip(1) {
+        for t in 1..values.len() {
+            let (parent, entry) = self.steps[t];
             values[t] = values[parent as usize] * table[entry as usize];
         }
     }
