@@ -28,8 +28,9 @@ fn free_swing(integrator: Integrator) -> (f64, f64, f64, f64, f64) {
 /// 8), under the default integrator (RK4) and under [`Integrator::IMPLICIT_FAST`]. Without
 /// limits the wrist leaves its range and whips round (hundreds of rad/s on 1e-5 kg m²), which is
 /// where a fixed 1 ms explicit step gains energy; both integrators substep there (implicit fast
-/// hands such ticks to RK4). The whip is chaotic: of six starts 0.01-0.05 rad away, RK4 goes
-/// past 1% in two (loses 1.8%, gains 2.4%), implicit fast in one (loses 1.1%).
+/// hands such ticks to RK4). The whip is chaotic: of six starts (this one, and five with
+/// shoulder_elv, elbow and flexion moved by 0.01-0.05 rad), RK4 goes past 1% in two (loses
+/// 1.8%, gains 2.4%), implicit fast in one (loses 1.1%).
 #[test]
 fn a_free_arm_swinging_for_ten_seconds_does_not_gain_energy() {
     for (name, integrator) in [("default (RK4)", Integrator::default()), ("implicit fast", Integrator::IMPLICIT_FAST)] {
