@@ -12,7 +12,8 @@
 //!   the muscles' generalized forces and their stiffness and damping for the implicit step;
 //! - Step: RK4 on the smooth forces (four evaluations of kinematics, `M`, `C`, `∂V/∂q`) and the
 //!   implicit kick of limits, muscles and damping (Newton on `M − h·D − h²·K`);
-//! - Step under [`Integrator::IMPLICIT_FAST`] (one evaluation, one solve of `M − h·D − h²·K`);
+//! - Step under [`Integrator::IMPLICIT_FAST`] (one evaluation, one solve of `M − h·D − h²·K`)
+//!   and under [`Integrator::VERLET_KICK`] (velocity Verlet's two evaluations, then the kick);
 //! - the whole tick, `Simulation::step`, under each integrator;
 //! - MuscleForce and the whole tick again under each Millard law (OpenSim's muscle,
 //!   [`MuscleLaw::Millard2012Rigid`] and [`MuscleLaw::Millard2012Elastic`]: the tendon forces,
@@ -29,10 +30,11 @@ fn excitations(t: f64, n: usize) -> Vec<f64> {
     (0..n).map(|k| 0.5 + 0.5 * (TAU * t + TAU * k as f64 / n as f64).sin()).collect()
 }
 
-/// A simulation under `law` after 300 ticks of the pattern, its next excitations set.
+/// A simulation under `law` (and RK4) after 300 ticks of the pattern, its next excitations set.
 fn moving_under(law: MuscleLaw) -> Simulation {
     let model = embedded::default_model();
-    let mut moving = Simulation::new(&model, SimulationOptions { muscle_law: law, ..SimulationOptions::default() }).expect("the default model simulates");
+    let options = SimulationOptions { muscle_law: law, integrator: Integrator::RUNGE_KUTTA_4, ..SimulationOptions::default() };
+    let mut moving = Simulation::new(&model, options).expect("the default model simulates");
     let n = moving.muscle_names().len();
     for _ in 0..300 {
         let u = excitations(moving.time(), n);
@@ -58,17 +60,19 @@ fn stages(c: &mut Criterion) {
     });
     group.bench_function("Step (RK4 + implicit kick)", |b| b.iter_batched_ref(|| forces_done.clone(), |s| s.integrate().unwrap(), BatchSize::SmallInput));
     group.bench_function("whole tick (Simulation::step)", |b| b.iter_batched_ref(|| moving.clone(), |s| s.step().unwrap(), BatchSize::SmallInput));
-    // The same states under the one-evaluation integrator.
-    let implicit_fast = |s: &Simulation| {
+    // The same states under the other integrators.
+    let under = |s: &Simulation, integrator: Integrator| {
         let mut s = s.clone();
-        s.set_options(SimulationOptions { integrator: Integrator::IMPLICIT_FAST, ..*s.options() });
+        s.set_options(SimulationOptions { integrator, ..*s.options() });
         s
     };
-    let (moving_fast, forces_done_fast) = (implicit_fast(&moving), implicit_fast(&forces_done));
-    group.bench_function("Step (implicit fast: one evaluation, one solve)", |b| {
-        b.iter_batched_ref(|| forces_done_fast.clone(), |s| s.integrate().unwrap(), BatchSize::SmallInput)
-    });
-    group.bench_function("whole tick, implicit fast", |b| b.iter_batched_ref(|| moving_fast.clone(), |s| s.step().unwrap(), BatchSize::SmallInput));
+    for (integrator, name) in
+        [(Integrator::IMPLICIT_FAST, "implicit fast: one evaluation, one solve"), (Integrator::VERLET_KICK, "Verlet + implicit kick: two evaluations")]
+    {
+        let (moving, forces_done) = (under(&moving, integrator), under(&forces_done, integrator));
+        group.bench_function(format!("Step ({name})"), |b| b.iter_batched_ref(|| forces_done.clone(), |s| s.integrate().unwrap(), BatchSize::SmallInput));
+        group.bench_function(format!("whole tick, {name}"), |b| b.iter_batched_ref(|| moving.clone(), |s| s.step().unwrap(), BatchSize::SmallInput));
+    }
     for (law, name) in [(MuscleLaw::Millard2012Rigid, "Millard rigid"), (MuscleLaw::Millard2012Elastic, "Millard elastic")] {
         let moving = moving_under(law);
         group.bench_function(format!("MuscleForce, {name} (fitted paths, tendon forces, fibre steps)"), |b| {

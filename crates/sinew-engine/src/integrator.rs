@@ -9,7 +9,9 @@
 //!
 //! [`Integrator::ImplicitFast`] does everything in that one solve instead: one evaluation of
 //! the dynamics and one Cholesky factorization per (sub)step, MuJoCo's `implicitfast` with the
-//! stiffness taken implicitly too.
+//! stiffness taken implicitly too. [`Integrator::VerletKick`], the default, takes the smooth
+//! forces by velocity Verlet (two evaluations a tick) before the kick. `docs/implicit_fast.md`
+//! compares them.
 
 /// How [`crate::Simulation::step`] advances the free coordinates and speeds over a tick.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -47,9 +49,26 @@ pub enum Integrator {
         /// Most Runge-Kutta substeps in one tick.
         max_substeps: usize,
     },
+    /// Velocity Verlet on the smooth forces (Heun's trapezoid on the speeds, the speed-dependent
+    /// forces at the predicted speed), then the implicit kick, the default:
+    /// `q₁ = q + h·v + ½h²·a(q, v)`, `v₁ = v + ½h·(a(q, v) + a(q₁, v + h·a(q, v)))`, the kick at
+    /// `q₁` with the mass matrix of that second evaluation. Second order on the smooth forces in
+    /// two evaluations of the dynamics a tick (the first, at the tick's start, is the last tick's
+    /// end, kept); ticks in which a coordinate would move more than `max_angle` go to
+    /// [`Integrator::RungeKutta4`] as under [`Integrator::ImplicitFast`].
+    VerletKick {
+        /// Largest change of a coordinate in a tick taken by one Verlet step, and in one
+        /// Runge-Kutta substep beyond it.
+        max_angle: f64,
+        /// Most Runge-Kutta substeps in one tick.
+        max_substeps: usize,
+    },
 }
 
 impl Integrator {
+    /// [`Integrator::VerletKick`] up to 0.01 rad a tick (10 rad/s at 1 ms), Runge-Kutta's
+    /// substeps of at most 0.01 rad beyond, at most 128 per tick: the default.
+    pub const VERLET_KICK: Integrator = Integrator::VerletKick { max_angle: 0.01, max_substeps: 128 };
     /// [`Integrator::RungeKutta4`] with substeps of at most 0.02 rad, at most 64 per tick.
     pub const RUNGE_KUTTA_4: Integrator = Integrator::RungeKutta4 { max_angle: 0.02, max_substeps: 64 };
     /// [`Integrator::ImplicitFast`] up to 0.01 rad a tick (10 rad/s at 1 ms), Runge-Kutta's
@@ -58,11 +77,13 @@ impl Integrator {
 }
 
 impl Default for Integrator {
-    /// [`Integrator::RUNGE_KUTTA_4`]. [`Integrator::IMPLICIT_FAST`] is not the default: it is
-    /// first order, and the forearm falling under gravity alone ends 0.17° from OpenSim's after
-    /// 0.2 s (RK4: 0.05°; `millard_forward_opensim.rs` holds it to 0.1°).
+    /// [`Integrator::VERLET_KICK`]: every test holds with it, RK4's accuracy where the tests
+    /// measure it (the forearm falling alone 0.048° from OpenSim's after 0.2 s, as RK4), in two
+    /// evaluations a tick instead of RK4's six (`sinew bench` 1.30× RK4's steps). Not
+    /// [`Integrator::IMPLICIT_FAST`] (one evaluation, 1.7× RK4's steps): it is first order, and
+    /// that forearm ends 0.17° off where `millard_forward_opensim.rs` asks 0.1°.
     fn default() -> Self {
-        Integrator::RUNGE_KUTTA_4
+        Integrator::VERLET_KICK
     }
 }
 
@@ -133,8 +154,35 @@ pub(crate) fn advance(
             1 => dynamics.linearly_implicit_step(q, v, dt).then_some(1),
             substeps => runge_kutta_4(q, v, dt, substeps, stages, dynamics),
         },
+        Integrator::VerletKick { max_angle, max_substeps } => match substeps_for(v, dt, max_angle, max_substeps) {
+            1 => verlet_kick(q, v, dt, stages, dynamics),
+            substeps => runge_kutta_4(q, v, dt, substeps, stages, dynamics),
+        },
         Integrator::RungeKutta4 { max_angle, max_substeps } => runge_kutta_4(q, v, dt, substeps_for(v, dt, max_angle, max_substeps), stages, dynamics),
     }
+}
+
+/// One [`Integrator::VerletKick`] step of `dt`; `Some(1)`, or `None` when the dynamics could
+/// not be evaluated.
+fn verlet_kick(q: &mut [f64], v: &mut [f64], dt: f64, stages: &mut StageVectors, dynamics: &mut dyn SplitDynamics) -> Option<usize> {
+    let StageVectors { k, qs, vs, .. } = stages;
+    let (start, rest) = k.split_at_mut(1);
+    let (start, end) = (&mut start[0], &mut rest[0]);
+    if !dynamics.smooth_acceleration(q, v, start) {
+        return None;
+    }
+    for i in 0..q.len() {
+        qs[i] = q[i] + dt * v[i] + 0.5 * dt * dt * start[i];
+        vs[i] = v[i] + dt * start[i];
+    }
+    if !dynamics.smooth_acceleration(qs, vs, end) {
+        return None;
+    }
+    q.copy_from_slice(qs);
+    for i in 0..v.len() {
+        v[i] += 0.5 * dt * (start[i] + end[i]);
+    }
+    dynamics.implicit_kick(q, v, dt).then_some(1)
 }
 
 /// Advances `q`, `v` by `dt` in `substeps` equal Runge-Kutta 4 substeps, each ended by the

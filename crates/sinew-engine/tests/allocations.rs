@@ -1,8 +1,8 @@
 //! No allocation in a tick (issue 17): once its buffers are sized, a tick of the engine (computed
 //! muscle control choosing the excitations, then the step) allocates nothing, on fitted paths
 //! and on exact ones, and with the elastic-tendon Millard law (its fibre states stepped in the
-//! tick), and under the one-evaluation integrator ([`Integrator::IMPLICIT_FAST`]). Counted by
-//! a global allocator that counts while armed.
+//! tick), under the default integrator, RK4 and the one-evaluation one
+//! ([`Integrator::IMPLICIT_FAST`]). Counted by a global allocator that counts while armed.
 
 use sinew_engine::{ControllerChoice, Integrator, MuscleLaw, PathModel, Simulation, SimulationOptions, TargetFrame};
 use sinew_model::embedded;
@@ -81,14 +81,15 @@ fn allocations_in_ticks(path_model: PathModel, muscle_law: MuscleLaw, integrator
 // One test: the counter is global, and tests of one binary run on parallel threads.
 #[test]
 fn a_tick_allocates_nothing() {
-    let rk4 = Integrator::RUNGE_KUTTA_4;
-    let fitted = allocations_in_ticks(PathModel::Fitted, MuscleLaw::MuJoCo, rk4);
-    let exact = allocations_in_ticks(PathModel::Exact, MuscleLaw::MuJoCo, rk4);
-    let elastic = allocations_in_ticks(PathModel::Fitted, MuscleLaw::Millard2012Elastic, rk4);
+    let default = Integrator::default();
+    let fitted = allocations_in_ticks(PathModel::Fitted, MuscleLaw::MuJoCo, default);
+    let exact = allocations_in_ticks(PathModel::Exact, MuscleLaw::MuJoCo, default);
+    let elastic = allocations_in_ticks(PathModel::Fitted, MuscleLaw::Millard2012Elastic, default);
+    let rk4 = allocations_in_ticks(PathModel::Fitted, MuscleLaw::MuJoCo, Integrator::RUNGE_KUTTA_4);
     let implicit_fast = allocations_in_ticks(PathModel::Fitted, MuscleLaw::MuJoCo, Integrator::IMPLICIT_FAST);
     assert_eq!(
-        (fitted, exact, elastic, implicit_fast),
-        (0, 0, 0, 0),
-        "allocations in 500 ticks on fitted, exact paths, with elastic tendons, under implicit fast"
+        (fitted, exact, elastic, rk4, implicit_fast),
+        (0, 0, 0, 0, 0),
+        "allocations in 500 ticks on fitted, exact paths, with elastic tendons (the default integrator), under RK4, under implicit fast"
     );
 }

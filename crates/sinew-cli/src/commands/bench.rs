@@ -35,12 +35,13 @@ pub struct Args {
     /// the excitation pattern.
     #[arg(long, default_value_t = 1)]
     people: usize,
-    /// The integrator: `rk4` (the engine's default: Runge-Kutta 4 with speed-based substeps,
-    /// four dynamics evaluations a substep) or `semi-implicit` (semi-implicit Euler, one
-    /// evaluation a tick; both end each (sub)step with the implicit kick of the limits' and
-    /// muscles' stiffness and damping) or `implicit-fast` (linearly implicit Euler, MuJoCo's
-    /// `implicitfast` with the stiffness too: one evaluation and one solve a tick).
-    #[arg(long, value_enum, default_value = "rk4")]
+    /// The integrator: `verlet-kick` (the engine's default: velocity Verlet, two dynamics
+    /// evaluations a tick), `rk4` (Runge-Kutta 4 with speed-based substeps, four evaluations a
+    /// substep) or `semi-implicit` (semi-implicit Euler, one evaluation a tick; all three end
+    /// each (sub)step with the implicit kick of the limits' and muscles' stiffness and damping),
+    /// or `implicit-fast` (linearly implicit Euler, MuJoCo's `implicitfast` with the stiffness
+    /// too: one evaluation and one solve a tick).
+    #[arg(long, value_enum, default_value = "verlet-kick")]
     integrator: IntegratorChoice,
     /// The muscle law of the MuscleForce stage: `mujoco` (the article's curves, the default),
     /// `millard-rigid` (OpenSim's Millard 2012 with a rigid tendon; every muscle must be one) or
@@ -73,12 +74,14 @@ impl MuscleLawChoice {
 /// `--integrator`'s values.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
 pub enum IntegratorChoice {
-    /// `Integrator::RungeKutta4` with its default substeps.
+    /// `Integrator::RUNGE_KUTTA_4`.
     Rk4,
     /// `Integrator::SemiImplicitEuler`.
     SemiImplicit,
     /// `Integrator::IMPLICIT_FAST`.
     ImplicitFast,
+    /// `Integrator::VERLET_KICK`.
+    VerletKick,
 }
 
 impl IntegratorChoice {
@@ -87,6 +90,7 @@ impl IntegratorChoice {
             IntegratorChoice::Rk4 => Integrator::RUNGE_KUTTA_4,
             IntegratorChoice::SemiImplicit => Integrator::SemiImplicitEuler,
             IntegratorChoice::ImplicitFast => Integrator::IMPLICIT_FAST,
+            IntegratorChoice::VerletKick => Integrator::VERLET_KICK,
         }
     }
 }

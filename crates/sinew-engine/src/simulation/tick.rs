@@ -97,10 +97,17 @@ impl CachedEquations {
         &mut self.workspace
     }
 
-    /// The workspace for another use (its equations of motion no longer held).
-    fn overwritten(&mut self) -> &mut Workspace {
-        self.valid = false;
-        &mut self.workspace
+    /// Kinematics and `M` at `q` (for the implicit kick): the equations of motion held when they
+    /// are at `q` (whatever their speeds), else [`RigidBodies::mass_matrix_at`] into the
+    /// workspace, which then no longer holds them.
+    ///
+    /// [`RigidBodies::mass_matrix_at`]: sinew_dynamics::RigidBodies::mass_matrix_at
+    fn mass_at(&mut self, arm: &ArmModel, q: &[f64]) -> &Workspace {
+        if !(self.valid && self.q.iter().zip(q).all(|(x, y)| x.to_bits() == y.to_bits())) {
+            self.valid = false;
+            arm.bodies.mass_matrix_at(arm.paths.skeleton(), q, &mut self.workspace);
+        }
+        &self.workspace
     }
 }
 
@@ -173,7 +180,7 @@ impl SplitDynamics for TickDynamics<'_> {
             ..
         } = &mut self.buffers;
         sim.moving_into(moving);
-        let eom = sim.arm.bodies.mass_matrix_at(skeleton, q, equations.overwritten());
+        let eom = equations.mass_at(&sim.arm, q);
         let (mass, dependence) = (eom.mass_matrix(), &eom.state().dependence);
         // Newton's method on the implicit equation; the limit springs are strongly nonlinear
         // where they ramp in, and one linearization alone overshoots from tick to tick.
