@@ -79,7 +79,7 @@ impl Integrator {
 impl Default for Integrator {
     /// [`Integrator::VERLET_KICK`]: every test holds with it, RK4's accuracy where the tests
     /// measure it (the forearm falling alone 0.048° from OpenSim's after 0.2 s, as RK4), in two
-    /// evaluations a tick instead of RK4's six (`sinew bench` 1.30× RK4's steps). Not
+    /// evaluations a tick instead of RK4's five (`sinew bench` 1.30× RK4's steps). Not
     /// [`Integrator::IMPLICIT_FAST`] (one evaluation, 1.7× RK4's steps): it is first order, and
     /// that forearm ends 0.17° off where `millard_forward_opensim.rs` asks 0.1°.
     fn default() -> Self {
