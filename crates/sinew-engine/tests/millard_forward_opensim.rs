@@ -236,7 +236,9 @@ fn with_rigid_tendons_the_same_second_matches_opensim() {
 /// at about 0.24 s (a stiff impact, after which the rebound amplifies any difference). The
 /// tolerance: sinew's largest error is 0.05° at 1 ms and 0.005° at 0.1 ms (first order: the
 /// limit dampers, 0.1 N m s/rad on the elbow, are applied by implicit Euler after each
-/// Runge-Kutta step); 0.1° is twice the 1 ms figure.
+/// smooth step, Verlet's under the default integrator as RK4's before: both 0.048° at 1 ms;
+/// the one-evaluation `Integrator::IMPLICIT_FAST` is first order, 0.17°); 0.1° is twice the 1 ms
+/// figure.
 #[test]
 fn the_falling_forearm_alone_matches_opensim_until_it_strikes_its_limit() {
     let comparison = compare(Variant::Skeleton, 0.2);
