@@ -164,6 +164,11 @@ pub struct Simulation {
     /// The muscles' lengthening speeds (m/s); `qdot` holds the coordinates' speeds.
     muscle_speeds: Vec<f64>,
     tensions: Vec<f64>,
+    /// Under [`MuscleLaw::MuJoCo`], each muscle's `(∂T/∂l, ∂T/∂l̇)` from the evaluation of its
+    /// tension (the curves evaluated once for both).
+    tension_slopes: Vec<(f64, f64)>,
+    /// Scratch of [`Simulation::linearize_muscles`]: the coordinates one muscle spans.
+    spanned: Vec<usize>,
     muscle_torques: Vec<f64>,
     /// `∂τ_m/∂q` and `∂τ_m/∂q̇` of the muscles at the tick's start (negative semidefinite parts).
     muscle_stiffness: DMatrix<f64>,
@@ -242,6 +247,8 @@ impl Simulation {
             lengths: vec![0.0; muscles],
             muscle_speeds: vec![0.0; muscles],
             tensions: vec![0.0; muscles],
+            tension_slopes: vec![(0.0, 0.0); muscles],
+            spanned: Vec::with_capacity(n),
             muscle_torques: vec![0.0; n],
             muscle_stiffness: DMatrix::zeros(n, n),
             muscle_damping: DMatrix::zeros(n, n),
@@ -594,30 +601,44 @@ impl Simulation {
             return;
         }
         let n = self.q.len();
+        let mut spanned = std::mem::take(&mut self.spanned);
         for m in 0..self.results.len() {
             if !self.enabled[m] {
                 continue;
             }
             let (l, v, a) = (self.lengths[m], self.muscle_speeds[m], self.activations[m]);
-            let (k_l, k_v) = self.law_slopes(m, l, v, a);
+            let (k_l, k_v) = self.held_law_slopes(m, l, v, a);
             let (k_l, k_v) = (k_l.max(0.0), k_v.max(0.0));
             if !(k_l.is_finite() && k_v.is_finite()) || (k_l == 0.0 && k_v == 0.0) {
                 continue;
             }
             let r = &self.applied_arms[m];
-            // The upper triangle here, mirrored below once all muscles are in.
-            for j in 0..n {
-                for i in 0..=j {
+            let (stiffness, damping) = (self.muscle_stiffness.as_mut_slice(), self.muscle_damping.as_mut_slice());
+            // The upper triangle here (column-major storage), mirrored below once all muscles
+            // are in; the coordinates a muscle does not span (moment arm 0) would add exact zeros.
+            spanned.clear();
+            for (j, &arm) in r.iter().enumerate() {
+                if arm != 0.0 {
+                    spanned.push(j);
+                }
+            }
+            for (b, &j) in spanned.iter().enumerate() {
+                let column = j * n;
+                for &i in &spanned[..=b] {
                     let rr = r[i] * r[j];
-                    self.muscle_stiffness[(i, j)] -= k_l * rr;
-                    self.muscle_damping[(i, j)] -= k_v * rr;
+                    stiffness[column + i] -= k_l * rr;
+                    damping[column + i] -= k_v * rr;
                 }
             }
         }
-        for j in 0..n {
-            for i in j + 1..n {
-                self.muscle_stiffness[(i, j)] = self.muscle_stiffness[(j, i)];
-                self.muscle_damping[(i, j)] = self.muscle_damping[(j, i)];
+        self.spanned = spanned;
+        for matrix in [&mut self.muscle_stiffness, &mut self.muscle_damping] {
+            let entries = matrix.as_mut_slice();
+            for j in 0..n {
+                for i in j + 1..n {
+                    // (i, j) from (j, i), column-major.
+                    entries[j * n + i] = entries[i * n + j];
+                }
             }
         }
     }
@@ -739,7 +760,10 @@ impl Simulation {
             }
         }
         self.time += dt;
-        self.arm.paths.skeleton().update(&self.q, &mut self.kinematics);
+        // The equations of motion at the new state, where the next tick starts, and the
+        // kinematics read out from them.
+        let buffers = self.tick_buffers.as_mut().expect("put back above");
+        tick::copy_kinematics(buffers.equations.at(&self.arm, &self.q, &self.qdot).state(), &mut self.kinematics);
         self.kinematics_at.clone_from(&self.q);
         self.saved_activations.clone_from(&self.activations);
         Ok(())
