@@ -94,13 +94,13 @@ impl Default for Integrator {
     /// [`Integrator::RUNGE_KUTTA_4`]: the integrator issue 18's arm run against OpenSim, the
     /// real lab trial and every scenario were measured with on this stop (the limit dampers in
     /// its smooth forces where stable, the limit springs' start force held in its stages).
-    /// [`Integrator::VERLET_KICK`] (two evaluations a tick) passed every test before those two
-    /// changes, and was 1.30× RK4's steps then; since them RK4 is as fast (`sinew bench`
-    /// 1.08-1.11× MuJoCo against Verlet's 1.05-1.12×, three runs), and Verlet holds no spring
-    /// in its stages yet, so a coordinate resting on its limit would keep the false speed
-    /// `tests/resting_on_a_limit.rs` checks under RK4. [`Integrator::IMPLICIT_FAST`] (one
-    /// evaluation, 1.3× RK4's steps now) is first order: the forearm falling alone ends 0.17°
-    /// off OpenSim's where `millard_forward_opensim.rs` asks 0.1°.
+    /// [`Integrator::VERLET_KICK`] (two evaluations a tick, `sinew bench` 1.28× RK4's steps)
+    /// passed every test before those two changes and is the candidate default: it holds no
+    /// spring in its stages yet, so a coordinate resting on its limit would keep the false
+    /// speed `tests/resting_on_a_limit.rs` checks under RK4, and the arm run and the trial were
+    /// not measured with it. [`Integrator::IMPLICIT_FAST`] (one evaluation, 1.7× RK4's steps)
+    /// is first order: the forearm falling alone ends 0.17° off OpenSim's where
+    /// `millard_forward_opensim.rs` asks 0.1°.
     fn default() -> Self {
         Integrator::RUNGE_KUTTA_4
     }

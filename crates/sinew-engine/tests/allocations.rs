@@ -85,11 +85,11 @@ fn a_tick_allocates_nothing() {
     let fitted = allocations_in_ticks(PathModel::Fitted, MuscleLaw::MuJoCo, default);
     let exact = allocations_in_ticks(PathModel::Exact, MuscleLaw::MuJoCo, default);
     let elastic = allocations_in_ticks(PathModel::Fitted, MuscleLaw::Millard2012Elastic, default);
-    let rk4 = allocations_in_ticks(PathModel::Fitted, MuscleLaw::MuJoCo, Integrator::RUNGE_KUTTA_4);
+    let verlet = allocations_in_ticks(PathModel::Fitted, MuscleLaw::MuJoCo, Integrator::VERLET_KICK);
     let implicit_fast = allocations_in_ticks(PathModel::Fitted, MuscleLaw::MuJoCo, Integrator::IMPLICIT_FAST);
     assert_eq!(
-        (fitted, exact, elastic, rk4, implicit_fast),
+        (fitted, exact, elastic, verlet, implicit_fast),
         (0, 0, 0, 0, 0),
-        "allocations in 500 ticks on fitted, exact paths, with elastic tendons (the default integrator), under RK4, under implicit fast"
+        "allocations in 500 ticks on fitted, exact paths, with elastic tendons (the default integrator, RK4), under Verlet and the kick, under implicit fast"
     );
 }

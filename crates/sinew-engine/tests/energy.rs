@@ -25,17 +25,18 @@ fn free_swing(integrator: Integrator) -> (f64, f64, f64, f64, f64) {
 }
 
 /// The free swing of [`free_swing`] must not gain energy beyond 1% of the start's total (issue
-/// 8), under the default integrator (Verlet and the kick), RK4 and
+/// 8), under the default integrator (RK4), Verlet and the kick and
 /// [`Integrator::IMPLICIT_FAST`]. Without limits the wrist leaves its range and whips round
 /// (hundreds of rad/s on 1e-5 kg m²), which is where a fixed 1 ms explicit step gains energy;
-/// all three substep there (the default and implicit fast hand such ticks to RK4). The whip is
+/// all three substep there (Verlet and implicit fast hand such ticks to RK4). The whip is
 /// chaotic: of six starts (this one, and five with shoulder_elv, elbow and flexion moved by
-/// 0.01-0.05 rad), RK4 goes past 1% in two (loses 1.8%, gains 2.4%), implicit fast in one
-/// (loses 1.1%), the default in none (at most 0.2% gained, 0.5% lost).
+/// 0.01-0.05 rad), RK4 went past 1% in two (loses 1.8%, gains 2.4%), implicit fast in one
+/// (loses 1.1%), Verlet in none (at most 0.2% gained, 0.5% lost), measured before the limit
+/// dampers and springs moved into RK4's stages (this test runs without limits).
 #[test]
 fn a_free_arm_swinging_for_ten_seconds_does_not_gain_energy() {
     for (name, integrator) in
-        [("default (Verlet, kick)", Integrator::default()), ("RK4", Integrator::RUNGE_KUTTA_4), ("implicit fast", Integrator::IMPLICIT_FAST)]
+        [("RK4 (the default)", Integrator::default()), ("Verlet, kick", Integrator::VERLET_KICK), ("implicit fast", Integrator::IMPLICIT_FAST)]
     {
         let (start, gained, lost, kinetic_peak, substeps) = free_swing(integrator);
         println!("{name}: 10 s at 1 ms: start {start:.5} J, gained at most {gained:.3e} J, lost at most {lost:.3e} J, kinetic peak {kinetic_peak:.3} J, {substeps:.2} substeps per tick");

@@ -35,13 +35,13 @@ pub struct Args {
     /// the excitation pattern.
     #[arg(long, default_value_t = 1)]
     people: usize,
-    /// The integrator: `verlet-kick` (the engine's default: velocity Verlet, two dynamics
-    /// evaluations a tick), `rk4` (Runge-Kutta 4 with speed-based substeps, four evaluations a
-    /// substep) or `semi-implicit` (semi-implicit Euler, one evaluation a tick; all three end
-    /// each (sub)step with the implicit kick of the limits' and muscles' stiffness and damping),
-    /// or `implicit-fast` (linearly implicit Euler, MuJoCo's `implicitfast` with the stiffness
+    /// The integrator: `rk4` (the engine's default: Runge-Kutta 4 with speed-based substeps,
+    /// four evaluations a substep), `verlet-kick` (velocity Verlet, two dynamics evaluations a
+    /// tick) or `semi-implicit` (semi-implicit Euler, one evaluation a tick; all three end each
+    /// (sub)step with the implicit kick of the limits' and muscles' stiffness and damping), or
+    /// `implicit-fast` (linearly implicit Euler, MuJoCo's `implicitfast` with the stiffness
     /// too: one evaluation and one solve a tick).
-    #[arg(long, value_enum, default_value = "verlet-kick")]
+    #[arg(long, value_enum, default_value = "rk4")]
     integrator: IntegratorChoice,
     /// The muscle law of the MuscleForce stage: `mujoco` (the article's curves, the default),
     /// `millard-rigid` (OpenSim's Millard 2012 with a rigid tendon; every muscle must be one) or
