@@ -86,6 +86,37 @@ pub struct ResidualSummary {
     pub first_failure: Option<String>,
 }
 
+impl ResidualSummary {
+    /// An empty summary for `n` free coordinates.
+    pub fn new(n: usize) -> ResidualSummary {
+        ResidualSummary { largest: vec![(0.0, 0.0); n], sum_of_squares: vec![0.0; n], ..ResidualSummary::default() }
+    }
+
+    /// A tick solved at `now` (s) with `residuals` (N m per free coordinate), flagged when one
+    /// exceeds `flag` (N m).
+    pub fn record(&mut self, residuals: &[f64], now: f64, flag: f64) {
+        self.ticks += 1;
+        let mut flagged = false;
+        for (j, &r) in residuals.iter().enumerate() {
+            self.sum_of_squares[j] += r * r;
+            if r.abs() > self.largest[j].0 {
+                self.largest[j] = (r.abs(), now);
+            }
+            flagged |= r.abs() > flag;
+        }
+        self.flagged_ticks += u64::from(flagged);
+    }
+
+    /// A tick at `now` (s) whose optimisation failed with `error` (the first one is kept).
+    pub fn record_failure(&mut self, now: f64, error: &dyn std::fmt::Display) {
+        self.ticks += 1;
+        self.failures += 1;
+        if self.first_failure.is_none() {
+            self.first_failure = Some(format!("t = {now:.3} s: {error}"));
+        }
+    }
+}
+
 /// Real-time computed muscle control (see the module documentation).
 pub struct ComputedMuscleControl {
     gains: CmcGains,
@@ -136,7 +167,7 @@ impl ComputedMuscleControl {
             external: vec![0.0; n],
             solution: SoSolution { activations: vec![0.0; m], residuals: vec![0.0; n] },
             relaxed: vec![false; m],
-            summary: ResidualSummary { largest: vec![(0.0, 0.0); n], sum_of_squares: vec![0.0; n], ..ResidualSummary::default() },
+            summary: ResidualSummary::new(n),
         }
     }
 
@@ -268,33 +299,20 @@ impl MuscleController for ComputedMuscleControl {
         let problem =
             SoProblem { arms: &self.arms, target: &self.target, lower: &self.lower, upper: &self.upper, weights: &self.weights, residual_scale: &self.scale };
         let now = sim.time();
-        self.summary.ticks += 1;
         match self.optimizer.solve(&problem, &mut self.solution) {
             Ok(_) => {
                 // Step 4: excitations that reach the chosen activations.
                 for i in 0..m {
                     excitations[i] = if self.relaxed[i] { 0.0 } else { sim.excitation_reaching(i, self.solution.activations[i]) };
                 }
-                let mut flagged = false;
-                for j in 0..n {
-                    let r = self.solution.residuals[j];
-                    self.summary.sum_of_squares[j] += r * r;
-                    if r.abs() > self.summary.largest[j].0 {
-                        self.summary.largest[j] = (r.abs(), now);
-                    }
-                    flagged |= r.abs() > self.gains.residual_flag;
-                }
-                self.summary.flagged_ticks += u64::from(flagged);
+                self.summary.record(&self.solution.residuals, now, self.gains.residual_flag);
             }
             Err(error) => {
                 // Hold the activations the muscles have (never a panic, never NaN).
                 for i in 0..m {
                     excitations[i] = if self.relaxed[i] { 0.0 } else { sim.excitation_reaching(i, sim.activations()[i]) };
                 }
-                self.summary.failures += 1;
-                if self.summary.first_failure.is_none() {
-                    self.summary.first_failure = Some(format!("t = {now:.3} s: {error}"));
-                }
+                self.summary.record_failure(now, &error);
             }
         }
     }
@@ -308,7 +326,7 @@ impl MuscleController for ComputedMuscleControl {
         self.last_speeds = None;
         self.was_holding = false;
         let n = self.summary.largest.len();
-        self.summary = ResidualSummary { largest: vec![(0.0, 0.0); n], sum_of_squares: vec![0.0; n], ..ResidualSummary::default() };
+        self.summary = ResidualSummary::new(n);
         self.solution.residuals.fill(0.0);
     }
 

@@ -197,6 +197,27 @@ impl MjcfArm {
     }
 }
 
+impl MjcfArm {
+    /// The joints' passive terms at `state`, carried through the couplings onto the free
+    /// coordinates, written into the three slices (one entry per free coordinate, zeroed
+    /// first): `tau` the springs' and explicit dampers' forces less the armature's share of the
+    /// bias acceleration, `armature` and `damping` the coefficients the step adds to `M` (and,
+    /// times `h`, implicitly).
+    fn joint_passive(&self, state: &sinew_model::KinematicState, tau: &mut [f64], armature: &mut [f64], damping: &mut [f64]) {
+        tau.fill(0.0);
+        armature.fill(0.0);
+        damping.fill(0.0);
+        for (c, joint) in self.joints.iter().enumerate() {
+            let Some((j, slope)) = state.dependence[c] else { continue };
+            let [rate, bias_acceleration] = state.coordinate_rate(c);
+            let spring = -joint.stiffness * (state.q[c] - joint.spring_reference);
+            tau[j] += slope * (spring - joint.damping * rate - joint.armature * bias_acceleration);
+            armature[j] += slope * slope * joint.armature;
+            damping[j] += slope * slope * joint.damping;
+        }
+    }
+}
+
 /// What MuJoCo's compiler derives at the reference pose `qpos0` with every joint a degree of
 /// freedom (`mj_setConst`): the mass matrix `M₀` (armature included), from which each
 /// actuator's `acc0 = |M₀⁻¹·ten_J|` and each degree of freedom's `dof_invweight0 = (M₀⁻¹)_jj`.

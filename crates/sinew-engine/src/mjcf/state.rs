@@ -143,18 +143,8 @@ impl MjcfSimulation {
         let eom = arm.bodies.equations_of_motion(&arm.skeleton, &self.q, &self.v, &mut self.workspace);
         let state = eom.state();
         arm.tendons.evaluate_into(state, &mut self.tendons);
-        self.tau.fill(0.0);
-        self.armature.fill(0.0);
-        self.damping.fill(0.0);
         // Joint armature, damping and springs, carried through the couplings.
-        for (c, joint) in arm.joints.iter().enumerate() {
-            let Some((j, slope)) = state.dependence[c] else { continue };
-            let [rate, bias_acceleration] = state.coordinate_rate(c);
-            let spring = -joint.stiffness * (state.q[c] - joint.spring_reference);
-            self.tau[j] += slope * (spring - joint.damping * rate - joint.armature * bias_acceleration);
-            self.armature[j] += slope * slope * joint.armature;
-            self.damping[j] += slope * slope * joint.damping;
-        }
+        arm.joint_passive(state, &mut self.tau, &mut self.armature, &mut self.damping);
         // Actuation: muscle forces on their tendons, activation rates.
         for (m, muscle) in arm.muscles.iter().enumerate() {
             let row = self.tendons.row(muscle.tendon);

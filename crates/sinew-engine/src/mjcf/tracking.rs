@@ -76,7 +76,7 @@ impl MjcfComputedMuscleControl {
             armature: vec![0.0; n],
             damping: vec![0.0; n],
             solution: SoSolution { activations: vec![0.0; m], residuals: vec![0.0; n] },
-            summary: ResidualSummary { largest: vec![(0.0, 0.0); n], sum_of_squares: vec![0.0; n], ..ResidualSummary::default() },
+            summary: ResidualSummary::new(n),
         }
     }
 
@@ -120,17 +120,7 @@ impl MjcfComputedMuscleControl {
         let eom = arm.bodies.equations_of_motion(&arm.skeleton, q, v, &mut self.workspace);
         let state = eom.state();
         arm.tendons.evaluate_into(state, &mut self.tendons);
-        self.passive.fill(0.0);
-        self.armature.fill(0.0);
-        self.damping.fill(0.0);
-        for (c, joint) in arm.joints.iter().enumerate() {
-            let Some((j, slope)) = state.dependence[c] else { continue };
-            let [rate, bias_acceleration] = state.coordinate_rate(c);
-            let spring = -joint.stiffness * (state.q[c] - joint.spring_reference);
-            self.passive[j] += slope * (spring - joint.damping * rate - joint.armature * bias_acceleration);
-            self.armature[j] += slope * slope * joint.armature;
-            self.damping[j] += slope * slope * joint.damping;
-        }
+        arm.joint_passive(state, &mut self.passive, &mut self.armature, &mut self.damping);
         let (mass, bias, gravity) = (eom.mass_matrix(), eom.bias_forces(), eom.gravity_torque());
         for j in 0..n {
             let mut tau = bias[j] + gravity[j] - self.passive[j] + (self.armature[j] + h * self.damping[j]) * self.desired[j];
@@ -162,48 +152,17 @@ impl MjcfComputedMuscleControl {
         let problem =
             SoProblem { arms: &self.arms, target: &self.target, lower: &self.lower, upper: &self.upper, weights: &self.weights, residual_scale: &self.scale };
         let now = sim.time();
-        self.summary.ticks += 1;
         let chosen = match self.optimizer.solve(&problem, &mut self.solution) {
             Ok(_) => {
-                let mut flagged = false;
-                for j in 0..n {
-                    let r = self.solution.residuals[j];
-                    self.summary.sum_of_squares[j] += r * r;
-                    if r.abs() > self.summary.largest[j].0 {
-                        self.summary.largest[j] = (r.abs(), now);
-                    }
-                    flagged |= r.abs() > self.gains.residual_flag;
-                }
-                self.summary.flagged_ticks += u64::from(flagged);
+                self.summary.record(&self.solution.residuals, now, self.gains.residual_flag);
                 &self.solution.activations
             }
             Err(error) => {
                 // Hold the activations the muscles have (never a panic, never NaN).
-                self.summary.failures += 1;
-                if self.summary.first_failure.is_none() {
-                    self.summary.first_failure = Some(format!("t = {now:.3} s: {error}"));
-                }
+                self.summary.record_failure(now, &error);
                 sim.activations()
             }
         };
-        if false {
-            let k = arm.free_names.iter().position(|n| n == "md3_flexion").unwrap();
-            eprintln!("md3 target {:.4} desired acc {:.3} residual {:.4}", self.target[k], self.desired[k], self.solution.residuals[k]);
-            for i in 0..arm.muscles.len() {
-                let j = self.tendons.row(arm.muscles[i].tendon)[k];
-                if j.abs() > 1e-9 {
-                    eprintln!(
-                        "  {:8} J {:+.5} arm {:+.4} lo {:.3} hi {:.3} a {:.3}",
-                        arm.muscle_names[i],
-                        j,
-                        self.arms[(k, i)],
-                        self.lower[i],
-                        self.upper[i],
-                        chosen[i]
-                    );
-                }
-            }
-        }
         for (i, muscle) in arm.muscles.iter().enumerate() {
             controls[i] = control_reaching(muscle, sim.activations()[i], chosen[i], h);
         }
