@@ -2,6 +2,9 @@
 //! command's numbers equal sinew-emg's chain run here on the same files, the offset aligns them,
 //! misaligning lowers the success rate, and bad input is named, never a panic.
 
+mod common;
+
+use common::Noise;
 use sinew_emg::{detect, envelope, normalise, success_rate, Action, AnalogRecording, Normalisation, OnOffRule, Processing};
 use sinew_input::storage::Storage;
 use std::path::{Path, PathBuf};
@@ -16,23 +19,6 @@ fn scratch(name: &str) -> PathBuf {
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
     dir
-}
-
-/// SplitMix64 and Box-Muller: seeded Gaussian noise.
-struct Noise(u64);
-
-impl Noise {
-    fn gaussian(&mut self) -> f64 {
-        let mut uniform = || {
-            self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-            let mut z = self.0;
-            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-            (((z ^ (z >> 31)) >> 11) as f64 + 1.0) / (1u64 << 53) as f64
-        };
-        let (u, v) = (uniform(), uniform());
-        (-2.0 * u.ln()).sqrt() * (2.0 * std::f64::consts::PI * v).cos()
-    }
 }
 
 /// A 3 s elbow flexion and extension (MoBL-ARMS's `elbow_flexion`, degrees): rest at 20°, up to

@@ -6,6 +6,9 @@
 //! `tools/reference/opensim_real_trial_ik.py`) and `SINEW_C3D_DIR` (holding ezc3d's GPL-3
 //! `Vicon.c3d`) are set, on that real trial (not redistributable: SKIPPED without them).
 
+mod common;
+
+use common::Noise;
 use sinew_input::storage::Storage;
 use std::io::Write;
 use std::path::{Path, PathBuf};
@@ -40,23 +43,6 @@ fn run_ok(args: &[&str]) -> serde_json::Value {
 
 /// The stand-in's EMG channels and the muscles they are made from (and mapped onto).
 const STAND_IN: [(&str, &str); 4] = [("EMG1", "DELT1"), ("EMG2", "DELT2"), ("EMG3", "BIClong"), ("EMG4", "TRIlong")];
-
-/// SplitMix64 and Box-Muller: seeded Gaussian noise.
-struct Noise(u64);
-
-impl Noise {
-    fn gaussian(&mut self) -> f64 {
-        let mut uniform = || {
-            self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-            let mut z = self.0;
-            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-            (((z ^ (z >> 31)) >> 11) as f64 + 1.0) / (1u64 << 53) as f64
-        };
-        let (u, v) = (uniform(), uniform());
-        (-2.0 * u.ln()).sqrt() * (2.0 * std::f64::consts::PI * v).cos()
-    }
-}
 
 /// The stand-in EMG from a run's `muscles.sto`: at 1000 Hz over the run, each channel unit
 /// Gaussian noise times its muscle's activation (linear between the run's rows) plus a 0.005

@@ -16,31 +16,33 @@ use sinew_ik::{IkSolver, KinectArmMarkers};
 use sinew_input::SkeletonFrame;
 use sinew_model::Skeleton;
 
-#[test]
-fn myoarms_arm_comes_back_from_kinect_joints() {
+/// The RMS error (degrees) per free coordinate over 40 poses drawn from `seed`: the first `drawn`
+/// free coordinates at random within the middle 80% of their ranges (the rest at their
+/// defaults), shoulder_elv at least 20° (away from the shoulder's gimbal, where elv_angle is
+/// unobservable), each solved from a cold start from the Kinect's joints (positions only) and,
+/// `with_hand`, the Leap's points too, the person 2 m in front of the camera, turned about the
+/// vertical.
+fn recovery(seed: u64, drawn: usize, with_hand: bool) -> Vec<(String, f64)> {
     let file = concat!(env!("CARGO_MANIFEST_DIR"), "/../sinew-mjcf/tests/data/myoarm_r/myoarm_r.xml");
     let mjcf = sinew_mjcf::import_file(file).expect("MyoArm imports");
     let model = &mjcf.model;
     let site = |name: &str| mjcf.sites.iter().find(|s| s.name == name).map(|s| (s.body, Vector3::from(s.position)));
     let markers = KinectArmMarkers::myoarm(model, site).expect("MyoArm has the bodies and marker sites");
+    let hand = sinew_ik::LeapHandMarkers::myoarm(model).expect("MyoArm has the hand's bodies");
     let skeleton = Skeleton::new(model).unwrap();
     let free = skeleton.free_coordinates().to_vec();
-    let names: Vec<&str> = free.iter().map(|&i| model.coordinates[i].name.as_str()).collect();
     let mut state = skeleton.new_state();
-    let mut random = Random(11);
-    // The person 2 m in front of the camera, turned about the vertical.
+    let mut random = Random(seed);
     let camera = Isometry3::from_parts(Translation3::new(0.1, -0.3, 2.0), UnitQuaternion::from_euler_angles(-1.5, 0.2, 0.3));
-    let arm = 7;
-    let mut squared = vec![0.0; arm];
+    let mut squared = vec![0.0; free.len()];
     let poses = 40;
     for _ in 0..poses {
         let mut q: Vec<f64> = free.iter().map(|&i| model.coordinates[i].default_value).collect();
-        for k in 0..arm {
+        for k in 0..drawn.min(free.len()) {
             let [low, high] = model.coordinates[free[k]].range;
             let margin = 0.1 * (high - low);
             q[k] = low + margin + (high - low - 2.0 * margin) * random.uniform();
         }
-        // Away from the shoulder's gimbal (elevation under 20°), where elv_angle is unobservable.
         q[1] = q[1].max(20f64.to_radians());
         skeleton.update(&q, &mut state);
         let mut joints = [None; 32];
@@ -49,19 +51,29 @@ fn myoarms_arm_comes_back_from_kinect_joints() {
             joints[m.joint] = Some((camera * p).coords);
         }
         let frame = SkeletonFrame { time: 0.0, frame_id: 0, joints, orientations: [None; 32] };
-        let mut solver = IkSolver::new(model, markers.clone()).unwrap();
-        let solution = solver.solve(&frame).expect("the frame solves");
-        for k in 0..arm {
-            squared[k] += (solution.free[k] - q[k]).powi(2);
+        let solution = if with_hand {
+            let leap = hand.hand_at(&state.poses, |p| Some(sinew_input::Landmark { position: (camera * p).coords, confidence: None }));
+            let mut solver = IkSolver::new(model, markers.clone()).unwrap().with_hand_markers(hand.clone());
+            solver.solve_with_hand(&frame, Some(&leap)).expect("the frame solves")
+        } else {
+            IkSolver::new(model, markers.clone()).unwrap().solve(&frame).expect("the frame solves")
+        };
+        for (s, (x, t)) in squared.iter_mut().zip(solution.free.iter().zip(&q)) {
+            *s += (x - t).powi(2);
         }
     }
-    for k in 0..arm {
-        let rms = (squared[k] / poses as f64).sqrt().to_degrees();
-        println!("{:18} {rms:.3}° RMS", names[k]);
+    free.iter().zip(&squared).map(|(&i, s)| (model.coordinates[i].name.clone(), (s / poses as f64).sqrt().to_degrees())).collect()
+}
+
+#[test]
+fn myoarms_arm_comes_back_from_kinect_joints() {
+    let arm = 7;
+    for (k, (name, rms)) in recovery(11, arm, false).iter().take(arm).enumerate() {
+        println!("{name:18} {rms:.3}° RMS");
         // The shoulder and the elbow within 1° (issue 19's bar for the arm); the forearm and
         // the wrist are not determined without the hand (module documentation).
         if k < 4 {
-            assert!(rms < 1.0, "{}: {rms:.3}° RMS", names[k]);
+            assert!(*rms < 1.0, "{name}: {rms:.3}° RMS");
         }
     }
 }
@@ -70,47 +82,9 @@ fn myoarms_arm_comes_back_from_kinect_joints() {
 /// free coordinate of MyoArm, the fingers at random poses as well.
 #[test]
 fn with_a_leap_hand_every_coordinate_comes_back() {
-    let file = concat!(env!("CARGO_MANIFEST_DIR"), "/../sinew-mjcf/tests/data/myoarm_r/myoarm_r.xml");
-    let mjcf = sinew_mjcf::import_file(file).expect("MyoArm imports");
-    let model = &mjcf.model;
-    let site = |name: &str| mjcf.sites.iter().find(|s| s.name == name).map(|s| (s.body, Vector3::from(s.position)));
-    let markers = KinectArmMarkers::myoarm(model, site).unwrap();
-    let hand = sinew_ik::LeapHandMarkers::myoarm(model).unwrap();
-    let skeleton = Skeleton::new(model).unwrap();
-    let free = skeleton.free_coordinates().to_vec();
-    let names: Vec<&str> = free.iter().map(|&i| model.coordinates[i].name.as_str()).collect();
-    let mut state = skeleton.new_state();
-    let mut random = Random(12);
-    let camera = Isometry3::from_parts(Translation3::new(0.1, -0.3, 2.0), UnitQuaternion::from_euler_angles(-1.5, 0.2, 0.3));
-    let n = free.len();
-    let mut squared = vec![0.0; n];
-    let poses = 40;
-    for _ in 0..poses {
-        let mut q = vec![0.0; n];
-        for k in 0..n {
-            let [low, high] = model.coordinates[free[k]].range;
-            let margin = 0.1 * (high - low);
-            q[k] = low + margin + (high - low - 2.0 * margin) * random.uniform();
-        }
-        q[1] = q[1].max(20f64.to_radians());
-        skeleton.update(&q, &mut state);
-        let mut joints = [None; 32];
-        for m in markers.trunk.iter().chain(&markers.arm) {
-            let p = m.body.map_or(Point3::from(m.location), |b| state.poses[b] * Point3::from(m.location));
-            joints[m.joint] = Some((camera * p).coords);
-        }
-        let frame = SkeletonFrame { time: 0.0, frame_id: 0, joints, orientations: [None; 32] };
-        let leap = hand.hand_at(&state.poses, |p| Some(sinew_input::Landmark { position: (camera * p).coords, confidence: None }));
-        let mut solver = IkSolver::new(model, markers.clone()).unwrap().with_hand_markers(hand.clone());
-        let solution = solver.solve_with_hand(&frame, Some(&leap)).expect("the frame solves");
-        for k in 0..n {
-            squared[k] += (solution.free[k] - q[k]).powi(2);
-        }
-    }
-    for k in 0..n {
-        let rms = (squared[k] / poses as f64).sqrt().to_degrees();
-        println!("{:18} {rms:.4}° RMS", names[k]);
+    for (name, rms) in recovery(12, usize::MAX, true) {
+        println!("{name:18} {rms:.4}° RMS");
         // The points are the model's own: the fit ends at the pose.
-        assert!(rms < 0.01, "{}: {rms:.4}° RMS", names[k]);
+        assert!(rms < 0.01, "{name}: {rms:.4}° RMS");
     }
 }
