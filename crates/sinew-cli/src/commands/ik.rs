@@ -51,10 +51,10 @@ pub struct Args {
     quiet: bool,
 }
 
-/// The default errors file beside `out`.
-fn errors_path(out: &Path) -> PathBuf {
+/// The default errors file beside `out`: `<stem><suffix>`.
+fn errors_path(out: &Path, suffix: &str) -> PathBuf {
     let stem = out.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "ik".into());
-    out.with_file_name(format!("{stem}_marker_errors.sto"))
+    out.with_file_name(format!("{stem}{suffix}"))
 }
 
 /// Runs the command; its last stdout line is one JSON object.
@@ -63,7 +63,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         return run_leap(&args);
     }
     anyhow::ensure!(args.hold.is_empty(), "--hold is for a Leap recording (.jsonl); a marker trial fits every free coordinate");
-    let errors_file = args.errors.clone().unwrap_or_else(|| errors_path(&args.out));
+    let errors_file = args.errors.clone().unwrap_or_else(|| errors_path(&args.out, "_marker_errors.sto"));
     let inputs: Vec<PathBuf> = [args.trial.clone()].into_iter().chain(args.weights.clone()).chain(super::model_file(&args.model)).collect();
     super::output::refuse_overwriting([args.out.clone(), errors_file.clone()], inputs.iter().map(PathBuf::as_path))?;
     anyhow::ensure!(args.out != errors_file, "{}: the coordinates and the marker errors would be the same file", args.out.display());
@@ -219,7 +219,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
 /// `sinew ik` on a Leap recording.
 fn run_leap(args: &Args) -> anyhow::Result<()> {
     anyhow::ensure!(args.weights.is_none(), "--weights is for a marker trial; a Leap recording's points weigh alike");
-    let errors_file = args.errors.clone().unwrap_or_else(|| super::ik_leap::errors_path(&args.out));
+    let errors_file = args.errors.clone().unwrap_or_else(|| errors_path(&args.out, "_hand_residuals.sto"));
     let inputs: Vec<PathBuf> = [args.trial.clone()].into_iter().chain(super::model_file(&args.model)).collect();
     super::output::refuse_overwriting([args.out.clone(), errors_file.clone()], inputs.iter().map(PathBuf::as_path))?;
     anyhow::ensure!(args.out != errors_file, "{}: the coordinates and the residuals would be the same file", args.out.display());

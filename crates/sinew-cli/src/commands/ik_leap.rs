@@ -9,7 +9,7 @@ use sinew_ik::{IkSolver, LeapHandMarkers};
 use sinew_input::storage::Storage;
 use sinew_input::{LeapOptions, LeapRecording, Side};
 use sinew_model::{Model, Skeleton};
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::time::Instant;
 
 /// What `sinew ik` takes for a Leap recording (see [`super::ik::Args`]).
@@ -157,10 +157,4 @@ pub fn run(args: LeapArgs) -> anyhow::Result<()> {
 /// Whether the trial is a Leap recording (`.jsonl`).
 pub fn is_leap_recording(trial: &Path) -> bool {
     trial.extension().is_some_and(|e| e.eq_ignore_ascii_case("jsonl"))
-}
-
-/// The default residuals file beside `out`.
-pub fn errors_path(out: &Path) -> PathBuf {
-    let stem = out.file_stem().map(|s| s.to_string_lossy().into_owned()).unwrap_or_else(|| "ik".into());
-    out.with_file_name(format!("{stem}_hand_residuals.sto"))
 }
