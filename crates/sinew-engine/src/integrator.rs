@@ -77,6 +77,22 @@ pub enum Integrator {
         /// Most Runge-Kutta substeps in one tick.
         max_substeps: usize,
     },
+    /// The generalized-α method (Chung and Hulbert 1993), linearized as
+    /// [`Integrator::ImplicitFast`] is: one evaluation of the dynamics and one solve a tick,
+    /// second order, with the high frequencies (the stiff limits, the light wrist under its
+    /// muscles' damping) damped by `ρ∞`, the spectral radius as `h·ω → ∞` (0: annihilated as
+    /// backward Euler does; 1: none, the trapezoid). The algorithmic accelerations are carried
+    /// from tick to tick; ticks in which a coordinate would move more than `max_angle` go to
+    /// [`Integrator::RungeKutta4`] as under [`Integrator::ImplicitFast`].
+    GeneralizedAlpha {
+        /// The spectral radius at infinite frequency, in `[0, 1]`.
+        rho_infinity: f64,
+        /// Largest change of a coordinate in a tick taken by one step, and in one Runge-Kutta
+        /// substep beyond it.
+        max_angle: f64,
+        /// Most Runge-Kutta substeps in one tick.
+        max_substeps: usize,
+    },
 }
 
 impl Integrator {
@@ -88,21 +104,51 @@ impl Integrator {
     /// [`Integrator::ImplicitFast`] up to 0.01 rad a tick (10 rad/s at 1 ms), Runge-Kutta's
     /// substeps of at most 0.01 rad beyond, at most 128 per tick.
     pub const IMPLICIT_FAST: Integrator = Integrator::ImplicitFast { max_angle: 0.01, max_substeps: 128 };
+    /// [`Integrator::GeneralizedAlpha`] with `ρ∞ = ½` up to 0.01 rad a tick, Runge-Kutta's
+    /// substeps of at most 0.01 rad beyond, at most 128 per tick: the default.
+    pub const GENERALIZED_ALPHA: Integrator = Integrator::GeneralizedAlpha { rho_infinity: 0.5, max_angle: 0.01, max_substeps: 128 };
+}
+
+impl Integrator {
+    /// Whether a tick of `dt` from speeds `v` is one [`Integrator::GeneralizedAlpha`] step, which
+    /// balances the forces at the step's end rather than integrating them over it.
+    pub(crate) fn balances_at_end(&self, v: &[f64], dt: f64) -> bool {
+        matches!(*self, Integrator::GeneralizedAlpha { max_angle, max_substeps, .. } if substeps_for(v, dt, max_angle, max_substeps) == 1)
+    }
+}
+
+/// The generalized-α method's parameters for a spectral radius `ρ∞` at infinite frequency
+/// (Chung and Hulbert 1993): `α_m`, `α_f`, `γ`, `β`, second order for every `ρ∞ ∈ [0, 1]`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) struct AlphaParameters {
+    /// Weight of the start's acceleration in the balance.
+    pub(crate) alpha_m: f64,
+    /// Weight of the start's state in the forces of the balance.
+    pub(crate) alpha_f: f64,
+    /// Newmark's `γ` (speeds) and `β` (positions).
+    pub(crate) gamma: f64,
+    pub(crate) beta: f64,
+}
+
+impl AlphaParameters {
+    /// For `ρ∞`, clamped to `[0, 1]`.
+    pub(crate) fn new(rho_infinity: f64) -> AlphaParameters {
+        let rho = rho_infinity.clamp(0.0, 1.0);
+        let alpha_m = (2.0 * rho - 1.0) / (rho + 1.0);
+        let alpha_f = rho / (rho + 1.0);
+        let gamma = 0.5 - alpha_m + alpha_f;
+        AlphaParameters { alpha_m, alpha_f, gamma, beta: 0.25 * (1.0 - alpha_m + alpha_f).powi(2) }
+    }
 }
 
 impl Default for Integrator {
-    /// [`Integrator::RUNGE_KUTTA_4`]: the integrator issue 18's arm run against OpenSim, the
-    /// real lab trial and every scenario were measured with on this stop (the limit dampers in
-    /// its smooth forces where stable, the limit springs' start force held in its stages).
-    /// [`Integrator::VERLET_KICK`] (two evaluations a tick, `sinew bench` 1.28× RK4's steps)
-    /// passed every test before those two changes and is the candidate default: it holds no
-    /// spring in its stages yet, so a coordinate resting on its limit would keep the false
-    /// speed `tests/resting_on_a_limit.rs` checks under RK4, and the arm run and the trial were
-    /// not measured with it. [`Integrator::IMPLICIT_FAST`] (one evaluation, 1.7× RK4's steps)
-    /// is first order: the forearm falling alone ends 0.17° off OpenSim's where
-    /// `millard_forward_opensim.rs` asks 0.1°.
+    /// [`Integrator::GENERALIZED_ALPHA`]: one evaluation of the dynamics a tick, second order
+    /// (the forearm falling alone within 0.015° of OpenSim's after 0.2 s, its error a quarter
+    /// at half the step), the stiff limits and the light wrist's muscle damping annihilated as
+    /// backward Euler does, RK4's substeps where a coordinate would move over 0.01 rad
+    /// (`docs/implicit_fast.md`). [`Integrator::RUNGE_KUTTA_4`] was the default before it.
     fn default() -> Self {
-        Integrator::RUNGE_KUTTA_4
+        Integrator::GENERALIZED_ALPHA
     }
 }
 
@@ -121,6 +167,9 @@ pub(crate) trait SplitDynamics {
     /// One step of [`Integrator::ImplicitFast`] over `h` from `q`, `v`; `false` when it cannot
     /// be computed.
     fn linearly_implicit_step(&mut self, q: &mut [f64], v: &mut [f64], h: f64) -> bool;
+    /// One step of [`Integrator::GeneralizedAlpha`] over `h` from `q`, `v`; `false` when it
+    /// cannot be computed.
+    fn generalized_alpha_step(&mut self, q: &mut [f64], v: &mut [f64], h: f64, parameters: AlphaParameters) -> bool;
 }
 
 /// Equal substeps of `dt` so that no speed in `v` moves its coordinate more than `max_angle` in
@@ -179,6 +228,10 @@ pub(crate) fn advance(
         },
         Integrator::VerletKick { max_angle, max_substeps } => match substeps_for(v, dt, max_angle, max_substeps) {
             1 => verlet_kick(q, v, dt, stages, dynamics),
+            substeps => runge_kutta_4(q, v, dt, substeps, stages, dynamics),
+        },
+        Integrator::GeneralizedAlpha { rho_infinity, max_angle, max_substeps } => match substeps_for(v, dt, max_angle, max_substeps) {
+            1 => dynamics.generalized_alpha_step(q, v, dt, AlphaParameters::new(rho_infinity)).then_some(1),
             substeps => runge_kutta_4(q, v, dt, substeps, stages, dynamics),
         },
         Integrator::RungeKutta4 { max_angle, max_substeps } => runge_kutta_4(q, v, dt, substeps_for(v, dt, max_angle, max_substeps), stages, dynamics),

@@ -4,15 +4,18 @@ mod common;
 
 use sinew_engine::{Integrator, SimulationOptions};
 
-/// Ten seconds of the MoBL-ARMS arm released at rest, no muscles, no damping, no limits, at
-/// dt = 1 ms under `integrator`: the start's total energy, the most gained and lost (J), the
-/// kinetic energy's peak (J) and the mean substeps per tick.
-fn free_swing(integrator: Integrator) -> (f64, f64, f64, f64, f64) {
+/// The free swing's start: the arm raised and bent, released at rest.
+const START: [f64; 7] = [1.2, 0.7, 0.3, 1.0, 0.2, 0.15, -0.4];
+
+/// Ten seconds of the MoBL-ARMS arm released at rest from `start`, no muscles, no damping, no
+/// limits, at dt = 1 ms under `integrator`: the start's total energy, the most gained and lost
+/// (J), the kinetic energy's peak (J) and the mean substeps per tick.
+fn free_swing(integrator: Integrator, start: &[f64]) -> (f64, f64, f64, f64, f64) {
     let options = SimulationOptions { muscles: false, limits: false, damping: 0.0, integrator, ..SimulationOptions::default() };
     let mut sim = common::simulation(options);
-    sim.set_state(&[1.2, 0.7, 0.3, 1.0, 0.2, 0.15, -0.4], &[0.0; 7]).unwrap();
-    let start = sim.mechanical_energy();
-    let (mut highest, mut lowest, mut kinetic_peak, mut substeps) = (start, start, 0.0f64, 0usize);
+    sim.set_state(start, &[0.0; 7]).unwrap();
+    let energy = sim.mechanical_energy();
+    let (mut highest, mut lowest, mut kinetic_peak, mut substeps) = (energy, energy, 0.0f64, 0usize);
     for _ in 0..10_000 {
         sim.step().expect("a passive arm does not diverge");
         let e = sim.mechanical_energy();
@@ -21,30 +24,46 @@ fn free_swing(integrator: Integrator) -> (f64, f64, f64, f64, f64) {
         kinetic_peak = kinetic_peak.max(e - sim.bodies().potential_energy(sim.kinematic_state()));
         substeps += sim.last_substeps();
     }
-    (start, highest - start, start - lowest, kinetic_peak, substeps as f64 / 10_000.0)
+    (energy, highest - energy, energy - lowest, kinetic_peak, substeps as f64 / 10_000.0)
+}
+
+/// Issue 8's bars on a free swing: any gain below 1% of the start's total energy, and what is
+/// lost (integration error) below 1% of the motion's kinetic peak.
+fn check(name: &str, (start, gained, lost, kinetic_peak, substeps): (f64, f64, f64, f64, f64)) {
+    println!("{name}: 10 s at 1 ms: start {start:.5} J, gained at most {gained:.3e} J, lost at most {lost:.3e} J, kinetic peak {kinetic_peak:.3} J, {substeps:.2} substeps per tick");
+    assert!(kinetic_peak > 0.5, "the arm should swing");
+    assert!(gained < 0.01 * start.abs(), "{name} gained {gained} J of {start} J");
+    assert!(lost < 0.01 * kinetic_peak, "{name} lost {lost} J");
 }
 
 /// The free swing of [`free_swing`] must not gain energy beyond 1% of the start's total (issue
-/// 8), under the default integrator (RK4), Verlet and the kick and
+/// 8), under the default integrator (the generalized-α method), RK4, Verlet and the kick and
 /// [`Integrator::IMPLICIT_FAST`]. Without limits the wrist leaves its range and whips round
-/// (hundreds of rad/s on 1e-5 kg m²), which is where a fixed 1 ms explicit step gains energy;
-/// all three substep there (Verlet and implicit fast hand such ticks to RK4). The whip is
-/// chaotic: of six starts (this one, and five with shoulder_elv, elbow and flexion moved by
-/// 0.01-0.05 rad), RK4 went past 1% in two (loses 1.8%, gains 2.4%), implicit fast in one
-/// (loses 1.1%), Verlet in none (at most 0.2% gained, 0.5% lost), measured before the limit
-/// dampers and springs moved into RK4's stages (this test runs without limits).
+/// (hundreds of rad/s on 1e-5 kg m²), which is where a fixed 1 ms step gains energy; all four
+/// substep there (every one but RK4 hands such ticks to RK4's substeps of 0.01 rad).
 #[test]
 fn a_free_arm_swinging_for_ten_seconds_does_not_gain_energy() {
-    for (name, integrator) in
-        [("RK4 (the default)", Integrator::default()), ("Verlet, kick", Integrator::VERLET_KICK), ("implicit fast", Integrator::IMPLICIT_FAST)]
-    {
-        let (start, gained, lost, kinetic_peak, substeps) = free_swing(integrator);
-        println!("{name}: 10 s at 1 ms: start {start:.5} J, gained at most {gained:.3e} J, lost at most {lost:.3e} J, kinetic peak {kinetic_peak:.3} J, {substeps:.2} substeps per tick");
-        assert!(kinetic_peak > 0.5, "the arm should swing");
-        // The criterion of issue 8: any gain stays below 1% of the starting total energy.
-        assert!(gained < 0.01 * start.abs(), "{name} gained {gained} J of {start} J");
-        // And what is lost is integration error, small against the motion's kinetic energy.
-        assert!(lost < 0.01 * kinetic_peak, "{name} lost {lost} J");
+    for (name, integrator) in [
+        ("generalized-α (the default)", Integrator::default()),
+        ("RK4", Integrator::RUNGE_KUTTA_4),
+        ("Verlet, kick", Integrator::VERLET_KICK),
+        ("implicit fast", Integrator::IMPLICIT_FAST),
+    ] {
+        check(name, free_swing(integrator, &START));
+    }
+}
+
+/// The whip is chaotic, so one start says little: the default holds both bars from five more
+/// starts, shoulder_elv, elbow and flexion moved by 0.01-0.05 rad. (Measured 2026-12-24 on the
+/// same six: the default at most 0.16% gained and 0.78% lost; RK4 gains 1.17% from the fourth;
+/// the generalized-α step trusted up to 0.015 rad a tick instead of 0.01 failed two of the
+/// six, up to 0.02 five: the hand-over threshold is what holds the whip.)
+#[test]
+fn the_default_holds_the_energy_bars_from_six_starts() {
+    for (k, (coordinate, moved)) in [(1, 0.01), (3, 0.02), (6, 0.03), (1, 0.04), (3, 0.05)].into_iter().enumerate() {
+        let mut start = START;
+        start[coordinate] += moved;
+        check(&format!("start {}: coordinate {coordinate} + {moved} rad", k + 2), free_swing(Integrator::default(), &start));
     }
 }
 

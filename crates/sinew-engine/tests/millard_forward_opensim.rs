@@ -97,6 +97,11 @@ fn compare(variant: Variant, until: f64) -> Comparison {
 
 /// [`compare`] with the skeleton's step taken by `integrator`.
 fn compare_with(variant: Variant, until: f64, integrator: Integrator) -> Comparison {
+    compare_at(variant, until, integrator, SimulationOptions::default().dt)
+}
+
+/// [`compare_with`] at ticks of `dt` (s).
+fn compare_at(variant: Variant, until: f64, integrator: Integrator, dt: f64) -> Comparison {
     let model = embedded::default_model();
     let (file, muscle_law) = match variant {
         Variant::Elastic => ("millard_forward_opensim.csv", MuscleLaw::Millard2012Elastic),
@@ -110,6 +115,7 @@ fn compare_with(variant: Variant, until: f64, integrator: Integrator) -> Compari
         path_model: PathModel::Exact,
         path_refresh: PathRefresh::EXACT,
         integrator,
+        dt,
         ..SimulationOptions::default()
     };
     let mut sim = Simulation::new(&model, options).unwrap();
@@ -258,16 +264,37 @@ fn with_rigid_tendons_the_same_second_matches_opensim() {
 
 /// The bisection's skeleton step (no muscle: gravity and the 14 limit forces): the forearm
 /// falls from 60° to 18° in 0.2 s. Compared until then, before it strikes its extension limit
-/// at about 0.24 s (a stiff impact, after which the rebound amplifies any difference). The
-/// tolerance: sinew's largest error is 3.7e-7° at 1 ms (the limit dampers, 0.1 N m s/rad on
-/// the elbow, act in the Runge-Kutta forces; OpenSim's Manager runs at accuracy 1e-8); 1e-5°
-/// leaves room for rounding. It was 0.05° while the dampers were applied by implicit Euler
-/// after each Runge-Kutta step (first order).
+/// at about 0.24 s (a stiff impact, after which the rebound amplifies any difference).
+///
+/// Under RK4 sinew's largest error is 3.7e-7° at 1 ms (the limit dampers, 0.1 N m s/rad on the
+/// elbow, act in the Runge-Kutta forces; OpenSim's Manager runs at accuracy 1e-8); 1e-5° leaves
+/// room for rounding. It was 0.05° while the dampers were applied by implicit Euler after each
+/// Runge-Kutta step (first order).
 #[test]
 fn the_falling_forearm_alone_matches_opensim_until_it_strikes_its_limit() {
-    let comparison = compare(Variant::Skeleton, 0.2);
+    let comparison = compare_with(Variant::Skeleton, 0.2, Integrator::RUNGE_KUTTA_4);
     for (name, rms, worst) in &comparison.coordinates {
         println!("  {name:14} RMS {rms:.3e}, largest {worst:.3e} degrees");
         assert!(*worst < 1e-5, "{name}: {worst:.3e} degrees from OpenSim's within 0.2 s");
     }
+}
+
+/// The same fall under the default integrator, the generalized-α method: one evaluation a tick
+/// and second order, so its error against OpenSim (whose own is ~1e-8) is the method's `O(h²)`:
+/// 1.1e-4° at 1 ms and 2.8e-5° at 0.5 ms (2026-12-24, `ρ∞ = ½`, ratio 3.96), where
+/// [`Integrator::IMPLICIT_FAST`], first order, is 0.17° off. Without the change of gravity's
+/// and the inertial forces over the last step taken again (those forces are not in the step's
+/// linearization) it was 0.0144° and 0.0074° (`ρ∞ = 0`): first order. Held to 1e-3° (nine
+/// times the measured) and to its order: at 0.5 ms the largest error must
+/// fall to under a third (a quarter for a second-order method, a half for a first-order one).
+#[test]
+fn the_falling_forearm_under_the_default_is_second_order() {
+    let worst = |dt: f64| {
+        let comparison = compare_at(Variant::Skeleton, 0.2, Integrator::default(), dt);
+        comparison.coordinates.iter().fold(0.0f64, |m, (_, _, worst)| m.max(*worst))
+    };
+    let (coarse, fine) = (worst(1e-3), worst(5e-4));
+    println!("the default integrator: largest error {coarse:.3e}° at 1 ms, {fine:.3e}° at 0.5 ms (ratio {:.2})", coarse / fine);
+    assert!(coarse < 1e-3, "{coarse:.3e} degrees from OpenSim's within 0.2 s at 1 ms");
+    assert!(fine < coarse / 3.0, "halving the step took the error from {coarse:.3e} to {fine:.3e} degrees only");
 }

@@ -35,13 +35,15 @@ pub struct Args {
     /// the excitation pattern.
     #[arg(long, default_value_t = 1)]
     people: usize,
-    /// The integrator: `rk4` (the engine's default: Runge-Kutta 4 with speed-based substeps,
-    /// four evaluations a substep), `verlet-kick` (velocity Verlet, two dynamics evaluations a
-    /// tick) or `semi-implicit` (semi-implicit Euler, one evaluation a tick; all three end each
+    /// The integrator: `generalized-alpha` (the engine's default: the generalized-α method
+    /// linearized, one evaluation and one solve a tick, second order, RK4's substeps beyond
+    /// 0.01 rad a tick), `rk4` (Runge-Kutta 4 with speed-based substeps, four evaluations a
+    /// substep), `verlet-kick` (velocity Verlet, two dynamics evaluations a tick) or
+    /// `semi-implicit` (semi-implicit Euler, one evaluation a tick; these three end each
     /// (sub)step with the implicit kick of the limits' and muscles' stiffness and damping), or
     /// `implicit-fast` (linearly implicit Euler, MuJoCo's `implicitfast` with the stiffness
-    /// too: one evaluation and one solve a tick).
-    #[arg(long, value_enum, default_value = "rk4")]
+    /// too: one evaluation and one solve a tick, first order).
+    #[arg(long, value_enum, default_value = "generalized-alpha")]
     integrator: IntegratorChoice,
     /// The muscle law of the MuscleForce stage: `mujoco` (the article's curves, the default),
     /// `millard-rigid` (OpenSim's Millard 2012 with a rigid tendon; every muscle must be one) or
@@ -82,6 +84,8 @@ pub enum IntegratorChoice {
     ImplicitFast,
     /// `Integrator::VERLET_KICK`.
     VerletKick,
+    /// `Integrator::GENERALIZED_ALPHA`.
+    GeneralizedAlpha,
 }
 
 impl IntegratorChoice {
@@ -91,6 +95,7 @@ impl IntegratorChoice {
             IntegratorChoice::SemiImplicit => Integrator::SemiImplicitEuler,
             IntegratorChoice::ImplicitFast => Integrator::IMPLICIT_FAST,
             IntegratorChoice::VerletKick => Integrator::VERLET_KICK,
+            IntegratorChoice::GeneralizedAlpha => Integrator::GENERALIZED_ALPHA,
         }
     }
 }

@@ -129,6 +129,7 @@ impl Simulation {
         }
         let LawMuscles::Millard(muscles) = &self.arm.law_muscles else { return };
         let dt = self.options.dt;
+        let weight = self.tendon_end_weight();
         let fibers = &mut self.fibers;
         fibers.held_torques.fill(0.0);
         fibers.prediction_error = None;
@@ -142,7 +143,7 @@ impl Simulation {
             match muscle.step_fiber(fibers.lengths[m], end, self.activations[m], dt, fibers.steps[m].fiber_velocity) {
                 Ok(step) => {
                     let predicted_force = muscle.tendon_force(step.fiber_length, end).0;
-                    let held = 0.5 * (predicted_force - self.tensions[m] - muscle.tendon_stiffness_over_step(&step) * change);
+                    let held = weight * (predicted_force - self.tensions[m] - muscle.tendon_stiffness_over_step(&step) * change);
                     for (torque, arm) in fibers.held_torques.iter_mut().zip(&self.applied_arms[m]) {
                         *torque += arm * held;
                     }
@@ -164,10 +165,24 @@ impl Simulation {
     }
 
     /// The tendon force's stiffness over the coming tick that the skeleton's implicit step
-    /// applies (N/m): half the predicted step's, the trapezoidal mean's share of it.
+    /// applies (N/m): the predicted step's, times [`Simulation::tendon_end_weight`].
     pub(super) fn elastic_stiffness_over_tick(&self, m: usize) -> f64 {
         let LawMuscles::Millard(muscles) = &self.arm.law_muscles else { return 0.0 };
-        0.5 * muscles[m].tendon_stiffness_over_step(&self.fibers.next_steps[m])
+        self.tendon_end_weight() * muscles[m].tendon_stiffness_over_step(&self.fibers.next_steps[m])
+    }
+
+    /// The share of the tendon force's change over the coming tick the skeleton's step takes:
+    /// ½ where the step integrates the force over the tick (the trapezoidal mean: RK4, Verlet,
+    /// implicit Euler), 1 where it balances the forces at the tick's end (a tick taken by one
+    /// [`Integrator::GeneralizedAlpha`] step, which weighs that end force by `1 − α_f` itself).
+    ///
+    /// [`Integrator::GeneralizedAlpha`]: crate::Integrator::GeneralizedAlpha
+    pub(super) fn tendon_end_weight(&self) -> f64 {
+        if self.options.integrator.balances_at_end(&self.qdot, self.options.dt) {
+            1.0
+        } else {
+            0.5
+        }
     }
 
     /// Moves every elastic-tendon fibre from its predicted step to the musculotendon length the

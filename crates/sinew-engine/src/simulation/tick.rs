@@ -6,7 +6,7 @@
 //! ([`SplitDynamics::take_dampers_where_stable`]).
 
 use super::{ArmModel, Simulation};
-use crate::integrator::SplitDynamics;
+use crate::integrator::{AlphaParameters, SplitDynamics};
 use crate::limits::LimitLinearization;
 use nalgebra::DMatrix;
 use sinew_dynamics::{cholesky, Workspace};
@@ -57,6 +57,38 @@ pub(super) struct TickBuffers {
     pub(super) start_v: Vec<f64>,
     /// The limit springs at the tick's start, held in the smooth forces where not stiff.
     pub(super) start_springs: HeldSprings,
+    /// [`Integrator::GeneralizedAlpha`]'s algorithmic accelerations, carried between ticks.
+    ///
+    /// [`Integrator::GeneralizedAlpha`]: crate::Integrator::GeneralizedAlpha
+    alpha: AlphaState,
+}
+
+/// The generalized-α method's algorithmic accelerations at the end of its last step, and the
+/// state they belong to: a tick starting anywhere else (the first, after RK4's substeps, after
+/// [`Simulation::set_state`]) starts from the true accelerations `M⁻¹ f` there.
+#[derive(Clone, Debug)]
+struct AlphaState {
+    accelerations: Vec<f64>,
+    q: Vec<f64>,
+    v: Vec<f64>,
+    valid: bool,
+    /// The last step's length, mass matrix, inertial and gravity forces `C + ∂V/∂q` at its
+    /// start, and the balance's acceleration `(1−α_m)·a₁ + α_m·a₀`: what the next step needs to
+    /// see how far the forces the step does not linearize moved over it.
+    step: f64,
+    mass: DMatrix<f64>,
+    nonlinear: Vec<f64>,
+    balance: Vec<f64>,
+    /// That change, `Δ(−C − ∂V/∂q) − ΔM·ā` over the last step, taken again over this one.
+    extrapolated: Vec<f64>,
+}
+
+impl AlphaState {
+    /// Whether these accelerations were left at exactly `q`, `v`.
+    fn holds_at(&self, q: &[f64], v: &[f64]) -> bool {
+        let same = |a: &[f64], b: &[f64]| a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits());
+        self.valid && same(&self.q, q) && same(&self.v, v)
+    }
 }
 
 /// The limit springs' generalized forces `τ_s(q₀)` at the tick's start and their stiffness
@@ -120,6 +152,17 @@ impl TickBuffers {
             start_q: vec![0.0; n],
             start_v: vec![0.0; n],
             start_springs: HeldSprings { held: vec![0.0; n], ..HeldSprings::default() },
+            alpha: AlphaState {
+                accelerations: vec![0.0; n],
+                q: vec![0.0; n],
+                v: vec![0.0; n],
+                valid: false,
+                step: 0.0,
+                mass: DMatrix::zeros(n, n),
+                nonlinear: vec![0.0; n],
+                balance: vec![0.0; n],
+                extrapolated: vec![0.0; n],
+            },
         }
     }
 }
@@ -397,6 +440,100 @@ impl SplitDynamics for TickDynamics<'_> {
             v[i] += step[i];
             q[i] += h * v[i];
         }
+        true
+    }
+
+    /// One linearized generalized-α step: `f`, `K`, `D` as for
+    /// [`SplitDynamics::linearly_implicit_step`] (the inertial forces' own derivatives left
+    /// out), the balance `M·((1−α_m)·a₁ + α_m·a₀) = f + (1−α_f)·(K·Δq + D·Δv)` with Newmark's
+    /// `Δq = h·v + h²·((½−β)·a₀ + β·a₁)`, `Δv = h·((1−γ)·a₀ + γ·a₁)`, solved for `a₁` in one
+    /// Cholesky solve of `(1−α_m)·M − (1−α_f)·(h²β·K + hγ·D)`.
+    fn generalized_alpha_step(&mut self, q: &mut [f64], v: &mut [f64], h: f64, parameters: AlphaParameters) -> bool {
+        let sim = self.simulation;
+        let n = q.len();
+        let AlphaParameters { alpha_m, alpha_f, gamma, beta } = parameters;
+        let TickBuffers { equations, limits, moving, jacobian, tau, rhs, step, change, factor, stiffness, damping, start_q: q0, start_v: v0, alpha, .. } =
+            &mut self.buffers;
+        sim.moving_into(moving);
+        let eom = &*equations.at(&sim.arm, q, v);
+        tau.copy_from_slice(&sim.muscle_torques);
+        if sim.options.muscles {
+            for (tau, held) in tau.iter_mut().zip(&sim.fibers.held_torques) {
+                // An elastic tendon's change over the step, at the step's end.
+                *tau += (1.0 - alpha_f) * held;
+            }
+        }
+        for load in &sim.loads {
+            load.add_generalized_forces(eom.state(), tau);
+        }
+        if sim.options.limits {
+            sim.arm.limits.linearize_coordinates(&eom.state().q, &eom.state().dependence, v, limits);
+        } else {
+            for part in [&mut limits.forces, &mut limits.stiffness, &mut limits.damping] {
+                part.clear();
+                part.resize(n, 0.0);
+            }
+        }
+        let (mass, bias, gravity) = (eom.mass_matrix(), eom.bias_forces(), eom.gravity_torque());
+        let c = sim.options.damping;
+        // `f` at the start, into `change`.
+        for i in 0..n {
+            let mut force = tau[i] - bias[i] + limits.forces[i] - c * v[i];
+            if sim.options.gravity {
+                force -= gravity[i];
+            }
+            for j in 0..n {
+                force += stiffness[(i, j)] * (q[j] - q0[j]) + damping[(i, j)] * (v[j] - v0[j]);
+            }
+            change[i] = force;
+        }
+        // The forces the step does not linearize (gravity's and the inertial forces' pose and
+        // speed dependence, the mass matrix's change): their change over the last step, seen
+        // from this step's start, is taken again over this one (zero after any other start).
+        let continues = alpha.holds_at(q, v) && alpha.step == h;
+        for i in 0..n {
+            let nonlinear = bias[i] + if sim.options.gravity { gravity[i] } else { 0.0 };
+            alpha.extrapolated[i] = if continues {
+                let inertial: f64 = (0..n).map(|j| (mass[(i, j)] - alpha.mass[(i, j)]) * alpha.balance[j]).sum();
+                alpha.nonlinear[i] - nonlinear - inertial
+            } else {
+                0.0
+            };
+            alpha.nonlinear[i] = nonlinear;
+        }
+        if !alpha.holds_at(q, v) && !cholesky::solve_subset(mass, moving, change, &mut alpha.accelerations, factor) {
+            return false;
+        }
+        let a0 = &alpha.accelerations;
+        let (position_weight, speed_weight) = (h * h * beta, h * gamma);
+        for i in 0..n {
+            let mut force = change[i] + (1.0 - alpha_f) * alpha.extrapolated[i];
+            for j in 0..n {
+                let free_q = h * v[j] + h * h * (0.5 - beta) * a0[j];
+                let free_v = h * (1.0 - gamma) * a0[j];
+                let (k, d) = (stiffness[(i, j)], damping[(i, j)]);
+                force += (1.0 - alpha_f) * (k * free_q + d * free_v) - alpha_m * mass[(i, j)] * a0[j];
+                jacobian[(i, j)] = (1.0 - alpha_m) * mass[(i, j)] - (1.0 - alpha_f) * (position_weight * k + speed_weight * d);
+            }
+            let (k, d) = (limits.stiffness[i], limits.damping[i] - c);
+            force += (1.0 - alpha_f) * (k * (h * v[i] + h * h * (0.5 - beta) * a0[i]) + d * h * (1.0 - gamma) * a0[i]);
+            jacobian[(i, i)] -= (1.0 - alpha_f) * (position_weight * k + speed_weight * d);
+            rhs[i] = force;
+        }
+        if !cholesky::solve_subset(jacobian, moving, rhs, step, factor) {
+            return false;
+        }
+        for i in 0..n {
+            q[i] += h * v[i] + h * h * ((0.5 - beta) * a0[i] + beta * step[i]);
+            v[i] += h * ((1.0 - gamma) * a0[i] + gamma * step[i]);
+            alpha.balance[i] = (1.0 - alpha_m) * step[i] + alpha_m * a0[i];
+        }
+        alpha.mass.copy_from(mass);
+        alpha.step = h;
+        alpha.accelerations.copy_from_slice(step);
+        alpha.q.copy_from_slice(q);
+        alpha.v.copy_from_slice(v);
+        alpha.valid = true;
         true
     }
 }

@@ -2,6 +2,7 @@
 //! per group of muscles that span the same coordinates.
 
 use super::basis::ChebyshevBasis;
+use super::fused::{self, CHUNK};
 use super::{FitError, PathFit};
 
 /// Fitted paths ready to evaluate (built from a [`PathFit`]).
@@ -27,9 +28,12 @@ struct FastMuscle {
     group: usize,
     value_terms: usize,
     slope_terms: usize,
-    /// The length's coefficients, then `∂L/∂q_k` (already divided by the half-width) for each
-    /// spanned coordinate `k`, each over `slope_terms` terms.
-    coefficients: Vec<f64>,
+    /// Over the first `slope_terms` terms, the length's coefficients and those of `∂L/∂q_k`
+    /// (already divided by the half-width) for each spanned coordinate `k`, interleaved for
+    /// [`fused::dots`].
+    shared: Vec<f64>,
+    /// The length's coefficients of the terms after those.
+    tail: Vec<f64>,
 }
 
 /// Lengths and moment arms of every muscle at one pose, and the scratch space to compute them.
@@ -44,6 +48,8 @@ pub struct FittedState {
     scaled: Vec<Vec<f64>>,
     /// Per group, how far each coordinate lies outside the fitted box (in its own units).
     outside: Vec<Vec<f64>>,
+    /// A muscle's length and slopes over the shared terms.
+    sums: Vec<f64>,
 }
 
 impl FittedPaths {
@@ -81,12 +87,15 @@ impl FittedPaths {
                 let basis = &groups[group].basis;
                 let value_terms = basis.terms(muscle.degree);
                 let slope_terms = basis.terms(muscle.degree.saturating_sub(1));
-                let mut coefficients = muscle.coefficients.clone();
-                for (k, half) in groups[group].half_width.iter().enumerate() {
-                    let slope = basis.derivative_coefficients(&muscle.coefficients, muscle.degree, k);
-                    coefficients.extend(slope.iter().map(|c| c / half));
-                }
-                FastMuscle { group, value_terms, slope_terms, coefficients }
+                let slopes: Vec<Vec<f64>> = groups[group]
+                    .half_width
+                    .iter()
+                    .enumerate()
+                    .map(|(k, half)| basis.derivative_coefficients(&muscle.coefficients, muscle.degree, k).iter().map(|c| c / half).collect())
+                    .collect();
+                let vectors: Vec<&[f64]> = std::iter::once(&muscle.coefficients[..]).chain(slopes.iter().map(|s| &s[..])).collect();
+                let shared = fused::interleave(&vectors, slope_terms);
+                FastMuscle { group, value_terms, slope_terms, shared, tail: muscle.coefficients[slope_terms..value_terms].to_vec() }
             })
             .collect();
         Ok(FittedPaths { free, groups, muscles, reliable: fit.muscles.iter().map(|m| m.reliable).collect() })
@@ -109,7 +118,9 @@ impl FittedPaths {
             lengths: vec![0.0; self.muscles.len()],
             moment_arms: vec![0.0; self.muscles.len() * self.free],
             table: vec![0.0; widest],
-            values: self.groups.iter().map(|g| vec![0.0; g.basis.terms(g.basis.degree())]).collect(),
+            // Zero-padded to whole chunks: [`fused::dots`] reads them whole.
+            values: self.groups.iter().map(|g| vec![0.0; g.basis.terms(g.basis.degree()).div_ceil(CHUNK) * CHUNK]).collect(),
+            sums: vec![0.0; 1 + self.groups.iter().map(|g| g.coordinates.len()).max().unwrap_or(0)],
             scaled: self.groups.iter().map(|g| vec![0.0; g.coordinates.len()]).collect(),
             outside: self.groups.iter().map(|g| vec![0.0; g.coordinates.len()]).collect(),
         }
@@ -139,11 +150,12 @@ impl FittedPaths {
             }
             let group = &self.groups[muscle.group];
             let values = &state.values[muscle.group];
-            let (value, slopes) = muscle.coefficients.split_at(muscle.value_terms);
-            let mut length = dot(value, &values[..muscle.value_terms]);
+            let sums = &mut state.sums[..1 + group.coordinates.len()];
+            fused::dots(&muscle.shared, values, sums);
+            let mut length = sums[0] + dot(&muscle.tail, &values[muscle.slope_terms..muscle.value_terms]);
             let arms = &mut state.moment_arms[m * self.free..(m + 1) * self.free];
             for (k, &c) in group.coordinates.iter().enumerate() {
-                let slope = dot(&slopes[k * muscle.slope_terms..(k + 1) * muscle.slope_terms], &values[..muscle.slope_terms]);
+                let slope = sums[1 + k];
                 // Beyond the box the length continues along the face's slope.
                 length += slope * state.outside[muscle.group][k];
                 arms[c] = -slope;

@@ -24,6 +24,7 @@
 
 mod basis;
 mod evaluate;
+mod fused;
 mod solve;
 
 pub use evaluate::{FittedPaths, FittedState};

@@ -1,0 +1,131 @@
+//! A muscle's length and its slopes in one pass over the basis: the `1 + dims` dot products
+//! of a fitted muscle share the basis values (the slopes' terms are a prefix of the length's),
+//! so each chunk of basis values is loaded once for all of them. The coefficients are
+//! interleaved chunk by chunk (`CHUNK` terms of the length, then of each slope) so that they
+//! stream in order. On x86-64 with AVX2 and FMA (detected once) the loop is compiled for
+//! 256-bit registers with fused multiply-adds; elsewhere portably. Both sum in the same order
+//! on a given machine, so runs are bit-identical.
+
+/// Terms per chunk: two 256-bit registers per output, so that `2·(1 + dims)` independent
+/// multiply-add chains hide their latency.
+pub(super) const CHUNK: usize = 8;
+
+/// Interleaves `outputs` coefficient vectors, each of `terms` terms, chunk by chunk, zero-padded
+/// to whole chunks: `out[(c · outputs + r) · CHUNK + i] = vectors[r][c · CHUNK + i]`.
+pub(super) fn interleave(vectors: &[&[f64]], terms: usize) -> Vec<f64> {
+    let chunks = terms.div_ceil(CHUNK);
+    let mut out = vec![0.0; chunks * vectors.len() * CHUNK];
+    for (r, vector) in vectors.iter().enumerate() {
+        for (t, &c) in vector[..terms].iter().enumerate() {
+            out[((t / CHUNK) * vectors.len() + r) * CHUNK + t % CHUNK] = c;
+        }
+    }
+    out
+}
+
+/// `out[r] = Σ_t coefficients_r[t] · basis[t]` over the chunks of `interleaved` (made by
+/// [`interleave`] for `out.len()` outputs); `basis` at least as long as the chunks cover.
+pub(super) fn dots(interleaved: &[f64], basis: &[f64], out: &mut [f64]) {
+    macro_rules! dispatch {
+        ($($r:literal)*) => {
+            match out.len() {
+                $($r => {
+                    let sums = dots_for::<$r>(interleaved, basis);
+                    out.copy_from_slice(&sums);
+                })*
+                _ => unreachable!("a fitted muscle spans 1 to 7 coordinates"),
+            }
+        };
+    }
+    dispatch!(1 2 3 4 5 6 7 8);
+}
+
+/// [`dots`] for `R` outputs, choosing the compiled loop.
+fn dots_for<const R: usize>(interleaved: &[f64], basis: &[f64]) -> [f64; R] {
+    #[cfg(target_arch = "x86_64")]
+    {
+        static FUSED: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+        if *FUSED.get_or_init(|| is_x86_feature_detected!("avx2") && is_x86_feature_detected!("fma")) {
+            // SAFETY: the processor has both features (checked just above).
+            return unsafe { dots_fused::<R>(interleaved, basis) };
+        }
+    }
+    dots_in_chunks::<R, false>(interleaved, basis)
+}
+
+/// The loop in 256-bit registers with fused multiply-adds: per output two accumulators of four
+/// lanes, each chunk's basis values loaded once for all outputs.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn dots_fused<const R: usize>(interleaved: &[f64], basis: &[f64]) -> [f64; R] {
+    use std::arch::x86_64::{__m256d, _mm256_fmadd_pd, _mm256_loadu_pd, _mm256_setzero_pd, _mm256_storeu_pd};
+    let chunks = (interleaved.len() / (R * CHUNK)).min(basis.len() / CHUNK);
+    let mut low: [__m256d; R] = [_mm256_setzero_pd(); R];
+    let mut high: [__m256d; R] = [_mm256_setzero_pd(); R];
+    let (coefficients, values) = (interleaved.as_ptr(), basis.as_ptr());
+    for c in 0..chunks {
+        // SAFETY: chunk `c` of `basis` (`CHUNK` values) and of `interleaved` (`R · CHUNK`)
+        // are in bounds by `chunks` above; unaligned loads.
+        unsafe {
+            let b0 = _mm256_loadu_pd(values.add(c * CHUNK));
+            let b1 = _mm256_loadu_pd(values.add(c * CHUNK + 4));
+            let row = coefficients.add(c * R * CHUNK);
+            for r in 0..R {
+                low[r] = _mm256_fmadd_pd(_mm256_loadu_pd(row.add(r * CHUNK)), b0, low[r]);
+                high[r] = _mm256_fmadd_pd(_mm256_loadu_pd(row.add(r * CHUNK + 4)), b1, high[r]);
+            }
+        }
+    }
+    let mut out = [0.0; R];
+    for r in 0..R {
+        let mut lanes = [0.0; 8];
+        // SAFETY: `lanes` holds eight f64.
+        unsafe {
+            _mm256_storeu_pd(lanes.as_mut_ptr(), low[r]);
+            _mm256_storeu_pd(lanes.as_mut_ptr().add(4), high[r]);
+        }
+        out[r] = lanes.iter().sum();
+    }
+    out
+}
+
+/// The sums in `CHUNK` partial sums per output, each step a fused multiply-add when `FUSED`
+/// (only where the processor has FMA: elsewhere `mul_add` is a slow library call).
+#[inline(always)]
+fn dots_in_chunks<const R: usize, const FUSED: bool>(interleaved: &[f64], basis: &[f64]) -> [f64; R] {
+    let mut sums = [[0.0; CHUNK]; R];
+    for (coefficients, values) in interleaved.chunks_exact(R * CHUNK).zip(basis.chunks_exact(CHUNK)) {
+        for (r, sum) in sums.iter_mut().enumerate() {
+            let row = &coefficients[r * CHUNK..(r + 1) * CHUNK];
+            for i in 0..CHUNK {
+                sum[i] = if FUSED { row[i].mul_add(values[i], sum[i]) } else { sum[i] + row[i] * values[i] };
+            }
+        }
+    }
+    let mut out = [0.0; R];
+    for (o, sum) in out.iter_mut().zip(&sums) {
+        *o = sum.iter().sum();
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn interleaved_dots_equal_plain_sums() {
+        let terms = 21; // not a whole number of chunks
+        let basis: Vec<f64> = (0..24).map(|t| if t < terms { 1.0 + 0.1 * t as f64 } else { 7.0 }).collect();
+        let vectors: Vec<Vec<f64>> = (0..3).map(|r| (0..terms).map(|t| (r * 31 + t) as f64 * 0.01 - 0.2).collect()).collect();
+        let refs: Vec<&[f64]> = vectors.iter().map(|v| v.as_slice()).collect();
+        let interleaved = interleave(&refs, terms);
+        let mut out = [0.0; 3];
+        dots(&interleaved, &basis, &mut out);
+        for (r, vector) in vectors.iter().enumerate() {
+            let plain: f64 = vector.iter().zip(&basis).map(|(c, b)| c * b).sum();
+            // Different summation order: equal to rounding (a few ulps of the terms' sum).
+            assert!((out[r] - plain).abs() < 1e-12, "output {r}: {} against {plain}", out[r]);
+        }
+    }
+}
