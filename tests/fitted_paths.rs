@@ -10,25 +10,25 @@
 //!
 //! - **the 18 muscles crossing the shoulder** (their fit spans elv_angle, shoulder_elv or
 //!   shoulder_rot): 2.5 mm and 16 mm. OpenSim wraps them over several surfaces in passes, and
-//!   their lengths step where a wrap engages or a pass state changes (`docs/wrap_jumps.md`: 0.5
-//!   to 4.2 mm on the one-coordinate sweeps, more in the three-coordinate box). The fit keeps
-//!   every sample within its branch threshold (5 mm, `BRANCH_JUMP_M`) of the branch it follows,
-//!   so it bridges each such step: a least-squares polynomial splits a step, off by up to half
-//!   of it on either side (2.5 mm), and spreads it over its resolution, about 2h/d for degree d
-//!   over a half-range h, so its slope is off by up to 5 mm × d/(2h) = 5 mm × 10/π rad = 16 mm
-//!   (degree ≤ 10, shoulder elevation's 180°, the narrowest of the shoulder's ranges). TRIlong
-//!   across its 3.0 mm step at elevation 56.4° shows it: 1.9 mm over before, 1.0 mm under
-//!   after, its slope 3-4 mm off for 40°.
+//!   their lengths step where a wrap engages or a pass state changes (`docs/wrap_jumps.md`; the
+//!   listed steps under 5 mm are 0.5 to 4.2 mm). The fit keeps every sample within its branch
+//!   threshold (5 mm, `BRANCH_JUMP_M`) of the branch it follows, so it bridges every step under
+//!   that: a least-squares polynomial splits a step, off by up to half of it on either side
+//!   (2.5 mm), and spreads it over its resolution, about 2h/d for degree d over a half-range h,
+//!   so its slope is off by up to 5 mm × d/(2h) = 5 mm × 10/π rad = 16 mm (degree ≤ 10,
+//!   shoulder elevation's 180°, the narrowest of the shoulder's ranges). TRIlong across its
+//!   3.0 mm step at elevation 56.4° shows it: 1.9 mm over before, 1.0 mm under after, its slope
+//!   3-4 mm off for 40°.
 //! - **five forearm muscles whose OpenSim paths are not smooth** (`ROUGH_FOREARM`): 1 mm and
-//!   5 mm. FDSR, FDSL and FCU's moment arms turn corners near elbow flexion's range end, where a
-//!   wrap engages (steps of 4.2, 1.7 and 2.7 mm within 0.1° at 1.3°, 3.1° and 6.0°; FDSL's
-//!   falls from 5.4 to 1.2 mm over the 3° before its corner), SUP's at pro_sup −8° (5.1 mm),
-//!   and ECRL's box holds a far-torus switch of 591 mm (flexion −22.2°, 22% of its samples left
-//!   out), which leaves it a degree-4 fit. A polynomial rounds a corner: its moment arm is off
-//!   by up to half the step, and by up to the whole step where the corner is a few degrees from
-//!   the range's end and the polynomial has no room to bend (5 mm), its length by a fraction
-//!   of a millimetre (0.28·(Δr/2)·h/d, Bernstein's constant for |x|: 0.1-0.3 mm for these
-//!   degrees over elbow flexion's half-range of 65°; 1 mm).
+//!   5 mm. FDSR, FDSL and FCU's moment arms turn corners near elbow flexion's range end (steps
+//!   of 4.2, 1.7 and 2.7 mm within 0.1°, at 1.3°, 3.1° and 6.0°; FDSL's falls from 5.4 to 1.2 mm
+//!   over the 3° before its corner), SUP's at pro_sup −8° (5.1 mm), and ECRL's box holds a
+//!   far-torus switch of 591 mm (flexion −22.2°, 22% of its samples left out), which leaves it
+//!   a degree-4 fit. A polynomial rounds a corner: its moment arm is off by up to half the
+//!   step, and by up to the whole step where the corner is a few degrees from the range's end
+//!   and the polynomial has no room to bend (5 mm); its length by a fraction of a millimetre
+//!   (0.28·(Δr/2)·h/d, Bernstein's constant for |x|: under 0.1 mm for these corners and
+//!   degrees), and ECRL's low-degree fit is 0.49 mm off at elbow 0° (1 mm).
 //! - **the other 27** (elbow, forearm, wrist and hand: OpenSim's moment arms along the sweeps
 //!   turn no corner over 1 mm, which a polynomial rounds within 0.5 mm): 0.1 mm and 1 mm, the
 //!   issue's tolerances.
@@ -62,7 +62,7 @@ struct Tolerance {
 
 /// Muscles crossing the shoulder: half the largest step a fit bridges, and that step's slope.
 const SHOULDER: Tolerance = Tolerance { length: 2.5e-3, moment_arm: 16e-3 };
-/// Forearm muscles whose OpenSim paths are not smooth: their corners' steps near the range's end.
+/// Forearm muscles whose OpenSim paths are not smooth: their corners' steps near a range's end.
 const ROUGH: Tolerance = Tolerance { length: 1e-3, moment_arm: 5e-3 };
 /// The others: the tolerances.
 const SMOOTH: Tolerance = Tolerance { length: 1e-4, moment_arm: 1e-3 };
@@ -238,8 +238,8 @@ fn fitted_paths_match_opensim_except_at_listed_jumps() {
         let base = free_values(&model, &paths, &sweeps, sweep, 0.0);
         let jumps = jumps_along(&model, &paths, &base, coordinate(name), span, &all);
         let listed = JUMPS.iter().filter(|jump| jump.coordinate == name && jump.angle_deg >= span[0] && jump.angle_deg <= span[1]);
-        let expected: BTreeSet<(usize, String)> = listed.map(|jump| (muscle(jump.muscle), format!("{:.1}", jump.angle_deg))).collect();
-        let seen: BTreeSet<(usize, String)> = jumps.iter().map(|&(m, a, _)| (m, format!("{a:.1}"))).collect();
+        let expected: BTreeSet<(&str, String)> = listed.map(|jump| (jump.muscle, format!("{:.1}", jump.angle_deg))).collect();
+        let seen: BTreeSet<(&str, String)> = jumps.iter().map(|&(m, a, _)| (paths.names()[m].as_str(), format!("{a:.1}"))).collect();
         assert_eq!(seen, expected, "jumps along {sweep} ({:.1}..{:.1} deg) against those listed for it", span[0], span[1]);
         found.extend(jumps.iter().map(|&(m, a, size)| (m, name, a, size)));
     }
