@@ -78,18 +78,23 @@ pub enum Integrator {
         max_substeps: usize,
     },
     /// The generalized-α method (Chung and Hulbert 1993), linearized as
-    /// [`Integrator::ImplicitFast`] is: one evaluation of the dynamics and one solve a tick,
-    /// second order, with the high frequencies (the stiff limits, the light wrist under its
-    /// muscles' damping) damped by `ρ∞`, the spectral radius as `h·ω → ∞` (0: annihilated as
-    /// backward Euler does; 1: none, the trapezoid). The algorithmic accelerations are carried
-    /// from tick to tick; ticks in which a coordinate would move more than `max_angle` go to
-    /// [`Integrator::RungeKutta4`] as under [`Integrator::ImplicitFast`].
+    /// [`Integrator::ImplicitFast`] is: one evaluation of the dynamics and one solve a step,
+    /// the high frequencies (the stiff limits, the light wrist under its muscles' damping)
+    /// damped by `ρ∞`, the spectral radius as `h·ω → ∞` (0: annihilated as backward Euler
+    /// does; 1: none, the trapezoid). Second order: the forces the linearization leaves out
+    /// (gravity's and the inertial forces' dependence on the pose and speeds, the mass
+    /// matrix's change) are taken to change over a step as they did over the last one. The
+    /// algorithmic accelerations are carried from step to step. A tick is taken in as many
+    /// equal steps as keep every coordinate within `max_angle` a step, up to `max_steps`;
+    /// beyond, by [`Integrator::RungeKutta4`]'s substeps of `max_angle` (at most
+    /// `max_substeps`), which hold the free-swing energy test's whip.
     GeneralizedAlpha {
         /// The spectral radius at infinite frequency, in `[0, 1]`.
         rho_infinity: f64,
-        /// Largest change of a coordinate in a tick taken by one step, and in one Runge-Kutta
-        /// substep beyond it.
+        /// Largest change of a coordinate in one step, and in one Runge-Kutta substep.
         max_angle: f64,
+        /// Most generalized-α steps in one tick.
+        max_steps: usize,
         /// Most Runge-Kutta substeps in one tick.
         max_substeps: usize,
     },
@@ -104,16 +109,17 @@ impl Integrator {
     /// [`Integrator::ImplicitFast`] up to 0.01 rad a tick (10 rad/s at 1 ms), Runge-Kutta's
     /// substeps of at most 0.01 rad beyond, at most 128 per tick.
     pub const IMPLICIT_FAST: Integrator = Integrator::ImplicitFast { max_angle: 0.01, max_substeps: 128 };
-    /// [`Integrator::GeneralizedAlpha`] with `ρ∞ = ½` up to 0.01 rad a tick, Runge-Kutta's
-    /// substeps of at most 0.01 rad beyond, at most 128 per tick: the default.
-    pub const GENERALIZED_ALPHA: Integrator = Integrator::GeneralizedAlpha { rho_infinity: 0.5, max_angle: 0.01, max_substeps: 128 };
+    /// [`Integrator::GeneralizedAlpha`] with `ρ∞ = ½`, one or two steps of at most 0.01 rad a
+    /// tick (20 rad/s at 1 ms), Runge-Kutta's substeps of at most 0.01 rad beyond, at most 128
+    /// per tick: the default.
+    pub const GENERALIZED_ALPHA: Integrator = Integrator::GeneralizedAlpha { rho_infinity: 0.5, max_angle: 0.01, max_steps: 2, max_substeps: 128 };
 }
 
 impl Integrator {
-    /// Whether a tick of `dt` from speeds `v` is one [`Integrator::GeneralizedAlpha`] step, which
-    /// balances the forces at the step's end rather than integrating them over it.
+    /// Whether a tick of `dt` from speeds `v` is taken by [`Integrator::GeneralizedAlpha`]'s
+    /// steps, which balance the forces at each step's end rather than integrating them over it.
     pub(crate) fn balances_at_end(&self, v: &[f64], dt: f64) -> bool {
-        matches!(*self, Integrator::GeneralizedAlpha { max_angle, max_substeps, .. } if substeps_for(v, dt, max_angle, max_substeps) == 1)
+        matches!(*self, Integrator::GeneralizedAlpha { max_angle, max_steps, max_substeps, .. } if substeps_for(v, dt, max_angle, max_substeps) <= max_steps)
     }
 }
 
@@ -167,9 +173,9 @@ pub(crate) trait SplitDynamics {
     /// One step of [`Integrator::ImplicitFast`] over `h` from `q`, `v`; `false` when it cannot
     /// be computed.
     fn linearly_implicit_step(&mut self, q: &mut [f64], v: &mut [f64], h: f64) -> bool;
-    /// One step of [`Integrator::GeneralizedAlpha`] over `h` from `q`, `v`; `false` when it
-    /// cannot be computed.
-    fn generalized_alpha_step(&mut self, q: &mut [f64], v: &mut [f64], h: f64, parameters: AlphaParameters) -> bool;
+    /// One step of [`Integrator::GeneralizedAlpha`] over `h` from `q`, `v`, over the fractions
+    /// `span` (from, to) of the tick; `false` when it cannot be computed.
+    fn generalized_alpha_step(&mut self, q: &mut [f64], v: &mut [f64], h: f64, span: (f64, f64), parameters: AlphaParameters) -> bool;
 }
 
 /// Equal substeps of `dt` so that no speed in `v` moves its coordinate more than `max_angle` in
@@ -230,8 +236,17 @@ pub(crate) fn advance(
             1 => verlet_kick(q, v, dt, stages, dynamics),
             substeps => runge_kutta_4(q, v, dt, substeps, stages, dynamics),
         },
-        Integrator::GeneralizedAlpha { rho_infinity, max_angle, max_substeps } => match substeps_for(v, dt, max_angle, max_substeps) {
-            1 => dynamics.generalized_alpha_step(q, v, dt, AlphaParameters::new(rho_infinity)).then_some(1),
+        Integrator::GeneralizedAlpha { rho_infinity, max_angle, max_steps, max_substeps } => match substeps_for(v, dt, max_angle, max_substeps) {
+            steps if steps <= max_steps => {
+                let h = dt / steps as f64;
+                for step in 0..steps {
+                    let span = (step as f64 / steps as f64, (step + 1) as f64 / steps as f64);
+                    if !dynamics.generalized_alpha_step(q, v, h, span, AlphaParameters::new(rho_infinity)) {
+                        return None;
+                    }
+                }
+                Some(steps)
+            }
             substeps => runge_kutta_4(q, v, dt, substeps, stages, dynamics),
         },
         Integrator::RungeKutta4 { max_angle, max_substeps } => runge_kutta_4(q, v, dt, substeps_for(v, dt, max_angle, max_substeps), stages, dynamics),

@@ -54,10 +54,13 @@ fn a_free_arm_swinging_for_ten_seconds_does_not_gain_energy() {
 }
 
 /// The whip is chaotic, so one start says little: the default holds both bars from five more
-/// starts, shoulder_elv, elbow and flexion moved by 0.01-0.05 rad. (Measured 2026-12-24 on the
-/// same six: the default at most 0.43% gained and 0.54% lost; RK4 gains 1.17% from the fourth;
-/// the generalized-α step trusted up to 0.015 rad a tick instead of 0.01 failed one of the six
-/// (+1.42%), up to 0.02 three, up to 0.03 four: the hand-over threshold is what holds the whip.)
+/// starts, shoulder_elv, elbow and flexion moved by 0.01-0.05 rad. How its hand-over was chosen
+/// (measured 2026-12-24 on these six and eight more, each other coordinate moved by ±0.02-0.03
+/// rad): one or two generalized-α steps a tick up to 0.01 rad each, RK4's substeps beyond,
+/// held all 14 (at most 0.75% gained, 0.33% lost); handing every tick over 0.01 rad to RK4
+/// failed 2 of the 8; up to three steps held all 14, up to four failed 1 of 6, up to eight 1,
+/// steps alone (no RK4) 4; one step trusted up to 0.015 rad failed 1 of 6, up to 0.02 rad 3.
+/// RK4, the default before, gains 1.17% from the fourth start.
 #[test]
 fn the_default_holds_the_energy_bars_from_six_starts() {
     for (k, (coordinate, moved)) in [(1, 0.01), (3, 0.02), (6, 0.03), (1, 0.04), (3, 0.05)].into_iter().enumerate() {

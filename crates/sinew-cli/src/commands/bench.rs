@@ -50,6 +50,11 @@ pub struct Args {
     /// `millard-elastic` (Millard 2012 with the model's tendons, elastic fibres as states).
     #[arg(long, value_enum, default_value = "mujoco")]
     muscle_law: MuscleLawChoice,
+    /// How far (rad) a coordinate may move before the fitted muscles spanning it are evaluated
+    /// again, carried to first order in between (`SimulationOptions::fitted_max_drift`;
+    /// default the engine's).
+    #[arg(long)]
+    fitted_max_drift: Option<f64>,
 }
 
 /// `--muscle-law`'s values.
@@ -105,7 +110,18 @@ struct Person {
     sim: Simulation,
     phases: Vec<f64>,
     excitations: Vec<f64>,
+    /// Per muscle, `(cos, sin)` of `2π·1 Hz·t + phase` at the next step's time, rotated by
+    /// `2π·dt` a step (the pattern without 50 calls of `sin` a step: the harness's own cost,
+    /// which MuJoCo's baseline spends once per 200 steps), recomputed exactly every
+    /// [`EXACT_PATTERN_EVERY`] steps.
+    phasors: Vec<(f64, f64)>,
+    /// Steps since the phasors were last computed exactly.
+    since_exact: usize,
 }
+
+/// Steps between exact evaluations of the excitation pattern (the rotation's rounding, about
+/// 1e-16 a step, stays below 1e-13 in between).
+const EXACT_PATTERN_EVERY: usize = 1000;
 
 impl Person {
     /// Person `p` on `arm`: muscle `k` excited with phase `2πk/n + 0.37 p` (so no two people
@@ -114,15 +130,27 @@ impl Person {
         let sim = Simulation::on(arm.clone(), options)?;
         let n = sim.muscle_names().len();
         let phases = (0..n).map(|k| 2.0 * PI * k as f64 / n.max(1) as f64 + 0.37 * p as f64).collect();
-        Ok(Person { sim, phases, excitations: vec![0.0; n] })
+        Ok(Person { sim, phases, excitations: vec![0.0; n], phasors: vec![(1.0, 0.0); n], since_exact: EXACT_PATTERN_EVERY })
     }
 
     /// One step with every muscle at `u = 0.5 + 0.5·sin(2π·1 Hz·t + phase)`.
     fn step(&mut self) -> anyhow::Result<()> {
-        let t = self.sim.time();
-        for (u, phase) in self.excitations.iter_mut().zip(&self.phases) {
-            *u = 0.5 + 0.5 * (2.0 * PI * t + phase).sin();
+        if self.since_exact >= EXACT_PATTERN_EVERY {
+            let t = self.sim.time();
+            for (z, phase) in self.phasors.iter_mut().zip(&self.phases) {
+                let (sin, cos) = (2.0 * PI * t + phase).sin_cos();
+                *z = (cos, sin);
+            }
+            self.since_exact = 0;
         }
+        for (u, &(_, sin)) in self.excitations.iter_mut().zip(&self.phasors) {
+            *u = 0.5 + 0.5 * sin;
+        }
+        let (turn_sin, turn_cos) = (2.0 * PI * self.sim.options().dt).sin_cos();
+        for z in self.phasors.iter_mut() {
+            *z = (z.0 * turn_cos - z.1 * turn_sin, z.1 * turn_cos + z.0 * turn_sin);
+        }
+        self.since_exact += 1;
         self.sim.set_excitations(&self.excitations)?;
         self.sim.step()?;
         Ok(())
@@ -182,6 +210,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         path_threads,
         integrator: args.integrator.integrator(),
         muscle_law: args.muscle_law.law(),
+        fitted_max_drift: args.fitted_max_drift.unwrap_or(SimulationOptions::default().fitted_max_drift),
         ..SimulationOptions::default()
     };
     let started = Instant::now();

@@ -54,7 +54,8 @@ fn load_fit(model: &sinew_model::Model, file: Option<&Path>) -> anyhow::Result<A
     if fit.model_fingerprint != model_fingerprint(model) {
         bail!("{}: this path fit was made for another model (fingerprint {}, the model's {})", file.display(), fit.model_fingerprint, model_fingerprint(model));
     }
-    Ok(Arc::new(FittedPaths::new(&fit)?))
+    // As the engine evaluates it.
+    Ok(Arc::new(FittedPaths::new(&fit)?.mixed_precision()))
 }
 
 /// Runs the command.

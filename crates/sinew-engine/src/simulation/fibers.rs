@@ -173,8 +173,9 @@ impl Simulation {
 
     /// The share of the tendon force's change over the coming tick the skeleton's step takes:
     /// ½ where the step integrates the force over the tick (the trapezoidal mean: RK4, Verlet,
-    /// implicit Euler), 1 where it balances the forces at the tick's end (a tick taken by one
-    /// [`Integrator::GeneralizedAlpha`] step, which weighs that end force by `1 − α_f` itself).
+    /// implicit Euler), 1 where it balances the forces at the tick's end (a tick taken by
+    /// [`Integrator::GeneralizedAlpha`]'s steps, which weigh that end force by `1 − α_f` and
+    /// share it out over the steps themselves).
     ///
     /// [`Integrator::GeneralizedAlpha`]: crate::Integrator::GeneralizedAlpha
     pub(super) fn tendon_end_weight(&self) -> f64 {

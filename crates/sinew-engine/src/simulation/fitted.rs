@@ -11,27 +11,59 @@ impl Simulation {
         self.options.path_model == super::PathModel::Fitted && self.arm.fitted.as_ref().is_some_and(|f| f.is_reliable(m))
     }
 
-    /// Lengths, speeds, tensions and generalized forces of the fitted muscles at the current pose.
+    /// Lengths, speeds, tensions and generalized forces of the fitted muscles at the current
+    /// pose: each group of muscles evaluated where [`super::SimulationOptions::fitted_max_drift`]
+    /// says it is due, the others carried to first order from their last evaluation.
     pub(super) fn evaluate_fitted_muscles(&mut self) {
         let Some(fit) = self.arm.fitted.clone() else { return };
         if self.options.path_model != super::PathModel::Fitted {
             return;
         }
         let n = self.q.len();
+        let drift = self.options.fitted_max_drift.max(0.0);
+        // Due: any coordinate moved by more than the drift (NaN: never evaluated).
+        let q = &self.q;
+        let due = |g: usize, at: &[f64]| fit.group_coordinates(g).iter().zip(at).any(|(&c, &x)| x.is_nan() || (q[c] - x).abs() > drift);
+        let mut groups_due = std::mem::take(&mut self.fitted_groups_due);
+        groups_due.clear();
+        groups_due.extend((0..fit.group_count()).map(|g| due(g, &self.fitted_at[g])));
         let enabled = &self.enabled;
-        fit.evaluate_where(&self.q, &mut self.fitted_state, |m| enabled[m] && fit.is_reliable(m));
+        fit.evaluate_groups_where(&self.q, &mut self.fitted_state, |g| groups_due[g], |m| enabled[m] && fit.is_reliable(m));
+        for (g, at) in self.fitted_at.iter_mut().enumerate() {
+            if groups_due[g] {
+                for (x, &c) in at.iter_mut().zip(fit.group_coordinates(g)) {
+                    *x = self.q[c];
+                }
+            }
+        }
         for m in 0..self.lengths.len() {
             if !self.enabled[m] || !fit.is_reliable(m) {
                 continue;
             }
+            let g = fit.muscle_group(m);
             let arms = &self.fitted_state.moment_arms[m * n..(m + 1) * n];
             self.applied_arms[m].copy_from_slice(arms);
             self.lengths[m] = self.fitted_state.lengths[m];
+            if !groups_due[g] {
+                // l(q) ≈ l(q₀) − r(q₀)·(q − q₀) since the group's last evaluation.
+                for (&c, &x) in fit.group_coordinates(g).iter().zip(&self.fitted_at[g]) {
+                    self.lengths[m] -= arms[c] * (self.q[c] - x);
+                }
+            }
             self.muscle_speeds[m] = -arms.iter().zip(&self.qdot).map(|(r, v)| r * v).sum::<f64>();
             self.update_tension(m);
             for (torque, arm) in self.muscle_torques.iter_mut().zip(&self.applied_arms[m]) {
                 *torque += arm * self.tensions[m];
             }
+        }
+        self.fitted_groups_due = groups_due;
+    }
+
+    /// Marks every group of fitted muscles due at the next evaluation (a muscle enabled again,
+    /// a new fit).
+    pub(super) fn forget_fitted_poses(&mut self) {
+        for at in &mut self.fitted_at {
+            at.fill(f64::NAN);
         }
     }
 
@@ -54,6 +86,7 @@ impl Simulation {
             return Err(crate::SimulationError::BadInput(format!("the path fit has {} muscles, the model {}", fit.muscle_count(), self.lengths.len())));
         }
         self.fitted_state = fit.new_state();
+        self.fitted_at = (0..fit.group_count()).map(|g| vec![f64::NAN; fit.group_coordinates(g).len()]).collect();
         // The model is shared: this person gets a copy of it with the new fit.
         std::sync::Arc::make_mut(&mut self.arm).fitted = Some(fit);
         Ok(())

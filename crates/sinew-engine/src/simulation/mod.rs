@@ -79,6 +79,13 @@ pub struct SimulationOptions {
     pub path_model: PathModel,
     /// The muscle law of the MuscleForce stage.
     pub muscle_law: MuscleLaw,
+    /// On fitted paths ([`PathModel::Fitted`]), how far (rad or m) a free coordinate may move
+    /// before the muscles spanning it are evaluated again; in between, their lengths are carried
+    /// to first order from the last evaluation and their moment arms held, as
+    /// [`PathRefresh`] does for exact paths. 0 (the default): every muscle is evaluated at
+    /// every tick, but for the groups of muscles none of whose coordinates moved at all
+    /// (locked or still), whose values are the same bits.
+    pub fitted_max_drift: f64,
 }
 
 /// Where muscle lengths and moment arms come from at each tick.
@@ -138,6 +145,7 @@ impl Default for SimulationOptions {
             path_refresh: PathRefresh::default(),
             path_model: PathModel::default(),
             muscle_law: MuscleLaw::default(),
+            fitted_max_drift: 0.0,
         }
     }
 }
@@ -188,6 +196,10 @@ pub struct Simulation {
     refusals: Vec<usize>,
     substeps: usize,
     fitted_state: FittedState,
+    /// Per group of fitted muscles, its coordinates' values at its last evaluation (NaN: due),
+    /// and which groups are due this tick (a buffer kept between ticks).
+    fitted_at: Vec<Vec<f64>>,
+    fitted_groups_due: Vec<bool>,
     /// The free coordinates `kinematics` was computed at (NaN before the first time).
     kinematics_at: Vec<f64>,
     /// The Step stage's buffers, kept from tick to tick (`None` until the first tick).
@@ -231,8 +243,11 @@ impl Simulation {
         let muscles = arm.paths.names().len();
         let kinematics = arm.paths.skeleton().new_state();
         let fitted_state = arm.fitted.as_ref().map(|f| f.new_state()).unwrap_or_default();
+        let fitted_at = arm.fitted.as_ref().map(|f| (0..f.group_count()).map(|g| vec![f64::NAN; f.group_coordinates(g).len()]).collect()).unwrap_or_default();
         let mut simulation = Simulation {
             fitted_state,
+            fitted_at,
+            fitted_groups_due: Vec::new(),
             kinematics_at: vec![f64::NAN; n],
             results: vec![PathGeometry::default(); muscles],
             options,
@@ -410,6 +425,7 @@ impl Simulation {
             return Err(SimulationError::BadInput(format!("muscle {index} does not exist ({} muscles)", self.enabled.len())));
         }
         self.enabled[index] = enabled;
+        self.forget_fitted_poses();
         self.evaluate_muscles();
         Ok(())
     }

@@ -448,7 +448,7 @@ impl SplitDynamics for TickDynamics<'_> {
     /// out), the balance `M·((1−α_m)·a₁ + α_m·a₀) = f + (1−α_f)·(K·Δq + D·Δv)` with Newmark's
     /// `Δq = h·v + h²·((½−β)·a₀ + β·a₁)`, `Δv = h·((1−γ)·a₀ + γ·a₁)`, solved for `a₁` in one
     /// Cholesky solve of `(1−α_m)·M − (1−α_f)·(h²β·K + hγ·D)`.
-    fn generalized_alpha_step(&mut self, q: &mut [f64], v: &mut [f64], h: f64, parameters: AlphaParameters) -> bool {
+    fn generalized_alpha_step(&mut self, q: &mut [f64], v: &mut [f64], h: f64, span: (f64, f64), parameters: AlphaParameters) -> bool {
         let sim = self.simulation;
         let n = q.len();
         let AlphaParameters { alpha_m, alpha_f, gamma, beta } = parameters;
@@ -459,8 +459,10 @@ impl SplitDynamics for TickDynamics<'_> {
         tau.copy_from_slice(&sim.muscle_torques);
         if sim.options.muscles {
             for (tau, held) in tau.iter_mut().zip(&sim.fibers.held_torques) {
-                // An elastic tendon's change over the step, at the step's end.
-                *tau += (1.0 - alpha_f) * held;
+                // An elastic tendon's change over the tick (the trapezoid's end value, see
+                // `fibers.rs`) where the balance takes it: at the step's start and by
+                // `1 − α_f` of the step's share.
+                *tau += (span.0 + (1.0 - alpha_f) * (span.1 - span.0)) * held;
             }
         }
         for load in &sim.loads {

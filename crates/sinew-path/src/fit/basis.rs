@@ -46,7 +46,11 @@ impl ChebyshevBasis {
                     (index[&parent] as u32, (k * (degree + 1) + e[k] as usize) as u32)
                 }
             })
-            .collect();
+            .collect::<Vec<(u32, u32)>>();
+        // What `values` relies on: a parent before its term, an entry within the table.
+        for (t, &(parent, entry)) in steps.iter().enumerate().skip(1) {
+            assert!((parent as usize) < t && (entry as usize) < dims * (degree + 1), "term {t}: parent {parent}, entry {entry}");
+        }
         ChebyshevBasis { dims, degree, exponents, steps, prefix }
     }
 
@@ -87,12 +91,24 @@ impl ChebyshevBasis {
 
     /// The value of every term at the scaled coordinates whose Chebyshev table is `table`.
     pub fn values(&self, table: &[f64], values: &mut [f64]) {
-        // Exactly one value per step, so that writing `values[t]` needs no bounds check.
         let values = &mut values[..self.steps.len()];
+        assert!(
+            table.len() >= self.dims * (self.degree + 1),
+            "a Chebyshev table of {} entries for {} coordinates of degree {}",
+            table.len(),
+            self.dims,
+            self.degree
+        );
         values[0] = 1.0;
         for t in 1..values.len() {
-            let (parent, entry) = self.steps[t];
-            values[t] = values[parent as usize] * table[entry as usize];
+            // SAFETY: `t < steps.len() = values.len()`; by construction (`new`) every step's
+            // parent is an earlier term (`parent < t`) and its entry is within the table of
+            // `dims · (degree + 1)` entries, checked above. The hot loop of the fitted paths:
+            // without the three bounds checks it takes 0.7 of the time.
+            unsafe {
+                let (parent, entry) = *self.steps.get_unchecked(t);
+                *values.get_unchecked_mut(t) = *values.get_unchecked(parent as usize) * *table.get_unchecked(entry as usize);
+            }
         }
     }
 

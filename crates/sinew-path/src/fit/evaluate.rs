@@ -2,7 +2,7 @@
 //! per group of muscles that span the same coordinates.
 
 use super::basis::ChebyshevBasis;
-use super::fused::{self, CHUNK};
+use super::fused::{self, CHUNK, CHUNK32};
 use super::{FitError, PathFit};
 
 /// Fitted paths ready to evaluate (built from a [`PathFit`]).
@@ -12,6 +12,9 @@ pub struct FittedPaths {
     groups: Vec<Group>,
     muscles: Vec<FastMuscle>,
     reliable: Vec<bool>,
+    /// Whether the terms after the first [`CHUNK`] are summed in single precision
+    /// ([`FittedPaths::mixed_precision`]).
+    mixed: bool,
 }
 
 /// Muscles spanning the same coordinates over the same box share one basis.
@@ -32,6 +35,10 @@ struct FastMuscle {
     /// (already divided by the half-width) for each spanned coordinate `k`, interleaved for
     /// [`fused::dots`].
     shared: Vec<f64>,
+    /// The same over the first [`CHUNK`] terms only, and in single precision over the rest of
+    /// the `slope_terms` ([`fused::interleave32`]), for [`FittedPaths::mixed_precision`].
+    head: Vec<f64>,
+    rest32: Vec<f32>,
     /// The length's coefficients of the terms after those.
     tail: Vec<f64>,
 }
@@ -50,6 +57,9 @@ pub struct FittedState {
     outside: Vec<Vec<f64>>,
     /// A muscle's length and slopes over the shared terms.
     sums: Vec<f64>,
+    /// Per group, the basis values after the first [`CHUNK`] in single precision (zero-padded
+    /// to whole chunks of [`CHUNK32`]), under [`FittedPaths::mixed_precision`].
+    values32: Vec<Vec<f32>>,
 }
 
 impl FittedPaths {
@@ -95,10 +105,28 @@ impl FittedPaths {
                     .collect();
                 let vectors: Vec<&[f64]> = std::iter::once(&muscle.coefficients[..]).chain(slopes.iter().map(|s| &s[..])).collect();
                 let shared = fused::interleave(&vectors, slope_terms);
-                FastMuscle { group, value_terms, slope_terms, shared, tail: muscle.coefficients[slope_terms..value_terms].to_vec() }
+                let head = fused::interleave(&vectors, slope_terms.min(CHUNK));
+                let rest32 = fused::interleave32(&vectors, CHUNK, slope_terms);
+                FastMuscle { group, value_terms, slope_terms, shared, head, rest32, tail: muscle.coefficients[slope_terms..value_terms].to_vec() }
             })
             .collect();
-        Ok(FittedPaths { free, groups, muscles, reliable: fit.muscles.iter().map(|m| m.reliable).collect() })
+        Ok(FittedPaths { free, groups, muscles, reliable: fit.muscles.iter().map(|m| m.reliable).collect(), mixed: false })
+    }
+
+    /// These paths summing every term after each muscle's first [`CHUNK`] (8: the constant,
+    /// linear and leading quadratic terms, whose coefficients are the length's and moment
+    /// arms' bulk) in single precision, eight lanes to a register, and adding the sums in
+    /// double: the engine's evaluation. Its difference from the double-precision evaluation
+    /// is bounded in `crates/sinew-path/tests/fitted_precision.rs` (under a hundredth of the
+    /// fits' own tolerances against OpenSim).
+    pub fn mixed_precision(mut self) -> FittedPaths {
+        self.mixed = true;
+        self
+    }
+
+    /// Whether [`FittedPaths::mixed_precision`] is on.
+    pub fn is_mixed_precision(&self) -> bool {
+        self.mixed
     }
 
     /// Number of muscles.
@@ -121,6 +149,7 @@ impl FittedPaths {
             // Zero-padded to whole chunks: [`fused::dots`] reads them whole.
             values: self.groups.iter().map(|g| vec![0.0; g.basis.terms(g.basis.degree()).div_ceil(CHUNK) * CHUNK]).collect(),
             sums: vec![0.0; 1 + self.groups.iter().map(|g| g.coordinates.len()).max().unwrap_or(0)],
+            values32: self.groups.iter().map(|g| vec![0.0; g.basis.terms(g.basis.degree()).saturating_sub(CHUNK).div_ceil(CHUNK32) * CHUNK32]).collect(),
             scaled: self.groups.iter().map(|g| vec![0.0; g.coordinates.len()]).collect(),
             outside: self.groups.iter().map(|g| vec![0.0; g.coordinates.len()]).collect(),
         }
@@ -133,8 +162,33 @@ impl FittedPaths {
 
     /// As [`FittedPaths::evaluate`], for the muscles `due` selects (the others keep their values).
     pub fn evaluate_where(&self, free: &[f64], state: &mut FittedState, due: impl Fn(usize) -> bool) {
+        self.evaluate_groups_where(free, state, |_| true, due)
+    }
+
+    /// Number of groups: muscles spanning the same coordinates over the same box share one
+    /// basis evaluation.
+    pub fn group_count(&self) -> usize {
+        self.groups.len()
+    }
+
+    /// The group of muscle `m`.
+    pub fn muscle_group(&self, m: usize) -> usize {
+        self.muscles[m].group
+    }
+
+    /// The free coordinates group `g`'s muscles span (indices into the free coordinates).
+    pub fn group_coordinates(&self, g: usize) -> &[usize] {
+        &self.groups[g].coordinates
+    }
+
+    /// As [`FittedPaths::evaluate_where`], evaluating only the groups `group_due` selects and,
+    /// in them, the muscles `due` selects (the others keep their values).
+    pub fn evaluate_groups_where(&self, free: &[f64], state: &mut FittedState, group_due: impl Fn(usize) -> bool, due: impl Fn(usize) -> bool) {
         debug_assert_eq!(free.len(), self.free);
         for (g, group) in self.groups.iter().enumerate() {
+            if !group_due(g) {
+                continue;
+            }
             for (k, &c) in group.coordinates.iter().enumerate() {
                 let x = (free[c] - group.centre[k]) / group.half_width[k];
                 let inside = x.clamp(-1.0, 1.0);
@@ -143,15 +197,26 @@ impl FittedPaths {
             }
             group.basis.chebyshev_table(&state.scaled[g], &mut state.table);
             group.basis.values(&state.table, &mut state.values[g]);
+            if self.mixed {
+                let terms = group.basis.terms(group.basis.degree());
+                for (single, &double) in state.values32[g].iter_mut().zip(&state.values[g][CHUNK.min(terms)..terms]) {
+                    *single = double as f32;
+                }
+            }
         }
         for (m, muscle) in self.muscles.iter().enumerate() {
-            if !due(m) {
+            if !(group_due(muscle.group) && due(m)) {
                 continue;
             }
             let group = &self.groups[muscle.group];
             let values = &state.values[muscle.group];
             let sums = &mut state.sums[..1 + group.coordinates.len()];
-            fused::dots(&muscle.shared, values, sums);
+            if self.mixed {
+                fused::dots(&muscle.head, values, sums);
+                fused::add_dots32(&muscle.rest32, &state.values32[muscle.group], sums);
+            } else {
+                fused::dots(&muscle.shared, values, sums);
+            }
             let mut length = sums[0] + dot(&muscle.tail, &values[muscle.slope_terms..muscle.value_terms]);
             let arms = &mut state.moment_arms[m * self.free..(m + 1) * self.free];
             for (k, &c) in group.coordinates.iter().enumerate() {

@@ -109,6 +109,104 @@ fn dots_in_chunks<const R: usize, const FUSED: bool>(interleaved: &[f64], basis:
     out
 }
 
+/// Terms per chunk of the single-precision part: two 256-bit registers of eight per output.
+pub(super) const CHUNK32: usize = 16;
+
+/// As [`interleave`], in single precision, for the terms `from..terms` of each vector in
+/// chunks of [`CHUNK32`].
+pub(super) fn interleave32(vectors: &[&[f64]], from: usize, terms: usize) -> Vec<f32> {
+    let chunks = terms.saturating_sub(from).div_ceil(CHUNK32);
+    let mut out = vec![0.0; chunks * vectors.len() * CHUNK32];
+    for (r, vector) in vectors.iter().enumerate() {
+        for t in from..terms {
+            let k = t - from;
+            out[((k / CHUNK32) * vectors.len() + r) * CHUNK32 + k % CHUNK32] = vector[t] as f32;
+        }
+    }
+    out
+}
+
+/// `out[r] += Σ_t coefficients_r[t] · basis[t]` in single precision over the chunks of
+/// `interleaved` (made by [`interleave32`] for `out.len()` outputs), the sum added in double.
+pub(super) fn add_dots32(interleaved: &[f32], basis: &[f32], out: &mut [f64]) {
+    macro_rules! dispatch {
+        ($($r:literal)*) => {
+            match out.len() {
+                $($r => {
+                    let sums = dots32_for::<$r>(interleaved, basis);
+                    for (o, s) in out.iter_mut().zip(sums) {
+                        *o += s;
+                    }
+                })*
+                _ => unreachable!("a fitted muscle spans 1 to 7 coordinates"),
+            }
+        };
+    }
+    dispatch!(1 2 3 4 5 6 7 8);
+}
+
+/// [`add_dots32`]'s sums for `R` outputs, choosing the compiled loop.
+fn dots32_for<const R: usize>(interleaved: &[f32], basis: &[f32]) -> [f64; R] {
+    #[cfg(target_arch = "x86_64")]
+    {
+        static FUSED: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+        if *FUSED.get_or_init(|| is_x86_feature_detected!("avx2") && is_x86_feature_detected!("fma")) {
+            // SAFETY: the processor has both features (checked just above).
+            return unsafe { dots32_fused::<R>(interleaved, basis) };
+        }
+    }
+    let mut sums = [[0.0f32; CHUNK32]; R];
+    for (coefficients, values) in interleaved.chunks_exact(R * CHUNK32).zip(basis.chunks_exact(CHUNK32)) {
+        for (r, sum) in sums.iter_mut().enumerate() {
+            let row = &coefficients[r * CHUNK32..(r + 1) * CHUNK32];
+            for i in 0..CHUNK32 {
+                sum[i] += row[i] * values[i];
+            }
+        }
+    }
+    let mut out = [0.0; R];
+    for (o, sum) in out.iter_mut().zip(&sums) {
+        *o = sum.iter().map(|&x| x as f64).sum();
+    }
+    out
+}
+
+/// [`add_dots32`]'s loop in 256-bit registers of eight single-precision lanes with fused
+/// multiply-adds, two accumulators per output.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn dots32_fused<const R: usize>(interleaved: &[f32], basis: &[f32]) -> [f64; R] {
+    use std::arch::x86_64::{__m256, _mm256_fmadd_ps, _mm256_loadu_ps, _mm256_setzero_ps, _mm256_storeu_ps};
+    let chunks = (interleaved.len() / (R * CHUNK32)).min(basis.len() / CHUNK32);
+    let mut low: [__m256; R] = [_mm256_setzero_ps(); R];
+    let mut high: [__m256; R] = [_mm256_setzero_ps(); R];
+    let (coefficients, values) = (interleaved.as_ptr(), basis.as_ptr());
+    for c in 0..chunks {
+        // SAFETY: chunk `c` of `basis` (`CHUNK32` values) and of `interleaved` (`R · CHUNK32`)
+        // are in bounds by `chunks` above; unaligned loads.
+        unsafe {
+            let b0 = _mm256_loadu_ps(values.add(c * CHUNK32));
+            let b1 = _mm256_loadu_ps(values.add(c * CHUNK32 + 8));
+            let row = coefficients.add(c * R * CHUNK32);
+            for r in 0..R {
+                low[r] = _mm256_fmadd_ps(_mm256_loadu_ps(row.add(r * CHUNK32)), b0, low[r]);
+                high[r] = _mm256_fmadd_ps(_mm256_loadu_ps(row.add(r * CHUNK32 + 8)), b1, high[r]);
+            }
+        }
+    }
+    let mut out = [0.0; R];
+    for r in 0..R {
+        let mut lanes = [0.0f32; 16];
+        // SAFETY: `lanes` holds sixteen f32.
+        unsafe {
+            _mm256_storeu_ps(lanes.as_mut_ptr(), low[r]);
+            _mm256_storeu_ps(lanes.as_mut_ptr().add(8), high[r]);
+        }
+        out[r] = lanes.iter().map(|&x| x as f64).sum();
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

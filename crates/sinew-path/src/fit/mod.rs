@@ -181,12 +181,13 @@ impl PathFit {
 /// `assets/models/mobl_arms.json`.
 pub const MOBL_ARMS_FIT_JSON: &str = include_str!("../../../../assets/models/mobl_arms.paths.json");
 
-/// The embedded fit that belongs to `model`, if any (parsed once per process).
+/// The embedded fit that belongs to `model`, if any (parsed once per process), in
+/// [`FittedPaths::mixed_precision`], as the engine runs it.
 pub fn embedded_fit(model: &sinew_model::Model) -> Option<std::sync::Arc<FittedPaths>> {
     static MOBL_ARMS: std::sync::OnceLock<Option<(String, std::sync::Arc<FittedPaths>)>> = std::sync::OnceLock::new();
     let embedded = MOBL_ARMS.get_or_init(|| {
         let fit = PathFit::from_json(MOBL_ARMS_FIT_JSON, "embedded mobl_arms.paths.json").ok()?;
-        let fast = FittedPaths::new(&fit).ok()?;
+        let fast = FittedPaths::new(&fit).ok()?.mixed_precision();
         Some((fit.model_fingerprint, std::sync::Arc::new(fast)))
     });
     let (fingerprint, fast) = embedded.as_ref()?;
