@@ -191,6 +191,8 @@ pub struct Report {
     pub controller: String,
     /// The muscle law (`MuJoCo`, the article's; `Millard2012Rigid`, OpenSim's).
     pub muscle_law: String,
+    /// The skeleton's integrator (`GeneralizedAlpha`, the default; `RungeKutta4`, ...).
+    pub integrator: String,
     /// Residual generalized forces the muscles could not make (computed muscle control).
     pub residuals: Option<ResidualReport>,
 }
@@ -324,6 +326,7 @@ pub fn write(loaded: &LoadedScenario, outcome: &RunOutcome) -> Result<(), LabErr
         motion_followed,
         controller: outcome.controller.clone(),
         muscle_law: format!("{:?}", loaded.scenario.muscle_law),
+        integrator: format!("{:?}", loaded.scenario.integrator),
         residuals,
         peak_forces,
         activations,

@@ -70,6 +70,10 @@ pub struct Scenario {
     /// `Millard2012Rigid` (OpenSim's Millard 2012 muscle with a rigid tendon).
     #[serde(default)]
     pub muscle_law: sinew_engine::MuscleLaw,
+    /// How the person's skeleton is integrated: `GeneralizedAlpha` (the engine's default),
+    /// `RungeKutta4`, `VerletKick` or `ImplicitFast` (`sinew_engine::Integrator`'s constants).
+    #[serde(default)]
+    pub integrator: IntegratorSpec,
     /// Where the person is and how the trunk moves.
     #[serde(default)]
     pub person: Person,
@@ -153,7 +157,7 @@ impl Scenario {
     /// The engine's options for this scenario's person: its tick and muscle law, the rest the
     /// engine's defaults. Every driver builds the person's simulation with these.
     pub fn simulation_options(&self) -> sinew_engine::SimulationOptions {
-        sinew_engine::SimulationOptions { dt: self.dt, muscle_law: self.muscle_law, ..sinew_engine::SimulationOptions::default() }
+        sinew_engine::SimulationOptions { dt: self.dt, muscle_law: self.muscle_law, integrator: self.integrator.integrator(), ..sinew_engine::SimulationOptions::default() }
     }
 }
 
@@ -171,6 +175,7 @@ impl LoadedScenario {
             dt: default_dt(),
             controller: ControllerSpec::default(),
             muscle_law: sinew_engine::MuscleLaw::default(),
+            integrator: IntegratorSpec::default(),
             person: Person::default(),
             motion: Motion::Scripted { keyframes: vec![Keyframe { time: 0.0, degrees: Default::default() }] },
             objects: vec![],
@@ -182,6 +187,32 @@ impl LoadedScenario {
             relaxed_muscles: vec![],
         };
         LoadedScenario { scenario, file: format!("<{name}>"), base: std::path::PathBuf::from(".") }
+    }
+}
+
+/// A person's integrator as a scenario names it.
+#[derive(Clone, Copy, Debug, Default, Deserialize, PartialEq, Eq)]
+pub enum IntegratorSpec {
+    /// `sinew_engine::Integrator::GENERALIZED_ALPHA`, the engine's default.
+    #[default]
+    GeneralizedAlpha,
+    /// `sinew_engine::Integrator::RUNGE_KUTTA_4` (the default before issue 17).
+    RungeKutta4,
+    /// `sinew_engine::Integrator::VERLET_KICK`.
+    VerletKick,
+    /// `sinew_engine::Integrator::IMPLICIT_FAST`.
+    ImplicitFast,
+}
+
+impl IntegratorSpec {
+    /// The engine's integrator this names.
+    pub fn integrator(self) -> sinew_engine::Integrator {
+        match self {
+            IntegratorSpec::GeneralizedAlpha => sinew_engine::Integrator::GENERALIZED_ALPHA,
+            IntegratorSpec::RungeKutta4 => sinew_engine::Integrator::RUNGE_KUTTA_4,
+            IntegratorSpec::VerletKick => sinew_engine::Integrator::VERLET_KICK,
+            IntegratorSpec::ImplicitFast => sinew_engine::Integrator::IMPLICIT_FAST,
+        }
     }
 }
 
