@@ -15,8 +15,10 @@
 mod activation;
 mod curves;
 pub mod millard;
+mod prepared;
 
 pub use activation::{activation_rate, ActivationDynamics};
+pub use prepared::PreparedMuscle;
 pub use curves::{
     active_force_length, active_force_length_slope, bias, force_velocity, force_velocity_slope, gain, passive_force_length, passive_force_length_slope,
     tension_and_slopes, tension_slopes, MuscleParameters,

@@ -22,6 +22,8 @@ pub struct ArmModel {
     pub(super) bodies: RigidBodies,
     pub(super) limits: LimitForces,
     pub(super) calibration: MuscleCalibration,
+    /// The calibration's curve constants with their divisions done (the MuJoCo law's tension).
+    pub(super) prepared: Vec<sinew_muscle::PreparedMuscle>,
     /// What the muscle law needs per muscle (built from the model).
     pub(super) law_muscles: muscle_law::LawMuscles,
     /// The law `law_muscles` was built for.
@@ -70,6 +72,7 @@ impl ArmModel {
             bodies: RigidBodies::new(model),
             paths,
             limits,
+            prepared: calibration.parameters.iter().map(sinew_muscle::PreparedMuscle::new).collect(),
             calibration,
             free_names,
             free_ranges,

@@ -737,8 +737,9 @@ impl Simulation {
         buffers.start_q.copy_from_slice(&self.q);
         buffers.start_v.copy_from_slice(&self.qdot);
         // The limit springs' force at the tick's start, held in the smooth forces like the
-        // muscles' (the kick applies its change over the tick).
-        if self.options.limits {
+        // muscles' (the kick applies its change over the tick); not needed by a tick of
+        // generalized-α steps, which take the springs whole in their solve.
+        if self.options.limits && !self.options.integrator.balances_at_end(&self.qdot, dt) {
             if self.kinematics_at != self.q {
                 self.arm.paths.skeleton().update(&self.q, &mut self.kinematics);
                 self.kinematics_at.clone_from(&self.q);

@@ -9,7 +9,7 @@ use crate::SimulationError;
 use serde::{Deserialize, Serialize};
 use sinew_model::Model;
 use sinew_muscle::millard::{Millard2012, Tendon};
-use sinew_muscle::{tension_and_slopes, tension_slopes};
+use sinew_muscle::tension_slopes;
 
 /// Which muscle law turns length, lengthening speed and activation into force (in a scenario:
 /// `muscle_law: MuJoCo`, `muscle_law: Millard2012Rigid` or `muscle_law: Millard2012Elastic`).
@@ -73,7 +73,9 @@ impl Simulation {
         let (length, speed, activation) = (self.lengths[m], self.muscle_speeds[m], self.activations[m]);
         self.tensions[m] = match &self.arm.law_muscles {
             LawMuscles::MuJoCo => {
-                let (tension, by_length, by_speed) = tension_and_slopes(&self.arm.calibration.parameters[m], length, speed, activation);
+                // MuJoCo's formulas with the constants' divisions done once (within 1e-13 of
+                // the peak force of `tension_and_slopes`: sinew-muscle's `tests/prepared.rs`).
+                let (tension, by_length, by_speed) = self.arm.prepared[m].tension_and_slopes(length, speed, activation);
                 self.tension_slopes[m] = (by_length, by_speed);
                 tension
             }
