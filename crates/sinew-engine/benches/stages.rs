@@ -10,10 +10,11 @@
 //! - Activation: 50 first-order activation updates;
 //! - MuscleForce: the fitted paths (lengths, moment arms), the force-length-velocity curves,
 //!   the muscles' generalized forces and their stiffness and damping for the implicit step;
-//! - Step: RK4 on the smooth forces (four evaluations of kinematics, `M`, `C`, `∂V/∂q`) and the
-//!   implicit kick of limits, muscles and damping (Newton on `M − h·D − h²·K`);
-//! - Step under [`Integrator::IMPLICIT_FAST`] (one evaluation, one solve of `M − h·D − h²·K`)
-//!   and under [`Integrator::VERLET_KICK`] (velocity Verlet's two evaluations, then the kick);
+//! - Step under the default, [`Integrator::GENERALIZED_ALPHA`] (one evaluation of kinematics,
+//!   `M`, `C`, `∂V/∂q` and one solve a step, one or two steps a tick);
+//! - Step under [`Integrator::RUNGE_KUTTA_4`] (four evaluations, then the implicit kick of
+//!   limits, muscles and damping: Newton on `M − h·D − h²·K`), [`Integrator::IMPLICIT_FAST`]
+//!   (one evaluation, one solve) and [`Integrator::VERLET_KICK`] (two evaluations, the kick);
 //! - the whole tick, `Simulation::step`, under each integrator;
 //! - MuscleForce and the whole tick again under each Millard law (OpenSim's muscle,
 //!   [`MuscleLaw::Millard2012Rigid`] and [`MuscleLaw::Millard2012Elastic`]: the tendon forces,
@@ -30,10 +31,11 @@ fn excitations(t: f64, n: usize) -> Vec<f64> {
     (0..n).map(|k| 0.5 + 0.5 * (TAU * t + TAU * k as f64 / n as f64).sin()).collect()
 }
 
-/// A simulation under `law` (and RK4) after 300 ticks of the pattern, its next excitations set.
+/// A simulation under `law` (and the default integrator) after 300 ticks of the pattern, its
+/// next excitations set.
 fn moving_under(law: MuscleLaw) -> Simulation {
     let model = embedded::default_model();
-    let options = SimulationOptions { muscle_law: law, integrator: Integrator::RUNGE_KUTTA_4, ..SimulationOptions::default() };
+    let options = SimulationOptions { muscle_law: law, ..SimulationOptions::default() };
     let mut moving = Simulation::new(&model, options).expect("the default model simulates");
     let n = moving.muscle_names().len();
     for _ in 0..300 {
@@ -58,7 +60,9 @@ fn stages(c: &mut Criterion) {
     group.bench_function("MuscleForce (fitted paths, curves, slopes)", |b| {
         b.iter_batched_ref(|| moving.clone(), |s| s.compute_muscle_forces().unwrap(), BatchSize::SmallInput)
     });
-    group.bench_function("Step (RK4 + implicit kick)", |b| b.iter_batched_ref(|| forces_done.clone(), |s| s.integrate().unwrap(), BatchSize::SmallInput));
+    group.bench_function("Step (generalized-α, the default: one evaluation, one solve)", |b| {
+        b.iter_batched_ref(|| forces_done.clone(), |s| s.integrate().unwrap(), BatchSize::SmallInput)
+    });
     group.bench_function("whole tick (Simulation::step)", |b| b.iter_batched_ref(|| moving.clone(), |s| s.step().unwrap(), BatchSize::SmallInput));
     // The same states under the other integrators.
     let under = |s: &Simulation, integrator: Integrator| {
@@ -66,9 +70,11 @@ fn stages(c: &mut Criterion) {
         s.set_options(SimulationOptions { integrator, ..*s.options() });
         s
     };
-    for (integrator, name) in
-        [(Integrator::IMPLICIT_FAST, "implicit fast: one evaluation, one solve"), (Integrator::VERLET_KICK, "Verlet + implicit kick: two evaluations")]
-    {
+    for (integrator, name) in [
+        (Integrator::RUNGE_KUTTA_4, "RK4 + implicit kick: four evaluations"),
+        (Integrator::IMPLICIT_FAST, "implicit fast: one evaluation, one solve"),
+        (Integrator::VERLET_KICK, "Verlet + implicit kick: two evaluations"),
+    ] {
         let (moving, forces_done) = (under(&moving, integrator), under(&forces_done, integrator));
         group.bench_function(format!("Step ({name})"), |b| b.iter_batched_ref(|| forces_done.clone(), |s| s.integrate().unwrap(), BatchSize::SmallInput));
         group.bench_function(format!("whole tick, {name}"), |b| b.iter_batched_ref(|| moving.clone(), |s| s.step().unwrap(), BatchSize::SmallInput));

@@ -219,9 +219,10 @@ fn one_second_of_steps_and_ramps_matches_opensims_forward_simulation() {
 /// The same second with six of the arm's seven coordinates free (shoulder_rot locked, as
 /// OpenSim can integrate it), from the wrist flexed 10° (off EDCM's non-physiological wrap
 /// branch; the script's START_POSE_DEG_ARM): the shoulder falls from 30° to −7° and back, the
-/// wrist flexes to 67°. At the default integrator (2026-12-25): elv_angle 0.60°, shoulder_elv
-/// 0.69°, elbow 0.86°, pro_sup 0.39°, deviation 0.39°, flexion 0.09° RMS; every tendon force
-/// within 0.6% of F0 RMS (ECU 0.58%).
+/// wrist flexes to 67°. At the default integrator, the generalized-α method (2026-12-24):
+/// elv_angle 0.08°, shoulder_elv 0.59°, elbow 0.19°, pro_sup 0.06°, deviation 0.02°, flexion
+/// 0.03° RMS; every tendon force within 0.44% of F0 RMS (PECM2). Under RK4, the default
+/// before: 0.19°, 0.59°, 0.35°, 0.50°, 0.09°, 0.07°; 0.45% F0.
 ///
 /// What broke: MoBL-ARMS's always-on limit dampers (0.1 N m s/rad on every coordinate, at
 /// every angle) were applied by the implicit kick after each Runge-Kutta step, which is first

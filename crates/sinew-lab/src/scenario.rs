@@ -157,7 +157,12 @@ impl Scenario {
     /// The engine's options for this scenario's person: its tick and muscle law, the rest the
     /// engine's defaults. Every driver builds the person's simulation with these.
     pub fn simulation_options(&self) -> sinew_engine::SimulationOptions {
-        sinew_engine::SimulationOptions { dt: self.dt, muscle_law: self.muscle_law, integrator: self.integrator.integrator(), ..sinew_engine::SimulationOptions::default() }
+        sinew_engine::SimulationOptions {
+            dt: self.dt,
+            muscle_law: self.muscle_law,
+            integrator: self.integrator.integrator(),
+            ..sinew_engine::SimulationOptions::default()
+        }
     }
 }
 

@@ -18,11 +18,11 @@ pub mod millard;
 mod prepared;
 
 pub use activation::{activation_rate, ActivationDynamics};
-pub use prepared::PreparedMuscle;
 pub use curves::{
     active_force_length, active_force_length_slope, bias, force_velocity, force_velocity_slope, gain, passive_force_length, passive_force_length_slope,
     tension_and_slopes, tension_slopes, MuscleParameters,
 };
+pub use prepared::PreparedMuscle;
 
 /// MuJoCo's `mjMINVAL`: the floor of every divisor.
 pub const MIN_VALUE: f64 = 1e-15;
