@@ -11,10 +11,12 @@
 //!    `T = −(gain(l, l̇)·a + bias(l))` (the article's Eqs. 1-8, [`sinew_muscle`]) and its
 //!    generalized forces `τ_m = Σ r·T`;
 //! 3. Step: the skeleton's equations of motion `M(q) q̈ + C(q, q̇) + ∂V/∂q = τ_m + τ_limits + Jᵀ f`
-//!    ([`sinew_dynamics`]) integrated over `dt` by classical Runge-Kutta, substepped when the
-//!    skeleton moves fast ([`Integrator`]): inertia, gravity and external loads are evaluated at
-//!    every stage; muscle torques are held over the tick, with their stiffness and damping, the
-//!    limit springs and any extra damping applied implicitly after each substep.
+//!    ([`sinew_dynamics`]) integrated over `dt` by the linearized generalized-α method
+//!    ([`Integrator::GENERALIZED_ALPHA`], the default: one evaluation of the dynamics and one
+//!    solve a step, the muscles', limits' and loads' stiffness and damping implicit, one or two
+//!    steps a tick, classical Runge-Kutta's substeps when the skeleton whips round; RK4 with an
+//!    implicit kick, Verlet and linearly implicit Euler as options, [`Integrator`]): the muscle
+//!    torques are held over the tick and carried by their slopes.
 //!
 //! The skeleton is integrated in its reduced (free) coordinates by sinew's own solver rather
 //! than as a rapier multibody: couplings, including the nonlinear wrist spline, are then exact

@@ -1,8 +1,8 @@
 //! No allocation in a tick (issue 17): once its buffers are sized, a tick of the engine (computed
 //! muscle control choosing the excitations, then the step) allocates nothing, on fitted paths
 //! and on exact ones, and with the elastic-tendon Millard law (its fibre states stepped in the
-//! tick), under the default integrator, RK4 and the one-evaluation one
-//! ([`Integrator::IMPLICIT_FAST`]). Counted by a global allocator that counts while armed.
+//! tick), under the default integrator (the generalized-α method), RK4, Verlet and the kick,
+//! and [`Integrator::IMPLICIT_FAST`]. Counted by a global allocator that counts while armed.
 
 use sinew_engine::{ControllerChoice, Integrator, MuscleLaw, PathModel, Simulation, SimulationOptions, TargetFrame};
 use sinew_model::embedded;
@@ -87,9 +87,10 @@ fn a_tick_allocates_nothing() {
     let elastic = allocations_in_ticks(PathModel::Fitted, MuscleLaw::Millard2012Elastic, default);
     let verlet = allocations_in_ticks(PathModel::Fitted, MuscleLaw::MuJoCo, Integrator::VERLET_KICK);
     let implicit_fast = allocations_in_ticks(PathModel::Fitted, MuscleLaw::MuJoCo, Integrator::IMPLICIT_FAST);
+    let rk4 = allocations_in_ticks(PathModel::Fitted, MuscleLaw::MuJoCo, Integrator::RUNGE_KUTTA_4);
     assert_eq!(
-        (fitted, exact, elastic, verlet, implicit_fast),
-        (0, 0, 0, 0, 0),
-        "allocations in 500 ticks on fitted, exact paths, with elastic tendons (the default integrator, RK4), under Verlet and the kick, under implicit fast"
+        (fitted, exact, elastic, verlet, implicit_fast, rk4),
+        (0, 0, 0, 0, 0, 0),
+        "allocations in 500 ticks on fitted, exact paths, with elastic tendons (the default integrator), under Verlet and the kick, implicit fast, RK4"
     );
 }
