@@ -211,3 +211,31 @@ fn the_validation_moves_print_the_articles_peak_force_ratios() {
         assert!(std::fs::metadata(dir.join(plot)).map(|m| m.len() > 1000).unwrap_or(false), "{plot}");
     }
 }
+
+/// A scenario's `integrator:` is the one its person is stepped with, and its report says so:
+/// door.ron as it is (the default, the generalized-α method) and with `integrator: RungeKutta4`
+/// both open the door as far (D_c 0.639 under both, `docs/implicit_fast.md`'s scenario table:
+/// within 0.01 here), and only the named one is in the report.
+#[test]
+fn a_scenarios_integrator_steps_its_person() {
+    let model = embedded::default_model();
+    let file = assets().join("door.ron");
+    let text = std::fs::read_to_string(&file).unwrap();
+    let with_rk4 = text.replacen("    duration: 10.0,\n", "    duration: 10.0,\n    integrator: RungeKutta4,\n", 1);
+    assert_ne!(with_rk4, text, "door.ron names its duration as the test expects");
+    let mut openings = Vec::new();
+    for (text, expected, name) in [
+        (text.as_str(), sinew_engine::Integrator::GENERALIZED_ALPHA, "GeneralizedAlpha"),
+        (with_rk4.as_str(), sinew_engine::Integrator::RUNGE_KUTTA_4, "RungeKutta4"),
+    ] {
+        let loaded = sinew_lab::parse(text, "door.ron", assets()).unwrap();
+        assert_eq!(loaded.scenario.simulation_options().integrator, expected);
+        let dir = out(&format!("door_{name}"));
+        let outcome = run(&loaded, &model, &dir, RunOptions::default()).expect("runs");
+        assert!(outcome.complete, "{:?}", outcome.stopped_because);
+        assert_eq!(report(&dir)["integrator"], name);
+        openings.push(mean(&dir, "sensors.csv", "door.D_c", 9.5, 10.0));
+    }
+    println!("door.ron's final D_c: {:.3} (generalized-α), {:.3} (RK4)", openings[0], openings[1]);
+    assert!(openings[0] > 0.6 && (openings[0] - openings[1]).abs() < 0.01, "{openings:?}");
+}
