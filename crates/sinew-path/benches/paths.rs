@@ -3,9 +3,11 @@
 //! (lengths, speeds, moment arms from the embedded polynomial fit), and geometry only (lengths, OpenSim's
 //! lengthening speeds, generalized forces of a tension), at three poses in turn.
 //!
+//! Then the fitted paths per person, one at a time against batches of people in SIMD lanes.
+//!
 //! `cargo bench -p sinew-path --bench paths`
 
-use criterion::{criterion_group, criterion_main, Criterion};
+use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use sinew_model::embedded;
 use sinew_path::{PathGeometry, PathSet};
 use std::hint::black_box;
@@ -87,5 +89,45 @@ fn all_paths(c: &mut Criterion) {
     group.finish();
 }
 
-criterion_group!(benches, all_paths);
+/// The fitted paths (mixed precision, as the engine runs them) per person: one person at a time
+/// (`FittedPaths::evaluate`) against batches of 8 and 64 people in SIMD lanes
+/// (`FittedPaths::evaluate_batch`). Each batch's throughput is counted in people, so criterion
+/// reports people per second; the time per person is the time per iteration over the batch.
+fn fitted_batches(c: &mut Criterion) {
+    let model = embedded::default_model();
+    let fitted = sinew_path::fit::embedded_fit(&model).expect("the embedded fit belongs to the default model");
+    let n = POSES[0].len();
+    let mut group = c.benchmark_group("mobl_arms fitted paths per person");
+    group.sample_size(20);
+    let mut k = 0;
+    let mut single = fitted.new_state();
+    group.throughput(Throughput::Elements(1));
+    group.bench_function("1 person (single evaluation)", |b| {
+        b.iter(|| {
+            k += 1;
+            fitted.evaluate(black_box(&POSES[k % 3]), &mut single);
+            black_box(single.lengths[0])
+        })
+    });
+    for people in [1, 8, 64] {
+        // Person p at pose p mod 3, shifted a little per person.
+        let mut free = vec![0.0; n * people];
+        for p in 0..people {
+            for j in 0..n {
+                free[j * people + p] = POSES[p % 3][j] + 0.01 * (p / 3) as f64;
+            }
+        }
+        let mut batch = fitted.new_batch_state(people);
+        group.throughput(Throughput::Elements(people as u64));
+        group.bench_function(format!("{people} people batched"), |b| {
+            b.iter(|| {
+                fitted.evaluate_batch(black_box(&free), &mut batch);
+                black_box(batch.lengths[0])
+            })
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, all_paths, fitted_batches);
 criterion_main!(benches);

@@ -112,6 +112,55 @@ impl ChebyshevBasis {
         }
     }
 
+    /// [`ChebyshevBasis::chebyshev_table`] for `L` people at once, one lane each:
+    /// `table[k · (degree + 1) + n][l] = T_n(x[k][l])`, by the same operations in the same order
+    /// (so each lane equals the single evaluation bit for bit).
+    #[inline(always)]
+    pub fn chebyshev_table_lanes<const L: usize>(&self, x: &[[f64; L]], table: &mut [[f64; L]]) {
+        let stride = self.degree + 1;
+        for k in 0..self.dims {
+            let row = &mut table[k * stride..(k + 1) * stride];
+            row[0] = [1.0; L];
+            if stride > 1 {
+                row[1] = x[k];
+            }
+            for n in 2..stride {
+                for l in 0..L {
+                    row[n][l] = 2.0 * x[k][l] * row[n - 1][l] - row[n - 2][l];
+                }
+            }
+        }
+    }
+
+    /// [`ChebyshevBasis::values`] for `L` people at once, one lane each: the recursion
+    /// `values[t] = values[parent] · table[entry]` is the same for every person, so each step is
+    /// one product of lanes (bit for bit the single evaluation's).
+    #[inline(always)]
+    pub fn values_lanes<const L: usize>(&self, table: &[[f64; L]], values: &mut [[f64; L]]) {
+        let values = &mut values[..self.steps.len()];
+        assert!(
+            table.len() >= self.dims * (self.degree + 1),
+            "a Chebyshev table of {} entries for {} coordinates of degree {}",
+            table.len(),
+            self.dims,
+            self.degree
+        );
+        values[0] = [1.0; L];
+        for t in 1..values.len() {
+            // SAFETY: as in `values`: `t < steps.len() = values.len()`, every step's parent is
+            // an earlier term and its entry within the table (checked above and in `new`).
+            unsafe {
+                let (parent, entry) = *self.steps.get_unchecked(t);
+                let parent = *values.get_unchecked(parent as usize);
+                let factor = *table.get_unchecked(entry as usize);
+                let out = values.get_unchecked_mut(t);
+                for l in 0..L {
+                    out[l] = parent[l] * factor[l];
+                }
+            }
+        }
+    }
+
     /// `∂term/∂x_k` of every term at `x` (for fitting; the fast path differentiates coefficients
     /// instead, [`ChebyshevBasis::derivative_coefficients`]).
     pub fn derivatives(&self, x: &[f64], k: usize, out: &mut [f64]) {

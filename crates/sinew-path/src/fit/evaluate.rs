@@ -8,29 +8,29 @@ use super::{FitError, PathFit};
 /// Fitted paths ready to evaluate (built from a [`PathFit`]).
 #[derive(Clone, Debug)]
 pub struct FittedPaths {
-    free: usize,
-    groups: Vec<Group>,
-    muscles: Vec<FastMuscle>,
+    pub(super) free: usize,
+    pub(super) groups: Vec<Group>,
+    pub(super) muscles: Vec<FastMuscle>,
     reliable: Vec<bool>,
     /// Whether the terms after the first [`CHUNK`] are summed in single precision
     /// ([`FittedPaths::mixed_precision`]).
-    mixed: bool,
+    pub(super) mixed: bool,
 }
 
 /// Muscles spanning the same coordinates over the same box share one basis.
 #[derive(Clone, Debug)]
-struct Group {
-    coordinates: Vec<usize>,
-    centre: Vec<f64>,
-    half_width: Vec<f64>,
-    basis: ChebyshevBasis,
+pub(super) struct Group {
+    pub(super) coordinates: Vec<usize>,
+    pub(super) centre: Vec<f64>,
+    pub(super) half_width: Vec<f64>,
+    pub(super) basis: ChebyshevBasis,
 }
 
 #[derive(Clone, Debug)]
-struct FastMuscle {
-    group: usize,
-    value_terms: usize,
-    slope_terms: usize,
+pub(super) struct FastMuscle {
+    pub(super) group: usize,
+    pub(super) value_terms: usize,
+    pub(super) slope_terms: usize,
     /// Over the first `slope_terms` terms, the length's coefficients and those of `∂L/∂q_k`
     /// (already divided by the half-width) for each spanned coordinate `k`, interleaved for
     /// [`fused::dots`].
@@ -40,7 +40,13 @@ struct FastMuscle {
     head: Vec<f64>,
     rest32: Vec<f32>,
     /// The length's coefficients of the terms after those.
-    tail: Vec<f64>,
+    pub(super) tail: Vec<f64>,
+    /// For the batched evaluation ([`super::batch`]): the same `1 + dims` coefficient vectors
+    /// over the first `slope_terms` terms, term-major (`lanes[t · (1 + dims) + r]`, the
+    /// coefficients a term broadcasts to every person's lane), and in single precision over
+    /// the terms from [`CHUNK`] on (`lanes32[(t − CHUNK) · (1 + dims) + r]`).
+    pub(super) lanes: Vec<f64>,
+    pub(super) lanes32: Vec<f32>,
 }
 
 /// Lengths and moment arms of every muscle at one pose, and the scratch space to compute them.
@@ -107,7 +113,10 @@ impl FittedPaths {
                 let shared = fused::interleave(&vectors, slope_terms);
                 let head = fused::interleave(&vectors, slope_terms.min(CHUNK));
                 let rest32 = fused::interleave32(&vectors, CHUNK, slope_terms);
-                FastMuscle { group, value_terms, slope_terms, shared, head, rest32, tail: muscle.coefficients[slope_terms..value_terms].to_vec() }
+                let lanes = (0..slope_terms).flat_map(|t| vectors.iter().map(move |v| v[t])).collect();
+                let lanes32 = (CHUNK.min(slope_terms)..slope_terms).flat_map(|t| vectors.iter().map(move |v| v[t] as f32)).collect();
+                let tail = muscle.coefficients[slope_terms..value_terms].to_vec();
+                FastMuscle { group, value_terms, slope_terms, shared, head, rest32, tail, lanes, lanes32 }
             })
             .collect();
         Ok(FittedPaths { free, groups, muscles, reliable: fit.muscles.iter().map(|m| m.reliable).collect(), mixed: false })

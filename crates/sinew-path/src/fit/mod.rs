@@ -23,10 +23,12 @@
 //! checked against the model by a fingerprint; [`FittedPaths`] evaluates them.
 
 mod basis;
+mod batch;
 mod evaluate;
 mod fused;
 mod solve;
 
+pub use batch::{BatchState, LANES};
 pub use evaluate::{FittedPaths, FittedState};
 pub use solve::{FitOptions, FitProgress};
 

@@ -1,0 +1,225 @@
+//! Evaluating the fitted paths of many people of one model at once, the people in SIMD lanes.
+//!
+//! The fit is shared, so everything but the pose is the same for every person: a group's basis
+//! recursion `values[t] = values[parent] · table[entry]` takes the same steps for each, and a
+//! muscle's coefficients are the same for each. People are therefore taken [`LANES`] at a time,
+//! in structure-of-arrays layout (`values[t][lane]`): each basis step is one product of lanes,
+//! and each term of a muscle broadcasts its `1 + dims` coefficients and multiply-adds them into
+//! every person's lane. Nothing is summed across lanes, no term is padded (only the last block
+//! of people is), and a coefficient is loaded once per block of people instead of once per
+//! person.
+//!
+//! The precision is the single evaluation's ([`FittedPaths::evaluate`]): the basis values are
+//! bit for bit the same (the same operations in the same order, lane by lane); under
+//! [`FittedPaths::mixed_precision`] the terms after the first [`CHUNK`] are summed in single
+//! precision, as there. Only the order of the sums differs (term after term in each lane,
+//! against chunks of terms summed across a register), which `tests/fitted_batch.rs` bounds.
+//!
+//! On x86-64 with AVX2 and FMA (detected once) the loops are compiled for 256-bit registers with
+//! fused multiply-adds; elsewhere portably.
+
+use super::evaluate::{FastMuscle, FittedPaths};
+use super::fused::CHUNK;
+
+/// People per block: eight lanes, two 256-bit registers of `f64` (one of `f32`).
+pub const LANES: usize = 8;
+
+type Lanes = [f64; LANES];
+type Lanes32 = [f32; LANES];
+
+/// Lengths and moment arms of every muscle for a batch of people at once, in
+/// structure-of-arrays layout (person fastest), and the scratch space to compute them.
+#[derive(Clone, Debug)]
+pub struct BatchState {
+    people: usize,
+    free: usize,
+    /// `lengths[m · people + p]`: person `p`'s musculotendon length of muscle `m` (m).
+    pub lengths: Vec<f64>,
+    /// `moment_arms[(m · free + j) · people + p] = −∂L_m/∂q_j` for person `p` (m per rad; 0 for
+    /// coordinates the muscle does not span).
+    pub moment_arms: Vec<f64>,
+    /// Per group and spanned coordinate, one block's scaled coordinates and how far each lies
+    /// outside the fitted box (in its own units).
+    scaled: Vec<Vec<Lanes>>,
+    outside: Vec<Vec<Lanes>>,
+    table: Vec<Lanes>,
+    /// Per group, one block's basis values, and those after the first [`CHUNK`] in single
+    /// precision (under [`FittedPaths::mixed_precision`]).
+    values: Vec<Vec<Lanes>>,
+    values32: Vec<Vec<Lanes32>>,
+}
+
+impl BatchState {
+    /// Number of people.
+    pub fn people(&self) -> usize {
+        self.people
+    }
+
+    /// Person `p`'s length of muscle `m` (m).
+    pub fn length(&self, p: usize, m: usize) -> f64 {
+        self.lengths[m * self.people + p]
+    }
+
+    /// Person `p`'s moment arm of muscle `m` about free coordinate `j` (m per rad).
+    pub fn moment_arm(&self, p: usize, m: usize, j: usize) -> f64 {
+        self.moment_arms[(m * self.free + j) * self.people + p]
+    }
+}
+
+impl FittedPaths {
+    /// A state to evaluate `people` people into at once ([`FittedPaths::evaluate_batch`]).
+    pub fn new_batch_state(&self, people: usize) -> BatchState {
+        let widest = self.groups.iter().map(|g| g.coordinates.len() * (g.basis.degree() + 1)).max().unwrap_or(0);
+        BatchState {
+            people,
+            free: self.free,
+            lengths: vec![0.0; self.muscles.len() * people],
+            moment_arms: vec![0.0; self.muscles.len() * self.free * people],
+            scaled: self.groups.iter().map(|g| vec![[0.0; LANES]; g.coordinates.len()]).collect(),
+            outside: self.groups.iter().map(|g| vec![[0.0; LANES]; g.coordinates.len()]).collect(),
+            table: vec![[0.0; LANES]; widest],
+            values: self.groups.iter().map(|g| vec![[0.0; LANES]; g.basis.terms(g.basis.degree())]).collect(),
+            values32: self.groups.iter().map(|g| vec![[0.0; LANES]; g.basis.terms(g.basis.degree()).saturating_sub(CHUNK)]).collect(),
+        }
+    }
+
+    /// Lengths and moment arms of every muscle for every person of `state` at once, person
+    /// `p`'s free coordinates (rad or m) at `free[j · people + p]` (structure of arrays):
+    /// what [`FittedPaths::evaluate`] gives each person, to rounding.
+    pub fn evaluate_batch(&self, free: &[f64], state: &mut BatchState) {
+        assert_eq!(free.len(), self.free * state.people, "{} people of {} free coordinates", state.people, self.free);
+        assert_eq!(state.free, self.free, "a batch state of other paths");
+        #[cfg(target_arch = "x86_64")]
+        {
+            static FUSED: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+            if *FUSED.get_or_init(|| is_x86_feature_detected!("avx2") && is_x86_feature_detected!("fma")) {
+                for first in (0..state.people).step_by(LANES) {
+                    // SAFETY: the processor has both features (checked just above).
+                    unsafe { block_fused(self, free, first, state) };
+                }
+                return;
+            }
+        }
+        for first in (0..state.people).step_by(LANES) {
+            block::<false>(self, free, first, state);
+        }
+    }
+}
+
+/// [`block`] compiled for 256-bit registers with fused multiply-adds.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn block_fused(paths: &FittedPaths, free: &[f64], first: usize, state: &mut BatchState) {
+    block::<true>(paths, free, first, state)
+}
+
+/// People `first..first + LANES` (those there are): every group's basis, then every muscle.
+/// Lanes past the last person evaluate at the box's centre and are not written.
+#[inline(always)]
+fn block<const FUSED: bool>(paths: &FittedPaths, free: &[f64], first: usize, state: &mut BatchState) {
+    let people = state.people;
+    let n = LANES.min(people - first);
+    for (g, group) in paths.groups.iter().enumerate() {
+        for (k, &c) in group.coordinates.iter().enumerate() {
+            let (centre, half) = (group.centre[k], group.half_width[k]);
+            let row = &free[c * people + first..c * people + first + n];
+            for l in 0..LANES {
+                let q = if l < n { row[l] } else { centre };
+                let x = (q - centre) / half;
+                let inside = x.clamp(-1.0, 1.0);
+                state.scaled[g][k][l] = inside;
+                state.outside[g][k][l] = (x - inside) * half;
+            }
+        }
+        group.basis.chebyshev_table_lanes(&state.scaled[g], &mut state.table);
+        group.basis.values_lanes(&state.table, &mut state.values[g]);
+        if paths.mixed {
+            let terms = group.basis.terms(group.basis.degree());
+            for (single, double) in state.values32[g].iter_mut().zip(&state.values[g][CHUNK.min(terms)..terms]) {
+                for l in 0..LANES {
+                    single[l] = double[l] as f32;
+                }
+            }
+        }
+    }
+    for (m, muscle) in paths.muscles.iter().enumerate() {
+        let dims = paths.groups[muscle.group].coordinates.len();
+        let mut sums = [[0.0; LANES]; 8];
+        macro_rules! dispatch {
+            ($($r:literal)*) => {
+                match 1 + dims {
+                    $($r => {
+                        let s = muscle_sums::<$r, FUSED>(muscle, &state.values[muscle.group], &state.values32[muscle.group], paths.mixed);
+                        sums[..$r].copy_from_slice(&s);
+                    })*
+                    _ => unreachable!("a fitted muscle spans 1 to 7 coordinates"),
+                }
+            };
+        }
+        dispatch!(1 2 3 4 5 6 7 8);
+        let outside = &state.outside[muscle.group];
+        let coordinates = &paths.groups[muscle.group].coordinates;
+        for l in 0..n {
+            let p = first + l;
+            let mut length = sums[0][l];
+            for (k, &c) in coordinates.iter().enumerate() {
+                let slope = sums[1 + k][l];
+                // Beyond the box the length continues along the face's slope.
+                length += slope * outside[k][l];
+                state.moment_arms[(m * paths.free + c) * people + p] = -slope;
+            }
+            state.lengths[m * people + p] = length;
+        }
+    }
+}
+
+/// One muscle's length (over all its terms, the slopes' and the tail) and its `R − 1` slopes
+/// over the slopes' terms, in every lane of one block.
+#[inline(always)]
+fn muscle_sums<const R: usize, const FUSED: bool>(muscle: &FastMuscle, values: &[Lanes], values32: &[Lanes32], mixed: bool) -> [Lanes; R] {
+    let mut sums = [[0.0; LANES]; R];
+    let shared = muscle.slope_terms;
+    if mixed {
+        let head = shared.min(CHUNK);
+        accumulate::<R, FUSED>(&muscle.lanes[..head * R], &values[..head], &mut sums);
+        let mut rest = [[0.0f32; LANES]; R];
+        accumulate32::<R, FUSED>(&muscle.lanes32, &values32[..shared - head], &mut rest);
+        for r in 0..R {
+            for l in 0..LANES {
+                sums[r][l] += rest[r][l] as f64;
+            }
+        }
+    } else {
+        accumulate::<R, FUSED>(&muscle.lanes, &values[..shared], &mut sums);
+    }
+    let mut tail = [[0.0; LANES]; 1];
+    accumulate::<1, FUSED>(&muscle.tail, &values[shared..muscle.value_terms], &mut tail);
+    for l in 0..LANES {
+        sums[0][l] += tail[0][l];
+    }
+    sums
+}
+
+/// `sums[r][l] += Σ_t coefficients[t · R + r] · values[t][l]`, term after term.
+#[inline(always)]
+fn accumulate<const R: usize, const FUSED: bool>(coefficients: &[f64], values: &[Lanes], sums: &mut [Lanes; R]) {
+    for (c, v) in coefficients.chunks_exact(R).zip(values) {
+        for r in 0..R {
+            for l in 0..LANES {
+                sums[r][l] = if FUSED { c[r].mul_add(v[l], sums[r][l]) } else { sums[r][l] + c[r] * v[l] };
+            }
+        }
+    }
+}
+
+/// [`accumulate`] in single precision.
+#[inline(always)]
+fn accumulate32<const R: usize, const FUSED: bool>(coefficients: &[f32], values: &[Lanes32], sums: &mut [Lanes32; R]) {
+    for (c, v) in coefficients.chunks_exact(R).zip(values) {
+        for r in 0..R {
+            for l in 0..LANES {
+                sums[r][l] = if FUSED { c[r].mul_add(v[l], sums[r][l]) } else { sums[r][l] + c[r] * v[l] };
+            }
+        }
+    }
+}

@@ -1,0 +1,99 @@
+//! The batched evaluation of the fitted paths (people in SIMD lanes,
+//! [`FittedPaths::evaluate_batch`]) against the single-person evaluation of the same precision,
+//! for batches that are not whole blocks of lanes (1, 3, 8, 13 people against 8 lanes), at
+//! seeded random poses over the whole range of MoBL-ARMS's free coordinates, some beyond it.
+//!
+//! The tolerance: the two evaluations share the fit, the scaling and the basis values (bit for
+//! bit: the same operations lane by lane), so they differ only in the order the products are
+//! summed (term after term in each lane, against chunks of eight or sixteen terms across a
+//! register then added up). Each order rounds each partial sum once per addition, so the two
+//! differ by at most about `terms · ε · Σ|c_t·v_t|`. The shoulder's fits carry up to some 0.3 m of
+//! coefficients beyond their leading terms and their slopes' coefficients are larger by the
+//! degree squared over the half-width (a few hundred times), so in double precision
+//! (`ε = 1.1e-16`, some 300 terms) the bound is a few 1e-12 m; in mixed precision the terms after
+//! the eighth are summed in single (`ε = 6e-8`), which brings it to a few 1e-7 m (the same order
+//! as the mixed evaluation's own distance from double, `tests/fitted_precision.rs`). The
+//! assertions: 1e-12 m (double) and 1e-6 m (mixed) in lengths and moment arms, and the worst
+//! differences are printed.
+
+use sinew_model::{embedded, Skeleton};
+use sinew_path::fit::{FittedPaths, PathFit, MOBL_ARMS_FIT_JSON};
+
+/// The largest length and moment-arm differences between the batched and the single evaluation
+/// over `rounds` batches of `people` people.
+fn worst_differences(paths: &FittedPaths, ranges: &[[f64; 2]], people: usize, rounds: usize, seed: &mut u64) -> (f64, f64) {
+    let n = ranges.len();
+    let mut uniform = || {
+        *seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
+        (*seed >> 11) as f64 / (1u64 << 53) as f64
+    };
+    let mut single = paths.new_state();
+    let mut batch = paths.new_batch_state(people);
+    assert_eq!(batch.people(), people);
+    let (mut length_worst, mut arm_worst) = (0.0f64, 0.0f64);
+    for _ in 0..rounds {
+        // 10% beyond each end of the range, so that the box's faces are crossed too.
+        let poses: Vec<Vec<f64>> = (0..people).map(|_| ranges.iter().map(|[low, high]| low + (high - low) * (1.2 * uniform() - 0.1)).collect()).collect();
+        let mut free = vec![0.0; n * people];
+        for (p, q) in poses.iter().enumerate() {
+            for j in 0..n {
+                free[j * people + p] = q[j];
+            }
+        }
+        paths.evaluate_batch(&free, &mut batch);
+        for (p, q) in poses.iter().enumerate() {
+            paths.evaluate(q, &mut single);
+            for m in 0..paths.muscle_count() {
+                length_worst = length_worst.max((single.lengths[m] - batch.length(p, m)).abs());
+                for j in 0..n {
+                    arm_worst = arm_worst.max((single.moment_arms[m * n + j] - batch.moment_arm(p, m, j)).abs());
+                }
+            }
+        }
+    }
+    (length_worst, arm_worst)
+}
+
+#[test]
+fn batched_paths_equal_the_single_evaluation_to_rounding() {
+    let model = embedded::default_model();
+    let skeleton = Skeleton::new(&model).unwrap();
+    let ranges: Vec<[f64; 2]> = skeleton.free_coordinates().iter().map(|&i| model.coordinates[i].range).collect();
+    let fit = PathFit::from_json(MOBL_ARMS_FIT_JSON, "embedded").unwrap();
+    let double = FittedPaths::new(&fit).unwrap();
+    let mixed = FittedPaths::new(&fit).unwrap().mixed_precision();
+    // A fixed linear congruential sequence: the same poses on every run.
+    let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+    for (name, paths, tolerance) in [("double", &double, 1e-12), ("mixed", &mixed, 1e-6)] {
+        for people in [1, 3, 8, 13] {
+            let (length, arm) = worst_differences(paths, &ranges, people, 40, &mut seed);
+            println!("{name} precision, {people} people: lengths within {length:.2e} m, moment arms within {arm:.2e} m of the single evaluation");
+            assert!(length < tolerance, "{name}, {people} people: lengths {length:.3e} m apart");
+            assert!(arm < tolerance, "{name}, {people} people: moment arms {arm:.3e} m apart");
+        }
+    }
+}
+
+#[test]
+fn a_batch_writes_only_its_own_people() {
+    // Every person's result depends on that person's pose alone: changing one person's pose
+    // leaves every other person's lengths bit for bit unchanged.
+    let fit = PathFit::from_json(MOBL_ARMS_FIT_JSON, "embedded").unwrap();
+    let paths = FittedPaths::new(&fit).unwrap().mixed_precision();
+    let people = 5;
+    let n = fit.free_coordinates.len();
+    let mut free: Vec<f64> = (0..n * people).map(|i| 0.1 * (i % 7) as f64).collect();
+    let mut state = paths.new_batch_state(people);
+    paths.evaluate_batch(&free, &mut state);
+    let before = state.lengths.clone();
+    for j in 0..n {
+        free[j * people + 2] += 0.05;
+    }
+    paths.evaluate_batch(&free, &mut state);
+    for m in 0..paths.muscle_count() {
+        for p in (0..people).filter(|&p| p != 2) {
+            assert_eq!(before[m * people + p], state.length(p, m), "muscle {m}, person {p}");
+        }
+    }
+    assert!((0..paths.muscle_count()).any(|m| before[m * people + 2] != state.length(2, m)), "person 2's pose changed");
+}
