@@ -181,32 +181,40 @@ fn muscle_sums<const R: usize, const FUSED: bool>(muscle: &FastMuscle, values: &
     let shared = muscle.slope_terms;
     if mixed {
         let head = shared.min(CHUNK);
-        accumulate::<R, FUSED>(&muscle.lanes[..head * R], &values[..head], &mut sums);
+        accumulate::<R, 1, FUSED>(&muscle.lanes[..head * R], &values[..head], &mut sums);
         let mut rest = [[0.0f32; LANES]; R];
-        accumulate32::<R, FUSED>(&muscle.lanes32, &values32[..shared - head], &mut rest);
+        accumulate32::<R, 2, FUSED>(&muscle.lanes32, &values32[..shared - head], &mut rest);
         for r in 0..R {
             for l in 0..LANES {
                 sums[r][l] += rest[r][l] as f64;
             }
         }
     } else {
-        accumulate::<R, FUSED>(&muscle.lanes, &values[..shared], &mut sums);
+        accumulate::<R, 2, FUSED>(&muscle.lanes, &values[..shared], &mut sums);
     }
     let mut tail = [[0.0; LANES]; 1];
-    accumulate::<1, FUSED>(&muscle.tail, &values[shared..muscle.value_terms], &mut tail);
+    accumulate::<1, 4, FUSED>(&muscle.tail, &values[shared..muscle.value_terms], &mut tail);
     for l in 0..LANES {
         sums[0][l] += tail[0][l];
     }
     sums
 }
 
-/// `sums[r][l] += Σ_t coefficients[t · R + r] · values[t][l]`, term after term.
+/// `sums[r][l] += Σ_t coefficients[t · R + r] · values[t][l]`, in `S` partial sums over
+/// alternate terms (term `t` into partial sum `t mod S`) where the processor has AVX2 and FMA
+/// (`FUSED`): `S · R` independent multiply-add chains per register of lanes, enough to hide
+/// each one's latency (four cycles at two a cycle); elsewhere term after term.
 #[inline(always)]
-fn accumulate<const R: usize, const FUSED: bool>(coefficients: &[f64], values: &[Lanes], sums: &mut [Lanes; R]) {
+fn accumulate<const R: usize, const S: usize, const FUSED: bool>(coefficients: &[f64], values: &[Lanes], sums: &mut [Lanes; R]) {
+    #[cfg(target_arch = "x86_64")]
+    if FUSED {
+        // SAFETY: `FUSED` only in `block_fused`, whose processor has both features.
+        return unsafe { accumulate_fused::<R, S>(coefficients, values, sums) };
+    }
     for (c, v) in coefficients.chunks_exact(R).zip(values) {
         for r in 0..R {
             for l in 0..LANES {
-                sums[r][l] = if FUSED { c[r].mul_add(v[l], sums[r][l]) } else { sums[r][l] + c[r] * v[l] };
+                sums[r][l] += c[r] * v[l];
             }
         }
     }
@@ -214,12 +222,107 @@ fn accumulate<const R: usize, const FUSED: bool>(coefficients: &[f64], values: &
 
 /// [`accumulate`] in single precision.
 #[inline(always)]
-fn accumulate32<const R: usize, const FUSED: bool>(coefficients: &[f32], values: &[Lanes32], sums: &mut [Lanes32; R]) {
+fn accumulate32<const R: usize, const S: usize, const FUSED: bool>(coefficients: &[f32], values: &[Lanes32], sums: &mut [Lanes32; R]) {
+    #[cfg(target_arch = "x86_64")]
+    if FUSED {
+        // SAFETY: `FUSED` only in `block_fused`, whose processor has both features.
+        return unsafe { accumulate32_fused::<R, S>(coefficients, values, sums) };
+    }
     for (c, v) in coefficients.chunks_exact(R).zip(values) {
         for r in 0..R {
             for l in 0..LANES {
-                sums[r][l] = if FUSED { c[r].mul_add(v[l], sums[r][l]) } else { sums[r][l] + c[r] * v[l] };
+                sums[r][l] += c[r] * v[l];
             }
+        }
+    }
+}
+
+/// [`accumulate`] in 256-bit registers (two per output and partial sum: eight lanes of `f64`),
+/// each coefficient broadcast to every lane.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+#[inline]
+unsafe fn accumulate_fused<const R: usize, const S: usize>(coefficients: &[f64], values: &[Lanes], sums: &mut [Lanes; R]) {
+    use std::arch::x86_64::{_mm256_add_pd, _mm256_broadcast_sd, _mm256_fmadd_pd, _mm256_loadu_pd, _mm256_setzero_pd, _mm256_storeu_pd};
+    let terms = values.len().min(coefficients.len() / R);
+    let whole = terms / S * S;
+    let (c, v) = (coefficients.as_ptr(), values.as_ptr() as *const f64);
+    let mut low = [[_mm256_setzero_pd(); R]; S];
+    let mut high = [[_mm256_setzero_pd(); R]; S];
+    // SAFETY: `t < terms`, so term `t`'s `R` coefficients and `LANES` values are in bounds
+    // (`values` is a slice of `[f64; LANES]`, contiguous); unaligned loads.
+    unsafe {
+        let mut t = 0;
+        while t < whole {
+            for s in 0..S {
+                let (v0, v1) = (_mm256_loadu_pd(v.add((t + s) * LANES)), _mm256_loadu_pd(v.add((t + s) * LANES + 4)));
+                for r in 0..R {
+                    let k = _mm256_broadcast_sd(&*c.add((t + s) * R + r));
+                    low[s][r] = _mm256_fmadd_pd(k, v0, low[s][r]);
+                    high[s][r] = _mm256_fmadd_pd(k, v1, high[s][r]);
+                }
+            }
+            t += S;
+        }
+        while t < terms {
+            let (v0, v1) = (_mm256_loadu_pd(v.add(t * LANES)), _mm256_loadu_pd(v.add(t * LANES + 4)));
+            for r in 0..R {
+                let k = _mm256_broadcast_sd(&*c.add(t * R + r));
+                low[0][r] = _mm256_fmadd_pd(k, v0, low[0][r]);
+                high[0][r] = _mm256_fmadd_pd(k, v1, high[0][r]);
+            }
+            t += 1;
+        }
+        for r in 0..R {
+            let out = sums[r].as_mut_ptr();
+            let (mut a, mut b) = (_mm256_loadu_pd(out), _mm256_loadu_pd(out.add(4)));
+            for s in 0..S {
+                a = _mm256_add_pd(a, low[s][r]);
+                b = _mm256_add_pd(b, high[s][r]);
+            }
+            _mm256_storeu_pd(out, a);
+            _mm256_storeu_pd(out.add(4), b);
+        }
+    }
+}
+
+/// [`accumulate32`] in 256-bit registers (one per output and partial sum: eight lanes of
+/// `f32`), each coefficient broadcast to every lane.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+#[inline]
+unsafe fn accumulate32_fused<const R: usize, const S: usize>(coefficients: &[f32], values: &[Lanes32], sums: &mut [Lanes32; R]) {
+    use std::arch::x86_64::{_mm256_add_ps, _mm256_broadcast_ss, _mm256_fmadd_ps, _mm256_loadu_ps, _mm256_setzero_ps, _mm256_storeu_ps};
+    let terms = values.len().min(coefficients.len() / R);
+    let whole = terms / S * S;
+    let (c, v) = (coefficients.as_ptr(), values.as_ptr() as *const f32);
+    let mut acc = [[_mm256_setzero_ps(); R]; S];
+    // SAFETY: as in `accumulate_fused`.
+    unsafe {
+        let mut t = 0;
+        while t < whole {
+            for s in 0..S {
+                let x = _mm256_loadu_ps(v.add((t + s) * LANES));
+                for r in 0..R {
+                    acc[s][r] = _mm256_fmadd_ps(_mm256_broadcast_ss(&*c.add((t + s) * R + r)), x, acc[s][r]);
+                }
+            }
+            t += S;
+        }
+        while t < terms {
+            let x = _mm256_loadu_ps(v.add(t * LANES));
+            for r in 0..R {
+                acc[0][r] = _mm256_fmadd_ps(_mm256_broadcast_ss(&*c.add(t * R + r)), x, acc[0][r]);
+            }
+            t += 1;
+        }
+        for r in 0..R {
+            let out = sums[r].as_mut_ptr();
+            let mut a = _mm256_loadu_ps(out);
+            for s in 0..S {
+                a = _mm256_add_ps(a, acc[s][r]);
+            }
+            _mm256_storeu_ps(out, a);
         }
     }
 }
