@@ -135,10 +135,10 @@ fn block<const FUSED: bool>(paths: &FittedPaths, free: &[f64], first: usize, sta
         group.basis.values_lanes(&state.table, &mut state.values[g]);
         if paths.mixed {
             let terms = group.basis.terms(group.basis.degree());
-            for (single, double) in state.values32[g].iter_mut().zip(&state.values[g][CHUNK.min(terms)..terms]) {
-                for l in 0..LANES {
-                    single[l] = double[l] as f32;
-                }
+            // Over the flattened lanes, so that it compiles to whole-register conversions.
+            let doubles = state.values[g][CHUNK.min(terms)..terms].as_flattened();
+            for (single, &double) in state.values32[g].as_flattened_mut().iter_mut().zip(doubles) {
+                *single = double as f32;
             }
         }
     }
