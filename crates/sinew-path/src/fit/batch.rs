@@ -18,7 +18,7 @@
 //! On x86-64 with AVX2 and FMA (detected once) the loops are compiled for 256-bit registers with
 //! fused multiply-adds; elsewhere portably.
 
-use super::evaluate::{FastMuscle, FittedPaths};
+use super::evaluate::{FastMuscle, FittedPaths, LaneCoefficients};
 use super::fused::CHUNK;
 
 /// People per block: eight lanes, two 256-bit registers of `f64` (one of `f32`).
@@ -142,6 +142,7 @@ fn block<const FUSED: bool>(paths: &FittedPaths, free: &[f64], first: usize, sta
             }
         }
     }
+    let coefficients = paths.lane_coefficients();
     for (m, muscle) in paths.muscles.iter().enumerate() {
         let dims = paths.groups[muscle.group].coordinates.len();
         let mut sums = [[0.0; LANES]; 8];
@@ -149,7 +150,7 @@ fn block<const FUSED: bool>(paths: &FittedPaths, free: &[f64], first: usize, sta
             ($($r:literal)*) => {
                 match 1 + dims {
                     $($r => {
-                        let s = muscle_sums::<$r, FUSED>(muscle, &state.values[muscle.group], &state.values32[muscle.group], paths.mixed);
+                        let s = muscle_sums::<$r, FUSED>(muscle, &coefficients[m], &state.values[muscle.group], &state.values32[muscle.group], paths.mixed);
                         sums[..$r].copy_from_slice(&s);
                     })*
                     _ => unreachable!("a fitted muscle spans 1 to 7 coordinates"),
@@ -176,21 +177,21 @@ fn block<const FUSED: bool>(paths: &FittedPaths, free: &[f64], first: usize, sta
 /// One muscle's length (over all its terms, the slopes' and the tail) and its `R − 1` slopes
 /// over the slopes' terms, in every lane of one block.
 #[inline(always)]
-fn muscle_sums<const R: usize, const FUSED: bool>(muscle: &FastMuscle, values: &[Lanes], values32: &[Lanes32], mixed: bool) -> [Lanes; R] {
+fn muscle_sums<const R: usize, const FUSED: bool>(muscle: &FastMuscle, coefficients: &LaneCoefficients, values: &[Lanes], values32: &[Lanes32], mixed: bool) -> [Lanes; R] {
     let mut sums = [[0.0; LANES]; R];
     let shared = muscle.slope_terms;
     if mixed {
         let head = shared.min(CHUNK);
-        accumulate::<R, 1, FUSED>(&muscle.lanes[..head * R], &values[..head], &mut sums);
+        accumulate::<R, 1, FUSED>(&coefficients.lanes[..head * R], &values[..head], &mut sums);
         let mut rest = [[0.0f32; LANES]; R];
-        accumulate32::<R, 2, FUSED>(&muscle.lanes32, &values32[..shared - head], &mut rest);
+        accumulate32::<R, 2, FUSED>(&coefficients.lanes32, &values32[..shared - head], &mut rest);
         for r in 0..R {
             for l in 0..LANES {
                 sums[r][l] += rest[r][l] as f64;
             }
         }
     } else {
-        accumulate::<R, 2, FUSED>(&muscle.lanes, &values[..shared], &mut sums);
+        accumulate::<R, 2, FUSED>(&coefficients.lanes, &values[..shared], &mut sums);
     }
     let mut tail = [[0.0; LANES]; 1];
     accumulate::<1, 4, FUSED>(&muscle.tail, &values[shared..muscle.value_terms], &mut tail);

@@ -15,6 +15,8 @@ pub struct FittedPaths {
     /// Whether the terms after the first [`CHUNK`] are summed in single precision
     /// ([`FittedPaths::mixed_precision`]).
     pub(super) mixed: bool,
+    /// The batched evaluation's coefficients, per muscle (made when first needed).
+    pub(super) lane_coefficients: std::sync::OnceLock<Vec<LaneCoefficients>>,
 }
 
 /// Muscles spanning the same coordinates over the same box share one basis.
@@ -41,10 +43,15 @@ pub(super) struct FastMuscle {
     rest32: Vec<f32>,
     /// The length's coefficients of the terms after those.
     pub(super) tail: Vec<f64>,
-    /// For the batched evaluation ([`super::batch`]): the same `1 + dims` coefficient vectors
-    /// over the first `slope_terms` terms, term-major (`lanes[t · (1 + dims) + r]`, the
-    /// coefficients a term broadcasts to every person's lane), and in single precision over
-    /// the terms from [`CHUNK`] on (`lanes32[(t − CHUNK) · (1 + dims) + r]`).
+}
+
+/// For the batched evaluation ([`super::batch`]), per muscle: the same `1 + dims` coefficient
+/// vectors over the first `slope_terms` terms, term-major (`lanes[t · (1 + dims) + r]`, the
+/// coefficients a term broadcasts to every person's lane), and in single precision over the
+/// terms from [`CHUNK`] on (`lanes32[(t − CHUNK) · (1 + dims) + r]`). Made at the first batch,
+/// apart from the single-person coefficients so that these stay together in memory.
+#[derive(Clone, Debug)]
+pub(super) struct LaneCoefficients {
     pub(super) lanes: Vec<f64>,
     pub(super) lanes32: Vec<f32>,
 }
@@ -113,13 +120,11 @@ impl FittedPaths {
                 let shared = fused::interleave(&vectors, slope_terms);
                 let head = fused::interleave(&vectors, slope_terms.min(CHUNK));
                 let rest32 = fused::interleave32(&vectors, CHUNK, slope_terms);
-                let lanes = (0..slope_terms).flat_map(|t| vectors.iter().map(move |v| v[t])).collect();
-                let lanes32 = (CHUNK.min(slope_terms)..slope_terms).flat_map(|t| vectors.iter().map(move |v| v[t] as f32)).collect();
                 let tail = muscle.coefficients[slope_terms..value_terms].to_vec();
-                FastMuscle { group, value_terms, slope_terms, shared, head, rest32, tail, lanes, lanes32 }
+                FastMuscle { group, value_terms, slope_terms, shared, head, rest32, tail }
             })
             .collect();
-        Ok(FittedPaths { free, groups, muscles, reliable: fit.muscles.iter().map(|m| m.reliable).collect(), mixed: false })
+        Ok(FittedPaths { free, groups, muscles, reliable: fit.muscles.iter().map(|m| m.reliable).collect(), mixed: false, lane_coefficients: std::sync::OnceLock::new() })
     }
 
     /// These paths summing every term after each muscle's first [`CHUNK`] (8: the constant,
@@ -131,6 +136,24 @@ impl FittedPaths {
     pub fn mixed_precision(mut self) -> FittedPaths {
         self.mixed = true;
         self
+    }
+
+    /// The batched evaluation's coefficients ([`LaneCoefficients`]), made from the interleaved
+    /// ones at the first call.
+    pub(super) fn lane_coefficients(&self) -> &[LaneCoefficients] {
+        self.lane_coefficients.get_or_init(|| {
+            self.muscles
+                .iter()
+                .map(|muscle| {
+                    let outputs = 1 + self.groups[muscle.group].coordinates.len();
+                    // `shared[((t / CHUNK) · outputs + r) · CHUNK + t % CHUNK]` is term `t` of vector `r`.
+                    let at = |t: usize, r: usize| muscle.shared[((t / CHUNK) * outputs + r) * CHUNK + t % CHUNK];
+                    let lanes = (0..muscle.slope_terms).flat_map(|t| (0..outputs).map(move |r| at(t, r))).collect();
+                    let lanes32 = (CHUNK.min(muscle.slope_terms)..muscle.slope_terms).flat_map(|t| (0..outputs).map(move |r| at(t, r) as f32)).collect();
+                    LaneCoefficients { lanes, lanes32 }
+                })
+                .collect()
+        })
     }
 
     /// Whether [`FittedPaths::mixed_precision`] is on.
