@@ -45,7 +45,7 @@ pub use inverse::inverse_dynamics;
 pub use limits::{LimitForces, LimitLinearization};
 pub use loads::{ExternalLoad, LoadFrame};
 pub use simulation::{
-    isometric_forces, isometric_strength, ActivationModel, ArmModel, CoordinateStrength, MuscleLaw, MuscleTorqueMap, PathModel, PathRefresh, Simulation,
-    SimulationOptions, StaticOptimizationSettings, StrengthProbe,
+    isometric_forces, isometric_strength, step_together, ActivationModel, ArmModel, CoordinateStrength, MuscleLaw, MuscleTorqueMap, PathModel, PathRefresh,
+    PeopleBatch, Simulation, SimulationOptions, StaticOptimizationSettings, StrengthProbe, PEOPLE_PER_BLOCK,
 };
 pub use stage::Stage;

@@ -278,6 +278,9 @@ impl PySimulation {
 #[pyclass(name = "VectorSimulation", module = "sinew._native")]
 pub struct PyVectorSimulation {
     sims: Vec<Simulation>,
+    /// One per block of `sinew_engine::PEOPLE_PER_BLOCK` simulations when the model has a path fit:
+    /// each block's fitted paths evaluated together, SIMD across its people.
+    batches: Vec<sinew_engine::PeopleBatch>,
     /// Worker threads kept between calls, by thread count (starting threads on every call cost
     /// a tenth of the 2-thread speed-up).
     pools: std::collections::BTreeMap<usize, rayon::ThreadPool>,
@@ -297,8 +300,15 @@ impl PyVectorSimulation {
         // at a few hundred poses) and the lookup of the embedded path fit are done once, and every
         // copy shares the first one's arm model (`sinew_engine::ArmModel`, behind an `Arc`).
         let first = Simulation::new(&model, SimulationOptions { dt, ..SimulationOptions::default() }).map_err(error)?;
+        let batches = match first.path_fit() {
+            Some(fit) => (0..n)
+                .step_by(sinew_engine::PEOPLE_PER_BLOCK)
+                .map(|start| sinew_engine::PeopleBatch::new(fit.clone(), sinew_engine::PEOPLE_PER_BLOCK.min(n - start)))
+                .collect(),
+            None => Vec::new(),
+        };
         let sims = vec![first; n];
-        Ok(PyVectorSimulation { sims, pools: Default::default() })
+        Ok(PyVectorSimulation { sims, batches, pools: Default::default() })
     }
 
     /// Number of simulations.
@@ -328,9 +338,21 @@ impl PyVectorSimulation {
                 .map_err(|e| PyRuntimeError::new_err(format!("starting {threads} threads: {e}")))?;
             self.pools.insert(threads, pool);
         }
-        let (sims, pool) = (&mut self.sims, self.pools.get(&threads));
+        let (sims, batches, pool) = (&mut self.sims, &mut self.batches, self.pools.get(&threads));
         let results: Vec<Result<(), String>> = py.detach(|| {
             use rayon::prelude::*;
+            let lanes = sinew_engine::PEOPLE_PER_BLOCK;
+            if !batches.is_empty() {
+                // Blocks of people with their fitted paths evaluated together.
+                let step = |(b, (block, batch)): (usize, (&mut [Simulation], &mut sinew_engine::PeopleBatch))| {
+                    (0..ticks)
+                        .try_for_each(|_| sinew_engine::step_together(block, batch).map(|_| ()).map_err(|(p, e)| format!("simulation {}: {e}", b * lanes + p)))
+                };
+                return match pool {
+                    Some(pool) => pool.install(|| sims.par_chunks_mut(lanes).zip(batches.par_iter_mut()).enumerate().with_max_len(1).map(step).collect()),
+                    None => sims.chunks_mut(lanes).zip(batches.iter_mut()).enumerate().map(step).collect(),
+                };
+            }
             let step = |(k, sim): (usize, &mut Simulation)| sim.run(ticks).map_err(|e| format!("simulation {k}: {e}"));
             match pool {
                 // Work stealing hands out one simulation at a time, so one slow person does not

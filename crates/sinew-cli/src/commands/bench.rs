@@ -4,7 +4,7 @@
 //! the same run.
 
 use serde_json::json;
-use sinew_engine::{ArmModel, Integrator, MuscleLaw, Simulation, SimulationOptions};
+use sinew_engine::{step_together, ArmModel, Integrator, MuscleLaw, PeopleBatch, Simulation, SimulationOptions, PEOPLE_PER_BLOCK};
 use std::f64::consts::PI;
 use std::sync::Arc;
 use std::time::Instant;
@@ -35,6 +35,10 @@ pub struct Args {
     /// the excitation pattern.
     #[arg(long, default_value_t = 1)]
     people: usize,
+    /// With more than one person, step them one by one (each its own fitted paths) instead of
+    /// in blocks of eight with their fitted paths evaluated together, SIMD across the block.
+    #[arg(long)]
+    one_by_one: bool,
     /// The integrator: `generalized-alpha` (the engine's default: the generalized-α method
     /// linearized, one evaluation and one solve a tick, second order, RK4's substeps beyond
     /// 0.01 rad a tick), `rk4` (Runge-Kutta 4 with speed-based substeps, four evaluations a
@@ -119,6 +123,18 @@ struct Person {
     since_exact: usize,
 }
 
+impl std::borrow::Borrow<Simulation> for Person {
+    fn borrow(&self) -> &Simulation {
+        &self.sim
+    }
+}
+
+impl std::borrow::BorrowMut<Simulation> for Person {
+    fn borrow_mut(&mut self) -> &mut Simulation {
+        &mut self.sim
+    }
+}
+
 /// Steps between exact evaluations of the excitation pattern (the rotation's rounding, about
 /// 1e-16 a step, stays below 1e-13 in between).
 const EXACT_PATTERN_EVERY: usize = 1000;
@@ -133,8 +149,8 @@ impl Person {
         Ok(Person { sim, phases, excitations: vec![0.0; n], phasors: vec![(1.0, 0.0); n], since_exact: EXACT_PATTERN_EVERY })
     }
 
-    /// One step with every muscle at `u = 0.5 + 0.5·sin(2π·1 Hz·t + phase)`.
-    fn step(&mut self) -> anyhow::Result<()> {
+    /// Sets the excitations of the next step, `u = 0.5 + 0.5·sin(2π·1 Hz·t + phase)`.
+    fn excite(&mut self) -> anyhow::Result<()> {
         if self.since_exact >= EXACT_PATTERN_EVERY {
             let t = self.sim.time();
             for (z, phase) in self.phasors.iter_mut().zip(&self.phases) {
@@ -152,33 +168,58 @@ impl Person {
         }
         self.since_exact += 1;
         self.sim.set_excitations(&self.excitations)?;
+        Ok(())
+    }
+
+    /// One step with every muscle at `u = 0.5 + 0.5·sin(2π·1 Hz·t + phase)`.
+    fn step(&mut self) -> anyhow::Result<()> {
+        self.excite()?;
         self.sim.step()?;
         Ok(())
     }
 }
 
+/// Steps `people` by one step each: their excitations set, then together in blocks of
+/// [`PEOPLE_PER_BLOCK`] people (their fitted paths in SIMD across the block, `sinew_engine::step_together`)
+/// when `batches` is given (one per block), else one by one.
+fn step_people(people: &mut [Person], batches: Option<&mut [PeopleBatch]>) -> anyhow::Result<()> {
+    let Some(batches) = batches else {
+        return people.iter_mut().try_for_each(Person::step);
+    };
+    for (block, batch) in people.chunks_mut(PEOPLE_PER_BLOCK).zip(batches.iter_mut()) {
+        for person in block.iter_mut() {
+            person.excite()?;
+        }
+        step_together(block, batch).map_err(|(p, e)| anyhow::anyhow!("person {p} of a block: {e}"))?;
+    }
+    Ok(())
+}
+
 /// Steps `people` for `seconds` of wall clock after `warmup` steps each, on `threads` threads
-/// (each a contiguous share of the people, stepped in turn); returns the person-steps taken and
-/// the seconds they took.
-fn measure(people: &mut [Person], threads: usize, warmup: usize, seconds: f64) -> anyhow::Result<(u64, f64)> {
+/// (each a contiguous share of the people, stepped in turn, in blocks of [`PEOPLE_PER_BLOCK`] with their
+/// fitted paths together when `together`); returns the person-steps taken and the seconds they
+/// took.
+fn measure(people: &mut [Person], threads: usize, warmup: usize, seconds: f64, together: bool) -> anyhow::Result<(u64, f64)> {
     for person in people.iter_mut() {
         for _ in 0..warmup {
             person.step()?;
         }
     }
     let share = people.len().div_ceil(threads.max(1));
+    let fit = if together { people[0].sim.path_fit() } else { None };
     let clock = Instant::now();
     let counts = std::thread::scope(|scope| {
         let workers: Vec<_> = people
             .chunks_mut(share)
             .map(|chunk| {
+                let fit = fit.clone();
                 scope.spawn(move || -> anyhow::Result<u64> {
+                    let mut batches: Option<Vec<PeopleBatch>> =
+                        fit.map(|fit| chunk.chunks(PEOPLE_PER_BLOCK).map(|block| PeopleBatch::new(fit.clone(), block.len())).collect());
                     let mut steps = 0u64;
                     while clock.elapsed().as_secs_f64() < seconds {
                         for _ in 0..100 {
-                            for person in chunk.iter_mut() {
-                                person.step()?;
-                            }
+                            step_people(chunk, batches.as_deref_mut())?;
                         }
                         steps += 100 * chunk.len() as u64;
                     }
@@ -220,7 +261,8 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     eprintln!("built the arm model (muscle calibration included) and {} simulation(s) on it in {:.2} s", args.people, started.elapsed().as_secs_f64());
     // One person: the threads evaluate its paths (above); more: each steps a share of them.
     let person_threads = if args.people == 1 { 1 } else { threads };
-    let (steps, elapsed) = measure(&mut people, person_threads, args.warmup_steps, args.seconds)?;
+    let together = args.people > 1 && !args.one_by_one;
+    let (steps, elapsed) = measure(&mut people, person_threads, args.warmup_steps, args.seconds, together)?;
     let sim = &people[0].sim;
     let glitches: usize = sim.path_glitches().iter().sum();
     let per_person = steps as f64 / elapsed / args.people as f64;
@@ -243,10 +285,11 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if args.people > 1 {
         // One person on one thread, in the same run: the figure the many-people rate is set against.
         let mut one = vec![Person::new(&arm, SimulationOptions { path_threads: 1, ..options }, 0)?];
-        let (single_steps, single_elapsed) = measure(&mut one, 1, args.warmup_steps, args.seconds)?;
+        let (single_steps, single_elapsed) = measure(&mut one, 1, args.warmup_steps, args.seconds, false)?;
         let single = single_steps as f64 / single_elapsed;
         let total = steps as f64 / elapsed;
         report["total_steps_per_second"] = json!(rounded(total));
+        report["paths_together"] = json!(together && people[0].sim.path_fit().is_some());
         report["single_person_steps_per_second"] = json!(rounded(single));
         report["total_over_single"] = json!((total / single * 100.0).round() / 100.0);
     }

@@ -9,10 +9,12 @@ mod reach;
 mod static_optimization;
 mod strength;
 mod tick;
+mod together;
 
 pub use muscle_law::MuscleLaw;
 pub use static_optimization::{MuscleTorqueMap, StaticOptimizationSettings};
 pub use strength::{isometric_forces, isometric_strength, CoordinateStrength, StrengthProbe};
+pub use together::{step_together, PeopleBatch, PEOPLE_PER_BLOCK};
 
 use crate::integrator::{advance, StageVectors};
 use crate::{ExternalLoad, Integrator, MuscleCalibration, SimulationError};

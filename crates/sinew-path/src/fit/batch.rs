@@ -177,7 +177,13 @@ fn block<const FUSED: bool>(paths: &FittedPaths, free: &[f64], first: usize, sta
 /// One muscle's length (over all its terms, the slopes' and the tail) and its `R − 1` slopes
 /// over the slopes' terms, in every lane of one block.
 #[inline(always)]
-fn muscle_sums<const R: usize, const FUSED: bool>(muscle: &FastMuscle, coefficients: &LaneCoefficients, values: &[Lanes], values32: &[Lanes32], mixed: bool) -> [Lanes; R] {
+fn muscle_sums<const R: usize, const FUSED: bool>(
+    muscle: &FastMuscle,
+    coefficients: &LaneCoefficients,
+    values: &[Lanes],
+    values32: &[Lanes32],
+    mixed: bool,
+) -> [Lanes; R] {
     let mut sums = [[0.0; LANES]; R];
     let shared = muscle.slope_terms;
     if mixed {

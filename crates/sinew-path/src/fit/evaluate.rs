@@ -124,7 +124,14 @@ impl FittedPaths {
                 FastMuscle { group, value_terms, slope_terms, shared, head, rest32, tail }
             })
             .collect();
-        Ok(FittedPaths { free, groups, muscles, reliable: fit.muscles.iter().map(|m| m.reliable).collect(), mixed: false, lane_coefficients: std::sync::OnceLock::new() })
+        Ok(FittedPaths {
+            free,
+            groups,
+            muscles,
+            reliable: fit.muscles.iter().map(|m| m.reliable).collect(),
+            mixed: false,
+            lane_coefficients: std::sync::OnceLock::new(),
+        })
     }
 
     /// These paths summing every term after each muscle's first [`CHUNK`] (8: the constant,

@@ -1,0 +1,73 @@
+//! [`step_together`]: people of one model stepped with their fitted paths evaluated eight to a
+//! SIMD block, against the same people stepped one by one ([`Simulation::step`]).
+
+mod common;
+
+use sinew_engine::{step_together, ArmModel, PathModel, PeopleBatch, Simulation, SimulationOptions};
+use std::sync::Arc;
+
+/// `count` people on one arm model, person `p`'s muscles excited at `0.5 + 0.5 sin(2πt + 2πk/50
+/// + 0.37p)` (as `sinew bench --people` drives them), `ticks` ticks from the default pose.
+fn drive(count: usize, ticks: usize, options: SimulationOptions, together: bool) -> Vec<Simulation> {
+    let model = sinew_model::embedded::default_model();
+    let arm = Arc::new(ArmModel::new(&model, options.path_model, options.muscle_law).unwrap());
+    let mut people: Vec<Simulation> = (0..count).map(|_| Simulation::on(arm.clone(), options).unwrap()).collect();
+    let mut batch = people[0].path_fit().map(|fit| PeopleBatch::new(fit, count));
+    let n = people[0].muscle_names().len();
+    for _ in 0..ticks {
+        for (p, person) in people.iter_mut().enumerate() {
+            let t = person.time();
+            let u: Vec<f64> = (0..n).map(|k| 0.5 + 0.5 * (std::f64::consts::TAU * (t + k as f64 / n as f64) + 0.37 * p as f64).sin()).collect();
+            person.set_excitations(&u).unwrap();
+        }
+        match (&mut batch, together) {
+            (Some(batch), true) => {
+                let batched = step_together(&mut people, batch).unwrap_or_else(|(p, e)| panic!("person {p}: {e}"));
+                assert_eq!(batched, count, "every person's paths from the batch");
+            }
+            _ => people.iter_mut().for_each(|p| p.step().unwrap()),
+        }
+    }
+    people
+}
+
+/// 13 people (a block of eight and a partial one) for 0.3 s of vigorous motion: every person's
+/// coordinates within 1e-6 rad of the same person stepped alone. The batch's paths differ from
+/// a single evaluation by rounding only (at most 2.4e-7 m in moment arm, `fitted_batch.rs`),
+/// which the muscles' forces carry into the motion at about that relative size; 1e-6 rad is
+/// that with room for 300 ticks of growth through the light wrist's dynamics.
+#[test]
+fn people_stepped_together_follow_their_lone_selves() {
+    let options = SimulationOptions::default();
+    let (together, alone) = (drive(13, 300, options, true), drive(13, 300, options, false));
+    let mut worst = 0.0f64;
+    for (a, b) in together.iter().zip(&alone) {
+        for (x, y) in a.coordinates().iter().zip(b.coordinates()) {
+            worst = worst.max((x - y).abs());
+        }
+    }
+    println!("13 people together against alone after 0.3 s: coordinates within {worst:.2e} rad");
+    assert!(worst < 1e-6, "{worst:.3e} rad apart");
+    // They did move, and apart from each other.
+    let spread = (together[0].coordinates()[6] - together[7].coordinates()[6]).abs();
+    assert!(spread > 1e-3, "people 0 and 7 moved alike ({spread:.2e} rad)");
+}
+
+/// People whose paths cannot come from the batch (exact paths) are stepped as `step` steps
+/// them: bit for bit.
+#[test]
+fn people_on_exact_paths_are_stepped_alone() {
+    let options = SimulationOptions { path_model: PathModel::Exact, ..SimulationOptions::default() };
+    let first = common::simulation(SimulationOptions::default());
+    let fit = first.path_fit().unwrap();
+    let mut people: Vec<Simulation> = (0..3).map(|_| common::simulation(options)).collect();
+    let mut reference = people.clone();
+    let mut batch = PeopleBatch::new(fit, 3);
+    for _ in 0..20 {
+        assert_eq!(step_together(&mut people, &mut batch).unwrap(), 0, "exact paths are not batched");
+        reference.iter_mut().for_each(|p| p.step().unwrap());
+    }
+    for (a, b) in people.iter().zip(&reference) {
+        assert_eq!(a.coordinates(), b.coordinates());
+    }
+}
