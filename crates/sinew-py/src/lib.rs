@@ -278,9 +278,10 @@ impl PySimulation {
 #[pyclass(name = "VectorSimulation", module = "sinew._native")]
 pub struct PyVectorSimulation {
     sims: Vec<Simulation>,
-    /// One per block of `sinew_engine::PEOPLE_PER_BLOCK` simulations when the model has a path fit:
-    /// each block's fitted paths evaluated together, SIMD across its people.
-    batches: Vec<sinew_engine::PeopleBatch>,
+    /// When the model has a path fit, one batch per block of simulations, by block size (as
+    /// many blocks as threads, at most `sinew_engine::PEOPLE_PER_BLOCK` people each): each
+    /// block's fitted paths are evaluated together, SIMD across its people.
+    batches: std::collections::BTreeMap<usize, Vec<sinew_engine::PeopleBatch>>,
     /// Worker threads kept between calls, by thread count (starting threads on every call cost
     /// a tenth of the 2-thread speed-up).
     pools: std::collections::BTreeMap<usize, rayon::ThreadPool>,
@@ -300,15 +301,8 @@ impl PyVectorSimulation {
         // at a few hundred poses) and the lookup of the embedded path fit are done once, and every
         // copy shares the first one's arm model (`sinew_engine::ArmModel`, behind an `Arc`).
         let first = Simulation::new(&model, SimulationOptions { dt, ..SimulationOptions::default() }).map_err(error)?;
-        let batches = match first.path_fit() {
-            Some(fit) => (0..n)
-                .step_by(sinew_engine::PEOPLE_PER_BLOCK)
-                .map(|start| sinew_engine::PeopleBatch::new(fit.clone(), sinew_engine::PEOPLE_PER_BLOCK.min(n - start)))
-                .collect(),
-            None => Vec::new(),
-        };
         let sims = vec![first; n];
-        Ok(PyVectorSimulation { sims, batches, pools: Default::default() })
+        Ok(PyVectorSimulation { sims, batches: Default::default(), pools: Default::default() })
     }
 
     /// Number of simulations.
@@ -338,11 +332,17 @@ impl PyVectorSimulation {
                 .map_err(|e| PyRuntimeError::new_err(format!("starting {threads} threads: {e}")))?;
             self.pools.insert(threads, pool);
         }
-        let (sims, batches, pool) = (&mut self.sims, &mut self.batches, self.pools.get(&threads));
+        // Blocks of at most PEOPLE_PER_BLOCK people, at least one per thread.
+        let lanes = sinew_engine::PEOPLE_PER_BLOCK.min(self.sims.len().div_ceil(threads)).max(1);
+        if let Some(fit) = self.sims[0].path_fit() {
+            let n = self.sims.len();
+            self.batches.entry(lanes).or_insert_with(|| (0..n).step_by(lanes).map(|start| sinew_engine::PeopleBatch::new(fit.clone(), lanes.min(n - start))).collect());
+        }
+        let batches = self.batches.get_mut(&lanes);
+        let (sims, pool) = (&mut self.sims, self.pools.get(&threads));
         let results: Vec<Result<(), String>> = py.detach(|| {
             use rayon::prelude::*;
-            let lanes = sinew_engine::PEOPLE_PER_BLOCK;
-            if !batches.is_empty() {
+            if let Some(batches) = batches {
                 // Blocks of people with their fitted paths evaluated together.
                 let step = |(b, (block, batch)): (usize, (&mut [Simulation], &mut sinew_engine::PeopleBatch))| {
                     (0..ticks)
