@@ -336,7 +336,9 @@ impl PyVectorSimulation {
         let lanes = sinew_engine::PEOPLE_PER_BLOCK.min(self.sims.len().div_ceil(threads)).max(1);
         if let Some(fit) = self.sims[0].path_fit() {
             let n = self.sims.len();
-            self.batches.entry(lanes).or_insert_with(|| (0..n).step_by(lanes).map(|start| sinew_engine::PeopleBatch::new(fit.clone(), lanes.min(n - start))).collect());
+            self.batches
+                .entry(lanes)
+                .or_insert_with(|| (0..n).step_by(lanes).map(|start| sinew_engine::PeopleBatch::new(fit.clone(), lanes.min(n - start))).collect());
         }
         let batches = self.batches.get_mut(&lanes);
         let (sims, pool) = (&mut self.sims, self.pools.get(&threads));
