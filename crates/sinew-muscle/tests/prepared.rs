@@ -8,35 +8,19 @@
 //! and per m/s for the slopes) leaves room for the products' amplification by the curves'
 //! squares and for a knot where either side's piece is taken (the curves are C¹ there).
 
-use sinew_muscle::{tension_and_slopes, MuscleParameters, PreparedMuscle};
+mod common;
 
-/// A deltoid-like muscle on MuJoCo's default curves: 1,142 N, length range 0.10-0.16 m.
-fn parameters() -> MuscleParameters {
-    MuscleParameters {
-        range: [0.75, 1.05],
-        force: 1142.6,
-        scale: 200.0,
-        lmin: 0.5,
-        lmax: 1.6,
-        vmax: 1.5,
-        fpmax: 1.3,
-        fvmax: 1.2,
-        length_range: [0.10, 0.16],
-        acc0: 1.0,
-    }
-}
+use sinew_muscle::{tension_and_slopes, PreparedMuscle};
 
 #[test]
 fn prepared_curves_equal_mujocos_formulas_to_rounding() {
-    let mut derived = parameters();
+    let mut derived = common::deltoid_like();
     derived.force = -1.0;
     let mut compared = 0;
-    for p in [parameters(), derived] {
+    for p in [common::deltoid_like(), derived] {
         let prepared = PreparedMuscle::new(&p);
         let (optimal, force) = (p.optimal_length(), p.peak_force());
-        let mut knots: Vec<f64> = vec![p.lmin, 0.5 * (p.lmin + 1.0), 1.0, 0.5 * (1.0 + p.lmax), p.lmax];
-        knots.extend((0..=80).map(|i| 0.2 + 2.0 * i as f64 / 80.0));
-        let speeds: Vec<f64> = [-1.0, 0.0, p.fvmax - 1.0].into_iter().chain((0..=40).map(|j| -1.5 + 2.2 * j as f64 / 40.0)).collect();
+        let (knots, speeds) = common::length_and_speed_grid(&p);
         for &l_norm in &knots {
             for &v_norm in &speeds {
                 for &a in &[0.0, 0.3, 1.0] {

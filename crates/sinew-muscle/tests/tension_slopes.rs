@@ -7,27 +7,13 @@
 //! relative to the slope with a floor of 1e-4 N/m (resp. N s/m). Samples within `h` of a knot
 //! (where the one-sided slopes differ) are skipped and counted.
 
-use sinew_muscle::{tension, tension_and_slopes, tension_slopes, MuscleParameters};
+mod common;
 
-/// A deltoid-like muscle on MuJoCo's default curves: 1,142 N, length range 0.10-0.16 m.
-fn parameters() -> MuscleParameters {
-    MuscleParameters {
-        range: [0.75, 1.05],
-        force: 1142.6,
-        scale: 200.0,
-        lmin: 0.5,
-        lmax: 1.6,
-        vmax: 1.5,
-        fpmax: 1.3,
-        fvmax: 1.2,
-        length_range: [0.10, 0.16],
-        acc0: 1.0,
-    }
-}
+use sinew_muscle::{tension, tension_and_slopes, tension_slopes};
 
 #[test]
 fn slopes_match_central_differences_of_the_tension() {
-    let p = parameters();
+    let p = common::deltoid_like();
     let optimal = p.optimal_length();
     let knots_l = [p.lmin, 0.5 * (p.lmin + 1.0), 1.0, 0.5 * (1.0 + p.lmax), p.lmax];
     let knots_v = [-1.0, 0.0, p.fvmax - 1.0];
@@ -63,13 +49,11 @@ fn slopes_match_central_differences_of_the_tension() {
 /// knot, knots included, and with a force derived from `scale / acc0`.
 #[test]
 fn tension_and_slopes_equal_the_two_apart() {
-    let mut derived = parameters();
+    let mut derived = common::deltoid_like();
     derived.force = -1.0;
-    for p in [parameters(), derived] {
+    for p in [common::deltoid_like(), derived] {
         let optimal = p.optimal_length();
-        let mut knots: Vec<f64> = vec![p.lmin, 0.5 * (p.lmin + 1.0), 1.0, 0.5 * (1.0 + p.lmax), p.lmax];
-        knots.extend((0..=80).map(|i| 0.2 + 2.0 * i as f64 / 80.0));
-        let speeds: Vec<f64> = [-1.0, 0.0, p.fvmax - 1.0].into_iter().chain((0..=40).map(|j| -1.5 + 2.2 * j as f64 / 40.0)).collect();
+        let (knots, speeds) = common::length_and_speed_grid(&p);
         for &l_norm in &knots {
             for &v_norm in &speeds {
                 for &a in &[0.0, 0.3, 1.0] {

@@ -218,6 +218,30 @@ pub(super) fn copy_kinematics(from: &KinematicState, to: &mut KinematicState) {
     to.dependence.copy_from_slice(&from.dependence);
 }
 
+/// The forces a one-solve step starts from at `eom`'s state and speeds `v`: into `tau` the
+/// muscles' held torques with `elastic_share` of an elastic tendon's held change over the tick,
+/// and the loads'; into `limits` the limit forces, stiffness and damping (zero with the limits
+/// off).
+fn held_forces(sim: &Simulation, eom: &Workspace, v: &[f64], elastic_share: f64, tau: &mut [f64], limits: &mut LimitLinearization) {
+    tau.copy_from_slice(&sim.muscle_torques);
+    if sim.options.muscles {
+        for (tau, held) in tau.iter_mut().zip(&sim.fibers.held_torques) {
+            *tau += elastic_share * held;
+        }
+    }
+    for load in &sim.loads {
+        load.add_generalized_forces(eom.state(), tau);
+    }
+    if sim.options.limits {
+        sim.arm.limits.linearize_coordinates(&eom.state().q, &eom.state().dependence, v, limits);
+    } else {
+        for part in [&mut limits.forces, &mut limits.stiffness, &mut limits.damping] {
+            part.clear();
+            part.resize(tau.len(), 0.0);
+        }
+    }
+}
+
 /// Most Newton iterations of the implicit part of a step.
 const KICK_ITERATIONS: usize = 6;
 
@@ -402,23 +426,7 @@ impl SplitDynamics for TickDynamics<'_> {
         let TickBuffers { equations, limits, moving, jacobian, tau, rhs, step, factor, stiffness, damping, start_q: q0, start_v: v0, .. } = &mut self.buffers;
         sim.moving_into(moving);
         let eom = &*equations.at(&sim.arm, q, v);
-        tau.copy_from_slice(&sim.muscle_torques);
-        if sim.options.muscles {
-            for (tau, held) in tau.iter_mut().zip(&sim.fibers.held_torques) {
-                *tau += held;
-            }
-        }
-        for load in &sim.loads {
-            load.add_generalized_forces(eom.state(), tau);
-        }
-        if sim.options.limits {
-            sim.arm.limits.linearize_coordinates(&eom.state().q, &eom.state().dependence, v, limits);
-        } else {
-            for part in [&mut limits.forces, &mut limits.stiffness, &mut limits.damping] {
-                part.clear();
-                part.resize(n, 0.0);
-            }
-        }
+        held_forces(sim, eom, v, 1.0, tau, limits);
         let (mass, bias, gravity) = (eom.mass_matrix(), eom.bias_forces(), eom.gravity_torque());
         let c = sim.options.damping;
         for i in 0..n {
@@ -456,26 +464,9 @@ impl SplitDynamics for TickDynamics<'_> {
             &mut self.buffers;
         sim.moving_into(moving);
         let eom = &*equations.at(&sim.arm, q, v);
-        tau.copy_from_slice(&sim.muscle_torques);
-        if sim.options.muscles {
-            for (tau, held) in tau.iter_mut().zip(&sim.fibers.held_torques) {
-                // An elastic tendon's change over the tick (the trapezoid's end value, see
-                // `fibers.rs`) where the balance takes it: at the step's start and by
-                // `1 − α_f` of the step's share.
-                *tau += (span.0 + (1.0 - alpha_f) * (span.1 - span.0)) * held;
-            }
-        }
-        for load in &sim.loads {
-            load.add_generalized_forces(eom.state(), tau);
-        }
-        if sim.options.limits {
-            sim.arm.limits.linearize_coordinates(&eom.state().q, &eom.state().dependence, v, limits);
-        } else {
-            for part in [&mut limits.forces, &mut limits.stiffness, &mut limits.damping] {
-                part.clear();
-                part.resize(n, 0.0);
-            }
-        }
+        // An elastic tendon's change over the tick (the trapezoid's end value, see `fibers.rs`)
+        // where the balance takes it: at the step's start and by `1 − α_f` of the step's share.
+        held_forces(sim, eom, v, span.0 + (1.0 - alpha_f) * (span.1 - span.0), tau, limits);
         let (mass, bias, gravity) = (eom.mass_matrix(), eom.bias_forces(), eom.gravity_torque());
         let c = sim.options.damping;
         // `f` at the start, into `change`.
