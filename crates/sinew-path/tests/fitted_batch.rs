@@ -16,24 +16,22 @@
 //! assertions: 1e-12 m (double) and 1e-6 m (mixed) in lengths and moment arms, and the worst
 //! differences are printed.
 
+mod common;
+
 use sinew_model::{embedded, Skeleton};
 use sinew_path::fit::{FittedPaths, PathFit, MOBL_ARMS_FIT_JSON};
 
 /// The largest length and moment-arm differences between the batched and the single evaluation
 /// over `rounds` batches of `people` people.
-fn worst_differences(paths: &FittedPaths, ranges: &[[f64; 2]], people: usize, rounds: usize, seed: &mut u64) -> (f64, f64) {
+fn worst_differences(paths: &FittedPaths, ranges: &[[f64; 2]], people: usize, rounds: usize, uniform: &mut common::Uniform) -> (f64, f64) {
     let n = ranges.len();
-    let mut uniform = || {
-        *seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-        (*seed >> 11) as f64 / (1u64 << 53) as f64
-    };
     let mut single = paths.new_state();
     let mut batch = paths.new_batch_state(people);
     assert_eq!(batch.people(), people);
     let (mut length_worst, mut arm_worst) = (0.0f64, 0.0f64);
     for _ in 0..rounds {
         // 10% beyond each end of the range, so that the box's faces are crossed too.
-        let poses: Vec<Vec<f64>> = (0..people).map(|_| ranges.iter().map(|[low, high]| low + (high - low) * (1.2 * uniform() - 0.1)).collect()).collect();
+        let poses: Vec<Vec<f64>> = (0..people).map(|_| ranges.iter().map(|[low, high]| low + (high - low) * (1.2 * uniform.next() - 0.1)).collect()).collect();
         let mut free = vec![0.0; n * people];
         for (p, q) in poses.iter().enumerate() {
             for j in 0..n {
@@ -62,11 +60,10 @@ fn batched_paths_equal_the_single_evaluation_to_rounding() {
     let fit = PathFit::from_json(MOBL_ARMS_FIT_JSON, "embedded").unwrap();
     let double = FittedPaths::new(&fit).unwrap();
     let mixed = FittedPaths::new(&fit).unwrap().mixed_precision();
-    // A fixed linear congruential sequence: the same poses on every run.
-    let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+    let mut uniform = common::Uniform(0x9e37_79b9_7f4a_7c15);
     for (name, paths, tolerance) in [("double", &double, 1e-12), ("mixed", &mixed, 1e-6)] {
         for people in [1, 3, 8, 13] {
-            let (length, arm) = worst_differences(paths, &ranges, people, 40, &mut seed);
+            let (length, arm) = worst_differences(paths, &ranges, people, 40, &mut uniform);
             println!("{name} precision, {people} people: lengths within {length:.2e} m, moment arms within {arm:.2e} m of the single evaluation");
             assert!(length < tolerance, "{name}, {people} people: lengths {length:.3e} m apart");
             assert!(arm < tolerance, "{name}, {people} people: moment arms {arm:.3e} m apart");

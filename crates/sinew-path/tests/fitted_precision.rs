@@ -10,6 +10,8 @@
 //! the slopes' coefficients being larger by the degree squared over the half-width, some
 //! 1e-7 m in moment arm.
 
+mod common;
+
 use sinew_model::{embedded, Skeleton};
 use sinew_path::fit::{FittedPaths, PathFit, MOBL_ARMS_FIT_JSON};
 
@@ -23,15 +25,10 @@ fn mixed_precision_stays_within_a_hundredth_of_the_fit_tolerances() {
     let mixed = FittedPaths::new(&fit).unwrap().mixed_precision();
     let (mut a, mut b) = (double.new_state(), mixed.new_state());
     let n = ranges.len();
-    // A fixed linear congruential sequence: the same poses on every run.
-    let mut seed = 0x2545_f491_4f6c_dd1du64;
-    let mut uniform = || {
-        seed = seed.wrapping_mul(6364136223846793005).wrapping_add(1442695040888963407);
-        (seed >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut uniform = common::Uniform(0x2545_f491_4f6c_dd1d);
     let (mut length_worst, mut arm_worst) = (0.0f64, 0.0f64);
     for _ in 0..2000 {
-        let q: Vec<f64> = ranges.iter().map(|[low, high]| low + (high - low) * uniform()).collect();
+        let q: Vec<f64> = ranges.iter().map(|[low, high]| low + (high - low) * uniform.next()).collect();
         double.evaluate(&q, &mut a);
         mixed.evaluate(&q, &mut b);
         for m in 0..double.muscle_count() {

@@ -49,6 +49,9 @@ pub(super) struct Fibers {
     pub(super) held_torques: Vec<f64>,
     /// The first muscle whose predicted fibre step failed, named (the tick cannot be taken).
     prediction_error: Option<String>,
+    /// [`Simulation::tendon_end_weight`] for the tick predicted: the share of the change the
+    /// held torques and the stiffness over the tick both carry.
+    end_weight: f64,
 }
 
 impl Fibers {
@@ -68,6 +71,7 @@ impl Fibers {
                     predicted_change: vec![0.0; muscles],
                     held_torques: vec![0.0; held],
                     prediction_error: None,
+                    end_weight: 0.5,
                 }
             }
         }
@@ -131,6 +135,7 @@ impl Simulation {
         let dt = self.options.dt;
         let weight = self.tendon_end_weight();
         let fibers = &mut self.fibers;
+        fibers.end_weight = weight;
         fibers.held_torques.fill(0.0);
         fibers.prediction_error = None;
         for (m, muscle) in muscles.iter().enumerate() {
@@ -165,10 +170,10 @@ impl Simulation {
     }
 
     /// The tendon force's stiffness over the coming tick that the skeleton's implicit step
-    /// applies (N/m): the predicted step's, times [`Simulation::tendon_end_weight`].
+    /// applies (N/m): the predicted step's, times the prediction's [`Simulation::tendon_end_weight`].
     pub(super) fn elastic_stiffness_over_tick(&self, m: usize) -> f64 {
         let LawMuscles::Millard(muscles) = &self.arm.law_muscles else { return 0.0 };
-        self.tendon_end_weight() * muscles[m].tendon_stiffness_over_step(&self.fibers.next_steps[m])
+        self.fibers.end_weight * muscles[m].tendon_stiffness_over_step(&self.fibers.next_steps[m])
     }
 
     /// The share of the tendon force's change over the coming tick the skeleton's step takes:

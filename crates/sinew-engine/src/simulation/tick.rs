@@ -86,9 +86,13 @@ struct AlphaState {
 impl AlphaState {
     /// Whether these accelerations were left at exactly `q`, `v`.
     fn holds_at(&self, q: &[f64], v: &[f64]) -> bool {
-        let same = |a: &[f64], b: &[f64]| a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits());
-        self.valid && same(&self.q, q) && same(&self.v, v)
+        self.valid && same_bits(&self.q, q) && same_bits(&self.v, v)
     }
+}
+
+/// Whether `a` and `b` hold the same numbers to the bit (a state a cache was made at).
+fn same_bits(a: &[f64], b: &[f64]) -> bool {
+    a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits())
 }
 
 /// The limit springs' generalized forces `τ_s(q₀)` at the tick's start and their stiffness
@@ -185,8 +189,7 @@ impl CachedEquations {
     /// Kinematics, `M`, `C` and `∂V/∂q` at `q`, `v`: evaluated unless already held (the same
     /// bits of `q` and `v`).
     pub(super) fn at(&mut self, arm: &ArmModel, q: &[f64], v: &[f64]) -> &mut Workspace {
-        let same = |a: &[f64], b: &[f64]| a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits());
-        if !(self.valid && same(&self.q, q) && same(&self.v, v)) {
+        if !(self.valid && same_bits(&self.q, q) && same_bits(&self.v, v)) {
             arm.bodies.equations_of_motion(arm.paths.skeleton(), q, v, &mut self.workspace);
             self.q.copy_from_slice(q);
             self.v.copy_from_slice(v);
@@ -201,7 +204,7 @@ impl CachedEquations {
     ///
     /// [`RigidBodies::mass_matrix_at`]: sinew_dynamics::RigidBodies::mass_matrix_at
     fn mass_at(&mut self, arm: &ArmModel, q: &[f64]) -> &Workspace {
-        if !(self.valid && self.q.iter().zip(q).all(|(x, y)| x.to_bits() == y.to_bits())) {
+        if !(self.valid && same_bits(&self.q, q)) {
             self.valid = false;
             arm.bodies.mass_matrix_at(arm.paths.skeleton(), q, &mut self.workspace);
         }

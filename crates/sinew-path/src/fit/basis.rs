@@ -76,40 +76,13 @@ impl ChebyshevBasis {
 
     /// `T_0(x) … T_degree(x)` for every coordinate into `table[k * (degree + 1) + n]`.
     pub fn chebyshev_table(&self, x: &[f64], table: &mut [f64]) {
-        let stride = self.degree + 1;
-        for k in 0..self.dims {
-            let row = &mut table[k * stride..(k + 1) * stride];
-            row[0] = 1.0;
-            if stride > 1 {
-                row[1] = x[k];
-            }
-            for n in 2..stride {
-                row[n] = 2.0 * x[k] * row[n - 1] - row[n - 2];
-            }
-        }
+        self.chebyshev_table_lanes::<1>(x.as_chunks().0, table.as_chunks_mut().0)
     }
 
-    /// The value of every term at the scaled coordinates whose Chebyshev table is `table`.
+    /// The value of every term at the scaled coordinates whose Chebyshev table is `table`: the
+    /// recursion of [`ChebyshevBasis::values_lanes`] on one lane (the fitted paths' hot loop).
     pub fn values(&self, table: &[f64], values: &mut [f64]) {
-        let values = &mut values[..self.steps.len()];
-        assert!(
-            table.len() >= self.dims * (self.degree + 1),
-            "a Chebyshev table of {} entries for {} coordinates of degree {}",
-            table.len(),
-            self.dims,
-            self.degree
-        );
-        values[0] = 1.0;
-        for t in 1..values.len() {
-            // SAFETY: `t < steps.len() = values.len()`; by construction (`new`) every step's
-            // parent is an earlier term (`parent < t`) and its entry is within the table of
-            // `dims · (degree + 1)` entries, checked above. The hot loop of the fitted paths:
-            // without the three bounds checks it takes 0.7 of the time.
-            unsafe {
-                let (parent, entry) = *self.steps.get_unchecked(t);
-                *values.get_unchecked_mut(t) = *values.get_unchecked(parent as usize) * *table.get_unchecked(entry as usize);
-            }
-        }
+        self.values_lanes::<1>(table.as_chunks().0, values.as_chunks_mut().0)
     }
 
     /// [`ChebyshevBasis::chebyshev_table`] for `L` people at once, one lane each:
@@ -147,8 +120,10 @@ impl ChebyshevBasis {
         );
         values[0] = [1.0; L];
         for t in 1..values.len() {
-            // SAFETY: as in `values`: `t < steps.len() = values.len()`, every step's parent is
-            // an earlier term and its entry within the table (checked above and in `new`).
+            // SAFETY: `t < steps.len() = values.len()`; by construction (`new`) every step's
+            // parent is an earlier term (`parent < t`) and its entry is within the table of
+            // `dims · (degree + 1)` entries, checked above. The hot loop of the fitted paths:
+            // without the three bounds checks it takes 0.7 of the time.
             unsafe {
                 let (parent, entry) = *self.steps.get_unchecked(t);
                 let parent = *values.get_unchecked(parent as usize);
