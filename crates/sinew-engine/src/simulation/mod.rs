@@ -7,6 +7,7 @@ mod fitted;
 mod muscle_law;
 mod reach;
 mod static_optimization;
+mod stiffness;
 mod strength;
 mod tick;
 mod together;
@@ -177,8 +178,10 @@ pub struct Simulation {
     /// Under [`MuscleLaw::MuJoCo`], each muscle's `(∂T/∂l, ∂T/∂l̇)` from the evaluation of its
     /// tension (the curves evaluated once for both).
     tension_slopes: Vec<(f64, f64)>,
-    /// Scratch of [`Simulation::linearize_muscles`]: the coordinates one muscle spans.
+    /// Scratch of [`Simulation::linearize_muscles`]: the coordinates one muscle spans, and each
+    /// muscle's slopes to take implicitly.
     spanned: Vec<usize>,
+    implicit_slopes: Vec<(f64, f64)>,
     muscle_torques: Vec<f64>,
     /// `∂τ_m/∂q` and `∂τ_m/∂q̇` of the muscles at the tick's start (negative semidefinite parts).
     muscle_stiffness: DMatrix<f64>,
@@ -266,6 +269,7 @@ impl Simulation {
             tensions: vec![0.0; muscles],
             tension_slopes: vec![(0.0, 0.0); muscles],
             spanned: Vec::with_capacity(n),
+            implicit_slopes: vec![(0.0, 0.0); muscles],
             muscle_torques: vec![0.0; n],
             muscle_stiffness: DMatrix::zeros(n, n),
             muscle_damping: DMatrix::zeros(n, n),
@@ -606,59 +610,6 @@ impl Simulation {
         self.evaluate_exact_muscles();
         self.predict_fibers();
         self.linearize_muscles();
-    }
-
-    /// The muscles' stiffness and damping in the free coordinates, for the implicit part of
-    /// the step: with `k_l = ∂T/∂l ≥ 0` and `k_v = ∂T/∂l̇ ≥ 0` (the rising force-length and
-    /// force-velocity slopes, from the curves' derivatives; falling slopes are
-    /// left explicit) and `l̇ = −rᵀq̇`, `∂τ/∂q ≈ −Σ k_l r rᵀ` and `∂τ/∂q̇ = −Σ k_v r rᵀ`.
-    fn linearize_muscles(&mut self) {
-        self.muscle_stiffness.fill(0.0);
-        self.muscle_damping.fill(0.0);
-        if !self.options.muscles {
-            return;
-        }
-        let n = self.q.len();
-        let mut spanned = std::mem::take(&mut self.spanned);
-        for m in 0..self.results.len() {
-            if !self.enabled[m] {
-                continue;
-            }
-            let (l, v, a) = (self.lengths[m], self.muscle_speeds[m], self.activations[m]);
-            let (k_l, k_v) = self.held_law_slopes(m, l, v, a);
-            let (k_l, k_v) = (k_l.max(0.0), k_v.max(0.0));
-            if !(k_l.is_finite() && k_v.is_finite()) || (k_l == 0.0 && k_v == 0.0) {
-                continue;
-            }
-            let r = &self.applied_arms[m];
-            let (stiffness, damping) = (self.muscle_stiffness.as_mut_slice(), self.muscle_damping.as_mut_slice());
-            // The upper triangle here (column-major storage), mirrored below once all muscles
-            // are in; the coordinates a muscle does not span (moment arm 0) would add exact zeros.
-            spanned.clear();
-            for (j, &arm) in r.iter().enumerate() {
-                if arm != 0.0 {
-                    spanned.push(j);
-                }
-            }
-            for (b, &j) in spanned.iter().enumerate() {
-                let column = j * n;
-                for &i in &spanned[..=b] {
-                    let rr = r[i] * r[j];
-                    stiffness[column + i] -= k_l * rr;
-                    damping[column + i] -= k_v * rr;
-                }
-            }
-        }
-        self.spanned = spanned;
-        for matrix in [&mut self.muscle_stiffness, &mut self.muscle_damping] {
-            let entries = matrix.as_mut_slice();
-            for j in 0..n {
-                for i in j + 1..n {
-                    // (i, j) from (j, i), column-major.
-                    entries[j * n + i] = entries[i * n + j];
-                }
-            }
-        }
     }
 
     /// One tick, the pipeline's last three stages in order: [`Simulation::advance_activations`]

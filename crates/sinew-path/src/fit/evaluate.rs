@@ -26,6 +26,8 @@ pub(super) struct Group {
     pub(super) centre: Vec<f64>,
     pub(super) half_width: Vec<f64>,
     pub(super) basis: ChebyshevBasis,
+    /// The muscles of the group, in increasing order.
+    pub(super) muscles: Vec<usize>,
 }
 
 #[derive(Clone, Debug)]
@@ -92,13 +94,20 @@ impl FittedPaths {
                 Some(g) => g,
                 None => {
                     let dims = muscle.coordinates.len();
-                    groups.push(Group { coordinates: muscle.coordinates.clone(), centre, half_width, basis: ChebyshevBasis::new(dims, 0) });
+                    groups.push(Group {
+                        coordinates: muscle.coordinates.clone(),
+                        centre,
+                        half_width,
+                        basis: ChebyshevBasis::new(dims, 0),
+                        muscles: Vec::new(),
+                    });
                     groups.len() - 1
                 }
             };
             if groups[group].basis.degree() < muscle.degree {
                 groups[group].basis = ChebyshevBasis::new(muscle.coordinates.len(), muscle.degree);
             }
+            groups[group].muscles.push(membership.len());
             membership.push(group);
         }
         let muscles = fit
@@ -218,6 +227,11 @@ impl FittedPaths {
     /// The free coordinates group `g`'s muscles span (indices into the free coordinates).
     pub fn group_coordinates(&self, g: usize) -> &[usize] {
         &self.groups[g].coordinates
+    }
+
+    /// The muscles of group `g`, in increasing order.
+    pub fn group_muscles(&self, g: usize) -> &[usize] {
+        &self.groups[g].muscles
     }
 
     /// As [`FittedPaths::evaluate_where`], evaluating only the groups `group_due` selects and,
