@@ -252,9 +252,7 @@ impl FittedPaths {
             group.basis.values(&state.table, &mut state.values[g]);
             if self.mixed {
                 let terms = group.basis.terms(group.basis.degree());
-                for (single, &double) in state.values32[g].iter_mut().zip(&state.values[g][CHUNK.min(terms)..terms]) {
-                    *single = double as f32;
-                }
+                fused::narrow(&state.values[g][CHUNK.min(terms)..terms], &mut state.values32[g]);
             }
         }
         for (m, muscle) in self.muscles.iter().enumerate() {

@@ -109,6 +109,34 @@ fn dots_in_chunks<const R: usize, const FUSED: bool>(interleaved: &[f64], basis:
     out
 }
 
+/// `to[i] = from[i] as f32` over the shorter of the two: in 256-bit registers where the
+/// processor has AVX2 (detected once; the same rounding either way).
+pub(super) fn narrow(from: &[f64], to: &mut [f32]) {
+    #[cfg(target_arch = "x86_64")]
+    {
+        static WIDE: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+        if *WIDE.get_or_init(|| is_x86_feature_detected!("avx2")) {
+            // SAFETY: the processor has AVX2 (checked just above).
+            return unsafe { narrow_wide(from, to) };
+        }
+    }
+    narrow_portably(from, to)
+}
+
+/// [`narrow`] compiled for AVX2.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn narrow_wide(from: &[f64], to: &mut [f32]) {
+    narrow_portably(from, to)
+}
+
+#[inline(always)]
+fn narrow_portably(from: &[f64], to: &mut [f32]) {
+    for (single, &double) in to.iter_mut().zip(from) {
+        *single = double as f32;
+    }
+}
+
 /// Terms per chunk of the single-precision part: two 256-bit registers of eight per output.
 pub(super) const CHUNK32: usize = 16;
 
