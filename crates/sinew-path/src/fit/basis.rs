@@ -22,19 +22,97 @@ pub(crate) struct ChebyshevBasis {
     steps: Vec<(u32, u32)>,
     /// `prefix[d]`: how many terms have total degree at most `d`.
     prefix: Vec<usize>,
+    /// For a basis in the nested order ([`ChebyshevBasis::nested`]), from 2 coordinates: the
+    /// products that make the basis in the first `k` coordinates from the one in the first
+    /// `k − 1`, for `k = 2..=dims` ([`ChebyshevBasis::values_by_levels`]).
+    levels: Vec<Vec<Fours>>,
+}
+
+/// Where [`ChebyshevBasis::values_by_levels`] keeps the first coordinate's Chebyshev values
+/// `T_0..T_degree` and, from `REVERSED(degree)`, the second's in reverse order, each followed by
+/// [`LEVEL_PADDING`] values: the basis in two coordinates is, degree `d` by degree, the
+/// element-wise product `T_s(x_1) · T_{d−s}(x_2)` over `s = 0..=d` of two contiguous ranges.
+const fn reversed(degree: usize) -> usize {
+    degree + 1 + LEVEL_PADDING
+}
+
+/// `to[at..at + 4] = from[start..start + 4] · table[entry]` from one level of a nested basis to
+/// the next (`from` the basis in one coordinate fewer): a run of products with one factor is
+/// cut into fours, the last reaching up to three values past the run (so that the loop has no
+/// inner loop whose length would change from run to run).
+#[derive(Clone, Copy, Debug)]
+struct Fours {
+    at: u32,
+    start: u32,
+    entry: u32,
+}
+
+/// Consecutive products with one factor: `to[at + i] = from[start + i] · table[entry]`.
+#[derive(Clone, Copy, Debug)]
+struct Run {
+    at: u32,
+    start: u32,
+    len: u32,
+    entry: u32,
 }
 
 impl ChebyshevBasis {
-    /// All terms in `dims` coordinates of total degree up to `degree`.
+    /// All terms in `dims` coordinates of total degree up to `degree`, each degree's in
+    /// lexicographic order (the order of a [`super::MuscleFit`]'s coefficients).
     pub fn new(dims: usize, degree: usize) -> ChebyshevBasis {
         assert!(dims <= MAX_DIMS && degree < 64, "a basis of {dims} coordinates and degree {degree} is out of range");
         let mut exponents = Vec::new();
-        let mut prefix = Vec::with_capacity(degree + 1);
         for total in 0..=degree {
             let mut current = [0u8; MAX_DIMS];
             push_with_sum(dims, 0, total, &mut current, &mut exponents);
-            prefix.push(exponents.len());
         }
+        ChebyshevBasis::with_order(dims, degree, exponents, Vec::new())
+    }
+
+    /// The same terms as [`ChebyshevBasis::new`], each degree's in the nested order: degree
+    /// `d`'s terms are, for `s = 0..=d`, the terms of degree `s` in the first `dims − 1`
+    /// coordinates (in their own nested order) times `T_{d−s}(x_last)`. So the basis in `k`
+    /// coordinates is, block by block, the basis in `k − 1` times one Chebyshev value: runs of
+    /// `C(s + k − 2, k − 2)` products of one factor ([`ChebyshevBasis::values_by_levels`]).
+    pub fn nested(dims: usize, degree: usize) -> ChebyshevBasis {
+        assert!(dims <= MAX_DIMS && degree < 64, "a basis of {dims} coordinates and degree {degree} is out of range");
+        let in_order = |k: usize| (0..=degree).flat_map(|total| nested_of_degree(k, total)).collect::<Vec<[u8; MAX_DIMS]>>();
+        let mut levels: Vec<Vec<Fours>> = Vec::new();
+        for k in 2..=dims {
+            let (lower, upper) = (in_order(k - 1), in_order(k));
+            let index: HashMap<[u8; MAX_DIMS], usize> = lower.iter().enumerate().map(|(i, e)| (*e, i)).collect();
+            let mut runs: Vec<Run> = Vec::new();
+            for (at, e) in upper.iter().enumerate() {
+                let mut prefix = *e;
+                prefix[k - 1] = 0;
+                let (at, start, entry) = (at as u32, index[&prefix] as u32, ((k - 1) * (degree + 1) + e[k - 1] as usize) as u32);
+                match runs.last_mut() {
+                    Some(run) if run.entry == entry && run.at + run.len == at && run.start + run.len == start => run.len += 1,
+                    _ => runs.push(Run { at, start, len: 1, entry }),
+                }
+            }
+            if k == 2 {
+                // `start` into the first row, `entry` into the reversed second (`reversed`).
+                let mut at = 0;
+                let mut pairs = Vec::new();
+                for d in 0..=degree {
+                    pairs.extend((0..=d).step_by(4).map(|i| Fours { at: (at + i) as u32, start: i as u32, entry: (reversed(degree) + degree - d + i) as u32 }));
+                    at += d + 1;
+                }
+                levels.push(pairs);
+            } else {
+                levels.push(runs.iter().flat_map(|r| (0..r.len).step_by(4).map(move |i| Fours { at: r.at + i, start: r.start + i, entry: r.entry })).collect());
+            }
+        }
+        ChebyshevBasis::with_order(dims, degree, in_order(dims), levels)
+    }
+
+    /// The basis of `exponents` (every exponent vector of total degree at most `degree`, in
+    /// increasing total degree).
+    fn with_order(dims: usize, degree: usize, exponents: Vec<[u8; MAX_DIMS]>, levels: Vec<Vec<Fours>>) -> ChebyshevBasis {
+        let degree_of = |e: &[u8; MAX_DIMS]| e.iter().map(|&x| x as usize).sum::<usize>();
+        assert!(exponents.windows(2).all(|w| degree_of(&w[0]) <= degree_of(&w[1])), "terms out of degree order");
+        let prefix = (0..=degree).map(|d| exponents.partition_point(|e| degree_of(e) <= d)).collect();
         let index: HashMap<[u8; MAX_DIMS], usize> = exponents.iter().enumerate().map(|(i, e)| (*e, i)).collect();
         let steps = exponents
             .iter()
@@ -51,7 +129,72 @@ impl ChebyshevBasis {
         for (t, &(parent, entry)) in steps.iter().enumerate().skip(1) {
             assert!((parent as usize) < t && (entry as usize) < dims * (degree + 1), "term {t}: parent {parent}, entry {entry}");
         }
-        ChebyshevBasis { dims, degree, exponents, steps, prefix }
+        ChebyshevBasis { dims, degree, exponents, steps, prefix, levels }
+    }
+
+    /// `coefficients` over this basis's first terms (a whole number of degrees) in the order
+    /// of `other`, a basis of the same coordinates (the same terms degree by degree).
+    pub fn reordered_as(&self, other: &ChebyshevBasis, coefficients: &[f64]) -> Vec<f64> {
+        let index: HashMap<[u8; MAX_DIMS], usize> = self.exponents[..coefficients.len()].iter().enumerate().map(|(i, e)| (*e, i)).collect();
+        other.exponents[..coefficients.len()].iter().map(|e| coefficients[index[e]]).collect()
+    }
+
+    /// Scratch values for [`ChebyshevBasis::values_by_levels`].
+    pub fn level_scratch(&self) -> usize {
+        let below = (2..self.dims).map(|k| ChebyshevBasis::count(k, self.degree)).max().unwrap_or(0);
+        (below + LEVEL_PADDING).max(reversed(self.degree) + self.degree + 1 + LEVEL_PADDING)
+    }
+
+    /// Number of terms of total degree at most `degree` in `dims` coordinates, `C(dims + degree, dims)`.
+    fn count(dims: usize, degree: usize) -> usize {
+        (1..=dims).fold(1, |c, k| c * (degree + k) / k)
+    }
+
+    /// The values of a nested basis ([`ChebyshevBasis::nested`]) at the scaled coordinates
+    /// whose Chebyshev table is `table`, level by level: the basis in the first coordinate is
+    /// the table's first row, and each next one is runs of the last times one table entry,
+    /// never reading what the same level writes (so the products go four to a 256-bit
+    /// register). Each term is the same product in the same order as in
+    /// [`ChebyshevBasis::values`] (the factors from the first coordinate to the last, a factor
+    /// `T_0 = 1` exact), so the values equal its bit for bit. `values` and the two scratch
+    /// buffers need [`LEVEL_PADDING`] values beyond the terms (written over, the ones of
+    /// `values` zeroed again); without AVX2, or for a basis not nested, this is
+    /// [`ChebyshevBasis::values`].
+    pub fn values_by_levels(&self, table: &[f64], values: &mut [f64], scratch: &mut [f64], other: &mut [f64]) {
+        let terms = self.exponents.len();
+        let stride = self.degree + 1;
+        #[cfg(target_arch = "x86_64")]
+        {
+            static WIDE: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+            let room = values.len() >= terms + LEVEL_PADDING && scratch.len().min(other.len()) >= self.level_scratch() && table.len() >= self.dims * stride;
+            if self.levels.len() + 1 == self.dims.max(1) && self.dims >= 2 && room && *WIDE.get_or_init(|| is_x86_feature_detected!("avx2")) {
+                let (mut from, mut to) = (scratch, other);
+                let second = reversed(self.degree);
+                from[..stride].copy_from_slice(&table[..stride]);
+                for (reversed, &value) in from[second..second + stride].iter_mut().zip(table[stride..2 * stride].iter().rev()) {
+                    *reversed = value;
+                }
+                for (k, fours) in self.levels.iter().enumerate() {
+                    let last = k + 1 == self.levels.len();
+                    let out: &mut [f64] = if last { &mut *values } else { &mut *to };
+                    // SAFETY: the processor has AVX2 (checked above); every product lies within
+                    // its level's terms (and the padding) in `from` and `out`, and its entry
+                    // within the table, or for the second coordinate within `from`'s reversed
+                    // row (by construction, `nested`; the room checked above).
+                    unsafe {
+                        if k == 0 {
+                            pair_products_in_fours(fours, from, out);
+                        } else {
+                            products_in_fours(fours, table, from, out);
+                        }
+                    }
+                    std::mem::swap(&mut from, &mut to);
+                }
+                values[terms..terms + LEVEL_PADDING].fill(0.0);
+                return;
+            }
+        }
+        self.values(table, values)
     }
 
     /// Number of coordinates.
@@ -186,6 +329,75 @@ impl ChebyshevBasis {
     }
 }
 
+/// Values past the terms that [`ChebyshevBasis::values_by_levels`] may write over (its last
+/// four products of a run may reach three past it).
+pub(crate) const LEVEL_PADDING: usize = 3;
+
+/// `out[at..at + 4] = from[start..start + 4] · table[entry]` for each of `fours`, in order.
+///
+/// # Safety
+/// The processor must have AVX2; each one's `start + 4` must be within `from`, its `at + 4`
+/// within `out` and its `entry` within `table`.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn products_in_fours(fours: &[Fours], table: &[f64], from: &[f64], out: &mut [f64]) {
+    use std::arch::x86_64::{_mm256_loadu_pd, _mm256_mul_pd, _mm256_set1_pd, _mm256_storeu_pd};
+    let (table, from, out) = (table.as_ptr(), from.as_ptr(), out.as_mut_ptr());
+    for &Fours { at, start, entry } in fours {
+        // SAFETY: in bounds by the function's contract.
+        unsafe {
+            let factor = _mm256_set1_pd(*table.add(entry as usize));
+            _mm256_storeu_pd(out.add(at as usize), _mm256_mul_pd(_mm256_loadu_pd(from.add(start as usize)), factor));
+        }
+    }
+}
+
+/// `out[at..at + 4] = from[start..start + 4] · from[entry..entry + 4]` for each of `fours`.
+///
+/// # Safety
+/// The processor must have AVX2; each one's `start + 4` and `entry + 4` must be within
+/// `from`, its `at + 4` within `out`.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn pair_products_in_fours(fours: &[Fours], from: &[f64], out: &mut [f64]) {
+    use std::arch::x86_64::{_mm256_loadu_pd, _mm256_mul_pd, _mm256_storeu_pd};
+    let (from, out) = (from.as_ptr(), out.as_mut_ptr());
+    for &Fours { at, start, entry } in fours {
+        // SAFETY: in bounds by the function's contract.
+        unsafe {
+            let product = _mm256_mul_pd(_mm256_loadu_pd(from.add(start as usize)), _mm256_loadu_pd(from.add(entry as usize)));
+            _mm256_storeu_pd(out.add(at as usize), product);
+        }
+    }
+}
+
+/// The exponent vectors in `dims` coordinates of total degree exactly `total`, in the nested
+/// order of [`ChebyshevBasis::nested`].
+fn nested_of_degree(dims: usize, total: usize) -> Vec<[u8; MAX_DIMS]> {
+    match dims {
+        0 => {
+            if total == 0 {
+                vec![[0; MAX_DIMS]]
+            } else {
+                Vec::new()
+            }
+        }
+        1 => {
+            let mut e = [0; MAX_DIMS];
+            e[0] = total as u8;
+            vec![e]
+        }
+        _ => (0..=total)
+            .flat_map(|s| {
+                nested_of_degree(dims - 1, s).into_iter().map(move |mut e| {
+                    e[dims - 1] = (total - s) as u8;
+                    e
+                })
+            })
+            .collect(),
+    }
+}
+
 /// Appends, in lexicographic order, every exponent vector over coordinates `from..dims` summing
 /// to `remaining`.
 fn push_with_sum(dims: usize, from: usize, remaining: usize, current: &mut [u8; MAX_DIMS], out: &mut Vec<[u8; MAX_DIMS]>) {
@@ -239,6 +451,35 @@ mod tests {
             // T_n(cos θ) = cos nθ.
             let expected: f64 = (0..3).map(|k| (e[k] as f64 * x[k].acos()).cos()).product();
             assert!((values[t] - expected).abs() < 1e-12, "term {e:?}: {} vs {expected}", values[t]);
+        }
+    }
+
+    #[test]
+    fn the_nested_order_has_the_same_terms_and_values_level_by_level() {
+        for (dims, degree) in [(1, 13), (2, 12), (3, 10), (4, 8), (5, 7), (7, 4), (3, 1), (2, 0)] {
+            let (lexicographic, nested) = (ChebyshevBasis::new(dims, degree), ChebyshevBasis::nested(dims, degree));
+            let x: Vec<f64> = (0..dims).map(|k| 0.9 - 0.37 * k as f64).collect();
+            let mut table = vec![0.0; dims * (degree + 1)];
+            lexicographic.chebyshev_table(&x, &mut table);
+            let terms = lexicographic.terms(degree);
+            let mut by_lexicographic = vec![0.0; terms];
+            lexicographic.values(&table, &mut by_lexicographic);
+            let mut by_steps = vec![0.0; terms];
+            nested.values(&table, &mut by_steps);
+            let mut by_levels = vec![f64::NAN; terms + LEVEL_PADDING];
+            let mut scratch = [vec![f64::NAN; nested.level_scratch()], vec![f64::NAN; nested.level_scratch()]];
+            let [lower, upper] = &mut scratch;
+            nested.values_by_levels(&table, &mut by_levels, lower, upper);
+            for d in 0..=degree {
+                assert_eq!(nested.terms(d), lexicographic.terms(d), "{dims} coordinates: the terms of degree ≤ {d}");
+            }
+            // The same products in the same order for every term: equal bit for bit.
+            let expected = lexicographic.reordered_as(&nested, &by_lexicographic);
+            assert_eq!(by_steps, expected, "{dims} coordinates, degree {degree}, by steps");
+            assert_eq!(by_levels[..terms], expected[..], "{dims} coordinates, degree {degree}, by levels");
+            if dims >= 2 {
+                assert_eq!(by_levels[terms..], [0.0; LEVEL_PADDING], "the padding zeroed");
+            }
         }
     }
 

@@ -1,7 +1,7 @@
 //! Evaluating fitted paths: lengths and moment arms of every muscle from one basis evaluation
 //! per group of muscles that span the same coordinates.
 
-use super::basis::ChebyshevBasis;
+use super::basis::{ChebyshevBasis, LEVEL_PADDING};
 use super::fused::{self, CHUNK, CHUNK32};
 use super::{FitError, PathFit};
 
@@ -75,6 +75,8 @@ pub struct FittedState {
     /// Per group, the basis values after the first [`CHUNK`] in single precision (zero-padded
     /// to whole chunks of [`CHUNK32`]), under [`FittedPaths::mixed_precision`].
     values32: Vec<Vec<f32>>,
+    /// The two levels of [`ChebyshevBasis::values_by_levels`] before a group's last.
+    levels: [Vec<f64>; 2],
 }
 
 impl FittedPaths {
@@ -105,7 +107,7 @@ impl FittedPaths {
                 }
             };
             if groups[group].basis.degree() < muscle.degree {
-                groups[group].basis = ChebyshevBasis::new(muscle.coordinates.len(), muscle.degree);
+                groups[group].basis = ChebyshevBasis::nested(muscle.coordinates.len(), muscle.degree);
             }
             groups[group].muscles.push(membership.len());
             membership.push(group);
@@ -116,20 +118,23 @@ impl FittedPaths {
             .zip(membership)
             .map(|(muscle, group)| {
                 // A muscle's terms are a prefix of its group's (terms are ordered by degree).
+                // Its coefficients come in the lexicographic order of `ChebyshevBasis::new`
+                // and the group evaluates its basis in the nested order: the same terms degree
+                // by degree, so each vector is permuted within its degrees.
                 let basis = &groups[group].basis;
+                let lexicographic = ChebyshevBasis::new(basis.dims(), muscle.degree);
                 let value_terms = basis.terms(muscle.degree);
                 let slope_terms = basis.terms(muscle.degree.saturating_sub(1));
-                let slopes: Vec<Vec<f64>> = groups[group]
-                    .half_width
-                    .iter()
-                    .enumerate()
-                    .map(|(k, half)| basis.derivative_coefficients(&muscle.coefficients, muscle.degree, k).iter().map(|c| c / half).collect())
-                    .collect();
-                let vectors: Vec<&[f64]> = std::iter::once(&muscle.coefficients[..]).chain(slopes.iter().map(|s| &s[..])).collect();
+                let slopes = groups[group].half_width.iter().enumerate().map(|(k, half)| {
+                    lexicographic.derivative_coefficients(&muscle.coefficients, muscle.degree, k).iter().map(|c| c / half).collect::<Vec<f64>>()
+                });
+                let vectors: Vec<Vec<f64>> =
+                    std::iter::once(muscle.coefficients.clone()).chain(slopes).map(|v| lexicographic.reordered_as(basis, &v)).collect();
+                let vectors: Vec<&[f64]> = vectors.iter().map(|v| &v[..]).collect();
                 let shared = fused::interleave(&vectors, slope_terms);
                 let head = fused::interleave(&vectors, slope_terms.min(CHUNK));
                 let rest32 = fused::interleave32(&vectors, CHUNK, slope_terms);
-                let tail = muscle.coefficients[slope_terms..value_terms].to_vec();
+                let tail = vectors[0][slope_terms..value_terms].to_vec();
                 FastMuscle { group, value_terms, slope_terms, shared, head, rest32, tail }
             })
             .collect();
@@ -195,7 +200,8 @@ impl FittedPaths {
             moment_arms: vec![0.0; self.muscles.len() * self.free],
             table: vec![0.0; widest],
             // Zero-padded to whole chunks: [`fused::dots`] reads them whole.
-            values: self.groups.iter().map(|g| vec![0.0; g.basis.terms(g.basis.degree()).div_ceil(CHUNK) * CHUNK]).collect(),
+            values: self.groups.iter().map(|g| vec![0.0; (g.basis.terms(g.basis.degree()) + LEVEL_PADDING).div_ceil(CHUNK) * CHUNK]).collect(),
+            levels: std::array::from_fn(|_| vec![0.0; self.groups.iter().map(|g| g.basis.level_scratch()).max().unwrap_or(0)]),
             sums: vec![0.0; 1 + self.groups.iter().map(|g| g.coordinates.len()).max().unwrap_or(0)],
             values32: self.groups.iter().map(|g| vec![0.0; g.basis.terms(g.basis.degree()).saturating_sub(CHUNK).div_ceil(CHUNK32) * CHUNK32]).collect(),
             scaled: self.groups.iter().map(|g| vec![0.0; g.coordinates.len()]).collect(),
@@ -249,7 +255,8 @@ impl FittedPaths {
                 state.outside[g][k] = (x - inside) * group.half_width[k];
             }
             group.basis.chebyshev_table(&state.scaled[g], &mut state.table);
-            group.basis.values(&state.table, &mut state.values[g]);
+            let [lower, upper] = &mut state.levels;
+            group.basis.values_by_levels(&state.table, &mut state.values[g], lower, upper);
             if self.mixed {
                 let terms = group.basis.terms(group.basis.degree());
                 fused::narrow(&state.values[g][CHUNK.min(terms)..terms], &mut state.values32[g]);
