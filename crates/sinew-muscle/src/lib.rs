@@ -16,6 +16,7 @@ mod activation;
 mod curves;
 pub mod millard;
 mod prepared;
+mod prepared_lanes;
 
 pub use activation::{activation_rate, ActivationDynamics};
 pub use curves::{
@@ -23,6 +24,7 @@ pub use curves::{
     tension_and_slopes, tension_slopes, MuscleParameters,
 };
 pub use prepared::PreparedMuscle;
+pub use prepared_lanes::PreparedMuscles;
 
 /// MuJoCo's `mjMINVAL`: the floor of every divisor.
 pub const MIN_VALUE: f64 = 1e-15;

@@ -9,26 +9,26 @@ use crate::{MuscleParameters, MIN_VALUE};
 /// One muscle's curve constants, from its [`MuscleParameters`].
 #[derive(Clone, Debug, PartialEq)]
 pub struct PreparedMuscle {
-    peak_force: f64,
-    range_start: f64,
-    length_start: f64,
+    pub(crate) peak_force: f64,
+    pub(crate) range_start: f64,
+    pub(crate) length_start: f64,
     /// `1 / max(L0, MIN_VALUE)`.
-    per_optimal: f64,
+    pub(crate) per_optimal: f64,
     /// `1 / max(L0·vmax, MIN_VALUE)` (the gain's speed) and `1 / max(max(L0, MIN)·vmax, MIN)`
     /// (the slopes'), equal unless `L0` is below `MIN_VALUE`.
-    per_gain_speed: f64,
-    per_speed_scale: f64,
-    lmin: f64,
-    lmax: f64,
+    pub(crate) per_gain_speed: f64,
+    pub(crate) per_speed_scale: f64,
+    pub(crate) lmin: f64,
+    pub(crate) lmax: f64,
     /// The active curve's knots `(lmin + 1)/2`, `(1 + lmax)/2` and its pieces' reciprocal widths.
-    low_knot: f64,
-    high_knot: f64,
-    per_width: [f64; 4],
-    fpmax: f64,
-    fvmax: f64,
+    pub(crate) low_knot: f64,
+    pub(crate) high_knot: f64,
+    pub(crate) per_width: [f64; 4],
+    pub(crate) fpmax: f64,
+    pub(crate) fvmax: f64,
     /// `fvmax − 1` and its reciprocal.
-    lengthening: f64,
-    per_lengthening: f64,
+    pub(crate) lengthening: f64,
+    pub(crate) per_lengthening: f64,
 }
 
 impl PreparedMuscle {

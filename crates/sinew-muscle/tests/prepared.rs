@@ -10,7 +10,7 @@
 
 mod common;
 
-use sinew_muscle::{tension_and_slopes, PreparedMuscle};
+use sinew_muscle::{tension_and_slopes, PreparedMuscle, PreparedMuscles};
 
 #[test]
 fn prepared_curves_equal_mujocos_formulas_to_rounding() {
@@ -34,6 +34,55 @@ fn prepared_curves_equal_mujocos_formulas_to_rounding() {
                     assert!((k_v - pk_v).abs() <= 1e-13 * force / (optimal * p.vmax), "{at}: ∂T/∂l̇ {pk_v} against {k_v}");
                     compared += 1;
                 }
+            }
+        }
+    }
+    assert!(compared > 20_000, "{compared}");
+}
+
+/// [`PreparedMuscles`] (four muscles to a register, every piece computed and one selected)
+/// against each muscle's [`PreparedMuscle::tension_and_slopes`]: the same operations on the
+/// piece that applies, so equal bit for bit. Seven muscles (a group of four and a padded one
+/// of three) of different constants, each at its own point of the grid, knots and NaN
+/// included.
+#[test]
+fn muscles_in_lanes_equal_each_muscle_bit_for_bit() {
+    let parameters: Vec<_> = (0..7)
+        .map(|k| {
+            let mut p = common::deltoid_like();
+            p.lmin = 0.45 + 0.02 * k as f64;
+            p.lmax = 1.55 + 0.03 * k as f64;
+            p.fvmax = 1.1 + 0.05 * k as f64;
+            p.force = if k == 3 { -1.0 } else { 900.0 + 50.0 * k as f64 };
+            p
+        })
+        .collect();
+    let single: Vec<PreparedMuscle> = parameters.iter().map(PreparedMuscle::new).collect();
+    let together = PreparedMuscles::new(&single);
+    assert_eq!(together.len(), 7);
+    let (knots, speeds) = common::length_and_speed_grid(&parameters[0]);
+    let mut out = vec![(0.0, 0.0, 0.0); 7];
+    let mut compared = 0;
+    for (i, &l_norm) in knots.iter().chain(&[f64::NAN]).enumerate() {
+        for (j, &v_norm) in speeds.iter().enumerate() {
+            // Each muscle at another point of the grid, so that the lanes take different pieces.
+            let point = |m: usize| {
+                (knots.get((i + 3 * m) % knots.len()).copied().map_or(l_norm, |k| if l_norm.is_nan() { l_norm } else { k }), speeds[(j + 5 * m) % speeds.len()])
+            };
+            let (lengths, velocities): (Vec<f64>, Vec<f64>) = (0..7)
+                .map(|m| {
+                    let p = &parameters[m];
+                    let (l, v) = point(m);
+                    (p.length_range[0] + (l - p.range[0]) * p.optimal_length(), v * p.optimal_length() * p.vmax)
+                })
+                .unzip();
+            let activations: Vec<f64> = (0..7).map(|m| [0.0, 0.3, 1.0][(i + j + m) % 3]).collect();
+            together.tensions_and_slopes(&lengths, &velocities, &activations, &mut out);
+            for m in 0..7 {
+                let expected = single[m].tension_and_slopes(lengths[m], velocities[m], activations[m]);
+                let bits = |(a, b, c): (f64, f64, f64)| (a.to_bits(), b.to_bits(), c.to_bits());
+                assert_eq!(bits(out[m]), bits(expected), "muscle {m} at {:?}: {:?} against {expected:?}", point(m), out[m]);
+                compared += 1;
             }
         }
     }

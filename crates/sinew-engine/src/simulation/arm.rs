@@ -24,6 +24,8 @@ pub struct ArmModel {
     pub(super) calibration: MuscleCalibration,
     /// The calibration's curve constants with their divisions done (the MuJoCo law's tension).
     pub(super) prepared: Vec<sinew_muscle::PreparedMuscle>,
+    /// The same, four muscles to a register (the fitted muscles' tensions, all at once).
+    pub(super) prepared_together: sinew_muscle::PreparedMuscles,
     /// What the muscle law needs per muscle (built from the model).
     pub(super) law_muscles: muscle_law::LawMuscles,
     /// The law `law_muscles` was built for.
@@ -73,6 +75,7 @@ impl ArmModel {
             paths,
             limits,
             prepared: calibration.parameters.iter().map(sinew_muscle::PreparedMuscle::new).collect(),
+            prepared_together: sinew_muscle::PreparedMuscles::new(&calibration.parameters.iter().map(sinew_muscle::PreparedMuscle::new).collect::<Vec<_>>()),
             calibration,
             free_names,
             free_ranges,

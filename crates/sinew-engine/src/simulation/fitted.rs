@@ -1,6 +1,7 @@
 //! The MuscleForce stage on fitted paths ([`sinew_path::fit`]): every muscle's length and
 //! moment arms from its polynomial at every tick, no exact wrapping in the loop.
 
+use super::muscle_law::LawMuscles;
 use super::Simulation;
 use sinew_path::PathGeometry;
 
@@ -36,6 +37,8 @@ impl Simulation {
                 }
             }
         }
+        // Under the MuJoCo law the tensions come all at once, four muscles to a register.
+        let together = matches!(self.arm.law_muscles, LawMuscles::MuJoCo);
         for m in 0..self.lengths.len() {
             if !self.enabled[m] || !fit.is_reliable(m) {
                 continue;
@@ -51,11 +54,28 @@ impl Simulation {
                 }
             }
             self.muscle_speeds[m] = -arms.iter().zip(&self.qdot).map(|(r, v)| r * v).sum::<f64>();
-            self.update_tension(m);
-            for (torque, arm) in self.muscle_torques.iter_mut().zip(&self.applied_arms[m]) {
-                *torque += arm * self.tensions[m];
+            if !together {
+                self.update_tension(m);
             }
         }
+        if together {
+            self.arm.prepared_together.tensions_and_slopes(&self.lengths, &self.muscle_speeds, &self.activations, &mut self.law_outputs);
+        }
+        // The torques coordinate by coordinate, each a sum in a register over the muscles in
+        // order (the muscles not taken here adding zero): the same sums as muscle by muscle.
+        for m in 0..self.lengths.len() {
+            self.taken_tensions[m] = 0.0;
+            if !self.enabled[m] || !fit.is_reliable(m) {
+                continue;
+            }
+            if together {
+                let (tension, by_length, by_speed) = self.law_outputs[m];
+                self.tensions[m] = tension;
+                self.tension_slopes[m] = (by_length, by_speed);
+            }
+            self.taken_tensions[m] = self.tensions[m];
+        }
+        add_torques(&self.fitted_state.moment_arms, &self.taken_tensions, &mut self.muscle_torques);
         self.fitted_groups_due = groups_due;
     }
 
@@ -98,5 +118,38 @@ impl Simulation {
         let mut geometry = PathGeometry::default();
         self.arm.paths.evaluate_geometry(&self.kinematics, index, &mut geometry);
         geometry
+    }
+}
+
+/// `torques[j] += Σ_m arms[m · n + j] · tensions[m]` (`n = torques.len()`), each sum taken over
+/// the muscles in order from zero, four coordinates at a time (four sums in one register, so
+/// that no sum waits on another; the last four overlapping the ones before when `n` is not a
+/// multiple of four).
+fn add_torques(arms: &[f64], tensions: &[f64], torques: &mut [f64]) {
+    let n = torques.len();
+    let sums = |first: usize| {
+        let mut sums = [0.0; 4];
+        for (m, &tension) in tensions.iter().enumerate() {
+            let row = &arms[m * n + first..m * n + first + 4];
+            for k in 0..4 {
+                sums[k] += row[k] * tension;
+            }
+        }
+        sums
+    };
+    if n < 4 {
+        for (j, torque) in torques.iter_mut().enumerate() {
+            *torque += tensions.iter().enumerate().fold(0.0, |sum, (m, &tension)| sum + arms[m * n + j] * tension);
+        }
+        return;
+    }
+    let mut first = 0;
+    while first < n {
+        let start = first.min(n - 4);
+        let block = sums(start);
+        for j in first..start + 4 {
+            torques[j] += block[j - start];
+        }
+        first = start + 4;
     }
 }

@@ -182,6 +182,11 @@ pub struct Simulation {
     /// muscle's slopes to take implicitly.
     spanned: Vec<usize>,
     implicit_slopes: Vec<(f64, f64)>,
+    /// Scratch of the fitted muscles' tensions under [`MuscleLaw::MuJoCo`]: `(T, ∂T/∂l, ∂T/∂l̇)`
+    /// per muscle, evaluated all at once.
+    law_outputs: Vec<(f64, f64, f64)>,
+    /// Scratch: each fitted muscle's tension, zero for the others.
+    taken_tensions: Vec<f64>,
     muscle_torques: Vec<f64>,
     /// `∂τ_m/∂q` and `∂τ_m/∂q̇` of the muscles at the tick's start (negative semidefinite parts).
     muscle_stiffness: DMatrix<f64>,
@@ -270,6 +275,8 @@ impl Simulation {
             tension_slopes: vec![(0.0, 0.0); muscles],
             spanned: Vec::with_capacity(n),
             implicit_slopes: vec![(0.0, 0.0); muscles],
+            law_outputs: vec![(0.0, 0.0, 0.0); muscles],
+            taken_tensions: vec![0.0; muscles],
             muscle_torques: vec![0.0; n],
             muscle_stiffness: DMatrix::zeros(n, n),
             muscle_damping: DMatrix::zeros(n, n),
