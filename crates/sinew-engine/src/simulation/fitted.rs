@@ -39,13 +39,20 @@ impl Simulation {
         }
         // Under the MuJoCo law the tensions come all at once, four muscles to a register.
         let together = matches!(self.arm.law_muscles, LawMuscles::MuJoCo);
+        let every = (0..self.lengths.len()).all(|m| self.enabled[m] && fit.is_reliable(m));
+        if every {
+            // One copy of them all (one per muscle was a library call each).
+            self.applied_arms.values.copy_from_slice(&self.fitted_state.moment_arms);
+        }
         for m in 0..self.lengths.len() {
             if !self.enabled[m] || !fit.is_reliable(m) {
                 continue;
             }
             let g = fit.muscle_group(m);
             let arms = &self.fitted_state.moment_arms[m * n..(m + 1) * n];
-            self.applied_arms[m].copy_from_slice(arms);
+            if !every {
+                self.applied_arms[m].copy_from_slice(arms);
+            }
             self.lengths[m] = self.fitted_state.lengths[m];
             if !groups_due[g] {
                 // l(q) ≈ l(q₀) − r(q₀)·(q − q₀) since the group's last evaluation.

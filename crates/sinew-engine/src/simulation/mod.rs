@@ -192,7 +192,7 @@ pub struct Simulation {
     muscle_stiffness: DMatrix<f64>,
     muscle_damping: DMatrix<f64>,
     /// Per muscle, the moment arms actually applied (the last good ones at a discontinuity).
-    applied_arms: Vec<Vec<f64>>,
+    applied_arms: MomentArms,
     path_glitches: Vec<usize>,
     enabled: Vec<bool>,
     saved_activations: Vec<f64>,
@@ -280,7 +280,7 @@ impl Simulation {
             muscle_torques: vec![0.0; n],
             muscle_stiffness: DMatrix::zeros(n, n),
             muscle_damping: DMatrix::zeros(n, n),
-            applied_arms: vec![vec![0.0; n]; muscles],
+            applied_arms: MomentArms { free: n, values: vec![0.0; n * muscles] },
             path_glitches: vec![0; muscles],
             enabled: vec![true; muscles],
             saved_activations: vec![0.0; muscles],
@@ -406,9 +406,7 @@ impl Simulation {
         self.refusals.fill(0);
         self.evaluations = 0;
         self.substeps = 0;
-        for arms in &mut self.applied_arms {
-            arms.fill(0.0);
-        }
+        self.applied_arms.values.fill(0.0);
         self.evaluate_muscles();
         self.equilibrate_muscles()
     }
@@ -773,5 +771,27 @@ impl Simulation {
     fn moving_into(&self, out: &mut Vec<usize>) {
         out.clear();
         out.extend((0..self.q.len()).filter(|&i| !self.locked[i]));
+    }
+}
+
+/// Every muscle's moment arms in one array, muscle after muscle (`values[m · free + j]`, the
+/// layout of [`sinew_path::fit::FittedState::moment_arms`], so that they copy in one go);
+/// `arms[m]` is muscle `m`'s.
+#[derive(Clone, Debug)]
+pub(super) struct MomentArms {
+    free: usize,
+    values: Vec<f64>,
+}
+
+impl std::ops::Index<usize> for MomentArms {
+    type Output = [f64];
+    fn index(&self, m: usize) -> &[f64] {
+        &self.values[m * self.free..(m + 1) * self.free]
+    }
+}
+
+impl std::ops::IndexMut<usize> for MomentArms {
+    fn index_mut(&mut self, m: usize) -> &mut [f64] {
+        &mut self.values[m * self.free..(m + 1) * self.free]
     }
 }

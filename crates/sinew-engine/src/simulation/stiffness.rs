@@ -84,7 +84,7 @@ struct MuscleSums<'a> {
 impl MuscleSums<'_> {
     /// The reliable muscles among `muscles`, fitted over `coordinates` (`D` of them), summed in
     /// a `D × D` block and subtracted from the upper triangles.
-    fn add_group<const D: usize>(&mut self, fit: &FittedPaths, coordinates: &[usize], muscles: &[usize], slopes: &[(f64, f64)], arms: &[Vec<f64>]) {
+    fn add_group<const D: usize>(&mut self, fit: &FittedPaths, coordinates: &[usize], muscles: &[usize], slopes: &[(f64, f64)], arms: &super::MomentArms) {
         let columns: [usize; D] = std::array::from_fn(|i| coordinates[i]);
         let (mut stiffness, mut damping) = ([[0.0; D]; D], [[0.0; D]; D]);
         for &m in muscles {

@@ -76,7 +76,7 @@ impl Simulation {
     /// the current speeds, from the lengths and moment arms the last MuscleForce stage (or
     /// [`Simulation::set_state`]) applied; disabled muscles pull nothing.
     pub fn isometric_strength(&self) -> Vec<CoordinateStrength> {
-        let muscles = (0..self.lengths.len()).filter(|&m| self.enabled[m]).map(|m| (self.isometric_forces(m), self.applied_arms[m].as_slice()));
+        let muscles = (0..self.lengths.len()).filter(|&m| self.enabled[m]).map(|m| (self.isometric_forces(m), &self.applied_arms[m]));
         strength_of_forces(self.q.len(), muscles)
     }
 
