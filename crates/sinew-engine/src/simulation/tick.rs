@@ -463,8 +463,25 @@ impl SplitDynamics for TickDynamics<'_> {
         let sim = self.simulation;
         let n = q.len();
         let AlphaParameters { alpha_m, alpha_f, gamma, beta } = parameters;
-        let TickBuffers { equations, limits, moving, jacobian, tau, rhs, step, change, factor, stiffness, damping, start_q: q0, start_v: v0, alpha, .. } =
-            &mut self.buffers;
+        let TickBuffers {
+            equations,
+            limits,
+            moving,
+            jacobian,
+            tau,
+            rhs,
+            step,
+            change,
+            factor,
+            stiffness,
+            damping,
+            start_q: q0,
+            start_v: v0,
+            alpha,
+            qk: free_q,
+            vk: free_v,
+            ..
+        } = &mut self.buffers;
         sim.moving_into(moving);
         let eom = &*equations.at(&sim.arm, q, v);
         // An elastic tendon's change over the tick (the trapezoid's end value, see `fibers.rs`)
@@ -502,11 +519,15 @@ impl SplitDynamics for TickDynamics<'_> {
         }
         let a0 = &alpha.accelerations;
         let (position_weight, speed_weight) = (h * h * beta, h * gamma);
+        // The step's motion at `a₁ = 0` (Newmark's predictors), once per coordinate.
+        for j in 0..n {
+            free_q[j] = h * v[j] + h * h * (0.5 - beta) * a0[j];
+            free_v[j] = h * (1.0 - gamma) * a0[j];
+        }
         for i in 0..n {
             let mut force = change[i] + (1.0 - alpha_f) * alpha.extrapolated[i];
             for j in 0..n {
-                let free_q = h * v[j] + h * h * (0.5 - beta) * a0[j];
-                let free_v = h * (1.0 - gamma) * a0[j];
+                let (free_q, free_v) = (free_q[j], free_v[j]);
                 let (k, d) = (stiffness[(i, j)], damping[(i, j)]);
                 force += (1.0 - alpha_f) * (k * free_q + d * free_v) - alpha_m * mass[(i, j)] * a0[j];
                 jacobian[(i, j)] = (1.0 - alpha_m) * mass[(i, j)] - (1.0 - alpha_f) * (position_weight * k + speed_weight * d);
