@@ -6,6 +6,8 @@
 
 use serde::{Deserialize, Serialize};
 
+mod lanes;
+
 /// A function `y = f(x)` of one variable.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(tag = "type", rename_all = "snake_case")]

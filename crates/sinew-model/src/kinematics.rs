@@ -4,6 +4,10 @@
 use crate::{AxisMotion, Coupling, Function, Model, ModelError, GROUND};
 use nalgebra::{DMatrix, Isometry3, Translation3, Unit, UnitQuaternion, Vector3};
 
+mod lanes;
+use lanes::LanePlan;
+pub use lanes::{BodyMotionLanes, KinematicLanes, TwistLanes};
+
 /// The compiled kinematic tree of a [`Model`]: joints in parent-before-child order with their
 /// frames as transforms, couplings in evaluation order. Immutable; many states can share one.
 #[derive(Clone, Debug)]
@@ -14,6 +18,8 @@ pub struct Skeleton {
     free: Vec<usize>,
     couplings: Vec<CompiledCoupling>,
     joints: Vec<CompiledJoint>,
+    /// The structure of the lane pass ([`Skeleton::update_with_motion_lanes`]), from the above.
+    lane_plan: LanePlan,
 }
 
 /// How a body's pose changes with one free coordinate: the body's angular rate `angular` and
@@ -219,7 +225,9 @@ impl Skeleton {
             free,
             couplings,
             joints,
+            lane_plan: LanePlan::default(),
         };
+        skeleton.lane_plan = LanePlan::new(&skeleton);
         let mut defaults = skeleton.default_values.clone();
         skeleton.apply_couplings(&mut defaults);
         skeleton.default_values = defaults;

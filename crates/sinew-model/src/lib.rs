@@ -16,6 +16,7 @@ mod frame;
 pub mod function;
 mod joint;
 pub mod kinematics;
+pub mod lanes;
 mod muscle;
 mod path;
 mod summary;
@@ -29,7 +30,7 @@ pub use forces::{CoordinateLimitForce, Ligament};
 pub use frame::{body_fixed_xyz, Placement, GROUND};
 pub use function::{Function, Knots, Spline};
 pub use joint::{AxisMotion, Joint, TransformAxis};
-pub use kinematics::{FrameJet, KinematicState, Skeleton, Twist};
+pub use kinematics::{FrameJet, KinematicLanes, KinematicState, Skeleton, Twist};
 pub use muscle::{
     millard_defaults, ActiveForceLengthCurve, FiberForceLengthCurve, ForceVelocityCurve, Muscle, MuscleModel, TendonForceLengthCurve, Thelen2003Parameters,
 };
