@@ -13,8 +13,11 @@
 #![warn(missing_docs)]
 
 pub mod cholesky;
+mod cholesky_lanes;
+mod lanes;
 mod workspace;
 
+pub use lanes::WorkspaceLanes;
 use workspace::Assembly;
 pub use workspace::Workspace;
 

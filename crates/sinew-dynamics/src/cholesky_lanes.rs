@@ -1,0 +1,104 @@
+//! [`cholesky::solve_subset`](crate::cholesky::solve_subset) on lanes: `M[moving, moving] x =
+//! b[moving]` for `L` people at once, the same `moving` for all. No pivoting, so the sequence of
+//! operations is fixed by the size and every lane runs it: `A = L Lᵀ` column by column, then
+//! `L y = b`, `Lᵀ x = y`, with the single-person solve's sums in its order (each lane's `x`
+//! equals [`Workspace::solve`](crate::Workspace::solve)'s bit for bit). A lane whose block is
+//! not positive definite is reported and its `x` is unspecified; the other lanes are unaffected.
+
+use crate::lanes::WorkspaceLanes;
+use crate::RigidBodies;
+use sinew_model::lanes::Lanes;
+use sinew_model::Skeleton;
+
+/// The factor `L` (row-major `k × k`), the pivots' reciprocals and a substitution scratch.
+#[derive(Clone, Debug)]
+pub(crate) struct FactorLanes<const L: usize> {
+    lower: Vec<Lanes<L>>,
+    inverse: Vec<Lanes<L>>,
+    y: Vec<Lanes<L>>,
+}
+
+impl<const L: usize> FactorLanes<L> {
+    /// Room for up to `n` coordinates.
+    pub(crate) fn new(n: usize) -> FactorLanes<L> {
+        FactorLanes { lower: vec![Lanes::ZERO; n * n], inverse: vec![Lanes::ZERO; n], y: vec![Lanes::ZERO; n] }
+    }
+}
+
+/// `Σ a_s b_s` in order from `−0`, as the single-person solve's `Iterator::sum` of products.
+#[inline(always)]
+fn dot<const L: usize>(a: &[Lanes<L>], b: &[Lanes<L>]) -> Lanes<L> {
+    a.iter().zip(b).fold(Lanes::splat(-0.0), |sum, (x, y)| sum + *x * *y)
+}
+
+impl<const L: usize> WorkspaceLanes<L> {
+    /// Solves `M[moving, moving] x = rhs[moving]` in every lane into `out` (zero outside
+    /// `moving`), as [`Workspace::solve`](crate::Workspace::solve) does for one person. Lane `l`
+    /// of the answer is `false` when that lane's block of `M` is not positive definite (a pivot
+    /// `≤ 0` or not finite); its `out` lanes are then unspecified.
+    pub fn solve(&mut self, moving: &[usize], rhs: &[Lanes<L>], out: &mut [Lanes<L>]) -> [bool; L] {
+        let n = self.free_count();
+        let mut positive = [true; L];
+        out.fill(Lanes::ZERO);
+        let k = moving.len();
+        assert!(k <= n && rhs.len() >= n && out.len() >= n, "moving is a subset of the free coordinates");
+        let FactorLanes { lower, inverse, y } = &mut self.factor;
+        let l = &mut lower[..k * k];
+        for (r, &i) in moving.iter().enumerate() {
+            for (c, &j) in moving[..=r].iter().enumerate() {
+                l[r * k + c] = self.mass[i + j * n];
+            }
+        }
+        for c in 0..k {
+            let (above, below) = l.split_at_mut((c + 1) * k);
+            let row_c = &mut above[c * k..c * k + c + 1];
+            let pivot = row_c[c] - dot(&row_c[..c], &row_c[..c]);
+            for (ok, p) in positive.iter_mut().zip(pivot.0) {
+                *ok &= p > 0.0 && p.is_finite();
+            }
+            row_c[c] = pivot.sqrt();
+            inverse[c] = 1.0 / row_c[c];
+            for row_r in below.chunks_exact_mut(k) {
+                row_r[c] = (row_r[c] - dot(&row_r[..c], &row_c[..c])) * inverse[c];
+            }
+        }
+        for r in 0..k {
+            y[r] = (rhs[moving[r]] - dot(&l[r * k..r * k + r], &y[..r])) * inverse[r];
+        }
+        for r in (0..k).rev() {
+            let mut sum = y[r];
+            for s in r + 1..k {
+                sum -= l[s * k + r] * y[s];
+            }
+            y[r] = sum * inverse[r];
+            out[moving[r]] = y[r];
+        }
+        positive
+    }
+}
+
+impl RigidBodies {
+    /// [`RigidBodies::accelerations_into`] for `L` people: `q̈ = M⁻¹ (τ − C − ∂V/∂q)` into
+    /// `out` (`[j]` holding coordinate `j` of every person), through
+    /// [`RigidBodies::equations_of_motion_lanes`] and [`WorkspaceLanes::solve`]. Lane `l` of
+    /// the answer is `false` when that lane's `M` is not positive definite. Does not allocate.
+    pub fn accelerations_lanes<const L: usize>(
+        &self,
+        skeleton: &Skeleton,
+        q: &[Lanes<L>],
+        qdot: &[Lanes<L>],
+        tau: &[Lanes<L>],
+        workspace: &mut WorkspaceLanes<L>,
+        out: &mut [Lanes<L>],
+    ) -> [bool; L] {
+        self.equations_of_motion_lanes(skeleton, q, qdot, workspace);
+        let mut rhs = std::mem::take(&mut workspace.rhs);
+        for (i, r) in rhs.iter_mut().enumerate() {
+            *r = tau[i] - workspace.bias[i] - workspace.gravity[i];
+        }
+        let everyone = std::mem::take(&mut workspace.everyone);
+        let positive = workspace.solve(&everyone, &rhs, out);
+        (workspace.rhs, workspace.everyone) = (rhs, everyone);
+        positive
+    }
+}

@@ -1,0 +1,112 @@
+//! `RigidBodies::equations_of_motion_lanes`, `WorkspaceLanes::solve` and
+//! `RigidBodies::accelerations_lanes` (8 people at once) against the single-person
+//! `equations_of_motion`, `Workspace::solve` and `accelerations_into` run person by person, at
+//! seeded random poses over the coordinate ranges (widened by 10%) and speeds in ±6 rad/s, for
+//! MoBL-ARMS, Arm26 and Arm26 with offsets (`common`).
+//!
+//! The lane pass does the single pass's operations in the same order on each lane (the
+//! kinematics, the sums over bodies, the Cholesky factor and substitutions), so `M`, `C`,
+//! `∂V/∂q` and the solutions are asserted *equal* (`==` on `f64`; the single assembly skips
+//! exactly-zero twists the lane assembly adds, which can change only the sign of a zero). No
+//! tolerance. `M`'s structural zeros (from the model) are checked to be zeros of every
+//! single-person `M`.
+
+mod common;
+
+use common::{lane, models, random_people, uniform, LANES};
+use sinew_dynamics::RigidBodies;
+use sinew_model::lanes::Lanes;
+use sinew_model::Skeleton;
+
+#[test]
+fn every_lane_equals_the_single_person_equations_and_solve() {
+    for (name, model) in models() {
+        let skeleton = Skeleton::new(&model).unwrap();
+        let bodies = RigidBodies::new(&model);
+        let n = skeleton.free_coordinates().len();
+        let mut lanes = bodies.lane_workspace::<LANES>(&skeleton);
+        let mut single = bodies.workspace(&skeleton);
+        let everyone: Vec<usize> = (0..n).collect();
+        // Every other coordinate held: a proper subset (all of Arm26's but its first).
+        let some: Vec<usize> = (0..n).filter(|j| j % 2 == 0 || n <= 2).skip(usize::from(n <= 2)).collect();
+        let mut seed = 29u64;
+        let (mut compared, mut structural_zeros) = (0, 0);
+        for _ in 0..60 {
+            let (q, v) = random_people(&model, &skeleton, &mut seed);
+            let tau: Vec<Lanes<LANES>> = (0..n).map(|_| Lanes::from_fn(|_| 20.0 * uniform(&mut seed) - 10.0)).collect();
+            bodies.equations_of_motion_lanes(&skeleton, &q, &v, &mut lanes);
+            let (mut x_all, mut x_some) = (vec![Lanes::ZERO; n], vec![Lanes::ZERO; n]);
+            assert_eq!(lanes.solve(&everyone, &tau, &mut x_all), [true; LANES], "{name}: M positive definite");
+            assert_eq!(lanes.solve(&some, &tau, &mut x_some), [true; LANES]);
+            let mut accelerations = vec![Lanes::ZERO; n];
+            assert_eq!(bodies.accelerations_lanes(&skeleton, &q, &v, &tau, &mut lanes, &mut accelerations), [true; LANES]);
+            for l in 0..LANES {
+                let (q_l, v_l, tau_l) = (lane(&q, l), lane(&v, l), lane(&tau, l));
+                let eom = bodies.equations_of_motion(&skeleton, &q_l, &v_l, &mut single);
+                assert_eq!(lanes.mass_matrix_of(l), *eom.mass_matrix(), "{name}: M, lane {l}");
+                assert_eq!(lanes.bias_forces_of(l), *eom.bias_forces(), "{name}: C, lane {l}");
+                assert_eq!(lanes.gravity_torque_of(l), *eom.gravity_torque(), "{name}: ∂V/∂q, lane {l}");
+                for i in 0..n {
+                    for j in 0..n {
+                        if !lanes.mass_entry_used(i, j) {
+                            assert_eq!(eom.mass_matrix()[(i, j)], 0.0, "{name}: structural zero ({i}, {j})");
+                            structural_zeros += 1;
+                        }
+                    }
+                }
+                let mut x = vec![0.0; n];
+                assert!(single.solve(&everyone, &tau_l, &mut x));
+                assert_eq!(lane(&x_all, l), x, "{name}: M x = τ, lane {l}");
+                assert!(single.solve(&some, &tau_l, &mut x));
+                assert_eq!(lane(&x_some, l), x, "{name}: M[{some:?}] x = τ, lane {l}");
+                assert!(bodies.accelerations_into(&skeleton, &q_l, &v_l, &tau_l, &mut single, &mut x));
+                assert_eq!(lane(&accelerations, l), x, "{name}: q̈, lane {l}");
+                compared += 1;
+            }
+        }
+        println!(
+            "{name}: {compared} people equal to the single-person equations and solves ({} structural zeros of M per person)",
+            structural_zeros / compared
+        );
+    }
+}
+
+/// Every number a lane's evaluation gives, as bits (a zero's sign counts here).
+fn bits(workspace: &sinew_dynamics::WorkspaceLanes<LANES>, solution: &[Lanes<LANES>], l: usize) -> Vec<u64> {
+    let n = workspace.free_count();
+    let mass = (0..n).flat_map(|i| (0..n).map(move |j| (i, j))).map(|(i, j)| workspace.mass_entry(i, j).0[l]);
+    let vectors = workspace.bias_forces().iter().chain(workspace.gravity_torque()).chain(solution).map(|v| v.0[l]);
+    mass.chain(vectors).map(f64::to_bits).collect()
+}
+
+#[test]
+fn a_lane_depends_only_on_its_own_person() {
+    for (name, model) in models() {
+        let skeleton = Skeleton::new(&model).unwrap();
+        let bodies = RigidBodies::new(&model);
+        let n = skeleton.free_coordinates().len();
+        let mut seed = 3u64;
+        let (q, v) = random_people(&model, &skeleton, &mut seed);
+        let tau: Vec<Lanes<LANES>> = (0..n).map(|_| Lanes::from_fn(|_| 2.0 * uniform(&mut seed) - 1.0)).collect();
+        let mut first = bodies.lane_workspace::<LANES>(&skeleton);
+        let mut x_first = vec![Lanes::ZERO; n];
+        bodies.accelerations_lanes(&skeleton, &q, &v, &tau, &mut first, &mut x_first);
+        for kept in [0, 5, LANES - 1] {
+            let (mut other_q, mut other_v) = random_people(&model, &skeleton, &mut seed);
+            let mut other_tau: Vec<Lanes<LANES>> = (0..n).map(|_| Lanes::from_fn(|_| 2.0 * uniform(&mut seed) - 1.0)).collect();
+            for j in 0..n {
+                other_q[j].0[kept] = q[j].0[kept];
+                other_v[j].0[kept] = v[j].0[kept];
+                other_tau[j].0[kept] = tau[j].0[kept];
+            }
+            // Other lanes poisoned with a non-finite speed and a lane state left from another batch.
+            other_v[0].0[(kept + 1) % LANES] = f64::NAN;
+            let mut second = bodies.lane_workspace::<LANES>(&skeleton);
+            let mut x_second = vec![Lanes::ZERO; n];
+            bodies.accelerations_lanes(&skeleton, &v, &q, &tau, &mut second, &mut x_second);
+            let positive = bodies.accelerations_lanes(&skeleton, &other_q, &other_v, &other_tau, &mut second, &mut x_second);
+            assert!(positive[kept]);
+            assert_eq!(bits(&second, &x_second, kept), bits(&first, &x_first, kept), "{name}: lane {kept}");
+        }
+    }
+}
