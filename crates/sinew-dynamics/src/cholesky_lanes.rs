@@ -28,7 +28,11 @@ impl<const L: usize> FactorLanes<L> {
 /// `Σ a_s b_s` in order from `−0`, as the single-person solve's `Iterator::sum` of products.
 #[inline(always)]
 fn dot<const L: usize>(a: &[Lanes<L>], b: &[Lanes<L>]) -> Lanes<L> {
-    a.iter().zip(b).fold(Lanes::splat(-0.0), |sum, (x, y)| sum + *x * *y)
+    let mut sum = Lanes::splat(-0.0);
+    for (x, y) in a.iter().zip(b) {
+        sum += *x * *y;
+    }
+    sum
 }
 
 impl<const L: usize> WorkspaceLanes<L> {
@@ -37,6 +41,24 @@ impl<const L: usize> WorkspaceLanes<L> {
     /// of the answer is `false` when that lane's block of `M` is not positive definite (a pivot
     /// `≤ 0` or not finite); its `out` lanes are then unspecified.
     pub fn solve(&mut self, moving: &[usize], rhs: &[Lanes<L>], out: &mut [Lanes<L>]) -> [bool; L] {
+        #[cfg(target_arch = "x86_64")]
+        if sinew_model::lanes::wide_registers() {
+            // SAFETY: the processor has AVX2 (checked just above).
+            return unsafe { self.solve_wide(moving, rhs, out) };
+        }
+        self.solve_body(moving, rhs, out)
+    }
+
+    /// [`WorkspaceLanes::solve_body`] compiled for 256-bit registers.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn solve_wide(&mut self, moving: &[usize], rhs: &[Lanes<L>], out: &mut [Lanes<L>]) -> [bool; L] {
+        self.solve_body(moving, rhs, out)
+    }
+
+    /// The body of [`WorkspaceLanes::solve`] (inlined into each instruction-set version).
+    #[inline(always)]
+    fn solve_body(&mut self, moving: &[usize], rhs: &[Lanes<L>], out: &mut [Lanes<L>]) -> [bool; L] {
         let n = self.free_count();
         let mut positive = [true; L];
         out.fill(Lanes::ZERO);

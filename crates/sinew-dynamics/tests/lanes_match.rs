@@ -110,3 +110,47 @@ fn a_lane_depends_only_on_its_own_person() {
         }
     }
 }
+
+/// The portable and the 256-bit (AVX2) versions of the lane passes give the same bits (the
+/// same IEEE operations in the same order), kinematics included. On a processor without AVX2
+/// both runs take the portable version.
+#[test]
+fn portable_and_wide_versions_agree() {
+    for (name, model) in models() {
+        let skeleton = Skeleton::new(&model).unwrap();
+        let bodies = RigidBodies::new(&model);
+        let n = skeleton.free_coordinates().len();
+        let mut seed = 41u64;
+        for _ in 0..10 {
+            let (q, v) = random_people(&model, &skeleton, &mut seed);
+            let tau: Vec<Lanes<LANES>> = (0..n).map(|_| Lanes::from_fn(|_| 2.0 * uniform(&mut seed) - 1.0)).collect();
+            let mut runs = Vec::new();
+            for wide in [false, true] {
+                sinew_model::lanes::use_wide_registers(wide);
+                let mut workspace = bodies.lane_workspace::<LANES>(&skeleton);
+                let mut x = vec![Lanes::ZERO; n];
+                bodies.accelerations_lanes(&skeleton, &q, &v, &tau, &mut workspace, &mut x);
+                let kinematics = workspace.kinematics();
+                let mut numbers: Vec<u64> = (0..LANES).flat_map(|l| bits(&workspace, &x, l)).collect();
+                for b in 0..kinematics.body_count() {
+                    for l in 0..LANES {
+                        let (pose, motion) = (kinematics.pose_of(b, l), kinematics.motion_of(b, l));
+                        numbers.extend(pose.translation.vector.iter().chain(pose.rotation.coords.iter()).map(|x| x.to_bits()));
+                        numbers.extend(
+                            [motion.angular_velocity, motion.angular_acceleration, motion.velocity, motion.acceleration]
+                                .iter()
+                                .flat_map(|m| m.iter().map(|x| x.to_bits())),
+                        );
+                        for j in 0..n {
+                            let twist = kinematics.twist_of(b, j, l);
+                            numbers.extend(twist.angular.iter().chain(twist.linear.iter()).map(|x| x.to_bits()));
+                        }
+                    }
+                }
+                runs.push(numbers);
+            }
+            sinew_model::lanes::use_wide_registers(true);
+            assert!(runs[0] == runs[1], "{name}: the portable and wide versions differ");
+        }
+    }
+}

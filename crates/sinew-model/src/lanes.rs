@@ -8,6 +8,44 @@
 
 use nalgebra::{Isometry3, Matrix3, Quaternion, UnitQuaternion, Vector3};
 use std::ops::{Add, AddAssign, Div, Mul, MulAssign, Neg, Sub, SubAssign};
+use std::sync::atomic::{AtomicU8, Ordering};
+
+/// Which version of the lane passes runs: unknown yet, portable, or 256-bit (AVX2).
+static WIDE: AtomicU8 = AtomicU8::new(UNDECIDED);
+const UNDECIDED: u8 = 0;
+const PORTABLE: u8 = 1;
+const WIDE_REGISTERS: u8 = 2;
+
+/// Whether the lane passes run their 256-bit version: by default on x86-64 with AVX2 (detected
+/// once), else the portable one. The operations are the same IEEE ones in the same order either
+/// way (Rust never fuses a multiply and an add on its own), so the results are too.
+pub fn wide_registers() -> bool {
+    match WIDE.load(Ordering::Relaxed) {
+        UNDECIDED => {
+            let wide = wide_registers_available();
+            WIDE.store(if wide { WIDE_REGISTERS } else { PORTABLE }, Ordering::Relaxed);
+            wide
+        }
+        chosen => chosen == WIDE_REGISTERS,
+    }
+}
+
+/// Chooses the 256-bit version of the lane passes (where the processor has it) or the portable
+/// one, for every thread: for tests and benchmarks that compare the two.
+pub fn use_wide_registers(wide: bool) {
+    WIDE.store(if wide && wide_registers_available() { WIDE_REGISTERS } else { PORTABLE }, Ordering::Relaxed);
+}
+
+fn wide_registers_available() -> bool {
+    #[cfg(target_arch = "x86_64")]
+    {
+        is_x86_feature_detected!("avx2")
+    }
+    #[cfg(not(target_arch = "x86_64"))]
+    {
+        false
+    }
+}
 
 /// `L` values of one quantity, lane `l` belonging to person `l`.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -55,7 +93,11 @@ impl<const L: usize> Lanes<L> {
     /// The square root of each lane (IEEE, as `f64::sqrt`).
     #[inline(always)]
     pub fn sqrt(self) -> Self {
-        self.map(f64::sqrt)
+        let mut out = self;
+        for value in &mut out.0 {
+            *value = value.sqrt();
+        }
+        out
     }
 
     /// `(sin, cos)` of each lane, lane by lane with `f64::sin_cos` (the same bits as it).
@@ -134,7 +176,11 @@ impl<const L: usize> Neg for Lanes<L> {
     type Output = Lanes<L>;
     #[inline(always)]
     fn neg(self) -> Lanes<L> {
-        self.map(|v| -v)
+        let mut out = self;
+        for value in &mut out.0 {
+            *value = -*value;
+        }
+        out
     }
 }
 
@@ -386,12 +432,18 @@ impl<const L: usize> Matrix3Lanes<L> {
     /// `self · m` for a matrix `m` the same in every lane, as nalgebra's product.
     #[inline(always)]
     pub fn times_constant(&self, m: &Matrix3<f64>) -> Matrix3Lanes<L> {
+        let mut out = Matrix3Lanes::default();
+        for (j, column) in out.columns.iter_mut().enumerate() {
+            *column = self.times_column(m[(0, j)], m[(1, j)], m[(2, j)]);
+        }
+        out
+    }
+
+    /// `self · (a, b, c)` for a vector the same in every lane.
+    #[inline(always)]
+    fn times_column(&self, a: f64, b: f64, c: f64) -> Vector3Lanes<L> {
         let [c0, c1, c2] = &self.columns;
-        let column = |j: usize| {
-            let (a, b, c) = (m[(0, j)], m[(1, j)], m[(2, j)]);
-            Vector3Lanes { x: c0.x * a + c1.x * b + c2.x * c, y: c0.y * a + c1.y * b + c2.y * c, z: c0.z * a + c1.z * b + c2.z * c }
-        };
-        Matrix3Lanes { columns: [column(0), column(1), column(2)] }
+        Vector3Lanes { x: c0.x * a + c1.x * b + c2.x * c, y: c0.y * a + c1.y * b + c2.y * c, z: c0.z * a + c1.z * b + c2.z * c }
     }
 
     /// `self · mᵀ`, as nalgebra's `self * m.transpose()`.

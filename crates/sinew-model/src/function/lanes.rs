@@ -11,6 +11,7 @@ impl Function {
     /// `derivative` and `second_derivative` at `x.0[l]` (up to the sign of a zero) for finite
     /// `x`. Linear functions are evaluated on all lanes at once; a spline finds each lane's
     /// segment and evaluates its cubic on all lanes at once; other functions lane by lane.
+    #[inline]
     pub fn jets_lanes<const L: usize>(&self, x: &Lanes<L>) -> [Lanes<L>; 3] {
         match self {
             Function::Linear { slope, intercept } => [*x * *slope + *intercept, Lanes::splat(*slope), Lanes::ZERO],
@@ -32,6 +33,7 @@ impl Spline {
     /// [`Function::jets_lanes`] for a spline. Outside the knots the end segment's linear
     /// continuation is the cubic with `c = d = 0` from the end knot, which gives the same
     /// numbers as [`Spline::value`]'s `y₀ + (x − x₀)·b₀` (the extra terms are exact zeros).
+    #[inline(always)]
     fn jets_lanes<const L: usize>(&self, x: &Lanes<L>) -> [Lanes<L>; 3] {
         let (xs, ys, n) = (&self.knots.x, &self.knots.y, self.knots.x.len());
         let (mut start, mut y, mut b, mut c, mut d) = (Lanes::ZERO, Lanes::ZERO, Lanes::ZERO, Lanes::ZERO, Lanes::ZERO);

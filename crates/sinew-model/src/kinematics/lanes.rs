@@ -196,6 +196,8 @@ pub struct KinematicLanes<const L: usize> {
     /// Body by body, the twists of [`KinematicLanes::moving_columns`].
     twists: Vec<TwistLanes<L>>,
     motions: Vec<BodyMotionLanes<L>>,
+    /// One joint's axis rates (scratch, room for six).
+    axis_rates: Vec<AxisRateLanes<L>>,
     /// What [`KinematicLanes::twist`] gives for a coordinate that cannot move a body.
     zero_twist: TwistLanes<L>,
     plan: LanePlan,
@@ -271,6 +273,7 @@ impl Skeleton {
             poses: vec![IsometryLanes::default(); self.body_names.len()],
             twists: vec![TwistLanes::default(); plan.columns.len()],
             motions: vec![BodyMotionLanes::default(); self.body_names.len()],
+            axis_rates: vec![AxisRateLanes::default(); 6],
             zero_twist: TwistLanes::default(),
             plan,
             free_count: n,
@@ -288,14 +291,36 @@ impl Skeleton {
         assert_eq!(free.len(), self.free.len(), "one value per free coordinate");
         assert_eq!(speeds.len(), self.free.len(), "one speed per free coordinate");
         assert!(state.poses.len() == self.body_names.len() && state.twists.len() == self.lane_plan.columns.len(), "a lane state of this skeleton");
+        #[cfg(target_arch = "x86_64")]
+        if crate::lanes::wide_registers() {
+            // SAFETY: the processor has AVX2 (checked just above).
+            unsafe { self.lane_pass_wide(free, speeds, state) };
+            return;
+        }
+        self.lane_pass(free, speeds, state);
+    }
+
+    /// [`Skeleton::lane_pass`] compiled for 256-bit registers.
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2")]
+    fn lane_pass_wide<const L: usize>(&self, free: &[Lanes<L>], speeds: &[Lanes<L>], state: &mut KinematicLanes<L>) {
+        self.lane_pass(free, speeds, state);
+    }
+
+    /// The body of [`Skeleton::update_with_motion_lanes`] (inlined into each instruction-set
+    /// version).
+    #[inline(always)]
+    fn lane_pass<const L: usize>(&self, free: &[Lanes<L>], speeds: &[Lanes<L>], state: &mut KinematicLanes<L>) {
         self.coordinates_lanes(free, speeds, state);
-        let KinematicLanes { q, slopes, rates, poses, twists, motions, .. } = state;
+        let KinematicLanes { q, slopes, rates, poses, twists, motions, axis_rates, .. } = state;
         for (joint, joint_plan) in self.joints.iter().zip(&self.lane_plan.joints) {
             let parent_frame = IsometryLanes::splat(&joint.parent_frame);
-            let frame_f = joint.parent.map_or(parent_frame, |p| poses[p].then(&parent_frame));
+            let frame_f = match joint.parent {
+                Some(p) => poses[p].then(&parent_frame),
+                None => parent_frame,
+            };
             let mut rotation: Option<QuaternionLanes<L>> = None;
             let mut translation: Option<Vector3Lanes<L>> = None;
-            let mut axis_rates = [AxisRateLanes::<L>::default(); 6];
             let mut count = 0;
             for (axis, slot) in joint.axes.iter().zip(&joint_plan.axis_slots) {
                 let is_rotation = axis.motion == AxisMotion::Rotation;
@@ -322,11 +347,17 @@ impl Skeleton {
                 match axis.motion {
                     AxisMotion::Rotation => {
                         let step = QuaternionLanes::from_axis_angle(&axis.axis.into_inner(), amount);
-                        rotation = Some(rotation.map_or(step, |r| r.then(&step)));
+                        rotation = Some(match &rotation {
+                            Some(r) => r.then(&step),
+                            None => step,
+                        });
                     }
                     AxisMotion::Translation => {
                         let step = Vector3Lanes::constant_scaled(&axis.axis.into_inner(), amount);
-                        translation = Some(translation.map_or(step, |t| t + step));
+                        translation = Some(match translation {
+                            Some(t) => t + step,
+                            None => step,
+                        });
                     }
                 }
             }
@@ -343,9 +374,12 @@ impl Skeleton {
             }
             poses[joint.child] = child_pose;
             let child_origin = child_pose.translation;
-            let pivot = translation.map_or(frame_f.translation, |t| frame_f.transform_point(&t));
+            let pivot = match &translation {
+                Some(t) => frame_f.transform_point(t),
+                None => frame_f.translation,
+            };
             // Zero by construction without a child frame offset (the child's origin is the pivot).
-            let arm = child_frame_inverse.map(|_| child_origin - pivot);
+            let arm = if child_frame_inverse.is_some() { Some(child_origin - pivot) } else { None };
             if let Some(p) = joint.parent {
                 let lever = child_origin - poses[p].translation;
                 for &(from, to) in &joint_plan.carried {
@@ -394,6 +428,7 @@ impl Skeleton {
     /// All coordinates, their dependence slopes and their rates: the defaults, the free values
     /// and speeds, then each coupling `x_dep = s·f(x_in)` with `dx_dep/dq = dx_in/dq · s f′`,
     /// `ẋ_dep = s f′ ẋ_in` and `ẍ_dep = s (f′ ẍ_in + f″ ẋ_in²)`.
+    #[inline(always)]
     fn coordinates_lanes<const L: usize>(&self, free: &[Lanes<L>], speeds: &[Lanes<L>], state: &mut KinematicLanes<L>) {
         for (c, &default) in self.default_values.iter().enumerate() {
             state.q[c] = Lanes::splat(default);
