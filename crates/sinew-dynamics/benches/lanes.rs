@@ -1,7 +1,8 @@
 //! The skeleton's equations of motion for 8 people of MoBL-ARMS (7 free coordinates, 11 bodies):
 //! one by one through the single-person functions against all 8 at once on lanes, stage by
 //! stage (kinematics, kinematics + assembly, the Cholesky solve, all of `q̈`), and all of `q̈`
-//! in the lanes' portable version (without AVX2).
+//! in the lanes' portable version (without AVX2), and kinematics and all of `q̈` with the
+//! sines and cosines by polynomial on all lanes (`Sines::Polynomial`).
 //!
 //! `cargo bench -p sinew-dynamics --bench lanes -- --warm-up-time 1 --measurement-time 3`
 //!
@@ -13,7 +14,7 @@
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use sinew_dynamics::RigidBodies;
 use sinew_model::kinematics::BodyMotion;
-use sinew_model::lanes::Lanes;
+use sinew_model::lanes::{Lanes, Sines};
 use sinew_model::{embedded, Skeleton};
 use std::hint::black_box;
 
@@ -109,6 +110,18 @@ fn equations_of_motion(c: &mut Criterion) {
     group.bench_function("lanes: all of q̈ (accelerations_lanes)", |b| {
         b.iter(|| black_box(bodies.accelerations_lanes(&skeleton, black_box(&q), &v, &tau, &mut lane_workspace, &mut lane_out)))
     });
+    lanes.set_sines(Sines::Polynomial);
+    group.bench_function("lanes, polynomial sines: kinematics (update_with_motion_lanes)", |b| {
+        b.iter(|| {
+            skeleton.update_with_motion_lanes(black_box(&q), &v, &mut lanes);
+            black_box(&lanes);
+        })
+    });
+    lane_workspace.set_sines(Sines::Polynomial);
+    group.bench_function("lanes, polynomial sines: all of q̈ (accelerations_lanes)", |b| {
+        b.iter(|| black_box(bodies.accelerations_lanes(&skeleton, black_box(&q), &v, &tau, &mut lane_workspace, &mut lane_out)))
+    });
+    lane_workspace.set_sines(Sines::Libm);
     sinew_model::lanes::use_wide_registers(false);
     group.bench_function("lanes, portable version: all of q̈ (accelerations_lanes)", |b| {
         b.iter(|| black_box(bodies.accelerations_lanes(&skeleton, black_box(&q), &v, &tau, &mut lane_workspace, &mut lane_out)))

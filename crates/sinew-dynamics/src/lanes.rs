@@ -11,7 +11,7 @@
 
 use crate::RigidBodies;
 use nalgebra::{DMatrix, DVector};
-use sinew_model::lanes::{Lanes, Vector3Lanes};
+use sinew_model::lanes::{Lanes, Sines, Vector3Lanes};
 use sinew_model::{KinematicLanes, Skeleton};
 
 /// Reused buffers and results of [`RigidBodies::equations_of_motion_lanes`] for `L` people:
@@ -40,6 +40,11 @@ impl<const L: usize> WorkspaceLanes<L> {
     /// The kinematics of the last evaluation (poses, twists, motions, all coordinates).
     pub fn kinematics(&self) -> &KinematicLanes<L> {
         &self.kinematics
+    }
+
+    /// Sets how the kinematics take sines and cosines (see [`KinematicLanes::set_sines`]).
+    pub fn set_sines(&mut self, sines: Sines) {
+        self.kinematics.set_sines(sines);
     }
 
     /// The number of free coordinates.

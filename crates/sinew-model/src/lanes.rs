@@ -47,6 +47,17 @@ fn wide_registers_available() -> bool {
     }
 }
 
+/// How the lane passes take the sines and cosines of joint angles.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Sines {
+    /// Lane by lane with `f64::sin_cos`, as the single-person pass: the same bits as it.
+    #[default]
+    Libm,
+    /// On all lanes at once with [`Lanes::sin_cos_polynomial`]: faster, within 2.55 ulp of
+    /// `f64::sin_cos`, so the results differ from the single-person pass's by rounding.
+    Polynomial,
+}
+
 /// `L` values of one quantity, lane `l` belonging to person `l`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 #[repr(transparent)]
@@ -106,6 +117,53 @@ impl<const L: usize> Lanes<L> {
         let (mut sin, mut cos) = (Self::ZERO, Self::ZERO);
         for l in 0..L {
             (sin.0[l], cos.0[l]) = self.0[l].sin_cos();
+        }
+        (sin, cos)
+    }
+
+    /// `(sin, cos)` of each lane on all lanes at once, within 2.55 units in the last place of
+    /// `f64::sin_cos` (2 measured, `tests/sines.rs`). `x = n·π/2 + r` with `n` rounded to
+    /// nearest and `r` by Cody and Waite's reduction with `π/2` in four parts (the first three
+    /// of 27 significant bits, so `n·C₁`, `n·C₂`, `n·C₃` are exact for `|n| < 2²⁶`, each
+    /// subtraction is exact or rounds relative to `r`, and `r` is good to an ulp of itself
+    /// even next to a multiple of `π/2`), then Cephes' minimax polynomials for `sin r` and `cos r` on
+    /// `[−π/4, π/4]` (relative error ≤ 2.2e-16) and the quadrant's swap and signs. Lanes with
+    /// `|x| > 10⁶` or not finite fall back to `f64::sin_cos`.
+    #[inline(always)]
+    pub fn sin_cos_polynomial(self) -> (Self, Self) {
+        const SHIFTER: f64 = 6755399441055744.0; // 1.5·2⁵²: adding it rounds to an integer.
+                                                 // π/2 = C1 + C2 + C3 + C4 to 2e-43; C1, C2, C3 of 27 significant bits.
+        const C1: f64 = f64::from_bits(0x3FF9_21FB_5400_0000);
+        const C2: f64 = f64::from_bits(0x3E11_0B46_1000_0000);
+        const C3: f64 = f64::from_bits(0x3C5A_6263_3000_0000);
+        const C4: f64 = f64::from_bits(0x3A94_5C06_E0E6_8948);
+        const SIN: [f64; 6] =
+            [1.5896230157654656e-10, -2.5050747762857807e-08, 2.7557313621385722e-06, -0.0001984126982958954, 0.008333333333322118, -0.1666666666666663];
+        const COS: [f64; 6] =
+            [-1.1358536521387682e-11, 2.087570084197473e-09, -2.755731417929674e-07, 2.4801587288851704e-05, -0.0013888888888873056, 0.041666666666666595];
+        let (mut sin, mut cos) = (Self::ZERO, Self::ZERO);
+        for l in 0..L {
+            let x = self.0[l];
+            let shifted = x * std::f64::consts::FRAC_2_PI + SHIFTER;
+            // The low bits of `shifted` hold n (mod 4), two's complement for negative n.
+            let quadrant = shifted.to_bits();
+            let n = shifted - SHIFTER;
+            let r = (((x - n * C1) - n * C2) - n * C3) - n * C4;
+            let z = r * r;
+            let (mut p, mut q) = (SIN[0], COS[0]);
+            for k in 1..6 {
+                p = p * z + SIN[k];
+                q = q * z + COS[k];
+            }
+            let sin_r = r + r * (z * p);
+            let cos_r = 1.0 - 0.5 * z + z * z * q;
+            let (s, c) = if quadrant & 1 == 0 { (sin_r, cos_r) } else { (cos_r, -sin_r) };
+            (sin.0[l], cos.0[l]) = if quadrant & 2 == 0 { (s, c) } else { (-s, -c) };
+        }
+        for l in 0..L {
+            if self.0[l].is_nan() || self.0[l].abs() > 1e6 {
+                (sin.0[l], cos.0[l]) = self.0[l].sin_cos();
+            }
         }
         (sin, cos)
     }
@@ -334,10 +392,15 @@ impl<const L: usize> QuaternionLanes<L> {
     }
 
     /// The rotation by `angle` (each lane its own) about the unit `axis` (the same in every
-    /// lane), as nalgebra's `UnitQuaternion::from_axis_angle`: `(cos(θ/2), axis·sin(θ/2))`.
+    /// lane), as nalgebra's `UnitQuaternion::from_axis_angle`: `(cos(θ/2), axis·sin(θ/2))`,
+    /// the sine and cosine taken as `sines` says.
     #[inline(always)]
-    pub fn from_axis_angle(axis: &Vector3<f64>, angle: Lanes<L>) -> Self {
-        let (sin, cos) = (angle / 2.0).sin_cos();
+    pub fn from_axis_angle(axis: &Vector3<f64>, angle: Lanes<L>, sines: Sines) -> Self {
+        let half = angle / 2.0;
+        let (sin, cos) = match sines {
+            Sines::Libm => half.sin_cos(),
+            Sines::Polynomial => half.sin_cos_polynomial(),
+        };
         QuaternionLanes { i: axis.x * sin, j: axis.y * sin, k: axis.z * sin, w: cos }
     }
 

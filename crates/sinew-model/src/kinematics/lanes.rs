@@ -9,10 +9,11 @@
 //! numbers are those of [`Skeleton::update_with_motion`] at that lane's coordinates and speeds
 //! (equal as `f64`s; only the sign of a zero may differ, where the single pass skips or adds
 //! an exact zero). Only the spline couplings' segment searches and the sines and cosines run
-//! lane by lane (`f64::sin_cos`, as nalgebra's `from_axis_angle`).
+//! lane by lane (`f64::sin_cos`, as nalgebra's `from_axis_angle`), unless the state is set to
+//! [`Sines::Polynomial`] (all lanes at once; the results then agree to rounding instead).
 
 use super::{BodyMotion, Skeleton, Twist};
-use crate::lanes::{IsometryLanes, Lanes, QuaternionLanes, Vector3Lanes};
+use crate::lanes::{IsometryLanes, Lanes, QuaternionLanes, Sines, Vector3Lanes};
 use crate::AxisMotion;
 use nalgebra::{Isometry3, Vector3};
 
@@ -202,9 +203,21 @@ pub struct KinematicLanes<const L: usize> {
     zero_twist: TwistLanes<L>,
     plan: LanePlan,
     free_count: usize,
+    sines: Sines,
 }
 
 impl<const L: usize> KinematicLanes<L> {
+    /// How the updates take sines and cosines ([`Sines::Libm`] unless set).
+    pub fn sines(&self) -> Sines {
+        self.sines
+    }
+
+    /// Sets how the next updates take sines and cosines: [`Sines::Libm`] gives the
+    /// single-person pass's bits, [`Sines::Polynomial`] is faster and agrees to rounding.
+    pub fn set_sines(&mut self, sines: Sines) {
+        self.sines = sines;
+    }
+
     /// The number of free coordinates.
     pub fn free_count(&self) -> usize {
         self.free_count
@@ -277,6 +290,7 @@ impl Skeleton {
             zero_twist: TwistLanes::default(),
             plan,
             free_count: n,
+            sines: Sines::Libm,
         };
         let defaults: Vec<Lanes<L>> = self.free.iter().map(|&i| Lanes::splat(self.default_values[i])).collect();
         self.update_with_motion_lanes(&defaults, &vec![Lanes::ZERO; n], &mut state);
@@ -312,7 +326,7 @@ impl Skeleton {
     #[inline(always)]
     fn lane_pass<const L: usize>(&self, free: &[Lanes<L>], speeds: &[Lanes<L>], state: &mut KinematicLanes<L>) {
         self.coordinates_lanes(free, speeds, state);
-        let KinematicLanes { q, slopes, rates, poses, twists, motions, axis_rates, .. } = state;
+        let KinematicLanes { q, slopes, rates, poses, twists, motions, axis_rates, sines, .. } = state;
         for (joint, joint_plan) in self.joints.iter().zip(&self.lane_plan.joints) {
             let parent_frame = IsometryLanes::splat(&joint.parent_frame);
             let frame_f = match joint.parent {
@@ -346,7 +360,7 @@ impl Skeleton {
                 }
                 match axis.motion {
                     AxisMotion::Rotation => {
-                        let step = QuaternionLanes::from_axis_angle(&axis.axis.into_inner(), amount);
+                        let step = QuaternionLanes::from_axis_angle(&axis.axis.into_inner(), amount, *sines);
                         rotation = Some(match &rotation {
                             Some(r) => r.then(&step),
                             None => step,
