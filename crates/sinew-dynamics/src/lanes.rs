@@ -33,6 +33,8 @@ pub struct WorkspaceLanes<const L: usize> {
     pub(crate) everyone: Vec<usize>,
     /// Right-hand side scratch, one per free coordinate.
     pub(crate) rhs: Vec<Lanes<L>>,
+    /// Zero speeds, one per free coordinate (for [`RigidBodies::mass_matrix_at_lanes`]).
+    at_rest: Vec<Lanes<L>>,
     free_count: usize,
 }
 
@@ -123,6 +125,7 @@ impl RigidBodies {
             factor: crate::cholesky_lanes::FactorLanes::new(n),
             everyone: (0..n).collect(),
             rhs: vec![Lanes::ZERO; n],
+            at_rest: vec![Lanes::ZERO; n],
             free_count: n,
         }
     }
@@ -139,6 +142,16 @@ impl RigidBodies {
     ) -> &'w WorkspaceLanes<L> {
         skeleton.update_with_motion_lanes(q, qdot, &mut workspace.kinematics);
         self.assemble_lanes(workspace);
+        workspace
+    }
+
+    /// [`RigidBodies::mass_matrix_at`] for `L` people: kinematics, `M` and `∂V/∂q` at `q`, with
+    /// `C` zero (the equations of motion at rest: every body motion and so every term of `C` is
+    /// an exact zero). Does not allocate.
+    pub fn mass_matrix_at_lanes<'w, const L: usize>(&self, skeleton: &Skeleton, q: &[Lanes<L>], workspace: &'w mut WorkspaceLanes<L>) -> &'w WorkspaceLanes<L> {
+        let at_rest = std::mem::take(&mut workspace.at_rest);
+        self.equations_of_motion_lanes(skeleton, q, &at_rest, workspace);
+        workspace.at_rest = at_rest;
         workspace
     }
 

@@ -1,6 +1,7 @@
-//! `RigidBodies::equations_of_motion_lanes`, `WorkspaceLanes::solve` and
-//! `RigidBodies::accelerations_lanes` (8 people at once) against the single-person
-//! `equations_of_motion`, `Workspace::solve` and `accelerations_into` run person by person, at
+//! `RigidBodies::equations_of_motion_lanes`, `mass_matrix_at_lanes`, `WorkspaceLanes::solve`
+//! and `RigidBodies::accelerations_lanes` (8 people at once) against the single-person
+//! `equations_of_motion`, `mass_matrix_at`, `Workspace::solve` and `accelerations_into` run
+//! person by person, at
 //! seeded random poses over the coordinate ranges (widened by 10%) and speeds in ±6 rad/s, for
 //! MoBL-ARMS, Arm26 and Arm26 with offsets (`common`).
 //!
@@ -39,6 +40,8 @@ fn every_lane_equals_the_single_person_equations_and_solve() {
             assert_eq!(lanes.solve(&everyone, &tau, &mut x_all), [true; LANES], "{name}: M positive definite");
             assert_eq!(lanes.solve(&some, &tau, &mut x_some), [true; LANES]);
             let mut accelerations = vec![Lanes::ZERO; n];
+            let mut rest = bodies.lane_workspace::<LANES>(&skeleton);
+            bodies.mass_matrix_at_lanes(&skeleton, &q, &mut rest);
             assert_eq!(bodies.accelerations_lanes(&skeleton, &q, &v, &tau, &mut lanes, &mut accelerations), [true; LANES]);
             for l in 0..LANES {
                 let (q_l, v_l, tau_l) = (lane(&q, l), lane(&v, l), lane(&tau, l));
@@ -61,6 +64,10 @@ fn every_lane_equals_the_single_person_equations_and_solve() {
                 assert_eq!(lane(&x_some, l), x, "{name}: M[{some:?}] x = τ, lane {l}");
                 assert!(bodies.accelerations_into(&skeleton, &q_l, &v_l, &tau_l, &mut single, &mut x));
                 assert_eq!(lane(&accelerations, l), x, "{name}: q̈, lane {l}");
+                let at_rest = bodies.mass_matrix_at(&skeleton, &q_l, &mut single);
+                assert_eq!(rest.mass_matrix_of(l), *at_rest.mass_matrix(), "{name}: M at rest, lane {l}");
+                assert_eq!(rest.gravity_torque_of(l), *at_rest.gravity_torque(), "{name}: ∂V/∂q at rest, lane {l}");
+                assert_eq!(rest.bias_forces_of(l), *at_rest.bias_forces(), "{name}: C at rest (zero), lane {l}");
                 compared += 1;
             }
         }
