@@ -1,7 +1,8 @@
 //! The skeleton's equations of motion for 8 people of MoBL-ARMS (7 free coordinates, 11 bodies):
 //! one by one through the single-person functions against all 8 at once on lanes, stage by
 //! stage (kinematics, kinematics + assembly, the Cholesky solve, all of `q̈`), and all of `q̈`
-//! in the lanes' portable version (without AVX2), and kinematics and all of `q̈` with the
+//! in the lanes' portable version (without AVX2), the copy of each person's results into a
+//! single-person `Workspace` (`copy_person_into`), and kinematics and all of `q̈` with the
 //! sines and cosines by polynomial on all lanes (`Sines::Polynomial`).
 //!
 //! `cargo bench -p sinew-dynamics --bench lanes -- --warm-up-time 1 --measurement-time 3`
@@ -109,6 +110,15 @@ fn equations_of_motion(c: &mut Criterion) {
     });
     group.bench_function("lanes: all of q̈ (accelerations_lanes)", |b| {
         b.iter(|| black_box(bodies.accelerations_lanes(&skeleton, black_box(&q), &v, &tau, &mut lane_workspace, &mut lane_out)))
+    });
+    group.bench_function("lanes: each person copied into a Workspace (copy_person_into)", |b| {
+        bodies.equations_of_motion_lanes(&skeleton, &q, &v, &mut lane_workspace);
+        b.iter(|| {
+            for p in 0..PEOPLE {
+                lane_workspace.copy_person_into(p, &mut workspace);
+                black_box(&workspace);
+            }
+        })
     });
     lanes.set_sines(Sines::Polynomial);
     group.bench_function("lanes, polynomial sines: kinematics (update_with_motion_lanes)", |b| {

@@ -9,7 +9,7 @@
 //! single pass skips exactly-zero twists that the lane pass adds, which changes at most the
 //! sign of a zero).
 
-use crate::RigidBodies;
+use crate::{RigidBodies, Workspace};
 use nalgebra::{DMatrix, DVector};
 use sinew_model::lanes::{Lanes, Sines, Vector3Lanes};
 use sinew_model::{KinematicLanes, Skeleton};
@@ -74,6 +74,22 @@ impl<const L: usize> WorkspaceLanes<L> {
     /// The gravity holding torques `+∂V/∂q` (N m), one lane set per free coordinate.
     pub fn gravity_torque(&self) -> &[Lanes<L>] {
         &self.gravity
+    }
+
+    /// Lane `l` written into a single-person [`Workspace`] (of the same skeleton): its
+    /// kinematics, body motions, `M`, `C` and `∂V/∂q`, what
+    /// [`RigidBodies::equations_of_motion`] would have left there at lane `l`'s coordinates and
+    /// speeds, without evaluating it. Does not allocate.
+    pub fn copy_person_into(&self, l: usize, workspace: &mut Workspace) {
+        let n = self.free_count;
+        self.kinematics.copy_person_into(l, &mut workspace.state, &mut workspace.motions);
+        let assembly = &mut workspace.assembly;
+        for (entry, lanes) in assembly.mass.as_mut_slice().iter_mut().zip(&self.mass[..n * n]) {
+            *entry = lanes.0[l];
+        }
+        for i in 0..n {
+            (assembly.bias[i], assembly.gravity[i]) = (self.bias[i].0[l], self.gravity[i].0[l]);
+        }
     }
 
     /// Lane `l`'s mass matrix (allocates: for read-outs and tests, not the step).

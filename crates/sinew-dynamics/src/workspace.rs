@@ -13,9 +13,9 @@ use sinew_model::{KinematicState, Skeleton};
 /// [`RigidBodies::workspace`]); evaluating into it never allocates.
 #[derive(Clone, Debug)]
 pub struct Workspace {
-    state: KinematicState,
-    motions: Vec<BodyMotion>,
-    assembly: Assembly,
+    pub(crate) state: KinematicState,
+    pub(crate) motions: Vec<BodyMotion>,
+    pub(crate) assembly: Assembly,
     factor: Vec<f64>,
     /// `0..n`, every free coordinate.
     everyone: Vec<usize>,

@@ -1,7 +1,7 @@
 //! `RigidBodies::equations_of_motion_lanes`, `mass_matrix_at_lanes`, `WorkspaceLanes::solve`
 //! and `RigidBodies::accelerations_lanes` (8 people at once) against the single-person
 //! `equations_of_motion`, `mass_matrix_at`, `Workspace::solve` and `accelerations_into` run
-//! person by person, at
+//! person by person (and `WorkspaceLanes::copy_person_into` against the single workspace), at
 //! seeded random poses over the coordinate ranges (widened by 10%) and speeds in ±6 rad/s, for
 //! MoBL-ARMS, Arm26 and Arm26 with offsets (`common`).
 //!
@@ -27,6 +27,7 @@ fn every_lane_equals_the_single_person_equations_and_solve() {
         let n = skeleton.free_coordinates().len();
         let mut lanes = bodies.lane_workspace::<LANES>(&skeleton);
         let mut single = bodies.workspace(&skeleton);
+        let mut copied = bodies.workspace(&skeleton);
         let everyone: Vec<usize> = (0..n).collect();
         // Every other coordinate held: a proper subset (all of Arm26's but its first).
         let some: Vec<usize> = (0..n).filter(|j| j % 2 == 0 || n <= 2).skip(usize::from(n <= 2)).collect();
@@ -64,6 +65,19 @@ fn every_lane_equals_the_single_person_equations_and_solve() {
                 assert_eq!(lane(&x_some, l), x, "{name}: M[{some:?}] x = τ, lane {l}");
                 assert!(bodies.accelerations_into(&skeleton, &q_l, &v_l, &tau_l, &mut single, &mut x));
                 assert_eq!(lane(&accelerations, l), x, "{name}: q̈, lane {l}");
+                lanes.copy_person_into(l, &mut copied);
+                let eom = bodies.equations_of_motion(&skeleton, &q_l, &v_l, &mut single);
+                let (from, to) = (copied.state(), eom.state());
+                assert!(
+                    from.q == to.q && from.poses == to.poses && from.jacobians == to.jacobians && from.dependence == to.dependence,
+                    "{name}: copied state, lane {l}"
+                );
+                assert!((0..from.q.len()).all(|c| from.coordinate_rate(c) == to.coordinate_rate(c)), "{name}: copied rates, lane {l}");
+                assert!(copied.motions() == eom.motions(), "{name}: copied motions, lane {l}");
+                assert!(
+                    copied.mass_matrix() == eom.mass_matrix() && copied.bias_forces() == eom.bias_forces() && copied.gravity_torque() == eom.gravity_torque(),
+                    "{name}: copied M, C, ∂V/∂q, lane {l}"
+                );
                 let at_rest = bodies.mass_matrix_at(&skeleton, &q_l, &mut single);
                 assert_eq!(rest.mass_matrix_of(l), *at_rest.mass_matrix(), "{name}: M at rest, lane {l}");
                 assert_eq!(rest.gravity_torque_of(l), *at_rest.gravity_torque(), "{name}: ∂V/∂q at rest, lane {l}");

@@ -12,7 +12,7 @@
 //! lane by lane (`f64::sin_cos`, as nalgebra's `from_axis_angle`), unless the state is set to
 //! [`Sines::Polynomial`] (all lanes at once; the results then agree to rounding instead).
 
-use super::{BodyMotion, Skeleton, Twist};
+use super::{BodyMotion, KinematicState, Skeleton, Twist};
 use crate::lanes::{IsometryLanes, Lanes, QuaternionLanes, Sines, Vector3Lanes};
 use crate::AxisMotion;
 use nalgebra::{Isometry3, Vector3};
@@ -481,5 +481,27 @@ impl<const L: usize> KinematicLanes<L> {
     /// Body `b`'s motion in lane `l`.
     pub fn motion_of(&self, b: usize, l: usize) -> BodyMotion {
         self.motions[b].lane(l)
+    }
+}
+
+impl<const L: usize> KinematicLanes<L> {
+    /// Lane `l` written into a single-person state and its body motions (of the same skeleton):
+    /// what [`Skeleton::update_with_motion`] would have left there at lane `l`'s coordinates
+    /// and speeds, without evaluating it. Does not allocate.
+    pub fn copy_person_into(&self, l: usize, state: &mut KinematicState, motions: &mut [BodyMotion]) {
+        let n = self.free_count;
+        assert!(state.free_count == n && state.poses.len() == self.poses.len() && motions.len() == self.poses.len(), "a state of this skeleton");
+        for (c, value) in self.q.iter().enumerate() {
+            state.q[c] = value.0[l];
+            state.dependence[c] = self.plan.coordinate_columns[c].map(|j| (j, self.slopes[c].0[l]));
+            state.coordinate_rates[c] = [self.rates[c][0].0[l], self.rates[c][1].0[l]];
+        }
+        for b in 0..self.poses.len() {
+            state.poses[b] = self.poses[b].lane(l);
+            motions[b] = self.motions[b].lane(l);
+            for j in 0..n {
+                state.jacobians[b * n + j] = self.twist(b, j).lane(l);
+            }
+        }
     }
 }
