@@ -487,7 +487,8 @@ impl<const L: usize> KinematicLanes<L> {
 impl<const L: usize> KinematicLanes<L> {
     /// Lane `l` written into a single-person state and its body motions (of the same skeleton):
     /// what [`Skeleton::update_with_motion`] would have left there at lane `l`'s coordinates
-    /// and speeds, without evaluating it. Does not allocate.
+    /// and speeds, without evaluating it. The twists of coordinates that cannot move a body
+    /// are left alone: every update of the skeleton leaves them zero. Does not allocate.
     pub fn copy_person_into(&self, l: usize, state: &mut KinematicState, motions: &mut [BodyMotion]) {
         let n = self.free_count;
         assert!(state.free_count == n && state.poses.len() == self.poses.len() && motions.len() == self.poses.len(), "a state of this skeleton");
@@ -499,8 +500,9 @@ impl<const L: usize> KinematicLanes<L> {
         for b in 0..self.poses.len() {
             state.poses[b] = self.poses[b].lane(l);
             motions[b] = self.motions[b].lane(l);
-            for j in 0..n {
-                state.jacobians[b * n + j] = self.twist(b, j).lane(l);
+            // The other twists are zero in every state of this skeleton (its update writes them so).
+            for (&j, twist) in self.moving_columns(b).iter().zip(self.moving_twists(b)) {
+                state.jacobians[b * n + j] = twist.lane(l);
             }
         }
     }
