@@ -300,7 +300,11 @@ impl Skeleton {
     /// [`Skeleton::update_with_motion`] for `L` people at once: `free[j]` holds free coordinate
     /// `j` of every person (in the order of [`Skeleton::free_coordinates`]), `speeds[j]` its
     /// rate. Lane `l` of every result is what [`Skeleton::update_with_motion`] gives for lane
-    /// `l`'s coordinates and speeds (see the [module](self) notes). Does not allocate.
+    /// `l`'s coordinates and speeds: the same operations in the same order on every lane, so
+    /// the same numbers (up to the sign of a zero) with [`Sines::Libm`] (the default), and the
+    /// same to rounding with [`Sines::Polynomial`]. What depends only on the model (which
+    /// coordinate each axis follows, which twists can be non-zero, which offsets are zero) was
+    /// decided once, with the skeleton. Does not allocate.
     pub fn update_with_motion_lanes<const L: usize>(&self, free: &[Lanes<L>], speeds: &[Lanes<L>], state: &mut KinematicLanes<L>) {
         assert_eq!(free.len(), self.free.len(), "one value per free coordinate");
         assert_eq!(speeds.len(), self.free.len(), "one speed per free coordinate");
