@@ -185,6 +185,9 @@ pub struct Simulation {
     /// Scratch of the fitted muscles' tensions under [`MuscleLaw::MuJoCo`]: `(T, ∂T/∂l, ∂T/∂l̇)`
     /// per muscle, evaluated all at once.
     law_outputs: Vec<(f64, f64, f64)>,
+    /// Whether [`Simulation::integrate`] leaves the equations of motion at its end state to
+    /// the caller ([`step_together`], which evaluates them for a block of people at once).
+    end_equations_deferred: bool,
     /// Scratch: each fitted muscle's tension, zero for the others.
     taken_tensions: Vec<f64>,
     muscle_torques: Vec<f64>,
@@ -276,6 +279,7 @@ impl Simulation {
             spanned: Vec::with_capacity(n),
             implicit_slopes: vec![(0.0, 0.0); muscles],
             law_outputs: vec![(0.0, 0.0, 0.0); muscles],
+            end_equations_deferred: false,
             taken_tensions: vec![0.0; muscles],
             muscle_torques: vec![0.0; n],
             muscle_stiffness: DMatrix::zeros(n, n),
@@ -736,12 +740,21 @@ impl Simulation {
         }
         self.time += dt;
         // The equations of motion at the new state, where the next tick starts, and the
-        // kinematics read out from them.
-        let buffers = self.tick_buffers.as_mut().expect("put back above");
-        tick::copy_kinematics(buffers.equations.at(&self.arm, &self.q, &self.qdot).state(), &mut self.kinematics);
-        self.kinematics_at.clone_from(&self.q);
+        // kinematics read out from them (unless people stepped together evaluate them for a
+        // whole block, `together.rs`; until then the kinematics are marked stale).
+        if !self.end_equations_deferred {
+            self.finish_tick_equations();
+        }
         self.saved_activations.clone_from(&self.activations);
         Ok(())
+    }
+
+    /// The equations of motion at the current state, held for the next tick, and the kinematics
+    /// read out from them.
+    pub(super) fn finish_tick_equations(&mut self) {
+        let buffers = self.tick_buffers.as_mut().expect("a tick has run");
+        tick::copy_kinematics(buffers.equations.at(&self.arm, &self.q, &self.qdot).state(), &mut self.kinematics);
+        self.kinematics_at.clone_from(&self.q);
     }
 
     /// Runs `ticks` ticks, stopping at the first error.

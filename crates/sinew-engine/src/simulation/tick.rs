@@ -186,6 +186,20 @@ pub(super) struct CachedEquations {
 }
 
 impl CachedEquations {
+    /// The kinematic state the held equations were evaluated with.
+    pub(super) fn state(&self) -> &KinematicState {
+        self.workspace.state()
+    }
+
+    /// Lane `l` of `lanes` (the equations of motion of a block of people, evaluated together)
+    /// as this person's, held at `q`, `v` (the lane's state).
+    pub(super) fn take_lane<const L: usize>(&mut self, lanes: &sinew_dynamics::WorkspaceLanes<L>, l: usize, q: &[f64], v: &[f64]) {
+        lanes.copy_person_into(l, &mut self.workspace);
+        self.q.copy_from_slice(q);
+        self.v.copy_from_slice(v);
+        self.valid = true;
+    }
+
     /// Kinematics, `M`, `C` and `∂V/∂q` at `q`, `v`: evaluated unless already held (the same
     /// bits of `q` and `v`).
     pub(super) fn at(&mut self, arm: &ArmModel, q: &[f64], v: &[f64]) -> &mut Workspace {

@@ -1,12 +1,17 @@
 //! Many people of one model stepped together: their fitted paths evaluated eight people to a
 //! SIMD block ([`sinew_path::fit::FittedPaths::evaluate_batch`], people in the lanes, the
-//! polynomials' coefficients shared), the rest of each tick person by person. Each person's
-//! tick is then [`Simulation::step`] with its paths already evaluated at its pose: the
-//! MuscleForce stage finds every group of muscles evaluated where the person stands and takes
-//! the batch's values (`SimulationOptions::fitted_max_drift`'s rule).
+//! polynomials' coefficients shared), and at the end of the tick their equations of motion
+//! (kinematics, `M`, `C`, `∂V/∂q`, [`sinew_dynamics::RigidBodies::equations_of_motion_lanes`])
+//! eight to a block too; the rest of each tick person by person. Each person's tick is then
+//! [`Simulation::step`] with its paths already evaluated at its pose (the MuscleForce stage
+//! finds every group of muscles evaluated where the person stands and takes the batch's
+//! values, `SimulationOptions::fitted_max_drift`'s rule), and its end state's equations, which
+//! the next tick starts from, taken from its lane instead of evaluated alone.
 
-use super::{PathModel, Simulation};
+use super::{ArmModel, PathModel, Simulation};
 use crate::SimulationError;
+use sinew_dynamics::WorkspaceLanes;
+use sinew_model::lanes::Lanes;
 use sinew_path::fit::{BatchState, FittedPaths};
 use std::borrow::BorrowMut;
 use std::sync::Arc;
@@ -22,13 +27,18 @@ pub struct PeopleBatch {
     fit: Arc<FittedPaths>,
     free: Vec<f64>,
     state: BatchState,
+    /// The equations of motion of a block, for the arm model they were made for (made at the
+    /// first tick), and the block's coordinates and speeds.
+    equations: Option<(Arc<ArmModel>, WorkspaceLanes<PEOPLE_PER_BLOCK>)>,
+    q: Vec<Lanes<PEOPLE_PER_BLOCK>>,
+    qdot: Vec<Lanes<PEOPLE_PER_BLOCK>>,
 }
 
 impl PeopleBatch {
     /// For up to `people` people on `fit` (the one their simulations run, [`Simulation::path_fit`]).
     pub fn new(fit: Arc<FittedPaths>, people: usize) -> PeopleBatch {
         let state = fit.new_batch_state(people.max(1));
-        PeopleBatch { free: Vec::new(), state, fit }
+        PeopleBatch { free: Vec::new(), state, fit, equations: None, q: Vec::new(), qdot: Vec::new() }
     }
 }
 
@@ -61,13 +71,70 @@ pub fn step_together<P: BorrowMut<Simulation>>(people: &mut [P], batch: &mut Peo
             person.borrow_mut().take_batched_paths(&batch.fit, &batch.state, p);
         }
     }
+    // Each person's tick, its end state's equations of motion left to the blocks below when
+    // every person is on one arm model.
+    let arm = people.first().map(|p| p.borrow().arm.clone());
+    let blocks = arm.as_ref().is_some_and(|arm| people.iter().all(|p| Arc::ptr_eq(&p.borrow().arm, arm)));
+    let mut failed = None;
     for (p, person) in people.iter_mut().enumerate() {
-        person.borrow_mut().step().map_err(|e| (p, e))?;
+        let person = person.borrow_mut();
+        person.end_equations_deferred = blocks;
+        let ticked = person.step();
+        person.end_equations_deferred = false;
+        if let Err(e) = ticked {
+            failed = Some((p, e));
+            break;
+        }
     }
-    Ok(if together { people.len() } else { 0 })
+    // The people stepped (all, or those before the one that failed, whose state is as before
+    // its tick) get their end state's equations, a block of eight at a time.
+    let stepped = failed.as_ref().map_or(people.len(), |(p, _)| *p);
+    if let (true, Some(arm)) = (blocks, arm) {
+        finish_together(&mut people[..stepped], &arm, batch);
+    }
+    match failed {
+        Some(failure) => Err(failure),
+        None => Ok(if together { people.len() } else { 0 }),
+    }
+}
+
+/// The equations of motion at every one of `people`'s current state (all on `arm`), evaluated
+/// [`PEOPLE_PER_BLOCK`] people at a time and handed to each: what the end of its own tick would
+/// have evaluated alone (lane by lane the same numbers, `sinew-dynamics`'s `tests/lanes_match.rs`).
+fn finish_together<P: BorrowMut<Simulation>>(people: &mut [P], arm: &Arc<ArmModel>, batch: &mut PeopleBatch) {
+    let skeleton = arm.paths.skeleton();
+    if !batch.equations.as_ref().is_some_and(|(made_for, _)| Arc::ptr_eq(made_for, arm)) {
+        batch.equations = Some((arm.clone(), arm.bodies.lane_workspace(skeleton)));
+    }
+    let Some((_, lanes)) = batch.equations.as_mut() else { return };
+    for block in people.chunks_mut(PEOPLE_PER_BLOCK) {
+        let n = block[0].borrow().q.len();
+        batch.q.clear();
+        batch.qdot.clear();
+        for j in 0..n {
+            // Lanes past the block's people repeat its first person.
+            let at = |l: usize, of: fn(&Simulation) -> &[f64]| of(block.get(l).unwrap_or(&block[0]).borrow())[j];
+            batch.q.push(Lanes(std::array::from_fn(|l| at(l, |s| &s.q))));
+            batch.qdot.push(Lanes(std::array::from_fn(|l| at(l, |s| &s.qdot))));
+        }
+        arm.bodies.equations_of_motion_lanes(skeleton, &batch.q, &batch.qdot, lanes);
+        for (l, person) in block.iter_mut().enumerate() {
+            person.borrow_mut().take_equations_lane(lanes, l);
+        }
+    }
 }
 
 impl Simulation {
+    /// The equations of motion at the current state from lane `l` of `lanes`, held for the
+    /// next tick, and the kinematics read out from them (what [`Simulation::integrate`]'s end
+    /// does alone). Before the first tick (no tick buffers yet) nothing is taken.
+    fn take_equations_lane(&mut self, lanes: &WorkspaceLanes<PEOPLE_PER_BLOCK>, l: usize) {
+        let Some(buffers) = self.tick_buffers.as_mut() else { return };
+        buffers.equations.take_lane(lanes, l, &self.q, &self.qdot);
+        super::tick::copy_kinematics(buffers.equations.state(), &mut self.kinematics);
+        self.kinematics_at.clone_from(&self.q);
+    }
+
     /// Whether this person's paths can come from a batch on `fit`: fitted paths on that very
     /// fit, muscles on, every muscle's fit reliable.
     fn takes_batched_paths(&self, fit: &Arc<FittedPaths>) -> bool {
