@@ -138,7 +138,15 @@ impl TickBuffers {
     pub(super) fn new(sim: &Simulation) -> TickBuffers {
         let n = sim.q.len();
         TickBuffers {
-            equations: CachedEquations { workspace: sim.arm.bodies.workspace(sim.arm.paths.skeleton()), q: vec![0.0; n], v: vec![0.0; n], valid: false },
+            equations: CachedEquations {
+                workspace: sim.arm.bodies.workspace(sim.arm.paths.skeleton()),
+                one: sim.arm.bodies.lane_workspace(sim.arm.paths.skeleton()),
+                q1: vec![sinew_model::lanes::Lanes([0.0]); n],
+                v1: vec![sinew_model::lanes::Lanes([0.0]); n],
+                q: vec![0.0; n],
+                v: vec![0.0; n],
+                valid: false,
+            },
             limits: LimitLinearization::default(),
             moving: Vec::with_capacity(n),
             all: sim.arm.paths.skeleton().default_coordinates(),
@@ -176,6 +184,14 @@ impl TickBuffers {
 #[derive(Clone, Debug)]
 pub(super) struct CachedEquations {
     workspace: Workspace,
+    /// The same evaluated as a block of one person ([`RigidBodies::equations_of_motion_lanes`]:
+    /// the model's structure worked out once, so faster than the general pass by a third)
+    /// and copied into `workspace`, with the coordinates and speeds as lanes of one.
+    ///
+    /// [`RigidBodies::equations_of_motion_lanes`]: sinew_dynamics::RigidBodies::equations_of_motion_lanes
+    one: sinew_dynamics::WorkspaceLanes<1>,
+    q1: Vec<sinew_model::lanes::Lanes<1>>,
+    v1: Vec<sinew_model::lanes::Lanes<1>>,
     /// The free coordinates and speeds `workspace` holds the equations of motion at.
     q: Vec<f64>,
     v: Vec<f64>,
@@ -204,7 +220,13 @@ impl CachedEquations {
     /// bits of `q` and `v`).
     pub(super) fn at(&mut self, arm: &ArmModel, q: &[f64], v: &[f64]) -> &mut Workspace {
         if !(self.valid && same_bits(&self.q, q) && same_bits(&self.v, v)) {
-            arm.bodies.equations_of_motion(arm.paths.skeleton(), q, v, &mut self.workspace);
+            // The same numbers as `equations_of_motion` into the workspace (sinew-dynamics's
+            // `tests/lanes_match.rs`: lane by lane equal, `copy_person_into` included).
+            for (lane, (&q, &v)) in self.q1.iter_mut().zip(self.v1.iter_mut()).zip(q.iter().zip(v)) {
+                (lane.0 .0[0], lane.1 .0[0]) = (q, v);
+            }
+            arm.bodies.equations_of_motion_lanes(arm.paths.skeleton(), &self.q1, &self.v1, &mut self.one);
+            self.one.copy_person_into(0, &mut self.workspace);
             self.q.copy_from_slice(q);
             self.v.copy_from_slice(v);
             self.valid = true;
