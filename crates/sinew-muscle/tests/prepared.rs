@@ -63,12 +63,11 @@ fn muscles_in_lanes_equal_each_muscle_bit_for_bit() {
     let (knots, speeds) = common::length_and_speed_grid(&parameters[0]);
     let mut out = vec![(0.0, 0.0, 0.0); 7];
     let mut compared = 0;
-    for (i, &l_norm) in knots.iter().chain(&[f64::NAN]).enumerate() {
-        for (j, &v_norm) in speeds.iter().enumerate() {
+    // Round `i = knots.len()`: every muscle at a NaN length.
+    for i in 0..=knots.len() {
+        for j in 0..speeds.len() {
             // Each muscle at another point of the grid, so that the lanes take different pieces.
-            let point = |m: usize| {
-                (knots.get((i + 3 * m) % knots.len()).copied().map_or(l_norm, |k| if l_norm.is_nan() { l_norm } else { k }), speeds[(j + 5 * m) % speeds.len()])
-            };
+            let point = |m: usize| (if i == knots.len() { f64::NAN } else { knots[(i + 3 * m) % knots.len()] }, speeds[(j + 5 * m) % speeds.len()]);
             let (lengths, velocities): (Vec<f64>, Vec<f64>) = (0..7)
                 .map(|m| {
                     let p = &parameters[m];
