@@ -242,7 +242,13 @@ impl CachedEquations {
     fn mass_at(&mut self, arm: &ArmModel, q: &[f64]) -> &Workspace {
         if !(self.valid && same_bits(&self.q, q)) {
             self.valid = false;
-            arm.bodies.mass_matrix_at(arm.paths.skeleton(), q, &mut self.workspace);
+            // As a block of one, like `at` (the same `M` and `∂V/∂q` as `mass_matrix_at`; the
+            // body motions, which nothing reads until `at` evaluates again, at rest).
+            for (lane, &q) in self.q1.iter_mut().zip(q) {
+                lane.0[0] = q;
+            }
+            arm.bodies.mass_matrix_at_lanes(arm.paths.skeleton(), &self.q1, &mut self.one);
+            self.one.copy_person_into(0, &mut self.workspace);
         }
         &self.workspace
     }
