@@ -71,3 +71,24 @@ fn people_on_exact_paths_are_stepped_alone() {
         assert_eq!(a.coordinates(), b.coordinates());
     }
 }
+
+/// The kinematics each person reads out after a tick stepped together (its end state's
+/// equations of motion come from the block's lanes, `WorkspaceLanes`) are those of its own
+/// coordinates: every body's pose equal to the skeleton's at them. Lane by lane the lanes give
+/// the single-person numbers bit for bit (sinew-dynamics's `tests/lanes_match.rs`); 1e-12 m
+/// leaves room only for the two routes' rounding of the pose's composition.
+#[test]
+fn people_stepped_together_read_out_their_own_kinematics() {
+    let people = drive(11, 40, SimulationOptions::default(), true);
+    let mut worst = 0.0f64;
+    for person in &people {
+        let skeleton = person.skeleton();
+        let all = skeleton.complete(person.coordinates());
+        for (read, fresh) in person.body_poses().iter().zip(skeleton.body_poses(&all)) {
+            worst = worst.max((read.translation.vector - fresh.translation.vector).norm());
+            worst = worst.max(read.rotation.angle_to(&fresh.rotation));
+        }
+    }
+    println!("11 people together: read-out poses within {worst:.2e} (m, rad) of their coordinates'");
+    assert!(worst < 1e-12, "poses {worst:.3e} from the people's own coordinates");
+}

@@ -742,7 +742,8 @@ impl Simulation {
         // The equations of motion at the new state, where the next tick starts, and the
         // kinematics read out from them (unless people stepped together evaluate them for a
         // whole block, `together.rs`; until then the kinematics are marked stale).
-        if !self.end_equations_deferred {
+        // The deferral holds for this tick only (set again for each by `step_together`).
+        if !std::mem::take(&mut self.end_equations_deferred) {
             self.finish_tick_equations();
         }
         self.saved_activations.clone_from(&self.activations);
