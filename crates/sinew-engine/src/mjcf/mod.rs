@@ -16,7 +16,7 @@
 //!    force-limited, on its tendon, `τ = ten_Jᵀ·force`, and
 //!    `act_dot` from the control clamped to `ctrlrange` (`mju_muscleDynamics`,
 //!    [`sinew_muscle::activation_rate`]);
-//! 4. acceleration: joint limits by MuJoCo's soft constraints ([`limits`]), then the
+//! 4. acceleration: joint limits by MuJoCo's soft constraints (`limits.rs`), then the
 //!    velocity update with the damping implicit (`(M + h·B)·q̈ = τ`, MuJoCo's `eulerdamp`);
 //! 5. advance: `act += h·act_dot`, `q̇ += h·q̈`, `q += h·q̇` (the new speed), `t += h`.
 //!

@@ -64,7 +64,7 @@ pub struct SectionTable {
 
 impl SectionTable {
     /// The table of the function `exact` (`x ↦ (y, dy/dx)`) over `range`, with as few cells
-    /// (a power of two) as meet the tolerances; `None` when even [`MAX_CELLS`] do not.
+    /// (a power of two) as meet the tolerances; `None` when even `MAX_CELLS` do not.
     pub fn fit(range: [f64; 2], exact: impl Fn(f64) -> (f64, f64)) -> Option<SectionTable> {
         let mut count = FIRST_CELLS;
         while count <= MAX_CELLS {

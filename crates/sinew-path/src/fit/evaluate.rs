@@ -148,7 +148,7 @@ impl FittedPaths {
         })
     }
 
-    /// These paths summing every term after each muscle's first [`CHUNK`] (8: the constant,
+    /// These paths summing every term after each muscle's first eight (`CHUNK`: the constant,
     /// linear and leading quadratic terms, whose coefficients are the length's and moment
     /// arms' bulk) in single precision, eight lanes to a register, and adding the sums in
     /// double: the engine's evaluation. Its difference from the double-precision evaluation

@@ -1,5 +1,5 @@
 //! Fitted muscle paths: each muscle's length as a polynomial of the free coordinates it spans,
-//! fitted to the exact OpenSim-semantics evaluator ([`PathSet::evaluate`]), with moment arms as
+//! fitted to the exact OpenSim-semantics evaluator ([`crate::PathSet::evaluate`]), with moment arms as
 //! the polynomial's exact derivatives.
 //!
 //! OpenSim's wrapping costs about 0.6 ms for all 50 MoBL-ARMS paths, and it jumps to
