@@ -17,6 +17,13 @@ pub struct FittedPaths {
     pub(super) mixed: bool,
     /// The batched evaluation's coefficients, per muscle (made when first needed).
     pub(super) lane_coefficients: std::sync::OnceLock<Vec<LaneCoefficients>>,
+    /// Every muscle's mixed-precision coefficients in evaluation order, in one array of each
+    /// precision (`head` and `tail` in `doubles`, `rest32` in `singles`): two streams through
+    /// memory for the processor to prefetch, not three per muscle.
+    doubles: Vec<f64>,
+    singles: Vec<f32>,
+    /// Per muscle, where its `head`, `tail` and `rest32` lie in them.
+    mixed_at: Vec<[std::ops::Range<usize>; 3]>,
 }
 
 /// Muscles spanning the same coordinates over the same box share one basis.
@@ -112,7 +119,7 @@ impl FittedPaths {
             groups[group].muscles.push(membership.len());
             membership.push(group);
         }
-        let muscles = fit
+        let muscles: Vec<FastMuscle> = fit
             .muscles
             .iter()
             .zip(membership)
@@ -138,10 +145,23 @@ impl FittedPaths {
                 FastMuscle { group, value_terms, slope_terms, shared, head, rest32, tail }
             })
             .collect();
+        let (mut doubles, mut singles, mut mixed_at) = (Vec::new(), Vec::new(), Vec::new());
+        for muscle in &muscles {
+            let head = doubles.len()..doubles.len() + muscle.head.len();
+            doubles.extend_from_slice(&muscle.head);
+            let tail = doubles.len()..doubles.len() + muscle.tail.len();
+            doubles.extend_from_slice(&muscle.tail);
+            let rest = singles.len()..singles.len() + muscle.rest32.len();
+            singles.extend_from_slice(&muscle.rest32);
+            mixed_at.push([head, tail, rest]);
+        }
         Ok(FittedPaths {
             free,
             groups,
             muscles,
+            doubles,
+            singles,
+            mixed_at,
             reliable: fit.muscles.iter().map(|m| m.reliable).collect(),
             mixed: false,
             lane_coefficients: std::sync::OnceLock::new(),
@@ -269,13 +289,15 @@ impl FittedPaths {
             let group = &self.groups[muscle.group];
             let values = &state.values[muscle.group];
             let sums = &mut state.sums[..1 + group.coordinates.len()];
+            let [head, tail, rest] = &self.mixed_at[m];
+            let tail = &self.doubles[tail.clone()];
             if self.mixed {
-                fused::dots(&muscle.head, values, sums);
-                fused::add_dots32(&muscle.rest32, &state.values32[muscle.group], sums);
+                fused::dots(&self.doubles[head.clone()], values, sums);
+                fused::add_dots32(&self.singles[rest.clone()], &state.values32[muscle.group], sums);
             } else {
                 fused::dots(&muscle.shared, values, sums);
             }
-            let mut length = sums[0] + dot(&muscle.tail, &values[muscle.slope_terms..muscle.value_terms]);
+            let mut length = sums[0] + dot(tail, &values[muscle.slope_terms..muscle.value_terms]);
             let arms = &mut state.moment_arms[m * self.free..(m + 1) * self.free];
             for (k, &c) in group.coordinates.iter().enumerate() {
                 let slope = sums[1 + k];
