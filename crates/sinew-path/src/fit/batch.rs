@@ -150,7 +150,7 @@ fn block<const FUSED: bool>(paths: &FittedPaths, free: &[f64], first: usize, sta
             ($($r:literal)*) => {
                 match 1 + dims {
                     $($r => {
-                        let s = muscle_sums::<$r, FUSED>(muscle, &coefficients[m], &state.values[muscle.group], &state.values32[muscle.group], paths.mixed);
+                        let s = muscle_sums::<$r, FUSED>(muscle, &coefficients[m], paths.tail(m), &state.values[muscle.group], &state.values32[muscle.group], paths.mixed);
                         sums[..$r].copy_from_slice(&s);
                     })*
                     _ => unreachable!("a fitted muscle spans 1 to 7 coordinates"),
@@ -180,6 +180,7 @@ fn block<const FUSED: bool>(paths: &FittedPaths, free: &[f64], first: usize, sta
 fn muscle_sums<const R: usize, const FUSED: bool>(
     muscle: &FastMuscle,
     coefficients: &LaneCoefficients,
+    tail_coefficients: &[f64],
     values: &[Lanes],
     values32: &[Lanes32],
     mixed: bool,
@@ -200,7 +201,7 @@ fn muscle_sums<const R: usize, const FUSED: bool>(
         accumulate::<R, 2, FUSED>(&coefficients.lanes, &values[..shared], &mut sums);
     }
     let mut tail = [[0.0; LANES]; 1];
-    accumulate::<1, 4, FUSED>(&muscle.tail, &values[shared..muscle.value_terms], &mut tail);
+    accumulate::<1, 4, FUSED>(tail_coefficients, &values[shared..muscle.value_terms], &mut tail);
     for l in 0..LANES {
         sums[0][l] += tail[0][l];
     }

@@ -17,12 +17,15 @@ pub struct FittedPaths {
     pub(super) mixed: bool,
     /// The batched evaluation's coefficients, per muscle (made when first needed).
     pub(super) lane_coefficients: std::sync::OnceLock<Vec<LaneCoefficients>>,
-    /// Every muscle's mixed-precision coefficients in evaluation order, in one array of each
-    /// precision (`head` and `tail` in `doubles`, `rest32` in `singles`): two streams through
-    /// memory for the processor to prefetch, not three per muscle.
+    /// Every muscle's coefficients beyond `shared`, in evaluation order, one array of each
+    /// precision (two streams through memory for the processor to prefetch, not three per
+    /// muscle): in `doubles` its head (`shared` over the first [`CHUNK`] terms) and its tail
+    /// (the length's coefficients of the terms after the `slope_terms`); in `singles` the rest
+    /// of the `slope_terms` in single precision ([`fused::interleave32`]), for
+    /// [`FittedPaths::mixed_precision`].
     doubles: Vec<f64>,
     singles: Vec<f32>,
-    /// Per muscle, where its `head`, `tail` and `rest32` lie in them.
+    /// Per muscle, where its head, tail and single-precision rest lie in them.
     mixed_at: Vec<[std::ops::Range<usize>; 3]>,
 }
 
@@ -44,14 +47,9 @@ pub(super) struct FastMuscle {
     pub(super) slope_terms: usize,
     /// Over the first `slope_terms` terms, the length's coefficients and those of `∂L/∂q_k`
     /// (already divided by the half-width) for each spanned coordinate `k`, interleaved for
-    /// [`fused::dots`].
+    /// [`fused::dots`]. Its mixed-precision form and the length's coefficients of the terms
+    /// after those are in [`FittedPaths`]'s two arrays.
     shared: Vec<f64>,
-    /// The same over the first [`CHUNK`] terms only, and in single precision over the rest of
-    /// the `slope_terms` ([`fused::interleave32`]), for [`FittedPaths::mixed_precision`].
-    head: Vec<f64>,
-    rest32: Vec<f32>,
-    /// The length's coefficients of the terms after those.
-    pub(super) tail: Vec<f64>,
 }
 
 /// For the batched evaluation ([`super::batch`]), per muscle: the same `1 + dims` coefficient
@@ -119,6 +117,12 @@ impl FittedPaths {
             groups[group].muscles.push(membership.len());
             membership.push(group);
         }
+        let (mut doubles, mut singles) = (Vec::new(), Vec::new());
+        let append = |arena: &mut Vec<f64>, values: &[f64]| {
+            arena.extend_from_slice(values);
+            arena.len() - values.len()..arena.len()
+        };
+        let mut mixed_at = Vec::with_capacity(fit.muscles.len());
         let muscles: Vec<FastMuscle> = fit
             .muscles
             .iter()
@@ -139,22 +143,14 @@ impl FittedPaths {
                     std::iter::once(muscle.coefficients.clone()).chain(slopes).map(|v| lexicographic.reordered_as(basis, &v)).collect();
                 let vectors: Vec<&[f64]> = vectors.iter().map(|v| &v[..]).collect();
                 let shared = fused::interleave(&vectors, slope_terms);
-                let head = fused::interleave(&vectors, slope_terms.min(CHUNK));
+                let head = append(&mut doubles, &fused::interleave(&vectors, slope_terms.min(CHUNK)));
+                let tail = append(&mut doubles, &vectors[0][slope_terms..value_terms]);
                 let rest32 = fused::interleave32(&vectors, CHUNK, slope_terms);
-                let tail = vectors[0][slope_terms..value_terms].to_vec();
-                FastMuscle { group, value_terms, slope_terms, shared, head, rest32, tail }
+                singles.extend_from_slice(&rest32);
+                mixed_at.push([head, tail, singles.len() - rest32.len()..singles.len()]);
+                FastMuscle { group, value_terms, slope_terms, shared }
             })
             .collect();
-        let (mut doubles, mut singles, mut mixed_at) = (Vec::new(), Vec::new(), Vec::new());
-        for muscle in &muscles {
-            let head = doubles.len()..doubles.len() + muscle.head.len();
-            doubles.extend_from_slice(&muscle.head);
-            let tail = doubles.len()..doubles.len() + muscle.tail.len();
-            doubles.extend_from_slice(&muscle.tail);
-            let rest = singles.len()..singles.len() + muscle.rest32.len();
-            singles.extend_from_slice(&muscle.rest32);
-            mixed_at.push([head, tail, rest]);
-        }
         Ok(FittedPaths {
             free,
             groups,
@@ -195,6 +191,12 @@ impl FittedPaths {
                 })
                 .collect()
         })
+    }
+
+    /// Muscle `m`'s length coefficients of the terms after its `slope_terms` (its highest
+    /// degree), in the nested order.
+    pub(super) fn tail(&self, m: usize) -> &[f64] {
+        &self.doubles[self.mixed_at[m][1].clone()]
     }
 
     /// Whether [`FittedPaths::mixed_precision`] is on.
