@@ -67,6 +67,7 @@ impl ArmModel {
             })
             .collect();
         let default_pose = free.iter().map(|&c| model.coordinates[c].default_value).collect();
+        let prepared: Vec<sinew_muscle::PreparedMuscle> = calibration.parameters.iter().map(sinew_muscle::PreparedMuscle::new).collect();
         Ok(ArmModel {
             law_muscles: muscle_law::LawMuscles::new(muscle_law, model)?,
             muscle_law,
@@ -74,8 +75,8 @@ impl ArmModel {
             bodies: RigidBodies::new(model),
             paths,
             limits,
-            prepared: calibration.parameters.iter().map(sinew_muscle::PreparedMuscle::new).collect(),
-            prepared_together: sinew_muscle::PreparedMuscles::new(&calibration.parameters.iter().map(sinew_muscle::PreparedMuscle::new).collect::<Vec<_>>()),
+            prepared_together: sinew_muscle::PreparedMuscles::new(&prepared),
+            prepared,
             calibration,
             free_names,
             free_ranges,

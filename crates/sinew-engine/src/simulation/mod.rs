@@ -752,9 +752,17 @@ impl Simulation {
 
     /// The equations of motion at the current state, held for the next tick, and the kinematics
     /// read out from them.
-    pub(super) fn finish_tick_equations(&mut self) {
+    fn finish_tick_equations(&mut self) {
         let buffers = self.tick_buffers.as_mut().expect("a tick has run");
-        tick::copy_kinematics(buffers.equations.at(&self.arm, &self.q, &self.qdot).state(), &mut self.kinematics);
+        buffers.equations.at(&self.arm, &self.q, &self.qdot);
+        self.read_out_kinematics();
+    }
+
+    /// The kinematics of the equations of motion held for the next tick (evaluated at the
+    /// current state) as this person's.
+    pub(super) fn read_out_kinematics(&mut self) {
+        let buffers = self.tick_buffers.as_ref().expect("a tick has run");
+        tick::copy_kinematics(buffers.equations.state(), &mut self.kinematics);
         self.kinematics_at.clone_from(&self.q);
     }
 

@@ -222,9 +222,8 @@ impl CachedEquations {
         if !(self.valid && same_bits(&self.q, q) && same_bits(&self.v, v)) {
             // The same numbers as `equations_of_motion` into the workspace (sinew-dynamics's
             // `tests/lanes_match.rs`: lane by lane equal, `copy_person_into` included).
-            for (lane, (&q, &v)) in self.q1.iter_mut().zip(self.v1.iter_mut()).zip(q.iter().zip(v)) {
-                (lane.0 .0[0], lane.1 .0[0]) = (q, v);
-            }
+            set_lanes_of_one(&mut self.q1, q);
+            set_lanes_of_one(&mut self.v1, v);
             arm.bodies.equations_of_motion_lanes(arm.paths.skeleton(), &self.q1, &self.v1, &mut self.one);
             self.one.copy_person_into(0, &mut self.workspace);
             self.q.copy_from_slice(q);
@@ -244,13 +243,18 @@ impl CachedEquations {
             self.valid = false;
             // As a block of one, like `at` (the same `M` and `∂V/∂q` as `mass_matrix_at`; the
             // body motions, which nothing reads until `at` evaluates again, at rest).
-            for (lane, &q) in self.q1.iter_mut().zip(q) {
-                lane.0[0] = q;
-            }
+            set_lanes_of_one(&mut self.q1, q);
             arm.bodies.mass_matrix_at_lanes(arm.paths.skeleton(), &self.q1, &mut self.one);
             self.one.copy_person_into(0, &mut self.workspace);
         }
         &self.workspace
+    }
+}
+
+/// `values` as lanes of one person.
+fn set_lanes_of_one(lanes: &mut [sinew_model::lanes::Lanes<1>], values: &[f64]) {
+    for (lane, &value) in lanes.iter_mut().zip(values) {
+        lane.0[0] = value;
     }
 }
 

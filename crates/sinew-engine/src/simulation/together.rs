@@ -44,8 +44,10 @@ impl PeopleBatch {
 
 /// Steps every one of `people` (simulations, or anything holding one) by one tick ([`Simulation::step`]), their fitted paths evaluated
 /// together in `batch` when every one runs on `batch`'s fit with all its muscles fitted (else
-/// each evaluates its own, as `step` does). Results are each person's own tick to rounding:
-/// the batch sums each muscle's terms in another order (`crates/sinew-path/tests/fitted_batch.rs`).
+/// each evaluates its own, as `step` does), and, when all are on one arm model, their end
+/// states' equations of motion evaluated together too, [`PEOPLE_PER_BLOCK`] to a block (lane by
+/// lane the single-person numbers). Results are each person's own tick to rounding: the batch
+/// sums each muscle's terms in another order (`crates/sinew-path/tests/fitted_batch.rs`).
 /// Gives how many people's paths came from the batch (all of them, or none); stops at the
 /// first person whose tick fails, giving its index and error.
 pub fn step_together<P: BorrowMut<Simulation>>(people: &mut [P], batch: &mut PeopleBatch) -> Result<usize, (usize, SimulationError)> {
@@ -131,8 +133,7 @@ impl Simulation {
     fn take_equations_lane(&mut self, lanes: &WorkspaceLanes<PEOPLE_PER_BLOCK>, l: usize) {
         let Some(buffers) = self.tick_buffers.as_mut() else { return };
         buffers.equations.take_lane(lanes, l, &self.q, &self.qdot);
-        super::tick::copy_kinematics(buffers.equations.state(), &mut self.kinematics);
-        self.kinematics_at.clone_from(&self.q);
+        self.read_out_kinematics();
     }
 
     /// Whether this person's paths can come from a batch on `fit`: fitted paths on that very
