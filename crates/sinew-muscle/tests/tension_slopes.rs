@@ -49,26 +49,12 @@ fn slopes_match_central_differences_of_the_tension() {
 /// knot, knots included, and with a force derived from `scale / acc0`.
 #[test]
 fn tension_and_slopes_equal_the_two_apart() {
-    let mut derived = common::deltoid_like();
-    derived.force = -1.0;
-    for p in [common::deltoid_like(), derived] {
-        let optimal = p.optimal_length();
-        let (knots, speeds) = common::length_and_speed_grid(&p);
-        for &l_norm in &knots {
-            for &v_norm in &speeds {
-                for &a in &[0.0, 0.3, 1.0] {
-                    let length = p.length_range[0] + (l_norm - p.range[0]) * optimal;
-                    let velocity = v_norm * optimal * p.vmax;
-                    let (t, k_l, k_v) = tension_and_slopes(&p, length, velocity, a);
-                    let (apart_l, apart_v) = tension_slopes(&p, length, velocity, a);
-                    let apart_t = tension(&p, length, velocity, a);
-                    assert_eq!(
-                        (t.to_bits(), k_l.to_bits(), k_v.to_bits()),
-                        (apart_t.to_bits(), apart_l.to_bits(), apart_v.to_bits()),
-                        "L {l_norm}, V {v_norm}, a {a}"
-                    );
-                }
-            }
+    for p in common::deltoid_and_derived() {
+        for common::GridPoint { l_norm, v_norm, activation: a, length, velocity } in common::grid_points(&p) {
+            let (t, k_l, k_v) = tension_and_slopes(&p, length, velocity, a);
+            let (apart_l, apart_v) = tension_slopes(&p, length, velocity, a);
+            let apart_t = tension(&p, length, velocity, a);
+            assert_eq!((t.to_bits(), k_l.to_bits(), k_v.to_bits()), (apart_t.to_bits(), apart_l.to_bits(), apart_v.to_bits()), "L {l_norm}, V {v_norm}, a {a}");
         }
     }
 }

@@ -18,7 +18,6 @@
 
 mod common;
 
-use sinew_model::{embedded, Skeleton};
 use sinew_path::fit::{FittedPaths, PathFit, MOBL_ARMS_FIT_JSON};
 
 /// The largest length and moment-arm differences between the batched and the single evaluation
@@ -54,12 +53,7 @@ fn worst_differences(paths: &FittedPaths, ranges: &[[f64; 2]], people: usize, ro
 
 #[test]
 fn batched_paths_equal_the_single_evaluation_to_rounding() {
-    let model = embedded::default_model();
-    let skeleton = Skeleton::new(&model).unwrap();
-    let ranges: Vec<[f64; 2]> = skeleton.free_coordinates().iter().map(|&i| model.coordinates[i].range).collect();
-    let fit = PathFit::from_json(MOBL_ARMS_FIT_JSON, "embedded").unwrap();
-    let double = FittedPaths::new(&fit).unwrap();
-    let mixed = FittedPaths::new(&fit).unwrap().mixed_precision();
+    let (ranges, double, mixed) = common::mobl_arms_fits();
     let mut uniform = common::Uniform(0x9e37_79b9_7f4a_7c15);
     for (name, paths, tolerance) in [("double", &double, 1e-12), ("mixed", &mixed, 1e-6)] {
         for people in [1, 3, 8, 13] {

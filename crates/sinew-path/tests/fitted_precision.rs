@@ -12,17 +12,9 @@
 
 mod common;
 
-use sinew_model::{embedded, Skeleton};
-use sinew_path::fit::{FittedPaths, PathFit, MOBL_ARMS_FIT_JSON};
-
 #[test]
 fn mixed_precision_stays_within_a_hundredth_of_the_fit_tolerances() {
-    let model = embedded::default_model();
-    let skeleton = Skeleton::new(&model).unwrap();
-    let ranges: Vec<[f64; 2]> = skeleton.free_coordinates().iter().map(|&i| model.coordinates[i].range).collect();
-    let fit = PathFit::from_json(MOBL_ARMS_FIT_JSON, "embedded").unwrap();
-    let double = FittedPaths::new(&fit).unwrap();
-    let mixed = FittedPaths::new(&fit).unwrap().mixed_precision();
+    let (ranges, double, mixed) = common::mobl_arms_fits();
     let (mut a, mut b) = (double.new_state(), mixed.new_state());
     let n = ranges.len();
     let mut uniform = common::Uniform(0x2545_f491_4f6c_dd1d);

@@ -10,3 +10,14 @@ impl Uniform {
         (self.0 >> 11) as f64 / (1u64 << 53) as f64
     }
 }
+
+/// MoBL-ARMS's free coordinates' ranges and its embedded path fit prepared twice: in double
+/// precision (`FittedPaths::new`) and in mixed precision (`mixed_precision`).
+pub fn mobl_arms_fits() -> (Vec<[f64; 2]>, sinew_path::fit::FittedPaths, sinew_path::fit::FittedPaths) {
+    use sinew_path::fit::{FittedPaths, PathFit, MOBL_ARMS_FIT_JSON};
+    let model = sinew_model::embedded::default_model();
+    let skeleton = sinew_model::Skeleton::new(&model).unwrap();
+    let ranges = skeleton.free_coordinates().iter().map(|&i| model.coordinates[i].range).collect();
+    let fit = PathFit::from_json(MOBL_ARMS_FIT_JSON, "embedded").unwrap();
+    (ranges, FittedPaths::new(&fit).unwrap(), FittedPaths::new(&fit).unwrap().mixed_precision())
+}
