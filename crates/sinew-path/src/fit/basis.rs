@@ -167,7 +167,7 @@ impl ChebyshevBasis {
         {
             static WIDE: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
             let room = values.len() >= terms + LEVEL_PADDING && scratch.len().min(other.len()) >= self.level_scratch() && table.len() >= self.dims * stride;
-            if self.levels.len() + 1 == self.dims.max(1) && self.dims >= 2 && room && *WIDE.get_or_init(|| is_x86_feature_detected!("avx2")) {
+            if !self.levels.is_empty() && room && *WIDE.get_or_init(|| is_x86_feature_detected!("avx2")) {
                 let (mut from, mut to) = (scratch, other);
                 let second = reversed(self.degree);
                 from[..stride].copy_from_slice(&table[..stride]);
