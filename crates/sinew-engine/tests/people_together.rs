@@ -9,10 +9,19 @@ use std::sync::Arc;
 /// `count` people on one arm model, person `p`'s muscles excited at `0.5 + 0.5 sin(2πt + 2πk/50
 /// + 0.37p)` (as `sinew bench --people` drives them), `ticks` ticks from the default pose.
 fn drive(count: usize, ticks: usize, options: SimulationOptions, together: bool) -> Vec<Simulation> {
+    drive_with(count, ticks, options, together, true)
+}
+
+/// [`drive`], stepped together with the MuscleForce stage in lanes of people (`muscles_in_lanes`)
+/// or person by person on the batch's paths.
+fn drive_with(count: usize, ticks: usize, options: SimulationOptions, together: bool, muscles_in_lanes: bool) -> Vec<Simulation> {
     let model = sinew_model::embedded::default_model();
     let arm = Arc::new(ArmModel::new(&model, options.path_model, options.muscle_law).unwrap());
     let mut people: Vec<Simulation> = (0..count).map(|_| Simulation::on(arm.clone(), options).unwrap()).collect();
     let mut batch = people[0].path_fit().map(|fit| PeopleBatch::new(fit, count));
+    if let Some(batch) = batch.as_mut() {
+        batch.set_muscles_in_lanes(muscles_in_lanes);
+    }
     let n = people[0].muscle_names().len();
     for _ in 0..ticks {
         for (p, person) in people.iter_mut().enumerate() {
@@ -50,6 +59,30 @@ fn people_stepped_together_follow_their_lone_selves() {
     assert!(worst < 1e-6, "{worst:.3e} rad apart");
     // They did move, and apart from each other.
     let spread = (together[0].coordinates()[6] - together[7].coordinates()[6]).abs();
+    assert!(spread > 1e-3, "people 0 and 7 moved alike ({spread:.2e} rad)");
+}
+
+/// The MuscleForce stage in lanes of people gives each person the numbers of its own stage on
+/// the batch's paths, bit for bit (the same sums in the same order): 13 people (a block of eight
+/// and a partial one) over 0.3 s, every state and read-out compared.
+#[test]
+fn muscles_in_lanes_are_each_persons_own_stage() {
+    let options = SimulationOptions::default();
+    let (lanes, alone) = (drive_with(13, 300, options, true, true), drive_with(13, 300, options, true, false));
+    for (p, (a, b)) in lanes.iter().zip(&alone).enumerate() {
+        let same = |x: &[f64], y: &[f64]| x.iter().zip(y).all(|(x, y)| x.to_bits() == y.to_bits()) && x.len() == y.len();
+        assert!(same(a.coordinates(), b.coordinates()), "person {p}: coordinates {:?} and {:?}", a.coordinates(), b.coordinates());
+        assert!(same(a.speeds(), b.speeds()), "person {p}: speeds");
+        assert!(same(a.activations(), b.activations()), "person {p}: activations");
+        assert!(same(a.muscle_lengths(), b.muscle_lengths()), "person {p}: lengths");
+        assert!(same(a.muscle_speeds(), b.muscle_speeds()), "person {p}: muscle speeds");
+        assert!(same(a.muscle_forces(), b.muscle_forces()), "person {p}: tensions");
+        assert!(same(a.muscle_torques(), b.muscle_torques()), "person {p}: torques");
+        for m in 0..a.muscle_names().len() {
+            assert!(same(a.moment_arms(m), b.moment_arms(m)), "person {p}: muscle {m}'s moment arms");
+        }
+    }
+    let spread = (lanes[0].coordinates()[6] - lanes[7].coordinates()[6]).abs();
     assert!(spread > 1e-3, "people 0 and 7 moved alike ({spread:.2e} rad)");
 }
 

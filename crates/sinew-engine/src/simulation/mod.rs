@@ -5,6 +5,7 @@ mod exact;
 mod fibers;
 mod fitted;
 mod muscle_law;
+mod muscles_together;
 mod reach;
 mod static_optimization;
 mod stiffness;
@@ -665,6 +666,12 @@ impl Simulation {
     /// generalized forces. A non-finite tension stops the tick, naming the muscle.
     pub fn compute_muscle_forces(&mut self) -> Result<(), SimulationError> {
         self.evaluate_muscles();
+        self.check_muscle_forces()
+    }
+
+    /// The end of the MuscleForce stage: a non-finite tension, or a fibre whose prediction
+    /// failed, stops the tick with the activations as they were before it.
+    fn check_muscle_forces(&mut self) -> Result<(), SimulationError> {
         if let Some(m) = self.tensions.iter().position(|t| !t.is_finite()) {
             self.activations.clone_from(&self.saved_activations);
             let fiber = self.fibers.lengths.get(m).map_or_else(String::new, |l| format!(", fibre length {l} m"));

@@ -8,6 +8,7 @@
 //! values, `SimulationOptions::fitted_max_drift`'s rule), and its end state's equations, which
 //! the next tick starts from, taken from its lane instead of evaluated alone.
 
+use super::muscles_together::{muscles_in_lanes, MuscleLanes};
 use super::{ArmModel, PathModel, Simulation};
 use crate::SimulationError;
 use sinew_dynamics::WorkspaceLanes;
@@ -32,13 +33,23 @@ pub struct PeopleBatch {
     equations: Option<(Arc<ArmModel>, WorkspaceLanes<PEOPLE_PER_BLOCK>)>,
     q: Vec<Lanes<PEOPLE_PER_BLOCK>>,
     qdot: Vec<Lanes<PEOPLE_PER_BLOCK>>,
+    /// Whether the people's MuscleForce stage runs in lanes too (where each person's allows).
+    muscles_in_lanes: bool,
+    muscles: MuscleLanes,
 }
 
 impl PeopleBatch {
     /// For up to `people` people on `fit` (the one their simulations run, [`Simulation::path_fit`]).
     pub fn new(fit: Arc<FittedPaths>, people: usize) -> PeopleBatch {
         let state = fit.new_batch_state(people.max(1));
-        PeopleBatch { free: Vec::new(), state, fit, equations: None, q: Vec::new(), qdot: Vec::new() }
+        PeopleBatch { free: Vec::new(), state, fit, equations: None, q: Vec::new(), qdot: Vec::new(), muscles_in_lanes: true, muscles: MuscleLanes::default() }
+    }
+
+    /// Whether [`step_together`] runs the people's MuscleForce stage in lanes of people (the
+    /// default) or person by person on the batch's paths, as [`Simulation::step`] does: the same
+    /// numbers either way, so this is for tests and benchmarks that compare the two.
+    pub fn set_muscles_in_lanes(&mut self, in_lanes: bool) {
+        self.muscles_in_lanes = in_lanes;
     }
 }
 
@@ -51,8 +62,10 @@ impl PeopleBatch {
 /// Gives how many people's paths came from the batch (all of them, or none); stops at the
 /// first person whose tick fails, giving its index and error.
 pub fn step_together<P: BorrowMut<Simulation>>(people: &mut [P], batch: &mut PeopleBatch) -> Result<usize, (usize, SimulationError)> {
-    let together = people.len() <= batch.state.people() && people.iter().all(|p| p.borrow().takes_batched_paths(&batch.fit));
-    if together && !people.is_empty() {
+    let together = !people.is_empty() && people.len() <= batch.state.people() && people.iter().all(|p| p.borrow().takes_batched_paths(&batch.fit));
+    // The MuscleForce stage in lanes of people too, where every person's allows it.
+    let in_lanes = together && batch.muscles_in_lanes && people.iter().all(|p| p.borrow().takes_muscles_in_lanes(&batch.fit));
+    if together {
         let n = people[0].borrow().q.len();
         let count = batch.state.people();
         batch.free.clear();
@@ -69,8 +82,15 @@ pub fn step_together<P: BorrowMut<Simulation>>(people: &mut [P], batch: &mut Peo
             }
         }
         batch.fit.evaluate_batch(&batch.free, &mut batch.state);
-        for (p, person) in people.iter_mut().enumerate() {
-            person.borrow_mut().take_batched_paths(&batch.fit, &batch.state, p);
+        if in_lanes {
+            for person in people.iter_mut() {
+                person.borrow_mut().advance_activations();
+            }
+            muscles_in_lanes(people, &batch.fit, &batch.state, &mut batch.muscles);
+        } else {
+            for (p, person) in people.iter_mut().enumerate() {
+                person.borrow_mut().take_batched_paths(&batch.fit, &batch.state, p);
+            }
         }
     }
     // Each person's tick, its end state's equations of motion left to the blocks below when
@@ -81,16 +101,26 @@ pub fn step_together<P: BorrowMut<Simulation>>(people: &mut [P], batch: &mut Peo
     for (p, person) in people.iter_mut().enumerate() {
         let person = person.borrow_mut();
         person.end_equations_deferred = blocks;
-        let ticked = person.step();
+        // With the MuscleForce stage done in lanes, the rest of the tick.
+        let ticked = if in_lanes { person.check_muscle_forces().and_then(|()| person.integrate()) } else { person.step() };
         person.end_equations_deferred = false;
         if let Err(e) = ticked {
             failed = Some((p, e));
             break;
         }
     }
+    let stepped = failed.as_ref().map_or(people.len(), |(p, _)| *p);
+    if in_lanes {
+        // The people after a failed one were not stepped: their activations as before the
+        // tick, and their muscles evaluated again at their state.
+        for person in people.iter_mut().skip(stepped + 1) {
+            let person = person.borrow_mut();
+            person.activations.clone_from(&person.saved_activations);
+            person.evaluate_muscles();
+        }
+    }
     // The people stepped (all, or those before the one that failed, whose state is as before
     // its tick) get their end state's equations, a block of eight at a time.
-    let stepped = failed.as_ref().map_or(people.len(), |(p, _)| *p);
     if let (true, Some(arm)) = (blocks, arm) {
         finish_together(&mut people[..stepped], &arm, batch);
     }

@@ -1,0 +1,220 @@
+//! The MuscleForce stage of a block of people stepped together ([`super::step_together`]), in
+//! lanes of people: from the batch's fitted lengths and moment arms, each muscle's lengthening
+//! speed, the generalized forces of the tensions and the muscles' stiffness and damping summed
+//! for [`LANES`] people at once; the tensions themselves person by person
+//! ([`sinew_muscle::PreparedMuscles`], four muscles to a register).
+//!
+//! Every sum is the one-person stage's own, term for term in the same order, so each person's
+//! numbers are the same bits as its own [`Simulation::compute_muscle_forces`] on the batch's
+//! paths (`tests/people_together.rs` compares them).
+
+use super::muscle_law::LawMuscles;
+use super::Simulation;
+use sinew_path::fit::{BatchState, FittedPaths};
+use std::borrow::BorrowMut;
+
+/// People in the lanes of one pass.
+pub(super) const LANES: usize = 8;
+
+/// Most coordinates a group of fitted muscles may span for its stiffness block here, as
+/// `linearize_muscles`'s blocks (MoBL-ARMS's groups span up to 5); a fit with wider groups is
+/// stepped person by person.
+const WIDEST_GROUP: usize = 7;
+
+type Lanes = [f64; LANES];
+
+/// The scratch of the lanes' pass, sized at its first use.
+#[derive(Clone, Debug, Default)]
+pub(super) struct MuscleLanes {
+    /// Per free coordinate: speeds; per muscle: tensions and the slopes taken implicitly.
+    speeds: Vec<Lanes>,
+    tensions: Vec<Lanes>,
+    by_length: Vec<Lanes>,
+    by_speed: Vec<Lanes>,
+    /// `n × n` column-major: the upper triangles of the stiffness and damping.
+    stiffness: Vec<Lanes>,
+    damping: Vec<Lanes>,
+    torques: Vec<Lanes>,
+}
+
+impl Simulation {
+    /// Whether this person's MuscleForce stage can run in lanes with others on `fit`: its paths
+    /// from the batch ([`Simulation::takes_batched_paths`]), every muscle enabled, MuJoCo's law
+    /// (no fibre states), and every group of the fit narrow enough for the lanes' blocks.
+    pub(super) fn takes_muscles_in_lanes(&self, fit: &FittedPaths) -> bool {
+        matches!(self.arm.law_muscles, LawMuscles::MuJoCo)
+            && self.enabled.iter().all(|&e| e)
+            && (0..fit.group_count()).all(|g| fit.group_coordinates(g).len() <= WIDEST_GROUP)
+    }
+
+    /// The first part of [`Simulation::evaluate_muscles`] before the paths: the kinematics at
+    /// the current pose, the torques cleared.
+    fn start_muscles_in_lanes(&mut self) {
+        if self.kinematics_at != self.q {
+            self.arm.paths.skeleton().update(&self.q, &mut self.kinematics);
+            self.kinematics_at.clone_from(&self.q);
+        }
+        self.muscle_torques.fill(0.0);
+        // The batch's paths are not kept in this person's own fitted state: evaluated alone
+        // next, every group is due.
+        self.forget_fitted_poses();
+        // What the exact muscles' pass counts (it has nothing to do here).
+        self.evaluations += 1;
+    }
+}
+
+/// The MuscleForce stage of every one of `people` (all on `fit`, each
+/// [`Simulation::takes_muscles_in_lanes`], their activations advanced) from `state`, the batch
+/// of their fitted paths (person `p` of the batch is `people[p]`), [`LANES`] people at a time.
+/// What each person's own stage leaves (lengths, speeds, applied moment arms, tensions and their
+/// slopes, torques, stiffness and damping), not the check of its tensions.
+pub(super) fn muscles_in_lanes<P: BorrowMut<Simulation>>(people: &mut [P], fit: &FittedPaths, state: &BatchState, scratch: &mut MuscleLanes) {
+    for (b, block) in people.chunks_mut(LANES).enumerate() {
+        block_in_lanes(block, b * LANES, fit, state, scratch);
+    }
+}
+
+/// Lane `l` of a block of `count` people: lanes past the last person repeat the first.
+fn lane(l: usize, count: usize) -> usize {
+    if l < count {
+        l
+    } else {
+        0
+    }
+}
+
+fn block_in_lanes<P: BorrowMut<Simulation>>(block: &mut [P], first: usize, fit: &FittedPaths, state: &BatchState, s: &mut MuscleLanes) {
+    let count = block.len();
+    let n = block[0].borrow().q.len();
+    let muscles = block[0].borrow().lengths.len();
+    let people = state.people();
+    for person in block.iter_mut() {
+        person.borrow_mut().start_muscles_in_lanes();
+    }
+    let arm = |m: usize, j: usize| -> Lanes { std::array::from_fn(|l| state.moment_arms[(m * n + j) * people + first + lane(l, count)]) };
+    // Speeds `l̇ = −rᵀq̇`, each summed from −0 over every coordinate (as `Iterator::sum`).
+    s.speeds.clear();
+    s.speeds.extend((0..n).map(|j| -> Lanes { std::array::from_fn(|l| block[lane(l, count)].borrow().qdot[j]) }));
+    for (l, person) in block.iter_mut().enumerate() {
+        let person = person.borrow_mut();
+        let p = first + l;
+        for m in 0..muscles {
+            person.lengths[m] = state.lengths[m * people + p];
+            for j in 0..n {
+                person.applied_arms.values[m * n + j] = state.moment_arms[(m * n + j) * people + p];
+            }
+        }
+    }
+    for m in 0..muscles {
+        let mut sum = [-0.0; LANES];
+        for j in 0..n {
+            let (r, v) = (arm(m, j), s.speeds[j]);
+            for l in 0..LANES {
+                sum[l] += r[l] * v[l];
+            }
+        }
+        for (l, person) in block.iter_mut().enumerate() {
+            person.borrow_mut().muscle_speeds[m] = -sum[l];
+        }
+    }
+    // The tensions and their slopes, person by person.
+    s.tensions.resize(muscles, [0.0; LANES]);
+    s.by_length.resize(muscles, [0.0; LANES]);
+    s.by_speed.resize(muscles, [0.0; LANES]);
+    for (l, person) in block.iter_mut().enumerate() {
+        let person = person.borrow_mut();
+        person.arm.prepared_together.tensions_and_slopes(&person.lengths, &person.muscle_speeds, &person.activations, &mut person.law_outputs);
+        for m in 0..muscles {
+            let (tension, by_length, by_speed) = person.law_outputs[m];
+            person.tensions[m] = tension;
+            person.tension_slopes[m] = (by_length, by_speed);
+            person.taken_tensions[m] = tension;
+            // As `linearize_muscles`: the rising slopes, none where not finite.
+            let (k_l, k_v) = (by_length.max(0.0), by_speed.max(0.0));
+            let slopes = if k_l.is_finite() && k_v.is_finite() { (k_l, k_v) } else { (0.0, 0.0) };
+            person.implicit_slopes[m] = slopes;
+            s.tensions[m][l] = tension;
+            (s.by_length[m][l], s.by_speed[m][l]) = slopes;
+        }
+    }
+    for m in 0..muscles {
+        for l in count..LANES {
+            s.tensions[m][l] = s.tensions[m][0];
+            s.by_length[m][l] = s.by_length[m][0];
+            s.by_speed[m][l] = s.by_speed[m][0];
+        }
+    }
+    // Torques coordinate by coordinate, each summed from zero over the muscles in order.
+    s.torques.clear();
+    for j in 0..n {
+        let mut sum = [0.0; LANES];
+        for m in 0..muscles {
+            let r = arm(m, j);
+            for l in 0..LANES {
+                sum[l] += r[l] * s.tensions[m][l];
+            }
+        }
+        s.torques.push(sum);
+    }
+    stiffness_in_lanes(fit, n, &arm, s);
+    for (l, person) in block.iter_mut().enumerate() {
+        let person = person.borrow_mut();
+        for j in 0..n {
+            person.muscle_torques[j] += s.torques[j][l];
+        }
+        let (stiffness, damping) = (person.muscle_stiffness.as_mut_slice(), person.muscle_damping.as_mut_slice());
+        for column in 0..n {
+            for row in 0..=column {
+                stiffness[column * n + row] = s.stiffness[column * n + row][l];
+                damping[column * n + row] = s.damping[column * n + row][l];
+            }
+        }
+        for j in 0..n {
+            for i in j + 1..n {
+                // (i, j) from (j, i), column-major, as `linearize_muscles`.
+                stiffness[j * n + i] = stiffness[i * n + j];
+                damping[j * n + i] = damping[i * n + j];
+            }
+        }
+    }
+}
+
+/// The upper triangles of `−Σ k_l r rᵀ` and `−Σ k_v r rᵀ`, group by group as
+/// `linearize_muscles`'s blocks (each block summed from zero over its muscles in order, then
+/// subtracted from the triangle, which starts at zero).
+fn stiffness_in_lanes(fit: &FittedPaths, n: usize, arm: &impl Fn(usize, usize) -> Lanes, s: &mut MuscleLanes) {
+    s.stiffness.clear();
+    s.stiffness.resize(n * n, [0.0; LANES]);
+    s.damping.clear();
+    s.damping.resize(n * n, [0.0; LANES]);
+    for g in 0..fit.group_count() {
+        let (coordinates, muscles) = (fit.group_coordinates(g), fit.group_muscles(g));
+        let d = coordinates.len();
+        let mut stiffness = [[[0.0; LANES]; WIDEST_GROUP]; WIDEST_GROUP];
+        let mut damping = stiffness;
+        for &m in muscles {
+            let r: [Lanes; WIDEST_GROUP] = std::array::from_fn(|i| if i < d { arm(m, coordinates[i]) } else { [0.0; LANES] });
+            let (k_l, k_v) = (s.by_length[m], s.by_speed[m]);
+            for j in 0..d {
+                for i in 0..=j {
+                    for l in 0..LANES {
+                        // A muscle without slopes adds zeros, which leave every sum as it is
+                        // (none of them is −0: each starts at +0).
+                        let rr = r[i][l] * r[j][l];
+                        stiffness[j][i][l] += k_l[l] * rr;
+                        damping[j][i][l] += k_v[l] * rr;
+                    }
+                }
+            }
+        }
+        for j in 0..d {
+            for i in 0..=j {
+                let (row, column) = (coordinates[i].min(coordinates[j]), coordinates[i].max(coordinates[j]));
+                for l in 0..LANES {
+                    s.stiffness[column * n + row][l] -= stiffness[j][i][l];
+                    s.damping[column * n + row][l] -= damping[j][i][l];
+                }
+            }
+        }
+    }
+}
