@@ -24,9 +24,12 @@ const WIDEST_GROUP: usize = 7;
 type Lanes = [f64; LANES];
 
 /// The scratch of the lanes' pass, sized at its first use.
-#[derive(Clone, Debug, Default)]
+#[derive(Clone, Debug)]
 pub(super) struct MuscleLanes {
-    /// Per free coordinate: speeds; per muscle: tensions and the slopes taken implicitly.
+    /// `arms[m · n + j]`: moment arms; per free coordinate: speeds; per muscle: lengthening
+    /// speeds, tensions and the slopes taken implicitly.
+    arms: Vec<Lanes>,
+    qdot: Vec<Lanes>,
     speeds: Vec<Lanes>,
     tensions: Vec<Lanes>,
     by_length: Vec<Lanes>,
@@ -35,6 +38,28 @@ pub(super) struct MuscleLanes {
     stiffness: Vec<Lanes>,
     damping: Vec<Lanes>,
     torques: Vec<Lanes>,
+    /// One group's blocks being summed.
+    block_stiffness: [[Lanes; WIDEST_GROUP]; WIDEST_GROUP],
+    block_damping: [[Lanes; WIDEST_GROUP]; WIDEST_GROUP],
+}
+
+impl Default for MuscleLanes {
+    fn default() -> MuscleLanes {
+        let block = [[[0.0; LANES]; WIDEST_GROUP]; WIDEST_GROUP];
+        MuscleLanes {
+            arms: Vec::new(),
+            qdot: Vec::new(),
+            speeds: Vec::new(),
+            tensions: Vec::new(),
+            by_length: Vec::new(),
+            by_speed: Vec::new(),
+            stiffness: Vec::new(),
+            damping: Vec::new(),
+            torques: Vec::new(),
+            block_stiffness: block,
+            block_damping: block,
+        }
+    }
 }
 
 impl Simulation {
@@ -91,76 +116,60 @@ fn block_in_lanes<P: BorrowMut<Simulation>>(block: &mut [P], first: usize, fit: 
     for person in block.iter_mut() {
         person.borrow_mut().start_muscles_in_lanes();
     }
-    let arm = |m: usize, j: usize| -> Lanes { std::array::from_fn(|l| state.moment_arms[(m * n + j) * people + first + lane(l, count)]) };
-    // Speeds `l̇ = −rᵀq̇`, each summed from −0 over every coordinate (as `Iterator::sum`).
-    s.speeds.clear();
-    s.speeds.extend((0..n).map(|j| -> Lanes { std::array::from_fn(|l| block[lane(l, count)].borrow().qdot[j]) }));
+    // The block's moment arms and speeds, lanes past the last person repeating the first.
+    s.arms.clear();
+    s.arms.extend((0..muscles * n).map(|k| -> Lanes {
+        let row = &state.moment_arms[k * people + first..];
+        std::array::from_fn(|l| row[lane(l, count)])
+    }));
+    s.qdot.clear();
+    s.qdot.extend((0..n).map(|j| -> Lanes { std::array::from_fn(|l| block[lane(l, count)].borrow().qdot[j]) }));
+    s.speeds.resize(muscles, [0.0; LANES]);
+    run_pass(Pass::Speeds, fit, n, muscles, s);
     for (l, person) in block.iter_mut().enumerate() {
         let person = person.borrow_mut();
-        let p = first + l;
-        for m in 0..muscles {
-            person.lengths[m] = state.lengths[m * people + p];
-            for j in 0..n {
-                person.applied_arms.values[m * n + j] = state.moment_arms[(m * n + j) * people + p];
-            }
+        for (length, &batch) in person.lengths.iter_mut().zip(state.lengths[first + l..].iter().step_by(people)) {
+            *length = batch;
         }
-    }
-    for m in 0..muscles {
-        let mut sum = [-0.0; LANES];
-        for j in 0..n {
-            let (r, v) = (arm(m, j), s.speeds[j]);
-            for l in 0..LANES {
-                sum[l] += r[l] * v[l];
-            }
+        for (arm, lanes) in person.applied_arms.values.iter_mut().zip(&s.arms) {
+            *arm = lanes[l];
         }
-        for (l, person) in block.iter_mut().enumerate() {
-            person.borrow_mut().muscle_speeds[m] = -sum[l];
+        for (speed, lanes) in person.muscle_speeds.iter_mut().zip(&s.speeds) {
+            *speed = lanes[l];
         }
     }
     // The tensions and their slopes, person by person.
     s.tensions.resize(muscles, [0.0; LANES]);
     s.by_length.resize(muscles, [0.0; LANES]);
     s.by_speed.resize(muscles, [0.0; LANES]);
-    for (l, person) in block.iter_mut().enumerate() {
-        let person = person.borrow_mut();
-        person.arm.prepared_together.tensions_and_slopes(&person.lengths, &person.muscle_speeds, &person.activations, &mut person.law_outputs);
+    for l in 0..LANES {
+        let person = block[lane(l, count)].borrow_mut();
+        if l < count {
+            person.arm.prepared_together.tensions_and_slopes(&person.lengths, &person.muscle_speeds, &person.activations, &mut person.law_outputs);
+        }
         for m in 0..muscles {
             let (tension, by_length, by_speed) = person.law_outputs[m];
-            person.tensions[m] = tension;
-            person.tension_slopes[m] = (by_length, by_speed);
-            person.taken_tensions[m] = tension;
             // As `linearize_muscles`: the rising slopes, none where not finite.
             let (k_l, k_v) = (by_length.max(0.0), by_speed.max(0.0));
             let slopes = if k_l.is_finite() && k_v.is_finite() { (k_l, k_v) } else { (0.0, 0.0) };
-            person.implicit_slopes[m] = slopes;
+            if l < count {
+                person.tensions[m] = tension;
+                person.tension_slopes[m] = (by_length, by_speed);
+                person.taken_tensions[m] = tension;
+                person.implicit_slopes[m] = slopes;
+            }
             s.tensions[m][l] = tension;
             (s.by_length[m][l], s.by_speed[m][l]) = slopes;
         }
     }
-    for m in 0..muscles {
-        for l in count..LANES {
-            s.tensions[m][l] = s.tensions[m][0];
-            s.by_length[m][l] = s.by_length[m][0];
-            s.by_speed[m][l] = s.by_speed[m][0];
-        }
-    }
-    // Torques coordinate by coordinate, each summed from zero over the muscles in order.
-    s.torques.clear();
-    for j in 0..n {
-        let mut sum = [0.0; LANES];
-        for m in 0..muscles {
-            let r = arm(m, j);
-            for l in 0..LANES {
-                sum[l] += r[l] * s.tensions[m][l];
-            }
-        }
-        s.torques.push(sum);
-    }
-    stiffness_in_lanes(fit, n, &arm, s);
+    s.torques.resize(n, [0.0; LANES]);
+    s.stiffness.resize(n * n, [0.0; LANES]);
+    s.damping.resize(n * n, [0.0; LANES]);
+    run_pass(Pass::Forces, fit, n, muscles, s);
     for (l, person) in block.iter_mut().enumerate() {
         let person = person.borrow_mut();
-        for j in 0..n {
-            person.muscle_torques[j] += s.torques[j][l];
+        for (torque, lanes) in person.muscle_torques.iter_mut().zip(&s.torques) {
+            *torque += lanes[l];
         }
         let (stiffness, damping) = (person.muscle_stiffness.as_mut_slice(), person.muscle_damping.as_mut_slice());
         for column in 0..n {
@@ -179,28 +188,101 @@ fn block_in_lanes<P: BorrowMut<Simulation>>(block: &mut [P], first: usize, fit: 
     }
 }
 
+/// The speeds ([`speeds_in_lanes`]), or the torques and the stiffness and damping
+/// ([`torques_in_lanes`], [`stiffness_in_lanes`]), compiled for 256-bit registers where the
+/// processor has them ([`sinew_model::lanes::wide_registers`]), else as they are: the same IEEE
+/// operations in the same order either way (Rust fuses no multiply with an add).
+#[derive(Clone, Copy)]
+enum Pass {
+    Speeds,
+    Forces,
+}
+
+fn run_pass(pass: Pass, fit: &FittedPaths, n: usize, muscles: usize, s: &mut MuscleLanes) {
+    #[cfg(target_arch = "x86_64")]
+    if sinew_model::lanes::wide_registers() {
+        // SAFETY: the processor has AVX2 (`wide_registers`).
+        return unsafe { run_pass_wide(pass, fit, n, muscles, s) };
+    }
+    run_pass_here(pass, fit, n, muscles, s)
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+unsafe fn run_pass_wide(pass: Pass, fit: &FittedPaths, n: usize, muscles: usize, s: &mut MuscleLanes) {
+    run_pass_here(pass, fit, n, muscles, s)
+}
+
+#[inline(always)]
+fn run_pass_here(pass: Pass, fit: &FittedPaths, n: usize, muscles: usize, s: &mut MuscleLanes) {
+    match pass {
+        Pass::Speeds => speeds_in_lanes(s, n),
+        Pass::Forces => {
+            torques_in_lanes(s, n, muscles);
+            stiffness_in_lanes(fit, n, s);
+        }
+    }
+}
+
+/// The speeds `l̇ = −rᵀq̇`, each summed from −0 over every coordinate in order (as
+/// `Iterator::sum` sums them).
+#[inline(always)]
+fn speeds_in_lanes(s: &mut MuscleLanes, n: usize) {
+    for (speed, arms) in s.speeds.iter_mut().zip(s.arms.chunks_exact(n)) {
+        let mut sum = [-0.0; LANES];
+        for (r, v) in arms.iter().zip(&s.qdot) {
+            for l in 0..LANES {
+                sum[l] += r[l] * v[l];
+            }
+        }
+        *speed = sum.map(|x| -x);
+    }
+}
+
+/// The torques coordinate by coordinate, each summed from zero over the muscles in order (as
+/// `fitted.rs`'s `add_torques`).
+#[inline(always)]
+fn torques_in_lanes(s: &mut MuscleLanes, n: usize, muscles: usize) {
+    for (j, torque) in s.torques.iter_mut().enumerate() {
+        let mut sum = [0.0; LANES];
+        for (m, tension) in s.tensions.iter().enumerate().take(muscles) {
+            let r = &s.arms[m * n + j];
+            for l in 0..LANES {
+                sum[l] += r[l] * tension[l];
+            }
+        }
+        *torque = sum;
+    }
+}
+
 /// The upper triangles of `−Σ k_l r rᵀ` and `−Σ k_v r rᵀ`, group by group as
 /// `linearize_muscles`'s blocks (each block summed from zero over its muscles in order, then
 /// subtracted from the triangle, which starts at zero).
-fn stiffness_in_lanes(fit: &FittedPaths, n: usize, arm: &impl Fn(usize, usize) -> Lanes, s: &mut MuscleLanes) {
-    s.stiffness.clear();
-    s.stiffness.resize(n * n, [0.0; LANES]);
-    s.damping.clear();
-    s.damping.resize(n * n, [0.0; LANES]);
+#[inline(always)]
+fn stiffness_in_lanes(fit: &FittedPaths, n: usize, s: &mut MuscleLanes) {
+    s.stiffness.fill([0.0; LANES]);
+    s.damping.fill([0.0; LANES]);
     for g in 0..fit.group_count() {
         let (coordinates, muscles) = (fit.group_coordinates(g), fit.group_muscles(g));
-        let d = coordinates.len();
-        let mut stiffness = [[[0.0; LANES]; WIDEST_GROUP]; WIDEST_GROUP];
-        let mut damping = stiffness;
+        let d = coordinates.len().min(WIDEST_GROUP);
+        let (stiffness, damping) = (&mut s.block_stiffness, &mut s.block_damping);
+        for j in 0..d {
+            for i in 0..=j {
+                stiffness[j][i] = [0.0; LANES];
+                damping[j][i] = [0.0; LANES];
+            }
+        }
         for &m in muscles {
-            let r: [Lanes; WIDEST_GROUP] = std::array::from_fn(|i| if i < d { arm(m, coordinates[i]) } else { [0.0; LANES] });
-            let (k_l, k_v) = (s.by_length[m], s.by_speed[m]);
+            let arms = &s.arms[m * n..(m + 1) * n];
+            let (k_l, k_v) = (&s.by_length[m], &s.by_speed[m]);
             for j in 0..d {
+                let r_j = &arms[coordinates[j]];
                 for i in 0..=j {
+                    let r_i = &arms[coordinates[i]];
                     for l in 0..LANES {
                         // A muscle without slopes adds zeros, which leave every sum as it is
                         // (none of them is −0: each starts at +0).
-                        let rr = r[i][l] * r[j][l];
+                        let rr = r_i[l] * r_j[l];
                         stiffness[j][i][l] += k_l[l] * rr;
                         damping[j][i][l] += k_v[l] * rr;
                     }

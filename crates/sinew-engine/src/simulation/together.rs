@@ -12,7 +12,7 @@ use super::muscles_together::{muscles_in_lanes, MuscleLanes};
 use super::{ArmModel, PathModel, Simulation};
 use crate::SimulationError;
 use sinew_dynamics::WorkspaceLanes;
-use sinew_model::lanes::Lanes;
+use sinew_model::lanes::{Lanes, Sines};
 use sinew_path::fit::{BatchState, FittedPaths};
 use std::borrow::BorrowMut;
 use std::sync::Arc;
@@ -136,7 +136,12 @@ pub fn step_together<P: BorrowMut<Simulation>>(people: &mut [P], batch: &mut Peo
 fn finish_together<P: BorrowMut<Simulation>>(people: &mut [P], arm: &Arc<ArmModel>, batch: &mut PeopleBatch) {
     let skeleton = arm.paths.skeleton();
     if !batch.equations.as_ref().is_some_and(|(made_for, _)| Arc::ptr_eq(made_for, arm)) {
-        batch.equations = Some((arm.clone(), arm.bodies.lane_workspace(skeleton)));
+        let mut lanes = arm.bodies.lane_workspace(skeleton);
+        // The sines and cosines of a block's joint angles on all lanes at once (within 2.55
+        // ulp of libm's, `sinew-model`'s `tests/sines.rs`): people stepped together agree with
+        // their lone selves to rounding, which the batch's paths already ask of them.
+        lanes.set_sines(Sines::Polynomial);
+        batch.equations = Some((arm.clone(), lanes));
     }
     let Some((_, lanes)) = batch.equations.as_mut() else { return };
     for block in people.chunks_mut(PEOPLE_PER_BLOCK) {
