@@ -10,9 +10,10 @@ use crate::RigidBodies;
 use sinew_model::lanes::Lanes;
 use sinew_model::Skeleton;
 
-/// The factor `L` (row-major `k × k`), the pivots' reciprocals and a substitution scratch.
+/// The scratch of [`solve_subset_lanes`]: the factor `L` (row-major `k × k`), the pivots'
+/// reciprocals and a substitution scratch, for up to the size it was made for.
 #[derive(Clone, Debug)]
-pub(crate) struct FactorLanes<const L: usize> {
+pub struct FactorLanes<const L: usize> {
     lower: Vec<Lanes<L>>,
     inverse: Vec<Lanes<L>>,
     y: Vec<Lanes<L>>,
@@ -20,7 +21,7 @@ pub(crate) struct FactorLanes<const L: usize> {
 
 impl<const L: usize> FactorLanes<L> {
     /// Room for up to `n` coordinates.
-    pub(crate) fn new(n: usize) -> FactorLanes<L> {
+    pub fn new(n: usize) -> FactorLanes<L> {
         FactorLanes { lower: vec![Lanes::ZERO; n * n], inverse: vec![Lanes::ZERO; n], y: vec![Lanes::ZERO; n] }
     }
 }
@@ -35,67 +36,98 @@ fn dot<const L: usize>(a: &[Lanes<L>], b: &[Lanes<L>]) -> Lanes<L> {
     sum
 }
 
+/// [`cholesky::solve_subset`](crate::cholesky::solve_subset) for `L` people at once: solves
+/// `A[moving, moving] x = rhs[moving]` in every lane into `out` (zero outside `moving`), `A`
+/// the symmetric `n × n` `matrix` (column-major, `matrix[i + j·n]`, its lower triangle read),
+/// each lane's `x` the single-person solve's bit for bit. Lane `l` of the answer is `false`
+/// when that lane's block is not positive definite (a pivot `≤ 0` or not finite); its `out`
+/// lanes are then unspecified. `factor` must have room for `moving.len()` coordinates.
+pub fn solve_subset_lanes<const L: usize>(
+    matrix: &[Lanes<L>],
+    n: usize,
+    moving: &[usize],
+    rhs: &[Lanes<L>],
+    out: &mut [Lanes<L>],
+    factor: &mut FactorLanes<L>,
+) -> [bool; L] {
+    #[cfg(target_arch = "x86_64")]
+    if sinew_model::lanes::wide_registers() {
+        // SAFETY: the processor has AVX2 (checked just above).
+        return unsafe { solve_wide(matrix, n, moving, rhs, out, factor) };
+    }
+    solve_body(matrix, n, moving, rhs, out, factor)
+}
+
+/// [`solve_body`] compiled for 256-bit registers.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2")]
+fn solve_wide<const L: usize>(
+    matrix: &[Lanes<L>],
+    n: usize,
+    moving: &[usize],
+    rhs: &[Lanes<L>],
+    out: &mut [Lanes<L>],
+    factor: &mut FactorLanes<L>,
+) -> [bool; L] {
+    solve_body(matrix, n, moving, rhs, out, factor)
+}
+
+/// The body of [`solve_subset_lanes`] (inlined into each instruction-set version).
+#[inline(always)]
+fn solve_body<const L: usize>(
+    matrix: &[Lanes<L>],
+    n: usize,
+    moving: &[usize],
+    rhs: &[Lanes<L>],
+    out: &mut [Lanes<L>],
+    factor: &mut FactorLanes<L>,
+) -> [bool; L] {
+    let mut positive = [true; L];
+    out.fill(Lanes::ZERO);
+    let k = moving.len();
+    assert!(k <= n && matrix.len() >= n * n && rhs.len() >= n && out.len() >= n && factor.inverse.len() >= k, "moving is a subset of the free coordinates");
+    let FactorLanes { lower, inverse, y } = factor;
+    let l = &mut lower[..k * k];
+    for (r, &i) in moving.iter().enumerate() {
+        for (c, &j) in moving[..=r].iter().enumerate() {
+            l[r * k + c] = matrix[i + j * n];
+        }
+    }
+    for c in 0..k {
+        let (above, below) = l.split_at_mut((c + 1) * k);
+        let row_c = &mut above[c * k..c * k + c + 1];
+        let pivot = row_c[c] - dot(&row_c[..c], &row_c[..c]);
+        for (ok, p) in positive.iter_mut().zip(pivot.0) {
+            *ok &= p > 0.0 && p.is_finite();
+        }
+        row_c[c] = pivot.sqrt();
+        inverse[c] = 1.0 / row_c[c];
+        for row_r in below.chunks_exact_mut(k) {
+            row_r[c] = (row_r[c] - dot(&row_r[..c], &row_c[..c])) * inverse[c];
+        }
+    }
+    for r in 0..k {
+        y[r] = (rhs[moving[r]] - dot(&l[r * k..r * k + r], &y[..r])) * inverse[r];
+    }
+    for r in (0..k).rev() {
+        let mut sum = y[r];
+        for s in r + 1..k {
+            sum -= l[s * k + r] * y[s];
+        }
+        y[r] = sum * inverse[r];
+        out[moving[r]] = y[r];
+    }
+    positive
+}
+
 impl<const L: usize> WorkspaceLanes<L> {
     /// Solves `M[moving, moving] x = rhs[moving]` in every lane into `out` (zero outside
-    /// `moving`), as [`Workspace::solve`](crate::Workspace::solve) does for one person. Lane `l`
-    /// of the answer is `false` when that lane's block of `M` is not positive definite (a pivot
-    /// `≤ 0` or not finite); its `out` lanes are then unspecified.
+    /// `moving`), as [`Workspace::solve`](crate::Workspace::solve) does for one person
+    /// ([`solve_subset_lanes`] on the lanes' `M`). Lane `l` of the answer is `false` when that
+    /// lane's block of `M` is not positive definite (a pivot `≤ 0` or not finite); its `out`
+    /// lanes are then unspecified.
     pub fn solve(&mut self, moving: &[usize], rhs: &[Lanes<L>], out: &mut [Lanes<L>]) -> [bool; L] {
-        #[cfg(target_arch = "x86_64")]
-        if sinew_model::lanes::wide_registers() {
-            // SAFETY: the processor has AVX2 (checked just above).
-            return unsafe { self.solve_wide(moving, rhs, out) };
-        }
-        self.solve_body(moving, rhs, out)
-    }
-
-    /// [`WorkspaceLanes::solve_body`] compiled for 256-bit registers.
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
-    fn solve_wide(&mut self, moving: &[usize], rhs: &[Lanes<L>], out: &mut [Lanes<L>]) -> [bool; L] {
-        self.solve_body(moving, rhs, out)
-    }
-
-    /// The body of [`WorkspaceLanes::solve`] (inlined into each instruction-set version).
-    #[inline(always)]
-    fn solve_body(&mut self, moving: &[usize], rhs: &[Lanes<L>], out: &mut [Lanes<L>]) -> [bool; L] {
-        let n = self.free_count();
-        let mut positive = [true; L];
-        out.fill(Lanes::ZERO);
-        let k = moving.len();
-        assert!(k <= n && rhs.len() >= n && out.len() >= n, "moving is a subset of the free coordinates");
-        let FactorLanes { lower, inverse, y } = &mut self.factor;
-        let l = &mut lower[..k * k];
-        for (r, &i) in moving.iter().enumerate() {
-            for (c, &j) in moving[..=r].iter().enumerate() {
-                l[r * k + c] = self.mass[i + j * n];
-            }
-        }
-        for c in 0..k {
-            let (above, below) = l.split_at_mut((c + 1) * k);
-            let row_c = &mut above[c * k..c * k + c + 1];
-            let pivot = row_c[c] - dot(&row_c[..c], &row_c[..c]);
-            for (ok, p) in positive.iter_mut().zip(pivot.0) {
-                *ok &= p > 0.0 && p.is_finite();
-            }
-            row_c[c] = pivot.sqrt();
-            inverse[c] = 1.0 / row_c[c];
-            for row_r in below.chunks_exact_mut(k) {
-                row_r[c] = (row_r[c] - dot(&row_r[..c], &row_c[..c])) * inverse[c];
-            }
-        }
-        for r in 0..k {
-            y[r] = (rhs[moving[r]] - dot(&l[r * k..r * k + r], &y[..r])) * inverse[r];
-        }
-        for r in (0..k).rev() {
-            let mut sum = y[r];
-            for s in r + 1..k {
-                sum -= l[s * k + r] * y[s];
-            }
-            y[r] = sum * inverse[r];
-            out[moving[r]] = y[r];
-        }
-        positive
+        solve_subset_lanes(&self.mass, self.free_count(), moving, rhs, out, &mut self.factor)
     }
 }
 

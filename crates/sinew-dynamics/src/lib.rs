@@ -17,6 +17,7 @@ mod cholesky_lanes;
 mod lanes;
 mod workspace;
 
+pub use cholesky_lanes::{solve_subset_lanes, FactorLanes};
 pub use lanes::WorkspaceLanes;
 use workspace::Assembly;
 pub use workspace::Workspace;

@@ -180,7 +180,7 @@ pub(crate) trait SplitDynamics {
 
 /// Equal substeps of `dt` so that no speed in `v` moves its coordinate more than `max_angle` in
 /// one, between 1 and `max_substeps`.
-fn substeps_for(v: &[f64], dt: f64, max_angle: f64, max_substeps: usize) -> usize {
+pub(crate) fn substeps_for(v: &[f64], dt: f64, max_angle: f64, max_substeps: usize) -> usize {
     let fastest = v.iter().fold(0.0f64, |m, x| m.max(x.abs()));
     ((fastest * dt / max_angle.max(1e-9)).ceil() as usize).clamp(1, max_substeps.max(1))
 }

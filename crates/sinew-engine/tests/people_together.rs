@@ -15,12 +15,17 @@ fn drive(count: usize, ticks: usize, options: SimulationOptions, together: bool)
 /// [`drive`], stepped together with the MuscleForce stage in lanes of people (`muscles_in_lanes`)
 /// or person by person on the batch's paths.
 fn drive_with(count: usize, ticks: usize, options: SimulationOptions, together: bool, muscles_in_lanes: bool) -> Vec<Simulation> {
+    drive_counting(count, ticks, options, together, muscles_in_lanes).0
+}
+
+/// [`drive_with`], with how many person-ticks had their Step stage in lanes, of how many.
+fn drive_counting(count: usize, ticks: usize, options: SimulationOptions, together: bool, muscles_in_lanes: bool) -> (Vec<Simulation>, (u64, u64)) {
     let model = sinew_model::embedded::default_model();
     let arm = Arc::new(ArmModel::new(&model, options.path_model, options.muscle_law).unwrap());
     let mut people: Vec<Simulation> = (0..count).map(|_| Simulation::on(arm.clone(), options).unwrap()).collect();
     let mut batch = people[0].path_fit().map(|fit| PeopleBatch::new(fit, count));
     if let Some(batch) = batch.as_mut() {
-        batch.set_muscles_in_lanes(muscles_in_lanes);
+        batch.set_tick_in_lanes(muscles_in_lanes);
     }
     let n = people[0].muscle_names().len();
     for _ in 0..ticks {
@@ -37,7 +42,8 @@ fn drive_with(count: usize, ticks: usize, options: SimulationOptions, together: 
             _ => people.iter_mut().for_each(|p| p.step().unwrap()),
         }
     }
-    people
+    let counts = batch.map_or((0, 0), |b| b.steps_in_lanes());
+    (people, counts)
 }
 
 /// 13 people (a block of eight and a partial one) for 0.3 s of vigorous motion: every person's
@@ -62,13 +68,17 @@ fn people_stepped_together_follow_their_lone_selves() {
     assert!(spread > 1e-3, "people 0 and 7 moved alike ({spread:.2e} rad)");
 }
 
-/// The MuscleForce stage in lanes of people gives each person the numbers of its own stage on
-/// the batch's paths, bit for bit (the same sums in the same order): 13 people (a block of eight
-/// and a partial one) over 0.3 s, every state and read-out compared.
+/// The MuscleForce and Step stages in lanes of people give each person the numbers of its own
+/// stages on the batch's paths, bit for bit (the same operations in the same order): 13 people
+/// (a block of eight and a partial one) over 0.3 s, every state and read-out compared, most
+/// ticks' Step stage taken by the lanes (all but the first, and those with two steps).
 #[test]
-fn muscles_in_lanes_are_each_persons_own_stage() {
+fn tick_in_lanes_is_each_persons_own() {
     let options = SimulationOptions::default();
-    let (lanes, alone) = (drive_with(13, 300, options, true, true), drive_with(13, 300, options, true, false));
+    let ((lanes, (in_lanes, all)), alone) = (drive_counting(13, 300, options, true, true), drive_with(13, 300, options, true, false));
+    println!("{in_lanes} of {all} person-ticks stepped in lanes");
+    assert_eq!(all, 13 * 300);
+    assert!(in_lanes as f64 > 0.5 * all as f64, "only {in_lanes} of {all} person-ticks in lanes");
     for (p, (a, b)) in lanes.iter().zip(&alone).enumerate() {
         let same = |x: &[f64], y: &[f64]| x.iter().zip(y).all(|(x, y)| x.to_bits() == y.to_bits()) && x.len() == y.len();
         assert!(same(a.coordinates(), b.coordinates()), "person {p}: coordinates {:?} and {:?}", a.coordinates(), b.coordinates());

@@ -197,9 +197,10 @@ fn step_people(people: &mut [Person], batches: Option<&mut [PeopleBatch]>) -> an
 
 /// Steps `people` for `seconds` of wall clock after `warmup` steps each, on `threads` threads
 /// (each a contiguous share of the people, stepped in turn, in blocks of [`PEOPLE_PER_BLOCK`] with their
-/// fitted paths together when `together`); returns the person-steps taken and the seconds they
-/// took.
-fn measure(people: &mut [Person], threads: usize, warmup: usize, seconds: f64, together: bool) -> anyhow::Result<(u64, f64)> {
+/// fitted paths together when `together`); returns the person-steps taken, the seconds they
+/// took, and of the person-steps stepped together how many had their Step stage in lanes
+/// ([`PeopleBatch::steps_in_lanes`]).
+fn measure(people: &mut [Person], threads: usize, warmup: usize, seconds: f64, together: bool) -> anyhow::Result<(u64, f64, (u64, u64))> {
     for person in people.iter_mut() {
         for _ in 0..warmup {
             person.step()?;
@@ -213,7 +214,7 @@ fn measure(people: &mut [Person], threads: usize, warmup: usize, seconds: f64, t
             .chunks_mut(share)
             .map(|chunk| {
                 let fit = fit.clone();
-                scope.spawn(move || -> anyhow::Result<u64> {
+                scope.spawn(move || -> anyhow::Result<(u64, (u64, u64))> {
                     let mut batches: Option<Vec<PeopleBatch>> =
                         fit.map(|fit| chunk.chunks(PEOPLE_PER_BLOCK).map(|block| PeopleBatch::new(fit.clone(), block.len())).collect());
                     let mut steps = 0u64;
@@ -223,13 +224,15 @@ fn measure(people: &mut [Person], threads: usize, warmup: usize, seconds: f64, t
                         }
                         steps += 100 * chunk.len() as u64;
                     }
-                    Ok(steps)
+                    let in_lanes = batches.iter().flatten().map(PeopleBatch::steps_in_lanes).fold((0, 0), |(a, b), (c, d)| (a + c, b + d));
+                    Ok((steps, in_lanes))
                 })
             })
             .collect();
-        workers.into_iter().map(|w| w.join().expect("a bench thread panicked")).collect::<anyhow::Result<Vec<u64>>>()
+        workers.into_iter().map(|w| w.join().expect("a bench thread panicked")).collect::<anyhow::Result<Vec<_>>>()
     })?;
-    Ok((counts.iter().sum(), clock.elapsed().as_secs_f64()))
+    let in_lanes = counts.iter().fold((0, 0), |(a, b), (_, (c, d))| (a + c, b + d));
+    Ok((counts.iter().map(|(steps, _)| steps).sum(), clock.elapsed().as_secs_f64(), in_lanes))
 }
 
 fn rounded(x: f64) -> f64 {
@@ -262,7 +265,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     // One person: the threads evaluate its paths (above); more: each steps a share of them.
     let person_threads = if args.people == 1 { 1 } else { threads };
     let together = args.people > 1 && !args.one_by_one;
-    let (steps, elapsed) = measure(&mut people, person_threads, args.warmup_steps, args.seconds, together)?;
+    let (steps, elapsed, (in_lanes, stepped_together)) = measure(&mut people, person_threads, args.warmup_steps, args.seconds, together)?;
     let sim = &people[0].sim;
     let glitches: usize = sim.path_glitches().iter().sum();
     let per_person = steps as f64 / elapsed / args.people as f64;
@@ -285,11 +288,13 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     if args.people > 1 {
         // One person on one thread, in the same run: the figure the many-people rate is set against.
         let mut one = vec![Person::new(&arm, SimulationOptions { path_threads: 1, ..options }, 0)?];
-        let (single_steps, single_elapsed) = measure(&mut one, 1, args.warmup_steps, args.seconds, false)?;
+        let (single_steps, single_elapsed, _) = measure(&mut one, 1, args.warmup_steps, args.seconds, false)?;
         let single = single_steps as f64 / single_elapsed;
         let total = steps as f64 / elapsed;
         report["total_steps_per_second"] = json!(rounded(total));
         report["paths_together"] = json!(together && people[0].sim.path_fit().is_some());
+        // The share of the person-steps whose Step stage ran in lanes of people.
+        report["steps_in_lanes"] = json!((in_lanes as f64 / stepped_together.max(1) as f64 * 1000.0).round() / 1000.0);
         report["single_person_steps_per_second"] = json!(rounded(single));
         report["total_over_single"] = json!((total / single * 100.0).round() / 100.0);
     }

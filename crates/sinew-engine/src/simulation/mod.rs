@@ -1,5 +1,6 @@
 //! The headless simulation of one person: state, one tick of the pipeline, and read-out.
 
+mod alpha_lanes;
 mod arm;
 mod exact;
 mod fibers;
@@ -725,6 +726,15 @@ impl Simulation {
         let substeps = advance(self.options.integrator, &mut q, &mut qdot, dt, &mut stages, &mut dynamics);
         self.tick_buffers = Some(dynamics.buffers);
         self.stage_vectors = Some(stages);
+        self.end_step(q, qdot, substeps)
+    }
+
+    /// The end of [`Simulation::integrate`] once the integrator has taken the state to `q`,
+    /// `qdot` in `substeps` (`None`: the dynamics could not be evaluated): a diverged state is
+    /// refused with its culprit, else it becomes the state (the old one kept as the next
+    /// tick's buffers).
+    fn end_step(&mut self, mut q: Vec<f64>, mut qdot: Vec<f64>, substeps: Option<usize>) -> Result<(), SimulationError> {
+        let dt = self.options.dt;
         let culprit = match substeps {
             None => Some("the mass matrix is not positive definite (a singular pose)".to_string()),
             Some(_) => self.first_bad_coordinate(&q, &qdot).or_else(|| self.step_fibers(&q).err()),

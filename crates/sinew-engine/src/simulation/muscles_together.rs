@@ -43,6 +43,14 @@ pub(super) struct MuscleLanes {
     block_damping: [[Lanes; WIDEST_GROUP]; WIDEST_GROUP],
 }
 
+impl MuscleLanes {
+    /// The last block's muscle stiffness and damping, upper triangles column-major
+    /// (`[column · n + row]`, `row ≤ column`; the entries below are not written).
+    pub(super) fn stiffness_and_damping(&self) -> (&[Lanes], &[Lanes]) {
+        (&self.stiffness, &self.damping)
+    }
+}
+
 impl Default for MuscleLanes {
     fn default() -> MuscleLanes {
         let block = [[[0.0; LANES]; WIDEST_GROUP]; WIDEST_GROUP];
@@ -88,17 +96,6 @@ impl Simulation {
     }
 }
 
-/// The MuscleForce stage of every one of `people` (all on `fit`, each
-/// [`Simulation::takes_muscles_in_lanes`], their activations advanced) from `state`, the batch
-/// of their fitted paths (person `p` of the batch is `people[p]`), [`LANES`] people at a time.
-/// What each person's own stage leaves (lengths, speeds, applied moment arms, tensions and their
-/// slopes, torques, stiffness and damping), not the check of its tensions.
-pub(super) fn muscles_in_lanes<P: BorrowMut<Simulation>>(people: &mut [P], fit: &FittedPaths, state: &BatchState, scratch: &mut MuscleLanes) {
-    for (b, block) in people.chunks_mut(LANES).enumerate() {
-        block_in_lanes(block, b * LANES, fit, state, scratch);
-    }
-}
-
 /// Lane `l` of a block of `count` people: lanes past the last person repeat the first.
 fn lane(l: usize, count: usize) -> usize {
     if l < count {
@@ -108,7 +105,12 @@ fn lane(l: usize, count: usize) -> usize {
     }
 }
 
-fn block_in_lanes<P: BorrowMut<Simulation>>(block: &mut [P], first: usize, fit: &FittedPaths, state: &BatchState, s: &mut MuscleLanes) {
+/// The MuscleForce stage of `block` (people `first..` of the batch `state` of their fitted
+/// paths, on `fit`, each [`Simulation::takes_muscles_in_lanes`], their activations advanced,
+/// at most [`LANES`] of them), in lanes: what each person's own stage leaves (lengths, speeds,
+/// applied moment arms, tensions and their slopes, torques, stiffness and damping), not the
+/// check of its tensions. The lanes' stiffness and damping stay in `s` for the Step stage.
+pub(super) fn block_in_lanes<P: BorrowMut<Simulation>>(block: &mut [P], first: usize, fit: &FittedPaths, state: &BatchState, s: &mut MuscleLanes) {
     let count = block.len();
     let n = block[0].borrow().q.len();
     let muscles = block[0].borrow().lengths.len();

@@ -60,32 +60,32 @@ pub(super) struct TickBuffers {
     /// [`Integrator::GeneralizedAlpha`]'s algorithmic accelerations, carried between ticks.
     ///
     /// [`Integrator::GeneralizedAlpha`]: crate::Integrator::GeneralizedAlpha
-    alpha: AlphaState,
+    pub(super) alpha: AlphaState,
 }
 
 /// The generalized-α method's algorithmic accelerations at the end of its last step, and the
 /// state they belong to: a tick starting anywhere else (the first, after RK4's substeps, after
 /// [`Simulation::set_state`]) starts from the true accelerations `M⁻¹ f` there.
 #[derive(Clone, Debug)]
-struct AlphaState {
-    accelerations: Vec<f64>,
-    q: Vec<f64>,
-    v: Vec<f64>,
-    valid: bool,
+pub(super) struct AlphaState {
+    pub(super) accelerations: Vec<f64>,
+    pub(super) q: Vec<f64>,
+    pub(super) v: Vec<f64>,
+    pub(super) valid: bool,
     /// The last step's length, mass matrix, inertial and gravity forces `C + ∂V/∂q` at its
     /// start, and the balance's acceleration `(1−α_m)·a₁ + α_m·a₀`: what the next step needs to
     /// see how far the forces the step does not linearize moved over it.
-    step: f64,
-    mass: DMatrix<f64>,
-    nonlinear: Vec<f64>,
-    balance: Vec<f64>,
+    pub(super) step: f64,
+    pub(super) mass: DMatrix<f64>,
+    pub(super) nonlinear: Vec<f64>,
+    pub(super) balance: Vec<f64>,
     /// That change, `Δ(−C − ∂V/∂q) − ΔM·ā` over the last step, taken again over this one.
-    extrapolated: Vec<f64>,
+    pub(super) extrapolated: Vec<f64>,
 }
 
 impl AlphaState {
     /// Whether these accelerations were left at exactly `q`, `v`.
-    fn holds_at(&self, q: &[f64], v: &[f64]) -> bool {
+    pub(super) fn holds_at(&self, q: &[f64], v: &[f64]) -> bool {
         self.valid && same_bits(&self.q, q) && same_bits(&self.v, v)
     }
 }
@@ -205,6 +205,17 @@ impl CachedEquations {
     /// The kinematic state the held equations were evaluated with.
     pub(super) fn state(&self) -> &KinematicState {
         self.workspace.state()
+    }
+
+    /// The mass matrix held (whatever state it is at).
+    pub(super) fn mass_matrix(&self) -> &DMatrix<f64> {
+        self.workspace.mass_matrix()
+    }
+
+    /// The held equations when they are at exactly `q`, `v` (what [`CachedEquations::at`]
+    /// would give without evaluating).
+    pub(super) fn held_at(&self, q: &[f64], v: &[f64]) -> Option<&Workspace> {
+        (self.valid && same_bits(&self.q, q) && same_bits(&self.v, v)).then_some(&self.workspace)
     }
 
     /// Lane `l` of `lanes` (the equations of motion of a block of people, evaluated together)

@@ -8,7 +8,8 @@
 //! values, `SimulationOptions::fitted_max_drift`'s rule), and its end state's equations, which
 //! the next tick starts from, taken from its lane instead of evaluated alone.
 
-use super::muscles_together::{muscles_in_lanes, MuscleLanes};
+use super::alpha_lanes::{alpha_in_lanes, take_alpha_lane, AlphaLanes};
+use super::muscles_together::{block_in_lanes, MuscleLanes};
 use super::{ArmModel, PathModel, Simulation};
 use crate::SimulationError;
 use sinew_dynamics::WorkspaceLanes;
@@ -33,23 +34,49 @@ pub struct PeopleBatch {
     equations: Option<(Arc<ArmModel>, WorkspaceLanes<PEOPLE_PER_BLOCK>)>,
     q: Vec<Lanes<PEOPLE_PER_BLOCK>>,
     qdot: Vec<Lanes<PEOPLE_PER_BLOCK>>,
-    /// Whether the people's MuscleForce stage runs in lanes too (where each person's allows).
-    muscles_in_lanes: bool,
+    /// Whether the people's MuscleForce and Step stages run in lanes too (where each person's
+    /// allow), and their scratch.
+    tick_in_lanes: bool,
     muscles: MuscleLanes,
+    alpha: AlphaLanes,
+    /// Person-ticks whose Step stage the lanes took, and all person-ticks, so far.
+    steps_in_lanes: u64,
+    steps: u64,
 }
 
 impl PeopleBatch {
     /// For up to `people` people on `fit` (the one their simulations run, [`Simulation::path_fit`]).
     pub fn new(fit: Arc<FittedPaths>, people: usize) -> PeopleBatch {
         let state = fit.new_batch_state(people.max(1));
-        PeopleBatch { free: Vec::new(), state, fit, equations: None, q: Vec::new(), qdot: Vec::new(), muscles_in_lanes: true, muscles: MuscleLanes::default() }
+        PeopleBatch {
+            free: Vec::new(),
+            state,
+            fit,
+            equations: None,
+            q: Vec::new(),
+            qdot: Vec::new(),
+            tick_in_lanes: true,
+            muscles: MuscleLanes::default(),
+            alpha: AlphaLanes::default(),
+            steps_in_lanes: 0,
+            steps: 0,
+        }
     }
 
-    /// Whether [`step_together`] runs the people's MuscleForce stage in lanes of people (the
-    /// default) or person by person on the batch's paths, as [`Simulation::step`] does: the same
-    /// numbers either way, so this is for tests and benchmarks that compare the two.
-    pub fn set_muscles_in_lanes(&mut self, in_lanes: bool) {
-        self.muscles_in_lanes = in_lanes;
+    /// Whether [`step_together`] runs the people's MuscleForce and Step stages in lanes of
+    /// people (the default; the Step stage for the ticks generalized-α takes in one step) or
+    /// person by person on the batch's paths, as [`Simulation::step`] does: the same numbers
+    /// either way, so this is for tests and benchmarks that compare the two.
+    pub fn set_tick_in_lanes(&mut self, in_lanes: bool) {
+        self.tick_in_lanes = in_lanes;
+    }
+
+    /// Of the person-ticks [`step_together`] has taken with this batch (the second number),
+    /// how many had their Step stage in lanes (the first): the others were stepped alone
+    /// (two generalized-α steps or RK4's substeps that tick, another integrator, locks, loads,
+    /// a tick not continuing the last).
+    pub fn steps_in_lanes(&self) -> (u64, u64) {
+        (self.steps_in_lanes, self.steps)
     }
 }
 
@@ -63,8 +90,8 @@ impl PeopleBatch {
 /// first person whose tick fails, giving its index and error.
 pub fn step_together<P: BorrowMut<Simulation>>(people: &mut [P], batch: &mut PeopleBatch) -> Result<usize, (usize, SimulationError)> {
     let together = !people.is_empty() && people.len() <= batch.state.people() && people.iter().all(|p| p.borrow().takes_batched_paths(&batch.fit));
-    // The MuscleForce stage in lanes of people too, where every person's allows it.
-    let in_lanes = together && batch.muscles_in_lanes && people.iter().all(|p| p.borrow().takes_muscles_in_lanes(&batch.fit));
+    // The MuscleForce and Step stages in lanes of people too, where every person's allow it.
+    let in_lanes = together && batch.tick_in_lanes && people.iter().all(|p| p.borrow().takes_muscles_in_lanes(&batch.fit));
     if together {
         let n = people[0].borrow().q.len();
         let count = batch.state.people();
@@ -82,12 +109,7 @@ pub fn step_together<P: BorrowMut<Simulation>>(people: &mut [P], batch: &mut Peo
             }
         }
         batch.fit.evaluate_batch(&batch.free, &mut batch.state);
-        if in_lanes {
-            for person in people.iter_mut() {
-                person.borrow_mut().advance_activations();
-            }
-            muscles_in_lanes(people, &batch.fit, &batch.state, &mut batch.muscles);
-        } else {
+        if !in_lanes {
             for (p, person) in people.iter_mut().enumerate() {
                 person.borrow_mut().take_batched_paths(&batch.fit, &batch.state, p);
             }
@@ -97,30 +119,10 @@ pub fn step_together<P: BorrowMut<Simulation>>(people: &mut [P], batch: &mut Peo
     // every person is on one arm model.
     let arm = people.first().map(|p| p.borrow().arm.clone());
     let blocks = arm.as_ref().is_some_and(|arm| people.iter().all(|p| Arc::ptr_eq(&p.borrow().arm, arm)));
-    let mut failed = None;
-    for (p, person) in people.iter_mut().enumerate() {
-        let person = person.borrow_mut();
-        person.end_equations_deferred = blocks;
-        // With the MuscleForce stage done in lanes, the rest of the tick.
-        let ticked = if in_lanes { person.check_muscle_forces().and_then(|()| person.integrate()) } else { person.step() };
-        person.end_equations_deferred = false;
-        if let Err(e) = ticked {
-            failed = Some((p, e));
-            break;
-        }
-    }
-    let stepped = failed.as_ref().map_or(people.len(), |(p, _)| *p);
-    if in_lanes {
-        // The people after a failed one were not stepped: their activations as before the
-        // tick, and their muscles evaluated again at their state.
-        for person in people.iter_mut().skip(stepped + 1) {
-            let person = person.borrow_mut();
-            person.activations.clone_from(&person.saved_activations);
-            person.evaluate_muscles();
-        }
-    }
+    let failed = if in_lanes { tick_in_lanes(people, blocks, batch) } else { tick_one_by_one(people, blocks) };
     // The people stepped (all, or those before the one that failed, whose state is as before
     // its tick) get their end state's equations, a block of eight at a time.
+    let stepped = failed.as_ref().map_or(people.len(), |(p, _)| *p);
     if let (true, Some(arm)) = (blocks, arm) {
         finish_together(&mut people[..stepped], &arm, batch);
     }
@@ -128,6 +130,59 @@ pub fn step_together<P: BorrowMut<Simulation>>(people: &mut [P], batch: &mut Peo
         Some(failure) => Err(failure),
         None => Ok(if together { people.len() } else { 0 }),
     }
+}
+
+/// Each person's tick ([`Simulation::step`]) in turn, up to the first that fails (its index
+/// and error); the end state's equations left to [`finish_together`] when `deferred`.
+fn tick_one_by_one<P: BorrowMut<Simulation>>(people: &mut [P], deferred: bool) -> Option<(usize, SimulationError)> {
+    for (p, person) in people.iter_mut().enumerate() {
+        let person = person.borrow_mut();
+        person.end_equations_deferred = deferred;
+        let ticked = person.step();
+        person.end_equations_deferred = false;
+        if let Err(e) = ticked {
+            return Some((p, e));
+        }
+    }
+    None
+}
+
+/// Each block's tick with its MuscleForce stage in lanes ([`block_in_lanes`], on the batch's
+/// paths) and its Step stage in lanes for the people that step takes ([`alpha_in_lanes`]; the
+/// others alone, [`Simulation::integrate`]), person by person in order up to the first whose
+/// tick fails (its index and error). The people after it (not stepped) keep their state from
+/// before the tick, their muscles evaluated there again.
+fn tick_in_lanes<P: BorrowMut<Simulation>>(people: &mut [P], deferred: bool, batch: &mut PeopleBatch) -> Option<(usize, SimulationError)> {
+    let PeopleBatch { fit, state, muscles, alpha, steps_in_lanes, steps, .. } = batch;
+    let mut failed = None;
+    for (b, block) in people.chunks_mut(PEOPLE_PER_BLOCK).enumerate() {
+        for person in block.iter_mut() {
+            person.borrow_mut().advance_activations();
+        }
+        block_in_lanes(block, b * PEOPLE_PER_BLOCK, fit, state, muscles);
+        alpha_in_lanes(block, muscles, alpha);
+        for (l, person) in block.iter_mut().enumerate() {
+            let person = person.borrow_mut();
+            if failed.is_some() {
+                // After a failed one: as before the tick.
+                person.activations.clone_from(&person.saved_activations);
+                person.evaluate_muscles();
+                continue;
+            }
+            person.end_equations_deferred = deferred;
+            *steps += 1;
+            *steps_in_lanes += u64::from(alpha.stepped(l));
+            let ticked = person.check_muscle_forces().and_then(|()| if alpha.stepped(l) { take_alpha_lane(person, alpha, l) } else { person.integrate() });
+            person.end_equations_deferred = false;
+            if let Err(e) = ticked {
+                failed = Some((b * PEOPLE_PER_BLOCK + l, e));
+            }
+        }
+        if failed.is_some() {
+            break;
+        }
+    }
+    failed
 }
 
 /// The equations of motion at every one of `people`'s current state (all on `arm`), evaluated
