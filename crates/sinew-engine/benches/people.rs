@@ -88,7 +88,7 @@ fn many_people(c: &mut Criterion) {
             one.people[0].step().expect("finite")
         })
     });
-    for (count, in_lanes) in [(8, true), (64, true), (64, false)] {
+    for (count, in_lanes) in [(8, true), (32, true), (64, true), (64, false)] {
         group.throughput(Throughput::Elements(count as u64));
         let mut many = people(count);
         let mut batches = batches(&many.people, in_lanes);

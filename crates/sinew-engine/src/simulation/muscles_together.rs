@@ -108,8 +108,9 @@ fn lane(l: usize, count: usize) -> usize {
 /// The MuscleForce stage of `block` (people `first..` of the batch `state` of their fitted
 /// paths, on `fit`, each [`Simulation::takes_muscles_in_lanes`], their activations advanced,
 /// at most [`LANES`] of them), in lanes: what each person's own stage leaves (lengths, speeds,
-/// applied moment arms, tensions and their slopes, torques, stiffness and damping), not the
-/// check of its tensions. The lanes' stiffness and damping stay in `s` for the Step stage.
+/// applied moment arms, tensions and their slopes, torques), not the check of its tensions.
+/// The stiffness and damping stay in `s`'s lanes for the Step stage; a person stepped alone
+/// takes its own with [`give_muscle_stiffness`].
 pub(super) fn block_in_lanes<P: BorrowMut<Simulation>>(block: &mut [P], first: usize, fit: &FittedPaths, state: &BatchState, s: &mut MuscleLanes) {
     let count = block.len();
     let n = block[0].borrow().q.len();
@@ -120,10 +121,14 @@ pub(super) fn block_in_lanes<P: BorrowMut<Simulation>>(block: &mut [P], first: u
     }
     // The block's moment arms and speeds, lanes past the last person repeating the first.
     s.arms.clear();
-    s.arms.extend((0..muscles * n).map(|k| -> Lanes {
-        let row = &state.moment_arms[k * people + first..];
-        std::array::from_fn(|l| row[lane(l, count)])
-    }));
+    if count == LANES {
+        s.arms.extend((0..muscles * n).map(|k| -> Lanes { state.moment_arms[k * people + first..][..LANES].try_into().expect("a block of lanes") }));
+    } else {
+        s.arms.extend((0..muscles * n).map(|k| -> Lanes {
+            let row = &state.moment_arms[k * people + first..];
+            std::array::from_fn(|l| row[lane(l, count)])
+        }));
+    }
     s.qdot.clear();
     s.qdot.extend((0..n).map(|j| -> Lanes { std::array::from_fn(|l| block[lane(l, count)].borrow().qdot[j]) }));
     s.speeds.resize(muscles, [0.0; LANES]);
@@ -173,19 +178,25 @@ pub(super) fn block_in_lanes<P: BorrowMut<Simulation>>(block: &mut [P], first: u
         for (torque, lanes) in person.muscle_torques.iter_mut().zip(&s.torques) {
             *torque += lanes[l];
         }
-        let (stiffness, damping) = (person.muscle_stiffness.as_mut_slice(), person.muscle_damping.as_mut_slice());
-        for column in 0..n {
-            for row in 0..=column {
-                stiffness[column * n + row] = s.stiffness[column * n + row][l];
-                damping[column * n + row] = s.damping[column * n + row][l];
-            }
+    }
+}
+
+/// Lane `l`'s muscle stiffness and damping from the last block's lanes in `s`, mirrored, as
+/// `person`'s (what its Step stage reads when it steps alone).
+pub(super) fn give_muscle_stiffness(person: &mut Simulation, s: &MuscleLanes, l: usize) {
+    let n = person.q.len();
+    let (stiffness, damping) = (person.muscle_stiffness.as_mut_slice(), person.muscle_damping.as_mut_slice());
+    for column in 0..n {
+        for row in 0..=column {
+            stiffness[column * n + row] = s.stiffness[column * n + row][l];
+            damping[column * n + row] = s.damping[column * n + row][l];
         }
-        for j in 0..n {
-            for i in j + 1..n {
-                // (i, j) from (j, i), column-major, as `linearize_muscles`.
-                stiffness[j * n + i] = stiffness[i * n + j];
-                damping[j * n + i] = damping[i * n + j];
-            }
+    }
+    for j in 0..n {
+        for i in j + 1..n {
+            // (i, j) from (j, i), column-major, as `linearize_muscles`.
+            stiffness[j * n + i] = stiffness[i * n + j];
+            damping[j * n + i] = damping[i * n + j];
         }
     }
 }

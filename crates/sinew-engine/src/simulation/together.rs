@@ -9,7 +9,7 @@
 //! the next tick starts from, taken from its lane instead of evaluated alone.
 
 use super::alpha_lanes::{alpha_in_lanes, take_alpha_lane, AlphaLanes};
-use super::muscles_together::{block_in_lanes, MuscleLanes};
+use super::muscles_together::{block_in_lanes, give_muscle_stiffness, MuscleLanes};
 use super::{ArmModel, PathModel, Simulation};
 use crate::SimulationError;
 use sinew_dynamics::WorkspaceLanes;
@@ -172,7 +172,14 @@ fn tick_in_lanes<P: BorrowMut<Simulation>>(people: &mut [P], deferred: bool, bat
             person.end_equations_deferred = deferred;
             *steps += 1;
             *steps_in_lanes += u64::from(alpha.stepped(l));
-            let ticked = person.check_muscle_forces().and_then(|()| if alpha.stepped(l) { take_alpha_lane(person, alpha, l) } else { person.integrate() });
+            let ticked = person.check_muscle_forces().and_then(|()| {
+                if alpha.stepped(l) {
+                    take_alpha_lane(person, alpha, l)
+                } else {
+                    give_muscle_stiffness(person, muscles, l);
+                    person.integrate()
+                }
+            });
             person.end_equations_deferred = false;
             if let Err(e) = ticked {
                 failed = Some((b * PEOPLE_PER_BLOCK + l, e));
