@@ -79,10 +79,11 @@ impl Simulation {
     }
 }
 
-/// Resizes `v` to `len` lanes of zeros.
+/// Sizes `v` for `len` lanes (every entry is written before it is read).
 fn sized(v: &mut Vec<Block>, len: usize) {
-    v.clear();
-    v.resize(len, Block::ZERO);
+    if v.len() != len {
+        v.resize(len, Block::ZERO);
+    }
 }
 
 /// Steps the people of `block` whose tick the lanes take (see
@@ -249,10 +250,11 @@ fn finish(s: &mut AlphaLanes, n: usize, h: f64, p: AlphaParameters) {
 pub(super) fn take_alpha_lane(person: &mut Simulation, s: &AlphaLanes, l: usize) -> Result<(), SimulationError> {
     let n = person.q.len();
     let (mut q, mut qdot) = (std::mem::take(&mut person.next_q), std::mem::take(&mut person.next_qdot));
-    q.clear();
-    q.extend(s.q.iter().map(|x| x.0[l]));
-    qdot.clear();
-    qdot.extend(s.v.iter().map(|x| x.0[l]));
+    q.resize(n, 0.0);
+    qdot.resize(n, 0.0);
+    for i in 0..n {
+        (q[i], qdot[i]) = (s.q[i].0[l], s.v[i].0[l]);
+    }
     let buffers = person.tick_buffers.as_mut().expect("a person taken has ticked");
     let mass = buffers.equations.mass_matrix();
     let alpha = &mut buffers.alpha;

@@ -21,6 +21,9 @@ impl Simulation {
             return;
         }
         let n = self.q.len();
+        if std::mem::take(&mut self.fitted_poses_stale) {
+            self.forget_fitted_poses();
+        }
         let drift = self.options.fitted_max_drift.max(0.0);
         // Due: any coordinate moved by more than the drift (NaN: never evaluated).
         let q = &self.q;

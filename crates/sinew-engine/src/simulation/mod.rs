@@ -215,6 +215,10 @@ pub struct Simulation {
     /// and which groups are due this tick (a buffer kept between ticks).
     fitted_at: Vec<Vec<f64>>,
     fitted_groups_due: Vec<bool>,
+    /// Whether `fitted_at` (and the fitted state) is older than the lengths and moment arms in
+    /// use, which came from a batch ([`step_together`]): every group due at the next
+    /// evaluation alone.
+    fitted_poses_stale: bool,
     /// The free coordinates `kinematics` was computed at (NaN before the first time).
     kinematics_at: Vec<f64>,
     /// The Step stage's buffers, kept from tick to tick (`None` until the first tick).
@@ -263,6 +267,7 @@ impl Simulation {
             fitted_state,
             fitted_at,
             fitted_groups_due: Vec::new(),
+            fitted_poses_stale: false,
             kinematics_at: vec![f64::NAN; n],
             results: vec![PathGeometry::default(); muscles],
             options,

@@ -19,7 +19,7 @@ pub(super) const LANES: usize = 8;
 /// Most coordinates a group of fitted muscles may span for its stiffness block here, as
 /// `linearize_muscles`'s blocks (MoBL-ARMS's groups span up to 5); a fit with wider groups is
 /// stepped person by person.
-const WIDEST_GROUP: usize = 7;
+pub(super) const WIDEST_GROUP: usize = 7;
 
 type Lanes = [f64; LANES];
 
@@ -71,13 +71,11 @@ impl Default for MuscleLanes {
 }
 
 impl Simulation {
-    /// Whether this person's MuscleForce stage can run in lanes with others on `fit`: its paths
-    /// from the batch ([`Simulation::takes_batched_paths`]), every muscle enabled, MuJoCo's law
-    /// (no fibre states), and every group of the fit narrow enough for the lanes' blocks.
-    pub(super) fn takes_muscles_in_lanes(&self, fit: &FittedPaths) -> bool {
-        matches!(self.arm.law_muscles, LawMuscles::MuJoCo)
-            && self.enabled.iter().all(|&e| e)
-            && (0..fit.group_count()).all(|g| fit.group_coordinates(g).len() <= WIDEST_GROUP)
+    /// Whether this person's MuscleForce stage can run in lanes with others (its paths from the
+    /// batch, [`Simulation::takes_batched_paths`], on a fit whose groups are at most
+    /// [`WIDEST_GROUP`] wide): every muscle enabled, MuJoCo's law (no fibre states).
+    pub(super) fn takes_muscles_in_lanes(&self) -> bool {
+        matches!(self.arm.law_muscles, LawMuscles::MuJoCo) && self.enabled.iter().all(|&e| e)
     }
 
     /// The first part of [`Simulation::evaluate_muscles`] before the paths: the kinematics at
@@ -90,7 +88,7 @@ impl Simulation {
         self.muscle_torques.fill(0.0);
         // The batch's paths are not kept in this person's own fitted state: evaluated alone
         // next, every group is due.
-        self.forget_fitted_poses();
+        self.fitted_poses_stale = true;
         // What the exact muscles' pass counts (it has nothing to do here).
         self.evaluations += 1;
     }
@@ -120,14 +118,14 @@ pub(super) fn block_in_lanes<P: BorrowMut<Simulation>>(block: &mut [P], first: u
         person.borrow_mut().start_muscles_in_lanes();
     }
     // The block's moment arms and speeds, lanes past the last person repeating the first.
-    s.arms.clear();
-    if count == LANES {
-        s.arms.extend((0..muscles * n).map(|k| -> Lanes { state.moment_arms[k * people + first..][..LANES].try_into().expect("a block of lanes") }));
-    } else {
-        s.arms.extend((0..muscles * n).map(|k| -> Lanes {
-            let row = &state.moment_arms[k * people + first..];
-            std::array::from_fn(|l| row[lane(l, count)])
-        }));
+    s.arms.resize(muscles * n, [0.0; LANES]);
+    for (k, lanes) in s.arms.iter_mut().enumerate() {
+        let row = &state.moment_arms[k * people + first..];
+        if count == LANES {
+            lanes.copy_from_slice(&row[..LANES]);
+        } else {
+            *lanes = std::array::from_fn(|l| row[lane(l, count)]);
+        }
     }
     s.qdot.clear();
     s.qdot.extend((0..n).map(|j| -> Lanes { std::array::from_fn(|l| block[lane(l, count)].borrow().qdot[j]) }));

@@ -9,7 +9,7 @@
 //! the next tick starts from, taken from its lane instead of evaluated alone.
 
 use super::alpha_lanes::{alpha_in_lanes, take_alpha_lane, AlphaLanes};
-use super::muscles_together::{block_in_lanes, give_muscle_stiffness, MuscleLanes};
+use super::muscles_together::{block_in_lanes, give_muscle_stiffness, MuscleLanes, WIDEST_GROUP};
 use super::{ArmModel, PathModel, Simulation};
 use crate::SimulationError;
 use sinew_dynamics::WorkspaceLanes;
@@ -39,6 +39,10 @@ pub struct PeopleBatch {
     tick_in_lanes: bool,
     muscles: MuscleLanes,
     alpha: AlphaLanes,
+    /// Whether every muscle's fit is reliable, and every group narrow enough for the lanes'
+    /// stiffness blocks (of the fit, worked out once).
+    all_reliable: bool,
+    narrow_groups: bool,
     /// Person-ticks whose Step stage the lanes took, and all person-ticks, so far.
     steps_in_lanes: u64,
     steps: u64,
@@ -48,7 +52,11 @@ impl PeopleBatch {
     /// For up to `people` people on `fit` (the one their simulations run, [`Simulation::path_fit`]).
     pub fn new(fit: Arc<FittedPaths>, people: usize) -> PeopleBatch {
         let state = fit.new_batch_state(people.max(1));
+        let all_reliable = (0..fit.muscle_count()).all(|m| fit.is_reliable(m));
+        let narrow_groups = (0..fit.group_count()).all(|g| fit.group_coordinates(g).len() <= WIDEST_GROUP);
         PeopleBatch {
+            all_reliable,
+            narrow_groups,
             free: Vec::new(),
             state,
             fit,
@@ -89,9 +97,10 @@ impl PeopleBatch {
 /// Gives how many people's paths came from the batch (all of them, or none); stops at the
 /// first person whose tick fails, giving its index and error.
 pub fn step_together<P: BorrowMut<Simulation>>(people: &mut [P], batch: &mut PeopleBatch) -> Result<usize, (usize, SimulationError)> {
-    let together = !people.is_empty() && people.len() <= batch.state.people() && people.iter().all(|p| p.borrow().takes_batched_paths(&batch.fit));
+    let together =
+        !people.is_empty() && people.len() <= batch.state.people() && people.iter().all(|p| p.borrow().takes_batched_paths(&batch.fit, batch.all_reliable));
     // The MuscleForce and Step stages in lanes of people too, where every person's allow it.
-    let in_lanes = together && batch.tick_in_lanes && people.iter().all(|p| p.borrow().takes_muscles_in_lanes(&batch.fit));
+    let in_lanes = together && batch.tick_in_lanes && batch.narrow_groups && people.iter().all(|p| p.borrow().takes_muscles_in_lanes());
     if together {
         let n = people[0].borrow().q.len();
         let count = batch.state.people();
@@ -234,12 +243,12 @@ impl Simulation {
     }
 
     /// Whether this person's paths can come from a batch on `fit`: fitted paths on that very
-    /// fit, muscles on, every muscle's fit reliable.
-    fn takes_batched_paths(&self, fit: &Arc<FittedPaths>) -> bool {
+    /// fit, muscles on, every muscle's fit reliable (`all_reliable`, of the fit).
+    fn takes_batched_paths(&self, fit: &Arc<FittedPaths>, all_reliable: bool) -> bool {
         self.options.path_model == PathModel::Fitted
             && self.options.muscles
+            && all_reliable
             && self.arm.fitted.as_ref().is_some_and(|own| Arc::ptr_eq(own, fit))
-            && (0..self.lengths.len()).all(|m| fit.is_reliable(m))
     }
 
     /// This person's lengths and moment arms from `state` (person `p` of the batch), recorded
@@ -257,5 +266,6 @@ impl Simulation {
                 *x = self.q[c];
             }
         }
+        self.fitted_poses_stale = false;
     }
 }
