@@ -12,7 +12,7 @@
 use crate::{RigidBodies, Workspace};
 use nalgebra::{DMatrix, DVector};
 use sinew_model::lanes::{Lanes, Sines, Vector3Lanes};
-use sinew_model::{KinematicLanes, Skeleton};
+use sinew_model::{KinematicLanes, KinematicState, Skeleton};
 
 /// Reused buffers and results of [`RigidBodies::equations_of_motion_lanes`] for `L` people:
 /// the lane kinematics, `M` (column-major, `n × n` lanes), `C`, `∂V/∂q`, and scratch. Made by
@@ -81,8 +81,22 @@ impl<const L: usize> WorkspaceLanes<L> {
     /// [`RigidBodies::equations_of_motion`] would have left there at lane `l`'s coordinates and
     /// speeds, without evaluating it. Does not allocate.
     pub fn copy_person_into(&self, l: usize, workspace: &mut Workspace) {
-        let n = self.free_count;
         self.kinematics.copy_person_into(l, &mut workspace.state, &mut workspace.motions);
+        self.copy_equations_into(l, workspace);
+    }
+
+    /// [`WorkspaceLanes::copy_person_into`] with lane `l`'s kinematics written into `state`
+    /// (a state of the same skeleton: a person's read-out) instead of the workspace's own,
+    /// which is left as it was; the body motions, `M`, `C` and `∂V/∂q` go into `workspace`.
+    /// For a caller that keeps the kinematics in one place. Does not allocate.
+    pub fn copy_person_split_into(&self, l: usize, workspace: &mut Workspace, state: &mut KinematicState) {
+        self.kinematics.copy_person_into(l, state, &mut workspace.motions);
+        self.copy_equations_into(l, workspace);
+    }
+
+    /// Lane `l`'s `M`, `C` and `∂V/∂q` into `workspace`.
+    fn copy_equations_into(&self, l: usize, workspace: &mut Workspace) {
+        let n = self.free_count;
         let assembly = &mut workspace.assembly;
         for (entry, lanes) in assembly.mass.as_mut_slice().iter_mut().zip(&self.mass[..n * n]) {
             *entry = lanes.0[l];

@@ -53,6 +53,15 @@ impl Workspace {
         &self.state
     }
 
+    /// The kinematic state, to be written back by a caller that kept it elsewhere (its
+    /// [`WorkspaceLanes::copy_person_split_into`]): it must be the state `M`, `C` and `∂V/∂q`
+    /// were evaluated with.
+    ///
+    /// [`WorkspaceLanes::copy_person_split_into`]: crate::WorkspaceLanes::copy_person_split_into
+    pub fn state_mut(&mut self) -> &mut KinematicState {
+        &mut self.state
+    }
+
     /// Each body frame's motion at the last [`RigidBodies::equations_of_motion`].
     pub fn motions(&self) -> &[BodyMotion] {
         &self.motions

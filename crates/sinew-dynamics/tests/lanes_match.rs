@@ -78,6 +78,21 @@ fn every_lane_equals_the_single_person_equations_and_solve() {
                     copied.mass_matrix() == eom.mass_matrix() && copied.bias_forces() == eom.bias_forces() && copied.gravity_torque() == eom.gravity_torque(),
                     "{name}: copied M, C, ∂V/∂q, lane {l}"
                 );
+                // The split copy: the kinematics into a state of their own, the rest the same.
+                let mut split = bodies.workspace(&skeleton);
+                let mut state = skeleton.new_state();
+                lanes.copy_person_split_into(l, &mut split, &mut state);
+                assert!(
+                    state.q == to.q && state.poses == to.poses && state.jacobians == to.jacobians && state.dependence == to.dependence,
+                    "{name}: split state, lane {l}"
+                );
+                assert!(
+                    split.motions() == eom.motions()
+                        && split.mass_matrix() == eom.mass_matrix()
+                        && split.bias_forces() == eom.bias_forces()
+                        && split.gravity_torque() == eom.gravity_torque(),
+                    "{name}: split motions, M, C, ∂V/∂q, lane {l}"
+                );
                 let at_rest = bodies.mass_matrix_at(&skeleton, &q_l, &mut single);
                 assert_eq!(rest.mass_matrix_of(l), *at_rest.mass_matrix(), "{name}: M at rest, lane {l}");
                 assert_eq!(rest.gravity_torque_of(l), *at_rest.gravity_torque(), "{name}: ∂V/∂q at rest, lane {l}");

@@ -72,10 +72,9 @@ impl Simulation {
         one_step
             && self.loads.is_empty()
             && !self.locked.iter().any(|&l| l)
-            && self
-                .tick_buffers
-                .as_ref()
-                .is_some_and(|b| b.equations.held_at(&self.q, &self.qdot).is_some() && b.alpha.holds_at(&self.q, &self.qdot) && b.alpha.step == dt)
+            && self.tick_buffers.as_ref().is_some_and(|b| {
+                b.equations.held_at(&self.q, &self.qdot, &self.kinematics_at).is_some() && b.alpha.holds_at(&self.q, &self.qdot) && b.alpha.step == dt
+            })
     }
 }
 
@@ -135,7 +134,8 @@ pub(super) fn alpha_in_lanes<P: BorrowMut<Simulation>>(block: &[P], muscles: &Mu
         // A lane not taken repeats a taken one, so that its numbers stay ordinary.
         let person = block[if s.taken[l] { l } else { donor }].borrow();
         let buffers = person.tick_buffers.as_ref().expect("a person taken has ticked");
-        let eom = buffers.equations.held_at(&person.q, &person.qdot).expect("a person taken has its equations held");
+        let eom = buffers.equations.held_at(&person.q, &person.qdot, &person.kinematics_at).expect("a person taken has its equations held");
+        let state = buffers.equations.kinematic_state(&person.kinematics);
         let alpha = &buffers.alpha;
         for (i, lanes) in s.tau.iter_mut().enumerate() {
             let mut tau = person.muscle_torques[i];
@@ -146,7 +146,7 @@ pub(super) fn alpha_in_lanes<P: BorrowMut<Simulation>>(block: &[P], muscles: &Mu
             lanes.0[l] = tau;
         }
         if person.options.limits {
-            person.arm.limits.linearize_coordinates(&eom.state().q, &eom.state().dependence, &person.qdot, &mut s.limits);
+            person.arm.limits.linearize_coordinates(&state.q, &state.dependence, &person.qdot, &mut s.limits);
         } else {
             for part in [&mut s.limits.forces, &mut s.limits.stiffness, &mut s.limits.damping] {
                 part.clear();

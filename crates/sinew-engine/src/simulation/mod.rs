@@ -776,7 +776,7 @@ impl Simulation {
     /// read out from them.
     fn finish_tick_equations(&mut self) {
         let buffers = self.tick_buffers.as_mut().expect("a tick has run");
-        buffers.equations.at(&self.arm, &self.q, &self.qdot);
+        buffers.equations.at(&self.arm, &self.q, &self.qdot, (&self.kinematics, &self.kinematics_at));
         self.read_out_kinematics();
     }
 
@@ -784,7 +784,9 @@ impl Simulation {
     /// current state) as this person's.
     pub(super) fn read_out_kinematics(&mut self) {
         let buffers = self.tick_buffers.as_ref().expect("a tick has run");
-        tick::copy_kinematics(buffers.equations.state(), &mut self.kinematics);
+        if !buffers.equations.kinematics_elsewhere() {
+            tick::copy_kinematics(buffers.equations.state(), &mut self.kinematics);
+        }
         self.kinematics_at.clone_from(&self.q);
     }
 

@@ -146,6 +146,7 @@ impl TickBuffers {
                 q: vec![0.0; n],
                 v: vec![0.0; n],
                 valid: false,
+                state_elsewhere: false,
             },
             limits: LimitLinearization::default(),
             moving: Vec::with_capacity(n),
@@ -199,12 +200,35 @@ pub(super) struct CachedEquations {
     ///
     /// [`RigidBodies::mass_matrix_at`]: sinew_dynamics::RigidBodies::mass_matrix_at
     valid: bool,
+    /// Whether the kinematic state they were evaluated with is not in `workspace` but in the
+    /// person's read-out (taken from a block's lane, [`CachedEquations::take_lane`]): valid
+    /// while the read-out is at `q`, and put back into `workspace` before it is used there.
+    state_elsewhere: bool,
 }
 
+/// A person's read-out kinematics and the coordinates they are at (`Simulation::kinematics`,
+/// `Simulation::kinematics_at`).
+pub(super) type ReadOut<'a> = (&'a KinematicState, &'a [f64]);
+
 impl CachedEquations {
-    /// The kinematic state the held equations were evaluated with.
+    /// The kinematic state the held equations were evaluated with, unless it is in the
+    /// person's read-out ([`CachedEquations::kinematics_elsewhere`]).
     pub(super) fn state(&self) -> &KinematicState {
         self.workspace.state()
+    }
+
+    /// Whether the held equations' kinematic state is in the person's read-out.
+    pub(super) fn kinematics_elsewhere(&self) -> bool {
+        self.state_elsewhere
+    }
+
+    /// The kinematic state of the held equations: `read_out` when they left it there.
+    pub(super) fn kinematic_state<'a>(&'a self, read_out: &'a KinematicState) -> &'a KinematicState {
+        if self.state_elsewhere {
+            read_out
+        } else {
+            self.workspace.state()
+        }
     }
 
     /// The mass matrix held (whatever state it is at).
@@ -213,23 +237,49 @@ impl CachedEquations {
     }
 
     /// The held equations when they are at exactly `q`, `v` (what [`CachedEquations::at`]
-    /// would give without evaluating).
-    pub(super) fn held_at(&self, q: &[f64], v: &[f64]) -> Option<&Workspace> {
-        (self.valid && same_bits(&self.q, q) && same_bits(&self.v, v)).then_some(&self.workspace)
+    /// would give without evaluating), their kinematic state [`CachedEquations::kinematic_state`]
+    /// (with the person's read-out at `read_out_at`).
+    pub(super) fn held_at(&self, q: &[f64], v: &[f64], read_out_at: &[f64]) -> Option<&Workspace> {
+        let state_there = !self.state_elsewhere || same_bits(read_out_at, &self.q);
+        (self.valid && state_there && same_bits(&self.q, q) && same_bits(&self.v, v)).then_some(&self.workspace)
     }
 
     /// Lane `l` of `lanes` (the equations of motion of a block of people, evaluated together)
-    /// as this person's, held at `q`, `v` (the lane's state).
-    pub(super) fn take_lane<const L: usize>(&mut self, lanes: &sinew_dynamics::WorkspaceLanes<L>, l: usize, q: &[f64], v: &[f64]) {
-        lanes.copy_person_into(l, &mut self.workspace);
+    /// as this person's, held at `q`, `v` (the lane's state), its kinematics written into
+    /// `read_out` (the person's, which then is at `q`) and not into the workspace.
+    pub(super) fn take_lane<const L: usize>(
+        &mut self,
+        lanes: &sinew_dynamics::WorkspaceLanes<L>,
+        l: usize,
+        q: &[f64],
+        v: &[f64],
+        read_out: &mut KinematicState,
+    ) {
+        lanes.copy_person_split_into(l, &mut self.workspace, read_out);
         self.q.copy_from_slice(q);
         self.v.copy_from_slice(v);
         self.valid = true;
+        self.state_elsewhere = true;
+    }
+
+    /// The kinematic state back from the person's read-out into the workspace, when the held
+    /// equations left it there; when the read-out has moved on, the equations are no longer
+    /// held.
+    fn take_state_back(&mut self, (read_out, read_out_at): ReadOut) {
+        if self.state_elsewhere {
+            if self.valid && same_bits(read_out_at, &self.q) {
+                self.workspace.state_mut().clone_from(read_out);
+            } else {
+                self.valid = false;
+            }
+            self.state_elsewhere = false;
+        }
     }
 
     /// Kinematics, `M`, `C` and `∂V/∂q` at `q`, `v`: evaluated unless already held (the same
-    /// bits of `q` and `v`).
-    pub(super) fn at(&mut self, arm: &ArmModel, q: &[f64], v: &[f64]) -> &mut Workspace {
+    /// bits of `q` and `v`), `read_out` the person's kinematics (where they may be held).
+    pub(super) fn at(&mut self, arm: &ArmModel, q: &[f64], v: &[f64], read_out: ReadOut) -> &mut Workspace {
+        self.take_state_back(read_out);
         if !(self.valid && same_bits(&self.q, q) && same_bits(&self.v, v)) {
             // The same numbers as `equations_of_motion` into the workspace (sinew-dynamics's
             // `tests/lanes_match.rs`: lane by lane equal, `copy_person_into` included).
@@ -249,7 +299,8 @@ impl CachedEquations {
     /// workspace, which then no longer holds them.
     ///
     /// [`RigidBodies::mass_matrix_at`]: sinew_dynamics::RigidBodies::mass_matrix_at
-    fn mass_at(&mut self, arm: &ArmModel, q: &[f64]) -> &Workspace {
+    fn mass_at(&mut self, arm: &ArmModel, q: &[f64], read_out: ReadOut) -> &Workspace {
+        self.take_state_back(read_out);
         if !(self.valid && same_bits(&self.q, q)) {
             self.valid = false;
             // As a block of one, like `at` (the same `M` and `∂V/∂q` as `mass_matrix_at`; the
@@ -324,7 +375,7 @@ impl SplitDynamics for TickDynamics<'_> {
     fn smooth_acceleration(&mut self, q: &[f64], v: &[f64], out: &mut [f64]) -> bool {
         let sim = self.simulation;
         let b = &mut self.buffers;
-        let eom = b.equations.at(&sim.arm, q, v);
+        let eom = b.equations.at(&sim.arm, q, v, (&sim.kinematics, &sim.kinematics_at));
         b.tau.copy_from_slice(&sim.muscle_torques);
         // An elastic tendon's force over the tick: its trapezoidal mean's held part (none
         // while the muscles are off: the prediction is not refreshed then).
@@ -372,7 +423,7 @@ impl SplitDynamics for TickDynamics<'_> {
         for i in 0..n {
             b.rhs[i] += b.start_springs.held[i];
         }
-        b.equations.at(&sim.arm, q, v).solve(&b.moving, &b.rhs, out)
+        b.equations.at(&sim.arm, q, v, (&sim.kinematics, &sim.kinematics_at)).solve(&b.moving, &b.rhs, out)
     }
 
     /// Decided at the next smooth evaluation, from its state and mass matrix: explicit when
@@ -416,7 +467,7 @@ impl SplitDynamics for TickDynamics<'_> {
             ..
         } = &mut self.buffers;
         sim.moving_into(moving);
-        let eom = equations.mass_at(&sim.arm, q);
+        let eom = equations.mass_at(&sim.arm, q, (&sim.kinematics, &sim.kinematics_at));
         let (mass, dependence) = (eom.mass_matrix(), &eom.state().dependence);
         // Newton's method on the implicit equation; the limit springs are strongly nonlinear
         // where they ramp in, and one linearization alone overshoots from tick to tick.
@@ -485,7 +536,7 @@ impl SplitDynamics for TickDynamics<'_> {
         let n = q.len();
         let TickBuffers { equations, limits, moving, jacobian, tau, rhs, step, factor, stiffness, damping, start_q: q0, start_v: v0, .. } = &mut self.buffers;
         sim.moving_into(moving);
-        let eom = &*equations.at(&sim.arm, q, v);
+        let eom = &*equations.at(&sim.arm, q, v, (&sim.kinematics, &sim.kinematics_at));
         held_forces(sim, eom, v, 1.0, tau, limits);
         let (mass, bias, gravity) = (eom.mass_matrix(), eom.bias_forces(), eom.gravity_torque());
         let c = sim.options.damping;
@@ -540,7 +591,7 @@ impl SplitDynamics for TickDynamics<'_> {
             ..
         } = &mut self.buffers;
         sim.moving_into(moving);
-        let eom = &*equations.at(&sim.arm, q, v);
+        let eom = &*equations.at(&sim.arm, q, v, (&sim.kinematics, &sim.kinematics_at));
         // An elastic tendon's change over the tick (the trapezoid's end value, see `fibers.rs`)
         // where the balance takes it: at the step's start and by `1 − α_f` of the step's share.
         held_forces(sim, eom, v, span.0 + (1.0 - alpha_f) * (span.1 - span.0), tau, limits);

@@ -238,8 +238,8 @@ impl Simulation {
     /// does alone). Before the first tick (no tick buffers yet) nothing is taken.
     fn take_equations_lane(&mut self, lanes: &WorkspaceLanes<PEOPLE_PER_BLOCK>, l: usize) {
         let Some(buffers) = self.tick_buffers.as_mut() else { return };
-        buffers.equations.take_lane(lanes, l, &self.q, &self.qdot);
-        self.read_out_kinematics();
+        buffers.equations.take_lane(lanes, l, &self.q, &self.qdot, &mut self.kinematics);
+        self.kinematics_at.clone_from(&self.q);
     }
 
     /// Whether this person's paths can come from a batch on `fit`: fitted paths on that very
