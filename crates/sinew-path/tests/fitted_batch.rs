@@ -12,7 +12,10 @@
 //! degree squared over the half-width (a few hundred times), so in double precision
 //! (`ε = 1.1e-16`, some 300 terms) the bound is a few 1e-12 m; in mixed precision the terms after
 //! the eighth are summed in single (`ε = 6e-8`), which brings it to a few 1e-7 m (the same order
-//! as the mixed evaluation's own distance from double, `tests/fitted_precision.rs`). The
+//! as the mixed evaluation's own distance from double, `tests/fitted_precision.rs`). The batch
+//! also sums a length's highest-degree terms in single precision, which the single evaluation
+//! keeps in double: those coefficients are at most about 1e-3 m each, a few hundred of them, so
+//! that adds at most a few 1e-8 m to the lengths' bound. The
 //! assertions: 1e-12 m (double) and 1e-6 m (mixed) in lengths and moment arms, and the worst
 //! differences are printed.
 

@@ -145,12 +145,15 @@ fn block<const FUSED: bool>(paths: &FittedPaths, free: &[f64], first: usize, sta
     let coefficients = paths.lane_coefficients();
     for (m, muscle) in paths.muscles.iter().enumerate() {
         let dims = paths.groups[muscle.group].coordinates.len();
+        // Where the group's single-precision basis starts (`values32[0]` is term `single_from`).
+        let basis = &paths.groups[muscle.group].basis;
+        let single_from = CHUNK.min(basis.terms(basis.degree()));
         let mut sums = [[0.0; LANES]; 8];
         macro_rules! dispatch {
             ($($r:literal)*) => {
                 match 1 + dims {
                     $($r => {
-                        let s = muscle_sums::<$r, FUSED>(muscle, &coefficients[m], paths.tail(m), &state.values[muscle.group], &state.values32[muscle.group], paths.mixed);
+                        let s = muscle_sums::<$r, FUSED>(muscle, &coefficients[m], paths.tail(m), &state.values[muscle.group], &state.values32[muscle.group], single_from, paths.mixed);
                         sums[..$r].copy_from_slice(&s);
                     })*
                     _ => unreachable!("a fitted muscle spans 1 to 7 coordinates"),
@@ -183,6 +186,7 @@ fn muscle_sums<const R: usize, const FUSED: bool>(
     tail_coefficients: &[f64],
     values: &[Lanes],
     values32: &[Lanes32],
+    single_from: usize,
     mixed: bool,
 ) -> [Lanes; R] {
     let mut sums = [[0.0; LANES]; R];
@@ -192,18 +196,32 @@ fn muscle_sums<const R: usize, const FUSED: bool>(
         accumulate::<R, 1, FUSED>(&coefficients.lanes[..head * R], &values[..head], &mut sums);
         let mut rest = [[0.0f32; LANES]; R];
         accumulate32::<R, 2, FUSED>(&coefficients.lanes32, &values32[..shared - head], &mut rest);
+        // The length's highest-degree tail in single precision too (`LaneCoefficients::tail32`)
+        // where the basis has its single-precision copy (from term `single_from` on), before
+        // that in double precision.
+        let split = shared.max(single_from).min(muscle.value_terms);
+        let mut tail = [[0.0; LANES]; 1];
+        accumulate::<1, 4, FUSED>(&tail_coefficients[..split - shared], &values[shared..split], &mut tail);
+        let mut tail32 = [[0.0f32; LANES]; 1];
+        if muscle.value_terms > split {
+            // Then `split ≥ single_from`.
+            accumulate32::<1, 4, FUSED>(&coefficients.tail32[split - shared..], &values32[split - single_from..muscle.value_terms - single_from], &mut tail32);
+        }
         for r in 0..R {
             for l in 0..LANES {
                 sums[r][l] += rest[r][l] as f64;
             }
         }
+        for l in 0..LANES {
+            sums[0][l] += tail[0][l] + tail32[0][l] as f64;
+        }
     } else {
         accumulate::<R, 2, FUSED>(&coefficients.lanes, &values[..shared], &mut sums);
-    }
-    let mut tail = [[0.0; LANES]; 1];
-    accumulate::<1, 4, FUSED>(tail_coefficients, &values[shared..muscle.value_terms], &mut tail);
-    for l in 0..LANES {
-        sums[0][l] += tail[0][l];
+        let mut tail = [[0.0; LANES]; 1];
+        accumulate::<1, 4, FUSED>(tail_coefficients, &values[shared..muscle.value_terms], &mut tail);
+        for l in 0..LANES {
+            sums[0][l] += tail[0][l];
+        }
     }
     sums
 }

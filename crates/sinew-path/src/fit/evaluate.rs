@@ -61,6 +61,10 @@ pub(super) struct FastMuscle {
 pub(super) struct LaneCoefficients {
     pub(super) lanes: Vec<f64>,
     pub(super) lanes32: Vec<f32>,
+    /// The length's coefficients of the terms after the `slope_terms` (its highest degree), in
+    /// single precision: the batch's sums of them are in single precision (each term at most
+    /// ~1e-3 m, so the sum's rounding stays near 1e-8 m).
+    pub(super) tail32: Vec<f32>,
 }
 
 /// Lengths and moment arms of every muscle at one pose, and the scratch space to compute them.
@@ -181,13 +185,15 @@ impl FittedPaths {
         self.lane_coefficients.get_or_init(|| {
             self.muscles
                 .iter()
-                .map(|muscle| {
+                .enumerate()
+                .map(|(m, muscle)| {
                     let outputs = 1 + self.groups[muscle.group].coordinates.len();
                     // `shared[((t / CHUNK) · outputs + r) · CHUNK + t % CHUNK]` is term `t` of vector `r`.
                     let at = |t: usize, r: usize| muscle.shared[((t / CHUNK) * outputs + r) * CHUNK + t % CHUNK];
                     let lanes = (0..muscle.slope_terms).flat_map(|t| (0..outputs).map(move |r| at(t, r))).collect();
                     let lanes32 = (CHUNK.min(muscle.slope_terms)..muscle.slope_terms).flat_map(|t| (0..outputs).map(move |r| at(t, r) as f32)).collect();
-                    LaneCoefficients { lanes, lanes32 }
+                    let tail32 = self.tail(m).iter().map(|&c| c as f32).collect();
+                    LaneCoefficients { lanes, lanes32, tail32 }
                 })
                 .collect()
         })
