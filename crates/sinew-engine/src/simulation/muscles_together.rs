@@ -75,7 +75,7 @@ impl Simulation {
     /// batch, [`Simulation::takes_batched_paths`], on a fit whose groups are at most
     /// [`WIDEST_GROUP`] wide): every muscle enabled, MuJoCo's law (no fibre states).
     pub(super) fn takes_muscles_in_lanes(&self) -> bool {
-        matches!(self.arm.law_muscles, LawMuscles::MuJoCo) && self.enabled.iter().all(|&e| e)
+        matches!(self.arm.law_muscles, LawMuscles::MuJoCo) && !self.enabled.contains(&false)
     }
 
     /// The first part of [`Simulation::evaluate_muscles`] before the paths: the kinematics at

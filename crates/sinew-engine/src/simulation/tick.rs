@@ -92,7 +92,8 @@ impl AlphaState {
 
 /// Whether `a` and `b` hold the same numbers to the bit (a state a cache was made at).
 fn same_bits(a: &[f64], b: &[f64]) -> bool {
-    a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits())
+    // Every pair compared, without an early exit (a few coordinates: no branch per pair).
+    a.len() == b.len() && a.iter().zip(b).fold(true, |same, (x, y)| same & (x.to_bits() == y.to_bits()))
 }
 
 /// The limit springs' generalized forces `τ_s(q₀)` at the tick's start and their stiffness
