@@ -28,12 +28,14 @@ struct CompiledLimit {
 
 /// SimTK's smooth step from 0 at `x ≤ 0` to 1 at `x ≥ 1`, zero first and second derivatives at
 /// both ends.
+#[inline(always)]
 fn quintic_step(x: f64) -> f64 {
     let x = x.clamp(0.0, 1.0);
     x * x * x * (10.0 + x * (6.0 * x - 15.0))
 }
 
 /// The derivative of [`quintic_step`].
+#[inline(always)]
 fn quintic_step_slope(x: f64) -> f64 {
     if x <= 0.0 || x >= 1.0 {
         return 0.0;
@@ -89,6 +91,7 @@ impl LimitForces {
     }
 
     /// Force (N m or N) of limit `index` on its coordinate at value `q` and speed `qdot`.
+    #[inline]
     pub fn force(&self, index: usize, q: f64, qdot: f64) -> f64 {
         let l = &self.limits[index];
         let up = quintic_step((q - l.upper_limit) / l.transition);
@@ -115,16 +118,55 @@ impl LimitForces {
             let Some((free, slope)) = dependence[l.coordinate] else {
                 continue;
             };
-            let q = q[l.coordinate];
-            let qdot = slope * speeds[free];
-            let (x, y) = ((q - l.upper_limit) / l.transition, (l.lower_limit - q) / l.transition);
-            let (up, low) = (quintic_step(x), quintic_step(y));
-            let (up_slope, low_slope) = (quintic_step_slope(x) / l.transition, quintic_step_slope(y) / l.transition);
-            let spring = -l.upper_stiffness * (up + up_slope * (q - l.upper_limit)) - l.lower_stiffness * (low + low_slope * (l.lower_limit - q));
-            out.forces[free] += slope * self.force(index, q, qdot);
-            out.stiffness[free] += slope * slope * spring.min(0.0);
-            out.damping[free] -= slope * slope * l.damping * (up + low);
+            let (force, stiffness, damping) = self.linearized(index, q[l.coordinate], slope, speeds[free]);
+            out.forces[free] += force;
+            out.stiffness[free] += stiffness;
+            out.damping[free] -= damping;
         }
+    }
+
+    /// [`LimitForces::linearize_coordinates`] for `L` people at once (lane `i` is person `i`):
+    /// `q[c]` every coordinate's values, `slopes[c]` its `dq_c/dq_free` (the free coordinate
+    /// it follows, `columns[c]`, the same for every person of one skeleton; `None`: it follows
+    /// none), `speeds[j]` the free speeds; into `forces`, `stiffness`, `damping` (one lane set
+    /// per free coordinate, cleared first). Each lane's numbers are the single person's bit for
+    /// bit (the same operations, in the same order).
+    pub fn linearize_lanes<const L: usize>(
+        &self,
+        q: &[[f64; L]],
+        columns: &[Option<usize>],
+        slopes: &[[f64; L]],
+        speeds: &[[f64; L]],
+        [forces, stiffness, damping]: [&mut [[f64; L]]; 3],
+    ) {
+        for out in [&mut *forces, &mut *stiffness, &mut *damping] {
+            out.fill([0.0; L]);
+        }
+        for (index, l) in self.limits.iter().enumerate() {
+            let Some(free) = columns[l.coordinate] else {
+                continue;
+            };
+            for i in 0..L {
+                let (force, spring, damper) = self.linearized(index, q[l.coordinate][i], slopes[l.coordinate][i], speeds[free][i]);
+                forces[free][i] += force;
+                stiffness[free][i] += spring;
+                damping[free][i] -= damper;
+            }
+        }
+    }
+
+    /// Limit `index`'s share of a free coordinate's force, stiffness and (to subtract)
+    /// damping, its coordinate at `q` following the free one at `slope`, which moves at
+    /// `speed`.
+    #[inline(always)]
+    fn linearized(&self, index: usize, q: f64, slope: f64, speed: f64) -> (f64, f64, f64) {
+        let l = &self.limits[index];
+        let qdot = slope * speed;
+        let (x, y) = ((q - l.upper_limit) / l.transition, (l.lower_limit - q) / l.transition);
+        let (up, low) = (quintic_step(x), quintic_step(y));
+        let (up_slope, low_slope) = (quintic_step_slope(x) / l.transition, quintic_step_slope(y) / l.transition);
+        let spring = -l.upper_stiffness * (up + up_slope * (q - l.upper_limit)) - l.lower_stiffness * (low + low_slope * (l.lower_limit - q));
+        (slope * self.force(index, q, qdot), slope * slope * spring.min(0.0), slope * slope * l.damping * (up + low))
     }
 
     /// The dampers' part of [`LimitLinearization::damping`] alone, `∂τ_j/∂q̇_j ≤ 0` per free

@@ -12,11 +12,11 @@
 use super::muscles_together::{MuscleLanes, LANES};
 use super::Simulation;
 use crate::integrator::{substeps_for, AlphaParameters};
-use crate::limits::LimitLinearization;
 use crate::{Integrator, SimulationError};
 use sinew_dynamics::{solve_subset_lanes, FactorLanes};
 use sinew_model::lanes::Lanes;
 use std::borrow::BorrowMut;
+use std::sync::Arc;
 
 type Block = Lanes<LANES>;
 
@@ -49,7 +49,13 @@ pub(super) struct AlphaLanes {
     balance: Vec<Block>,
     factor: Option<FactorLanes<LANES>>,
     everyone: Vec<usize>,
-    limits: LimitLinearization,
+    /// For the limits: every coordinate's values and slope on the free one it follows
+    /// (`columns`), the free speeds, and the forces, stiffness and damping.
+    all_q: Vec<[f64; LANES]>,
+    slopes: Vec<[f64; LANES]>,
+    columns: Vec<Option<usize>>,
+    speeds: Vec<[f64; LANES]>,
+    limits: [Vec<[f64; LANES]>; 3],
     /// Which lanes the step took, and which of those it solved (a positive definite matrix).
     taken: [bool; LANES],
     solved: [bool; LANES],
@@ -97,7 +103,8 @@ pub(super) fn alpha_in_lanes<P: BorrowMut<Simulation>>(block: &[P], muscles: &Mu
     let Integrator::GeneralizedAlpha { rho_infinity, .. } = options.integrator else { return };
     for (l, taken) in s.taken.iter_mut().enumerate().take(count) {
         let person = block[l].borrow();
-        *taken = person.options == options && person.takes_alpha_in_lanes();
+        // One arm model for the lanes (its limits).
+        *taken = person.options == options && Arc::ptr_eq(&person.arm, &block[0].borrow().arm) && person.takes_alpha_in_lanes();
     }
     let Some(donor) = s.taken.iter().position(|&t| t) else { return };
     let n = block[0].borrow().q.len();
@@ -127,6 +134,21 @@ pub(super) fn alpha_in_lanes<P: BorrowMut<Simulation>>(block: &[P], muscles: &Mu
     for v in [&mut s.mass, &mut s.last_mass, &mut s.jacobian] {
         sized(v, n * n);
     }
+    // Every coordinate's value and slope on its free one, the free one each follows (the
+    // skeleton's, the same for every person: the donor's).
+    let donor_state = {
+        let person = block[donor].borrow();
+        let buffers = person.tick_buffers.as_ref().expect("a person taken has ticked");
+        s.columns.clear();
+        s.columns.extend(buffers.equations.kinematic_state(&person.kinematics).dependence.iter().map(|d| d.map(|(j, _)| j)));
+        s.columns.len()
+    };
+    s.all_q.resize(donor_state, [0.0; LANES]);
+    s.slopes.resize(donor_state, [0.0; LANES]);
+    s.speeds.resize(n, [0.0; LANES]);
+    for part in &mut s.limits {
+        part.resize(n, [0.0; LANES]);
+    }
     let parameters = AlphaParameters::new(rho_infinity);
     // The tendons' share of the step (`tick.rs`'s `held_forces` for the one step's span 0..1).
     let share = 0.0 + (1.0 - parameters.alpha_f) * (1.0 - 0.0);
@@ -145,13 +167,9 @@ pub(super) fn alpha_in_lanes<P: BorrowMut<Simulation>>(block: &[P], muscles: &Mu
             }
             lanes.0[l] = tau;
         }
-        if person.options.limits {
-            person.arm.limits.linearize_coordinates(&state.q, &state.dependence, &person.qdot, &mut s.limits);
-        } else {
-            for part in [&mut s.limits.forces, &mut s.limits.stiffness, &mut s.limits.damping] {
-                part.clear();
-                part.resize(n, 0.0);
-            }
+        for (c, dependence) in state.dependence.iter().enumerate() {
+            s.all_q[c][l] = state.q[c];
+            s.slopes[c][l] = dependence.map_or(0.0, |(_, slope)| slope);
         }
         let (bias, gravity) = (eom.bias_forces(), eom.gravity_torque());
         for i in 0..n {
@@ -159,9 +177,7 @@ pub(super) fn alpha_in_lanes<P: BorrowMut<Simulation>>(block: &[P], muscles: &Mu
             s.v[i].0[l] = person.qdot[i];
             s.bias[i].0[l] = bias[i];
             s.gravity[i].0[l] = gravity[i];
-            s.limit_forces[i].0[l] = s.limits.forces[i];
-            s.limit_stiffness[i].0[l] = s.limits.stiffness[i];
-            s.limit_damping[i].0[l] = s.limits.damping[i];
+            s.speeds[i][l] = person.qdot[i];
             s.accelerations[i].0[l] = alpha.accelerations[i];
             s.last_balance[i].0[l] = alpha.balance[i];
             s.last_nonlinear[i].0[l] = alpha.nonlinear[i];
@@ -170,6 +186,17 @@ pub(super) fn alpha_in_lanes<P: BorrowMut<Simulation>>(block: &[P], muscles: &Mu
             s.mass[k].0[l] = mass;
             s.last_mass[k].0[l] = last;
         }
+    }
+    // The limit forces, stiffness and damping of the block at once (zero with the limits off).
+    if options.limits {
+        let limits = &block[donor].borrow().arm.limits;
+        let [forces, stiffness, damping] = &mut s.limits;
+        limits.linearize_lanes(&s.all_q, &s.columns, &s.slopes, &s.speeds, [forces, stiffness, damping]);
+    } else {
+        s.limits.iter_mut().for_each(|part| part.fill([0.0; LANES]));
+    }
+    for i in 0..n {
+        (s.limit_forces[i], s.limit_stiffness[i], s.limit_damping[i]) = (Lanes(s.limits[0][i]), Lanes(s.limits[1][i]), Lanes(s.limits[2][i]));
     }
     let (h, c, gravity) = (options.dt, options.damping, options.gravity);
     assemble(s, muscles, n, h, c, gravity, parameters);
