@@ -105,10 +105,11 @@ fn lane(l: usize, count: usize) -> usize {
 
 /// The MuscleForce stage of `block` (people `first..` of the batch `state` of their fitted
 /// paths, on `fit`, each [`Simulation::takes_muscles_in_lanes`], their activations advanced,
-/// at most [`LANES`] of them), in lanes: what each person's own stage leaves (lengths, speeds,
-/// applied moment arms, tensions and their slopes, torques), not the check of its tensions.
-/// The stiffness and damping stay in `s`'s lanes for the Step stage; a person stepped alone
-/// takes its own with [`give_muscle_stiffness`].
+/// at most [`LANES`] of them), in lanes: what each person's own stage leaves that it reads out
+/// or checks (lengths, speeds, applied moment arms, tensions, torques), not the check of its
+/// tensions. The tensions' slopes and the stiffness and damping stay in `s`'s lanes for the
+/// Step stage; a person stepped alone takes its own stiffness and damping with
+/// [`give_muscle_stiffness`].
 pub(super) fn block_in_lanes<P: BorrowMut<Simulation>>(block: &mut [P], first: usize, fit: &FittedPaths, state: &BatchState, s: &mut MuscleLanes) {
     let count = block.len();
     let n = block[0].borrow().q.len();
@@ -151,20 +152,18 @@ pub(super) fn block_in_lanes<P: BorrowMut<Simulation>>(block: &mut [P], first: u
         let person = block[lane(l, count)].borrow_mut();
         if l < count {
             person.arm.prepared_together.tensions_and_slopes(&person.lengths, &person.muscle_speeds, &person.activations, &mut person.law_outputs);
+            // The person's read-out; the slopes stay in the lanes (this tick's stiffness and
+            // damping come from them, here or in `give_muscle_stiffness`).
+            for (tension, &(law, _, _)) in person.tensions.iter_mut().zip(&person.law_outputs) {
+                *tension = law;
+            }
         }
-        for m in 0..muscles {
-            let (tension, by_length, by_speed) = person.law_outputs[m];
+        let lanes = s.tensions.iter_mut().zip(s.by_length.iter_mut().zip(s.by_speed.iter_mut()));
+        for (&(tension, by_length, by_speed), (lane_tension, (lane_length, lane_speed))) in person.law_outputs.iter().zip(lanes) {
             // As `linearize_muscles`: the rising slopes, none where not finite.
             let (k_l, k_v) = (by_length.max(0.0), by_speed.max(0.0));
-            let slopes = if k_l.is_finite() && k_v.is_finite() { (k_l, k_v) } else { (0.0, 0.0) };
-            if l < count {
-                person.tensions[m] = tension;
-                person.tension_slopes[m] = (by_length, by_speed);
-                person.taken_tensions[m] = tension;
-                person.implicit_slopes[m] = slopes;
-            }
-            s.tensions[m][l] = tension;
-            (s.by_length[m][l], s.by_speed[m][l]) = slopes;
+            let (k_l, k_v) = if k_l.is_finite() && k_v.is_finite() { (k_l, k_v) } else { (0.0, 0.0) };
+            (lane_tension[l], lane_length[l], lane_speed[l]) = (tension, k_l, k_v);
         }
     }
     s.torques.resize(n, [0.0; LANES]);
