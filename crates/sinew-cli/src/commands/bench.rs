@@ -1,7 +1,7 @@
 //! `sinew bench`: steps per second of the muscle-driven simulation, measured as
 //! `../shared/tools/mujoco_baseline.py` measures MuJoCo; with `--people N`, N people of one
 //! model stepped together on `--threads` threads, beside one person on one thread measured in
-//! the same run.
+//! the same run (the two alternating in rounds of half a second).
 
 use serde_json::json;
 use sinew_engine::{step_together, ArmModel, Integrator, MuscleLaw, PeopleBatch, Simulation, SimulationOptions, PEOPLE_PER_BLOCK};
@@ -17,7 +17,7 @@ pub struct Args {
     #[arg(long, default_value = "mobl_arms")]
     model: String,
     /// Wall-clock seconds to measure (with `--people` above 1: for each of the two
-    /// measurements).
+    /// measurements, which alternate in rounds of about half a second).
     #[arg(long, default_value_t = 5.0)]
     seconds: f64,
     /// Time step (s).
@@ -134,6 +134,9 @@ impl std::borrow::BorrowMut<Simulation> for Person {
         &mut self.sim
     }
 }
+
+/// Seconds of one round of the many people's measurement, alternating with one person's.
+const ROUND_SECONDS: f64 = 0.5;
 
 /// Steps between exact evaluations of the excitation pattern (the rotation's rounding, about
 /// 1e-16 a step, stays below 1e-13 in between).
@@ -265,7 +268,27 @@ pub fn run(args: Args) -> anyhow::Result<()> {
     // One person: the threads evaluate its paths (above); more: each steps a share of them.
     let person_threads = if args.people == 1 { 1 } else { threads };
     let together = args.people > 1 && !args.one_by_one;
-    let (steps, elapsed, (in_lanes, stepped_together)) = measure(&mut people, person_threads, args.warmup_steps, args.seconds, together)?;
+    // With many people, one person on one thread is measured in the same run, the figure their
+    // rate is set against: the two alternate in rounds of about half a second (the first round
+    // after the warm-up), so that a change of the machine's speed during the run (other
+    // tenants' load) reaches both alike.
+    let mut one = Vec::new();
+    if args.people > 1 {
+        one.push(Person::new(&arm, SimulationOptions { path_threads: 1, ..options }, 0)?);
+    }
+    let rounds = if args.people > 1 { (args.seconds / ROUND_SECONDS).ceil().max(1.0) as usize } else { 1 };
+    let slice = args.seconds / rounds as f64;
+    let (mut steps, mut elapsed, mut in_lanes, mut stepped_together) = (0, 0.0, 0, 0);
+    let (mut single_steps, mut single_elapsed) = (0, 0.0);
+    for round in 0..rounds {
+        let warmup = if round == 0 { args.warmup_steps } else { 0 };
+        let (s, e, (lanes, together_steps)) = measure(&mut people, person_threads, warmup, slice, together)?;
+        (steps, elapsed, in_lanes, stepped_together) = (steps + s, elapsed + e, in_lanes + lanes, stepped_together + together_steps);
+        if !one.is_empty() {
+            let (s, e, _) = measure(&mut one, 1, warmup, slice, false)?;
+            (single_steps, single_elapsed) = (single_steps + s, single_elapsed + e);
+        }
+    }
     let sim = &people[0].sim;
     let glitches: usize = sim.path_glitches().iter().sum();
     let per_person = steps as f64 / elapsed / args.people as f64;
@@ -286,9 +309,6 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         "exact_paths_per_step": (sim.exact_path_evaluations() as f64 / (sim.time() / args.dt).max(1.0) * 100.0).round() / 100.0,
     });
     if args.people > 1 {
-        // One person on one thread, in the same run: the figure the many-people rate is set against.
-        let mut one = vec![Person::new(&arm, SimulationOptions { path_threads: 1, ..options }, 0)?];
-        let (single_steps, single_elapsed, _) = measure(&mut one, 1, args.warmup_steps, args.seconds, false)?;
         let single = single_steps as f64 / single_elapsed;
         let total = steps as f64 / elapsed;
         report["total_steps_per_second"] = json!(rounded(total));
