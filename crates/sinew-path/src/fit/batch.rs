@@ -163,17 +163,19 @@ fn block<const FUSED: bool>(paths: &FittedPaths, free: &[f64], first: usize, sta
         dispatch!(1 2 3 4 5 6 7 8);
         let outside = &state.outside[muscle.group];
         let coordinates = &paths.groups[muscle.group].coordinates;
-        for l in 0..n {
-            let p = first + l;
-            let mut length = sums[0][l];
-            for (k, &c) in coordinates.iter().enumerate() {
+        // Coordinate by coordinate over the lanes (each lane's length summed in the
+        // coordinates' order).
+        let mut length = sums[0];
+        for (k, &c) in coordinates.iter().enumerate() {
+            let row = &mut state.moment_arms[(m * paths.free + c) * people + first..][..n];
+            for l in 0..n {
                 let slope = sums[1 + k][l];
                 // Beyond the box the length continues along the face's slope.
-                length += slope * outside[k][l];
-                state.moment_arms[(m * paths.free + c) * people + p] = -slope;
+                length[l] += slope * outside[k][l];
+                row[l] = -slope;
             }
-            state.lengths[m * people + p] = length;
         }
+        state.lengths[m * people + first..][..n].copy_from_slice(&length[..n]);
     }
 }
 
