@@ -12,6 +12,7 @@
 //! tolerance. `M`'s structural zeros (from the model) are checked to be zeros of every
 //! single-person `M`.
 
+#[path = "../../sinew-model/tests/common/mod.rs"]
 mod common;
 
 use common::{lane, models, random_people, uniform, LANES};

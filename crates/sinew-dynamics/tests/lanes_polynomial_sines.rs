@@ -17,6 +17,7 @@
 //!   `ε_b = ‖Δb‖/‖b‖` the measured differences of `M` and `b = τ − C − ∂V/∂q`, and
 //!   `γ = n(n+1)ε` each Cholesky solve's backward error. Asserted per lane.
 
+#[path = "../../sinew-model/tests/common/mod.rs"]
 mod common;
 
 use common::{lane, models, random_people, uniform, LANES};

@@ -1,4 +1,6 @@
-//! What the lane tests share: the models, a seeded generator and random people.
+//! What the lane tests share (sinew-model's `tests/kinematic_lanes.rs`, and sinew-dynamics's
+//! lane tests, which include this file by its path): the models, a seeded generator and random
+//! people.
 
 use sinew_model::lanes::Lanes;
 use sinew_model::{embedded, AxisMotion, Function, Model, Placement, Skeleton, TransformAxis};
@@ -13,8 +15,8 @@ pub fn uniform(seed: &mut u64) -> f64 {
 }
 
 /// Arm26 with a constant rotation on the shoulder, and on the elbow a rotated, offset child
-/// frame and a translation following the shoulder on a quadratic: what neither embedded model
-/// has (the same variant as sinew-model's `tests/kinematic_lanes.rs`).
+/// frame and a translation following the shoulder on a quadratic (in a moving frame, so that
+/// its Coriolis term counts): what neither embedded model has.
 pub fn arm26_with_offsets() -> Model {
     let mut model = embedded::model("arm26").unwrap();
     let shoulder = model.joints.iter_mut().find(|j| j.name == "r_shoulder").unwrap();
