@@ -603,12 +603,17 @@ impl Simulation {
         Ok(())
     }
 
-    /// Paths, lengths, speeds, tensions and their generalized forces at the current state.
-    fn evaluate_muscles(&mut self) {
+    /// The read-out kinematics at the current pose, unless they are already there.
+    fn refresh_kinematics(&mut self) {
         if self.kinematics_at != self.q {
             self.arm.paths.skeleton().update(&self.q, &mut self.kinematics);
             self.kinematics_at.clone_from(&self.q);
         }
+    }
+
+    /// Paths, lengths, speeds, tensions and their generalized forces at the current state.
+    fn evaluate_muscles(&mut self) {
+        self.refresh_kinematics();
         self.muscle_torques.fill(0.0);
         if !self.options.muscles {
             // A passive skeleton: paths are not needed (lengths keep their last values).
@@ -715,10 +720,7 @@ impl Simulation {
         // muscles' (the kick applies its change over the tick); not needed by a tick of
         // generalized-α steps, which take the springs whole in their solve.
         if self.options.limits && !self.options.integrator.balances_at_end(&self.qdot, dt) {
-            if self.kinematics_at != self.q {
-                self.arm.paths.skeleton().update(&self.q, &mut self.kinematics);
-                self.kinematics_at.clone_from(&self.q);
-            }
+            self.refresh_kinematics();
             buffers.start_springs.linearize(&self.arm.limits, &self.kinematics);
         } else {
             buffers.start_springs.clear(n);

@@ -9,12 +9,13 @@
 //! paths (`tests/people_together.rs` compares them).
 
 use super::muscle_law::LawMuscles;
+use super::stiffness::{implicit_slopes, mirror_upper_triangle};
 use super::Simulation;
 use sinew_path::fit::{BatchState, FittedPaths};
 use std::borrow::BorrowMut;
 
 /// People in the lanes of one pass.
-pub(super) const LANES: usize = 8;
+pub(super) const LANES: usize = super::PEOPLE_PER_BLOCK;
 
 /// Most coordinates a group of fitted muscles may span for its stiffness block here, as
 /// `linearize_muscles`'s blocks (MoBL-ARMS's groups span up to 5); a fit with wider groups is
@@ -81,10 +82,7 @@ impl Simulation {
     /// The first part of [`Simulation::evaluate_muscles`] before the paths: the kinematics at
     /// the current pose, the torques cleared.
     fn start_muscles_in_lanes(&mut self) {
-        if self.kinematics_at != self.q {
-            self.arm.paths.skeleton().update(&self.q, &mut self.kinematics);
-            self.kinematics_at.clone_from(&self.q);
-        }
+        self.refresh_kinematics();
         self.muscle_torques.fill(0.0);
         // The batch's paths are not kept in this person's own fitted state: evaluated alone
         // next, every group is due.
@@ -160,9 +158,7 @@ pub(super) fn block_in_lanes<P: BorrowMut<Simulation>>(block: &mut [P], first: u
         }
         let lanes = s.tensions.iter_mut().zip(s.by_length.iter_mut().zip(s.by_speed.iter_mut()));
         for (&(tension, by_length, by_speed), (lane_tension, (lane_length, lane_speed))) in person.law_outputs.iter().zip(lanes) {
-            // As `linearize_muscles`: the rising slopes, none where not finite.
-            let (k_l, k_v) = (by_length.max(0.0), by_speed.max(0.0));
-            let (k_l, k_v) = if k_l.is_finite() && k_v.is_finite() { (k_l, k_v) } else { (0.0, 0.0) };
+            let (k_l, k_v) = implicit_slopes(by_length, by_speed);
             (lane_tension[l], lane_length[l], lane_speed[l]) = (tension, k_l, k_v);
         }
     }
@@ -189,13 +185,8 @@ pub(super) fn give_muscle_stiffness(person: &mut Simulation, s: &MuscleLanes, l:
             damping[column * n + row] = s.damping[column * n + row][l];
         }
     }
-    for j in 0..n {
-        for i in j + 1..n {
-            // (i, j) from (j, i), column-major, as `linearize_muscles`.
-            stiffness[j * n + i] = stiffness[i * n + j];
-            damping[j * n + i] = damping[i * n + j];
-        }
-    }
+    mirror_upper_triangle(stiffness, n);
+    mirror_upper_triangle(damping, n);
 }
 
 /// The speeds ([`speeds_in_lanes`]), or the torques and the stiffness and damping

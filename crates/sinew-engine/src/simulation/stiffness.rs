@@ -26,11 +26,7 @@ impl Simulation {
                 continue;
             }
             let (k_l, k_v) = self.held_law_slopes(m, self.lengths[m], self.muscle_speeds[m], self.activations[m]);
-            let (k_l, k_v) = (k_l.max(0.0), k_v.max(0.0));
-            // A muscle with non-finite slopes is left explicit; (0, 0) adds nothing.
-            if k_l.is_finite() && k_v.is_finite() {
-                slopes[m] = (k_l, k_v);
-            }
+            slopes[m] = implicit_slopes(k_l, k_v);
         }
         let fit = if self.options.path_model == PathModel::Fitted { self.arm.fitted.as_deref() } else { None };
         let mut sums = MuscleSums {
@@ -61,13 +57,29 @@ impl Simulation {
         self.implicit_slopes = slopes;
         let n = self.q.len();
         for matrix in [&mut self.muscle_stiffness, &mut self.muscle_damping] {
-            let entries = matrix.as_mut_slice();
-            for j in 0..n {
-                for i in j + 1..n {
-                    // (i, j) from (j, i), column-major.
-                    entries[j * n + i] = entries[i * n + j];
-                }
-            }
+            mirror_upper_triangle(matrix.as_mut_slice(), n);
+        }
+    }
+}
+
+/// The slopes `(∂T/∂l, ∂T/∂l̇)` a muscle's tension is taken implicitly with: the rising ones
+/// (falling slopes are left explicit), none at all where one is not finite (`(0, 0)` adds
+/// nothing).
+pub(super) fn implicit_slopes(by_length: f64, by_speed: f64) -> (f64, f64) {
+    let (k_l, k_v) = (by_length.max(0.0), by_speed.max(0.0));
+    if k_l.is_finite() && k_v.is_finite() {
+        (k_l, k_v)
+    } else {
+        (0.0, 0.0)
+    }
+}
+
+/// The lower triangle of the `n × n` column-major `entries` from the upper one: `(i, j)` from
+/// `(j, i)`.
+pub(super) fn mirror_upper_triangle(entries: &mut [f64], n: usize) {
+    for j in 0..n {
+        for i in j + 1..n {
+            entries[j * n + i] = entries[i * n + j];
         }
     }
 }
