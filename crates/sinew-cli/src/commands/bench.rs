@@ -184,9 +184,10 @@ impl Person {
 }
 
 /// Steps `people` by one step each: their excitations set, then all together
-/// (`sinew_engine::step_together`: in blocks of [`sinew_engine::PEOPLE_PER_BLOCK`] people, SIMD across each
-/// block's people) when `batch` is given (sized for them all: one batch's scratch serves every
-/// block, which measured 5% faster than a batch per block), else one by one.
+/// (`sinew_engine::step_together`: in blocks of [`sinew_engine::PEOPLE_PER_BLOCK`] people,
+/// SIMD across each block's people) when `batch` is given (sized for them all: one batch's
+/// scratch serves every block, which measured 5% faster than a batch per block), else one by
+/// one.
 fn step_people(people: &mut [Person], batch: Option<&mut PeopleBatch>) -> anyhow::Result<()> {
     let Some(batch) = batch else {
         return people.iter_mut().try_for_each(Person::step);
@@ -200,9 +201,9 @@ fn step_people(people: &mut [Person], batch: Option<&mut PeopleBatch>) -> anyhow
 
 /// Steps `people` for `seconds` of wall clock after `warmup` steps each, on `threads` threads
 /// (each a contiguous share of the people, stepped together with one batch, in blocks of
-/// [`sinew_engine::PEOPLE_PER_BLOCK`], when `together`, else one after another); returns the person-steps taken, the seconds they
-/// took, and of the person-steps stepped together how many had their Step stage in lanes
-/// ([`PeopleBatch::steps_in_lanes`]).
+/// [`sinew_engine::PEOPLE_PER_BLOCK`], when `together`, else one after another); returns the
+/// person-steps taken, the seconds they took, and of the person-steps stepped together how
+/// many had their Step stage in lanes ([`PeopleBatch::steps_in_lanes`]).
 fn measure(people: &mut [Person], threads: usize, warmup: usize, seconds: f64, together: bool) -> anyhow::Result<(u64, f64, (u64, u64))> {
     for person in people.iter_mut() {
         for _ in 0..warmup {
