@@ -10,40 +10,86 @@ use nalgebra::{Isometry3, Matrix3, Quaternion, UnitQuaternion, Vector3};
 use std::ops::{Add, AddAssign, Div, Mul, MulAssign, Neg, Sub, SubAssign};
 use std::sync::atomic::{AtomicU8, Ordering};
 
-/// Which version of the lane passes runs: unknown yet, portable, or 256-bit (AVX2).
-static WIDE: AtomicU8 = AtomicU8::new(UNDECIDED);
-const UNDECIDED: u8 = 0;
-const PORTABLE: u8 = 1;
-const WIDE_REGISTERS: u8 = 2;
+/// The vector registers the lane passes (and the other people-in-lanes loops) are compiled
+/// for, narrowest first.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash)]
+pub enum Registers {
+    /// The portable version (on x86-64, SSE2's 128-bit registers).
+    Portable,
+    /// 256-bit registers: AVX2 with fused multiply-adds (FMA).
+    Avx2,
+    /// 512-bit registers: AVX-512 (F, VL, DQ) on top of AVX2 and FMA.
+    Avx512,
+}
 
-/// Whether the lane passes run their 256-bit version: by default on x86-64 with AVX2 (detected
-/// once), else the portable one. The operations are the same IEEE ones in the same order either
-/// way (Rust never fuses a multiply and an add on its own), so the results are too.
-pub fn wide_registers() -> bool {
-    match WIDE.load(Ordering::Relaxed) {
-        UNDECIDED => {
-            let wide = wide_registers_available();
-            WIDE.store(if wide { WIDE_REGISTERS } else { PORTABLE }, Ordering::Relaxed);
-            wide
+/// Which version runs: 0 while undecided, else `1 +` the [`Registers`] as a number.
+static CHOSEN: AtomicU8 = AtomicU8::new(UNDECIDED);
+const UNDECIDED: u8 = 0;
+
+impl Registers {
+    fn code(self) -> u8 {
+        1 + self as u8
+    }
+
+    fn from_code(code: u8) -> Registers {
+        match code {
+            1 => Registers::Portable,
+            2 => Registers::Avx2,
+            _ => Registers::Avx512,
         }
-        chosen => chosen == WIDE_REGISTERS,
     }
 }
 
-/// Chooses the 256-bit version of the lane passes (where the processor has it) or the portable
-/// one, for every thread: for tests and benchmarks that compare the two.
-pub fn use_wide_registers(wide: bool) {
-    WIDE.store(if wide && wide_registers_available() { WIDE_REGISTERS } else { PORTABLE }, Ordering::Relaxed);
+/// The registers the loops in lanes run on: by default the widest the processor has (detected
+/// once), for every thread. The operations are the same IEEE ones in the same order in every
+/// version (Rust never fuses a multiply and an add on its own; where a loop fuses them on
+/// purpose, every version with FMA does so alike), so each lane's results are the same bits
+/// whatever the width; only the portable version of a fused loop rounds differently.
+pub fn registers() -> Registers {
+    match CHOSEN.load(Ordering::Relaxed) {
+        UNDECIDED => {
+            let widest = widest_registers();
+            CHOSEN.store(widest.code(), Ordering::Relaxed);
+            widest
+        }
+        chosen => Registers::from_code(chosen),
+    }
 }
 
-fn wide_registers_available() -> bool {
+/// Whether the loops in lanes run on 256-bit registers or wider ([`registers`]).
+pub fn wide_registers() -> bool {
+    registers() >= Registers::Avx2
+}
+
+/// Chooses the registers the loops in lanes run on, for every thread, at most the widest the
+/// processor has: for tests and benchmarks that compare the versions. Returns the choice made.
+pub fn use_registers(wanted: Registers) -> Registers {
+    let chosen = wanted.min(widest_registers());
+    CHOSEN.store(chosen.code(), Ordering::Relaxed);
+    chosen
+}
+
+/// Chooses the widest registers available (`true`) or the portable version (`false`)
+/// ([`use_registers`]).
+pub fn use_wide_registers(wide: bool) {
+    use_registers(if wide { Registers::Avx512 } else { Registers::Portable });
+}
+
+/// The widest registers this processor has.
+pub fn widest_registers() -> Registers {
     #[cfg(target_arch = "x86_64")]
     {
-        is_x86_feature_detected!("avx2")
+        let avx2 = is_x86_feature_detected!("avx2") && is_x86_feature_detected!("fma");
+        let avx512 = is_x86_feature_detected!("avx512f") && is_x86_feature_detected!("avx512vl") && is_x86_feature_detected!("avx512dq");
+        match (avx2, avx512) {
+            (true, true) => Registers::Avx512,
+            (true, false) => Registers::Avx2,
+            _ => Registers::Portable,
+        }
     }
     #[cfg(not(target_arch = "x86_64"))]
     {
-        false
+        Registers::Portable
     }
 }
 

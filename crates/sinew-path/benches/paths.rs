@@ -9,6 +9,7 @@
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use sinew_model::embedded;
+use sinew_model::lanes::{self as registers, Registers};
 use sinew_path::{PathGeometry, PathSet};
 use std::hint::black_box;
 
@@ -119,12 +120,18 @@ fn fitted_batches(c: &mut Criterion) {
         }
         let mut batch = fitted.new_batch_state(people);
         group.throughput(Throughput::Elements(people as u64));
-        group.bench_function(format!("{people} people batched"), |b| {
-            b.iter(|| {
-                fitted.evaluate_batch(black_box(&free), &mut batch);
-                black_box(batch.lengths[0])
-            })
-        });
+        // Each width the processor has, widest first (the engine's default), then narrower.
+        let widest = registers::widest_registers();
+        for width in [Registers::Avx512, Registers::Avx2].into_iter().filter(|&width| width <= widest) {
+            registers::use_registers(width);
+            group.bench_function(format!("{people} people batched ({width:?})"), |b| {
+                b.iter(|| {
+                    fitted.evaluate_batch(black_box(&free), &mut batch);
+                    black_box(batch.lengths[0])
+                })
+            });
+        }
+        registers::use_registers(widest);
     }
     group.finish();
 }

@@ -1,6 +1,7 @@
 //! The batched evaluation of the fitted paths (people in SIMD lanes,
 //! [`FittedPaths::evaluate_batch`]) against the single-person evaluation of the same precision,
-//! for batches that are not whole blocks of lanes (1, 3, 8, 13 people against 8 lanes), at
+//! for batches that are not whole blocks of lanes (1, 3, 8, 13 and 40 people against blocks of 8
+//! lanes, or of 16 with AVX-512), at
 //! seeded random poses over the whole range of MoBL-ARMS's free coordinates, some beyond it.
 //!
 //! The tolerance: the two evaluations share the fit, the scaling and the basis values (bit for
@@ -59,7 +60,7 @@ fn batched_paths_equal_the_single_evaluation_to_rounding() {
     let (ranges, double, mixed) = common::mobl_arms_fits();
     let mut uniform = common::Uniform(0x9e37_79b9_7f4a_7c15);
     for (name, paths, tolerance) in [("double", &double, 1e-12), ("mixed", &mixed, 1e-6)] {
-        for people in [1, 3, 8, 13] {
+        for people in [1, 3, 8, 13, 40] {
             let (length, arm) = worst_differences(paths, &ranges, people, 40, &mut uniform);
             println!("{name} precision, {people} people: lengths within {length:.2e} m, moment arms within {arm:.2e} m of the single evaluation");
             assert!(length < tolerance, "{name}, {people} people: lengths {length:.3e} m apart");
@@ -90,4 +91,39 @@ fn a_batch_writes_only_its_own_people() {
         }
     }
     assert!((0..paths.muscle_count()).any(|m| before[m * people + 2] != state.length(2, m)), "person 2's pose changed");
+}
+
+#[test]
+fn every_register_width_gives_the_same_bits() {
+    // The batch in 512-bit registers (blocks of sixteen people, then of eight) and in 256-bit
+    // registers (blocks of eight) does the same operations lane by lane: each person's lengths
+    // and moment arms are the same bits in both. Batches of 8, 13, 24 and 40 people cover a
+    // block of eight alone, a part-filled block of sixteen, and both kinds together.
+    use sinew_model::lanes::{self as registers, Registers};
+    if registers::widest_registers() < Registers::Avx512 {
+        println!("SKIPPED: this processor has no AVX-512 (it has {:?}), so there is only one width to compare", registers::widest_registers());
+        return;
+    }
+    let (ranges, _, mixed) = common::mobl_arms_fits();
+    let mut uniform = common::Uniform(0x2545_f491_4f6c_dd1d);
+    let n = ranges.len();
+    for people in [8, 13, 24, 40] {
+        let free: Vec<f64> = (0..n * people)
+            .map(|i| {
+                let [low, high] = ranges[i / people];
+                low + (high - low) * (1.2 * uniform.next() - 0.1)
+            })
+            .collect();
+        let mut results = Vec::new();
+        for width in [Registers::Avx512, Registers::Avx2] {
+            let mut state = mixed.new_batch_state(people);
+            assert_eq!(registers::use_registers(width), width);
+            mixed.evaluate_batch(&free, &mut state);
+            results.push((state.lengths, state.moment_arms));
+        }
+        registers::use_registers(registers::widest_registers());
+        let bits = |values: &[f64]| values.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&results[0].0), bits(&results[1].0), "{people} people: lengths");
+        assert_eq!(bits(&results[0].1), bits(&results[1].1), "{people} people: moment arms");
+    }
 }
