@@ -50,26 +50,10 @@ pub fn solve_subset_lanes<const L: usize>(
     out: &mut [Lanes<L>],
     factor: &mut FactorLanes<L>,
 ) -> [bool; L] {
-    #[cfg(target_arch = "x86_64")]
-    if sinew_model::lanes::wide_registers() {
-        // SAFETY: the processor has AVX2 (checked just above).
-        return unsafe { solve_wide(matrix, n, moving, rhs, out, factor) };
-    }
-    solve_body(matrix, n, moving, rhs, out, factor)
-}
-
-/// [`solve_body`] compiled for 256-bit registers.
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-fn solve_wide<const L: usize>(
-    matrix: &[Lanes<L>],
-    n: usize,
-    moving: &[usize],
-    rhs: &[Lanes<L>],
-    out: &mut [Lanes<L>],
-    factor: &mut FactorLanes<L>,
-) -> [bool; L] {
-    solve_body(matrix, n, moving, rhs, out, factor)
+    sinew_model::lanes::in_registers(
+        #[inline(always)]
+        || solve_body(matrix, n, moving, rhs, out, factor),
+    )
 }
 
 /// The body of [`solve_subset_lanes`] (inlined into each instruction-set version).

@@ -190,20 +190,10 @@ impl RigidBodies {
     /// `∂V/∂q_i −= m g·v_i`, `C_j += m v_j·a + ω_j·(I α + ω × I ω)`, with `v`, `ω` the
     /// centre of mass's and the body's twists and `a`, `α` their bias accelerations.
     fn assemble_lanes<const L: usize>(&self, workspace: &mut WorkspaceLanes<L>) {
-        #[cfg(target_arch = "x86_64")]
-        if sinew_model::lanes::wide_registers() {
-            // SAFETY: the processor has AVX2 (checked just above).
-            unsafe { self.assemble_wide(workspace) };
-            return;
-        }
-        self.assemble_body(workspace);
-    }
-
-    /// [`RigidBodies::assemble_body`] compiled for 256-bit registers.
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
-    fn assemble_wide<const L: usize>(&self, workspace: &mut WorkspaceLanes<L>) {
-        self.assemble_body(workspace);
+        sinew_model::lanes::in_registers(
+            #[inline(always)]
+            || self.assemble_body(workspace),
+        );
     }
 
     /// The body of [`RigidBodies::assemble_lanes`] (inlined into each instruction-set version).

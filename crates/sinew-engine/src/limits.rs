@@ -131,6 +131,7 @@ impl LimitForces {
     /// none), `speeds[j]` the free speeds; into `forces`, `stiffness`, `damping` (one lane set
     /// per free coordinate, cleared first). Each lane's numbers are the single person's bit for
     /// bit (the same operations, in the same order).
+    #[inline(always)]
     pub fn linearize_lanes<const L: usize>(
         &self,
         q: &[[f64; L]],

@@ -75,6 +75,34 @@ pub fn use_wide_registers(wide: bool) {
     use_registers(if wide { Registers::Avx512 } else { Registers::Portable });
 }
 
+/// Runs `work` compiled for the registers [`registers`] chooses: `work` is inlined into a
+/// function compiled for them (with what it calls that is `#[inline(always)]`), so its loops
+/// over lanes take the chosen width. For the loops in lanes that need no version of their own.
+#[inline(always)]
+pub fn in_registers<T>(work: impl FnOnce() -> T) -> T {
+    match registers() {
+        // SAFETY: `registers` chooses only what the processor has.
+        #[cfg(target_arch = "x86_64")]
+        Registers::Avx512 => unsafe { in_avx512(work) },
+        // SAFETY: as above.
+        #[cfg(target_arch = "x86_64")]
+        Registers::Avx2 => unsafe { in_avx2(work) },
+        _ => work(),
+    }
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma")]
+unsafe fn in_avx2<T>(work: impl FnOnce() -> T) -> T {
+    work()
+}
+
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx2,fma,avx512f,avx512vl,avx512dq")]
+unsafe fn in_avx512<T>(work: impl FnOnce() -> T) -> T {
+    work()
+}
+
 /// The widest registers this processor has.
 pub fn widest_registers() -> Registers {
     #[cfg(target_arch = "x86_64")]

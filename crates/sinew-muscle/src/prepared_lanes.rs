@@ -1,5 +1,7 @@
-//! [`PreparedMuscle::tension_and_slopes`] for every muscle of a model at once, four muscles to
-//! a 256-bit register: each constant in an array of four (structure of arrays), every piece of
+//! [`PreparedMuscle::tension_and_slopes`] for every muscle of a model at once, eight muscles a
+//! block (two 256-bit registers, or one 512-bit register where the processor has AVX-512, as
+//! [`sinew_model::lanes::registers`] chooses): each constant in an array of eight (structure of
+//! arrays), every piece of
 //! the curves computed and the one that applies selected (no branch on the data, whose pattern
 //! changes from tick to tick). The selected piece is the same operations as in the single
 //! evaluation, so each muscle's results equal its bit for bit (`tests/prepared.rs`).
@@ -7,7 +9,7 @@
 use crate::PreparedMuscle;
 
 /// Muscles evaluated together.
-const LANES: usize = 4;
+const LANES: usize = 8;
 
 type Lanes = [f64; LANES];
 
@@ -18,9 +20,9 @@ macro_rules! lanes {
     };
 }
 
-/// Four muscles' constants (those of [`PreparedMuscle`]), one array of four per constant.
+/// Eight muscles' constants (those of [`PreparedMuscle`]), one array of eight per constant.
 #[derive(Clone, Debug, Default)]
-struct Four {
+struct Block {
     peak_force: Lanes,
     range_start: Lanes,
     length_start: Lanes,
@@ -38,22 +40,22 @@ struct Four {
     per_lengthening: Lanes,
 }
 
-/// The constants of many [`PreparedMuscle`]s in groups of four (the last padded with copies of
+/// The constants of many [`PreparedMuscle`]s in blocks of eight (the last padded with copies of
 /// its first muscle, whose results are dropped).
 #[derive(Clone, Debug, Default)]
 pub struct PreparedMuscles {
     muscles: usize,
-    fours: Vec<Four>,
+    blocks: Vec<Block>,
 }
 
 impl PreparedMuscles {
     /// The muscles `muscles`, in order.
     pub fn new(muscles: &[PreparedMuscle]) -> PreparedMuscles {
-        let fours = muscles
+        let blocks = muscles
             .chunks(LANES)
             .map(|chunk| {
                 let m = |l: usize| chunk.get(l).unwrap_or(&chunk[0]);
-                Four {
+                Block {
                     peak_force: lanes!(|l| m(l).peak_force),
                     range_start: lanes!(|l| m(l).range_start),
                     length_start: lanes!(|l| m(l).length_start),
@@ -72,7 +74,7 @@ impl PreparedMuscles {
                 }
             })
             .collect();
-        PreparedMuscles { muscles: muscles.len(), fours }
+        PreparedMuscles { muscles: muscles.len(), blocks }
     }
 
     /// Number of muscles.
@@ -94,31 +96,19 @@ impl PreparedMuscles {
             lengths.len() >= n && velocities.len() >= n && activations.len() >= n && out.len() >= n,
             "one length, velocity, activation and output per muscle ({n})"
         );
-        #[cfg(target_arch = "x86_64")]
-        {
-            static WIDE: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
-            if *WIDE.get_or_init(|| is_x86_feature_detected!("avx2")) {
-                // SAFETY: the processor has AVX2 (checked just above).
-                return unsafe { self.tensions_wide(lengths, velocities, activations, out) };
-            }
-        }
-        self.tensions_portably(lengths, velocities, activations, out)
-    }
-
-    /// [`PreparedMuscles::tensions_and_slopes`] compiled for AVX2.
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
-    unsafe fn tensions_wide(&self, lengths: &[f64], velocities: &[f64], activations: &[f64], out: &mut [(f64, f64, f64)]) {
-        self.tensions_portably(lengths, velocities, activations, out)
+        sinew_model::lanes::in_registers(
+            #[inline(always)]
+            || self.tensions_portably(lengths, velocities, activations, out),
+        )
     }
 
     #[inline(always)]
     fn tensions_portably(&self, lengths: &[f64], velocities: &[f64], activations: &[f64], out: &mut [(f64, f64, f64)]) {
         let n = self.muscles;
-        for (c, four) in self.fours.iter().enumerate() {
+        for (c, block) in self.blocks.iter().enumerate() {
             let first = c * LANES;
             let at = |values: &[f64], l: usize| if first + l < n { values[first + l] } else { 0.0 };
-            let (tension, by_length, by_speed) = four.tensions(lanes!(|l| at(lengths, l)), lanes!(|l| at(velocities, l)), lanes!(|l| at(activations, l)));
+            let (tension, by_length, by_speed) = block.tensions(lanes!(|l| at(lengths, l)), lanes!(|l| at(velocities, l)), lanes!(|l| at(activations, l)));
             for l in 0..LANES.min(n - first) {
                 out[first + l] = (tension[l], by_length[l], by_speed[l]);
             }
@@ -136,8 +126,8 @@ fn select(condition: bool, a: f64, b: f64) -> f64 {
     }
 }
 
-impl Four {
-    /// [`PreparedMuscle::tension_and_slopes`] of the four, every piece computed and selected.
+impl Block {
+    /// [`PreparedMuscle::tension_and_slopes`] of the eight, every piece computed and selected.
     #[inline(always)]
     fn tensions(&self, length: Lanes, velocity: Lanes, activation: Lanes) -> (Lanes, Lanes, Lanes) {
         let l = lanes!(|i| self.range_start[i] + (length[i] - self.length_start[i]) * self.per_optimal[i]);

@@ -31,14 +31,16 @@ fn prepared_curves_equal_mujocos_formulas_to_rounding() {
     assert!(compared > 20_000, "{compared}");
 }
 
-/// [`PreparedMuscles`] (four muscles to a register, every piece computed and one selected)
-/// against each muscle's [`PreparedMuscle::tension_and_slopes`]: the same operations on the
-/// piece that applies, so equal bit for bit. Seven muscles (a group of four and a padded one
-/// of three) of different constants, each at its own point of the grid, knots and NaN
-/// included.
+/// [`PreparedMuscles`] (eight muscles a block, every piece computed and one selected) against
+/// each muscle's [`PreparedMuscle::tension_and_slopes`]: the same operations on the piece that
+/// applies, so equal bit for bit, in every register width the processor has. Eleven muscles (a
+/// block of eight and a padded one of three) of different constants, each at its own point of
+/// the grid, knots and NaN included.
 #[test]
 fn muscles_in_lanes_equal_each_muscle_bit_for_bit() {
-    let parameters: Vec<_> = (0..7)
+    use sinew_model::lanes::{self as registers, Registers};
+    const COUNT: usize = 11;
+    let parameters: Vec<_> = (0..COUNT)
         .map(|k| {
             let mut p = common::deltoid_like();
             p.lmin = 0.45 + 0.02 * k as f64;
@@ -50,31 +52,36 @@ fn muscles_in_lanes_equal_each_muscle_bit_for_bit() {
         .collect();
     let single: Vec<PreparedMuscle> = parameters.iter().map(PreparedMuscle::new).collect();
     let together = PreparedMuscles::new(&single);
-    assert_eq!(together.len(), 7);
+    assert_eq!(together.len(), COUNT);
     let (knots, speeds) = common::length_and_speed_grid(&parameters[0]);
-    let mut out = vec![(0.0, 0.0, 0.0); 7];
+    let mut out = vec![(0.0, 0.0, 0.0); COUNT];
     let mut compared = 0;
-    // Round `i = knots.len()`: every muscle at a NaN length.
-    for i in 0..=knots.len() {
-        for j in 0..speeds.len() {
-            // Each muscle at another point of the grid, so that the lanes take different pieces.
-            let point = |m: usize| (if i == knots.len() { f64::NAN } else { knots[(i + 3 * m) % knots.len()] }, speeds[(j + 5 * m) % speeds.len()]);
-            let (lengths, velocities): (Vec<f64>, Vec<f64>) = (0..7)
-                .map(|m| {
-                    let p = &parameters[m];
-                    let (l, v) = point(m);
-                    (p.length_range[0] + (l - p.range[0]) * p.optimal_length(), v * p.optimal_length() * p.vmax)
-                })
-                .unzip();
-            let activations: Vec<f64> = (0..7).map(|m| [0.0, 0.3, 1.0][(i + j + m) % 3]).collect();
-            together.tensions_and_slopes(&lengths, &velocities, &activations, &mut out);
-            for m in 0..7 {
-                let expected = single[m].tension_and_slopes(lengths[m], velocities[m], activations[m]);
-                let bits = |(a, b, c): (f64, f64, f64)| (a.to_bits(), b.to_bits(), c.to_bits());
-                assert_eq!(bits(out[m]), bits(expected), "muscle {m} at {:?}: {:?} against {expected:?}", point(m), out[m]);
-                compared += 1;
+    let widest = registers::widest_registers();
+    for width in [Registers::Portable, Registers::Avx2, Registers::Avx512].into_iter().filter(|&width| width <= widest) {
+        registers::use_registers(width);
+        // Round `i = knots.len()`: every muscle at a NaN length.
+        for i in 0..=knots.len() {
+            for j in 0..speeds.len() {
+                // Each muscle at another point of the grid, so that the lanes take different pieces.
+                let point = |m: usize| (if i == knots.len() { f64::NAN } else { knots[(i + 3 * m) % knots.len()] }, speeds[(j + 5 * m) % speeds.len()]);
+                let (lengths, velocities): (Vec<f64>, Vec<f64>) = (0..COUNT)
+                    .map(|m| {
+                        let p = &parameters[m];
+                        let (l, v) = point(m);
+                        (p.length_range[0] + (l - p.range[0]) * p.optimal_length(), v * p.optimal_length() * p.vmax)
+                    })
+                    .unzip();
+                let activations: Vec<f64> = (0..COUNT).map(|m| [0.0, 0.3, 1.0][(i + j + m) % 3]).collect();
+                together.tensions_and_slopes(&lengths, &velocities, &activations, &mut out);
+                for m in 0..COUNT {
+                    let expected = single[m].tension_and_slopes(lengths[m], velocities[m], activations[m]);
+                    let bits = |(a, b, c): (f64, f64, f64)| (a.to_bits(), b.to_bits(), c.to_bits());
+                    assert_eq!(bits(out[m]), bits(expected), "muscle {m} at {:?}: {:?} against {expected:?}", point(m), out[m]);
+                    compared += 1;
+                }
             }
         }
     }
+    registers::use_registers(widest);
     assert!(compared > 20_000, "{compared}");
 }

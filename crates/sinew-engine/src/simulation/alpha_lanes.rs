@@ -191,7 +191,10 @@ pub(super) fn alpha_in_lanes<P: BorrowMut<Simulation>>(block: &[P], muscles: &Mu
     if options.limits {
         let limits = &block[donor].borrow().arm.limits;
         let [forces, stiffness, damping] = &mut s.limits;
-        limits.linearize_lanes(&s.all_q, &s.columns, &s.slopes, &s.speeds, [forces, stiffness, damping]);
+        sinew_model::lanes::in_registers(
+            #[inline(always)]
+            || limits.linearize_lanes(&s.all_q, &s.columns, &s.slopes, &s.speeds, [forces, stiffness, damping]),
+        );
     } else {
         s.limits.iter_mut().for_each(|part| part.fill([0.0; LANES]));
     }
@@ -199,18 +202,25 @@ pub(super) fn alpha_in_lanes<P: BorrowMut<Simulation>>(block: &[P], muscles: &Mu
         (s.limit_forces[i], s.limit_stiffness[i], s.limit_damping[i]) = (Lanes(s.limits[0][i]), Lanes(s.limits[1][i]), Lanes(s.limits[2][i]));
     }
     let (h, c, gravity) = (options.dt, options.damping, options.gravity);
-    assemble(s, muscles, n, h, c, gravity, parameters);
+    sinew_model::lanes::in_registers(
+        #[inline(always)]
+        || assemble(s, muscles, n, h, c, gravity, parameters),
+    );
     if s.everyone.len() != n {
         s.everyone = (0..n).collect();
     }
     let factor = s.factor.get_or_insert_with(|| FactorLanes::new(n));
     s.solved = solve_subset_lanes(&s.jacobian, n, &s.everyone, &s.rhs, &mut s.step, factor);
-    finish(s, n, h, parameters);
+    sinew_model::lanes::in_registers(
+        #[inline(always)]
+        || finish(s, n, h, parameters),
+    );
 }
 
 /// The step's right-hand side and matrix, lane by lane `generalized_alpha_step`'s (its
 /// `q₀ = q`, `v₀ = v`: the tick's start), from the gathered lanes and the muscles' stiffness
 /// and damping (`K(i, j)`, `D(i, j)`: the upper triangles in `muscles`, mirrored).
+#[inline(always)]
 fn assemble(s: &mut AlphaLanes, muscles: &MuscleLanes, n: usize, h: f64, c: f64, gravity: bool, p: AlphaParameters) {
     let AlphaParameters { alpha_m, alpha_f, gamma, beta } = p;
     let (stiffness, damping) = muscles.stiffness_and_damping();
@@ -262,6 +272,7 @@ fn assemble(s: &mut AlphaLanes, muscles: &MuscleLanes, n: usize, h: f64, c: f64,
 }
 
 /// The new state and the balance from the solve's accelerations (into `q`, `v`, `balance`).
+#[inline(always)]
 fn finish(s: &mut AlphaLanes, n: usize, h: f64, p: AlphaParameters) {
     let AlphaParameters { alpha_m, gamma, beta, .. } = p;
     for i in 0..n {

@@ -190,9 +190,9 @@ pub(super) fn give_muscle_stiffness(person: &mut Simulation, s: &MuscleLanes, l:
 }
 
 /// The speeds ([`speeds_in_lanes`]), or the torques and the stiffness and damping
-/// ([`torques_in_lanes`], [`stiffness_in_lanes`]), compiled for 256-bit registers where the
-/// processor has them ([`sinew_model::lanes::wide_registers`]), else as they are: the same IEEE
-/// operations in the same order either way (Rust fuses no multiply with an add).
+/// ([`torques_in_lanes`], [`stiffness_in_lanes`]), compiled for the registers
+/// [`sinew_model::lanes::registers`] chooses: the same IEEE operations in the same order in
+/// every version (Rust fuses no multiply with an add).
 #[derive(Clone, Copy)]
 enum Pass {
     Speeds,
@@ -200,18 +200,10 @@ enum Pass {
 }
 
 fn run_pass(pass: Pass, fit: &FittedPaths, n: usize, muscles: usize, s: &mut MuscleLanes) {
-    #[cfg(target_arch = "x86_64")]
-    if sinew_model::lanes::wide_registers() {
-        // SAFETY: the processor has AVX2 (`wide_registers`).
-        return unsafe { run_pass_wide(pass, fit, n, muscles, s) };
-    }
-    run_pass_here(pass, fit, n, muscles, s)
-}
-
-#[cfg(target_arch = "x86_64")]
-#[target_feature(enable = "avx2")]
-unsafe fn run_pass_wide(pass: Pass, fit: &FittedPaths, n: usize, muscles: usize, s: &mut MuscleLanes) {
-    run_pass_here(pass, fit, n, muscles, s)
+    sinew_model::lanes::in_registers(
+        #[inline(always)]
+        || run_pass_here(pass, fit, n, muscles, s),
+    )
 }
 
 #[inline(always)]

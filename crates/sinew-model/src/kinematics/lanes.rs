@@ -309,20 +309,10 @@ impl Skeleton {
         assert_eq!(free.len(), self.free.len(), "one value per free coordinate");
         assert_eq!(speeds.len(), self.free.len(), "one speed per free coordinate");
         assert!(state.poses.len() == self.body_names.len() && state.twists.len() == self.lane_plan.columns.len(), "a lane state of this skeleton");
-        #[cfg(target_arch = "x86_64")]
-        if crate::lanes::wide_registers() {
-            // SAFETY: the processor has AVX2 (checked just above).
-            unsafe { self.lane_pass_wide(free, speeds, state) };
-            return;
-        }
-        self.lane_pass(free, speeds, state);
-    }
-
-    /// [`Skeleton::lane_pass`] compiled for 256-bit registers.
-    #[cfg(target_arch = "x86_64")]
-    #[target_feature(enable = "avx2")]
-    fn lane_pass_wide<const L: usize>(&self, free: &[Lanes<L>], speeds: &[Lanes<L>], state: &mut KinematicLanes<L>) {
-        self.lane_pass(free, speeds, state);
+        crate::lanes::in_registers(
+            #[inline(always)]
+            || self.lane_pass(free, speeds, state),
+        );
     }
 
     /// The body of [`Skeleton::update_with_motion_lanes`] (inlined into each instruction-set
