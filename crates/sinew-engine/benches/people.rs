@@ -8,14 +8,15 @@
 //! `cargo bench -p sinew-engine --bench people`
 //!
 //! - one person, `Simulation::step`;
-//! - 8 and 64 people stepped together (`step_together`, blocks of eight: fitted paths,
+//! - 8, 32 and 64 people stepped together (`step_together` on batches of `batch_block_size`
+//!   people, 16 with AVX-512, else 8; within them blocks of eight: fitted paths,
 //!   MuscleForce and the generalized-α step in lanes of people, the end state's equations of
 //!   motion in lanes);
 //! - 64 people stepped together with only the paths and the end state's equations in lanes
 //!   (`PeopleBatch::set_tick_in_lanes(false)`), and 64 people one by one.
 
 use criterion::{criterion_group, criterion_main, Criterion, Throughput};
-use sinew_engine::{step_together, ArmModel, PeopleBatch, Simulation, SimulationOptions, PEOPLE_PER_BLOCK};
+use sinew_engine::{batch_block_size, step_together, ArmModel, PeopleBatch, Simulation, SimulationOptions};
 use std::f64::consts::TAU;
 use std::sync::Arc;
 
@@ -59,9 +60,10 @@ impl Driven {
     }
 }
 
-/// One tick of `people` in blocks of eight, each block with its own batch.
+/// One tick of `people` in batches of [`batch_block_size`] (as many people as the paths'
+/// batch evaluates at once), each with its own batch.
 fn step_blocks(people: &mut [Simulation], batches: &mut [PeopleBatch]) {
-    for (block, batch) in people.chunks_mut(PEOPLE_PER_BLOCK).zip(batches.iter_mut()) {
+    for (block, batch) in people.chunks_mut(batch_block_size()).zip(batches.iter_mut()) {
         step_together(block, batch).unwrap_or_else(|(p, e)| panic!("person {p}: {e}"));
     }
 }
@@ -69,7 +71,7 @@ fn step_blocks(people: &mut [Simulation], batches: &mut [PeopleBatch]) {
 fn batches(people: &[Simulation], tick_in_lanes: bool) -> Vec<PeopleBatch> {
     let fit = people[0].path_fit().expect("the embedded model has a path fit");
     people
-        .chunks(PEOPLE_PER_BLOCK)
+        .chunks(batch_block_size())
         .map(|block| {
             let mut batch = PeopleBatch::new(fit.clone(), block.len());
             batch.set_tick_in_lanes(tick_in_lanes);

@@ -48,4 +48,7 @@ pub use simulation::{
     isometric_forces, isometric_strength, step_together, ActivationModel, ArmModel, CoordinateStrength, MuscleLaw, MuscleTorqueMap, PathModel, PathRefresh,
     PeopleBatch, Simulation, SimulationOptions, StaticOptimizationSettings, StrengthProbe, PEOPLE_PER_BLOCK,
 };
+/// People the fitted paths' batch evaluates at once (16 with AVX-512, else 8): a batch of
+/// people stepped together ([`step_together`]) is best a multiple of it.
+pub use sinew_path::fit::batch_block_size;
 pub use stage::Stage;

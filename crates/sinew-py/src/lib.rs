@@ -278,9 +278,10 @@ impl PySimulation {
 #[pyclass(name = "VectorSimulation", module = "sinew._native")]
 pub struct PyVectorSimulation {
     sims: Vec<Simulation>,
-    /// When the model has a path fit, one batch per block of simulations, by block size (as
-    /// many blocks as threads, at most `sinew_engine::PEOPLE_PER_BLOCK` people each): each
-    /// block's fitted paths are evaluated together, SIMD across its people.
+    /// When the model has a path fit, one batch per block of simulations, by block size (at
+    /// least as many blocks as threads, at most `sinew_engine::batch_block_size()` people
+    /// each: 16 with AVX-512, else 8): each block's fitted paths are evaluated together, SIMD
+    /// across its people.
     batches: std::collections::BTreeMap<usize, Vec<sinew_engine::PeopleBatch>>,
     /// Worker threads kept between calls, by thread count (starting threads on every call cost
     /// a tenth of the 2-thread speed-up).
@@ -332,8 +333,8 @@ impl PyVectorSimulation {
                 .map_err(|e| PyRuntimeError::new_err(format!("starting {threads} threads: {e}")))?;
             self.pools.insert(threads, pool);
         }
-        // Blocks of at most PEOPLE_PER_BLOCK people, at least one per thread.
-        let lanes = sinew_engine::PEOPLE_PER_BLOCK.min(self.sims.len().div_ceil(threads)).max(1);
+        // Blocks of at most the paths' batch's block of people, at least one per thread.
+        let lanes = sinew_engine::batch_block_size().min(self.sims.len().div_ceil(threads)).max(1);
         if let Some(fit) = self.sims[0].path_fit() {
             let n = self.sims.len();
             self.batches

@@ -279,6 +279,45 @@ impl ChebyshevBasis {
         }
     }
 
+    /// [`ChebyshevBasis::values_lanes`], and each value from term `from` on in single precision
+    /// too (`singles[t − from]`, rounded from the double one), in the same pass.
+    #[inline(always)]
+    pub fn values_lanes_with_singles<const L: usize>(&self, table: &[[f64; L]], values: &mut [[f64; L]], singles: &mut [[f32; L]], from: usize) {
+        let values = &mut values[..self.steps.len()];
+        let from = from.min(values.len());
+        let singles = &mut singles[..values.len() - from];
+        assert!(
+            table.len() >= self.dims * (self.degree + 1),
+            "a Chebyshev table of {} entries for {} coordinates of degree {}",
+            table.len(),
+            self.dims,
+            self.degree
+        );
+        values[0] = [1.0; L];
+        if from == 0 {
+            singles[0] = [1.0; L];
+        }
+        for t in 1..values.len() {
+            // SAFETY: as in `values_lanes`; and `t − from < singles.len()` where `t ≥ from`.
+            unsafe {
+                let (parent, entry) = *self.steps.get_unchecked(t);
+                let parent = *values.get_unchecked(parent as usize);
+                let factor = *table.get_unchecked(entry as usize);
+                let mut out = [0.0; L];
+                for l in 0..L {
+                    out[l] = parent[l] * factor[l];
+                }
+                *values.get_unchecked_mut(t) = out;
+                if t >= from {
+                    let single = singles.get_unchecked_mut(t - from);
+                    for l in 0..L {
+                        single[l] = out[l] as f32;
+                    }
+                }
+            }
+        }
+    }
+
     /// `∂term/∂x_k` of every term at `x` (for fitting; the fast path differentiates coefficients
     /// instead, [`ChebyshevBasis::derivative_coefficients`]).
     pub fn derivatives(&self, x: &[f64], k: usize, out: &mut [f64]) {

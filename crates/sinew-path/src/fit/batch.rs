@@ -33,6 +33,17 @@ pub const WIDE_LANES: usize = 16;
 
 use sinew_model::lanes::Registers;
 
+/// People a batch evaluates at once with the registers [`sinew_model::lanes::registers`]
+/// chooses: [`WIDE_LANES`] with AVX-512, else [`LANES`]. Batches of a multiple of it fill
+/// every block; a user splitting people into batches takes batches of at least this many.
+pub fn batch_block_size() -> usize {
+    if sinew_model::lanes::registers() == Registers::Avx512 {
+        WIDE_LANES
+    } else {
+        LANES
+    }
+}
+
 /// Lengths and moment arms of every muscle for a batch of people at once, in
 /// structure-of-arrays layout (person fastest), and the scratch space to compute them.
 #[derive(Clone, Debug)]
@@ -172,14 +183,10 @@ fn block<const W: usize, const ISA: u8>(paths: &FittedPaths, free: &[f64], first
         }
         let values = values[g].as_chunks_mut::<W>().0;
         group.basis.chebyshev_table_lanes(scaled, table);
-        group.basis.values_lanes(table, values);
         if paths.mixed {
-            let terms = group.basis.terms(group.basis.degree());
-            // Over the flattened lanes, so that it compiles to whole-register conversions.
-            let doubles = values[CHUNK.min(terms)..terms].as_flattened();
-            for (single, &double) in values32[g].iter_mut().zip(doubles) {
-                *single = double as f32;
-            }
+            group.basis.values_lanes_with_singles(table, values, values32[g].as_chunks_mut::<W>().0, CHUNK);
+        } else {
+            group.basis.values_lanes(table, values);
         }
     }
     let coefficients = paths.lane_coefficients();

@@ -28,7 +28,7 @@ mod evaluate;
 mod fused;
 mod solve;
 
-pub use batch::{BatchState, LANES};
+pub use batch::{batch_block_size, BatchState, LANES, WIDE_LANES};
 pub use evaluate::{FittedPaths, FittedState};
 pub use solve::{FitOptions, FitProgress};
 
