@@ -253,34 +253,12 @@ impl ChebyshevBasis {
     /// one product of lanes (bit for bit the single evaluation's).
     #[inline(always)]
     pub fn values_lanes<const L: usize>(&self, table: &[[f64; L]], values: &mut [[f64; L]]) {
-        let values = &mut values[..self.steps.len()];
-        assert!(
-            table.len() >= self.dims * (self.degree + 1),
-            "a Chebyshev table of {} entries for {} coordinates of degree {}",
-            table.len(),
-            self.dims,
-            self.degree
-        );
-        values[0] = [1.0; L];
-        for t in 1..values.len() {
-            // SAFETY: `t < steps.len() = values.len()`; by construction (`new`) every step's
-            // parent is an earlier term (`parent < t`) and its entry is within the table of
-            // `dims · (degree + 1)` entries, checked above. The hot loop of the fitted paths:
-            // without the three bounds checks it takes 0.7 of the time.
-            unsafe {
-                let (parent, entry) = *self.steps.get_unchecked(t);
-                let parent = *values.get_unchecked(parent as usize);
-                let factor = *table.get_unchecked(entry as usize);
-                let out = values.get_unchecked_mut(t);
-                for l in 0..L {
-                    out[l] = parent[l] * factor[l];
-                }
-            }
-        }
+        self.values_lanes_with_singles(table, values, &mut [], usize::MAX);
     }
 
     /// [`ChebyshevBasis::values_lanes`], and each value from term `from` on in single precision
-    /// too (`singles[t − from]`, rounded from the double one), in the same pass.
+    /// too (`singles[t − from]`, rounded from the double one), in the same pass (none with
+    /// `from` past the last term).
     #[inline(always)]
     pub fn values_lanes_with_singles<const L: usize>(&self, table: &[[f64; L]], values: &mut [[f64; L]], singles: &mut [[f32; L]], from: usize) {
         let values = &mut values[..self.steps.len()];
@@ -298,7 +276,11 @@ impl ChebyshevBasis {
             singles[0] = [1.0; L];
         }
         for t in 1..values.len() {
-            // SAFETY: as in `values_lanes`; and `t − from < singles.len()` where `t ≥ from`.
+            // SAFETY: `t < steps.len() = values.len()`; by construction (`new`) every step's
+            // parent is an earlier term (`parent < t`) and its entry is within the table of
+            // `dims · (degree + 1)` entries, checked above; `t − from < singles.len()` where
+            // `t ≥ from`. The hot loop of the fitted paths: without the bounds checks it takes
+            // 0.7 of the time.
             unsafe {
                 let (parent, entry) = *self.steps.get_unchecked(t);
                 let parent = *values.get_unchecked(parent as usize);
