@@ -5,6 +5,7 @@
 
 use serde_json::json;
 use sinew_engine::{step_together, ArmModel, Integrator, MuscleLaw, PeopleBatch, Simulation, SimulationOptions};
+use sinew_model::lanes::{self, Registers};
 use std::f64::consts::PI;
 use std::sync::Arc;
 use std::time::Instant;
@@ -60,6 +61,23 @@ pub struct Args {
     /// default the engine's).
     #[arg(long)]
     fitted_max_drift: Option<f64>,
+    /// The vector registers of the loops over people in lanes (`sinew_model::lanes::registers`):
+    /// `avx512` (the default where the processor has it: the fitted paths sixteen people a
+    /// block), `avx2` or `portable`; a width the processor lacks falls back to the widest it
+    /// has, and the JSON's `registers` says which ran.
+    #[arg(long, value_enum)]
+    registers: Option<RegistersChoice>,
+}
+
+/// `--registers`' values.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, clap::ValueEnum)]
+pub enum RegistersChoice {
+    /// `Registers::Avx512`.
+    Avx512,
+    /// `Registers::Avx2`.
+    Avx2,
+    /// `Registers::Portable`.
+    Portable,
 }
 
 /// `--muscle-law`'s values.
@@ -260,6 +278,11 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         fitted_max_drift: args.fitted_max_drift.unwrap_or(SimulationOptions::default().fitted_max_drift),
         ..SimulationOptions::default()
     };
+    let registers = match args.registers {
+        Some(RegistersChoice::Avx512) | None => lanes::use_registers(Registers::Avx512),
+        Some(RegistersChoice::Avx2) => lanes::use_registers(Registers::Avx2),
+        Some(RegistersChoice::Portable) => lanes::use_registers(Registers::Portable),
+    };
     let started = Instant::now();
     // One arm model (paths, bodies, calibration), shared by every person.
     let arm = Arc::new(ArmModel::new(&model, options.path_model, options.muscle_law)?);
@@ -317,6 +340,7 @@ pub fn run(args: Args) -> anyhow::Result<()> {
         report["steps_in_lanes"] = json!((in_lanes as f64 / stepped_together.max(1) as f64 * 1000.0).round() / 1000.0);
         report["single_person_steps_per_second"] = json!(rounded(single));
         report["total_over_single"] = json!((total / single * 100.0).round() / 100.0);
+        report["registers"] = json!(format!("{registers:?}").to_lowercase());
     }
     println!("{report}");
     Ok(())
