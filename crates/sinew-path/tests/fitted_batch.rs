@@ -55,18 +55,32 @@ fn worst_differences(paths: &FittedPaths, ranges: &[[f64; 2]], people: usize, ro
     (length_worst, arm_worst)
 }
 
+/// The tests that choose the registers (a choice for the whole process) take turns.
+static REGISTERS: std::sync::Mutex<()> = std::sync::Mutex::new(());
+
 #[test]
 fn batched_paths_equal_the_single_evaluation_to_rounding() {
+    // In every register width the processor has (the portable version too, which rounds each
+    // product before adding it: the same bound).
+    use sinew_model::lanes::{self as registers, Registers};
+    let _turn = REGISTERS.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
     let (ranges, double, mixed) = common::mobl_arms_fits();
     let mut uniform = common::Uniform(0x9e37_79b9_7f4a_7c15);
-    for (name, paths, tolerance) in [("double", &double, 1e-12), ("mixed", &mixed, 1e-6)] {
-        for people in [1, 3, 8, 13, 40] {
-            let (length, arm) = worst_differences(paths, &ranges, people, 40, &mut uniform);
-            println!("{name} precision, {people} people: lengths within {length:.2e} m, moment arms within {arm:.2e} m of the single evaluation");
-            assert!(length < tolerance, "{name}, {people} people: lengths {length:.3e} m apart");
-            assert!(arm < tolerance, "{name}, {people} people: moment arms {arm:.3e} m apart");
+    let widest = registers::widest_registers();
+    for width in [Registers::Portable, Registers::Avx2, Registers::Avx512].into_iter().filter(|&width| width <= widest) {
+        registers::use_registers(width);
+        for (name, paths, tolerance) in [("double", &double, 1e-12), ("mixed", &mixed, 1e-6)] {
+            for people in [1, 3, 8, 13, 40] {
+                let (length, arm) = worst_differences(paths, &ranges, people, 40, &mut uniform);
+                println!(
+                    "{width:?}, {name} precision, {people} people: lengths within {length:.2e} m, moment arms within {arm:.2e} m of the single evaluation"
+                );
+                assert!(length < tolerance, "{width:?}, {name}, {people} people: lengths {length:.3e} m apart");
+                assert!(arm < tolerance, "{width:?}, {name}, {people} people: moment arms {arm:.3e} m apart");
+            }
         }
     }
+    registers::use_registers(widest);
 }
 
 #[test]
@@ -104,6 +118,7 @@ fn every_register_width_gives_the_same_bits() {
         println!("SKIPPED: this processor has no AVX-512 (it has {:?}), so there is only one width to compare", registers::widest_registers());
         return;
     }
+    let _turn = REGISTERS.lock().unwrap_or_else(|poisoned| poisoned.into_inner());
     let (ranges, _, mixed) = common::mobl_arms_fits();
     let mut uniform = common::Uniform(0x2545_f491_4f6c_dd1d);
     let n = ranges.len();
