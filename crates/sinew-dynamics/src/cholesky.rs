@@ -2,6 +2,91 @@
 //! reused buffer, then `L y = b`, `Lᵀ x = y`.
 
 use nalgebra::DMatrix;
+use std::ops::{AddAssign, Mul, Sub, SubAssign};
+
+/// What the factorization and the substitutions need of a number: `f64` for one person, or
+/// lanes of `f64` for several (`sinew_model::lanes::Lanes`, one person a lane), so that one
+/// piece of code does both with the same operations in the same order.
+pub(crate) trait Entry: Copy + Sub<Output = Self> + Mul<Output = Self> + AddAssign + SubAssign {
+    /// Which lanes are still positive definite: `bool`, or one per lane.
+    type Positive: Copy;
+    /// `−0`, where a sum of products starts (as `Iterator::sum` of `f64` does).
+    const NEG_ZERO: Self;
+    /// Every lane positive definite.
+    const ALL_POSITIVE: Self::Positive;
+    /// `√x`.
+    fn sqrt(self) -> Self;
+    /// `1 / x`.
+    fn reciprocal(self) -> Self;
+    /// `positive` with the lanes whose pivot `self` is `≤ 0` or not finite cleared.
+    fn keep_positive(self, positive: &mut Self::Positive);
+}
+
+impl Entry for f64 {
+    type Positive = bool;
+    const NEG_ZERO: f64 = -0.0;
+    const ALL_POSITIVE: bool = true;
+    #[inline(always)]
+    fn sqrt(self) -> f64 {
+        f64::sqrt(self)
+    }
+    #[inline(always)]
+    fn reciprocal(self) -> f64 {
+        1.0 / self
+    }
+    #[inline(always)]
+    fn keep_positive(self, positive: &mut bool) {
+        *positive &= self > 0.0 && self.is_finite();
+    }
+}
+
+/// `A[moving, moving] = L Lᵀ` in place: `l` (row-major `k × k`, `k = moving.len()`) is filled
+/// with the lower triangle of `A` (`entry(i, j)` for `i ≥ j`), then factored column by column:
+/// `L[c][c] = √(A[c][c] − Σ_{s<c} L[c][s]²)`, then every row below,
+/// `L[r][c] = (A[r][c] − Σ_{s<c} L[r][s] L[c][s]) / L[c][c]` (independent rows, one reciprocal
+/// into `inverse[c]`). Which lanes had every pivot positive and finite; the others' `L` is
+/// unspecified.
+#[inline(always)]
+pub(crate) fn factor_lower<T: Entry>(entry: impl Fn(usize, usize) -> T, moving: &[usize], l: &mut [T], inverse: &mut [T]) -> T::Positive {
+    let k = moving.len();
+    let l = &mut l[..k * k];
+    for (r, &i) in moving.iter().enumerate() {
+        for (c, &j) in moving[..=r].iter().enumerate() {
+            l[r * k + c] = entry(i, j);
+        }
+    }
+    let mut positive = T::ALL_POSITIVE;
+    for c in 0..k {
+        let (above, below) = l.split_at_mut((c + 1) * k);
+        let row_c = &mut above[c * k..c * k + c + 1];
+        let pivot = row_c[c] - dot(&row_c[..c], &row_c[..c]);
+        pivot.keep_positive(&mut positive);
+        row_c[c] = pivot.sqrt();
+        inverse[c] = row_c[c].reciprocal();
+        for row_r in below.chunks_exact_mut(k) {
+            row_r[c] = (row_r[c] - dot(&row_r[..c], &row_c[..c])) * inverse[c];
+        }
+    }
+    positive
+}
+
+/// `L y = b[moving]`, `Lᵀ x = y` with the factor of [`factor_lower`], `x` into `out[moving]`
+/// (`out`'s other entries untouched); `y` is scratch of `k` entries.
+#[inline(always)]
+pub(crate) fn substitute<T: Entry>(l: &[T], inverse: &[T], moving: &[usize], rhs: &[T], y: &mut [T], out: &mut [T]) {
+    let k = moving.len();
+    for r in 0..k {
+        y[r] = (rhs[moving[r]] - dot(&l[r * k..r * k + r], &y[..r])) * inverse[r];
+    }
+    for r in (0..k).rev() {
+        let mut sum = y[r];
+        for s in r + 1..k {
+            sum -= l[s * k + r] * y[s];
+        }
+        y[r] = sum * inverse[r];
+        out[moving[r]] = y[r];
+    }
+}
 
 /// Solves `A[moving, moving] x = b[moving]` for the rows and columns `moving` of the symmetric
 /// `matrix` (its lower triangle is read), writing `x` into `out[moving]` and zero elsewhere.
@@ -16,17 +101,7 @@ pub fn solve_subset(matrix: &DMatrix<f64>, moving: &[usize], rhs: &[f64], out: &
     let Some((l, inverse, y)) = factorize(matrix, moving, factor) else {
         return false;
     };
-    for r in 0..k {
-        y[r] = (rhs[moving[r]] - dot(&l[r * k..r * k + r], &y[..r])) * inverse[r];
-    }
-    for r in (0..k).rev() {
-        let mut sum = y[r];
-        for s in r + 1..k {
-            sum -= l[s * k + r] * y[s];
-        }
-        y[r] = sum * inverse[r];
-        out[moving[r]] = y[r];
-    }
+    substitute(l, inverse, moving, rhs, y, out);
     true
 }
 
@@ -56,41 +131,26 @@ pub fn inverse_diagonal_subset(matrix: &DMatrix<f64>, moving: &[usize], out: &mu
     true
 }
 
-/// `A[moving, moving] = L Lᵀ` into `factor` (resized; `L` row-major `k × k`), returning `L`,
-/// the pivots' reciprocals and a `k`-long scratch; `None` when a pivot is `≤ 0` or not finite.
+/// `A[moving, moving] = L Lᵀ` into `factor` (resized; `L` row-major `k × k`, [`factor_lower`]),
+/// returning `L`, the pivots' reciprocals and a `k`-long scratch; `None` when a pivot is `≤ 0`
+/// or not finite.
 fn factorize<'f>(matrix: &DMatrix<f64>, moving: &[usize], factor: &'f mut Vec<f64>) -> Option<(&'f [f64], &'f [f64], &'f mut [f64])> {
     let k = moving.len();
     factor.clear();
     factor.resize(k * k + 2 * k, 0.0);
     let (l, rest) = factor.split_at_mut(k * k);
     let (inverse, y) = rest.split_at_mut(k);
-    for (r, &i) in moving.iter().enumerate() {
-        for (c, &j) in moving[..=r].iter().enumerate() {
-            l[r * k + c] = matrix[(i, j)];
-        }
-    }
-    // Column by column: L[c][c] = √(A[c][c] − Σ_{s<c} L[c][s]²), then every row below,
-    // L[r][c] = (A[r][c] − Σ_{s<c} L[r][s] L[c][s]) / L[c][c] (independent rows, one reciprocal).
-    for c in 0..k {
-        let (above, below) = l.split_at_mut((c + 1) * k);
-        let row_c = &mut above[c * k..c * k + c + 1];
-        let pivot = row_c[c] - dot(&row_c[..c], &row_c[..c]);
-        if !(pivot > 0.0 && pivot.is_finite()) {
-            return None;
-        }
-        row_c[c] = pivot.sqrt();
-        inverse[c] = 1.0 / row_c[c];
-        for row_r in below.chunks_exact_mut(k) {
-            row_r[c] = (row_r[c] - dot(&row_r[..c], &row_c[..c])) * inverse[c];
-        }
-    }
-    Some((l, inverse, y))
+    factor_lower(|i, j| matrix[(i, j)], moving, l, inverse).then_some((l, inverse, y))
 }
 
-/// `Σ a_i b_i` over equal-length slices.
-#[inline]
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
+/// `Σ a_s b_s` over equal-length slices, in order from `−0` (as `Iterator::sum` of `f64`).
+#[inline(always)]
+pub(crate) fn dot<T: Entry>(a: &[T], b: &[T]) -> T {
+    let mut sum = T::NEG_ZERO;
+    for (&x, &y) in a.iter().zip(b) {
+        sum += x * y;
+    }
+    sum
 }
 
 #[cfg(test)]

@@ -1,10 +1,12 @@
 //! [`cholesky::solve_subset`](crate::cholesky::solve_subset) on lanes: `M[moving, moving] x =
 //! b[moving]` for `L` people at once, the same `moving` for all. No pivoting, so the sequence of
 //! operations is fixed by the size and every lane runs it: `A = L Lᵀ` column by column, then
-//! `L y = b`, `Lᵀ x = y`, with the single-person solve's sums in its order (each lane's `x`
-//! equals [`Workspace::solve`](crate::Workspace::solve)'s bit for bit). A lane whose block is
+//! `L y = b`, `Lᵀ x = y`, by the single-person solve's own code (`cholesky`'s `factor_lower` and
+//! `substitute`, written for any [`Entry`]), so each lane's `x` equals
+//! [`Workspace::solve`](crate::Workspace::solve)'s bit for bit. A lane whose block is
 //! not positive definite is reported and its `x` is unspecified; the other lanes are unaffected.
 
+use crate::cholesky::{factor_lower, substitute, Entry};
 use crate::lanes::WorkspaceLanes;
 use crate::RigidBodies;
 use sinew_model::lanes::Lanes;
@@ -26,14 +28,24 @@ impl<const L: usize> FactorLanes<L> {
     }
 }
 
-/// `Σ a_s b_s` in order from `−0`, as the single-person solve's `Iterator::sum` of products.
-#[inline(always)]
-fn dot<const L: usize>(a: &[Lanes<L>], b: &[Lanes<L>]) -> Lanes<L> {
-    let mut sum = Lanes::splat(-0.0);
-    for (x, y) in a.iter().zip(b) {
-        sum += *x * *y;
+impl<const L: usize> Entry for Lanes<L> {
+    type Positive = [bool; L];
+    const NEG_ZERO: Lanes<L> = Lanes([-0.0; L]);
+    const ALL_POSITIVE: [bool; L] = [true; L];
+    #[inline(always)]
+    fn sqrt(self) -> Lanes<L> {
+        Lanes::sqrt(self)
     }
-    sum
+    #[inline(always)]
+    fn reciprocal(self) -> Lanes<L> {
+        1.0 / self
+    }
+    #[inline(always)]
+    fn keep_positive(self, positive: &mut [bool; L]) {
+        for (ok, p) in positive.iter_mut().zip(self.0) {
+            *ok &= p > 0.0 && p.is_finite();
+        }
+    }
 }
 
 /// [`cholesky::solve_subset`](crate::cholesky::solve_subset) for `L` people at once: solves
@@ -66,41 +78,12 @@ fn solve_body<const L: usize>(
     out: &mut [Lanes<L>],
     factor: &mut FactorLanes<L>,
 ) -> [bool; L] {
-    let mut positive = [true; L];
     out.fill(Lanes::ZERO);
     let k = moving.len();
     assert!(k <= n && matrix.len() >= n * n && rhs.len() >= n && out.len() >= n && factor.inverse.len() >= k, "moving is a subset of the free coordinates");
     let FactorLanes { lower, inverse, y } = factor;
-    let l = &mut lower[..k * k];
-    for (r, &i) in moving.iter().enumerate() {
-        for (c, &j) in moving[..=r].iter().enumerate() {
-            l[r * k + c] = matrix[i + j * n];
-        }
-    }
-    for c in 0..k {
-        let (above, below) = l.split_at_mut((c + 1) * k);
-        let row_c = &mut above[c * k..c * k + c + 1];
-        let pivot = row_c[c] - dot(&row_c[..c], &row_c[..c]);
-        for (ok, p) in positive.iter_mut().zip(pivot.0) {
-            *ok &= p > 0.0 && p.is_finite();
-        }
-        row_c[c] = pivot.sqrt();
-        inverse[c] = 1.0 / row_c[c];
-        for row_r in below.chunks_exact_mut(k) {
-            row_r[c] = (row_r[c] - dot(&row_r[..c], &row_c[..c])) * inverse[c];
-        }
-    }
-    for r in 0..k {
-        y[r] = (rhs[moving[r]] - dot(&l[r * k..r * k + r], &y[..r])) * inverse[r];
-    }
-    for r in (0..k).rev() {
-        let mut sum = y[r];
-        for s in r + 1..k {
-            sum -= l[s * k + r] * y[s];
-        }
-        y[r] = sum * inverse[r];
-        out[moving[r]] = y[r];
-    }
+    let positive = factor_lower(|i, j| matrix[i + j * n], moving, lower, inverse);
+    substitute(lower, inverse, moving, rhs, y, out);
     positive
 }
 
