@@ -62,29 +62,19 @@ pub fn solve_subset_lanes<const L: usize>(
     out: &mut [Lanes<L>],
     factor: &mut FactorLanes<L>,
 ) -> [bool; L] {
-    sinew_model::lanes::in_registers(
-        #[inline(always)]
-        || solve_body(matrix, n, moving, rhs, out, factor),
-    )
-}
-
-/// The body of [`solve_subset_lanes`] (inlined into each instruction-set version).
-#[inline(always)]
-fn solve_body<const L: usize>(
-    matrix: &[Lanes<L>],
-    n: usize,
-    moving: &[usize],
-    rhs: &[Lanes<L>],
-    out: &mut [Lanes<L>],
-    factor: &mut FactorLanes<L>,
-) -> [bool; L] {
     out.fill(Lanes::ZERO);
     let k = moving.len();
     assert!(k <= n && matrix.len() >= n * n && rhs.len() >= n && out.len() >= n && factor.inverse.len() >= k, "moving is a subset of the free coordinates");
     let FactorLanes { lower, inverse, y } = factor;
-    let positive = factor_lower(|i, j| matrix[i + j * n], moving, lower, inverse);
-    substitute(lower, inverse, moving, rhs, y, out);
-    positive
+    // Compiled for the chosen registers (the closure and the generic pieces inlined into it).
+    sinew_model::lanes::in_registers(
+        #[inline(always)]
+        || {
+            let positive = factor_lower(|i, j| matrix[i + j * n], moving, lower, inverse);
+            substitute(lower, inverse, moving, rhs, y, out);
+            positive
+        },
+    )
 }
 
 impl<const L: usize> WorkspaceLanes<L> {
