@@ -132,11 +132,12 @@ fn equations_of_motion(c: &mut Criterion) {
         b.iter(|| black_box(bodies.accelerations_lanes(&skeleton, black_box(&q), &v, &tau, &mut lane_workspace, &mut lane_out)))
     });
     lane_workspace.set_sines(Sines::Libm);
-    sinew_model::lanes::use_wide_registers(false);
+    let widest = sinew_model::lanes::widest_registers();
+    sinew_model::lanes::use_registers(sinew_model::lanes::Registers::Portable);
     group.bench_function("lanes, portable version: all of q̈ (accelerations_lanes)", |b| {
         b.iter(|| black_box(bodies.accelerations_lanes(&skeleton, black_box(&q), &v, &tau, &mut lane_workspace, &mut lane_out)))
     });
-    sinew_model::lanes::use_wide_registers(true);
+    sinew_model::lanes::use_registers(widest);
     group.finish();
 }
 

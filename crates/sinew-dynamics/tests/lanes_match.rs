@@ -17,7 +17,7 @@ mod common;
 
 use common::{lane, models, random_people, uniform, LANES};
 use sinew_dynamics::RigidBodies;
-use sinew_model::lanes::Lanes;
+use sinew_model::lanes::{self as registers, Lanes, Registers};
 use sinew_model::Skeleton;
 
 #[test]
@@ -148,11 +148,11 @@ fn a_lane_depends_only_on_its_own_person() {
     }
 }
 
-/// The portable and the 256-bit (AVX2) versions of the lane passes give the same bits (the
-/// same IEEE operations in the same order), kinematics included. On a processor without AVX2
-/// both runs take the portable version.
+/// Every version of the lane passes the processor has (portable, 256-bit AVX2, 512-bit
+/// AVX-512) gives the same bits as the portable one (the same IEEE operations in the same
+/// order), kinematics included.
 #[test]
-fn portable_and_wide_versions_agree() {
+fn every_register_width_gives_the_same_bits() {
     for (name, model) in models() {
         let skeleton = Skeleton::new(&model).unwrap();
         let bodies = RigidBodies::new(&model);
@@ -162,8 +162,10 @@ fn portable_and_wide_versions_agree() {
             let (q, v) = random_people(&model, &skeleton, &mut seed);
             let tau: Vec<Lanes<LANES>> = (0..n).map(|_| Lanes::from_fn(|_| 2.0 * uniform(&mut seed) - 1.0)).collect();
             let mut runs = Vec::new();
-            for wide in [false, true] {
-                sinew_model::lanes::use_wide_registers(wide);
+            let widest = registers::widest_registers();
+            let widths: Vec<Registers> = [Registers::Portable, Registers::Avx2, Registers::Avx512].into_iter().filter(|&width| width <= widest).collect();
+            for &width in &widths {
+                registers::use_registers(width);
                 let mut workspace = bodies.lane_workspace::<LANES>(&skeleton);
                 let mut x = vec![Lanes::ZERO; n];
                 bodies.accelerations_lanes(&skeleton, &q, &v, &tau, &mut workspace, &mut x);
@@ -186,8 +188,10 @@ fn portable_and_wide_versions_agree() {
                 }
                 runs.push(numbers);
             }
-            sinew_model::lanes::use_wide_registers(true);
-            assert!(runs[0] == runs[1], "{name}: the portable and wide versions differ");
+            registers::use_registers(widest);
+            for (width, run) in widths.iter().zip(&runs) {
+                assert!(*run == runs[0], "{name}: the {width:?} version differs from the portable one");
+            }
         }
     }
 }

@@ -56,23 +56,12 @@ pub fn registers() -> Registers {
     }
 }
 
-/// Whether the loops in lanes run on 256-bit registers or wider ([`registers`]).
-pub fn wide_registers() -> bool {
-    registers() >= Registers::Avx2
-}
-
 /// Chooses the registers the loops in lanes run on, for every thread, at most the widest the
 /// processor has: for tests and benchmarks that compare the versions. Returns the choice made.
 pub fn use_registers(wanted: Registers) -> Registers {
     let chosen = wanted.min(widest_registers());
     CHOSEN.store(chosen.code(), Ordering::Relaxed);
     chosen
-}
-
-/// Chooses the widest registers available (`true`) or the portable version (`false`)
-/// ([`use_registers`]).
-pub fn use_wide_registers(wide: bool) {
-    use_registers(if wide { Registers::Avx512 } else { Registers::Portable });
 }
 
 /// Runs `work` compiled for the registers [`registers`] chooses: `work` is inlined into a
