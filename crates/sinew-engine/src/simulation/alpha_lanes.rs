@@ -187,33 +187,33 @@ pub(super) fn alpha_in_lanes<P: BorrowMut<Simulation>>(block: &[P], muscles: &Mu
             s.last_mass[k].0[l] = last;
         }
     }
-    // The limit forces, stiffness and damping of the block at once (zero with the limits off).
-    if options.limits {
-        let limits = &block[donor].borrow().arm.limits;
-        let [forces, stiffness, damping] = &mut s.limits;
-        sinew_model::lanes::in_registers(
-            #[inline(always)]
-            || limits.linearize_lanes(&s.all_q, &s.columns, &s.slopes, &s.speeds, [forces, stiffness, damping]),
-        );
-    } else {
-        s.limits.iter_mut().for_each(|part| part.fill([0.0; LANES]));
-    }
-    for i in 0..n {
-        (s.limit_forces[i], s.limit_stiffness[i], s.limit_damping[i]) = (Lanes(s.limits[0][i]), Lanes(s.limits[1][i]), Lanes(s.limits[2][i]));
-    }
+    let limits = options.limits.then(|| &block[donor].borrow().arm.limits);
     let (h, c, gravity) = (options.dt, options.damping, options.gravity);
-    sinew_model::lanes::in_registers(
-        #[inline(always)]
-        || assemble(s, muscles, n, h, c, gravity, parameters),
-    );
     if s.everyone.len() != n {
         s.everyone = (0..n).collect();
     }
-    let factor = s.factor.get_or_insert_with(|| FactorLanes::new(n));
-    s.solved = solve_subset_lanes(&s.jacobian, n, &s.everyone, &s.rhs, &mut s.step, factor);
+    // The limits, the step's assembly, its solve and the new state, compiled for the chosen
+    // registers (the closure and what it calls inlined into one function).
     sinew_model::lanes::in_registers(
         #[inline(always)]
-        || finish(s, n, h, parameters),
+        || {
+            // The limit forces, stiffness and damping of the block at once (zero with the
+            // limits off).
+            match limits {
+                Some(limits) => {
+                    let [forces, stiffness, damping] = &mut s.limits;
+                    limits.linearize_lanes(&s.all_q, &s.columns, &s.slopes, &s.speeds, [forces, stiffness, damping]);
+                }
+                None => s.limits.iter_mut().for_each(|part| part.fill([0.0; LANES])),
+            }
+            for i in 0..n {
+                (s.limit_forces[i], s.limit_stiffness[i], s.limit_damping[i]) = (Lanes(s.limits[0][i]), Lanes(s.limits[1][i]), Lanes(s.limits[2][i]));
+            }
+            assemble(s, muscles, n, h, c, gravity, parameters);
+            let factor = s.factor.get_or_insert_with(|| FactorLanes::new(n));
+            s.solved = solve_subset_lanes(&s.jacobian, n, &s.everyone, &s.rhs, &mut s.step, factor);
+            finish(s, n, h, parameters);
+        },
     );
 }
 
