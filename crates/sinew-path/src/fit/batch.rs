@@ -24,14 +24,13 @@
 
 use super::evaluate::{FastMuscle, FittedPaths, LaneCoefficients};
 use super::fused::CHUNK;
+use sinew_model::lanes::Registers;
 
 /// People per block in 256-bit registers: eight lanes, two registers of `f64` (one of `f32`).
 pub const LANES: usize = 8;
 
 /// People per block in 512-bit registers ([`Registers::Avx512`]): sixteen lanes.
 pub const WIDE_LANES: usize = 16;
-
-use sinew_model::lanes::Registers;
 
 /// People a batch evaluates at once with the registers [`sinew_model::lanes::registers`]
 /// chooses: [`WIDE_LANES`] with AVX-512, else [`LANES`]. Batches of a multiple of it fill
